@@ -1,0 +1,47 @@
+//! Mesh topology for shadow algorithms, as a pure library.
+//!
+//! gnomon-geometry imports and validates triangle meshes, welds them, builds their edge
+//! adjacency, reports every manifold defect, and repairs orientation. Shadow volumes need
+//! all of this: a silhouette is only well defined on a closed, consistently wound mesh.
+//!
+//! # Conventions
+//!
+//! | item | convention |
+//! |---|---|
+//! | winding | counter-clockwise seen from outside; closed meshes have positive signed volume |
+//! | ids | `u32` newtypes: [`VertexId`], [`FaceId`], [`EdgeId`], [`HalfEdgeId`] |
+//! | half-edges | half-edge `3f + i` runs from corner `i` to corner `(i + 1) % 3` of face `f` |
+//! | missing twin | `Option::None`, never a sentinel |
+//! | errors | enums carrying the bad item's id or file line; bad input never panics |
+//! | tolerances | all in [`epsilon`]; topology uses exact tests |
+//!
+//! # Example
+//!
+//! ```
+//! use gnomon_geometry::{procedural, MeshReport, ReportOptions};
+//!
+//! let torus = procedural::torus(2.0, 0.5, 32, 12).unwrap();
+//! let report = MeshReport::new(&torus, ReportOptions::default());
+//! assert!(report.is_closed() && report.is_oriented());
+//! assert_eq!(report.euler_characteristic, 0);
+//! assert_eq!(report.genus(), Some(1));
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod adjacency;
+mod dsu;
+pub mod epsilon;
+mod ids;
+mod mesh;
+pub mod procedural;
+mod repair;
+mod report;
+mod weld;
+
+pub use adjacency::{Adjacency, EdgeKind};
+pub use ids::{EdgeId, FaceId, HalfEdgeId, VertexId};
+pub use mesh::{Degeneracy, MAX_TRIANGLES, MAX_VERTICES, Mesh, MeshError, check_counts};
+pub use repair::{OrientationRepair, orient};
+pub use report::{BoundaryLoop, Defect, MeshReport, ReportOptions};
+pub use weld::{WeldError, WeldOptions, Welded, weld};

@@ -1,0 +1,22 @@
+//! gnomon: real-time shadows, measured against ray-traced ground truth.
+//!
+//! This facade re-exports the layers and holds the `gnomon` command's library side.
+//!
+//! | crate | what it holds |
+//! |---|---|
+//! | [`shadowmath`] | bounds, lights, cameras, focusing, warps, cascades, bias, kernels |
+//! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair |
+//!
+//! # Example
+//!
+//! ```
+//! use gnomon::geometry::{procedural, MeshReport, ReportOptions};
+//!
+//! let sphere = procedural::icosphere(2, 1.0).unwrap();
+//! assert!(MeshReport::new(&sphere, ReportOptions::default()).is_closed());
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub use gnomon_geometry as geometry;
+pub use gnomon_shadowmath as shadowmath;
