@@ -18,5 +18,8 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod builtin;
+pub mod check;
+
 pub use gnomon_geometry as geometry;
 pub use gnomon_shadowmath as shadowmath;

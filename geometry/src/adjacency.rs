@@ -225,20 +225,25 @@ impl Adjacency {
         }
     }
 
+    /// How many of the edge's two directions are used by two or more faces (0, 1 or 2).
+    ///
+    /// # Panics
+    /// When `edge` is out of range.
+    #[must_use]
+    pub fn repeated_directions(&self, edge: EdgeId) -> usize {
+        let lo = VertexId(self.edge_vertices[edge.index()][0]);
+        let hs = self.edge_half_edges(edge);
+        let from_lo = hs.iter().filter(|h| self.source(**h) == lo).count();
+        usize::from(from_lo >= 2) + usize::from(hs.len() - from_lo >= 2)
+    }
+
     /// Whether some direction of the edge is used by two or more faces.
     ///
     /// # Panics
     /// When `edge` is out of range.
     #[must_use]
     pub fn has_repeated_direction(&self, edge: EdgeId) -> bool {
-        let lo = VertexId(self.edge_vertices[edge.index()][0]);
-        let from_lo = self
-            .edge_half_edges(edge)
-            .iter()
-            .filter(|h| self.source(**h) == lo)
-            .count();
-        let n = self.edge_half_edges(edge).len();
-        from_lo >= 2 || n - from_lo >= 2
+        self.repeated_directions(edge) > 0
     }
 
     /// The edges of one kind, in order.

@@ -79,8 +79,12 @@ pub struct MeshReport {
     pub bowtie_vertices: Defect<VertexId>,
     /// Faces with a repeated index, zero area, or sliver shape.
     pub degenerate_faces: Defect<(FaceId, Degeneracy)>,
-    /// Connected components, where faces connect through shared edges.
+    /// Connected components, where faces connect through edges with exactly two faces. An
+    /// edge with three or more faces does not join them (the convention of trimesh's
+    /// face adjacency), nor does a shared vertex.
     pub components: usize,
+    /// Directed edges (ordered vertex pairs) used by two faces or more.
+    pub repeated_directed_edges: usize,
     /// Every boundary chain.
     pub boundary_loops: Vec<BoundaryLoop>,
     /// V - E + F, over referenced vertices.
@@ -121,6 +125,10 @@ impl MeshReport {
         };
         let boundary_edges = of_kind(EdgeKind::Boundary);
         let non_manifold_edges = of_kind(EdgeKind::NonManifold);
+        let repeated_directed_edges = adjacency
+            .edges()
+            .map(|e| adjacency.repeated_directions(e))
+            .sum();
         let inconsistently_wound_edges = Defect::collect(
             adjacency
                 .edges()
@@ -128,7 +136,7 @@ impl MeshReport {
             limit,
         );
 
-        // Components: faces joined through every edge they share.
+        // Components: faces joined through edges with exactly two faces.
         let mut faces = DisjointSets::new(tris.len());
         // Fans: corners (one per half-edge start) joined across each shared edge.
         let mut corners = DisjointSets::new(tris.len() * 3);
@@ -142,8 +150,10 @@ impl MeshReport {
                     h.0 - h.corner() + (h.corner() + 1) % 3
                 }
             };
+            if let [a, b] = hs {
+                faces.union(a.face().0, b.face().0);
+            }
             for w in hs.windows(2) {
-                faces.union(w[0].face().0, w[1].face().0);
                 corners.union(corner_at(w[0], lo), corner_at(w[1], lo));
                 corners.union(corner_at(w[0], hi), corner_at(w[1], hi));
             }
@@ -193,6 +203,7 @@ impl MeshReport {
             bowtie_vertices,
             degenerate_faces,
             components,
+            repeated_directed_edges,
             boundary_loops,
             euler_characteristic,
         }
@@ -342,6 +353,11 @@ impl fmt::Display for MeshReport {
             "inconsistently wound edges",
             &self.inconsistently_wound_edges,
         )?;
+        writeln!(
+            f,
+            "directed edges used twice: {}",
+            self.repeated_directed_edges
+        )?;
         write_defect(f, "bowtie vertices", &self.bowtie_vertices)?;
         let shown: Vec<DegenerateFace<'_>> = self
             .degenerate_faces
@@ -478,7 +494,9 @@ mod tests {
         let r = report(&p, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]);
         assert_eq!(r.non_manifold_edges.count, 1);
         assert!(!r.is_edge_manifold() && !r.is_closed());
-        assert_eq!(r.components, 1);
+        // The fin's edge does not join its three faces.
+        assert_eq!(r.components, 3);
+        assert_eq!(r.repeated_directed_edges, 1);
     }
 
     #[test]
