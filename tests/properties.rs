@@ -192,11 +192,10 @@ fn a_moebius_strip_is_reported_non_orientable_and_left_alone() {
     let mut mesh = Mesh::new(p, tris).unwrap();
     let before = mesh.clone();
     let r = MeshReport::new(&mesh, ReportOptions::default());
-    assert_eq!(
-        r.boundary_loops.len(),
-        1,
-        "a Möbius strip has one boundary\n{r}"
-    );
+    // One boundary curve of 2n edges; its directions flip at the twist, so it is traced as
+    // open chains.
+    assert_eq!(r.boundary_edges.count, 2 * n as usize, "{r}");
+    assert!(r.is_vertex_manifold(), "{r}");
     let repair = orient(&mut mesh);
     assert_eq!(repair.non_orientable, vec![FaceId(0)]);
     assert_eq!(mesh, before);
