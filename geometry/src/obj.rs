@@ -292,7 +292,6 @@ pub fn parse_obj(bytes: &[u8], options: ObjOptions) -> Result<ObjImport, ObjErro
         single_index: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let result = std::panic::catch_unwind(|| {
         let mut reader = io::BufReader::new(bytes);

@@ -10,7 +10,7 @@
 //! | [`uv_sphere`] | 2 · segments · (rings - 1) |
 //! | [`torus`], [`torus_knot`] | 2 · segments · tube_segments |
 //! | [`cuboid`] | 12 · n² |
-//! | [`cylinder`] | 4 · segments (2 · segments more when both radii are non-zero... see its docs) |
+//! | [`cylinder`] | 4 · segments (2 · segments for a cone) |
 //! | [`slab`], [`terrain`] | 4 · n² + 8 · n |
 
 use crate::adjacency::{Adjacency, EdgeKind};
@@ -356,8 +356,8 @@ pub fn cuboid(half_extents: Vec3, subdivisions: u32) -> Result<Mesh, ParameterEr
 /// A capped cylinder or cone along +y from `y = 0` to `y = height`. A zero radius gives a
 /// single apex vertex (a cone); the two radii may not both be zero.
 ///
-/// Triangles: `2 · segments` per non-zero-radius cap (fan around a centre vertex... one per
-/// segment) plus the sides.
+/// Triangles: for each non-zero radius, `segments` side triangles and `segments` cap
+/// triangles fanned around the cap's centre.
 ///
 /// # Errors
 /// When `height` is not positive, a radius is negative or not finite, both radii are zero,
