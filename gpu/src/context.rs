@@ -1,0 +1,320 @@
+//! The headless device: adapter choice, features, error capture, readback.
+
+use std::fmt;
+use std::sync::{Arc, Mutex};
+
+/// Features used when the adapter has them. Without them:
+/// - `DEPTH_CLIP_CONTROL`: infinite shadow volumes need a far plane at infinity instead of
+///   depth clamping;
+/// - `TIMESTAMP_QUERY` (and inside passes): per-pass GPU times are replaced by CPU wall-clock
+///   times;
+/// - `DEPTH32FLOAT_STENCIL8`: stencil passes use `Depth24PlusStencil8`.
+pub const OPTIONAL_FEATURES: wgpu::Features = wgpu::Features::DEPTH_CLIP_CONTROL
+    .union(wgpu::Features::TIMESTAMP_QUERY)
+    .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES)
+    .union(wgpu::Features::DEPTH32FLOAT_STENCIL8);
+
+/// Why GPU work failed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum GpuError {
+    /// No adapter at all on the enabled backends.
+    NoAdapter {
+        /// The backends that were searched.
+        backends: String,
+    },
+    /// `WGPU_ADAPTER_NAME` matched none of the adapters found.
+    NoMatchingAdapter {
+        /// The requested name.
+        wanted: String,
+        /// The adapters that exist.
+        found: Vec<String>,
+    },
+    /// The adapter refused to create a device.
+    RequestDevice(String),
+    /// A validation error was raised.
+    Validation(String),
+    /// The GPU ran out of memory.
+    OutOfMemory(String),
+    /// An internal wgpu error.
+    Internal(String),
+    /// The device was lost.
+    DeviceLost(String),
+    /// Mapping a buffer for readback failed.
+    Map(String),
+    /// Invalid arguments to a helper of this crate.
+    InvalidArgument(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NoAdapter { backends } => write!(
+                f,
+                "no GPU adapter found on backends {backends}; install a Vulkan driver (Debian: mesa-vulkan-drivers) or set WGPU_BACKEND"
+            ),
+            Self::NoMatchingAdapter { wanted, found } => write!(
+                f,
+                "WGPU_ADAPTER_NAME={wanted:?} matches none of the adapters: {}",
+                found.join(", ")
+            ),
+            Self::RequestDevice(e) => write!(f, "device request failed: {e}"),
+            Self::Validation(e) => write!(f, "wgpu validation error: {e}"),
+            Self::OutOfMemory(e) => write!(f, "GPU out of memory: {e}"),
+            Self::Internal(e) => write!(f, "internal wgpu error: {e}"),
+            Self::DeviceLost(e) => write!(f, "GPU device lost: {e}"),
+            Self::Map(e) => write!(f, "buffer mapping failed: {e}"),
+            Self::InvalidArgument(e) => write!(f, "invalid argument: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+impl From<wgpu::Error> for GpuError {
+    fn from(e: wgpu::Error) -> Self {
+        match e {
+            wgpu::Error::OutOfMemory { .. } => Self::OutOfMemory(e.to_string()),
+            wgpu::Error::Validation { .. } => Self::Validation(e.to_string()),
+            wgpu::Error::Internal { .. } => Self::Internal(e.to_string()),
+        }
+    }
+}
+
+/// A headless wgpu device with its queue, the adapter it came from, and error tracking.
+#[derive(Debug)]
+pub struct GpuContext {
+    adapter: wgpu::Adapter,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    uncaptured: Arc<Mutex<Vec<String>>>,
+    lost: Arc<Mutex<Option<String>>>,
+}
+
+/// Preference order: hardware first, software last.
+fn rank(t: wgpu::DeviceType) -> u8 {
+    match t {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    }
+}
+
+impl GpuContext {
+    /// Creates a device without a window.
+    ///
+    /// Backends come from `WGPU_BACKEND` (default: all). When `WGPU_ADAPTER_NAME` is set, the
+    /// first adapter whose name contains it (case-insensitive) is used; otherwise the
+    /// adapters are ranked discrete, integrated, virtual, CPU (lavapipe, llvmpipe), other.
+    /// The features in [`OPTIONAL_FEATURES`] that the adapter has are enabled.
+    ///
+    /// # Errors
+    /// [`GpuError::NoAdapter`], [`GpuError::NoMatchingAdapter`] or
+    /// [`GpuError::RequestDevice`].
+    pub fn new_headless() -> Result<Self, GpuError> {
+        let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        let backends = desc.backends;
+        let instance = wgpu::Instance::new(desc);
+        let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        if adapters.is_empty() {
+            return Err(GpuError::NoAdapter {
+                backends: format!("{backends:?}"),
+            });
+        }
+        adapters.sort_by_key(|a| rank(a.get_info().device_type));
+        let adapter = match std::env::var("WGPU_ADAPTER_NAME") {
+            Ok(wanted) if !wanted.is_empty() => {
+                let needle = wanted.to_lowercase();
+                let found: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+                adapters
+                    .into_iter()
+                    .find(|a| a.get_info().name.to_lowercase().contains(&needle))
+                    .ok_or(GpuError::NoMatchingAdapter { wanted, found })?
+            }
+            _ => adapters.remove(0),
+        };
+        let features = adapter.features() & OPTIONAL_FEATURES;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("gnomon device"),
+            required_features: features,
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::RequestDevice(e.to_string()))?;
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&uncaptured);
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(e.to_string());
+            }
+        }));
+        let lost = Arc::new(Mutex::new(None));
+        let lost_sink = Arc::clone(&lost);
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut l) = lost_sink.lock() {
+                *l = Some(format!("{reason:?}: {message}"));
+            }
+        });
+        Ok(Self {
+            adapter,
+            device,
+            queue,
+            uncaptured,
+            lost,
+        })
+    }
+
+    /// The device.
+    #[must_use]
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue.
+    #[must_use]
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// What the adapter is (name, backend, device type, driver).
+    #[must_use]
+    pub fn adapter_info(&self) -> wgpu::AdapterInfo {
+        self.adapter.get_info()
+    }
+
+    /// The features the device was created with.
+    #[must_use]
+    pub fn features(&self) -> wgpu::Features {
+        self.device.features()
+    }
+
+    /// Whether the device runs on the CPU (lavapipe, llvmpipe, WARP): timings are then CPU
+    /// times and must be labelled so.
+    #[must_use]
+    pub fn is_software(&self) -> bool {
+        self.adapter.get_info().device_type == wgpu::DeviceType::Cpu
+    }
+
+    /// Runs `f` inside validation, out-of-memory and internal error scopes, and returns the
+    /// first error raised, or a device loss, as an `Err`.
+    ///
+    /// # Errors
+    /// [`GpuError::Validation`], [`GpuError::OutOfMemory`], [`GpuError::Internal`] or
+    /// [`GpuError::DeviceLost`].
+    pub fn scoped<T>(&self, f: impl FnOnce(&wgpu::Device) -> T) -> Result<T, GpuError> {
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let value = f(&self.device);
+        let errors = [
+            pollster::block_on(validation.pop()),
+            pollster::block_on(memory.pop()),
+            pollster::block_on(internal.pop()),
+        ];
+        if let Some(e) = errors.into_iter().flatten().next() {
+            return Err(e.into());
+        }
+        self.check_health()?;
+        Ok(value)
+    }
+
+    /// Errors raised outside any scope since the last call, and device loss.
+    ///
+    /// # Errors
+    /// The first uncaptured error as [`GpuError::Validation`], or [`GpuError::DeviceLost`].
+    pub fn check_health(&self) -> Result<(), GpuError> {
+        if let Some(reason) = self.lost.lock().ok().and_then(|l| l.clone()) {
+            return Err(GpuError::DeviceLost(reason));
+        }
+        let pending: Vec<String> = self
+            .uncaptured
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
+        match pending.into_iter().next() {
+            Some(e) => Err(GpuError::Validation(e)),
+            None => Ok(()),
+        }
+    }
+
+    /// Copies a whole 2-D texture to the CPU, one tightly packed row after another (the row
+    /// padding that buffer copies need is removed). Works for every format with a block
+    /// size of one texel, colour or `Depth32Float`.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for block-compressed or depth-stencil formats whose
+    /// aspect cannot be copied; any validation error, and mapping failures.
+    pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<u8>, GpuError> {
+        let format = texture.format();
+        let aspect = if format.is_depth_stencil_format() {
+            wgpu::TextureAspect::DepthOnly
+        } else {
+            wgpu::TextureAspect::All
+        };
+        let texel = format
+            .block_copy_size(Some(aspect))
+            .filter(|_| format.block_dimensions() == (1, 1))
+            .ok_or_else(|| GpuError::InvalidArgument(format!("{format:?} cannot be read back")))?;
+        let (width, height) = (texture.width(), texture.height());
+        let row = width * texel;
+        let padded =
+            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = self.scoped(|device| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gnomon readback"),
+                size: u64::from(padded) * u64::from(height),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("gnomon readback copy"),
+            });
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(padded),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+            );
+            self.queue.submit([encoder.finish()]);
+            buffer
+        })?;
+        let (tx, rx) = std::sync::mpsc::channel();
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Map(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| GpuError::Map(e.to_string()))?
+            .map_err(|e| GpuError::Map(e.to_string()))?;
+        let view = buffer
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Map(e.to_string()))?;
+        let mut out = Vec::with_capacity((row * height) as usize);
+        for y in 0..height as usize {
+            let start = y * padded as usize;
+            out.extend_from_slice(&view[start..start + row as usize]);
+        }
+        drop(view);
+        buffer.unmap();
+        self.check_health()?;
+        Ok(out)
+    }
+}

@@ -1,0 +1,31 @@
+//! Headless wgpu rendering for gnomon, built on the pure crates.
+//!
+//! This crate owns everything that touches a GPU. Today it holds the headless context:
+//! adapter selection, optional features with fallbacks, validation errors returned as
+//! values, device-loss tracking, and texture readback. The shadow passes build on it.
+//!
+//! # Conventions
+//!
+//! | item | convention |
+//! |---|---|
+//! | clip space | WebGPU: depth in [0, 1], y up |
+//! | errors | every validation or out-of-memory error inside [`GpuContext::scoped`] is an `Err` |
+//! | adapters | `WGPU_BACKEND` picks backends, `WGPU_ADAPTER_NAME` filters by name; otherwise a hardware GPU is preferred, then lavapipe/llvmpipe |
+//! | resources | every resource carries a label |
+//!
+//! # Example
+//!
+//! ```no_run
+//! use gnomon_gpu::GpuContext;
+//!
+//! let gpu = GpuContext::new_headless()?;
+//! println!("rendering on {}", gpu.adapter_info().name);
+//! # Ok::<(), gnomon_gpu::GpuError>(())
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod context;
+
+pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
+pub use wgpu;
