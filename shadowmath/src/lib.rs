@@ -12,6 +12,10 @@
 //! | clip space | WebGPU: x, y in [-1, 1], y up, depth z in [0, 1] |
 //! | matrices | named `dst_from_src`, for example `clip_from_world` |
 //! | lengths | names carry units: `texel_size_world`, `fov_y_radians` |
+//! | depth | near maps to 0 and far to 1; with `reverse_z`, near to 1 and far to 0 |
+//! | texture uv | `u = x * 0.5 + 0.5`, `v = 0.5 - y * 0.5` ([`uv_from_clip`]) |
+//! | lights | homogeneous: `(position, 1)`, or `(-direction, 0)` for directional lights |
+//! | randomness | every kernel is deterministic in a `u64` seed ([`rng::SplitMix64`]) |
 //!
 //! # Example
 //!
@@ -27,5 +31,15 @@
 #![warn(missing_docs)]
 
 mod aabb;
+mod camera;
+mod cascade;
+pub mod kernels;
+mod light;
+mod planar;
+pub mod rng;
 
 pub use aabb::Aabb;
+pub use camera::{Camera, CameraError, Projection};
+pub use cascade::{SplitError, SplitScheme, cascade_index, split_distances};
+pub use light::{Light, LightError};
+pub use planar::{PlanarError, planar_shadow_matrix, plane_from_point_normal, uv_from_clip};
