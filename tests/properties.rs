@@ -200,3 +200,23 @@ fn a_moebius_strip_is_reported_non_orientable_and_left_alone() {
     assert_eq!(repair.non_orientable, vec![FaceId(0)]);
     assert_eq!(mesh, before);
 }
+
+#[test]
+fn an_obj_with_a_million_vertices_imports_with_file_indexing() {
+    let n = 1_000_000usize;
+    let mut text = String::with_capacity(n * 20);
+    for i in 0..n {
+        text += &format!("v {} {} 0\n", i % 1000, i / 1000);
+    }
+    text += "f 1 2 1001\nf -1 -2 -1001\n";
+    let import =
+        gnomon::geometry::parse_obj(text.as_bytes(), gnomon::geometry::ObjOptions::default())
+            .unwrap();
+    assert_eq!(import.mesh.vertex_count(), n);
+    assert_eq!(
+        import.mesh.triangles(),
+        &[[0, 1, 1000], [999_999, 999_998, 998_999]]
+    );
+    let r = MeshReport::new(&import.mesh, ReportOptions::default());
+    assert_eq!(r.referenced_vertex_count, 6);
+}

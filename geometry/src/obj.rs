@@ -314,9 +314,9 @@ pub fn parse_obj(bytes: &[u8], options: ObjOptions) -> Result<ObjImport, ObjErro
     let mut corner_start = 0usize;
     for model in &models {
         let m = &model.mesh;
-        let single = [3u32];
+        // tobj leaves `face_arities` empty when every face is a triangle.
         let arities: Box<dyn Iterator<Item = u32>> = if m.face_arities.is_empty() {
-            Box::new(std::iter::repeat_n(single[0], m.indices.len() / 3))
+            Box::new(std::iter::repeat_n(3, m.indices.len() / 3))
         } else {
             Box::new(m.face_arities.iter().copied())
         };
