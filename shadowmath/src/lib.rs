@@ -31,10 +31,12 @@
 #![warn(missing_docs)]
 
 mod aabb;
+pub mod bias;
 mod camera;
 mod cascade;
 pub mod kernels;
 mod light;
+mod lookup;
 mod planar;
 pub mod rng;
 
@@ -42,4 +44,5 @@ pub use aabb::Aabb;
 pub use camera::{Camera, CameraError, Projection};
 pub use cascade::{SplitError, SplitScheme, cascade_index, split_distances};
 pub use light::{Light, LightError};
+pub use lookup::{MapSample, is_lit, sample_position};
 pub use planar::{PlanarError, planar_shadow_matrix, plane_from_point_normal, uv_from_clip};
