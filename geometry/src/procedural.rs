@@ -17,6 +17,7 @@ use crate::adjacency::{Adjacency, EdgeKind};
 use crate::mesh::Mesh;
 use crate::weld::{WeldOptions, weld};
 use glam::Vec3;
+use gnomon_shadowmath::rng::SplitMix64;
 use std::collections::HashMap;
 use std::f32::consts::{PI, TAU};
 use std::fmt;
@@ -545,15 +546,9 @@ pub fn terrain(
         });
     }
     positive("terrain", "depth", depth)?;
-    // SplitMix64 for the octave phases and directions.
-    let mut state = seed;
-    let mut next = || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    };
+    // The octave phases and directions come from the shared seeded generator.
+    let mut rng = SplitMix64::new(seed);
+    let mut next = || rng.next_f32();
     let octaves: Vec<(f32, f32, f32, f32)> = (0..4)
         .map(|k| {
             let angle = TAU * next();

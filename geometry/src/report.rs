@@ -125,14 +125,17 @@ impl MeshReport {
         };
         let boundary_edges = of_kind(EdgeKind::Boundary);
         let non_manifold_edges = of_kind(EdgeKind::NonManifold);
-        let repeated_directed_edges = adjacency
+        let repeated: Vec<usize> = adjacency
             .edges()
             .map(|e| adjacency.repeated_directions(e))
-            .sum();
+            .collect();
+        let repeated_directed_edges = repeated.iter().sum();
         let inconsistently_wound_edges = Defect::collect(
-            adjacency
-                .edges()
-                .filter(|e| adjacency.has_repeated_direction(*e)),
+            repeated
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| **r > 0)
+                .map(|(e, _)| EdgeId(e as u32)),
             limit,
         );
 
