@@ -39,6 +39,7 @@ mod polygon;
 pub mod procedural;
 mod repair;
 mod report;
+pub mod silhouette;
 mod weld;
 
 pub use adjacency::{Adjacency, EdgeKind};

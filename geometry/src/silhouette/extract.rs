@@ -1,0 +1,403 @@
+//! Silhouette extraction: the edges between light-facing and dark faces, oriented.
+
+use super::caster::{CapFormulation, Caster, MultiEdge};
+use super::facing::{Facing, bit};
+use super::light::{VolumeLight, VolumeLightError, coplanar_point_in_triangle, plane_side};
+use super::winding::mesh_winding_number;
+use crate::ids::{FaceId, VertexId};
+use std::collections::HashMap;
+use std::fmt;
+
+/// A silhouette edge, oriented so that the side quad built on it, `(to, from, from∞, to∞)`,
+/// faces out of the shadow volume. With [`CapFormulation::LightFacing`] it runs the way
+/// the light-facing face beside it runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub struct DirectedEdge {
+    /// Start vertex.
+    pub from: VertexId,
+    /// End vertex.
+    pub to: VertexId,
+}
+
+/// Why no volume can be built for a light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VolumeError {
+    /// The light itself is invalid.
+    Light(VolumeLightError),
+    /// A point light lies exactly on a face (its plane and the closed triangle).
+    LightOnSurface {
+        /// The first such face.
+        face: FaceId,
+    },
+    /// A point light lies inside a closed caster: everything around it is in shadow, and a
+    /// shadow volume cannot express that.
+    LightInsideCaster {
+        /// The caster's winding number around the light.
+        winding: i64,
+    },
+    /// A silhouette was passed to a caster it was not extracted from, or its extraction
+    /// failed.
+    SilhouetteMismatch,
+    /// A finite extrusion distance that is not positive and finite.
+    BadExtrusion {
+        /// The distance given.
+        distance: f32,
+    },
+}
+
+impl fmt::Display for VolumeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Light(e) => write!(f, "{e}"),
+            Self::LightOnSurface { face } => write!(f, "light lies on face {}", face.0),
+            Self::LightInsideCaster { winding } => write!(
+                f,
+                "light lies inside the closed caster (winding number {winding})"
+            ),
+            Self::SilhouetteMismatch => {
+                write!(f, "the silhouette was not extracted from this caster")
+            }
+            Self::BadExtrusion { distance } => {
+                write!(
+                    f,
+                    "extrusion distance {distance} is not positive and finite"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for VolumeError {}
+
+impl From<VolumeLightError> for VolumeError {
+    fn from(e: VolumeLightError) -> Self {
+        Self::Light(e)
+    }
+}
+
+/// A silhouette and the facing it came from, in buffers reused from call to call: after
+/// the first call with a caster, extraction allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct Silhouette {
+    pub(crate) facing: Facing,
+    /// Always at least as long as the caster's `max_silhouette_edges()`; `len` are valid.
+    pub(crate) storage: Vec<DirectedEdge>,
+    pub(crate) len: usize,
+    pub(crate) light: Option<VolumeLight>,
+}
+
+impl Silhouette {
+    /// Empty buffers.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The oriented silhouette edges, in no particular order. An edge with multiplicity `k`
+    /// appears `k` times.
+    #[must_use]
+    pub fn edges(&self) -> &[DirectedEdge] {
+        &self.storage[..self.len]
+    }
+
+    /// The facing of every face for the light.
+    #[must_use]
+    pub fn facing(&self) -> &Facing {
+        &self.facing
+    }
+
+    /// The light of the last successful extraction.
+    #[must_use]
+    pub fn light(&self) -> Option<VolumeLight> {
+        self.light
+    }
+
+    /// Sorted edges, for comparing implementations.
+    #[must_use]
+    pub fn sorted_edges(&self) -> Vec<DirectedEdge> {
+        let mut e = self.edges().to_vec();
+        e.sort_unstable();
+        e
+    }
+
+    pub(crate) fn prepare(&mut self, caster: &Caster) {
+        let need = caster.max_silhouette_edges();
+        if self.storage.len() < need {
+            self.storage.resize(need, DirectedEdge::default());
+        }
+        self.len = 0;
+        self.light = None;
+    }
+}
+
+/// The signed multiplicity of edge `lo → hi` from the facing of its faces.
+fn multiplicity(formulation: CapFormulation, e: &MultiEdge, front: impl Fn(u32) -> bool) -> i64 {
+    let count = |faces: &[u32], want: bool| faces.iter().filter(|&&f| front(f) == want).count();
+    let (fw, bw) = (&e.forward, &e.backward);
+    match formulation {
+        // The boundary of the light-facing faces.
+        CapFormulation::LightFacing => count(fw, true) as i64 - count(bw, true) as i64,
+        // The boundary of the reversed dark faces.
+        CapFormulation::DarkFaces => count(bw, false) as i64 - count(fw, false) as i64,
+    }
+}
+
+fn push_multi(out: &mut [DirectedEdge], len: &mut usize, e: &MultiEdge, m: i64) {
+    let [lo, hi] = e.vertices.map(VertexId);
+    let edge = if m > 0 {
+        DirectedEdge { from: lo, to: hi }
+    } else {
+        DirectedEdge { from: hi, to: lo }
+    };
+    for _ in 0..m.unsigned_abs() {
+        out[*len] = edge;
+        *len += 1;
+    }
+}
+
+impl Caster {
+    /// Validates the light and checks the reported conditions that the facing bits alone do
+    /// not show: a point light inside a closed caster.
+    ///
+    /// The inside test costs one pass over the faces, and only runs when a point light is
+    /// inside the caster's bounding box.
+    fn check_inside(&self, light: VolumeLight) -> Result<(), VolumeError> {
+        if let (CapFormulation::LightFacing, VolumeLight::Point(p)) = (self.formulation, light)
+            && self.bounds.contains(p)
+        {
+            let w = mesh_winding_number(&self.positions, &self.triangles, p).round() as i64;
+            if w != 0 {
+                return Err(VolumeError::LightInsideCaster { winding: w });
+            }
+        }
+        Ok(())
+    }
+
+    /// Classifies every face for `light` into `facing`: one exact bit per face.
+    ///
+    /// # Errors
+    /// [`VolumeError`] for an invalid light, a point light on a face, or a point light
+    /// inside a closed caster.
+    pub fn classify(&self, light: VolumeLight, facing: &mut Facing) -> Result<(), VolumeError> {
+        let light = light.validate()?;
+        facing.reset(self.face_count());
+        let touching = self.planes.classify_words(
+            0,
+            &mut facing.words,
+            light,
+            &self.positions,
+            &self.triangles,
+        );
+        if let Some(face) = touching {
+            return Err(VolumeError::LightOnSurface { face });
+        }
+        self.check_inside(light)
+    }
+
+    /// Classifies in parallel (rayon), with the same result as [`classify`](Self::classify).
+    ///
+    /// # Errors
+    /// As [`classify`](Self::classify).
+    #[cfg(feature = "parallel")]
+    pub fn classify_parallel(
+        &self,
+        light: VolumeLight,
+        facing: &mut Facing,
+    ) -> Result<(), VolumeError> {
+        use rayon::prelude::*;
+        const WORDS: usize = 256;
+        let light = light.validate()?;
+        facing.reset(self.face_count());
+        let touching = facing
+            .words
+            .par_chunks_mut(WORDS)
+            .enumerate()
+            .filter_map(|(i, words)| {
+                self.planes.classify_words(
+                    i * WORDS * 64,
+                    words,
+                    light,
+                    &self.positions,
+                    &self.triangles,
+                )
+            })
+            .min_by_key(|f| f.0);
+        if let Some(face) = touching {
+            return Err(VolumeError::LightOnSurface { face });
+        }
+        self.check_inside(light)
+    }
+
+    /// Extracts the silhouette for `light` into `out`: the linear fast path.
+    ///
+    /// Faces are classified once (a vectorisable `f32` filter with an exact fallback), and
+    /// every edge reads the two stored bits of its faces, so the edges form closed loops on
+    /// a closed caster whatever the light.
+    ///
+    /// # Errors
+    /// As [`classify`](Self::classify); `out` is then left empty.
+    pub fn silhouette(&self, light: VolumeLight, out: &mut Silhouette) -> Result<(), VolumeError> {
+        out.prepare(self);
+        self.classify(light, &mut out.facing)?;
+        self.collect_edges(out);
+        out.light = Some(light);
+        Ok(())
+    }
+
+    /// The edges from facing bits already in `out.facing`.
+    pub(crate) fn collect_edges(&self, out: &mut Silhouette) {
+        let words = &out.facing.words;
+        let storage = &mut out.storage[..];
+        let mut len = collect_pairs(&self.pair_faces, &self.pair_vertices, words, storage);
+        self.collect_rest(words, storage, &mut len);
+        out.len = len;
+    }
+
+    fn collect_rest(&self, words: &[u64], storage: &mut [DirectedEdge], len: &mut usize) {
+        if self.formulation == CapFormulation::DarkFaces {
+            for (&f, &[a, b]) in self.boundary_faces.iter().zip(&self.boundary_vertices) {
+                // Doom's rule: the fake neighbour faces the light.
+                storage[*len] = DirectedEdge {
+                    from: VertexId(b),
+                    to: VertexId(a),
+                };
+                *len += usize::from(!bit(words, f as usize));
+            }
+        }
+        for e in &self.multi_edges {
+            let m = multiplicity(self.formulation, e, |f| bit(words, f as usize));
+            push_multi(storage, len, e, m);
+        }
+    }
+
+    /// [`silhouette`](Self::silhouette) on all cores (rayon). The edges come out in the
+    /// same order as the single-threaded path.
+    ///
+    /// # Errors
+    /// As [`classify`](Self::classify).
+    #[cfg(feature = "parallel")]
+    pub fn silhouette_parallel(
+        &self,
+        light: VolumeLight,
+        out: &mut Silhouette,
+    ) -> Result<(), VolumeError> {
+        use rayon::prelude::*;
+        const EDGES: usize = 1 << 14;
+        out.prepare(self);
+        self.classify_parallel(light, &mut out.facing)?;
+        let words = &out.facing.words;
+        let pairs = self.pair_faces.len();
+        let counts: Vec<usize> = out.storage[..pairs]
+            .par_chunks_mut(EDGES)
+            .zip(self.pair_faces.par_chunks(EDGES))
+            .zip(self.pair_vertices.par_chunks(EDGES))
+            .map(|((dst, faces), vertices)| collect_pairs(faces, vertices, words, dst))
+            .collect();
+        let mut len = 0;
+        for (i, n) in counts.into_iter().enumerate() {
+            out.storage.copy_within(i * EDGES..i * EDGES + n, len);
+            len += n;
+        }
+        self.collect_rest(words, &mut out.storage, &mut len);
+        out.len = len;
+        out.light = Some(light);
+        Ok(())
+    }
+}
+
+/// The branch-free inner loop: every edge is written, and the cursor advances only for
+/// silhouette edges.
+fn collect_pairs(
+    faces: &[[u32; 2]],
+    vertices: &[[u32; 2]],
+    words: &[u64],
+    out: &mut [DirectedEdge],
+) -> usize {
+    let mut len = 0;
+    for (&[f0, f1], &[a, b]) in faces.iter().zip(vertices) {
+        let x0 = bit(words, f0 as usize);
+        let x1 = bit(words, f1 as usize);
+        let (from, to) = if x0 { (a, b) } else { (b, a) };
+        out[len] = DirectedEdge {
+            from: VertexId(from),
+            to: VertexId(to),
+        };
+        len += usize::from(x0 != x1);
+    }
+    len
+}
+
+/// The textbook silhouette: a hash map from each undirected edge to its faces, and, per
+/// light, a loop over that map that tests both faces of every edge (each face is tested
+/// once per edge, with the same exact predicate). Kept as the baseline for tests and
+/// benchmarks; it gives the same edges as [`Caster::silhouette`].
+#[derive(Debug, Clone)]
+pub struct NaiveSilhouette {
+    formulation: CapFormulation,
+    edges: HashMap<(u32, u32), MultiEdge>,
+}
+
+impl NaiveSilhouette {
+    /// Builds the edge map of `caster`'s triangles.
+    #[must_use]
+    pub fn new(caster: &Caster) -> Self {
+        let mut edges: HashMap<(u32, u32), MultiEdge> = HashMap::new();
+        for (f, t) in caster.triangles.iter().enumerate() {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                if a == b {
+                    continue;
+                }
+                let key = (a.min(b), a.max(b));
+                let e = edges.entry(key).or_insert_with(|| MultiEdge {
+                    vertices: [key.0, key.1],
+                    forward: Vec::new(),
+                    backward: Vec::new(),
+                });
+                if a < b {
+                    e.forward.push(f as u32);
+                } else {
+                    e.backward.push(f as u32);
+                }
+            }
+        }
+        Self {
+            formulation: caster.formulation,
+            edges,
+        }
+    }
+
+    /// The silhouette edges for `light`, in hash-map order.
+    ///
+    /// # Errors
+    /// As [`Caster::classify`].
+    pub fn extract(
+        &self,
+        caster: &Caster,
+        light: VolumeLight,
+    ) -> Result<Vec<DirectedEdge>, VolumeError> {
+        let light = light.validate()?;
+        let face = |f: u32| caster.triangles[f as usize].map(|i| caster.positions[i as usize]);
+        if let VolumeLight::Point(p) = light {
+            for f in 0..caster.triangles.len() as u32 {
+                let [a, b, c] = face(f);
+                if plane_side(a, b, c, light) == 0.0 && coplanar_point_in_triangle(a, b, c, p) {
+                    return Err(VolumeError::LightOnSurface { face: FaceId(f) });
+                }
+            }
+        }
+        caster.check_inside(light)?;
+        let mut out = Vec::new();
+        for e in self.edges.values() {
+            let m = multiplicity(self.formulation, e, |f| {
+                let [a, b, c] = face(f);
+                plane_side(a, b, c, light) > 0.0
+            });
+            let mut buf = vec![DirectedEdge::default(); m.unsigned_abs() as usize];
+            let mut len = 0;
+            push_multi(&mut buf, &mut len, e, m);
+            out.extend(buf);
+        }
+        Ok(out)
+    }
+}

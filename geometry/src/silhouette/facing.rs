@@ -1,0 +1,277 @@
+//! Per-face facing, classified once per light and stored as one bit per face.
+//!
+//! The fast path evaluates each face's plane in `f32` over structure-of-arrays data with a
+//! per-face error bound (a floating-point filter, as in Shewchuk's predicates). Faces whose
+//! value is within the bound are decided by the exact predicate
+//! ([`plane_side`](super::plane_side)), so the stored bits are always the exact answer.
+
+use super::light::{VolumeLight, coplanar_point_in_triangle, plane_side};
+use crate::ids::FaceId;
+use glam::Vec3;
+
+/// One bit per face: set when the face faces the light (the light is strictly on the side
+/// of its counter-clockwise normal).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Facing {
+    pub(crate) words: Vec<u64>,
+    pub(crate) len: usize,
+}
+
+impl Facing {
+    /// An empty set of bits; it grows to the caster's face count when classified.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The number of faces classified.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no face was classified.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Whether `face` faces the light.
+    ///
+    /// # Panics
+    /// When `face` is not below [`len`](Self::len).
+    #[must_use]
+    pub fn faces_light(&self, face: FaceId) -> bool {
+        let f = face.0 as usize;
+        assert!(f < self.len, "face {f} out of range {}", self.len);
+        bit(&self.words, f)
+    }
+
+    /// The number of faces that face the light.
+    #[must_use]
+    pub fn count_facing(&self) -> usize {
+        self.words.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// The packed bits, 64 faces per word, face `f` at bit `f % 64` of word `f / 64`; bits
+    /// past [`len`](Self::len) are zero.
+    #[must_use]
+    pub fn words(&self) -> &[u64] {
+        &self.words
+    }
+
+    pub(crate) fn reset(&mut self, len: usize) {
+        self.len = len;
+        self.words.clear();
+        self.words.resize(len.div_ceil(64), 0);
+    }
+}
+
+#[inline]
+pub(crate) fn bit(words: &[u64], f: usize) -> bool {
+    (words[f >> 6] >> (f & 63)) & 1 == 1
+}
+
+/// `2^-21`: eight units in the last place of `f32`, covering the rounding of the stored
+/// plane (one unit) and of the four-term evaluation and the bound itself (up to six).
+const FILTER_RELATIVE: f32 = 1.0 / 2_097_152.0;
+/// Covers underflow: each `f32` operation near zero errs by at most half the smallest
+/// subnormal; this is far above the sum of a dozen of them.
+const FILTER_ABSOLUTE: f32 = f32::MIN_POSITIVE;
+
+/// Face planes in structure-of-arrays form, with the data of the exact fallback.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FacePlanes {
+    pub nx: Vec<f32>,
+    pub ny: Vec<f32>,
+    pub nz: Vec<f32>,
+    pub d: Vec<f32>,
+    /// Per face, the error of the `f64` plane construction per unit of `|x|₁ + |w|`.
+    pub sigma: Vec<f32>,
+}
+
+impl FacePlanes {
+    pub fn new(positions: &[Vec3], triangles: &[[u32; 3]]) -> Self {
+        let n = triangles.len();
+        let mut planes = Self {
+            nx: Vec::with_capacity(n),
+            ny: Vec::with_capacity(n),
+            nz: Vec::with_capacity(n),
+            d: Vec::with_capacity(n),
+            sigma: Vec::with_capacity(n),
+        };
+        for t in triangles {
+            let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
+            let (e1, e2) = (b - a, c - a);
+            let n = e1.cross(e2);
+            // Sum of the absolute products in each cross-product component.
+            let nabs_max = [
+                (e1.y * e2.z).abs() + (e1.z * e2.y).abs(),
+                (e1.z * e2.x).abs() + (e1.x * e2.z).abs(),
+                (e1.x * e2.y).abs() + (e1.y * e2.x).abs(),
+            ]
+            .into_iter()
+            .fold(0.0f64, f64::max);
+            let d = n.dot(a);
+            // |n64 - n| <= 2^-50 nabs and |d64 - d| <= 2^-49 nabs |a|₁ (generous bounds on
+            // the f64 differences, products and sums), per unit of |x|₁ + |w|.
+            let sigma = 2f64.powi(-48) * nabs_max * (1.0 + a.abs().element_sum());
+            planes.nx.push(n.x as f32);
+            planes.ny.push(n.y as f32);
+            planes.nz.push(n.z as f32);
+            planes.d.push(d as f32);
+            // Round up to f32, and add the worst rounding of n and d into f32's subnormal
+            // range (2^-150 each, per unit of |x|₁ + |w|).
+            planes
+                .sigma
+                .push((sigma * (1.0 + 1e-6)) as f32 + f32::MIN_POSITIVE);
+        }
+        planes
+    }
+
+    pub fn len(&self) -> usize {
+        self.d.len()
+    }
+
+    /// Classifies the faces `range` (a multiple of 64 at its start) into `words`, whose
+    /// first word holds face `range.start`. Returns the first face found with the light on
+    /// it, when `on_surface` is checked.
+    pub fn classify_words(
+        &self,
+        start_face: usize,
+        words: &mut [u64],
+        light: VolumeLight,
+        positions: &[Vec3],
+        triangles: &[[u32; 3]],
+    ) -> Option<FaceId> {
+        debug_assert!(
+            start_face.is_multiple_of(64),
+            "classification starts at a word boundary"
+        );
+        let l = light.homogeneous();
+        let (lx, ly, lz, lw) = (l.x, l.y, l.z, l.w);
+        let lambda = lx.abs() + ly.abs() + lz.abs() + lw.abs();
+        let n = self.len();
+        let mut touching = None;
+        for (k, word) in words.iter_mut().enumerate() {
+            let base = start_face + k * 64;
+            let end = (base + 64).min(n);
+            let (mut front, mut unsure) = (0u64, 0u64);
+            let nx = &self.nx[base..end];
+            let ny = &self.ny[base..end];
+            let nz = &self.nz[base..end];
+            let d = &self.d[base..end];
+            let sg = &self.sigma[base..end];
+            for j in 0..end - base {
+                let s = nx[j] * lx + ny[j] * ly + nz[j] * lz - d[j] * lw;
+                let mag = (nx[j] * lx).abs()
+                    + (ny[j] * ly).abs()
+                    + (nz[j] * lz).abs()
+                    + (d[j] * lw).abs();
+                let bound = FILTER_RELATIVE * mag + sg[j] * lambda + FILTER_ABSOLUTE;
+                let is_front = s > bound;
+                let is_back = s < -bound;
+                front |= u64::from(is_front) << j;
+                unsure |= u64::from(!(is_front || is_back)) << j;
+            }
+            while unsure != 0 {
+                let j = unsure.trailing_zeros() as usize;
+                unsure &= unsure - 1;
+                let f = base + j;
+                let [a, b, c] = triangles[f].map(|i| positions[i as usize]);
+                let side = plane_side(a, b, c, light);
+                if side > 0.0 {
+                    front |= 1 << j;
+                } else if side == 0.0
+                    && touching.is_none()
+                    && let VolumeLight::Point(p) = light
+                    && coplanar_point_in_triangle(a, b, c, p)
+                {
+                    touching = Some(FaceId(f as u32));
+                }
+            }
+            *word = front;
+        }
+        touching
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::procedural;
+    use crate::silhouette::light::faces_light;
+
+    fn check_against_exact(positions: &[Vec3], tris: &[[u32; 3]], light: VolumeLight) {
+        let planes = FacePlanes::new(positions, tris);
+        let mut words = vec![0u64; tris.len().div_ceil(64)];
+        let _ = planes.classify_words(0, &mut words, light, positions, tris);
+        for (f, t) in tris.iter().enumerate() {
+            let [a, b, c] = t.map(|i| positions[i as usize]);
+            assert_eq!(
+                bit(&words, f),
+                faces_light(a, b, c, light),
+                "face {f} light {light:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn filter_agrees_with_exact_on_planes_through_the_light() {
+        let mesh = procedural::icosphere(3, 1.0).unwrap();
+        let (p, t) = (mesh.positions(), mesh.triangles());
+        // Lights exactly on face planes: at vertices, and on the planes of many faces.
+        for v in p.iter().take(40) {
+            check_against_exact(p, t, VolumeLight::Point(*v));
+            check_against_exact(p, t, VolumeLight::Point(*v * 2.0));
+        }
+        for f in t.iter().take(40) {
+            let [a, b, c] = f.map(|i| p[i as usize]);
+            // A point on the face's plane (not necessarily exactly representable).
+            check_against_exact(p, t, VolumeLight::Point(a + (b - a) * 3.0 + (c - a) * -1.5));
+            let n = (b - a).cross(c - a);
+            check_against_exact(
+                p,
+                t,
+                VolumeLight::Directional {
+                    toward_light: (b - a),
+                },
+            );
+            check_against_exact(
+                p,
+                t,
+                VolumeLight::Directional {
+                    toward_light: n.any_orthonormal_vector(),
+                },
+            );
+        }
+    }
+
+    #[test]
+    fn filter_survives_extreme_coordinates() {
+        let big = procedural::icosphere(1, 1e18).unwrap();
+        check_against_exact(
+            big.positions(),
+            big.triangles(),
+            VolumeLight::Point(Vec3::ZERO),
+        );
+        check_against_exact(
+            big.positions(),
+            big.triangles(),
+            VolumeLight::Point(Vec3::splat(3e18)),
+        );
+        let tiny = procedural::icosphere(1, 1e-30).unwrap();
+        check_against_exact(
+            tiny.positions(),
+            tiny.triangles(),
+            VolumeLight::Point(Vec3::splat(1.5e-30)),
+        );
+        check_against_exact(
+            tiny.positions(),
+            tiny.triangles(),
+            VolumeLight::Directional {
+                toward_light: Vec3::new(1.0, 1e-20, 0.0),
+            },
+        );
+    }
+}

@@ -1,0 +1,279 @@
+//! Lights as shadow volumes see them, and the exact facing predicate.
+
+use glam::{DVec3, Vec3, Vec4};
+use gnomon_shadowmath::Light;
+use robust::{Coord3D, orient3d};
+use std::fmt;
+
+/// A light for shadow-volume construction: a point (w = 1) or a direction toward the light
+/// (w = 0, a point at infinity).
+///
+/// Spot lights become point lights: the volume of a spot light is the volume of a point
+/// light at its position, and the cone is applied when shading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VolumeLight {
+    /// A point light at this world position.
+    Point(Vec3),
+    /// A light at infinity; the vector points from the scene toward the light. Its length
+    /// does not matter, but it is not zero.
+    Directional {
+        /// From the scene toward the light.
+        toward_light: Vec3,
+    },
+}
+
+/// Why a light cannot be used to build a volume.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VolumeLightError {
+    /// A coordinate is NaN or infinite.
+    NonFinite {
+        /// The homogeneous coordinates given.
+        light: [f32; 4],
+    },
+    /// A directional light (w = 0) with a zero direction.
+    ZeroDirection,
+}
+
+impl fmt::Display for VolumeLightError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite { light } => write!(f, "light {light:?} has a non-finite coordinate"),
+            Self::ZeroDirection => write!(f, "directional light (w = 0) has a zero direction"),
+        }
+    }
+}
+
+impl std::error::Error for VolumeLightError {}
+
+impl VolumeLight {
+    /// A light from homogeneous coordinates `(x, y, z, w)`: w = 0 is a direction toward the
+    /// light, any other w is the point `(x, y, z) / w`.
+    ///
+    /// # Errors
+    /// [`VolumeLightError`] for non-finite input or a zero direction.
+    pub fn from_homogeneous(light: Vec4) -> Result<Self, VolumeLightError> {
+        let raw = light.to_array();
+        if !light.is_finite() {
+            return Err(VolumeLightError::NonFinite { light: raw });
+        }
+        if light.w == 0.0 {
+            let toward_light = light.truncate();
+            if toward_light == Vec3::ZERO {
+                return Err(VolumeLightError::ZeroDirection);
+            }
+            return Ok(Self::Directional { toward_light });
+        }
+        let p = light.truncate() / light.w;
+        if !p.is_finite() {
+            return Err(VolumeLightError::NonFinite { light: raw });
+        }
+        Ok(Self::Point(p))
+    }
+
+    /// The light as homogeneous coordinates: `(p, 1)` or `(toward_light, 0)`.
+    #[must_use]
+    pub fn homogeneous(self) -> Vec4 {
+        match self {
+            Self::Point(p) => p.extend(1.0),
+            Self::Directional { toward_light } => toward_light.extend(0.0),
+        }
+    }
+
+    /// Whether the light is at infinity.
+    #[must_use]
+    pub fn is_directional(self) -> bool {
+        matches!(self, Self::Directional { .. })
+    }
+
+    /// Checks that the light is finite and, for a directional light, not zero.
+    ///
+    /// # Errors
+    /// [`VolumeLightError`].
+    pub fn validate(self) -> Result<Self, VolumeLightError> {
+        Self::from_homogeneous(self.homogeneous())
+    }
+}
+
+impl From<Light> for VolumeLight {
+    fn from(light: Light) -> Self {
+        match light {
+            Light::Directional { direction } => Self::Directional {
+                toward_light: -direction,
+            },
+            Light::Point { position } | Light::Spot { position, .. } => Self::Point(position),
+        }
+    }
+}
+
+fn c3(p: DVec3) -> Coord3D<f64> {
+    Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    }
+}
+
+/// The exact sign of the plane of triangle `(a, b, c)` evaluated at the light: positive
+/// when the light is on the side its counter-clockwise normal points to.
+///
+/// Point lights use `robust::orient3d` on the face's own vertices and the light, which is
+/// exact for every finite `f32` input. Directional lights need `det(b - a, c - a, l)`: the
+/// differences are formed in `f64` and are exact unless one triangle's coordinates differ
+/// in magnitude by more than 2^29; only then is the sign that of the rounded differences.
+#[must_use]
+pub fn plane_side(a: Vec3, b: Vec3, c: Vec3, light: VolumeLight) -> f64 {
+    let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
+    match light {
+        // orient3d is positive when the fourth point is below the counter-clockwise plane.
+        VolumeLight::Point(p) => -orient3d(c3(a), c3(b), c3(c), c3(p.as_dvec3())),
+        VolumeLight::Directional { toward_light } => {
+            let (d1, d2) = (b - a, c - a);
+            // det(d1, d2, l) = orient3d(d1, d2, l, 0): the origin is below that plane when
+            // the determinant is positive.
+            orient3d(c3(d1), c3(d2), c3(toward_light.as_dvec3()), c3(DVec3::ZERO))
+        }
+    }
+}
+
+/// Whether triangle `(a, b, c)` faces the light, exactly: the light is strictly on the side
+/// of the counter-clockwise normal. A light on the face's plane gives `false`.
+#[must_use]
+pub fn faces_light(a: Vec3, b: Vec3, c: Vec3, light: VolumeLight) -> bool {
+    plane_side(a, b, c, light) > 0.0
+}
+
+/// Whether the point `p`, known to lie on the plane of triangle `(a, b, c)`, lies in the
+/// closed triangle. Exact (`orient2d` on the two coordinates that keep the most area).
+pub(crate) fn coplanar_point_in_triangle(a: Vec3, b: Vec3, c: Vec3, p: Vec3) -> bool {
+    let n = (b.as_dvec3() - a.as_dvec3()).cross(c.as_dvec3() - a.as_dvec3());
+    let n_abs = n.abs();
+    let (i, j) = if n_abs.x >= n_abs.y && n_abs.x >= n_abs.z {
+        (1, 2)
+    } else if n_abs.y >= n_abs.z {
+        (2, 0)
+    } else {
+        (0, 1)
+    };
+    if n == DVec3::ZERO {
+        // A zero-area face: it casts nothing and a light on it is not on a surface.
+        return false;
+    }
+    let q = |v: Vec3| robust::Coord {
+        x: f64::from(v[i]),
+        y: f64::from(v[j]),
+    };
+    let s1 = robust::orient2d(q(a), q(b), q(p));
+    let s2 = robust::orient2d(q(b), q(c), q(p));
+    let s3 = robust::orient2d(q(c), q(a), q(p));
+    let has_neg = s1 < 0.0 || s2 < 0.0 || s3 < 0.0;
+    let has_pos = s1 > 0.0 || s2 > 0.0 || s3 > 0.0;
+    !(has_neg && has_pos)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sign_conventions() {
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        assert!(faces_light(
+            a,
+            b,
+            c,
+            VolumeLight::Point(Vec3::new(0.2, 0.2, 1.0))
+        ));
+        assert!(!faces_light(
+            a,
+            b,
+            c,
+            VolumeLight::Point(Vec3::new(0.2, 0.2, -1.0))
+        ));
+        assert!(!faces_light(
+            a,
+            b,
+            c,
+            VolumeLight::Point(Vec3::new(5.0, 7.0, 0.0))
+        ));
+        let up = VolumeLight::Directional {
+            toward_light: Vec3::Z,
+        };
+        let down = VolumeLight::Directional {
+            toward_light: -Vec3::Z,
+        };
+        let grazing = VolumeLight::Directional {
+            toward_light: Vec3::X,
+        };
+        assert!(faces_light(a, b, c, up));
+        assert!(!faces_light(a, b, c, down));
+        assert!(!faces_light(a, b, c, grazing));
+        assert_eq!(plane_side(a, b, c, grazing), 0.0);
+    }
+
+    #[test]
+    fn exact_on_a_tilted_plane() {
+        // The light lies exactly on the plane x + y + z = 1 through three f32 points.
+        let (a, b, c) = (Vec3::X, Vec3::Y, Vec3::Z);
+        let on = Vec3::new(0.25, 0.5, 0.25);
+        assert_eq!(plane_side(a, b, c, VolumeLight::Point(on)), 0.0);
+        let above = Vec3::new(0.25, 0.5, f32::from_bits(0.25f32.to_bits() + 1));
+        assert!(faces_light(a, b, c, VolumeLight::Point(above)));
+        let below = Vec3::new(0.25, 0.5, f32::from_bits(0.25f32.to_bits() - 1));
+        assert!(!faces_light(a, b, c, VolumeLight::Point(below)));
+    }
+
+    #[test]
+    fn homogeneous_round_trip_and_errors() {
+        let p = VolumeLight::from_homogeneous(Vec4::new(2.0, 4.0, 6.0, 2.0)).unwrap();
+        assert_eq!(p, VolumeLight::Point(Vec3::new(1.0, 2.0, 3.0)));
+        assert!(matches!(
+            VolumeLight::from_homogeneous(Vec4::new(0.0, 0.0, 0.0, 0.0)),
+            Err(VolumeLightError::ZeroDirection)
+        ));
+        assert!(matches!(
+            VolumeLight::from_homogeneous(Vec4::new(f32::NAN, 0.0, 0.0, 1.0)),
+            Err(VolumeLightError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            VolumeLight::from_homogeneous(Vec4::new(1e30, 0.0, 0.0, 1e-30)),
+            Err(VolumeLightError::NonFinite { .. })
+        ));
+        let from_light: VolumeLight = Light::directional(Vec3::NEG_Y).unwrap().into();
+        assert_eq!(
+            from_light,
+            VolumeLight::Directional {
+                toward_light: Vec3::Y
+            }
+        );
+    }
+
+    #[test]
+    fn coplanar_containment() {
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        assert!(coplanar_point_in_triangle(
+            a,
+            b,
+            c,
+            Vec3::new(0.2, 0.2, 0.0)
+        ));
+        assert!(coplanar_point_in_triangle(
+            a,
+            b,
+            c,
+            Vec3::new(0.5, 0.5, 0.0)
+        ));
+        assert!(coplanar_point_in_triangle(a, b, c, Vec3::ZERO));
+        assert!(!coplanar_point_in_triangle(
+            a,
+            b,
+            c,
+            Vec3::new(0.6, 0.6, 0.0)
+        ));
+        assert!(!coplanar_point_in_triangle(
+            a,
+            b,
+            c,
+            Vec3::new(2.0, 0.0, 0.0)
+        ));
+    }
+}

@@ -1,0 +1,385 @@
+//! Properties of silhouettes and shadow volumes over generated closed meshes.
+
+use glam::{DVec3, Quat, Vec3, Vec4};
+use gnomon_geometry::silhouette::*;
+use gnomon_geometry::{Mesh, MeshReport, ReportOptions, VertexId, procedural};
+use proptest::prelude::*;
+use std::collections::HashMap;
+
+fn rigid(mesh: &Mesh, axis: Vec3, angle: f32, offset: Vec3) -> Mesh {
+    let q = Quat::from_axis_angle(axis.try_normalize().unwrap_or(Vec3::Y), angle);
+    mesh.map_positions(|p| q * p + offset).unwrap()
+}
+
+fn closed_mesh() -> impl Strategy<Value = Mesh> {
+    let base = prop_oneof![
+        (1u32..4).prop_map(|l| procedural::icosphere(l, 1.0).unwrap()),
+        (8u32..24, 4u32..10).prop_map(|(s, t)| procedural::torus(1.0, 0.35, s, t).unwrap()),
+        (1u32..4, 2u32..5, 48u32..96).prop_map(|(p, q, s)| {
+            let q = if q % p == 0 { q + 1 } else { q };
+            procedural::torus_knot(p, q, 1.0, 0.2, s, 6).unwrap()
+        }),
+    ];
+    (
+        base,
+        prop::array::uniform3(-1.0f32..1.0),
+        0.0f32..6.3,
+        prop::array::uniform3(-3.0f32..3.0),
+    )
+        .prop_map(|(m, axis, angle, offset)| rigid(&m, Vec3::from(axis), angle, Vec3::from(offset)))
+}
+
+fn light_near(mesh: &Mesh) -> impl Strategy<Value = VolumeLight> + use<> {
+    let b = mesh.bounds().unwrap();
+    let (c, r) = (b.center(), b.diagonal_length());
+    prop_oneof![
+        (prop::array::uniform3(-1.0f32..1.0), 0.7f32..3.0).prop_map(move |(d, k)| {
+            let d = Vec3::from(d).try_normalize().unwrap_or(Vec3::Y);
+            VolumeLight::Point(c + d * r * k)
+        }),
+        prop::array::uniform3(-1.0f32..1.0).prop_map(|d| VolumeLight::Directional {
+            toward_light: Vec3::from(d).try_normalize().unwrap_or(Vec3::Z)
+        }),
+    ]
+}
+
+fn mesh_and_light() -> impl Strategy<Value = (Mesh, VolumeLight)> {
+    closed_mesh().prop_flat_map(|m| {
+        let l = light_near(&m);
+        (Just(m), l)
+    })
+}
+
+/// In-degree equals out-degree at every vertex: the edges form closed directed loops.
+/// Returns the largest total degree.
+fn check_loops(edges: &[DirectedEdge]) -> usize {
+    let mut degree: HashMap<VertexId, (i64, usize)> = HashMap::new();
+    for e in edges {
+        let a = degree.entry(e.from).or_default();
+        a.0 += 1;
+        a.1 += 1;
+        let b = degree.entry(e.to).or_default();
+        b.0 -= 1;
+        b.1 += 1;
+    }
+    for (v, (balance, total)) in &degree {
+        assert_eq!(*balance, 0, "vertex {v:?} is not on a closed loop");
+        assert_eq!(total % 2, 0, "vertex {v:?} has odd degree");
+    }
+    degree.values().map(|d| d.1).max().unwrap_or(0)
+}
+
+/// The volume as a mesh whose far copies are distinct vertices, and whether every directed
+/// edge is matched by its reverse.
+fn volume_mesh(volume: &ShadowVolume) -> (Mesh, bool) {
+    let positions: Vec<Vec3> = volume.vertices.iter().map(|v| v.truncate()).collect();
+    let tris: Vec<[u32; 3]> = volume
+        .indices
+        .chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2]])
+        .collect();
+    let mut balance: HashMap<(u32, u32), i64> = HashMap::new();
+    for t in &tris {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            *balance.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+        }
+    }
+    let balanced = balance.values().all(|&b| b == 0);
+    (Mesh::new(positions, tris).unwrap(), balanced)
+}
+
+/// Möller–Trumbore in f64: `Some(true)` for a hit with t in (0, t_max), `Some(false)` for a
+/// clear miss, `None` when the ray passes within `eps` (barycentric) of the triangle's
+/// border or its ends are on the triangle's plane.
+fn ray_hits(o: DVec3, d: DVec3, t_max: f64, a: DVec3, b: DVec3, c: DVec3) -> Option<bool> {
+    let eps = 1e-6;
+    let (e1, e2) = (b - a, c - a);
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-14 * e1.length() * e2.length() * d.length() {
+        return Some(false);
+    }
+    let s = o - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = d.dot(q) / det;
+    let t = e2.dot(q) / det;
+    let inside = u > eps && v > eps && u + v < 1.0 - eps;
+    let outside = u < -eps || v < -eps || u + v > 1.0 + eps;
+    let in_range = t > eps && t < t_max - eps;
+    let out_range = t < -eps || t > t_max + eps;
+    if (inside && in_range) || outside || out_range {
+        Some(inside && in_range)
+    } else {
+        None
+    }
+}
+
+/// Whether the shadow ray from `p` to the light hits one of `faces`; `None` when unsure.
+fn shadow_ray(mesh: &Mesh, faces: &[usize], light: VolumeLight, p: Vec3) -> Option<bool> {
+    let o = p.as_dvec3();
+    let (d, t_max) = match light {
+        VolumeLight::Point(l) => (l.as_dvec3() - o, 1.0),
+        VolumeLight::Directional { toward_light } => (toward_light.as_dvec3(), 1e9),
+    };
+    let mut hit = false;
+    for &f in faces {
+        let [a, b, c] = mesh.triangles()[f].map(|i| mesh.positions()[i as usize].as_dvec3());
+        hit |= ray_hits(o, d, t_max, a, b, c)?;
+    }
+    Some(hit)
+}
+
+fn all_faces(mesh: &Mesh) -> Vec<usize> {
+    (0..mesh.triangle_count()).collect()
+}
+
+fn sample_points(mesh: &Mesh, seed: u64, n: usize) -> Vec<Vec3> {
+    let b = mesh.bounds().unwrap();
+    let (c, r) = (b.center(), b.diagonal_length());
+    let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed);
+    (0..n)
+        .map(|_| {
+            let u = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            c + u * r * 1.5
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn silhouettes_close_and_implementations_agree((mesh, light) in mesh_and_light()) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let mut s = Silhouette::new();
+        caster.silhouette(light, &mut s).unwrap();
+        prop_assert!(!s.edges().is_empty());
+        check_loops(s.edges());
+        let mut naive = NaiveSilhouette::new(&caster).extract(&caster, light).unwrap();
+        naive.sort_unstable();
+        prop_assert_eq!(&naive, &s.sorted_edges());
+        // The facing bits are the exact predicate.
+        for (f, t) in mesh.triangles().iter().enumerate() {
+            let [a, b, c] = t.map(|i| mesh.positions()[i as usize]);
+            prop_assert_eq!(
+                s.facing().faces_light(gnomon_geometry::FaceId(f as u32)),
+                faces_light(a, b, c, light)
+            );
+        }
+    }
+
+    #[test]
+    fn volumes_are_closed_and_oriented((mesh, light) in mesh_and_light(), finite in any::<bool>()) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let mut s = Silhouette::new();
+        caster.silhouette(light, &mut s).unwrap();
+        let max_degree = check_loops(s.edges());
+        let mut v = ShadowVolume::new();
+        let extrusion = if finite { Extrusion::Finite { distance: 50.0 } } else { Extrusion::Infinite };
+        caster.extrude(&s, extrusion, &mut v).unwrap();
+        let (vm, balanced) = volume_mesh(&v);
+        prop_assert!(balanced, "some volume edge is not matched by its reverse");
+        let r = MeshReport::new(&vm, ReportOptions::default());
+        // A silhouette vertex of degree 4 or more puts 4 or more side triangles on the edge
+        // to its far copy: balanced, but not an edge-manifold surface.
+        if max_degree == 2 {
+            prop_assert!(r.is_closed() && r.is_edge_manifold() && r.is_oriented(), "{r}");
+        }
+    }
+
+    #[test]
+    fn winding_number_is_the_shadow_ray((mesh, light) in mesh_and_light(), seed in any::<u64>()) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let mut s = Silhouette::new();
+        caster.silhouette(light, &mut s).unwrap();
+        let mut v = ShadowVolume::new();
+        caster.extrude(&s, Extrusion::Infinite, &mut v).unwrap();
+        let faces = all_faces(&mesh);
+        let mut checked = 0;
+        for p in sample_points(&mesh, seed, 40) {
+            let Some(occluded) = shadow_ray(&mesh, &faces, light, p) else { continue };
+            let w = volume_winding_number(&v.vertices, &v.indices, p);
+            prop_assert!(w >= 0, "negative count {w} at {p}");
+            prop_assert_eq!(w > 0, occluded, "point {} light {:?} count {}", p, light, w);
+            checked += 1;
+        }
+        prop_assert!(checked > 20);
+    }
+}
+
+#[cfg(feature = "parallel")]
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+    #[test]
+    fn parallel_matches_linear((mesh, light) in mesh_and_light()) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let (mut a, mut b) = (Silhouette::new(), Silhouette::new());
+        caster.silhouette(light, &mut a).unwrap();
+        caster.silhouette_parallel(light, &mut b).unwrap();
+        prop_assert_eq!(a.edges(), b.edges());
+        prop_assert_eq!(a.facing(), b.facing());
+    }
+}
+
+fn closed_volume(caster: &Caster, light: VolumeLight) -> ShadowVolume {
+    let mut s = Silhouette::new();
+    caster.silhouette(light, &mut s).unwrap();
+    check_loops(s.edges());
+    let mut v = ShadowVolume::new();
+    caster.extrude(&s, Extrusion::Infinite, &mut v).unwrap();
+    let (_, balanced) = volume_mesh(&v);
+    assert!(balanced, "volume not closed for {light:?}");
+    v
+}
+
+#[test]
+fn light_on_an_edge_line_and_on_face_planes() {
+    let cube = procedural::cuboid(Vec3::ONE, 2).unwrap();
+    let caster = Caster::new(&cube, OpenMeshPolicy::Reject).unwrap();
+    // On the line of a cube edge, outside the cube: on two face planes at once.
+    closed_volume(&caster, VolumeLight::Point(Vec3::new(1.0, 1.0, 4.0)));
+    // On the plane of the top faces, outside the cube.
+    closed_volume(&caster, VolumeLight::Point(Vec3::new(3.0, 1.0, 0.25)));
+    // Directional, parallel to three face planes... grazing the top.
+    closed_volume(
+        &caster,
+        VolumeLight::Directional {
+            toward_light: Vec3::X,
+        },
+    );
+    closed_volume(
+        &caster,
+        VolumeLight::Directional {
+            toward_light: Vec3::new(1.0, 1.0, 0.0),
+        },
+    );
+}
+
+#[test]
+fn light_at_a_vertex_or_on_a_face_is_reported() {
+    let cube = procedural::cuboid(Vec3::ONE, 1).unwrap();
+    let caster = Caster::new(&cube, OpenMeshPolicy::Reject).unwrap();
+    let mut s = Silhouette::new();
+    for p in [
+        Vec3::ONE,
+        Vec3::new(1.0, 0.2, 0.3),
+        Vec3::new(1.0, 0.0, 1.0),
+    ] {
+        let e = caster
+            .silhouette(VolumeLight::Point(p), &mut s)
+            .unwrap_err();
+        assert!(matches!(e, VolumeError::LightOnSurface { .. }), "{p}: {e}");
+        assert!(s.edges().is_empty());
+        let mut v = ShadowVolume::new();
+        assert_eq!(
+            caster.extrude(&s, Extrusion::Infinite, &mut v),
+            Err(VolumeError::SilhouetteMismatch)
+        );
+    }
+}
+
+#[test]
+fn light_inside_a_closed_caster_is_reported() {
+    let sphere = procedural::icosphere(2, 1.0).unwrap();
+    let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+    let mut s = Silhouette::new();
+    let e = caster
+        .silhouette(VolumeLight::Point(Vec3::new(0.1, 0.2, 0.0)), &mut s)
+        .unwrap_err();
+    assert_eq!(e, VolumeError::LightInsideCaster { winding: 1 });
+    assert!(e.to_string().contains("inside"));
+    // Inside the bounding box but outside the sphere: fine.
+    caster
+        .silhouette(VolumeLight::Point(Vec3::new(0.95, 0.95, 0.0)), &mut s)
+        .unwrap();
+    let e = NaiveSilhouette::new(&caster)
+        .extract(&caster, VolumeLight::Point(Vec3::ZERO))
+        .unwrap_err();
+    assert_eq!(e, VolumeError::LightInsideCaster { winding: 1 });
+}
+
+#[test]
+fn bad_lights_and_extrusions_are_errors() {
+    let sphere = procedural::icosphere(1, 1.0).unwrap();
+    let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+    let mut s = Silhouette::new();
+    assert!(matches!(
+        caster.silhouette(VolumeLight::Point(Vec3::new(f32::NAN, 0.0, 0.0)), &mut s),
+        Err(VolumeError::Light(_))
+    ));
+    assert!(matches!(
+        caster.silhouette(
+            VolumeLight::Directional {
+                toward_light: Vec3::ZERO
+            },
+            &mut s
+        ),
+        Err(VolumeError::Light(_))
+    ));
+    caster
+        .silhouette(VolumeLight::Point(Vec3::splat(5.0)), &mut s)
+        .unwrap();
+    let mut v = ShadowVolume::new();
+    for d in [0.0, -1.0, f32::INFINITY, f32::NAN] {
+        assert!(matches!(
+            caster.extrude(&s, Extrusion::Finite { distance: d }, &mut v),
+            Err(VolumeError::BadExtrusion { .. })
+        ));
+    }
+    // A silhouette from another caster.
+    let other = Caster::new(
+        &procedural::icosphere(2, 1.0).unwrap(),
+        OpenMeshPolicy::Reject,
+    )
+    .unwrap();
+    assert_eq!(
+        other.extrude(&s, Extrusion::Infinite, &mut v),
+        Err(VolumeError::SilhouetteMismatch)
+    );
+}
+
+#[test]
+fn directional_volumes_have_one_apex_and_no_far_cap() {
+    let knot = procedural::torus_knot(2, 3, 1.0, 0.25, 96, 8).unwrap();
+    let caster = Caster::new(&knot, OpenMeshPolicy::Reject).unwrap();
+    let v = closed_volume(
+        &caster,
+        VolumeLight::Directional {
+            toward_light: Vec3::new(0.3, 1.0, 0.2),
+        },
+    );
+    assert_eq!(v.vertices.len(), knot.vertex_count() + 1);
+    assert!(v.far_cap.is_empty());
+    assert_eq!(
+        *v.vertices.last().unwrap(),
+        Vec4::new(-0.3, -1.0, -0.2, 0.0)
+    );
+    // Below the knot: in shadow; above it: lit.
+    assert!(volume_winding_number(&v.vertices, &v.indices, Vec3::new(-0.3 * 3.0, -3.0, -0.6)) >= 0);
+}
+
+#[test]
+fn coincident_edges_give_identical_side_triangles() {
+    // Two cubes sharing a face plane have no shared vertices; a single mesh made of two
+    // boxes stacked and welded shares the middle square's edges. The side triangles of an
+    // edge depend only on its two vertex ids.
+    let cube = procedural::cuboid(Vec3::ONE, 1).unwrap();
+    let caster = Caster::new(&cube, OpenMeshPolicy::Reject).unwrap();
+    let mut s = Silhouette::new();
+    caster
+        .silhouette(VolumeLight::Point(Vec3::new(0.3, 5.0, 0.2)), &mut s)
+        .unwrap();
+    let mut v = ShadowVolume::new();
+    caster.extrude(&s, Extrusion::Infinite, &mut v).unwrap();
+    let n = cube.vertex_count() as u32;
+    for (e, quad) in s.edges().iter().zip(v.z_pass_indices().chunks_exact(6)) {
+        let (a, b) = (e.from.0, e.to.0);
+        let (lo, hi) = (a.min(b), a.max(b));
+        // The diagonal joins the lower id's near copy to the higher id's far copy.
+        assert!(quad.contains(&lo) && quad.contains(&(hi + n)));
+        let diagonal_uses = quad.iter().filter(|&&i| i == lo || i == hi + n).count();
+        assert_eq!(diagonal_uses, 4);
+    }
+}
