@@ -1,0 +1,138 @@
+//! Shadow volumes of the shared real meshes (`../shared/models/`, skipped when absent).
+
+use glam::Vec3;
+use gnomon::geometry::silhouette::*;
+use gnomon::geometry::{Mesh, ObjOptions, load_obj};
+use gnomon::shadowmath::rng::SplitMix64;
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+fn load(file: &str) -> Option<Mesh> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/models")
+        .join(file);
+    if !path.is_file() {
+        eprintln!("skipping {file}: ../shared/models is absent");
+        return None;
+    }
+    Some(load_obj(&path, ObjOptions::default()).unwrap().mesh)
+}
+
+/// Random point lights around the mesh (1.2 to 4 bounding diagonals from its centre) and
+/// random directional lights.
+fn lights(mesh: &Mesh, seed: u64, n: usize) -> Vec<VolumeLight> {
+    let b = mesh.bounds().unwrap();
+    let mut rng = SplitMix64::new(seed);
+    (0..n)
+        .map(|i| {
+            let d = loop {
+                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+                if let Some(u) = v.try_normalize() {
+                    break u;
+                }
+            };
+            if i % 4 == 3 {
+                VolumeLight::Directional { toward_light: d }
+            } else {
+                let k = 0.6 + 1.4 * rng.next_f32();
+                VolumeLight::Point(b.center() + d * b.diagonal_length() * k)
+            }
+        })
+        .collect()
+}
+
+/// Checks that every directed edge of the volume is matched by its reverse, and that the
+/// silhouette forms closed loops. Returns the volume's triangle count.
+fn check_closed(
+    caster: &Caster,
+    light: VolumeLight,
+    s: &mut Silhouette,
+    v: &mut ShadowVolume,
+) -> usize {
+    caster.silhouette(light, s).unwrap();
+    let mut degree: HashMap<u32, i64> = HashMap::new();
+    for e in s.edges() {
+        *degree.entry(e.from.0).or_default() += 1;
+        *degree.entry(e.to.0).or_default() -= 1;
+    }
+    assert!(
+        degree.values().all(|&d| d == 0),
+        "open silhouette for {light:?}"
+    );
+    caster.extrude(s, Extrusion::Infinite, v).unwrap();
+    let mut balance: HashMap<(u32, u32), i64> = HashMap::new();
+    for t in v.indices.chunks_exact(3) {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            *balance.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+        }
+    }
+    assert!(
+        balance.values().all(|&b| b == 0),
+        "open volume for {light:?}"
+    );
+    v.triangle_count()
+}
+
+#[test]
+fn closed_models_give_closed_volumes_for_100_lights() {
+    for file in ["spot.obj", "fandisk.obj", "rocker-arm.obj"] {
+        let Some(mesh) = load(file) else { return };
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let naive = NaiveSilhouette::new(&caster);
+        let (mut s, mut v) = (Silhouette::new(), ShadowVolume::new());
+        let mut triangles = 0;
+        for (i, light) in lights(&mesh, 7, 100).into_iter().enumerate() {
+            triangles += check_closed(&caster, light, &mut s, &mut v);
+            if i % 10 == 0 {
+                let mut n = naive.extract(&caster, light).unwrap();
+                n.sort_unstable();
+                assert_eq!(n, s.sorted_edges(), "{file} light {light:?}");
+            }
+        }
+        println!(
+            "{file}: 100 lights, closed volumes, {} triangles on average",
+            triangles / 100
+        );
+    }
+}
+
+#[test]
+fn bunny_holes_are_capped_then_volumes_close() {
+    let Some(mesh) = load("stanford-bunny.obj") else {
+        return;
+    };
+    assert!(Caster::new(&mesh, OpenMeshPolicy::Reject).is_err());
+    let caster = Caster::new(&mesh, OpenMeshPolicy::CapHoles).unwrap();
+    let r = caster.report();
+    println!("stanford-bunny, CapHoles:\n{r}");
+    assert_eq!(r.capped_loops, 5, "{r}");
+    assert!(r.uncapped_loops.is_empty());
+    assert_eq!(caster.formulation(), CapFormulation::LightFacing);
+    let (mut s, mut v) = (Silhouette::new(), ShadowVolume::new());
+    for light in lights(&mesh, 11, 100) {
+        check_closed(&caster, light, &mut s, &mut v);
+    }
+}
+
+#[test]
+fn teapot_and_suzanne_outcomes() {
+    for file in ["teapot.obj", "suzanne.obj"] {
+        let Some(mesh) = load(file) else { return };
+        for policy in [OpenMeshPolicy::DoomBoundary, OpenMeshPolicy::CapHoles] {
+            let caster = Caster::new(&mesh, policy).unwrap();
+            println!("{file}, {policy:?}:\n{}", caster.report());
+            let (mut s, mut v) = (Silhouette::new(), ShadowVolume::new());
+            for light in lights(&mesh, 5, 20) {
+                check_closed(&caster, light, &mut s, &mut v);
+            }
+        }
+        let rejected = Caster::new(&mesh, OpenMeshPolicy::Reject);
+        println!(
+            "{file}, Reject: {}",
+            rejected
+                .as_ref()
+                .map_or_else(|e| e.to_string(), |_| "accepted".into())
+        );
+    }
+}
