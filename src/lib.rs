@@ -5,7 +5,7 @@
 //! | crate | what it holds |
 //! |---|---|
 //! | [`shadowmath`] | bounds, lights, cameras, focusing, warps, cascades, bias, kernels |
-//! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair |
+//! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair, silhouettes, shadow volumes |
 //!
 //! # Example
 //!
@@ -20,6 +20,7 @@
 
 pub mod builtin;
 pub mod check;
+pub mod volume;
 
 pub use gnomon_geometry as geometry;
 pub use gnomon_shadowmath as shadowmath;

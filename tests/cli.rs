@@ -89,3 +89,56 @@ fn bad_input_exits_non_zero_with_the_line() {
     let (code, _, _) = gnomon(&["check", p.to_str().unwrap(), "--weld", "-1"]);
     assert_eq!(code, 2);
 }
+
+const TETRAHEDRON: &[u8] =
+    b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+
+#[test]
+fn volume_writes_a_closed_obj_and_prints_statistics() {
+    let input = temp_file("tet.obj", TETRAHEDRON);
+    let output = input.with_file_name("tet-volume.obj");
+    let (code, out, err) = gnomon(&[
+        "volume",
+        input.to_str().unwrap(),
+        "--light",
+        "0.2,0.2,5",
+        "-o",
+        output.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("silhouette: 3 edges in 1 loops"), "{out}");
+    assert!(out.contains("(6 sides, 1 near cap, 3 far cap)"), "{out}");
+    let volume = gnomon::geometry::load_obj(&output, Default::default()).unwrap();
+    let r = gnomon::geometry::MeshReport::new(&volume.mesh, Default::default());
+    assert!(r.is_closed() && r.is_oriented(), "{r}");
+    assert!(volume.mesh.signed_volume() > 0.0);
+}
+
+#[test]
+fn volume_rejects_bad_lights_and_reports_lights_inside() {
+    let input = temp_file("tet2.obj", TETRAHEDRON);
+    let out = input.with_file_name("unused.obj");
+    let run = |light: &str| {
+        gnomon(&[
+            "volume",
+            input.to_str().unwrap(),
+            "--light",
+            light,
+            "-o",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (code, _, err) = run("1,2");
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = run("0,0,0,0");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("zero direction"), "{err}");
+    let (code, _, err) = run("0.1,0.1,0.1");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("inside"), "{err}");
+    let (code, _, err) = run("0,0,0");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("lies on face"), "{err}");
+    let (code, _, err) = run("-1,-2,-3,0");
+    assert_eq!(code, 0, "{err}");
+}
