@@ -136,10 +136,7 @@ pub fn build(
     for start in starts {
         while out.get(&start).is_some_and(|v| !v.is_empty()) {
             let mut at = start;
-            loop {
-                let Some(next) = out.get_mut(&at).and_then(Vec::pop) else {
-                    break;
-                };
+            while let Some(next) = out.get_mut(&at).and_then(Vec::pop) {
                 at = next;
                 if at == start {
                     break;
