@@ -194,10 +194,12 @@ pub struct Caster {
     pub(crate) positions: Vec<Vec3>,
     pub(crate) triangles: Vec<[u32; 3]>,
     pub(crate) planes: FacePlanes,
-    /// Per manifold edge: the faces using (a → b) and (b → a).
-    pub(crate) pair_faces: Vec<[u32; 2]>,
-    /// Per manifold edge: (a, b) in the direction of its first face.
-    pub(crate) pair_vertices: Vec<[u32; 2]>,
+    /// Per half-edge (`3f + i`): the face across its edge when the edge is manifold (one
+    /// face in each direction), otherwise the half-edge's own face, so that the fast path
+    /// never reports it (boundary and multiplicity edges have their own lists).
+    pub(crate) twins: Vec<u32>,
+    /// The number of manifold edges.
+    pub(crate) pair_count: usize,
     /// Per boundary edge: its face.
     pub(crate) boundary_faces: Vec<u32>,
     /// Per boundary edge: (a, b) as its face uses it.
@@ -254,8 +256,8 @@ impl Caster {
             planes: FacePlanes::new(&positions, &triangles),
             positions,
             triangles,
-            pair_faces: Vec::new(),
-            pair_vertices: Vec::new(),
+            twins: Vec::new(),
+            pair_count: 0,
             boundary_faces: Vec::new(),
             boundary_vertices: Vec::new(),
             multi_edges: Vec::new(),
@@ -289,6 +291,9 @@ impl Caster {
     }
 
     fn sort_edges(&mut self, adjacency: &Adjacency) {
+        self.twins = (0..self.triangles.len() as u32 * 3)
+            .map(|h| h / 3)
+            .collect();
         for e in adjacency.edges() {
             let [lo, hi] = adjacency.edge_vertices(e);
             let hs = adjacency.edge_half_edges(e);
@@ -300,9 +305,9 @@ impl Caster {
                         .push([adjacency.source(*h).0, adjacency.target(*h).0]);
                 }
                 [h0, h1] if forward(&h0) != forward(&h1) => {
-                    let (f, b) = if forward(&h0) { (h0, h1) } else { (h1, h0) };
-                    self.pair_faces.push([f.face().0, b.face().0]);
-                    self.pair_vertices.push([lo.0, hi.0]);
+                    self.twins[h0.0 as usize] = h1.face().0;
+                    self.twins[h1.0 as usize] = h0.face().0;
+                    self.pair_count += 1;
                 }
                 _ => self.multi_edges.push(MultiEdge {
                     vertices: [lo.0, hi.0],
@@ -350,13 +355,13 @@ impl Caster {
     /// The number of undirected edges.
     #[must_use]
     pub fn edge_count(&self) -> usize {
-        self.pair_faces.len() + self.boundary_faces.len() + self.multi_edges.len()
+        self.pair_count + self.boundary_faces.len() + self.multi_edges.len()
     }
 
     /// The most silhouette edges any light can produce.
     #[must_use]
     pub fn max_silhouette_edges(&self) -> usize {
-        self.pair_faces.len()
+        self.pair_count
             + self.boundary_faces.len()
             + self
                 .multi_edges

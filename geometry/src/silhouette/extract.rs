@@ -84,6 +84,8 @@ pub struct Silhouette {
     pub(crate) storage: Vec<DirectedEdge>,
     pub(crate) len: usize,
     pub(crate) light: Option<VolumeLight>,
+    /// Per-chunk outputs of the parallel path, kept for their capacity.
+    pub(crate) chunks: Vec<Vec<DirectedEdge>>,
 }
 
 impl Silhouette {
@@ -248,7 +250,7 @@ impl Caster {
     pub(crate) fn collect_edges(&self, out: &mut Silhouette) {
         let words = &out.facing.words;
         let storage = &mut out.storage[..];
-        let mut len = collect_pairs(&self.pair_faces, &self.pair_vertices, words, storage);
+        let mut len = collect_pairs(&self.twins, &self.triangles, 0, words, words, storage);
         self.collect_rest(words, storage, &mut len);
         out.len = len;
     }
@@ -282,21 +284,28 @@ impl Caster {
         out: &mut Silhouette,
     ) -> Result<(), VolumeError> {
         use rayon::prelude::*;
-        const EDGES: usize = 1 << 14;
+        const WORDS: usize = 256;
         out.prepare(self);
         self.classify_parallel(light, &mut out.facing)?;
         let words = &out.facing.words;
-        let pairs = self.pair_faces.len();
-        let counts: Vec<usize> = out.storage[..pairs]
-            .par_chunks_mut(EDGES)
-            .zip(self.pair_faces.par_chunks(EDGES))
-            .zip(self.pair_vertices.par_chunks(EDGES))
-            .map(|((dst, faces), vertices)| collect_pairs(faces, vertices, words, dst))
-            .collect();
+        let chunks = words.len().div_ceil(WORDS);
+        out.chunks.resize_with(chunks, Vec::new);
+        out.chunks
+            .par_iter_mut()
+            .zip(words.par_chunks(WORDS))
+            .enumerate()
+            .for_each(|(i, (dst, block))| {
+                let first = i * WORDS * 64;
+                let faces = (block.len() * 64).min(self.triangles.len() - first);
+                dst.clear();
+                dst.resize(3 * faces, DirectedEdge::default());
+                let n = collect_pairs(&self.twins, &self.triangles, first, block, words, dst);
+                dst.truncate(n);
+            });
         let mut len = 0;
-        for (i, n) in counts.into_iter().enumerate() {
-            out.storage.copy_within(i * EDGES..i * EDGES + n, len);
-            len += n;
+        for c in &out.chunks {
+            out.storage[len..len + c.len()].copy_from_slice(c);
+            len += c.len();
         }
         self.collect_rest(words, &mut out.storage, &mut len);
         out.len = len;
@@ -305,24 +314,62 @@ impl Caster {
     }
 }
 
-/// The branch-free inner loop: every edge is written, and the cursor advances only for
-/// silhouette edges.
+impl Caster {
+    /// A bandwidth baseline for benchmarks: streams every array that
+    /// [`silhouette`](Self::silhouette) may read (the face planes, the twin table and the
+    /// triangles) and sums
+    /// them, doing no classification. Silhouette extraction cannot be faster than this.
+    #[must_use]
+    pub fn bandwidth_probe(&self) -> u64 {
+        let p = &self.planes;
+        let mut planes = 0.0f32;
+        for i in 0..p.len() {
+            planes += p.nx[i] + p.ny[i] + p.nz[i] + p.d[i] + p.sigma[i];
+        }
+        let mut edges = 0u32;
+        for &t in &self.twins {
+            edges = edges.wrapping_add(t);
+        }
+        for t in &self.triangles {
+            edges = edges.wrapping_add(t[0] ^ t[1] ^ t[2]);
+        }
+        u64::from(planes.to_bits()) ^ u64::from(edges)
+    }
+}
+
+/// The inner loop, face-major: only light-facing faces are visited (64 at a time, skipping
+/// whole words of dark faces), and each reports the half-edges whose twin face is dark, in
+/// its own direction. Every manifold silhouette edge is found once, from its light-facing
+/// side. `block` holds the facing of faces `first..`, `words` that of all faces.
 fn collect_pairs(
-    faces: &[[u32; 2]],
-    vertices: &[[u32; 2]],
+    twins: &[u32],
+    triangles: &[[u32; 3]],
+    first: usize,
+    block: &[u64],
     words: &[u64],
     out: &mut [DirectedEdge],
 ) -> usize {
     let mut len = 0;
-    for (&[f0, f1], &[a, b]) in faces.iter().zip(vertices) {
-        let x0 = bit(words, f0 as usize);
-        let x1 = bit(words, f1 as usize);
-        let (from, to) = if x0 { (a, b) } else { (b, a) };
-        out[len] = DirectedEdge {
-            from: VertexId(from),
-            to: VertexId(to),
-        };
-        len += usize::from(x0 != x1);
+    for (w, &word) in block.iter().enumerate() {
+        let mut m = word;
+        while m != 0 {
+            let f = first + w * 64 + m.trailing_zeros() as usize;
+            m &= m - 1;
+            let t = &twins[3 * f..3 * f + 3];
+            let dark = [0, 1, 2].map(|i| !bit(words, t[i] as usize));
+            if dark[0] | dark[1] | dark[2] {
+                let v = triangles[f];
+                for i in 0..3 {
+                    if dark[i] {
+                        out[len] = DirectedEdge {
+                            from: VertexId(v[i]),
+                            to: VertexId(v[(i + 1) % 3]),
+                        };
+                        len += 1;
+                    }
+                }
+            }
+        }
     }
     len
 }

@@ -79,6 +79,16 @@ const FILTER_RELATIVE: f32 = 1.0 / 2_097_152.0;
 /// subnormal; this is far above the sum of a dozen of them.
 const FILTER_ABSOLUTE: f32 = f32::MIN_POSITIVE;
 
+/// Bit 0 of each byte of a word.
+const LOW_BITS: u64 = 0x0101_0101_0101_0101;
+
+/// Packs eight bytes, each 0 or 1, into eight bits (byte `i` to bit `i`): the products of
+/// the multiplication land, one per byte, in the top byte without carries.
+#[inline]
+fn pack_bytes(x: u64) -> u64 {
+    x.wrapping_mul(0x0102_0408_1020_4080) >> 56
+}
+
 /// Face planes in structure-of-arrays form, with the data of the exact fallback.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FacePlanes {
@@ -156,12 +166,13 @@ impl FacePlanes {
         for (k, word) in words.iter_mut().enumerate() {
             let base = start_face + k * 64;
             let end = (base + 64).min(n);
-            let (mut front, mut unsure) = (0u64, 0u64);
             let nx = &self.nx[base..end];
             let ny = &self.ny[base..end];
             let nz = &self.nz[base..end];
             let d = &self.d[base..end];
             let sg = &self.sigma[base..end];
+            // Phase 1, vectorisable: one byte per face, bit 0 = front, bit 1 = unsure.
+            let mut flags = [0u8; 64];
             for j in 0..end - base {
                 let s = nx[j] * lx + ny[j] * ly + nz[j] * lz - d[j] * lw;
                 let mag = (nx[j] * lx).abs()
@@ -171,8 +182,14 @@ impl FacePlanes {
                 let bound = FILTER_RELATIVE * mag + sg[j] * lambda + FILTER_ABSOLUTE;
                 let is_front = s > bound;
                 let is_back = s < -bound;
-                front |= u64::from(is_front) << j;
-                unsure |= u64::from(!(is_front || is_back)) << j;
+                flags[j] = u8::from(is_front) | (u8::from(!(is_front || is_back)) << 1);
+            }
+            // Phase 2: pack eight flag bytes at a time with one multiplication each.
+            let (mut front, mut unsure) = (0u64, 0u64);
+            for (k, bytes) in flags.chunks_exact(8).enumerate() {
+                let x = u64::from_le_bytes(bytes.try_into().expect("eight bytes"));
+                front |= pack_bytes(x & LOW_BITS) << (8 * k);
+                unsure |= pack_bytes((x >> 1) & LOW_BITS) << (8 * k);
             }
             while unsure != 0 {
                 let j = unsure.trailing_zeros() as usize;
@@ -244,6 +261,14 @@ mod tests {
                     toward_light: n.any_orthonormal_vector(),
                 },
             );
+        }
+    }
+
+    #[test]
+    fn byte_packing() {
+        for pattern in [0u8, 1, 0x80, 0xA5, 0xFF, 0x3C] {
+            let bytes: [u8; 8] = std::array::from_fn(|i| (pattern >> i) & 1);
+            assert_eq!(pack_bytes(u64::from_le_bytes(bytes)), u64::from(pattern));
         }
     }
 
