@@ -80,10 +80,25 @@ fn closed_models_give_closed_volumes_for_100_lights() {
         let Some(mesh) = load(file) else { return };
         let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
         let naive = NaiveSilhouette::new(&caster);
+        let tree = SilhouetteHierarchy::new(&caster);
+        let mut inc = IncrementalSilhouette::new(&tree);
+        let mut h = HierarchicalSilhouette::new();
         let (mut s, mut v) = (Silhouette::new(), ShadowVolume::new());
         let mut triangles = 0;
         for (i, light) in lights(&mesh, 7, 100).into_iter().enumerate() {
             triangles += check_closed(&caster, light, &mut s, &mut v);
+            tree.silhouette(&caster, light, &mut h).unwrap();
+            assert_eq!(
+                h.sorted_edges(),
+                s.sorted_edges(),
+                "{file} hierarchical {light:?}"
+            );
+            inc.update(&tree, &caster, light).unwrap();
+            assert_eq!(
+                inc.sorted_edges(),
+                s.sorted_edges(),
+                "{file} incremental {light:?}"
+            );
             if i % 10 == 0 {
                 let mut n = naive.extract(&caster, light).unwrap();
                 n.sort_unstable();
@@ -123,8 +138,16 @@ fn teapot_and_suzanne_outcomes() {
             let caster = Caster::new(&mesh, policy).unwrap();
             println!("{file}, {policy:?}:\n{}", caster.report());
             let (mut s, mut v) = (Silhouette::new(), ShadowVolume::new());
+            let tree = SilhouetteHierarchy::new(&caster);
+            let mut h = HierarchicalSilhouette::new();
             for light in lights(&mesh, 5, 20) {
                 check_closed(&caster, light, &mut s, &mut v);
+                tree.silhouette(&caster, light, &mut h).unwrap();
+                assert_eq!(
+                    h.sorted_edges(),
+                    s.sorted_edges(),
+                    "{file} {policy:?} {light:?}"
+                );
             }
         }
         let rejected = Caster::new(&mesh, OpenMeshPolicy::Reject);

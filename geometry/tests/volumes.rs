@@ -171,6 +171,50 @@ proptest! {
     }
 
     #[test]
+    fn hierarchical_matches_linear((mesh, light) in mesh_and_light()) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let mut s = Silhouette::new();
+        caster.silhouette(light, &mut s).unwrap();
+        let mut h = HierarchicalSilhouette::new();
+        tree.silhouette(&caster, light, &mut h).unwrap();
+        prop_assert_eq!(h.sorted_edges(), s.sorted_edges());
+    }
+
+    #[test]
+    fn incremental_matches_linear_along_a_walk(
+        mesh in closed_mesh(),
+        seed in any::<u64>(),
+        step in prop_oneof![Just(1e-4f32), Just(1e-2f32), Just(0.3f32)],
+    ) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let mut inc = IncrementalSilhouette::new(&tree);
+        let mut s = Silhouette::new();
+        let b = mesh.bounds().unwrap();
+        let r = b.diagonal_length();
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed);
+        let mut jitter = |scale: f32| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 * scale - scale;
+        let mut p = b.center() + Vec3::new(0.3, 1.0, 0.2).normalize() * r * 1.2;
+        let mut d = Vec3::new(0.2, 1.0, -0.4);
+        for i in 0..40 {
+            let light = if (i / 10) % 2 == 1 {
+                d += jitter(step);
+                VolumeLight::Directional { toward_light: d }
+            } else {
+                p += jitter(step * r);
+                VolumeLight::Point(p)
+            };
+            let expected = caster.silhouette(light, &mut s).map(|()| s.sorted_edges());
+            let got = inc.update(&tree, &caster, light).map(|()| inc.sorted_edges());
+            prop_assert_eq!(got.is_ok(), expected.is_ok(), "step {} light {:?}", i, light);
+            if let (Ok(a), Ok(b)) = (got, expected) {
+                prop_assert_eq!(a, b, "step {} light {:?}", i, light);
+            }
+        }
+    }
+
+    #[test]
     fn volumes_are_closed_and_oriented((mesh, light) in mesh_and_light(), finite in any::<bool>()) {
         let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
         let mut s = Silhouette::new();
@@ -206,6 +250,63 @@ proptest! {
             checked += 1;
         }
         prop_assert!(checked > 20);
+    }
+}
+
+/// Lights on the planes of faces (and at vertices): the hardest cases for the filter and
+/// the cluster cones. Every implementation must agree, errors included.
+fn plane_lights(mesh: &Mesh, seed: u64) -> Vec<VolumeLight> {
+    let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed);
+    let (p, t) = (mesh.positions(), mesh.triangles());
+    (0..24)
+        .map(|i| {
+            let f = t[(rng.next_u64() % t.len() as u64) as usize].map(|k| p[k as usize]);
+            let (u, v) = (rng.next_f32() * 6.0 - 3.0, rng.next_f32() * 6.0 - 3.0);
+            match i % 4 {
+                0 => VolumeLight::Point(f[0]),
+                1 => VolumeLight::Directional {
+                    toward_light: f[1] - f[0],
+                },
+                _ => VolumeLight::Point(f[0] + (f[1] - f[0]) * u + (f[2] - f[0]) * v),
+            }
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #[test]
+    fn implementations_agree_for_lights_on_face_planes(mesh in closed_mesh(), seed in any::<u64>()) {
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let naive = NaiveSilhouette::new(&caster);
+        let mut s = Silhouette::new();
+        let mut h = HierarchicalSilhouette::new();
+        // Which face is reported for a light on the surface may differ; it must hold the
+        // light.
+        let on_face = |r: Result<Vec<DirectedEdge>, VolumeError>, light: VolumeLight| match r {
+            Err(VolumeError::LightOnSurface { face }) => {
+                let VolumeLight::Point(l) = light else { panic!("directional on surface") };
+                let [a, b, c] = mesh.triangles()[face.0 as usize].map(|i| mesh.positions()[i as usize]);
+                assert_eq!(plane_side(a, b, c, light), 0.0);
+                let bary = |p: Vec3| (b - a).cross(p - a).dot((b - a).cross(c - a)) >= 0.0
+                    && (c - b).cross(p - b).dot((b - a).cross(c - a)) >= 0.0
+                    && (a - c).cross(p - c).dot((b - a).cross(c - a)) >= 0.0;
+                assert!(bary(l), "face {face:?} does not hold {l}");
+                Err(VolumeError::LightOnSurface { face: gnomon_geometry::FaceId(0) })
+            }
+            other => other,
+        };
+        for light in plane_lights(&mesh, seed) {
+            let linear = on_face(caster.silhouette(light, &mut s).map(|()| s.sorted_edges()), light);
+            let hier = on_face(tree.silhouette(&caster, light, &mut h).map(|()| h.sorted_edges()), light);
+            let textbook = on_face(naive.extract(&caster, light).map(|mut e| { e.sort_unstable(); e }), light);
+            prop_assert_eq!(&linear, &hier, "light {:?}", light);
+            prop_assert_eq!(&linear, &textbook, "light {:?}", light);
+            if let Ok(edges) = &linear {
+                check_loops(edges);
+            }
+        }
     }
 }
 
@@ -382,4 +483,54 @@ fn coincident_edges_give_identical_side_triangles() {
         let diagonal_uses = quad.iter().filter(|&&i| i == lo || i == hi + n).count();
         assert_eq!(diagonal_uses, 4);
     }
+}
+
+#[test]
+fn hierarchy_and_incremental_touch_few_leaves_on_a_smooth_mesh() {
+    let sphere = procedural::icosphere(6, 1.0).unwrap();
+    let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+    let tree = SilhouetteHierarchy::new(&caster);
+    let leaves = tree.leaf_count();
+    assert_eq!(leaves, sphere.triangle_count() / 64);
+    let light = Vec3::new(0.3, 1.0, 0.2).normalize() * 3.0;
+    let mut h = HierarchicalSilhouette::new();
+    tree.silhouette(&caster, VolumeLight::Point(light), &mut h)
+        .unwrap();
+    let [_, _, mixed] = h.leaf_counts();
+    assert!(
+        mixed * 10 < leaves,
+        "{mixed} of {leaves} leaves classified face by face"
+    );
+    assert!(
+        h.nodes_visited() * 4 < tree.node_count(),
+        "{} nodes",
+        h.nodes_visited()
+    );
+
+    let mut inc = IncrementalSilhouette::new(&tree);
+    inc.update(&tree, &caster, VolumeLight::Point(light))
+        .unwrap();
+    assert_eq!(inc.leaves_reclassified(), leaves);
+    let mut s = Silhouette::new();
+    for i in 1..20 {
+        let l = VolumeLight::Point(light + Vec3::X * 1e-4 * i as f32);
+        inc.update(&tree, &caster, l).unwrap();
+        assert!(
+            inc.leaves_reclassified() * 20 < leaves,
+            "{}",
+            inc.leaves_reclassified()
+        );
+        caster.silhouette(l, &mut s).unwrap();
+        assert_eq!(inc.sorted_edges(), s.sorted_edges());
+    }
+    // Switching to a directional light starts afresh.
+    inc.update(
+        &tree,
+        &caster,
+        VolumeLight::Directional {
+            toward_light: Vec3::Y,
+        },
+    )
+    .unwrap();
+    assert_eq!(inc.leaves_reclassified(), leaves);
 }

@@ -26,7 +26,8 @@ pub enum VolumeError {
     Light(VolumeLightError),
     /// A point light lies exactly on a face (its plane and the closed triangle).
     LightOnSurface {
-        /// The first such face.
+        /// A face holding the light: the lowest such id from the linear and naive paths,
+        /// any such face from the hierarchical one.
         face: FaceId,
     },
     /// A point light lies inside a closed caster: everything around it is in shadow, and a
@@ -133,7 +134,11 @@ impl Silhouette {
 }
 
 /// The signed multiplicity of edge `lo → hi` from the facing of its faces.
-fn multiplicity(formulation: CapFormulation, e: &MultiEdge, front: impl Fn(u32) -> bool) -> i64 {
+pub(crate) fn multiplicity(
+    formulation: CapFormulation,
+    e: &MultiEdge,
+    front: impl Fn(u32) -> bool,
+) -> i64 {
     let count = |faces: &[u32], want: bool| faces.iter().filter(|&&f| front(f) == want).count();
     let (fw, bw) = (&e.forward, &e.backward);
     match formulation {
@@ -163,7 +168,7 @@ impl Caster {
     ///
     /// The inside test costs one pass over the faces, and only runs when a point light is
     /// inside the caster's bounding box.
-    fn check_inside(&self, light: VolumeLight) -> Result<(), VolumeError> {
+    pub(crate) fn check_inside(&self, light: VolumeLight) -> Result<(), VolumeError> {
         if let (CapFormulation::LightFacing, VolumeLight::Point(p)) = (self.formulation, light)
             && self.bounds.contains(p)
         {

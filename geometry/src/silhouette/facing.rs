@@ -143,9 +143,8 @@ impl FacePlanes {
         self.d.len()
     }
 
-    /// Classifies the faces `range` (a multiple of 64 at its start) into `words`, whose
-    /// first word holds face `range.start`. Returns the first face found with the light on
-    /// it, when `on_surface` is checked.
+    /// Classifies the faces `start_face..` into `words`, whose first word holds face
+    /// `start_face` (a multiple of 64). Returns the first face found with the light on it.
     pub fn classify_words(
         &self,
         start_face: usize,
@@ -158,58 +157,134 @@ impl FacePlanes {
             start_face.is_multiple_of(64),
             "classification starts at a word boundary"
         );
-        let l = light.homogeneous();
-        let (lx, ly, lz, lw) = (l.x, l.y, l.z, l.w);
-        let lambda = lx.abs() + ly.abs() + lz.abs() + lw.abs();
+        let terms = LightTerms::new(light);
         let n = self.len();
         let mut touching = None;
         for (k, word) in words.iter_mut().enumerate() {
             let base = start_face + k * 64;
-            let end = (base + 64).min(n);
-            let nx = &self.nx[base..end];
-            let ny = &self.ny[base..end];
-            let nz = &self.nz[base..end];
-            let d = &self.d[base..end];
-            let sg = &self.sigma[base..end];
-            // Phase 1, vectorisable: one byte per face, bit 0 = front, bit 1 = unsure.
-            let mut flags = [0u8; 64];
-            for j in 0..end - base {
-                let s = nx[j] * lx + ny[j] * ly + nz[j] * lz - d[j] * lw;
-                let mag = (nx[j] * lx).abs()
-                    + (ny[j] * ly).abs()
-                    + (nz[j] * lz).abs()
-                    + (d[j] * lw).abs();
-                let bound = FILTER_RELATIVE * mag + sg[j] * lambda + FILTER_ABSOLUTE;
-                let is_front = s > bound;
-                let is_back = s < -bound;
-                flags[j] = u8::from(is_front) | (u8::from(!(is_front || is_back)) << 1);
-            }
-            // Phase 2: pack eight flag bytes at a time with one multiplication each.
-            let (mut front, mut unsure) = (0u64, 0u64);
-            for (k, bytes) in flags.chunks_exact(8).enumerate() {
-                let x = u64::from_le_bytes(bytes.try_into().expect("eight bytes"));
-                front |= pack_bytes(x & LOW_BITS) << (8 * k);
-                unsure |= pack_bytes((x >> 1) & LOW_BITS) << (8 * k);
-            }
-            while unsure != 0 {
-                let j = unsure.trailing_zeros() as usize;
-                unsure &= unsure - 1;
-                let f = base + j;
-                let [a, b, c] = triangles[f].map(|i| positions[i as usize]);
-                let side = plane_side(a, b, c, light);
-                if side > 0.0 {
-                    front |= 1 << j;
-                } else if side == 0.0
-                    && touching.is_none()
-                    && let VolumeLight::Point(p) = light
-                    && coplanar_point_in_triangle(a, b, c, p)
-                {
-                    touching = Some(FaceId(f as u32));
-                }
-            }
-            *word = front;
+            let count = (n - base).min(64);
+            *word = self.classify_word(base, count, &terms, positions, triangles, &mut touching);
         }
         touching
+    }
+
+    /// Classifies the `count <= 64` faces from `base` into one word (face `base + j` at bit
+    /// `j`). The first face with the light on it is recorded in `touching` (as an index into
+    /// these planes).
+    pub fn classify_word(
+        &self,
+        base: usize,
+        count: usize,
+        terms: &LightTerms,
+        positions: &[Vec3],
+        triangles: &[[u32; 3]],
+        touching: &mut Option<FaceId>,
+    ) -> u64 {
+        let end = base + count;
+        let LightTerms {
+            lx,
+            ly,
+            lz,
+            lw,
+            lambda,
+            light,
+        } = *terms;
+        let nx = &self.nx[base..end];
+        let ny = &self.ny[base..end];
+        let nz = &self.nz[base..end];
+        let d = &self.d[base..end];
+        let sg = &self.sigma[base..end];
+        // Phase 1, vectorisable: one byte per face, bit 0 = front, bit 1 = unsure.
+        let mut flags = [0u8; 64];
+        for j in 0..count {
+            let s = nx[j] * lx + ny[j] * ly + nz[j] * lz - d[j] * lw;
+            let mag =
+                (nx[j] * lx).abs() + (ny[j] * ly).abs() + (nz[j] * lz).abs() + (d[j] * lw).abs();
+            let bound = FILTER_RELATIVE * mag + sg[j] * lambda + FILTER_ABSOLUTE;
+            let is_front = s > bound;
+            let is_back = s < -bound;
+            flags[j] = u8::from(is_front) | (u8::from(!(is_front || is_back)) << 1);
+        }
+        // Phase 2: pack eight flag bytes at a time with one multiplication each.
+        let (mut front, mut unsure) = (0u64, 0u64);
+        for (k, bytes) in flags.chunks_exact(8).enumerate() {
+            let x = u64::from_le_bytes(bytes.try_into().expect("eight bytes"));
+            front |= pack_bytes(x & LOW_BITS) << (8 * k);
+            unsure |= pack_bytes((x >> 1) & LOW_BITS) << (8 * k);
+        }
+        // Phase 3: the exact predicate for the faces the filter could not decide.
+        while unsure != 0 {
+            let j = unsure.trailing_zeros() as usize;
+            unsure &= unsure - 1;
+            let f = base + j;
+            let [a, b, c] = triangles[f].map(|i| positions[i as usize]);
+            let side = plane_side(a, b, c, light);
+            if side > 0.0 {
+                front |= 1 << j;
+            } else if side == 0.0
+                && touching.is_none()
+                && let VolumeLight::Point(p) = light
+                && coplanar_point_in_triangle(a, b, c, p)
+            {
+                *touching = Some(FaceId(f as u32));
+            }
+        }
+        front
+    }
+
+    /// A lower bound on how far (in the units of the light's homogeneous coordinates) the
+    /// light can move before face `f`'s exact facing can change: the filter's certain margin
+    /// divided by a bound on the exact normal's length. Zero when the filter is unsure.
+    pub fn slack(&self, f: usize, terms: &LightTerms) -> f64 {
+        let n = [self.nx[f], self.ny[f], self.nz[f]].map(f64::from);
+        let (d, sg) = (f64::from(self.d[f]), f64::from(self.sigma[f]));
+        let (lx, ly, lz, lw) = (
+            f64::from(terms.lx),
+            f64::from(terms.ly),
+            f64::from(terms.lz),
+            f64::from(terms.lw),
+        );
+        // The f32 evaluation's value and bound, recomputed in f64: the f64 value is within
+        // a few f32 units of the f32 one, which the doubled bound covers.
+        let s = n[0] * lx + n[1] * ly + n[2] * lz - d * lw;
+        let mag = (n[0] * lx).abs() + (n[1] * ly).abs() + (n[2] * lz).abs() + (d * lw).abs();
+        let bound = 2.0
+            * (f64::from(FILTER_RELATIVE) * mag
+                + sg * f64::from(terms.lambda)
+                + f64::from(FILTER_ABSOLUTE));
+        let margin = s.abs() - bound;
+        let length = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let denominator = length * (1.0 + 1e-6) + 2.0 * sg;
+        if margin > 0.0 && denominator > 0.0 && margin.is_finite() {
+            margin / denominator * (1.0 - 1e-9)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A light's homogeneous coordinates, prepared for the filter.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LightTerms {
+    pub lx: f32,
+    pub ly: f32,
+    pub lz: f32,
+    pub lw: f32,
+    pub lambda: f32,
+    pub light: VolumeLight,
+}
+
+impl LightTerms {
+    pub fn new(light: VolumeLight) -> Self {
+        let l = light.homogeneous();
+        Self {
+            lx: l.x,
+            ly: l.y,
+            lz: l.z,
+            lw: l.w,
+            lambda: l.x.abs() + l.y.abs() + l.z.abs() + l.w.abs(),
+            light,
+        }
     }
 }
 

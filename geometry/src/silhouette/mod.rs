@@ -33,6 +33,8 @@
 mod caster;
 mod extract;
 mod facing;
+mod hierarchy;
+mod incremental;
 mod light;
 mod volume;
 mod winding;
@@ -42,6 +44,8 @@ pub use caster::{
 };
 pub use extract::{DirectedEdge, NaiveSilhouette, Silhouette, VolumeError};
 pub use facing::Facing;
+pub use hierarchy::{HierarchicalSilhouette, SilhouetteHierarchy};
+pub use incremental::IncrementalSilhouette;
 pub use light::{VolumeLight, VolumeLightError, faces_light, plane_side};
 pub use volume::{Extrusion, ShadowVolume};
 pub use winding::{mesh_winding_number, volume_winding_number};
