@@ -9,8 +9,8 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
 use gnomon::geometry::silhouette::{
-    Caster, Extrusion, Facing, NaiveSilhouette, OpenMeshPolicy, ShadowVolume, Silhouette,
-    VolumeLight,
+    Caster, Extrusion, Facing, HierarchicalSilhouette, IncrementalSilhouette, NaiveSilhouette,
+    OpenMeshPolicy, ShadowVolume, Silhouette, SilhouetteHierarchy, VolumeLight,
 };
 use gnomon::geometry::{Mesh, ObjOptions, load_obj, procedural};
 use std::hint::black_box;
@@ -47,13 +47,18 @@ fn meshes() -> Vec<(String, Mesh)> {
     out
 }
 
+/// A point light at 3 bounding radii from the bounding-box centre, and a directional light.
 fn lights(mesh: &Mesh) -> [(&'static str, VolumeLight); 2] {
-    let b = mesh.bounds().unwrap();
-    let r = b.diagonal_length() * 0.5;
+    let c = mesh.bounds().unwrap().center();
+    let r = mesh
+        .positions()
+        .iter()
+        .map(|p| p.distance(c))
+        .fold(0.0f32, f32::max);
     [
         (
             "point",
-            VolumeLight::Point(b.center() + Vec3::new(0.3, 1.0, 0.2).normalize() * 3.0 * r),
+            VolumeLight::Point(c + Vec3::new(0.3, 1.0, 0.2).normalize() * 3.0 * r),
         ),
         (
             "directional",
@@ -73,6 +78,7 @@ fn bench(c: &mut Criterion) {
     for (name, mesh) in meshes() {
         let caster = Caster::new(&mesh, OpenMeshPolicy::CapHoles).unwrap();
         let naive = (mesh.triangle_count() <= 1_500_000).then(|| NaiveSilhouette::new(&caster));
+        let tree = SilhouetteHierarchy::new(&caster);
         group.throughput(Throughput::Elements(caster.face_count() as u64));
         group.bench_function(BenchmarkId::new("probe", &name), |b| {
             b.iter(|| black_box(caster.bandwidth_probe()));
@@ -92,6 +98,27 @@ fn bench(c: &mut Criterion) {
                     caster
                         .silhouette_parallel(black_box(light), &mut s)
                         .unwrap()
+                });
+            });
+            let mut h = HierarchicalSilhouette::new();
+            group.bench_function(id("hierarchical"), |b| {
+                b.iter(|| tree.silhouette(&caster, black_box(light), &mut h).unwrap());
+            });
+            // Incremental: the light moves by 1e-3 of the mesh size each frame, back and forth.
+            let mut inc = IncrementalSilhouette::new(&tree);
+            let nudge = Vec3::X * 1e-3 * mesh.bounds().unwrap().diagonal_length();
+            let moved = match light {
+                VolumeLight::Point(p) => VolumeLight::Point(p + nudge),
+                VolumeLight::Directional { toward_light } => VolumeLight::Directional {
+                    toward_light: toward_light + Vec3::X * 1e-3,
+                },
+            };
+            let mut flip = false;
+            group.bench_function(id("incremental"), |b| {
+                b.iter(|| {
+                    flip = !flip;
+                    let l = if flip { moved } else { light };
+                    inc.update(&tree, &caster, black_box(l)).unwrap();
                 });
             });
             if let Some(naive) = &naive {

@@ -31,6 +31,7 @@
 //! //! ```
 
 mod caster;
+mod culling;
 mod extract;
 mod facing;
 mod hierarchy;
@@ -42,6 +43,7 @@ mod winding;
 pub use caster::{
     CapFailure, CapFormulation, Caster, CasterError, CasterReport, OpenMeshPolicy, UncappedLoop,
 };
+pub use culling::{Sphere, light_scissor, near_rectangle, needs_z_fail, shadow_can_reach};
 pub use extract::{DirectedEdge, NaiveSilhouette, Silhouette, VolumeError};
 pub use facing::Facing;
 pub use hierarchy::{HierarchicalSilhouette, SilhouetteHierarchy};

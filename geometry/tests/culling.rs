@@ -1,0 +1,218 @@
+//! The volume culling helpers are conservative: checked against brute-force sampling.
+
+use glam::{Vec2, Vec3};
+use gnomon_geometry::silhouette::*;
+use gnomon_shadowmath::{Aabb, Camera, Projection};
+use proptest::prelude::*;
+
+fn vec3(r: f32) -> impl Strategy<Value = Vec3> {
+    prop::array::uniform3(-r..r).prop_map(Vec3::from)
+}
+
+/// Whether the segment from `p` toward the light meets the sphere.
+fn shadowed_by(sphere: Sphere, light: VolumeLight, p: Vec3) -> bool {
+    let (d, t_max) = match light {
+        VolumeLight::Point(l) => (l - p, 1.0),
+        VolumeLight::Directional { toward_light } => (toward_light, f32::INFINITY),
+    };
+    // Closest approach of p + t d (t in [0, t_max]) to the centre.
+    let t = ((sphere.centre - p).dot(d) / d.length_squared()).clamp(0.0, t_max);
+    (p + d * t).distance(sphere.centre) < sphere.radius
+}
+
+fn camera() -> impl Strategy<Value = Camera> {
+    (vec3(6.0), vec3(1.0), 0.3f32..1.5, 0.05f32..1.0).prop_filter_map(
+        "degenerate camera",
+        |(eye, dir, fov, near)| {
+            let dir = dir.try_normalize()?;
+            let up = if dir.y.abs() > 0.9 { Vec3::X } else { Vec3::Y };
+            let projection = Projection::Perspective {
+                fov_y_radians: fov,
+                aspect: 1.5,
+                near,
+                far: None,
+            };
+            Camera::look_at(eye, eye + dir, up, projection).ok()
+        },
+    )
+}
+
+fn light() -> impl Strategy<Value = VolumeLight> {
+    prop_oneof![
+        vec3(10.0).prop_map(VolumeLight::Point),
+        vec3(1.0)
+            .prop_filter("zero", |d| d.length() > 0.1)
+            .prop_map(|d| VolumeLight::Directional { toward_light: d }),
+    ]
+}
+
+fn sphere() -> impl Strategy<Value = Sphere> {
+    (vec3(4.0), 0.2f32..2.0).prop_map(|(centre, radius)| Sphere { centre, radius })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn z_fail_test_never_misses_a_shadowed_near_plane(cam in camera(), light in light(), s in sphere()) {
+        let corners = near_rectangle(&cam);
+        let bounds = Aabb::new(s.centre - Vec3::splat(s.radius), s.centre + Vec3::splat(s.radius));
+        let mut shadowed = false;
+        for i in 0..=12 {
+            for j in 0..=12 {
+                let (u, v) = (i as f32 / 12.0, j as f32 / 12.0);
+                let p = corners[0].lerp(corners[1], u).lerp(corners[3].lerp(corners[2], u), v);
+                shadowed |= shadowed_by(s, light, p);
+            }
+        }
+        if shadowed {
+            prop_assert!(needs_z_fail(&bounds, light, &cam));
+        }
+    }
+
+    #[test]
+    fn scissor_holds_every_visible_point(cam in camera(), s in sphere(), seed in any::<u64>()) {
+        let m = cam.clip_from_world();
+        let (w, h) = (320, 200);
+        let rect = light_scissor(&m, s, w, h);
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed);
+        for _ in 0..64 {
+            let d = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            let p = s.centre + d.clamp_length_max(1.0) * s.radius * 0.999;
+            let c = m * p.extend(1.0);
+            if c.w <= 0.0 {
+                continue;
+            }
+            let ndc = Vec2::new(c.x / c.w, c.y / c.w);
+            if ndc.abs().max_element() > 1.0 {
+                continue; // Off screen.
+            }
+            let px = Vec2::new((ndc.x * 0.5 + 0.5) * w as f32, (0.5 - ndc.y * 0.5) * h as f32);
+            let Some([x0, y0, x1, y1]) = rect else {
+                return Err(TestCaseError::fail(format!("{p} on screen but no rectangle")));
+            };
+            prop_assert!(px.x >= x0 as f32 && px.x <= x1 as f32 && px.y >= y0 as f32 && px.y <= y1 as f32,
+                "{px} outside {:?}", rect);
+        }
+    }
+
+    #[test]
+    fn caster_culling_never_drops_a_reachable_receiver(
+        caster in sphere(), receiver in sphere(), light in light(), seed in any::<u64>()
+    ) {
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed);
+        let mut reached = false;
+        for _ in 0..200 {
+            let d = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            let p = receiver.centre + d.clamp_length_max(1.0) * receiver.radius;
+            reached |= shadowed_by(caster, light, p);
+        }
+        if reached {
+            prop_assert!(shadow_can_reach(caster, light, receiver));
+        }
+    }
+}
+
+fn camera_at(eye: Vec3, target: Vec3) -> Camera {
+    let projection = Projection::Perspective {
+        fov_y_radians: 1.0,
+        aspect: 1.0,
+        near: 0.1,
+        far: None,
+    };
+    Camera::look_at(eye, target, Vec3::Z, projection).unwrap()
+}
+
+#[test]
+fn camera_inside_the_volume_needs_z_fail() {
+    let bounds = Aabb::new(Vec3::splat(-1.0), Vec3::splat(1.0));
+    let light = VolumeLight::Point(Vec3::new(0.0, 10.0, 0.0));
+    // Below the caster, in its shadow, looking further down.
+    assert!(needs_z_fail(
+        &bounds,
+        light,
+        &camera_at(Vec3::new(0.0, -3.0, 0.0), Vec3::new(0.0, -9.0, 0.0))
+    ));
+    // Far to the side, looking away: z-pass is safe.
+    assert!(!needs_z_fail(
+        &bounds,
+        light,
+        &camera_at(Vec3::new(10.0, 0.0, 0.0), Vec3::new(20.0, 0.0, 0.0))
+    ));
+    // Directional light from above, camera under the caster.
+    let sun = VolumeLight::Directional {
+        toward_light: Vec3::Y,
+    };
+    assert!(needs_z_fail(
+        &bounds,
+        sun,
+        &camera_at(Vec3::new(0.2, -5.0, 0.0), Vec3::new(5.0, -5.0, 0.0))
+    ));
+    assert!(!needs_z_fail(
+        &bounds,
+        sun,
+        &camera_at(Vec3::new(5.0, -5.0, 0.0), Vec3::new(9.0, -5.0, 0.0))
+    ));
+}
+
+#[test]
+fn caster_culling_drops_receivers_beside_the_shadow() {
+    let caster = Sphere {
+        centre: Vec3::ZERO,
+        radius: 1.0,
+    };
+    let light = VolumeLight::Point(Vec3::new(0.0, 10.0, 0.0));
+    let below = Sphere {
+        centre: Vec3::new(0.0, -5.0, 0.0),
+        radius: 0.5,
+    };
+    let beside = Sphere {
+        centre: Vec3::new(8.0, -5.0, 0.0),
+        radius: 0.5,
+    };
+    let between = Sphere {
+        centre: Vec3::new(0.0, 5.0, 0.0),
+        radius: 0.5,
+    };
+    assert!(shadow_can_reach(caster, light, below));
+    assert!(!shadow_can_reach(caster, light, beside));
+    assert!(!shadow_can_reach(caster, light, between));
+    let sun = VolumeLight::Directional {
+        toward_light: Vec3::Y,
+    };
+    assert!(shadow_can_reach(caster, sun, below));
+    assert!(!shadow_can_reach(caster, sun, beside));
+    assert!(!shadow_can_reach(caster, sun, between));
+}
+
+#[test]
+fn scissor_of_a_small_light_is_small_and_behind_is_full() {
+    let cam = camera_at(Vec3::new(0.0, -10.0, 0.0), Vec3::ZERO);
+    let m = cam.clip_from_world();
+    let r = light_scissor(
+        &m,
+        Sphere {
+            centre: Vec3::ZERO,
+            radius: 0.5,
+        },
+        400,
+        400,
+    )
+    .unwrap();
+    assert!(r[2] - r[0] < 100 && r[3] - r[1] < 100, "{r:?}");
+    assert!(r[0] < 200 && r[2] > 200, "{r:?}");
+    let around_eye = Sphere {
+        centre: Vec3::new(0.0, -10.0, 0.0),
+        radius: 1.0,
+    };
+    assert_eq!(
+        light_scissor(&m, around_eye, 400, 400),
+        Some([0, 0, 400, 400])
+    );
+    let behind = Sphere {
+        centre: Vec3::new(0.0, -30.0, 0.0),
+        radius: 1.0,
+    };
+    // Entirely behind the eye: the conservative answer is the full target.
+    assert!(light_scissor(&m, behind, 400, 400).is_some());
+}
