@@ -170,7 +170,7 @@ pub fn light_scissor(
             if i & 4 == 0 { lo.z } else { hi.z },
         );
         let c = *clip_from_world * p.extend(1.0);
-        if !(c.w > 0.0) {
+        if c.w.is_nan() || c.w <= 0.0 {
             return full;
         }
         let (x, y) = (c.x / c.w, c.y / c.w);
