@@ -534,3 +534,54 @@ fn hierarchy_and_incremental_touch_few_leaves_on_a_smooth_mesh() {
     .unwrap();
     assert_eq!(inc.leaves_reclassified(), leaves);
 }
+
+/// An open box: a subdivided cube without its top (+y) faces.
+fn open_box() -> Mesh {
+    let cube = procedural::cuboid(Vec3::ONE, 2).unwrap();
+    let (p, t) = cube.into_parts();
+    let keep: Vec<[u32; 3]> = t
+        .into_iter()
+        .filter(|f| f.iter().any(|&i| p[i as usize].y < 0.999))
+        .collect();
+    Mesh::new(p, keep).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Doom's rule gives the shadow of the faces turned away from the light; capping gives
+    /// the shadow of the closed box.
+    #[test]
+    fn open_box_policies_match_their_documented_shadows(light in light_near(&open_box()), seed in any::<u64>()) {
+        let mesh = open_box();
+        let doom = Caster::new(&mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+        prop_assert_eq!(doom.formulation(), CapFormulation::DarkFaces);
+        let capped = Caster::new(&mesh, OpenMeshPolicy::CapHoles).unwrap();
+        prop_assert_eq!(capped.formulation(), CapFormulation::LightFacing);
+        let closed = Mesh::new(capped.positions().to_vec(), capped.triangles().to_vec()).unwrap();
+        let mut s = Silhouette::new();
+        doom.silhouette(light, &mut s).unwrap();
+        check_loops(s.edges());
+        let dark: Vec<usize> = (0..mesh.triangle_count())
+            .filter(|&f| !s.facing().faces_light(gnomon_geometry::FaceId(f as u32)))
+            .collect();
+        let mut dv = ShadowVolume::new();
+        doom.extrude(&s, Extrusion::Infinite, &mut dv).unwrap();
+        prop_assert!(volume_mesh(&dv).1, "Doom volume not closed");
+        let mut cs = Silhouette::new();
+        capped.silhouette(light, &mut cs).unwrap();
+        let mut cv = ShadowVolume::new();
+        capped.extrude(&cs, Extrusion::Infinite, &mut cv).unwrap();
+        let all = all_faces(&closed);
+        for p in sample_points(&mesh, seed, 40) {
+            if let Some(hit) = shadow_ray(&mesh, &dark, light, p) {
+                let w = volume_winding_number(&dv.vertices, &dv.indices, p);
+                prop_assert_eq!(w > 0, hit, "Doom: point {} count {}", p, w);
+            }
+            if let Some(hit) = shadow_ray(&closed, &all, light, p) {
+                let w = volume_winding_number(&cv.vertices, &cv.indices, p);
+                prop_assert_eq!(w > 0, hit, "capped: point {} count {}", p, w);
+            }
+        }
+    }
+}
