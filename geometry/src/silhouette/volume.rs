@@ -163,27 +163,51 @@ impl Caster {
             CapFormulation::LightFacing => facing_count,
             CapFormulation::DarkFaces => dark_count,
         };
-        out.indices
-            .reserve(3 * (near_faces + if apex { 0 } else { dark_count }));
-        let start = out.indices.len();
-        for (f, t) in self.triangles.iter().enumerate() {
-            let lit = (words[f >> 6] >> (f & 63)) & 1 == 1;
-            match (self.formulation, lit) {
-                (CapFormulation::LightFacing, true) => out.indices.extend(*t),
-                (CapFormulation::DarkFaces, false) => out.indices.extend([t[0], t[2], t[1]]),
-                _ => {}
+        let far_faces = if apex { 0 } else { dark_count };
+        // Size the index buffer once and fill both caps in one pass over the facing words,
+        // visiting only the faces each cap takes.
+        let near_start = out.indices.len();
+        let far_start = near_start + 3 * near_faces;
+        out.indices.resize(far_start + 3 * far_faces, 0);
+        let (near_slice, far_slice) = out.indices[near_start..].split_at_mut(3 * near_faces);
+        let (mut n, mut f) = (0usize, 0usize);
+        let faces = self.triangles.len();
+        for (w, &word) in words.iter().enumerate() {
+            let base = w * 64;
+            let valid = if faces - base >= 64 {
+                u64::MAX
+            } else {
+                (1u64 << (faces - base)) - 1
+            };
+            let (lit, dark) = (word, !word & valid);
+            let near_bits = match self.formulation {
+                CapFormulation::LightFacing => lit,
+                CapFormulation::DarkFaces => dark,
+            };
+            let mut m = near_bits;
+            while m != 0 {
+                let t = self.triangles[base + m.trailing_zeros() as usize];
+                m &= m - 1;
+                let t = match self.formulation {
+                    CapFormulation::LightFacing => t,
+                    CapFormulation::DarkFaces => [t[0], t[2], t[1]],
+                };
+                near_slice[n..n + 3].copy_from_slice(&t);
+                n += 3;
             }
-        }
-        out.near_cap = start..out.indices.len();
-        let start = out.indices.len();
-        if !apex {
-            for (f, t) in self.triangles.iter().enumerate() {
-                if (words[f >> 6] >> (f & 63)) & 1 == 0 {
-                    out.indices.extend(t.map(|i| i + v32));
+            if !apex {
+                let mut m = dark;
+                while m != 0 {
+                    let t = self.triangles[base + m.trailing_zeros() as usize];
+                    m &= m - 1;
+                    far_slice[f..f + 3].copy_from_slice(&t.map(|i| i + v32));
+                    f += 3;
                 }
             }
         }
-        out.far_cap = start..out.indices.len();
+        debug_assert!(n == near_slice.len() && f == far_slice.len(), "cap counts");
+        out.near_cap = near_start..far_start;
+        out.far_cap = far_start..out.indices.len();
         debug_assert!(
             out.vertices.len() == if apex { v + 1 } else { 2 * v },
             "vertex layout"
