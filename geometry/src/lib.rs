@@ -3,6 +3,8 @@
 //! gnomon-geometry imports and validates triangle meshes, welds them, builds their edge
 //! adjacency, reports every manifold defect, and repairs orientation. Shadow volumes need
 //! all of this: a silhouette is only well defined on a closed, consistently wound mesh.
+//! The [`silhouette`] module builds on it: exact per-face facing, silhouette extraction
+//! (naive, linear, parallel, hierarchical, incremental) and shadow volumes with caps.
 //!
 //! # Conventions
 //!
@@ -14,6 +16,8 @@
 //! | missing twin | `Option::None`, never a sentinel |
 //! | errors | enums carrying the bad item's id or file line; bad input never panics |
 //! | tolerances | all in [`epsilon`]; topology uses exact tests |
+//! | facing | a face faces a light when the light is strictly on its normal's side (exact) |
+//! | shadow volumes | homogeneous vertices; far copies `(P·w_L - L.xyz, 0)`; outward winding |
 //!
 //! # Example
 //!

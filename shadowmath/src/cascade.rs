@@ -124,6 +124,86 @@ pub fn cascade_index(splits: &[f32], depth: f32) -> Option<usize> {
     Some(splits.partition_point(|s| *s <= depth) - 1)
 }
 
+/// Blending across the seam between cascades: the cascade for `depth` and the weight of
+/// the next one. The last `band` fraction (0..1) of each cascade's depth range fades
+/// linearly into the next cascade (weight 0 at the band's start, 1 at the split); outside
+/// a band, or in the last cascade, the weight is 0. `None` outside [near, far).
+#[must_use]
+pub fn cascade_blend(splits: &[f32], depth: f32, band: f32) -> Option<(usize, f32)> {
+    let i = cascade_index(splits, depth)?;
+    if i + 2 >= splits.len() || band <= 0.0 {
+        return Some((i, 0.0));
+    }
+    let (start, end) = (splits[i], splits[i + 1]);
+    let band_start = end - (end - start) * band.min(1.0);
+    let w = ((depth - band_start) / (end - band_start)).clamp(0.0, 1.0);
+    Some((i, if depth >= band_start { w } else { 0.0 }))
+}
+
+/// One focused (and optionally warped) map per cascade slice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cascades {
+    /// The `count + 1` split distances.
+    pub splits: Vec<f32>,
+    /// One map per cascade; `None` where the slice sees nothing of the scene.
+    pub maps: Vec<Option<crate::FocusedMap>>,
+}
+
+impl Cascades {
+    /// The map covering view depth `depth`.
+    #[must_use]
+    pub fn map_for_depth(&self, depth: f32) -> Option<&crate::FocusedMap> {
+        cascade_index(&self.splits, depth).and_then(|i| self.maps[i].as_ref())
+    }
+}
+
+/// Why cascades could not be fitted.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CascadeError {
+    /// The splits were rejected.
+    Split(SplitError),
+    /// A cascade's fit was rejected for a reason other than seeing nothing.
+    Focus(crate::FocusError),
+}
+
+impl fmt::Display for CascadeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Split(e) => write!(f, "{e}"),
+            Self::Focus(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for CascadeError {}
+
+/// Fits each cascade slice of `[near, far]` with [`crate::fit_directional`]: tight or
+/// stable per cascade, and warped per cascade when `options.warp` asks ("cascading +
+/// warping").
+///
+/// # Errors
+/// [`CascadeError`] for bad splits, a bad light or a zero resolution.
+pub fn fit_cascades(
+    camera: &crate::Camera,
+    (near, far): (f32, f32),
+    count: usize,
+    scheme: &SplitScheme,
+    direction: glam::Vec3,
+    scene: &crate::Aabb,
+    options: crate::FocusOptions,
+) -> Result<Cascades, CascadeError> {
+    let splits = split_distances(near, far, count, scheme).map_err(CascadeError::Split)?;
+    let mut maps = Vec::with_capacity(count);
+    for w in splits.windows(2) {
+        match crate::fit_directional(camera, (w[0], w[1]), direction, scene, options) {
+            Ok(m) => maps.push(Some(m)),
+            Err(crate::FocusError::NothingVisible) => maps.push(None),
+            Err(e) => return Err(CascadeError::Focus(e)),
+        }
+    }
+    Ok(Cascades { splits, maps })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -31,9 +31,12 @@
 #![warn(missing_docs)]
 
 mod aabb;
+pub mod aliasing;
 pub mod bias;
 mod camera;
 mod cascade;
+mod focus;
+mod frustum;
 pub mod kernels;
 mod light;
 mod lookup;
@@ -42,7 +45,14 @@ pub mod rng;
 
 pub use aabb::Aabb;
 pub use camera::{Camera, CameraError, Projection};
-pub use cascade::{SplitError, SplitScheme, cascade_index, split_distances};
+pub use cascade::{
+    CascadeError, Cascades, SplitError, SplitScheme, cascade_blend, cascade_index, fit_cascades,
+    split_distances,
+};
+pub use focus::{
+    Fit, FocusDiagnostics, FocusError, FocusOptions, FocusedMap, Warp, fit_directional,
+};
+pub use frustum::{Frustum, FrustumError};
 pub use light::{Light, LightError};
 pub use lookup::{MapSample, is_lit, sample_position};
 pub use planar::{PlanarError, planar_shadow_matrix, plane_from_point_normal, uv_from_clip};

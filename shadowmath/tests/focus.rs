@@ -1,0 +1,290 @@
+//! Focusing, warps and cascades: coverage, depth order, degenerate angles, stability.
+
+use glam::{Mat4, Vec3};
+use gnomon_shadowmath::rng::SplitMix64;
+use gnomon_shadowmath::*;
+use proptest::prelude::*;
+
+fn camera(eye: Vec3, dir: Vec3) -> Option<Camera> {
+    let dir = dir.try_normalize()?;
+    let up = if dir.y.abs() > 0.95 { Vec3::X } else { Vec3::Y };
+    Camera::look_at(
+        eye,
+        eye + dir,
+        up,
+        Projection::Perspective {
+            fov_y_radians: 0.9,
+            aspect: 1.5,
+            near: 0.1,
+            far: None,
+        },
+    )
+    .ok()
+}
+
+fn scene() -> Aabb {
+    Aabb::new(Vec3::new(-50.0, -1.0, -50.0), Vec3::new(50.0, 6.0, 50.0))
+}
+
+fn options() -> Vec<FocusOptions> {
+    let mut out = Vec::new();
+    for fit in [Fit::Scene, Fit::Tight, Fit::Stable] {
+        out.push(FocusOptions {
+            fit,
+            warp: Warp::None,
+            resolution: 2048,
+        });
+    }
+    for warp in [
+        Warp::Psm,
+        Warp::Lispsm {
+            near_override: None,
+        },
+        Warp::Tsm { focus: 0.3 },
+    ] {
+        out.push(FocusOptions {
+            fit: Fit::Tight,
+            warp,
+            resolution: 2048,
+        });
+    }
+    out
+}
+
+/// Random points of the visible part of the scene: convex combinations of the
+/// intersection's vertices.
+fn visible_points(cam: &Camera, slice: (f32, f32), seed: u64) -> Vec<Vec3> {
+    let f = Frustum::slice(cam, slice.0, slice.1).unwrap();
+    let verts = f.intersect_aabb(&scene());
+    if verts.is_empty() {
+        return Vec::new();
+    }
+    let mut rng = SplitMix64::new(seed);
+    let mut out = verts.clone();
+    for _ in 0..64 {
+        let mut w: Vec<f32> = verts.iter().map(|_| rng.next_f32().powi(4)).collect();
+        let s: f32 = w.iter().sum();
+        w.iter_mut().for_each(|x| *x /= s.max(1e-12));
+        out.push(verts.iter().zip(&w).map(|(p, w)| *p * *w).sum());
+    }
+    out
+}
+
+fn covered(m: &Mat4, p: Vec3) -> Option<(f32, f32, f32)> {
+    match sample_position(*m, p) {
+        MapSample::Covered { uv, depth } => Some((uv.x, uv.y, depth)),
+        MapSample::NotCovered => None,
+    }
+}
+
+fn view_and_light() -> impl Strategy<Value = (Camera, Vec3)> {
+    (
+        prop::array::uniform3(-20.0f32..20.0),
+        prop::array::uniform3(-1.0f32..1.0),
+        prop::array::uniform3(-1.0f32..1.0),
+    )
+        .prop_filter_map("bad camera or light", |(eye, dir, light)| {
+            let eye = Vec3::new(eye[0], 1.0 + eye[1].abs() * 0.2, eye[2]);
+            let cam = camera(eye, Vec3::from(dir))?;
+            let l = Vec3::from(light).try_normalize()?;
+            // Light from above the horizon.
+            let l = Vec3::new(l.x, -l.y.abs().max(0.1), l.z).normalize();
+            Some((cam, l))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn visible_receivers_land_inside_every_map((cam, light) in view_and_light(), seed in any::<u64>()) {
+        let slice = (0.1, 60.0);
+        let pts = visible_points(&cam, slice, seed);
+        prop_assume!(!pts.is_empty());
+        for o in options() {
+            let map = fit_directional(&cam, slice, light, &scene(), o).unwrap();
+            let m = map.light_clip_from_world;
+            prop_assert!(m.is_finite() && m.determinant().abs() > 0.0, "{:?} not invertible", o);
+            for &p in &pts {
+                let c = covered(&m, p);
+                prop_assert!(c.is_some(), "{:?} {:?}: {} not covered", o, map.diagnostics, p);
+                let (u, v, d) = c.unwrap();
+                let tol = 1e-3;
+                prop_assert!((-tol..=1.0 + tol).contains(&u) && (-tol..=1.0 + tol).contains(&v));
+                prop_assert!((-tol..=1.0 + tol).contains(&d), "{:?}: depth {}", o, d);
+            }
+        }
+    }
+
+    #[test]
+    fn warps_keep_depth_order_along_light_rays((cam, light) in view_and_light(), seed in any::<u64>()) {
+        let slice = (0.1, 60.0);
+        let pts = visible_points(&cam, slice, seed);
+        prop_assume!(!pts.is_empty());
+        let b = scene();
+        for o in options() {
+            let m = fit_directional(&cam, slice, light, &b, o).unwrap().light_clip_from_world;
+            for &p in &pts {
+                // A point toward the light on the same ray, still inside the scene box.
+                let reach = (0..3)
+                    .filter(|&k| light[k].abs() > 1e-9)
+                    .map(|k| {
+                        let bound = if -light[k] > 0.0 { b.max[k] } else { b.min[k] };
+                        ((bound - p[k]) / -light[k]).max(0.0)
+                    })
+                    .fold(f32::INFINITY, f32::min);
+                if reach < 1e-2 {
+                    continue;
+                }
+                let q = p - light * reach * 0.5;
+                let (Some(a), Some(b)) = (covered(&m, p), covered(&m, q)) else {
+                    return Err(TestCaseError::fail(format!("{o:?}: ray points not covered")));
+                };
+                prop_assert!((a.0 - b.0).abs() < 1e-3 && (a.1 - b.1).abs() < 1e-3, "{:?}: same texel", o);
+                prop_assert!(b.2 < a.2, "{:?}: depth order {} !< {}", o, b.2, a.2);
+            }
+        }
+    }
+
+    #[test]
+    fn stable_fit_quantises_the_grid(dx in -1.0f32..1.0, dz in -1.0f32..1.0, turn in -0.5f32..0.5) {
+        let light = Vec3::new(0.3, -1.0, 0.2).normalize();
+        let o = FocusOptions { fit: Fit::Stable, warp: Warp::None, resolution: 1024 };
+        let base = camera(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, -0.2, -1.0)).unwrap();
+        let moved = camera(Vec3::new(dx, 2.0, dz), Vec3::new(turn, -0.2, -1.0)).unwrap();
+        let a = fit_directional(&base, (0.1, 40.0), light, &scene(), o).unwrap();
+        let b = fit_directional(&moved, (0.1, 40.0), light, &scene(), o).unwrap();
+        // The same texel size, and a fixed world point at the same sub-texel position.
+        prop_assert_eq!(a.diagnostics.texel_size_world, b.diagnostics.texel_size_world);
+        let frac = |m: &Mat4| {
+            let c = *m * Vec3::new(1.234, 0.0, -5.678).extend(1.0);
+            let t = (c.truncate().truncate() / c.w) * 0.5 * 1024.0;
+            (t - t.floor()).to_array()
+        };
+        let (fa, fb) = (frac(&a.light_clip_from_world), frac(&b.light_clip_from_world));
+        for k in 0..2 {
+            let d = (fa[k] - fb[k]).abs();
+            prop_assert!(d.min(1.0 - d) < 2e-2, "sub-texel shift {:?} vs {:?}", fa, fb);
+        }
+    }
+}
+
+#[test]
+fn straight_down_on_a_ten_metre_square_is_an_exact_box() {
+    let square = Aabb::new(Vec3::new(-5.0, 0.0, -5.0), Vec3::new(5.0, 0.0, 5.0));
+    let cam = camera(Vec3::new(0.0, 10.0, 8.0), Vec3::new(0.0, -1.0, -0.8)).unwrap();
+    let o = FocusOptions {
+        fit: Fit::Scene,
+        warp: Warp::None,
+        resolution: 1024,
+    };
+    let m = fit_directional(&cam, (0.1, 50.0), Vec3::NEG_Y, &square, o)
+        .unwrap()
+        .light_clip_from_world;
+    let mut xs = Vec::new();
+    for c in square.corners() {
+        let p = m.project_point3(c);
+        assert!(
+            (p.x.abs() - 1.0).abs() < 1e-3 && (p.y.abs() - 1.0).abs() < 1e-3,
+            "{p}"
+        );
+        xs.push(p);
+    }
+    // The square's 10 m map onto 2 clip units: 0.2 per metre along both axes.
+    let a = m.project_point3(Vec3::ZERO);
+    let b = m.project_point3(Vec3::new(1.0, 0.0, 0.0));
+    assert!(((a - b).truncate().length() - 0.2).abs() < 1e-3);
+}
+
+#[test]
+fn warps_fall_back_to_uniform_when_light_follows_the_view() {
+    let cam = camera(Vec3::new(0.0, 30.0, 0.0), Vec3::new(0.001, -1.0, 0.0)).unwrap();
+    for warp in [
+        Warp::Lispsm {
+            near_override: None,
+        },
+        Warp::Tsm { focus: 0.3 },
+    ] {
+        let o = FocusOptions {
+            fit: Fit::Tight,
+            warp,
+            resolution: 1024,
+        };
+        let warped = fit_directional(&cam, (0.1, 60.0), Vec3::NEG_Y, &scene(), o).unwrap();
+        assert!(warped.diagnostics.degenerated.is_some(), "{warp:?}");
+        let plain = fit_directional(
+            &cam,
+            (0.1, 60.0),
+            Vec3::NEG_Y,
+            &scene(),
+            FocusOptions {
+                warp: Warp::None,
+                ..o
+            },
+        )
+        .unwrap();
+        assert_eq!(warped.light_clip_from_world, plain.light_clip_from_world);
+    }
+    // At a clear angle they do warp.
+    let cam = camera(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, -0.1, -1.0)).unwrap();
+    let o = FocusOptions {
+        fit: Fit::Tight,
+        warp: Warp::Lispsm {
+            near_override: None,
+        },
+        resolution: 1024,
+    };
+    let d = fit_directional(&cam, (0.1, 60.0), Vec3::new(0.0, -1.0, 0.3), &scene(), o)
+        .unwrap()
+        .diagnostics;
+    assert!(d.degenerated.is_none() && d.lispsm_near.is_some(), "{d:?}");
+}
+
+#[test]
+fn psm_handles_the_light_behind_the_camera() {
+    // Camera looking away from the light's source direction: the light travels along the
+    // view direction, so in post-perspective space it sits behind.
+    let cam = camera(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, -0.3, -1.0)).unwrap();
+    let o = FocusOptions {
+        fit: Fit::Tight,
+        warp: Warp::Psm,
+        resolution: 1024,
+    };
+    let behind =
+        fit_directional(&cam, (0.1, 60.0), Vec3::new(0.0, -0.5, -1.0), &scene(), o).unwrap();
+    let front = fit_directional(&cam, (0.1, 60.0), Vec3::new(0.0, -0.5, 1.0), &scene(), o).unwrap();
+    assert_ne!(
+        behind.diagnostics.psm_light_behind, front.diagnostics.psm_light_behind,
+        "{:?} {:?}",
+        behind.diagnostics, front.diagnostics
+    );
+}
+
+#[test]
+fn cascades_cover_their_slices_and_blend() {
+    let cam = camera(Vec3::new(0.0, 1.8, 0.0), Vec3::new(0.0, -0.05, -1.0)).unwrap();
+    let c = fit_cascades(
+        &cam,
+        (0.1, 200.0),
+        4,
+        &SplitScheme::Practical { lambda: 0.75 },
+        Vec3::new(0.3, -0.5, 0.4),
+        &scene(),
+        FocusOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(c.maps.len(), 4);
+    for (i, w) in c.splits.windows(2).enumerate() {
+        let Some(map) = &c.maps[i] else { continue };
+        for p in visible_points(&cam, (w[0], w[1]), i as u64) {
+            assert!(covered(&map.light_clip_from_world, p).is_some());
+        }
+    }
+    let (i, weight) = cascade_blend(&c.splits, c.splits[1] * 0.999, 0.2).unwrap();
+    assert_eq!(i, 0);
+    assert!(weight > 0.9);
+    assert_eq!(
+        cascade_blend(&c.splits, c.splits[0] * 1.01, 0.2),
+        Some((0, 0.0))
+    );
+}
