@@ -38,10 +38,133 @@ pub fn normal_offset_world(cos_theta: f32, normal_bias_texels: f32, texel_size_w
     normal_bias_texels * texel_size_world * (1.0 - c * c).max(0.0).sqrt()
 }
 
+/// A constant bias given in world units along the light, converted to depth units for an
+/// orthographic map whose depth range spans `depth_range_world` (`far - near`). Fails like
+/// every constant bias: too small for slopes, too large near contact points.
+#[must_use]
+pub fn constant_depth_from_world(bias_world: f32, depth_range_world: f32) -> f32 {
+    if depth_range_world > 0.0 {
+        bias_world / depth_range_world
+    } else {
+        0.0
+    }
+}
+
+/// Receiver-plane depth bias (Isidoro 2006): the receiver's depth gradient in shadow-map
+/// uv, from its screen-space derivatives, so that each filter tap at uv offset `o` compares
+/// against `depth + dot(gradient, o)` instead of the centre's depth. `duv_dx`/`duv_dy` are
+/// the uv derivatives and `ddepth_dx`/`ddepth_dy` the depth derivatives along screen x and
+/// y. `None` when the uv derivatives are singular (the receiver is edge-on in the map),
+/// where the method fails and another bias must take over.
+#[must_use]
+pub fn receiver_plane_depth_gradient(
+    duv_dx: glam::Vec2,
+    duv_dy: glam::Vec2,
+    ddepth_dx: f32,
+    ddepth_dy: f32,
+) -> Option<glam::Vec2> {
+    // [du/dx dv/dx; du/dy dv/dy] · g = [dz/dx; dz/dy].
+    let det = duv_dx.x * duv_dy.y - duv_dx.y * duv_dy.x;
+    if det.abs() <= f32::EPSILON * (duv_dx.length_squared() + duv_dy.length_squared()) {
+        return None;
+    }
+    let gx = (ddepth_dx * duv_dy.y - ddepth_dy * duv_dx.y) / det;
+    let gy = (duv_dx.x * ddepth_dy - duv_dy.x * ddepth_dx) / det;
+    Some(glam::Vec2::new(gx, gy))
+}
+
+/// An automatic bias for one receiver, derived from the map's geometry instead of tuned
+/// by hand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AutoBias {
+    /// Move the receiver this far along its normal before the lookup, world units.
+    pub normal_offset_world: f32,
+    /// The same error as a slope-scaled depth bias along the light, world units (for
+    /// renderers that cannot offset along the normal); unbounded at grazing angles, so it
+    /// is clamped to `max_slope_world`.
+    pub slope_world: f32,
+    /// A constant in depth units covering the depth buffer's rounding.
+    pub constant_depth: f32,
+}
+
+/// Derives the bias that covers the depth error of one texel (plus the filter's reach).
+///
+/// A texel of world size `t` on a receiver plane at angle θ to the light (`cos_theta` =
+/// N·L) spans a depth change of `tan θ` per unit of lateral distance. A lookup can land up
+/// to `√2/2` of a texel from the texel centre that stored the depth, plus `r` texels of
+/// filter reach, so the stored depth of the receiver's own plane can be nearer the light
+/// than the receiver by up to `Δ = (√2/2 + r) t tan θ`: that is the acne. Moving the lookup
+/// point by `d` along the normal lifts it by `d cos θ` and slides it `d sin θ` downhill,
+/// where the plane is `d sin θ tan θ` further away, a margin of `d / cos θ` in all; so
+/// `d = Δ cos θ = (√2/2 + r) t sin θ` removes the acne and stays bounded at grazing angles
+/// (it tends to `(√2/2 + r) t`). The constant covers Depth32Float rounding: four units in
+/// the last place at depth 1 (`4 · 2^-24`) plus rasterisation interpolation, 1e-6 in all.
+///
+/// It fails (light leaks) through occluders thinner than `d`, and it cannot remove acne
+/// caused by the occluder itself being under-sampled.
+#[must_use]
+pub fn automatic(
+    texel_size_world: f32,
+    cos_theta: f32,
+    filter_radius_texels: f32,
+    max_slope_world: f32,
+) -> AutoBias {
+    let c = cos_theta.clamp(1e-4, 1.0);
+    let sin = (1.0 - c * c).max(0.0).sqrt();
+    let reach = (std::f32::consts::FRAC_1_SQRT_2 + filter_radius_texels.max(0.0)) * texel_size_world;
+    AutoBias {
+        normal_offset_world: reach * sin,
+        slope_world: (reach * sin / c).min(max_slope_world),
+        constant_depth: 1e-6,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn receiver_plane_gradient_recovers_a_plane() {
+        // depth = 0.3 u - 0.2 v; uv moves (1, 0.5) per pixel in x and (-0.25, 1) in y.
+        let (dx, dy) = (glam::Vec2::new(1.0, 0.5), glam::Vec2::new(-0.25, 1.0));
+        let g = glam::Vec2::new(0.3, -0.2);
+        let got = receiver_plane_depth_gradient(dx, dy, g.dot(dx), g.dot(dy)).unwrap();
+        assert!((got - g).length() < 1e-6, "{got}");
+        assert!(receiver_plane_depth_gradient(dx, dx * 2.0, 0.1, 0.2).is_none());
+        assert!((constant_depth_from_world(0.5, 100.0) - 0.005).abs() < 1e-9);
+    }
+
+    #[test]
+    fn automatic_bias_covers_the_texel_error() {
+        // Facing the light: no slope, no offset.
+        let b = automatic(0.1, 1.0, 0.0, 1.0);
+        assert!(b.normal_offset_world.abs() < 1e-6 && b.slope_world.abs() < 1e-6);
+        // Brute force on a tilted plane: every lookup within the texel's reach, offset by
+        // the normal, lands at or above the plane's depth at the texel centre.
+        for deg in [10.0f32, 45.0, 70.0, 85.0, 89.0] {
+            let th = deg.to_radians();
+            let (t, r) = (0.05, 1.0);
+            let b = automatic(t, th.cos(), r, 10.0);
+            // Plane through the origin with normal (sin, cos) in (x, y); light along +y.
+            let n = glam::Vec2::new(th.sin(), th.cos());
+            let surface_y = |x: f32| -x * th.tan();
+            for k in -20..=20 {
+                let x = k as f32 * 0.37 * t;
+                let p = glam::Vec2::new(x, surface_y(x)) + n * b.normal_offset_world;
+                // The farthest texel centre the lookup may read: (√2/2 + r) t away, downhill
+                // or uphill; the stored depth there is the plane's.
+                for side in [-1.0f32, 1.0] {
+                    let centre = p.x + side * (std::f32::consts::FRAC_1_SQRT_2 + r) * t;
+                    assert!(p.y >= surface_y(centre) - 1e-5, "{deg} deg: acne at x = {x}");
+                }
+            }
+        }
+        // Grazing: the offset stays bounded by (√2/2 + r) t.
+        let g = automatic(0.05, 1e-6, 1.0, 10.0);
+        assert!(g.normal_offset_world <= (std::f32::consts::FRAC_1_SQRT_2 + 1.0) * 0.05 + 1e-6);
+        assert_eq!(g.slope_world, 10.0);
+    }
 
     #[test]
     fn facing_the_light_needs_only_the_constant() {

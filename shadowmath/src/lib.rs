@@ -53,6 +53,6 @@ pub use focus::{
     Fit, FocusDiagnostics, FocusError, FocusOptions, FocusedMap, Warp, fit_directional,
 };
 pub use frustum::{Frustum, FrustumError};
-pub use light::{Light, LightError};
+pub use light::{AreaLight, AreaShape, Light, LightError, cube_face_matrices};
 pub use lookup::{MapSample, is_lit, sample_position};
 pub use planar::{PlanarError, planar_shadow_matrix, plane_from_point_normal, uv_from_clip};

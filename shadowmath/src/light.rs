@@ -1,6 +1,6 @@
 //! Light sources as the shadow algorithms see them.
 
-use glam::{Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::fmt;
 
 /// A light for hard shadows: a point at a finite position, or a direction (a point at
@@ -131,9 +131,217 @@ impl Light {
     }
 }
 
+/// The six cube-map faces of a point light at `position`: `light_clip_from_world` per face,
+/// in the order +X, −X, +Y, −Y, +Z, −Z, each a 90° perspective with depth in [0, 1] from
+/// `near` to `far`.
+///
+/// Each face's clip x and y follow the cube-map sampling table of WebGPU/Vulkan/D3D (major
+/// axis `ma`, `u = (sc / |ma| + 1) / 2`, `v = (tc / |ma| + 1) / 2`), mapped through this
+/// crate's `uv = (x * 0.5 + 0.5, 0.5 - y * 0.5)`, so a map rendered with these matrices is
+/// sampled with the light-to-point direction and no seams. Cube faces are mirror images,
+/// so their triangles wind the other way: flip the cull mode for their depth passes.
+///
+/// # Panics
+/// Never; `near` and `far` should satisfy `0 < near < far` (other values give a useless
+/// depth range, not an error).
+#[must_use]
+pub fn cube_face_matrices(position: Vec3, near: f32, far: f32) -> [Mat4; 6] {
+    let a = far / (far - near);
+    let b = -far * near / (far - near);
+    // (sc, tc, ma) per face as row vectors over the light-relative position r.
+    let faces: [(Vec3, Vec3, Vec3); 6] = [
+        (-Vec3::Z, -Vec3::Y, Vec3::X),
+        (Vec3::Z, -Vec3::Y, -Vec3::X),
+        (Vec3::X, Vec3::Z, Vec3::Y),
+        (Vec3::X, -Vec3::Z, -Vec3::Y),
+        (Vec3::X, -Vec3::Y, Vec3::Z),
+        (-Vec3::X, -Vec3::Y, -Vec3::Z),
+    ];
+    faces.map(|(sc, tc, ma)| {
+        let rows = [
+            sc.extend(0.0),
+            (-tc).extend(0.0),
+            (ma * a).extend(b),
+            ma.extend(0.0),
+        ];
+        Mat4::from_cols(rows[0], rows[1], rows[2], rows[3]).transpose()
+            * Mat4::from_translation(-position)
+    })
+}
+
+/// The shape of an area light, sizes in world units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AreaShape {
+    /// A rectangle with these half extents along the tangent and bitangent.
+    Rectangle {
+        /// Half width and half height.
+        half_extents: Vec2,
+    },
+    /// A disk.
+    Disk {
+        /// Its radius.
+        radius: f32,
+    },
+    /// A sphere.
+    Sphere {
+        /// Its radius.
+        radius: f32,
+    },
+}
+
+/// An area light, for soft shadows (accumulation, PCSS).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AreaLight {
+    /// Centre, world units.
+    pub centre: Vec3,
+    /// Unit normal (the side that emits, for rectangles and disks).
+    pub normal: Vec3,
+    /// Unit tangent, perpendicular to the normal.
+    pub tangent: Vec3,
+    /// Shape and size.
+    pub shape: AreaShape,
+}
+
+impl AreaLight {
+    /// An area light; `tangent` is made perpendicular to `normal`.
+    ///
+    /// # Errors
+    /// [`LightError`] for non-finite input, a zero normal, a tangent parallel to it, or a
+    /// size that is not positive (reported as [`LightError::ZeroDirection`] for the
+    /// vectors and [`LightError::NonFinite`] for sizes).
+    pub fn new(centre: Vec3, normal: Vec3, tangent: Vec3, shape: AreaShape) -> Result<Self, LightError> {
+        if !centre.is_finite() {
+            return Err(LightError::NonFinite);
+        }
+        let normal = unit(normal)?;
+        let tangent = unit(tangent - normal * tangent.dot(normal))?;
+        let ok = match shape {
+            AreaShape::Rectangle { half_extents } => {
+                half_extents.is_finite() && half_extents.min_element() > 0.0
+            }
+            AreaShape::Disk { radius } | AreaShape::Sphere { radius } => {
+                radius.is_finite() && radius > 0.0
+            }
+        };
+        if !ok {
+            return Err(LightError::NonFinite);
+        }
+        Ok(Self {
+            centre,
+            normal,
+            tangent,
+            shape,
+        })
+    }
+
+    /// The light's width in world units, the `light_size_world` of PCSS: the rectangle's
+    /// larger side, or the diameter.
+    #[must_use]
+    pub fn size_world(&self) -> f32 {
+        match self.shape {
+            AreaShape::Rectangle { half_extents } => 2.0 * half_extents.max_element(),
+            AreaShape::Disk { radius } | AreaShape::Sphere { radius } => 2.0 * radius,
+        }
+    }
+
+    /// The point of the light for a sample `s` in `[-1, 1]²`: area-preserving, so uniform
+    /// (or stratified) samples of the square give uniform points on the light. Disks use
+    /// Shirley and Chiu's concentric map; spheres Lambert's cylindrical equal-area map.
+    #[must_use]
+    pub fn point(&self, s: Vec2) -> Vec3 {
+        let s = s.clamp(Vec2::splat(-1.0), Vec2::splat(1.0));
+        let bitangent = self.normal.cross(self.tangent);
+        match self.shape {
+            AreaShape::Rectangle { half_extents } => {
+                self.centre + self.tangent * (s.x * half_extents.x) + bitangent * (s.y * half_extents.y)
+            }
+            AreaShape::Disk { radius } => {
+                let (r, phi) = if s == Vec2::ZERO {
+                    (0.0, 0.0)
+                } else if s.x.abs() > s.y.abs() {
+                    (s.x, std::f32::consts::FRAC_PI_4 * (s.y / s.x))
+                } else {
+                    (s.y, std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y))
+                };
+                self.centre + (self.tangent * phi.cos() + bitangent * phi.sin()) * (r * radius)
+            }
+            AreaShape::Sphere { radius } => {
+                let z = s.y;
+                let phi = std::f32::consts::PI * s.x;
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                self.centre
+                    + (self.tangent * (r * phi.cos()) + bitangent * (r * phi.sin()) + self.normal * z)
+                        * radius
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cube_faces_follow_the_sampling_table() {
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        let m = cube_face_matrices(p, 0.1, 100.0);
+        let mut rng = crate::rng::SplitMix64::new(9);
+        for _ in 0..200 {
+            let r = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            let a = r.abs();
+            let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
+                if r.x > 0.0 { (0, -r.z, -r.y, a.x) } else { (1, r.z, -r.y, a.x) }
+            } else if a.y >= a.z {
+                if r.y > 0.0 { (2, r.x, r.z, a.y) } else { (3, r.x, -r.z, a.y) }
+            } else if r.z > 0.0 {
+                (4, r.x, -r.y, a.z)
+            } else {
+                (5, -r.x, -r.y, a.z)
+            };
+            let (u, v) = (0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0));
+            let MapSampleLike { uv, depth } = project(m[face], p + r * 10.0);
+            assert!((uv - Vec2::new(u, v)).length() < 1e-4, "face {face}: {uv} vs {u}, {v}");
+            assert!((0.0..=1.0).contains(&depth));
+        }
+    }
+
+    struct MapSampleLike {
+        uv: Vec2,
+        depth: f32,
+    }
+
+    fn project(m: Mat4, p: Vec3) -> MapSampleLike {
+        let c = m * p.extend(1.0);
+        let n = c.truncate() / c.w;
+        MapSampleLike {
+            uv: Vec2::new(n.x * 0.5 + 0.5, 0.5 - n.y * 0.5),
+            depth: n.z,
+        }
+    }
+
+    #[test]
+    fn area_lights_map_samples_onto_their_shape() {
+        let rect = AreaLight::new(
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::X,
+            AreaShape::Rectangle {
+                half_extents: Vec2::new(2.0, 1.0),
+            },
+        )
+        .unwrap();
+        assert_eq!(rect.size_world(), 4.0);
+        assert_eq!(rect.point(Vec2::ONE), Vec3::new(2.0, 0.0, -1.0));
+        let disk = AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::X, AreaShape::Disk { radius: 0.5 }).unwrap();
+        let sphere = AreaLight::new(Vec3::ONE, Vec3::Y, Vec3::X, AreaShape::Sphere { radius: 0.5 }).unwrap();
+        for s in crate::kernels::stratified_square(8, 1) {
+            let d = disk.point(s);
+            assert!(d.length() <= 0.5 + 1e-5 && d.y.abs() < 1e-6);
+            assert!((sphere.point(s).distance(Vec3::ONE) - 0.5).abs() < 1e-5);
+        }
+        assert!(AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::Y, AreaShape::Disk { radius: 1.0 }).is_err());
+        assert!(AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::X, AreaShape::Disk { radius: 0.0 }).is_err());
+    }
 
     #[test]
     fn homogeneous_positions() {
