@@ -18,6 +18,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod aliasing;
 pub mod builtin;
 pub mod check;
 pub mod volume;

@@ -33,6 +33,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Print the aliasing table: screen pixels per shadow-map texel for uniform, focused,
+    /// warped (PSM, LiSPSM, TSM) and cascaded maps over a grazing ground plane.
+    Aliasing {
+        /// Shadow map resolution.
+        #[arg(long, default_value_t = 2048)]
+        resolution: u32,
+        /// Screen size, WxH.
+        #[arg(long, default_value = "512x384")]
+        size: String,
+        /// Sample every N pixels.
+        #[arg(long, default_value_t = 2)]
+        step: u32,
+    },
     /// Build a mesh's shadow volume for one light, write it as OBJ (far vertices pushed to
     /// a finite distance for viewing) and print silhouette and volume statistics.
     Volume {
@@ -100,6 +113,29 @@ fn main() -> ExitCode {
             view_distance,
             output,
         }) => volume(&file, &light, &policy, weld, view_distance, &output),
+        Some(Command::Aliasing {
+            resolution,
+            size,
+            step,
+        }) => {
+            let Some((w, h)) = parse_size(&size) else {
+                return usage(&format!(
+                    "--size {size:?} is not WxH with positive integers"
+                ));
+            };
+            if resolution == 0 || step == 0 {
+                return usage("--resolution and --step must be positive");
+            }
+            print!(
+                "{}",
+                gnomon::aliasing::markdown(gnomon::aliasing::Setup {
+                    resolution,
+                    size: (w, h),
+                    step,
+                })
+            );
+            ExitCode::SUCCESS
+        }
     }
 }
 
@@ -150,6 +186,12 @@ fn volume(
     }
     println!("wrote {}", output.display());
     ExitCode::SUCCESS
+}
+
+fn parse_size(text: &str) -> Option<(u32, u32)> {
+    let (w, h) = text.split_once(['x', 'X'])?;
+    let (w, h) = (w.trim().parse().ok()?, h.trim().parse().ok()?);
+    (w > 0 && h > 0 && w <= 16384 && h <= 16384).then_some((w, h))
 }
 
 fn usage(message: &str) -> ExitCode {

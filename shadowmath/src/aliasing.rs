@@ -85,13 +85,14 @@ pub struct AliasingStats {
     pub max: f32,
     /// Pixels measured.
     pub samples: usize,
-    /// Pixels on the plane but outside the map.
+    /// Receiver pixels the map does not cover.
     pub not_covered: usize,
 }
 
-/// Samples [`aliasing_factor`] every `step` pixels over a `size` screen, using for each
-/// pixel the map `map_for(point)` returns (one map, or the cascade covering the point).
-/// `None` when no pixel could be measured.
+/// Samples [`aliasing_factor`] every `step` pixels over a `size` screen, at the pixels whose
+/// plane point `receiver` accepts (the part of the plane that is a receiver), using for each
+/// the map `map_for(point)` returns (one map, or the cascade covering the point). `None`
+/// when no pixel could be measured.
 #[must_use]
 pub fn aliasing_over_plane(
     world_from_clip: &Mat4,
@@ -99,6 +100,7 @@ pub fn aliasing_over_plane(
     step: u32,
     plane: Plane,
     resolution: u32,
+    receiver: impl Fn(Vec3) -> bool,
     map_for: impl Fn(Vec3) -> Option<Mat4>,
 ) -> Option<AliasingStats> {
     let step = step.max(1);
@@ -110,6 +112,9 @@ pub fn aliasing_over_plane(
             let Some(p) = pixel_on_plane(world_from_clip, size, centre, plane) else {
                 continue;
             };
+            if !receiver(p) {
+                continue;
+            }
             let measured = map_for(p).and_then(|m| {
                 aliasing_factor(world_from_clip, size, (x, y), plane, &m, resolution)
             });

@@ -111,7 +111,8 @@ pub fn automatic(
 ) -> AutoBias {
     let c = cos_theta.clamp(1e-4, 1.0);
     let sin = (1.0 - c * c).max(0.0).sqrt();
-    let reach = (std::f32::consts::FRAC_1_SQRT_2 + filter_radius_texels.max(0.0)) * texel_size_world;
+    let reach =
+        (std::f32::consts::FRAC_1_SQRT_2 + filter_radius_texels.max(0.0)) * texel_size_world;
     AutoBias {
         normal_offset_world: reach * sin,
         slope_world: (reach * sin / c).min(max_slope_world),
@@ -156,7 +157,10 @@ mod tests {
                 // or uphill; the stored depth there is the plane's.
                 for side in [-1.0f32, 1.0] {
                     let centre = p.x + side * (std::f32::consts::FRAC_1_SQRT_2 + r) * t;
-                    assert!(p.y >= surface_y(centre) - 1e-5, "{deg} deg: acne at x = {x}");
+                    assert!(
+                        p.y >= surface_y(centre) - 1e-5,
+                        "{deg} deg: acne at x = {x}"
+                    );
                 }
             }
         }

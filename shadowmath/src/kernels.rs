@@ -20,7 +20,7 @@ pub const GOLDEN_ANGLE_RADIANS: f32 = 2.399_963_2;
 pub fn tent_taps(n: u32, frac: Vec2) -> Vec<(Vec2, f32)> {
     // 1-D: a tent of width n + 1 texels sampled at the texels around the lookup, grouped
     // into pairs that one bilinear tap reads at once.
-    let n = match n {
+    let n: u32 = match n {
         0..=4 => 3,
         5..=6 => 5,
         _ => 7,
@@ -48,7 +48,11 @@ pub fn tent_taps(n: u32, frac: Vec2) -> Vec<(Vec2, f32)> {
                 let (k0, w0) = pair[0];
                 let w1 = pair.get(1).map_or(0.0, |p| p.1);
                 let w = w0 + w1;
-                let offset = if w > 0.0 { k0 as f32 + w1 / w } else { k0 as f32 };
+                let offset = if w > 0.0 {
+                    k0 as f32 + w1 / w
+                } else {
+                    k0 as f32
+                };
                 (offset, w)
             })
             .collect()
@@ -79,7 +83,11 @@ pub fn pcss_search_width_world(light_size_world: f32, receiver_distance: f32, ne
 /// `(d_r - d_b) / d_b * light_size` with distances from the light. Zero when the blocker is
 /// not between the light and the receiver.
 #[must_use]
-pub fn pcss_penumbra_world(light_size_world: f32, receiver_distance: f32, blocker_distance: f32) -> f32 {
+pub fn pcss_penumbra_world(
+    light_size_world: f32,
+    receiver_distance: f32,
+    blocker_distance: f32,
+) -> f32 {
     if blocker_distance <= 0.0 || receiver_distance <= blocker_distance {
         return 0.0;
     }
@@ -100,8 +108,12 @@ pub fn pcss_filter_radius_texels(penumbra_world: f32, texel_size_world: f32) -> 
 
 /// GTAO quality levels as (slices, steps per side), after XeGTAO: low 1×2, medium 2×2,
 /// high 3×3, ultra 9×3.
-pub const GTAO_QUALITY: [(&str, u32, u32); 4] =
-    [("low", 1, 2), ("medium", 2, 2), ("high", 3, 3), ("ultra", 9, 3)];
+pub const GTAO_QUALITY: [(&str, u32, u32); 4] = [
+    ("low", 1, 2),
+    ("medium", 2, 2),
+    ("high", 3, 3),
+    ("ultra", 9, 3),
+];
 
 /// Stratified samples over an area light for accumulation soft shadows: an `n × n` grid of
 /// jittered cells on the unit square `[-1, 1]²`, deterministic in `seed`. Map them with
@@ -227,14 +239,17 @@ mod tests {
         for n in [3, 5, 7] {
             for f in [0.0f32, 0.25, 0.5, 0.9] {
                 let taps = tent_taps(n, Vec2::splat(f));
-                assert_eq!(taps.len() as u32, ((n + 1) / 2).pow(2));
+                assert_eq!(taps.len() as u32, n.div_ceil(2).pow(2));
                 let s: f32 = taps.iter().map(|t| t.1).sum();
                 assert!((s - 1.0).abs() < 1e-5, "n {n} f {f}: {s}");
                 // On a texel centre or midway, the texel footprints are symmetric about the
                 // lookup, so the weighted taps centre on it.
                 if f == 0.0 || f == 0.5 {
                     let mean: Vec2 = taps.iter().map(|t| t.0 * t.1).sum();
-                    assert!((mean - Vec2::splat(f)).length() < 1e-4, "n {n} f {f}: {mean}");
+                    assert!(
+                        (mean - Vec2::splat(f)).length() < 1e-4,
+                        "n {n} f {f}: {mean}"
+                    );
                 }
                 // Each bilinear tap stays between its two texels.
                 assert!(taps.iter().all(|t| t.1 >= 0.0));

@@ -209,7 +209,12 @@ impl AreaLight {
     /// [`LightError`] for non-finite input, a zero normal, a tangent parallel to it, or a
     /// size that is not positive (reported as [`LightError::ZeroDirection`] for the
     /// vectors and [`LightError::NonFinite`] for sizes).
-    pub fn new(centre: Vec3, normal: Vec3, tangent: Vec3, shape: AreaShape) -> Result<Self, LightError> {
+    pub fn new(
+        centre: Vec3,
+        normal: Vec3,
+        tangent: Vec3,
+        shape: AreaShape,
+    ) -> Result<Self, LightError> {
         if !centre.is_finite() {
             return Err(LightError::NonFinite);
         }
@@ -253,7 +258,9 @@ impl AreaLight {
         let bitangent = self.normal.cross(self.tangent);
         match self.shape {
             AreaShape::Rectangle { half_extents } => {
-                self.centre + self.tangent * (s.x * half_extents.x) + bitangent * (s.y * half_extents.y)
+                self.centre
+                    + self.tangent * (s.x * half_extents.x)
+                    + bitangent * (s.y * half_extents.y)
             }
             AreaShape::Disk { radius } => {
                 let (r, phi) = if s == Vec2::ZERO {
@@ -261,7 +268,10 @@ impl AreaLight {
                 } else if s.x.abs() > s.y.abs() {
                     (s.x, std::f32::consts::FRAC_PI_4 * (s.y / s.x))
                 } else {
-                    (s.y, std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y))
+                    (
+                        s.y,
+                        std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y),
+                    )
                 };
                 self.centre + (self.tangent * phi.cos() + bitangent * phi.sin()) * (r * radius)
             }
@@ -270,7 +280,9 @@ impl AreaLight {
                 let phi = std::f32::consts::PI * s.x;
                 let r = (1.0 - z * z).max(0.0).sqrt();
                 self.centre
-                    + (self.tangent * (r * phi.cos()) + bitangent * (r * phi.sin()) + self.normal * z)
+                    + (self.tangent * (r * phi.cos())
+                        + bitangent * (r * phi.sin())
+                        + self.normal * z)
                         * radius
             }
         }
@@ -290,9 +302,17 @@ mod tests {
             let r = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
             let a = r.abs();
             let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
-                if r.x > 0.0 { (0, -r.z, -r.y, a.x) } else { (1, r.z, -r.y, a.x) }
+                if r.x > 0.0 {
+                    (0, -r.z, -r.y, a.x)
+                } else {
+                    (1, r.z, -r.y, a.x)
+                }
             } else if a.y >= a.z {
-                if r.y > 0.0 { (2, r.x, r.z, a.y) } else { (3, r.x, -r.z, a.y) }
+                if r.y > 0.0 {
+                    (2, r.x, r.z, a.y)
+                } else {
+                    (3, r.x, -r.z, a.y)
+                }
             } else if r.z > 0.0 {
                 (4, r.x, -r.y, a.z)
             } else {
@@ -300,7 +320,10 @@ mod tests {
             };
             let (u, v) = (0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0));
             let MapSampleLike { uv, depth } = project(m[face], p + r * 10.0);
-            assert!((uv - Vec2::new(u, v)).length() < 1e-4, "face {face}: {uv} vs {u}, {v}");
+            assert!(
+                (uv - Vec2::new(u, v)).length() < 1e-4,
+                "face {face}: {uv} vs {u}, {v}"
+            );
             assert!((0.0..=1.0).contains(&depth));
         }
     }
@@ -332,15 +355,43 @@ mod tests {
         .unwrap();
         assert_eq!(rect.size_world(), 4.0);
         assert_eq!(rect.point(Vec2::ONE), Vec3::new(2.0, 0.0, -1.0));
-        let disk = AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::X, AreaShape::Disk { radius: 0.5 }).unwrap();
-        let sphere = AreaLight::new(Vec3::ONE, Vec3::Y, Vec3::X, AreaShape::Sphere { radius: 0.5 }).unwrap();
+        let disk = AreaLight::new(
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::X,
+            AreaShape::Disk { radius: 0.5 },
+        )
+        .unwrap();
+        let sphere = AreaLight::new(
+            Vec3::ONE,
+            Vec3::Y,
+            Vec3::X,
+            AreaShape::Sphere { radius: 0.5 },
+        )
+        .unwrap();
         for s in crate::kernels::stratified_square(8, 1) {
             let d = disk.point(s);
             assert!(d.length() <= 0.5 + 1e-5 && d.y.abs() < 1e-6);
             assert!((sphere.point(s).distance(Vec3::ONE) - 0.5).abs() < 1e-5);
         }
-        assert!(AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::Y, AreaShape::Disk { radius: 1.0 }).is_err());
-        assert!(AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::X, AreaShape::Disk { radius: 0.0 }).is_err());
+        assert!(
+            AreaLight::new(
+                Vec3::ZERO,
+                Vec3::Y,
+                Vec3::Y,
+                AreaShape::Disk { radius: 1.0 }
+            )
+            .is_err()
+        );
+        assert!(
+            AreaLight::new(
+                Vec3::ZERO,
+                Vec3::Y,
+                Vec3::X,
+                AreaShape::Disk { radius: 0.0 }
+            )
+            .is_err()
+        );
     }
 
     #[test]

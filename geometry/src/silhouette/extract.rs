@@ -320,25 +320,50 @@ impl Caster {
 }
 
 impl Caster {
-    /// A bandwidth baseline for benchmarks: streams every array that
-    /// [`silhouette`](Self::silhouette) may read (the face planes, the twin table and the
-    /// triangles) and sums
-    /// them, doing no classification. Silhouette extraction cannot be faster than this.
+    /// A bandwidth baseline for benchmarks: streams the arrays every silhouette pass must
+    /// read (the five face-plane arrays and the twin table) and sums them, doing no
+    /// classification. The linear path reads all the planes but only the twins of
+    /// light-facing faces, plus the triangles of silhouette faces.
     #[must_use]
     pub fn bandwidth_probe(&self) -> u64 {
+        // Eight-lane integer sums of the bit patterns: they vectorise (a float sum would be
+        // one long dependency chain and measure add latency, not bandwidth).
+        fn sum(xs: impl ExactSizeIterator<Item = u32> + Clone) -> u32 {
+            let mut lanes = [0u32; 8];
+            for (i, x) in xs.enumerate() {
+                lanes[i & 7] = lanes[i & 7].wrapping_add(x);
+            }
+            lanes.iter().fold(0, |a, &x| a.wrapping_add(x))
+        }
+        fn sum_f32(xs: &[f32]) -> u32 {
+            let mut lanes = [0u32; 8];
+            let chunks = xs.chunks_exact(8);
+            let rest = chunks.remainder();
+            for c in chunks {
+                for (l, x) in lanes.iter_mut().zip(c) {
+                    *l = l.wrapping_add(x.to_bits());
+                }
+            }
+            let tail = sum(rest.iter().map(|x| x.to_bits()));
+            lanes.iter().fold(tail, |a, &x| a.wrapping_add(x))
+        }
+        fn sum_u32(xs: &[u32]) -> u32 {
+            let mut lanes = [0u32; 8];
+            let chunks = xs.chunks_exact(8);
+            let rest = chunks.remainder();
+            for c in chunks {
+                for (l, x) in lanes.iter_mut().zip(c) {
+                    *l = l.wrapping_add(*x);
+                }
+            }
+            let tail = sum(rest.iter().copied());
+            lanes.iter().fold(tail, |a, &x| a.wrapping_add(x))
+        }
         let p = &self.planes;
-        let mut planes = 0.0f32;
-        for i in 0..p.len() {
-            planes += p.nx[i] + p.ny[i] + p.nz[i] + p.d[i] + p.sigma[i];
-        }
-        let mut edges = 0u32;
-        for &t in &self.twins {
-            edges = edges.wrapping_add(t);
-        }
-        for t in &self.triangles {
-            edges = edges.wrapping_add(t[0] ^ t[1] ^ t[2]);
-        }
-        u64::from(planes.to_bits()) ^ u64::from(edges)
+        let planes = [&p.nx, &p.ny, &p.nz, &p.d, &p.sigma]
+            .iter()
+            .fold(0u32, |a, xs| a.wrapping_add(sum_f32(xs)));
+        u64::from(planes) | (u64::from(sum_u32(&self.twins)) << 32)
     }
 }
 
