@@ -41,6 +41,7 @@ pub mod kernels;
 mod light;
 mod lookup;
 mod planar;
+mod polyhedron;
 pub mod rng;
 
 pub use aabb::Aabb;
@@ -55,4 +56,8 @@ pub use focus::{
 pub use frustum::{Frustum, FrustumError};
 pub use light::{AreaLight, AreaShape, Light, LightError, cube_face_matrices};
 pub use lookup::{MapSample, is_lit, sample_position};
-pub use planar::{PlanarError, planar_shadow_matrix, plane_from_point_normal, uv_from_clip};
+pub use planar::{
+    PlanarError, planar_shadow_matrix, plane_from_point_normal, projected_texture_matrix,
+    uv_from_clip,
+};
+pub use polyhedron::ConvexPolyhedron;

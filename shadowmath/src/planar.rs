@@ -80,9 +80,43 @@ pub fn uv_from_clip() -> Mat4 {
     )
 }
 
+/// The projected-texture shadow matrix (lecture, "Using textures"): world point to the
+/// light texture's `(u, v, depth, w)`, `uv_from_clip * light_clip_from_world`. Divide by w
+/// before sampling; w <= 0 is behind the light (see [`crate::sample_position`]).
+#[must_use]
+pub fn projected_texture_matrix(light_clip_from_world: Mat4) -> Mat4 {
+    uv_from_clip() * light_clip_from_world
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn projected_texture_matches_the_lookup() {
+        let light = crate::Camera::look_at(
+            glam::Vec3::new(0.0, 10.0, 0.0),
+            glam::Vec3::ZERO,
+            glam::Vec3::Z,
+            crate::Projection::Perspective {
+                fov_y_radians: 1.0,
+                aspect: 1.0,
+                near: 1.0,
+                far: Some(20.0),
+            },
+        )
+        .unwrap()
+        .clip_from_world();
+        let m = projected_texture_matrix(light);
+        for p in [glam::Vec3::ZERO, glam::Vec3::new(1.0, 0.0, -2.0)] {
+            let t = m * p.extend(1.0);
+            let uv = glam::Vec2::new(t.x / t.w, t.y / t.w);
+            match crate::sample_position(light, p) {
+                crate::MapSample::Covered { uv: want, .. } => assert!((uv - want).length() < 1e-5),
+                crate::MapSample::NotCovered => panic!("{p} should be covered"),
+            }
+        }
+    }
     use proptest::prelude::*;
 
     fn v3() -> impl Strategy<Value = Vec3> {
