@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 mod adjacency;
+pub mod bvh;
 mod dsu;
 pub mod epsilon;
 mod ids;
@@ -43,6 +44,7 @@ mod polygon;
 pub mod procedural;
 mod repair;
 mod report;
+pub mod scene;
 pub mod silhouette;
 mod weld;
 
