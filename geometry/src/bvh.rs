@@ -3,11 +3,11 @@
 
 use crate::scene::{MAX_WORLD_COORDINATE, Scene, SceneError};
 use glam::{Vec3, Vec3A};
+use obvhs::BvhBuildParams;
 use obvhs::cwbvh::CwBvh;
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::ray::{Ray, RayHit};
 use obvhs::triangle::Triangle;
-use obvhs::BvhBuildParams;
 use std::time::Duration;
 
 /// A ray hit.
@@ -32,6 +32,8 @@ pub struct SceneBvh {
     triangles: Vec<Triangle>,
     instance_of: Vec<u32>,
     caster: Vec<bool>,
+    /// The bounding box of all triangles (min, max); inverted when empty.
+    bounds: (Vec3, Vec3),
     /// The build time.
     pub build_time: Duration,
 }
@@ -61,12 +63,11 @@ impl SceneBvh {
                 caster.push(inst.caster);
             }
         }
-        let mut bvh = Self::from_triangles(&tris).map_err(|(triangle, _)| {
-            SceneError::BadCoordinate {
+        let mut bvh =
+            Self::from_triangles(&tris).map_err(|(triangle, _)| SceneError::BadCoordinate {
                 instance: instance_of[triangle] as usize,
                 vertex: 0,
-            }
-        })?;
+            })?;
         bvh.instance_of = instance_of;
         bvh.caster = caster;
         Ok(bvh)
@@ -95,15 +96,32 @@ impl SceneBvh {
             .collect();
         let mut build_time = Duration::ZERO;
         let started = std::time::Instant::now();
-        let bvh = (!triangles.is_empty())
-            .then(|| build_cwbvh_from_tris(&triangles, BvhBuildParams::medium_build(), &mut build_time));
+        let bvh = (!triangles.is_empty()).then(|| {
+            build_cwbvh_from_tris(&triangles, BvhBuildParams::medium_build(), &mut build_time)
+        });
+        let bounds = tris.iter().flatten().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
         Ok(Self {
             bvh,
+            bounds,
             instance_of: vec![0; triangles.len()],
             caster: vec![true; triangles.len()],
             triangles,
             build_time: started.elapsed(),
         })
+    }
+
+    /// The largest side of the triangles' bounding box (1 for an empty BVH).
+    #[must_use]
+    pub fn scale(&self) -> f32 {
+        let (lo, hi) = self.bounds;
+        if lo.x.is_finite() {
+            (hi - lo).max_element()
+        } else {
+            1.0
+        }
     }
 
     /// The number of triangles.
@@ -121,7 +139,13 @@ impl SceneBvh {
 
     /// The nearest hit of `origin + t * direction` with `t` in `(t_min, t_max)`.
     #[must_use]
-    pub fn closest_hit(&self, origin: Vec3, direction: Vec3, t_min: f32, t_max: f32) -> Option<Hit> {
+    pub fn closest_hit(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+    ) -> Option<Hit> {
         let bvh = self.bvh.as_ref()?;
         let ray = Ray::new(origin.into(), direction.into(), t_min, t_max);
         let mut hit = RayHit::none();

@@ -42,6 +42,7 @@ mod mesh;
 mod obj;
 mod polygon;
 pub mod procedural;
+pub mod reference;
 mod repair;
 mod report;
 pub mod scene;

@@ -118,10 +118,16 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NoSuchMesh { instance, mesh } => {
-                write!(f, "instance {instance} names mesh {mesh}, which does not exist")
+                write!(
+                    f,
+                    "instance {instance} names mesh {mesh}, which does not exist"
+                )
             }
             Self::BadTransform { instance } => {
-                write!(f, "instance {instance} has a non-finite or singular transform")
+                write!(
+                    f,
+                    "instance {instance} has a non-finite or singular transform"
+                )
             }
             Self::BadMaterial { instance, what } => {
                 write!(f, "instance {instance} has a bad material: {what}")
@@ -184,7 +190,10 @@ impl Scene {
             for (v, p) in mesh.positions().iter().enumerate() {
                 let w = inst.transform.transform_point3(*p);
                 if !w.is_finite() || w.abs().max_element() >= MAX_WORLD_COORDINATE {
-                    return Err(SceneError::BadCoordinate { instance: i, vertex: v });
+                    return Err(SceneError::BadCoordinate {
+                        instance: i,
+                        vertex: v,
+                    });
                 }
             }
         }
@@ -193,7 +202,10 @@ impl Scene {
         }
         for (i, v) in self.views.iter().enumerate() {
             if self.views[..i].iter().any(|w| w.name == v.name) {
-                return Err(SceneError::BadViews(format!("two views are named {:?}", v.name)));
+                return Err(SceneError::BadViews(format!(
+                    "two views are named {:?}",
+                    v.name
+                )));
             }
         }
         if self.lights.is_empty() {

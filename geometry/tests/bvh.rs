@@ -64,7 +64,10 @@ fn closest_hit_and_occlusion_match_brute_force() {
         &procedural::torus_knot(2, 3, 1.0, 0.2, 64, 8).unwrap(),
         Vec3::new(2.5, 0.0, 0.0),
     ));
-    tris.extend(triangles(&procedural::slab(5.0, 4, 0.2).unwrap(), Vec3::new(0.0, -1.5, 0.0)));
+    tris.extend(triangles(
+        &procedural::slab(5.0, 4, 0.2).unwrap(),
+        Vec3::new(0.0, -1.5, 0.0),
+    ));
     check(&tris, 30_000, 1);
 }
 
@@ -86,7 +89,10 @@ fn shared_models_match_brute_force() {
         eprintln!("skipping: ../shared/models is absent");
         return;
     }
-    for (k, name) in ["spot", "fandisk", "rocker-arm", "stanford-bunny"].iter().enumerate() {
+    for (k, name) in ["spot", "fandisk", "rocker-arm", "stanford-bunny"]
+        .iter()
+        .enumerate()
+    {
         let mesh = gnomon_geometry::load_obj(dir.join(format!("{name}.obj")), Default::default())
             .unwrap()
             .mesh;

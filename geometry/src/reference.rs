@@ -1,0 +1,360 @@
+//! Reference images by ray casting: exact hard visibility, soft visibility of an area light
+//! with its standard error, and ambient occlusion, per pixel of a camera. Every GPU
+//! technique is compared against these.
+//!
+//! Conventions: visibility is 1 where the light is seen and 0 where it is blocked; a surface
+//! facing away from the light gets 0 (it receives no direct light). Ambient occlusion is the
+//! occluded fraction of the cosine-weighted hemisphere within a maximum distance: 1 is fully
+//! occluded, 0 is open sky (the lecture's "visibility" is `1 - ao`).
+
+use crate::bvh::{Hit, SceneBvh};
+use crate::scene::{Scene, SceneLight};
+use glam::{Vec2, Vec3};
+use gnomon_shadowmath::rng::SplitMix64;
+use gnomon_shadowmath::{AreaLight, Camera, Light};
+use std::fmt;
+
+/// What to compute per pixel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    /// Hard visibility of the scene's main light (a point, spot or directional light).
+    Hard,
+    /// Soft visibility of the scene's main light, an area light, from `spp` stratified
+    /// samples per pixel.
+    Soft,
+    /// Ambient occlusion from `spp` cosine-weighted rays up to `max_distance` world units.
+    Ao {
+        /// Occluders further than this do not count.
+        max_distance: f32,
+    },
+}
+
+/// Options of [`render`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceOptions {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Samples per pixel for soft shadows and AO (rounded up to a square for strata).
+    pub spp: u32,
+    /// The quantity.
+    pub quantity: Quantity,
+    /// Seed of the sample jitter.
+    pub seed: u64,
+}
+
+/// A reference image and its per-pixel buffers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceImage {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// The quantity per pixel, row-major from the top-left; 0 where nothing is hit.
+    pub value: Vec<f32>,
+    /// The standard error of `value` (0 for hard visibility and sky).
+    pub std_error: Vec<f32>,
+    /// View depth along the camera's forward direction, world units; infinity for sky.
+    pub depth: Vec<f32>,
+    /// Unit geometric normal facing the camera; zero for sky.
+    pub normal: Vec<Vec3>,
+    /// Whether the pixel sees a receiver.
+    pub receiver: Vec<bool>,
+}
+
+impl ReferenceImage {
+    /// The mean standard error over receiver pixels.
+    #[must_use]
+    pub fn mean_std_error(&self) -> f32 {
+        let (s, n) = self
+            .std_error
+            .iter()
+            .zip(&self.receiver)
+            .filter(|(_, r)| **r)
+            .fold((0.0f64, 0usize), |(s, n), (e, _)| {
+                (s + f64::from(*e), n + 1)
+            });
+        if n == 0 { 0.0 } else { (s / n as f64) as f32 }
+    }
+}
+
+/// Why a reference could not be rendered.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReferenceError {
+    /// The quantity needs a kind of main light the scene does not have.
+    WrongLight(&'static str),
+    /// A size or sample count is zero.
+    Empty,
+}
+
+impl fmt::Display for ReferenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::WrongLight(w) => write!(f, "{w}"),
+            Self::Empty => write!(f, "image size and samples per pixel must be positive"),
+        }
+    }
+}
+
+impl std::error::Error for ReferenceError {}
+
+/// The world ray through the centre of pixel `(x, y)`: origin and unit direction.
+#[must_use]
+pub fn primary_ray(camera: &Camera, width: u32, height: u32, x: f32, y: f32) -> (Vec3, Vec3) {
+    let inv = camera.clip_from_world().inverse();
+    let ndc = Vec2::new(x / width as f32 * 2.0 - 1.0, 1.0 - y / height as f32 * 2.0);
+    let near = if camera.reverse_z { 1.0 } else { 0.0 };
+    let a = inv.project_point3(ndc.extend(near));
+    let b = inv.project_point3(ndc.extend(0.5));
+    (a, (b - a).normalize())
+}
+
+/// An offset that lifts ray origins off their surface: relative to the scene's size.
+fn epsilon(bvh_scale: f32) -> f32 {
+    1e-4 * bvh_scale.max(1e-3)
+}
+
+struct Context<'a> {
+    bvh: &'a SceneBvh,
+    scene: &'a Scene,
+    camera: &'a Camera,
+    options: ReferenceOptions,
+    eps: f32,
+}
+
+/// One pixel: (value, std error, depth, normal, receiver).
+type Pixel = (f32, f32, f32, Vec3, bool);
+
+impl Context<'_> {
+    fn pixel(&self, index: usize) -> Pixel {
+        let o = &self.options;
+        let (x, y) = (
+            (index as u32 % o.width) as f32 + 0.5,
+            (index as u32 / o.width) as f32 + 0.5,
+        );
+        let (origin, dir) = primary_ray(self.camera, o.width, o.height, x, y);
+        let Some(hit) = self.bvh.closest_hit(origin, dir, 0.0, f32::INFINITY) else {
+            return (0.0, 0.0, f32::INFINITY, Vec3::ZERO, false);
+        };
+        let n = if hit.normal.dot(dir) > 0.0 {
+            -hit.normal
+        } else {
+            hit.normal
+        };
+        let depth = (hit.position - self.camera.eye).dot(self.camera.forward.normalize());
+        let receiver = self.scene.instances[hit.instance as usize].receiver;
+        let mut rng = SplitMix64::new(o.seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let (value, err) = match o.quantity {
+            Quantity::Hard => (self.hard(&hit, n), 0.0),
+            Quantity::Soft => self.soft(&hit, n, &mut rng),
+            Quantity::Ao { max_distance } => self.ao(&hit, n, max_distance, &mut rng),
+        };
+        (value, err, depth, n, receiver)
+    }
+
+    fn hard(&self, hit: &Hit, n: Vec3) -> f32 {
+        let SceneLight::Hard(light) = self.scene.lights[0] else {
+            return 0.0;
+        };
+        let p = hit.position + n * self.eps;
+        let (to_light, t_max) = match light {
+            Light::Directional { direction } => (-direction, f32::INFINITY),
+            Light::Point { position } | Light::Spot { position, .. } => (position - p, 1.0),
+        };
+        if n.dot(to_light) <= 0.0 {
+            return 0.0;
+        }
+        f32::from(u8::from(!self.bvh.occluded(p, to_light, 0.0, t_max)))
+    }
+
+    fn soft(&self, hit: &Hit, n: Vec3, rng: &mut SplitMix64) -> (f32, f32) {
+        let SceneLight::Area(light) = self.scene.lights[0] else {
+            return (0.0, 0.0);
+        };
+        let samples = strata(self.options.spp, rng);
+        let p = hit.position + n * self.eps;
+        let values: Vec<f32> = samples
+            .iter()
+            .map(|&s| visible_from(self.bvh, &light, p, n, light.point(s)))
+            .collect();
+        mean_and_error(&values)
+    }
+
+    fn ao(&self, hit: &Hit, n: Vec3, max_distance: f32, rng: &mut SplitMix64) -> (f32, f32) {
+        let samples = strata(self.options.spp, rng);
+        let p = hit.position + n * self.eps;
+        let (t, b) = basis(n);
+        let values: Vec<f32> = samples
+            .iter()
+            .map(|&s| {
+                let d = cosine_direction(s, n, t, b);
+                f32::from(u8::from(self.bvh.occluded(p, d, 0.0, max_distance)))
+            })
+            .collect();
+        mean_and_error(&values)
+    }
+}
+
+/// Whether the light point `q` lights `p` (normal `n`): in front of both, and unblocked.
+fn visible_from(bvh: &SceneBvh, light: &AreaLight, p: Vec3, n: Vec3, q: Vec3) -> f32 {
+    let d = q - p;
+    let emits = match light.shape {
+        gnomon_shadowmath::AreaShape::Sphere { .. } => true,
+        _ => light.normal.dot(-d) > 0.0,
+    };
+    if n.dot(d) <= 0.0 || !emits {
+        return 0.0;
+    }
+    f32::from(u8::from(!bvh.occluded(p, d, 0.0, 1.0 - 1e-4)))
+}
+
+/// `spp` stratified samples of `[-1, 1]²` (rounded up to a square), jittered.
+fn strata(spp: u32, rng: &mut SplitMix64) -> Vec<Vec2> {
+    let n = (f64::from(spp.max(1))).sqrt().ceil() as u32;
+    gnomon_shadowmath::kernels::stratified_square(n, rng.next_u64())
+}
+
+fn mean_and_error(values: &[f32]) -> (f32, f32) {
+    let n = values.len().max(1) as f64;
+    let mean = values.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
+    let var = values
+        .iter()
+        .map(|&v| (f64::from(v) - mean).powi(2))
+        .sum::<f64>()
+        / (n - 1.0).max(1.0);
+    (mean as f32, (var / n).sqrt() as f32)
+}
+
+fn basis(n: Vec3) -> (Vec3, Vec3) {
+    let t = n.any_orthonormal_vector();
+    (t, n.cross(t))
+}
+
+/// A cosine-weighted direction around `n` for a sample in `[-1, 1]²` (Malley's method on
+/// the concentric disk).
+fn cosine_direction(s: Vec2, n: Vec3, t: Vec3, b: Vec3) -> Vec3 {
+    let (r, phi) = if s == Vec2::ZERO {
+        (0.0, 0.0)
+    } else if s.x.abs() > s.y.abs() {
+        (s.x, std::f32::consts::FRAC_PI_4 * (s.y / s.x))
+    } else {
+        (
+            s.y,
+            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y),
+        )
+    };
+    let (x, y) = (r * phi.cos(), r * phi.sin());
+    let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+    t * x + b * y + n * z
+}
+
+/// Renders a reference image of `scene` through `camera` (in parallel with the `parallel`
+/// feature). `progress` is called with the number of finished rows.
+///
+/// # Errors
+/// [`ReferenceError`] for an empty image, or a main light of the wrong kind (hard shadows
+/// need a point, spot or directional light; soft shadows an area light).
+pub fn render(
+    scene: &Scene,
+    bvh: &SceneBvh,
+    camera: &Camera,
+    options: ReferenceOptions,
+    progress: &(dyn Fn(u32) + Sync),
+) -> Result<ReferenceImage, ReferenceError> {
+    if options.width == 0 || options.height == 0 || options.spp == 0 {
+        return Err(ReferenceError::Empty);
+    }
+    match (options.quantity, scene.lights.first()) {
+        (Quantity::Hard, Some(SceneLight::Hard(_)))
+        | (Quantity::Soft, Some(SceneLight::Area(_))) => {}
+        (Quantity::Ao { .. }, _) => {}
+        (Quantity::Hard, _) => {
+            return Err(ReferenceError::WrongLight(
+                "hard shadows need a point, spot or directional main light",
+            ));
+        }
+        (Quantity::Soft, _) => {
+            return Err(ReferenceError::WrongLight(
+                "soft shadows need an area main light",
+            ));
+        }
+    }
+    let scale = bvh.scale();
+    let ctx = Context {
+        bvh,
+        scene,
+        camera,
+        options,
+        eps: epsilon(scale),
+    };
+    let w = options.width as usize;
+    let rows: Vec<Vec<Pixel>> = {
+        let row = |y: usize| {
+            let r: Vec<Pixel> = (0..w).map(|x| ctx.pixel(y * w + x)).collect();
+            progress(1);
+            r
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            (0..options.height as usize)
+                .into_par_iter()
+                .map(row)
+                .collect()
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            (0..options.height as usize).map(row).collect()
+        }
+    };
+    let n = w * options.height as usize;
+    let mut img = ReferenceImage {
+        width: options.width,
+        height: options.height,
+        value: Vec::with_capacity(n),
+        std_error: Vec::with_capacity(n),
+        depth: Vec::with_capacity(n),
+        normal: Vec::with_capacity(n),
+        receiver: Vec::with_capacity(n),
+    };
+    for (v, e, d, nrm, r) in rows.into_iter().flatten() {
+        img.value.push(v);
+        img.std_error.push(e);
+        img.depth.push(d);
+        img.normal.push(nrm);
+        img.receiver.push(r);
+    }
+    Ok(img)
+}
+
+/// Ambient occlusion at one point with normal `n` (for tests and baking): the occluded
+/// fraction of `spp` cosine-weighted rays within `max_distance`, and its standard error.
+#[must_use]
+pub fn ambient_occlusion(
+    bvh: &SceneBvh,
+    p: Vec3,
+    n: Vec3,
+    max_distance: f32,
+    spp: u32,
+    seed: u64,
+) -> (f32, f32) {
+    let mut rng = SplitMix64::new(seed);
+    let samples = strata(spp, &mut rng);
+    let n = n.normalize();
+    let (t, b) = basis(n);
+    let eps = epsilon(bvh.scale());
+    let origin = p + n * eps;
+    let values: Vec<f32> = samples
+        .iter()
+        .map(|&s| {
+            f32::from(u8::from(bvh.occluded(
+                origin,
+                cosine_direction(s, n, t, b),
+                0.0,
+                max_distance,
+            )))
+        })
+        .collect();
+    mean_and_error(&values)
+}

@@ -1,0 +1,210 @@
+//! Reference images: analytic AO cases, soft-shadow convergence, hard shadows against the
+//! shadow-volume winding number.
+
+use glam::{Affine3A, Vec2, Vec3};
+use gnomon_geometry::bvh::SceneBvh;
+use gnomon_geometry::reference::{Quantity, ReferenceOptions, ambient_occlusion, render};
+use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
+use gnomon_geometry::silhouette::{
+    Caster, Extrusion, OpenMeshPolicy, ShadowVolume, Silhouette, volume_winding_number,
+};
+use gnomon_geometry::{Mesh, procedural};
+use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
+
+fn tris(mesh: &Mesh) -> Vec<[Vec3; 3]> {
+    mesh.triangles()
+        .iter()
+        .map(|t| t.map(|i| mesh.positions()[i as usize]))
+        .collect()
+}
+
+#[test]
+fn ao_inside_a_closed_box_is_one_and_on_an_open_plane_is_zero() {
+    let cube = SceneBvh::from_triangles(&tris(&procedural::cuboid(Vec3::ONE, 2).unwrap())).unwrap();
+    for n in [Vec3::Y, Vec3::new(0.3, -1.0, 0.2)] {
+        let (ao, _) = ambient_occlusion(&cube, Vec3::new(0.1, -0.2, 0.3), n, 100.0, 256, 1);
+        assert_eq!(ao, 1.0);
+    }
+    let ground = SceneBvh::from_triangles(&tris(&procedural::slab(50.0, 4, 1.0).unwrap())).unwrap();
+    let (ao, err) = ambient_occlusion(&ground, Vec3::new(1.0, 0.0, 2.0), Vec3::Y, 100.0, 256, 2);
+    assert_eq!((ao, err), (0.0, 0.0));
+}
+
+#[test]
+fn ao_at_the_bottom_of_a_v_groove_is_one_minus_sin_theta() {
+    for deg in [20.0f32, 45.0, 70.0] {
+        let th = deg.to_radians();
+        // Walls through the y axis at ±θ from +z, 100 m long and wide.
+        let (s, c) = th.sin_cos();
+        let (wl, wr) = (Vec3::new(-s, 0.0, c) * 100.0, Vec3::new(s, 0.0, c) * 100.0);
+        let y = Vec3::Y * 100.0;
+        let quad = |a: Vec3| [[-y, y, a + y], [-y, a + y, a - y]];
+        let mut t: Vec<[Vec3; 3]> = quad(wl).to_vec();
+        t.extend(quad(wr));
+        let bvh = SceneBvh::from_triangles(&t).unwrap();
+        let (ao, err) = ambient_occlusion(&bvh, Vec3::ZERO, Vec3::Z, 1e4, 4096, 7);
+        let expected = 1.0 - s;
+        assert!(
+            (ao - expected).abs() < 4.0 * err + 0.01,
+            "{deg} deg: ao {ao} ± {err}, expected {expected}"
+        );
+    }
+}
+
+fn camera() -> Camera {
+    Camera::look_at(
+        Vec3::new(0.0, 6.0, 8.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 0.8,
+            aspect: 4.0 / 3.0,
+            near: 0.1,
+            far: None,
+        },
+    )
+    .unwrap()
+}
+
+fn scene(light: SceneLight) -> Scene {
+    let m = Material::default();
+    let inst = |mesh, transform, caster, receiver| Instance {
+        mesh,
+        transform,
+        material: m,
+        caster,
+        receiver,
+    };
+    Scene {
+        meshes: vec![
+            procedural::slab(10.0, 8, 0.5).unwrap(),
+            procedural::icosphere(3, 1.0).unwrap(),
+        ],
+        instances: vec![
+            inst(0, Affine3A::IDENTITY, true, true),
+            inst(
+                1,
+                Affine3A::from_translation(Vec3::new(0.0, 1.5, 0.0)),
+                true,
+                true,
+            ),
+        ],
+        views: vec![View {
+            name: "main".into(),
+            camera: camera(),
+        }],
+        lights: vec![light],
+        ambient: 0.2,
+    }
+}
+
+#[test]
+fn soft_visibility_converges_as_one_over_root_spp() {
+    let light = AreaLight::new(
+        Vec3::new(0.5, 6.0, 0.0),
+        Vec3::NEG_Y,
+        Vec3::X,
+        AreaShape::Disk { radius: 1.5 },
+    )
+    .unwrap();
+    let s = scene(SceneLight::Area(light));
+    let bvh = SceneBvh::new(&s).unwrap();
+    let opts = |spp, seed| ReferenceOptions {
+        width: 40,
+        height: 30,
+        spp,
+        quantity: Quantity::Soft,
+        seed,
+    };
+    let reference = render(&s, &bvh, &camera(), opts(4096, 99), &|_| {}).unwrap();
+    let rmse = |spp: u32| {
+        let img = render(&s, &bvh, &camera(), opts(spp, 5), &|_| {}).unwrap();
+        let (sum, n) = img
+            .value
+            .iter()
+            .zip(&reference.value)
+            .zip(&img.receiver)
+            .filter(|(_, r)| **r)
+            .fold((0.0f64, 0usize), |(s, n), ((a, b), _)| {
+                (s + f64::from(a - b).powi(2), n + 1)
+            });
+        ((sum / n as f64).sqrt(), img.mean_std_error())
+    };
+    let (e16, se16) = rmse(16);
+    let (e256, se256) = rmse(256);
+    let ratio = e16 / e256;
+    // 1/sqrt(spp) predicts 4 (stratification can do better, never much worse).
+    assert!(
+        ratio > 2.5,
+        "error 16 spp {e16}, 256 spp {e256}, ratio {ratio}"
+    );
+    assert!(se16 > se256 * 2.5, "standard errors {se16} vs {se256}");
+}
+
+#[test]
+fn hard_visibility_matches_the_shadow_volume_count() {
+    let sun = Light::point(Vec3::new(1.0, 7.0, 0.5)).unwrap();
+    let s = scene(SceneLight::Hard(sun));
+    let bvh = SceneBvh::new(&s).unwrap();
+    let img = render(
+        &s,
+        &bvh,
+        &camera(),
+        ReferenceOptions {
+            width: 64,
+            height: 48,
+            spp: 1,
+            quantity: Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap();
+    // The sphere's volume, in world space.
+    let sphere = s.meshes[1]
+        .map_positions(|p| p + Vec3::new(0.0, 1.5, 0.0))
+        .unwrap();
+    let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+    let mut sil = Silhouette::new();
+    caster.silhouette(sun.into(), &mut sil).unwrap();
+    let mut v = ShadowVolume::new();
+    caster.extrude(&sil, Extrusion::Infinite, &mut v).unwrap();
+    let (mut shadowed, mut compared) = (0, 0);
+    let cam = camera();
+    for (i, (&vis, &d)) in img.value.iter().zip(&img.depth).enumerate() {
+        if !d.is_finite() {
+            continue;
+        }
+        let (x, y) = ((i % 64) as f32 + 0.5, (i / 64) as f32 + 0.5);
+        let (_, dir) = gnomon_geometry::reference::primary_ray(&cam, 64, 48, x, y);
+        let p = cam.eye + dir * (d / dir.dot(cam.forward.normalize()));
+        // Ground pixels only (the sphere shadows itself by facing).
+        if p.y.abs() > 1e-3 {
+            continue;
+        }
+        let count = volume_winding_number(&v.vertices, &v.indices, p);
+        compared += 1;
+        if count > 0 {
+            shadowed += 1;
+        }
+        // Allow disagreement only at the shadow's edge: check the neighbourhood's counts.
+        let near_edge = [
+            Vec2::new(0.05, 0.0),
+            Vec2::new(-0.05, 0.0),
+            Vec2::new(0.0, 0.05),
+            Vec2::new(0.0, -0.05),
+        ]
+        .iter()
+        .any(|o| {
+            (volume_winding_number(&v.vertices, &v.indices, p + Vec3::new(o.x, 0.0, o.y)) > 0)
+                != (count > 0)
+        });
+        if !near_edge {
+            assert_eq!(vis == 0.0, count > 0, "pixel {i} at {p}");
+        }
+    }
+    assert!(
+        compared > 1000 && shadowed > 20,
+        "{compared} compared, {shadowed} shadowed"
+    );
+}
