@@ -1,11 +1,13 @@
-//! The meshes of the built-in scene, made only from procedural generators.
-//!
-//! The scene model itself (instances, camera, lights) comes with the ground-truth work; this
-//! is the list of meshes it is built from, so that `gnomon` without arguments has something
-//! real to check.
+//! The built-in scene, made only from procedural meshes, so it needs no file. It shows every
+//! artifact of the lecture: a long ground plane seen at a grazing angle (perspective
+//! aliasing, cascades), a torus knot and spheres (self-shadowing on curved surfaces), a box
+//! stack and thin posts (peter-panning, contact shadows), and one occluder close to the
+//! ground and one far above it (penumbra width).
 
-use glam::Vec3;
+use glam::{Affine3A, Quat, Vec3};
+use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon_geometry::{Mesh, procedural};
+use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
 
 /// The built-in scene's meshes, by name: a long ground slab (grazing-angle aliasing), a torus
 /// knot and spheres (curved self-shadowing), a box for stacking, and a thin post (contact
@@ -26,4 +28,142 @@ pub fn meshes() -> Vec<(&'static str, Mesh)> {
         ("box", ok(procedural::cuboid(Vec3::splat(0.5), 2))),
         ("post", ok(procedural::cylinder(0.05, 0.05, 2.0, 16))),
     ]
+}
+
+/// Which main light the built-in scene gets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MainLight {
+    /// A directional sun, 45° high (hard shadows).
+    Sun,
+    /// A point light 8 m up (hard shadows).
+    Point,
+    /// A disk of radius 1.5 m, 15 m away in the sun's direction (soft shadows).
+    Area,
+}
+
+/// The sun's direction of travel.
+#[must_use]
+pub fn sun_direction() -> Vec3 {
+    Vec3::new(-0.45, -1.0, -0.35).normalize()
+}
+
+/// The built-in scene with `light` as its main light, and the views `grazing` (the
+/// default: 1.8 m above the ground looking across it), `overview` and `light-facing`
+/// (looking toward the sun, the duelling-frusta case).
+///
+/// # Panics
+/// Never for these fixed parameters.
+#[must_use]
+pub fn scene(light: MainLight) -> Scene {
+    let named = meshes();
+    let index = |name: &str| {
+        named
+            .iter()
+            .position(|(n, _)| *n == name)
+            .expect("built-in mesh exists")
+    };
+    // Put every mesh's lowest point at y = 0 in object space.
+    let meshes: Vec<Mesh> = named
+        .iter()
+        .map(|(name, m)| {
+            if *name == "ground" {
+                return m.clone();
+            }
+            let lift = -m.bounds().expect("non-empty").min.y;
+            m.map_positions(|p| p + Vec3::Y * lift)
+                .expect("finite after a lift")
+        })
+        .collect();
+    let place = |mesh: usize, at: Vec3, turn: f32, scale: Vec3| Instance {
+        mesh,
+        transform: Affine3A::from_scale_rotation_translation(
+            scale,
+            Quat::from_rotation_y(turn),
+            at,
+        ),
+        material: Material::default(),
+        caster: true,
+        receiver: true,
+    };
+    let one = Vec3::ONE;
+    let (ground, knot, sphere, cube, post) = (
+        index("ground"),
+        index("torus knot"),
+        index("sphere"),
+        index("box"),
+        index("post"),
+    );
+    let mut instances = vec![
+        place(ground, Vec3::ZERO, 0.0, one),
+        place(knot, Vec3::new(0.0, 0.6, -1.0), 0.3, one),
+        place(sphere, Vec3::new(-3.0, 0.0, 1.0), 0.0, one),
+        place(sphere, Vec3::new(3.5, 2.5, -3.0), 0.0, Vec3::splat(0.8)),
+        place(cube, Vec3::new(2.5, 0.0, 2.0), 0.0, one),
+        place(cube, Vec3::new(2.5, 1.0, 2.0), 0.35, one),
+        place(cube, Vec3::new(2.5, 2.0, 2.0), 0.7, one),
+        place(post, Vec3::new(-1.5, 0.0, 3.0), 0.0, one),
+        place(post, Vec3::new(-1.1, 0.0, 3.5), 0.0, one),
+        // An occluder 0.25 m above the ground (narrow penumbra) and one 6 m up (wide).
+        place(
+            cube,
+            Vec3::new(-3.0, 0.25, -2.5),
+            0.2,
+            Vec3::new(1.2, 0.1, 1.2),
+        ),
+        place(
+            cube,
+            Vec3::new(0.5, 6.0, 4.0),
+            0.5,
+            Vec3::new(1.5, 0.2, 1.5),
+        ),
+    ];
+    // The ground receives; everything casts.
+    instances[0].material.albedo = Vec3::splat(0.7);
+    let perspective = |aspect: f32| Projection::Perspective {
+        fov_y_radians: 50f32.to_radians(),
+        aspect,
+        near: 0.1,
+        far: Some(200.0),
+    };
+    let view = |name: &str, eye: Vec3, target: Vec3| View {
+        name: name.into(),
+        camera: Camera::look_at(eye, target, Vec3::Y, perspective(4.0 / 3.0))
+            .expect("valid camera"),
+    };
+    let sun = sun_direction();
+    let toward_sun_flat = Vec3::new(-sun.x, 0.0, -sun.z).normalize();
+    let views = vec![
+        view(
+            "grazing",
+            Vec3::new(0.5, 1.8, 14.0),
+            Vec3::new(0.0, 0.8, -10.0),
+        ),
+        view(
+            "overview",
+            Vec3::new(6.0, 11.0, 13.0),
+            Vec3::new(0.0, 0.5, 0.0),
+        ),
+        view(
+            "light-facing",
+            Vec3::new(0.0, 1.8, 0.0) - toward_sun_flat * 12.0,
+            Vec3::new(0.0, 1.0, 0.0) + toward_sun_flat * 10.0,
+        ),
+    ];
+    let main = match light {
+        MainLight::Sun => SceneLight::Hard(Light::directional(sun).expect("unit sun")),
+        MainLight::Point => {
+            SceneLight::Hard(Light::point(Vec3::new(1.0, 8.0, 1.5)).expect("finite"))
+        }
+        MainLight::Area => SceneLight::Area(
+            AreaLight::new(-sun * 15.0, sun, Vec3::X, AreaShape::Disk { radius: 1.5 })
+                .expect("valid area light"),
+        ),
+    };
+    Scene {
+        meshes,
+        instances,
+        views,
+        lights: vec![main],
+        ambient: 0.15,
+    }
 }

@@ -21,6 +21,8 @@
 pub mod aliasing;
 pub mod builtin;
 pub mod check;
+pub mod image_io;
+pub mod reference;
 pub mod volume;
 
 pub use gnomon_geometry as geometry;

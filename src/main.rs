@@ -46,6 +46,44 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         step: u32,
     },
+    /// Render a ray-traced reference image of the built-in scene: hard visibility of the
+    /// sun (or `hard-point` for the point light), soft visibility of the area light, or
+    /// ambient occlusion. Writes DIR/QUANTITY.png and DIR/QUANTITY.raw.
+    Reference {
+        /// hard, hard-point, soft or ao.
+        #[arg(long, default_value = "hard")]
+        quantity: String,
+        /// The view: grazing (default), overview or light-facing.
+        #[arg(long)]
+        view: Option<String>,
+        /// Image size, WxH.
+        #[arg(long, default_value = "512x384")]
+        size: String,
+        /// Samples per pixel (soft and ao).
+        #[arg(long, default_value_t = 256)]
+        spp: u32,
+        /// AO maximum distance, world units.
+        #[arg(long, default_value_t = 2.0)]
+        ao_distance: f32,
+        /// Output directory.
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+    },
+    /// Compare two raw images over the first one's receiver pixels: hard-shadow mismatch
+    /// (all, and away from boundaries), false shadow and false lit counts; MAE, RMSE and the
+    /// 99th percentile for continuous values.
+    Compare {
+        /// The reference.
+        reference: PathBuf,
+        /// The image to judge.
+        test: PathBuf,
+        /// Boundary distance in pixels for the "away from boundaries" count.
+        #[arg(long, default_value_t = 2)]
+        k: u32,
+        /// Write an error heat map PNG here.
+        #[arg(long)]
+        heat_map: Option<PathBuf>,
+    },
     /// Build a mesh's shadow volume for one light, write it as OBJ (far vertices pushed to
     /// a finite distance for viewing) and print silhouette and volume statistics.
     Volume {
@@ -113,6 +151,60 @@ fn main() -> ExitCode {
             view_distance,
             output,
         }) => volume(&file, &light, &policy, weld, view_distance, &output),
+        Some(Command::Reference {
+            quantity,
+            view,
+            size,
+            spp,
+            ao_distance,
+            output,
+        }) => {
+            let Some(size) = parse_size(&size) else {
+                return usage(&format!(
+                    "--size {size:?} is not WxH with positive integers"
+                ));
+            };
+            if spp == 0 || !(ao_distance.is_finite() && ao_distance > 0.0) {
+                return usage("--spp and --ao-distance must be positive");
+            }
+            let (name, q, light) = match gnomon::reference::parse_quantity(&quantity, ao_distance) {
+                Ok(x) => x,
+                Err(e) => return usage(&e),
+            };
+            match gnomon::reference::run(
+                name,
+                q,
+                light,
+                view.as_deref(),
+                size,
+                spp,
+                Some(&output),
+                true,
+            ) {
+                Ok(r) => {
+                    println!(
+                        "{}: {}x{}, {} spp, {:.2} s, {:.2} Mrays/s, mean standard error {:.4} over {} receiver pixels; wrote {}",
+                        r.name,
+                        size.0,
+                        size.1,
+                        spp,
+                        r.seconds,
+                        r.rays as f64 / r.seconds / 1e6,
+                        r.mean_std_error,
+                        r.receivers,
+                        output.join(format!("{name}.png")).display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => failure(&e),
+            }
+        }
+        Some(Command::Compare {
+            reference,
+            test,
+            k,
+            heat_map,
+        }) => compare(&reference, &test, k, heat_map.as_deref()),
         Some(Command::Aliasing {
             resolution,
             size,
@@ -188,6 +280,56 @@ fn volume(
     ExitCode::SUCCESS
 }
 
+fn compare(reference: &Path, test: &Path, k: u32, heat_map: Option<&Path>) -> ExitCode {
+    use gnomon::image_io::read_raw;
+    use gnomon_geometry::compare::{compare_hard, compare_soft};
+    let (a, b) = match (read_raw(reference), read_raw(test)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => return failure(&e),
+    };
+    if (a.width, a.height) != (b.width, b.height) {
+        return failure(&format!(
+            "sizes differ: {}x{} and {}x{}",
+            a.width, a.height, b.width, b.height
+        ));
+    }
+    let binary = |v: &[f32]| v.iter().all(|x| *x == 0.0 || *x == 1.0);
+    let soft = compare_soft(&a.value, &b.value, &a.mask);
+    println!(
+        "receiver pixels: {}\nMAE {:.5}, RMSE {:.5}, p99 {:.5}",
+        soft.pixels, soft.mae, soft.rmse, soft.p99
+    );
+    if binary(&a.value) {
+        let h = compare_hard(
+            &a.value,
+            &b.value,
+            &a.mask,
+            a.width as usize,
+            a.height as usize,
+            k,
+        );
+        println!(
+            "hard: mismatched {} ({:.3}%), away from boundaries (k = {}) {} of {} ({:.3}%), false shadow {}, false lit {}",
+            h.mismatched,
+            100.0 * h.mismatch_fraction(),
+            h.k,
+            h.away_mismatched,
+            h.away_pixels,
+            100.0 * h.away_fraction(),
+            h.false_shadow,
+            h.false_lit
+        );
+    }
+    if let Some(path) = heat_map {
+        let rgb = gnomon::image_io::heat_map(&a.value, &b.value, &a.mask, 1.0);
+        if let Err(e) = gnomon::image_io::write_png(path, a.width, a.height, 3, &rgb) {
+            return failure(&e);
+        }
+        println!("wrote {}", path.display());
+    }
+    ExitCode::SUCCESS
+}
+
 fn parse_size(text: &str) -> Option<(u32, u32)> {
     let (w, h) = text.split_once(['x', 'X'])?;
     let (w, h) = (w.trim().parse().ok()?, h.trim().parse().ok()?);
@@ -204,9 +346,10 @@ fn failure(message: &str) -> ExitCode {
     ExitCode::FAILURE
 }
 
-/// The default run. Until the renderer lands, it reports the built-in scene's meshes.
+/// The default run: the built-in scene's meshes, then its ray-traced references (hard,
+/// soft and AO) written to `out/` with their timings. GPU techniques join as they land.
 fn builtin() -> ExitCode {
-    println!("gnomon: built-in scene (rendering is not implemented yet; mesh reports follow)");
+    println!("gnomon: built-in scene");
     let mut ok = true;
     for (name, mesh) in gnomon::builtin::meshes() {
         let r = MeshReport::new(&mesh, ReportOptions::default());
@@ -219,6 +362,26 @@ fn builtin() -> ExitCode {
         );
         ok &= r.is_closed() && r.is_oriented();
     }
+    let out = Path::new("out");
+    println!("\nreference images (CPU ray tracing, view 'grazing', 256x192), written to out/:");
+    for (quantity, spp) in [("hard", 1), ("soft", 64), ("ao", 64)] {
+        let (name, q, light) = gnomon::reference::parse_quantity(quantity, 2.0).expect("known");
+        match gnomon::reference::run(name, q, light, None, (256, 192), spp, Some(out), false) {
+            Ok(r) => println!(
+                "{:>12}: {:>3} spp, {:>6.2} s, {:>6.2} Mrays/s, mean standard error {:.4}",
+                r.name,
+                spp,
+                r.seconds,
+                r.rays as f64 / r.seconds / 1e6,
+                r.mean_std_error
+            ),
+            Err(e) => {
+                eprintln!("gnomon: {e}");
+                ok = false;
+            }
+        }
+    }
+    println!("\nGPU techniques are not implemented yet (issue 6 and later).");
     if ok {
         ExitCode::SUCCESS
     } else {

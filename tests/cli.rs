@@ -142,3 +142,58 @@ fn volume_rejects_bad_lights_and_reports_lights_inside() {
     let (code, _, err) = run("-1,-2,-3,0");
     assert_eq!(code, 0, "{err}");
 }
+
+#[test]
+fn reference_and_compare_round_trip() {
+    let dir = std::env::temp_dir().join(format!("gnomon-ref-{}", std::process::id()));
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = gnomon(&[
+        "reference",
+        "--quantity",
+        "hard",
+        "--size",
+        "64x48",
+        "-o",
+        d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("hard: 64x48"), "{out}");
+    let (code, _, err) = gnomon(&[
+        "reference",
+        "--quantity",
+        "ao",
+        "--size",
+        "64x48",
+        "--spp",
+        "16",
+        "-o",
+        d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let hard = dir.join("hard.raw");
+    let ao = dir.join("ao.raw");
+    let heat = dir.join("heat.png");
+    let (code, out, err) = gnomon(&[
+        "compare",
+        hard.to_str().unwrap(),
+        hard.to_str().unwrap(),
+        "--heat-map",
+        heat.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("mismatched 0 (0.000%)"), "{out}");
+    assert!(heat.exists());
+    let (code, out, _) = gnomon(&["compare", hard.to_str().unwrap(), ao.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    assert!(out.contains("MAE"), "{out}");
+    // Bad input: unknown quantity or view, a file that is not a raw image.
+    let (code, _, _) = gnomon(&["reference", "--quantity", "fuzzy", "-o", d]);
+    assert_eq!(code, 2);
+    let (code, _, err) = gnomon(&["reference", "--view", "nowhere", "--size", "8x8", "-o", d]);
+    assert_eq!(code, 1);
+    assert!(err.contains("grazing"), "{err}");
+    let not_raw = temp_file("not.raw", b"hello");
+    let (code, _, err) = gnomon(&["compare", not_raw.to_str().unwrap(), hard.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("bad magic"), "{err}");
+}

@@ -35,6 +35,7 @@
 
 mod adjacency;
 pub mod bvh;
+pub mod compare;
 mod dsu;
 pub mod epsilon;
 mod ids;

@@ -1,0 +1,230 @@
+//! Comparison metrics between a technique's image and the reference, over receiver pixels.
+
+/// Hard-shadow agreement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HardMetrics {
+    /// Receiver pixels compared.
+    pub pixels: usize,
+    /// Pixels whose lit/shadowed state differs.
+    pub mismatched: usize,
+    /// Receiver pixels further than `k` pixels from a reference shadow boundary.
+    pub away_pixels: usize,
+    /// Mismatches among those: the errors that are not aliasing (acne, leaks, garbage).
+    pub away_mismatched: usize,
+    /// Lit in the reference, shadowed in the test: acne or over-darkening.
+    pub false_shadow: usize,
+    /// Shadowed in the reference, lit in the test: peter-panning or light leaks.
+    pub false_lit: usize,
+    /// The boundary distance used.
+    pub k: u32,
+}
+
+impl HardMetrics {
+    /// Mismatched over compared pixels.
+    #[must_use]
+    pub fn mismatch_fraction(&self) -> f64 {
+        ratio(self.mismatched, self.pixels)
+    }
+
+    /// Mismatched over compared pixels away from boundaries.
+    #[must_use]
+    pub fn away_fraction(&self) -> f64 {
+        ratio(self.away_mismatched, self.away_pixels)
+    }
+}
+
+fn ratio(a: usize, b: usize) -> f64 {
+    if b == 0 { 0.0 } else { a as f64 / b as f64 }
+}
+
+/// Compares hard visibility (a value `>= 0.5` is lit) of `test` against `reference` over
+/// the pixels where `mask` is set. A pixel is near a boundary when a pixel within `k`
+/// (Chebyshev distance) is a reference boundary pixel: a receiver whose 4-neighbour
+/// receiver has the other state.
+///
+/// # Panics
+/// When the slices are not all `width * height` long.
+#[must_use]
+pub fn compare_hard(
+    reference: &[f32],
+    test: &[f32],
+    mask: &[bool],
+    width: usize,
+    height: usize,
+    k: u32,
+) -> HardMetrics {
+    let n = width * height;
+    assert!(
+        reference.len() == n && test.len() == n && mask.len() == n,
+        "images must all be {width}x{height}"
+    );
+    let lit = |v: f32| v >= 0.5;
+    let mut boundary = vec![false; n];
+    for y in 0..height {
+        for x in 0..width {
+            let i = y * width + x;
+            if !mask[i] {
+                continue;
+            }
+            let mut neighbours = Vec::with_capacity(4);
+            if x > 0 {
+                neighbours.push(i - 1);
+            }
+            if x + 1 < width {
+                neighbours.push(i + 1);
+            }
+            if y > 0 {
+                neighbours.push(i - width);
+            }
+            if y + 1 < height {
+                neighbours.push(i + width);
+            }
+            boundary[i] = neighbours
+                .iter()
+                .any(|&j| mask[j] && lit(reference[j]) != lit(reference[i]));
+        }
+    }
+    // Dilate by k: rows, then columns.
+    let k = k as usize;
+    let dilate = |src: &[bool], along_rows: bool| {
+        let mut out = vec![false; n];
+        for y in 0..height {
+            for x in 0..width {
+                let (lo, hi) = if along_rows {
+                    (x.saturating_sub(k), (x + k).min(width - 1))
+                } else {
+                    (y.saturating_sub(k), (y + k).min(height - 1))
+                };
+                out[y * width + x] = (lo..=hi).any(|t| {
+                    if along_rows {
+                        src[y * width + t]
+                    } else {
+                        src[t * width + x]
+                    }
+                });
+            }
+        }
+        out
+    };
+    let near = dilate(&dilate(&boundary, true), false);
+    let mut m = HardMetrics {
+        pixels: 0,
+        mismatched: 0,
+        away_pixels: 0,
+        away_mismatched: 0,
+        false_shadow: 0,
+        false_lit: 0,
+        k: k as u32,
+    };
+    for i in 0..n {
+        if !mask[i] {
+            continue;
+        }
+        let (r, t) = (lit(reference[i]), lit(test[i]));
+        m.pixels += 1;
+        if r != t {
+            m.mismatched += 1;
+            if r {
+                m.false_shadow += 1;
+            } else {
+                m.false_lit += 1;
+            }
+        }
+        if !near[i] {
+            m.away_pixels += 1;
+            if r != t {
+                m.away_mismatched += 1;
+            }
+        }
+    }
+    m
+}
+
+/// Soft-shadow or AO agreement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoftMetrics {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Mean absolute error.
+    pub mae: f64,
+    /// Root mean square error.
+    pub rmse: f64,
+    /// 99th percentile of the absolute error.
+    pub p99: f64,
+}
+
+/// Compares continuous values over the masked pixels.
+///
+/// # Panics
+/// When the slices differ in length.
+#[must_use]
+pub fn compare_soft(reference: &[f32], test: &[f32], mask: &[bool]) -> SoftMetrics {
+    assert!(
+        reference.len() == test.len() && test.len() == mask.len(),
+        "images differ in size"
+    );
+    let mut errors: Vec<f64> = reference
+        .iter()
+        .zip(test)
+        .zip(mask)
+        .filter(|(_, m)| **m)
+        .map(|((a, b), _)| f64::from(a - b).abs())
+        .collect();
+    if errors.is_empty() {
+        return SoftMetrics {
+            pixels: 0,
+            mae: 0.0,
+            rmse: 0.0,
+            p99: 0.0,
+        };
+    }
+    let n = errors.len() as f64;
+    let mae = errors.iter().sum::<f64>() / n;
+    let rmse = (errors.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
+    errors.sort_unstable_by(f64::total_cmp);
+    let p99 = errors[((errors.len() - 1) as f64 * 0.99).round() as usize];
+    SoftMetrics {
+        pixels: errors.len(),
+        mae,
+        rmse,
+        p99,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hard_metrics_split_boundary_and_away_errors() {
+        // 8x1: reference lit lit lit lit | dark dark dark dark.
+        let r = [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+        // Test: the edge moved by one pixel (aliasing) and acne at pixel 0.
+        let t = [0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let m = compare_hard(&r, &t, &[true; 8], 8, 1, 1);
+        assert_eq!(
+            (m.pixels, m.mismatched, m.false_shadow, m.false_lit),
+            (8, 2, 2, 0)
+        );
+        // Boundary pixels 3 and 4, dilated by 1: 2..=5 are near.
+        assert_eq!(m.away_pixels, 4);
+        assert_eq!(m.away_mismatched, 1);
+        let masked = compare_hard(
+            &r,
+            &t,
+            &[false, true, true, true, true, true, true, true],
+            8,
+            1,
+            0,
+        );
+        assert_eq!(masked.pixels, 7);
+    }
+
+    #[test]
+    fn soft_metrics() {
+        let m = compare_soft(&[0.0, 0.5, 1.0, 1.0], &[0.1, 0.5, 0.7, 1.0], &[true; 4]);
+        assert!((m.mae - 0.1).abs() < 1e-6);
+        assert!((m.rmse - (0.1f64.powi(2) / 4.0 + 0.09 / 4.0).sqrt()).abs() < 1e-6);
+        assert!((m.p99 - 0.3).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,144 @@
+//! Image files: PNG (8-bit grey or RGB) and the raw `f32` format that `gnomon compare` reads.
+//!
+//! Raw format, little-endian: the 8 bytes `GNOMONF1`, then `u32` width, height and channel
+//! count (2), then `width * height` pixels of two `f32`: the value and the receiver mask
+//! (1 or 0), row-major from the top-left.
+
+use std::fs::File;
+use std::io::{BufWriter, Read, Write};
+use std::path::Path;
+
+const MAGIC: &[u8; 8] = b"GNOMONF1";
+
+/// A single-channel image with a receiver mask.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawImage {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// Values, row-major.
+    pub value: Vec<f32>,
+    /// Receiver mask.
+    pub mask: Vec<bool>,
+}
+
+/// Writes a raw image.
+///
+/// # Errors
+/// I/O errors, with the path.
+pub fn write_raw(path: &Path, img: &RawImage) -> Result<(), String> {
+    let mut w = BufWriter::new(File::create(path).map_err(|e| format!("{}: {e}", path.display()))?);
+    let mut bytes = Vec::with_capacity(20 + img.value.len() * 8);
+    bytes.extend_from_slice(MAGIC);
+    for x in [img.width, img.height, 2] {
+        bytes.extend_from_slice(&x.to_le_bytes());
+    }
+    for (v, m) in img.value.iter().zip(&img.mask) {
+        bytes.extend_from_slice(&v.to_le_bytes());
+        bytes.extend_from_slice(&(if *m { 1.0f32 } else { 0.0 }).to_le_bytes());
+    }
+    w.write_all(&bytes)
+        .and_then(|()| w.flush())
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads a raw image.
+///
+/// # Errors
+/// A message naming the file and what is wrong (magic, header, size).
+pub fn read_raw(path: &Path) -> Result<RawImage, String> {
+    let mut bytes = Vec::new();
+    File::open(path)
+        .and_then(|mut f| f.read_to_end(&mut bytes))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let fail = |what: &str| format!("{}: {what}", path.display());
+    if bytes.len() < 20 || &bytes[..8] != MAGIC {
+        return Err(fail("not a gnomon raw image (bad magic or header)"));
+    }
+    let word =
+        |i: usize| u32::from_le_bytes(bytes[8 + 4 * i..12 + 4 * i].try_into().expect("4 bytes"));
+    let (width, height, channels) = (word(0), word(1), word(2));
+    if channels != 2 {
+        return Err(fail(&format!("{channels} channels, expected 2")));
+    }
+    let n = (width as usize)
+        .checked_mul(height as usize)
+        .ok_or_else(|| fail("size overflows"))?;
+    if bytes.len() != 20 + n * 8 {
+        return Err(fail(&format!(
+            "{} bytes of pixels for {width}x{height}, expected {}",
+            bytes.len() - 20,
+            n * 8
+        )));
+    }
+    let f =
+        |i: usize| f32::from_le_bytes(bytes[20 + 4 * i..24 + 4 * i].try_into().expect("4 bytes"));
+    let value = (0..n).map(|p| f(2 * p)).collect();
+    let mask = (0..n).map(|p| f(2 * p + 1) > 0.5).collect();
+    Ok(RawImage {
+        width,
+        height,
+        value,
+        mask,
+    })
+}
+
+/// Writes an 8-bit PNG: grey (`channels` 1) or RGB (3).
+///
+/// # Errors
+/// I/O or encoder errors, with the path.
+pub fn write_png(
+    path: &Path,
+    width: u32,
+    height: u32,
+    channels: u8,
+    data: &[u8],
+) -> Result<(), String> {
+    let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
+    enc.set_color(if channels == 3 {
+        png::ColorType::Rgb
+    } else {
+        png::ColorType::Grayscale
+    });
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc
+        .write_header()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    w.write_image_data(data)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Values in [0, 1] as 8-bit grey; pixels outside the mask as black.
+#[must_use]
+pub fn grey(values: &[f32], mask: Option<&[bool]>) -> Vec<u8> {
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            if mask.is_some_and(|m| !m[i]) {
+                0
+            } else {
+                (v.clamp(0.0, 1.0) * 255.0).round() as u8
+            }
+        })
+        .collect()
+}
+
+/// An error heat map (RGB): 0 black, rising through red and yellow to white at `scale`;
+/// pixels outside the mask dark blue.
+#[must_use]
+pub fn heat_map(a: &[f32], b: &[f32], mask: &[bool], scale: f32) -> Vec<u8> {
+    let mut out = Vec::with_capacity(a.len() * 3);
+    for i in 0..a.len() {
+        if !mask[i] {
+            out.extend_from_slice(&[0, 0, 48]);
+            continue;
+        }
+        let e = ((a[i] - b[i]).abs() / scale.max(1e-9)).clamp(0.0, 1.0) * 3.0;
+        let c = |x: f32| (x.clamp(0.0, 1.0) * 255.0) as u8;
+        out.extend_from_slice(&[c(e), c(e - 1.0), c(e - 2.0)]);
+    }
+    out
+}

@@ -1,0 +1,62 @@
+//! The built-in scene is valid, and every view sees lit and shadowed ground.
+
+use gnomon::builtin::{MainLight, scene};
+use gnomon::geometry::bvh::SceneBvh;
+use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
+
+#[test]
+fn every_view_sees_lit_and_shadowed_receivers() {
+    for light in [MainLight::Sun, MainLight::Point] {
+        let s = scene(light);
+        s.validate().unwrap();
+        let bvh = SceneBvh::new(&s).unwrap();
+        for v in &s.views {
+            let img = render(
+                &s,
+                &bvh,
+                &v.camera,
+                ReferenceOptions {
+                    width: 80,
+                    height: 60,
+                    spp: 1,
+                    quantity: Quantity::Hard,
+                    seed: 0,
+                },
+                &|_| {},
+            )
+            .unwrap();
+            let receivers: Vec<f32> = img
+                .value
+                .iter()
+                .zip(&img.receiver)
+                .filter(|(_, r)| **r)
+                .map(|(v, _)| *v)
+                .collect();
+            let lit = receivers.iter().filter(|v| **v > 0.5).count();
+            let dark = receivers.len() - lit;
+            assert!(
+                lit > 200 && dark > 20,
+                "{light:?} {}: lit {lit}, dark {dark}",
+                v.name
+            );
+        }
+    }
+    // Soft needs the area light; asking for it with the sun is a clear error.
+    let s = scene(MainLight::Sun);
+    let bvh = SceneBvh::new(&s).unwrap();
+    let e = render(
+        &s,
+        &bvh,
+        &s.views[0].camera,
+        ReferenceOptions {
+            width: 8,
+            height: 8,
+            spp: 4,
+            quantity: Quantity::Soft,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("area"));
+}
