@@ -23,6 +23,7 @@ pub mod builtin;
 pub mod check;
 pub mod image_io;
 pub mod reference;
+pub mod scene_file;
 pub mod volume;
 
 pub use gnomon_geometry as geometry;

@@ -50,6 +50,9 @@ enum Command {
     /// sun (or `hard-point` for the point light), soft visibility of the area light, or
     /// ambient occlusion. Writes DIR/QUANTITY.png and DIR/QUANTITY.raw.
     Reference {
+        /// A scene file (TOML, see the README); the built-in scene when absent.
+        #[arg(long)]
+        scene: Option<PathBuf>,
         /// hard, hard-point, soft or ao.
         #[arg(long, default_value = "hard")]
         quantity: String,
@@ -152,6 +155,7 @@ fn main() -> ExitCode {
             output,
         }) => volume(&file, &light, &policy, weld, view_distance, &output),
         Some(Command::Reference {
+            scene,
             quantity,
             view,
             size,
@@ -171,10 +175,17 @@ fn main() -> ExitCode {
                 Ok(x) => x,
                 Err(e) => return usage(&e),
             };
+            let scene = match scene {
+                Some(path) => match gnomon::scene_file::load_scene(&path) {
+                    Ok(s) => s,
+                    Err(e) => return failure(&e),
+                },
+                None => gnomon::builtin::scene(light),
+            };
             match gnomon::reference::run(
                 name,
                 q,
-                light,
+                &scene,
                 view.as_deref(),
                 size,
                 spp,
@@ -366,7 +377,8 @@ fn builtin() -> ExitCode {
     println!("\nreference images (CPU ray tracing, view 'grazing', 256x192), written to out/:");
     for (quantity, spp) in [("hard", 1), ("soft", 64), ("ao", 64)] {
         let (name, q, light) = gnomon::reference::parse_quantity(quantity, 2.0).expect("known");
-        match gnomon::reference::run(name, q, light, None, (256, 192), spp, Some(out), false) {
+        let scene = gnomon::builtin::scene(light);
+        match gnomon::reference::run(name, q, &scene, None, (256, 192), spp, Some(out), false) {
             Ok(r) => println!(
                 "{:>12}: {:>3} spp, {:>6.2} s, {:>6.2} Mrays/s, mean standard error {:.4}",
                 r.name,

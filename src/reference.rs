@@ -1,7 +1,7 @@
 //! `gnomon reference` and the default run's ground truth: render reference images of the
 //! built-in scene and write them as PNG and raw files.
 
-use crate::builtin::{self, MainLight};
+use crate::builtin::MainLight;
 use crate::image_io::{RawImage, grey, write_png, write_raw};
 use gnomon_geometry::bvh::SceneBvh;
 use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
@@ -50,7 +50,7 @@ pub fn parse_quantity(
     }
 }
 
-/// Renders one quantity of the built-in scene through view `view`, and writes
+/// Renders one quantity of `scene` through view `view`, and writes
 /// `DIR/NAME.png` and `DIR/NAME.raw` when `out` is given.
 ///
 /// # Errors
@@ -59,14 +59,13 @@ pub fn parse_quantity(
 pub fn run(
     name: &'static str,
     quantity: Quantity,
-    light: MainLight,
+    scene: &gnomon_geometry::scene::Scene,
     view: Option<&str>,
     size: (u32, u32),
     spp: u32,
     out: Option<&Path>,
     progress: bool,
 ) -> Result<RenderReport, String> {
-    let scene = builtin::scene(light);
     let Some(v) = scene.view(view) else {
         let names: Vec<&str> = scene.views.iter().map(|v| v.name.as_str()).collect();
         return Err(format!(
@@ -79,7 +78,7 @@ pub fn run(
     if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = size.0 as f32 / size.1 as f32;
     }
-    let bvh = SceneBvh::new(&scene).map_err(|e| e.to_string())?;
+    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
     let bar = if progress {
         indicatif::ProgressBar::new(u64::from(size.1))
     } else {
@@ -94,7 +93,7 @@ pub fn run(
         quantity,
         seed: 1,
     };
-    let image = render(&scene, &bvh, &camera, options, &|rows| {
+    let image = render(scene, &bvh, &camera, options, &|rows| {
         bar.inc(u64::from(rows))
     })
     .map_err(|e| e.to_string())?;

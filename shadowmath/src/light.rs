@@ -40,6 +40,13 @@ pub enum LightError {
         /// The angle given.
         half_angle_radians: f32,
     },
+    /// An area light's size (radius or half extent) is not positive and finite.
+    BadSize {
+        /// The offending size, world units.
+        size: f32,
+    },
+    /// An area light's tangent is parallel to its normal.
+    TangentAlongNormal,
 }
 
 impl fmt::Display for LightError {
@@ -51,6 +58,10 @@ impl fmt::Display for LightError {
                 f,
                 "spot half angle {half_angle_radians} rad is outside (0, pi/2)"
             ),
+            Self::BadSize { size } => {
+                write!(f, "area light size {size} is not positive and finite")
+            }
+            Self::TangentAlongNormal => write!(f, "area light tangent is parallel to its normal"),
         }
     }
 }
@@ -206,9 +217,8 @@ impl AreaLight {
     /// An area light; `tangent` is made perpendicular to `normal`.
     ///
     /// # Errors
-    /// [`LightError`] for non-finite input, a zero normal, a tangent parallel to it, or a
-    /// size that is not positive (reported as [`LightError::ZeroDirection`] for the
-    /// vectors and [`LightError::NonFinite`] for sizes).
+    /// [`LightError::NonFinite`], [`LightError::ZeroDirection`] (zero normal),
+    /// [`LightError::TangentAlongNormal`] or [`LightError::BadSize`].
     pub fn new(
         centre: Vec3,
         normal: Vec3,
@@ -219,17 +229,21 @@ impl AreaLight {
             return Err(LightError::NonFinite);
         }
         let normal = unit(normal)?;
-        let tangent = unit(tangent - normal * tangent.dot(normal))?;
-        let ok = match shape {
-            AreaShape::Rectangle { half_extents } => {
-                half_extents.is_finite() && half_extents.min_element() > 0.0
-            }
-            AreaShape::Disk { radius } | AreaShape::Sphere { radius } => {
-                radius.is_finite() && radius > 0.0
-            }
-        };
-        if !ok {
+        if !tangent.is_finite() {
             return Err(LightError::NonFinite);
+        }
+        let tangent = (tangent - normal * tangent.dot(normal))
+            .try_normalize()
+            .ok_or(LightError::TangentAlongNormal)?;
+        let size = match shape {
+            AreaShape::Rectangle { half_extents } if half_extents.is_finite() => {
+                half_extents.min_element()
+            }
+            AreaShape::Rectangle { .. } => f32::NAN,
+            AreaShape::Disk { radius } | AreaShape::Sphere { radius } => radius,
+        };
+        if !(size.is_finite() && size > 0.0) {
+            return Err(LightError::BadSize { size });
         }
         Ok(Self {
             centre,
