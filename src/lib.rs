@@ -19,6 +19,7 @@
 #![warn(missing_docs)]
 
 pub mod aliasing;
+pub mod bake;
 pub mod builtin;
 pub mod check;
 pub mod image_io;

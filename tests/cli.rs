@@ -197,3 +197,33 @@ fn reference_and_compare_round_trip() {
     assert_eq!(code, 1);
     assert!(err.contains("bad magic"), "{err}");
 }
+
+#[test]
+fn bake_ao_writes_ply_and_obj() {
+    let input = temp_file("tet-bake.obj", TETRAHEDRON);
+    for ext in ["ply", "obj"] {
+        let out = input.with_file_name(format!("tet-ao.{ext}"));
+        let (code, stdout, err) = gnomon(&[
+            "bake-ao",
+            input.to_str().unwrap(),
+            "--rays",
+            "16",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        // A convex mesh occludes nothing at its own vertices.
+        assert!(stdout.contains("mean AO 0.0000"), "{stdout}");
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert!(text.starts_with(if ext == "ply" { "ply" } else { "# gnomon" }));
+    }
+    let (code, _, _) = gnomon(&[
+        "bake-ao",
+        input.to_str().unwrap(),
+        "--rays",
+        "0",
+        "-o",
+        "x.ply",
+    ]);
+    assert_eq!(code, 2);
+}

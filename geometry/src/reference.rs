@@ -358,3 +358,54 @@ pub fn ambient_occlusion(
         .collect();
     mean_and_error(&values)
 }
+
+/// Per-vertex ambient occlusion of a mesh (the lecture's precomputed AO): at each vertex,
+/// along its area-weighted normal, `rays` cosine-weighted rays up to `max_distance`
+/// against the mesh itself. `progress` is called with the number of vertices finished.
+/// Vertices that no face uses get 0.
+#[must_use]
+pub fn bake_vertex_ao(
+    mesh: &crate::Mesh,
+    bvh: &SceneBvh,
+    rays: u32,
+    max_distance: f32,
+    seed: u64,
+    progress: &(dyn Fn(u32) + Sync),
+) -> Vec<f32> {
+    let mut normals = vec![Vec3::ZERO; mesh.vertex_count()];
+    for t in mesh.triangles() {
+        let [a, b, c] = t.map(|i| mesh.positions()[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    let one = |v: usize| {
+        let n = normals[v];
+        let ao = if n.length_squared() > 0.0 {
+            ambient_occlusion(
+                bvh,
+                mesh.positions()[v],
+                n,
+                max_distance,
+                rays,
+                seed ^ v as u64,
+            )
+            .0
+        } else {
+            0.0
+        };
+        if v % 1024 == 1023 {
+            progress(1024);
+        }
+        ao
+    };
+    #[cfg(feature = "parallel")]
+    let out: Vec<f32> = {
+        use rayon::prelude::*;
+        (0..mesh.vertex_count()).into_par_iter().map(one).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let out: Vec<f32> = (0..mesh.vertex_count()).map(one).collect();
+    out
+}

@@ -208,3 +208,37 @@ fn hard_visibility_matches_the_shadow_volume_count() {
         "{compared} compared, {shadowed} shadowed"
     );
 }
+
+#[test]
+fn baked_vertex_ao_is_zero_on_a_sphere_and_one_minus_sin_theta_in_a_groove() {
+    let sphere = procedural::icosphere(2, 1.0).unwrap();
+    let bvh = SceneBvh::from_triangles(&tris(&sphere)).unwrap();
+    let ao = gnomon_geometry::reference::bake_vertex_ao(&sphere, &bvh, 64, 10.0, 1, &|_| {});
+    assert!(ao.iter().all(|a| *a == 0.0));
+    // A 60-degree groove (θ = 30°) as a mesh: the crease vertices see 1 - sin 30° = 0.5.
+    let th = 30f32.to_radians();
+    let (s, c) = th.sin_cos();
+    let p = vec![
+        Vec3::new(0.0, -50.0, 0.0),
+        Vec3::new(0.0, 50.0, 0.0),
+        Vec3::new(-s * 50.0, -50.0, c * 50.0),
+        Vec3::new(-s * 50.0, 50.0, c * 50.0),
+        Vec3::new(s * 50.0, -50.0, c * 50.0),
+        Vec3::new(s * 50.0, 50.0, c * 50.0),
+        Vec3::ZERO,
+    ];
+    // Faces wound so that their normals point into the groove (+z side), plus the crease
+    // midpoint as its own vertex through a fan.
+    let t = vec![
+        [6, 1, 3],
+        [6, 3, 2],
+        [6, 2, 0],
+        [6, 4, 5],
+        [6, 5, 1],
+        [6, 0, 4],
+    ];
+    let groove = Mesh::new(p, t).unwrap();
+    let bvh = SceneBvh::from_triangles(&tris(&groove)).unwrap();
+    let ao = gnomon_geometry::reference::bake_vertex_ao(&groove, &bvh, 1024, 1e4, 3, &|_| {});
+    assert!((ao[6] - 0.5).abs() < 0.05, "crease AO {}", ao[6]);
+}
