@@ -15,7 +15,7 @@ use std::time::Duration;
 pub struct Hit {
     /// Distance along the (not necessarily unit) direction, in multiples of its length.
     pub t: f32,
-    /// The world triangle hit (index into [`SceneBvh::triangles`]).
+    /// The world triangle hit (see [`SceneBvh::triangle`]).
     pub triangle: u32,
     /// The scene instance it belongs to.
     pub instance: u32,

@@ -5,7 +5,9 @@
 //! Conventions: visibility is 1 where the light is seen and 0 where it is blocked; a surface
 //! facing away from the light gets 0 (it receives no direct light). Ambient occlusion is the
 //! occluded fraction of the cosine-weighted hemisphere within a maximum distance: 1 is fully
-//! occluded, 0 is open sky (the lecture's "visibility" is `1 - ao`).
+//! occluded, 0 is open sky (the lecture's "visibility" is `1 - ao`). A spot light's
+//! visibility is that of a point light at its position: the cone is a shading term, not a
+//! shadow.
 
 use crate::bvh::{Hit, SceneBvh};
 use crate::scene::{Scene, SceneLight};

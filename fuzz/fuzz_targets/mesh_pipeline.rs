@@ -1,0 +1,2 @@
+#![no_main]
+libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::MeshInput| gnomon_fuzz::mesh_pipeline(&input));

@@ -1,0 +1,273 @@
+//! The fuzz harnesses. Each function takes the fuzzer's input, drives one input boundary of
+//! gnomon, and panics only when gnomon breaks a promise: a panic inside gnomon, a volume
+//! that is not closed for a closed caster, implementations that disagree, or a non-finite
+//! result where the docs promise a finite one. `tests/fuzz_corpus.rs` in the root package
+//! includes this file and replays the committed corpus through the same functions.
+
+use arbitrary::Arbitrary;
+use glam::{Vec3, Vec4};
+use gnomon::geometry::silhouette::{
+    Caster, Extrusion, HierarchicalSilhouette, IncrementalSilhouette, NaiveSilhouette,
+    OpenMeshPolicy, ShadowVolume, Silhouette, SilhouetteHierarchy, VolumeLight,
+};
+use gnomon::geometry::{
+    Mesh, MeshReport, ObjOptions, ReportOptions, WeldOptions, orient, parse_obj,
+};
+use std::collections::HashMap;
+
+/// Bytes as an OBJ file: import must return a mesh or an error, never panic, and a mesh it
+/// returns must have valid indices (checked by `Mesh::new` again).
+pub fn obj_import(data: &[u8]) {
+    for weld in [None, Some(WeldOptions::exact())] {
+        if let Ok(import) = parse_obj(data, ObjOptions { weld }) {
+            let (p, t) = import.mesh.into_parts();
+            Mesh::new(p, t).expect("an imported mesh is valid");
+        }
+    }
+}
+
+/// A small mesh on an integer grid (so that shared vertices, closed shapes and exact
+/// degeneracies are all likely), a light and a policy.
+#[derive(Debug, Clone, Arbitrary)]
+pub struct MeshInput {
+    /// Vertex coordinates on a grid of step 1/4 in [-2, 2).
+    pub vertices: Vec<[i8; 3]>,
+    /// Triangles as indices (taken modulo the vertex count).
+    pub triangles: Vec<[u8; 3]>,
+    /// The light on the same grid, scaled by 4, and whether it is directional.
+    pub light: [i8; 3],
+    /// Directional light.
+    pub directional: bool,
+    /// 0 reject, 1 Doom, 2 cap.
+    pub policy: u8,
+}
+
+fn vertex(v: [i8; 3]) -> Vec3 {
+    Vec3::new(
+        f32::from(v[0] % 8),
+        f32::from(v[1] % 8),
+        f32::from(v[2] % 8),
+    ) * 0.25
+}
+
+/// Report, repair, silhouettes (all implementations, compared) and the volume, checked for
+/// closedness.
+pub fn mesh_pipeline(input: &MeshInput) {
+    if input.vertices.is_empty() || input.vertices.len() > 64 || input.triangles.len() > 128 {
+        return;
+    }
+    let n = input.vertices.len();
+    let positions: Vec<Vec3> = input.vertices.iter().map(|&v| vertex(v)).collect();
+    let tris: Vec<[u32; 3]> = input
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| u32::from(i) % n as u32))
+        .collect();
+    let Ok(mut mesh) = Mesh::new(positions, tris) else {
+        return;
+    };
+    let _ = MeshReport::new(&mesh, ReportOptions::default()).to_string();
+    let _ = orient(&mut mesh);
+    let policy = match input.policy % 3 {
+        0 => OpenMeshPolicy::Reject,
+        1 => OpenMeshPolicy::DoomBoundary,
+        _ => OpenMeshPolicy::CapHoles,
+    };
+    let Ok(caster) = Caster::new(&mesh, policy) else {
+        return;
+    };
+    let l = Vec3::new(
+        f32::from(input.light[0]),
+        f32::from(input.light[1]),
+        f32::from(input.light[2]),
+    ) * 0.25;
+    let light = if input.directional {
+        VolumeLight::Directional { toward_light: l }
+    } else {
+        VolumeLight::Point(l)
+    };
+    let mut s = Silhouette::new();
+    let linear = caster.silhouette(light, &mut s).map(|()| s.sorted_edges());
+    let naive = NaiveSilhouette::new(&caster)
+        .extract(&caster, light)
+        .map(|mut e| {
+            e.sort_unstable();
+            e
+        });
+    let tree = SilhouetteHierarchy::new(&caster);
+    let mut h = HierarchicalSilhouette::new();
+    let hier = tree
+        .silhouette(&caster, light, &mut h)
+        .map(|()| h.sorted_edges());
+    let mut inc = IncrementalSilhouette::new(&tree);
+    let incremental = inc
+        .update(&tree, &caster, light)
+        .map(|()| inc.sorted_edges());
+    // Which face a light on the surface reports may differ between paths; the outcome may not.
+    assert_eq!(linear.is_ok(), naive.is_ok(), "naive vs linear outcome");
+    assert_eq!(
+        linear.is_ok(),
+        hier.is_ok(),
+        "hierarchical vs linear outcome"
+    );
+    assert_eq!(
+        linear.is_ok(),
+        incremental.is_ok(),
+        "incremental vs linear outcome"
+    );
+    let Ok(edges) = linear else { return };
+    assert_eq!(Ok(&edges), naive.as_ref(), "naive edges");
+    assert_eq!(Ok(&edges), hier.as_ref(), "hierarchical edges");
+    assert_eq!(Ok(&edges), incremental.as_ref(), "incremental edges");
+    let mut v = ShadowVolume::new();
+    caster
+        .extrude(&s, Extrusion::Infinite, &mut v)
+        .expect("a fresh silhouette extrudes");
+    // The volume is a closed chain: every directed edge matched by its reverse.
+    let mut balance: HashMap<(u32, u32), i64> = HashMap::new();
+    for t in v.indices.chunks_exact(3) {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            if a != b {
+                *balance.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+            }
+        }
+    }
+    assert!(balance.values().all(|&b| b == 0), "volume is not closed");
+    assert!(
+        v.vertices.iter().all(|p| p.is_finite()),
+        "non-finite volume vertex"
+    );
+}
+
+/// A boundary loop for the cap triangulation.
+#[derive(Debug, Clone, Arbitrary)]
+pub struct LoopInput {
+    /// Corners on a grid of step 1/8, with an out-of-plane wobble.
+    pub corners: Vec<[i8; 3]>,
+    /// Extra scale exponent, to reach tiny and huge coordinates.
+    pub exponent: i8,
+}
+
+/// Caps a loop: a triangulation or an error, and a triangulation indexes the loop.
+pub fn caps(input: &LoopInput) {
+    if input.corners.len() > 256 {
+        return;
+    }
+    let scale = 2f32.powi(i32::from(input.exponent) % 100);
+    let corners: Vec<Vec3> = input
+        .corners
+        .iter()
+        .map(|c| Vec3::new(f32::from(c[0]), f32::from(c[1]), f32::from(c[2]) * 0.01) * scale)
+        .collect();
+    if let Ok(tris) = gnomon::geometry::triangulate_polygon(&corners) {
+        assert!(
+            tris.iter().flatten().all(|&i| (i as usize) < corners.len()),
+            "triangle index outside the loop"
+        );
+        assert_eq!(
+            tris.len(),
+            corners.len().saturating_sub(2),
+            "a simple polygon has n - 2 triangles"
+        );
+    }
+}
+
+/// Arbitrary floats for the shadow-map math.
+#[derive(Debug, Clone, Arbitrary)]
+pub struct MathInput {
+    /// Camera eye, target, light direction, scene box corners, slice.
+    pub floats: [f32; 17],
+    /// Warp and fit choice.
+    pub choice: u8,
+    /// Map resolution.
+    pub resolution: u16,
+}
+
+/// Focusing, warps, cascades and bias: an error, or finite output.
+pub fn shadowmath(input: &MathInput) {
+    use gnomon::shadowmath::*;
+    let f = &input.floats;
+    let v3 = |i: usize| Vec3::new(f[i], f[i + 1], f[i + 2]);
+    let projection = Projection::Perspective {
+        fov_y_radians: f[15],
+        aspect: 1.5,
+        near: 0.1,
+        far: None,
+    };
+    let Ok(camera) = Camera::look_at(v3(0), v3(3), Vec3::Y, projection) else {
+        return;
+    };
+    let scene = Aabb::new(v3(9), v3(12));
+    let fit = [Fit::Scene, Fit::Tight, Fit::Stable][usize::from(input.choice % 3)];
+    let warp = match (input.choice / 3) % 4 {
+        0 => Warp::None,
+        1 => Warp::Psm,
+        2 => Warp::Lispsm {
+            near_override: None,
+        },
+        _ => Warp::Tsm { focus: 0.5 },
+    };
+    let options = FocusOptions {
+        fit,
+        warp,
+        resolution: u32::from(input.resolution),
+    };
+    if let Ok(map) = fit_directional(&camera, (0.1, f[16].abs()), v3(6), &scene, options) {
+        let m = map.light_clip_from_world;
+        if scene.min.is_finite() && scene.max.is_finite() && scene.diagonal_length().is_finite() {
+            assert!(
+                m.is_finite() || !v3(0).is_finite(),
+                "non-finite map for finite input"
+            );
+        }
+    }
+    let _ = fit_cascades(
+        &camera,
+        (0.1, f[16].abs()),
+        4,
+        &SplitScheme::Practical { lambda: 0.75 },
+        v3(6),
+        &scene,
+        options,
+    );
+    let b = bias::automatic(f[0], f[1], f[2], f[3]);
+    if f[0].is_finite()
+        && f[2].is_finite()
+        && f[3].is_finite()
+        && f[0].abs() < 1e30
+        && f[2].abs() < 1e30
+    {
+        assert!(
+            b.normal_offset_world.is_finite(),
+            "automatic bias not finite"
+        );
+    }
+    let _ = sample_position(m4(f), v3(0));
+    let _ = planar_shadow_matrix(
+        Vec4::new(f[0], f[1], f[2], f[3]),
+        Vec4::new(f[4], f[5], f[6], f[7]),
+    );
+}
+
+fn m4(f: &[f32; 17]) -> glam::Mat4 {
+    glam::Mat4::from_cols_slice(&f[..16])
+}
+
+/// Text as a scene file: a scene or an error message naming the problem, never a panic.
+pub fn scene_toml(data: &[u8]) {
+    if let Ok(text) = std::str::from_utf8(data) {
+        // Only procedural meshes (OBJ paths would touch the file system), and only small
+        // integers, so that no generator is asked for millions of triangles.
+        let big_integer = text
+            .split(|c: char| !c.is_ascii_digit())
+            .any(|run| run.len() > 2 && run.parse::<u64>().is_ok_and(|n| n > 64));
+        if text.contains("obj") || big_integer || text.len() > 8192 {
+            return;
+        }
+        match gnomon::scene_file::parse_scene(text, std::path::Path::new(".")) {
+            Ok(scene) => scene.validate().expect("a parsed scene validates"),
+            Err(e) => assert!(!e.is_empty(), "empty error message"),
+        }
+    }
+}
