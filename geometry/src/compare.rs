@@ -15,6 +15,10 @@ pub struct HardMetrics {
     pub false_shadow: usize,
     /// Shadowed in the reference, lit in the test: peter-panning or light leaks.
     pub false_lit: usize,
+    /// False shadow further than `k` from a boundary: acne, not aliasing.
+    pub away_false_shadow: usize,
+    /// False lit further than `k` from a boundary: leaks, not aliasing.
+    pub away_false_lit: usize,
     /// The boundary distance used.
     pub k: u32,
 }
@@ -114,6 +118,8 @@ pub fn compare_hard(
         away_mismatched: 0,
         false_shadow: 0,
         false_lit: 0,
+        away_false_shadow: 0,
+        away_false_lit: 0,
         k: k as u32,
     };
     for i in 0..n {
@@ -134,6 +140,11 @@ pub fn compare_hard(
             m.away_pixels += 1;
             if r != t {
                 m.away_mismatched += 1;
+                if r {
+                    m.away_false_shadow += 1;
+                } else {
+                    m.away_false_lit += 1;
+                }
             }
         }
     }

@@ -26,6 +26,15 @@
 #![warn(missing_docs)]
 
 mod context;
+mod render;
+mod scene;
+mod shadow_map;
 
 pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
+pub use render::{LookupBias, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility};
+pub use scene::{GpuScene, Vertex};
+pub use shadow_map::{
+    CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, SHADOW_FORMAT, ShadowDepthPass,
+    VISIBILITY_FORMAT, VisibilityFrame, VisibilityPass,
+};
 pub use wgpu;

@@ -86,6 +86,7 @@ pub struct Silhouette {
     pub(crate) len: usize,
     pub(crate) light: Option<VolumeLight>,
     /// Per-chunk outputs of the parallel path, kept for their capacity.
+    #[cfg(feature = "parallel")]
     pub(crate) chunks: Vec<Vec<DirectedEdge>>,
 }
 

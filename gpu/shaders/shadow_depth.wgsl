@@ -1,0 +1,17 @@
+// Shadow-map depth pass: world-space triangles into the light's clip space, depth only.
+
+struct Light {
+    light_clip_from_world: mat4x4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> light: Light;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+@vertex
+fn vs_main(v: VertexIn) -> @builtin(position) vec4<f32> {
+    return light.light_clip_from_world * vec4<f32>(v.position, 1.0);
+}

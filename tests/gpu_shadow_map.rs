@@ -1,0 +1,139 @@
+//! The shadow-map technique on the GPU (lavapipe in CI) against the CPU ray-traced
+//! reference of the built-in scene. Fails when no adapter exists.
+
+use gnomon::builtin::{MainLight, scene};
+use gnomon::geometry::bvh::SceneBvh;
+use gnomon::geometry::compare::{HardMetrics, compare_hard};
+use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
+use gnomon::shadowmath::{Fit, FocusOptions, Warp};
+use gnomon_gpu::{
+    DepthCull, DepthPassOptions, GpuContext, LookupBias, ShadowMapSettings,
+    render_shadow_map_visibility,
+};
+
+const SIZE: (u32, u32) = (256, 192);
+
+fn gpu() -> GpuContext {
+    GpuContext::new_headless().unwrap_or_else(|e| panic!("no GPU context: {e}"))
+}
+
+fn measure(gpu: &GpuContext, settings: ShadowMapSettings) -> HardMetrics {
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let bvh = SceneBvh::new(&s).unwrap();
+    let reference = render(
+        &s,
+        &bvh,
+        &camera,
+        ReferenceOptions {
+            width: SIZE.0,
+            height: SIZE.1,
+            spp: 1,
+            quantity: Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let image = render_shadow_map_visibility(gpu, &s, &camera, SIZE, &settings).unwrap();
+    compare_hard(
+        &reference.value,
+        &image.value,
+        &reference.receiver,
+        SIZE.0 as usize,
+        SIZE.1 as usize,
+        2,
+    )
+}
+
+fn settings(bias: LookupBias, cull: DepthCull, slope: f32) -> ShadowMapSettings {
+    ShadowMapSettings {
+        focus: FocusOptions {
+            fit: Fit::Tight,
+            warp: Warp::None,
+            resolution: 2048,
+        },
+        depth: DepthPassOptions {
+            cull,
+            depth_bias_constant: 0,
+            depth_bias_slope: slope,
+        },
+        bias,
+    }
+}
+
+/// Acne: false shadow away from shadow boundaries, over the pixels away from boundaries.
+fn acne(m: &HardMetrics) -> f64 {
+    m.away_false_shadow as f64 / m.away_pixels.max(1) as f64
+}
+
+fn report(name: &str, m: &HardMetrics) {
+    println!(
+        "{name:>20}: mismatched {:.3}%, away from edges (k={}) {:.3}% (acne {:.3}%, leaks {:.3}%), false shadow {:.3}%, false lit {:.3}%",
+        100.0 * m.mismatch_fraction(),
+        m.k,
+        100.0 * m.away_fraction(),
+        100.0 * acne(m),
+        100.0 * m.away_false_lit as f64 / m.away_pixels as f64,
+        100.0 * m.false_shadow as f64 / m.pixels as f64,
+        100.0 * m.false_lit as f64 / m.pixels as f64
+    );
+}
+
+#[test]
+fn focused_map_with_automatic_bias_matches_the_reference() {
+    let gpu = gpu();
+    let m = measure(&gpu, settings(LookupBias::Automatic, DepthCull::Back, 0.0));
+    report("automatic bias", &m);
+    assert!(m.pixels > 10_000);
+    assert!(
+        m.away_fraction() <= 0.005,
+        "away from edges: {:.4}",
+        m.away_fraction()
+    );
+    assert!(
+        acne(&m) <= 0.001,
+        "acne: {} of {}",
+        m.away_false_shadow,
+        m.away_pixels
+    );
+}
+
+#[test]
+fn the_lecture_bias_pictures() {
+    let gpu = gpu();
+    let none = measure(&gpu, settings(LookupBias::None, DepthCull::Back, 0.0));
+    let small = measure(
+        &gpu,
+        settings(LookupBias::Constant(5e-3), DepthCull::Back, 0.0),
+    );
+    let large = measure(
+        &gpu,
+        settings(LookupBias::Constant(1.5e-2), DepthCull::Back, 0.0),
+    );
+    let auto = measure(&gpu, settings(LookupBias::Automatic, DepthCull::Back, 0.0));
+    let front = measure(&gpu, settings(LookupBias::None, DepthCull::Front, 0.0));
+    for (n, m) in [
+        ("no bias", &none),
+        ("constant 5e-3", &small),
+        ("constant 1.5e-2", &large),
+        ("automatic", &auto),
+        ("front-face culling", &front),
+    ] {
+        report(n, m);
+    }
+    // No bias: acne over a large part of the lit ground.
+    assert!(acne(&none) > 0.2, "no acne without bias? {}", acne(&none));
+    // A small constant reduces it; a large one removes it and leaks light near contacts.
+    assert!(acne(&small) < acne(&none) / 100.0);
+    assert!(acne(&large) <= acne(&small));
+    assert!(
+        large.false_lit > small.false_lit,
+        "no peter-panning from a large bias?"
+    );
+    // Automatic bias: no more acne than the small constant, fewer leaks than the large one.
+    assert!(acne(&auto) <= acne(&small).max(0.001));
+    assert!(auto.false_lit < large.false_lit);
+    // Front-face culling removes the acne of closed casters without any bias.
+    assert!(acne(&front) < acne(&none) / 100.0);
+}
