@@ -59,6 +59,7 @@ fn settings(bias: LookupBias, cull: DepthCull, slope: f32) -> ShadowMapSettings 
             depth_bias_slope: slope,
         },
         bias,
+        map_override: None,
     }
 }
 
@@ -136,4 +137,68 @@ fn the_lecture_bias_pictures() {
     assert!(auto.false_lit < large.false_lit);
     // Front-face culling removes the acne of closed casters without any bias.
     assert!(acne(&front) < acne(&none) / 100.0);
+}
+
+#[test]
+fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
+    use glam::{Mat4, Vec3};
+    use gnomon::shadowmath::{MapSample, sample_position};
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    // A perspective "spot" map 6 m up at the middle of the ground, looking forward and down:
+    // everything behind its eye plane has w <= 0, and much of the view lies outside it.
+    let eye = Vec3::new(0.0, 6.0, 0.0);
+    let light = glam::camera::rh::proj::directx::perspective(0.9, 1.0, 0.5, 100.0)
+        * glam::camera::rh::view::look_to_mat4(eye, Vec3::new(0.0, -0.6, -1.0), Vec3::Y);
+    let mut st = settings(LookupBias::Constant(5e-4), DepthCull::Back, 0.0);
+    st.map_override = Some(light);
+    let image = render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &st).unwrap();
+    let bvh = SceneBvh::new(&s).unwrap();
+    let reference = render(
+        &s,
+        &bvh,
+        &camera,
+        ReferenceOptions {
+            width: SIZE.0,
+            height: SIZE.1,
+            spp: 1,
+            quantity: Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let (mut behind, mut outside) = (0, 0);
+    for (i, (&g, &r)) in image.value.iter().zip(&reference.value).enumerate() {
+        let d = reference.depth[i];
+        if !d.is_finite() {
+            continue;
+        }
+        let (x, y) = (
+            (i as u32 % SIZE.0) as f32 + 0.5,
+            (i as u32 / SIZE.0) as f32 + 0.5,
+        );
+        let (_, dir) = gnomon::geometry::reference::primary_ray(&camera, SIZE.0, SIZE.1, x, y);
+        let p = camera.eye + dir * (d / dir.dot(camera.forward.normalize()));
+        if let MapSample::NotCovered = sample_position(light, p) {
+            let w = (light * p.extend(1.0)).w;
+            if w <= 0.0 {
+                behind += 1;
+            } else {
+                outside += 1;
+            }
+            // Not covered means lit (unless the surface faces away, which the reference
+            // shows as 0 too): never darker than the truth.
+            assert!(
+                g >= r,
+                "pixel {i} at {p}: GPU {g} darker than reference {r}"
+            );
+        }
+    }
+    println!("not covered: {behind} pixels behind the light, {outside} outside its frustum");
+    assert!(
+        behind > 1000 && outside > 500,
+        "{behind} behind, {outside} outside"
+    );
 }

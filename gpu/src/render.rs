@@ -34,6 +34,9 @@ pub struct ShadowMapSettings {
     pub depth: DepthPassOptions,
     /// The receiver-side bias.
     pub bias: LookupBias,
+    /// Use this `light_clip_from_world` instead of fitting one (custom fits, tests of the
+    /// not-covered policy). Its texel size for the automatic bias is taken from its x row.
+    pub map_override: Option<glam::Mat4>,
 }
 
 impl Default for ShadowMapSettings {
@@ -42,6 +45,7 @@ impl Default for ShadowMapSettings {
             focus: FocusOptions::default(),
             depth: DepthPassOptions::default(),
             bias: LookupBias::Automatic,
+            map_override: None,
         }
     }
 }
@@ -96,8 +100,14 @@ pub fn render_shadow_map_visibility(
         Projection::Perspective { near, far, .. } => (near, far.unwrap_or(1e3)),
         Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),
     };
-    let map = fit_directional(camera, (near, far), direction, &bounds, settings.focus)
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    let map = match settings.map_override {
+        Some(m) => FocusedMap {
+            light_clip_from_world: m,
+            diagnostics: gnomon_shadowmath::FocusDiagnostics::default(),
+        },
+        None => fit_directional(camera, (near, far), direction, &bounds, settings.focus)
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?,
+    };
     let m = map.light_clip_from_world;
     let resolution = settings.focus.resolution;
     // World size of one texel along the map's x axis (exact for orthographic maps).
