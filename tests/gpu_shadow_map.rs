@@ -141,7 +141,7 @@ fn the_lecture_bias_pictures() {
 
 #[test]
 fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
-    use glam::{Mat4, Vec3};
+    use glam::Vec3;
     use gnomon::shadowmath::{MapSample, sample_position};
     let gpu = gpu();
     let s = scene(MainLight::Sun);
