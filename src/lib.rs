@@ -5,6 +5,7 @@
 //! | crate | what it holds |
 //! |---|---|
 //! | [`shadowmath`] | bounds, lights, cameras, focusing, warps, cascades, bias, kernels |
+//! | [`gpu`] | wgpu passes: shadow maps (more techniques to come) |
 //! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair, silhouettes, shadow volumes |
 //!
 //! # Example
@@ -25,7 +26,9 @@ pub mod check;
 pub mod image_io;
 pub mod reference;
 pub mod scene_file;
+pub mod technique;
 pub mod volume;
 
 pub use gnomon_geometry as geometry;
+pub use gnomon_gpu as gpu;
 pub use gnomon_shadowmath as shadowmath;

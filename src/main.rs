@@ -72,6 +72,44 @@ enum Command {
         #[arg(short, long, default_value = "out")]
         output: PathBuf,
     },
+    /// Render a technique on the GPU (shadow-map for now): the visibility of the main light
+    /// as a grey PNG, optionally the raw visibility, and its error against the CPU
+    /// reference of the same pixels.
+    Render {
+        /// A scene file (TOML); the built-in scene with the sun when absent.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// The view.
+        #[arg(long)]
+        view: Option<String>,
+        /// The technique: shadow-map.
+        #[arg(long, default_value = "shadow-map")]
+        technique: String,
+        /// Shadow-map resolution.
+        #[arg(long, default_value_t = 2048)]
+        resolution: u32,
+        /// Map fit: scene, tight or stable.
+        #[arg(long, default_value = "tight")]
+        fit: String,
+        /// Warp: none, psm, lispsm or tsm.
+        #[arg(long, default_value = "none")]
+        warp: String,
+        /// Bias: none, auto or constant=DEPTH.
+        #[arg(long, default_value = "auto")]
+        bias: String,
+        /// Depth-pass culling: back, front or none.
+        #[arg(long, default_value = "back")]
+        cull: String,
+        /// Image size, WxH.
+        #[arg(long, default_value = "512x384")]
+        size: String,
+        /// The PNG to write.
+        #[arg(short, long, default_value = "out/render.png")]
+        output: PathBuf,
+        /// Also write the visibility as a raw image.
+        #[arg(long)]
+        visibility: Option<PathBuf>,
+    },
     /// Bake per-vertex ambient occlusion of a mesh by ray casting, written as PLY (an `ao`
     /// property and grey colours) or as OBJ with vertex colours.
     BakeAo {
@@ -228,6 +266,51 @@ fn main() -> ExitCode {
                 Err(e) => failure(&e),
             }
         }
+        Some(Command::Render {
+            scene,
+            view,
+            technique,
+            resolution,
+            fit,
+            warp,
+            bias,
+            cull,
+            size,
+            output,
+            visibility,
+        }) => {
+            if technique != "shadow-map" {
+                return usage(&format!(
+                    "--technique {technique:?}: only shadow-map is implemented so far"
+                ));
+            }
+            let Some(size) = parse_size(&size) else {
+                return usage(&format!(
+                    "--size {size:?} is not WxH with positive integers"
+                ));
+            };
+            let settings =
+                match gnomon::technique::shadow_map_settings(resolution, &fit, &warp, &bias, &cull)
+                {
+                    Ok(s) => s,
+                    Err(e) => return usage(&e),
+                };
+            let scene = match scene {
+                Some(path) => match gnomon::scene_file::load_scene(&path) {
+                    Ok(s) => s,
+                    Err(e) => return failure(&e),
+                },
+                None => gnomon::builtin::scene(gnomon::builtin::MainLight::Sun),
+            };
+            render_gpu(
+                &scene,
+                view.as_deref(),
+                size,
+                &settings,
+                &output,
+                visibility.as_deref(),
+            )
+        }
         Some(Command::BakeAo {
             file,
             rays,
@@ -311,6 +394,62 @@ fn volume(
     });
     if let Err(e) = written {
         return failure(&format!("{}: {e}", output.display()));
+    }
+    println!("wrote {}", output.display());
+    ExitCode::SUCCESS
+}
+
+fn render_gpu(
+    scene: &gnomon_geometry::scene::Scene,
+    view: Option<&str>,
+    size: (u32, u32),
+    settings: &gnomon::gpu::ShadowMapSettings,
+    output: &Path,
+    visibility: Option<&Path>,
+) -> ExitCode {
+    let Some(v) = scene.view(view) else {
+        return failure(&format!("no view {:?}", view.unwrap_or("")));
+    };
+    let mut camera = v.camera;
+    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    let gpu = match gnomon::gpu::GpuContext::new_headless() {
+        Ok(g) => g,
+        Err(e) => {
+            return failure(&format!(
+                "no GPU adapter ({e}); install mesa-vulkan-drivers for lavapipe"
+            ));
+        }
+    };
+    let m = match gnomon::technique::measure_shadow_map(&gpu, scene, &camera, size, settings) {
+        Ok(m) => m,
+        Err(e) => return failure(&e),
+    };
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            return failure(&format!("{}: {e}", dir.display()));
+        }
+    }
+    let png = gnomon::image_io::grey(&m.image.value, None);
+    if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 1, &png) {
+        return failure(&e);
+    }
+    if let Some(path) = visibility {
+        let raw = gnomon::image_io::RawImage {
+            width: size.0,
+            height: size.1,
+            value: m.image.value.clone(),
+            mask: vec![true; m.image.value.len()],
+        };
+        if let Err(e) = gnomon::image_io::write_raw(path, &raw) {
+            return failure(&e);
+        }
+    }
+    println!("adapter: {}", gpu.adapter_info().name);
+    println!("{}", gnomon::technique::report_line("shadow map", &m));
+    if let Some(d) = m.image.map.diagnostics.degenerated {
+        println!("note: {d}");
     }
     println!("wrote {}", output.display());
     ExitCode::SUCCESS
@@ -466,7 +605,67 @@ fn builtin() -> ExitCode {
             }
         }
     }
-    println!("\nGPU techniques are not implemented yet (issue 6 and later).");
+    println!("\nGPU techniques (visibility of the sun, 256x192, against the reference above):");
+    match gnomon::gpu::GpuContext::new_headless() {
+        Err(e) => {
+            println!("  skipped: no GPU adapter ({e}); install mesa-vulkan-drivers for lavapipe")
+        }
+        Ok(gpu) => {
+            println!("  adapter: {}", gpu.adapter_info().name);
+            let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+            let camera = scene.views[0].camera;
+            for (name, fit, warp, bias, cull) in [
+                ("shadow map, no bias", "tight", "none", "none", "back"),
+                (
+                    "shadow map, constant 5e-3",
+                    "tight",
+                    "none",
+                    "constant=0.005",
+                    "back",
+                ),
+                (
+                    "shadow map, automatic bias",
+                    "tight",
+                    "none",
+                    "auto",
+                    "back",
+                ),
+                ("shadow map, front faces", "tight", "none", "none", "front"),
+                ("shadow map, unfocused", "scene", "none", "auto", "back"),
+                ("shadow map, LiSPSM", "tight", "lispsm", "auto", "back"),
+            ] {
+                let settings = gnomon::technique::shadow_map_settings(2048, fit, warp, bias, cull)
+                    .expect("built-in settings are valid");
+                match gnomon::technique::measure_shadow_map(
+                    &gpu,
+                    &scene,
+                    &camera,
+                    (256, 192),
+                    &settings,
+                ) {
+                    Ok(m) => {
+                        println!("  {}", gnomon::technique::report_line(name, &m));
+                        let file = out.join(format!(
+                            "{}.png",
+                            name.replace([' ', ','], "-").replace("--", "-")
+                        ));
+                        let png = gnomon::image_io::grey(&m.image.value, None);
+                        if let Err(e) = gnomon::image_io::write_png(&file, 256, 192, 1, &png) {
+                            eprintln!("gnomon: {e}");
+                            ok = false;
+                        }
+                    }
+                    Err(e) => {
+                        eprintln!("gnomon: {name}: {e}");
+                        ok = false;
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "\nnot yet on the GPU: planar and projected-texture shadows, cascades, volumes, soft shadows, AO."
+    );
     if ok {
         ExitCode::SUCCESS
     } else {

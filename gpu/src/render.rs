@@ -20,8 +20,8 @@ pub enum LookupBias {
     /// A constant in depth units.
     Constant(f32),
     /// gnomon-shadowmath's automatic bias: a normal offset of `(√2/2 + r) t sin θ` from
-    /// the map's texel size `t` and the filter radius `r` (0 for nearest lookups), plus a
-    /// 1e-6 depth constant.
+    /// the map's local texel size `t` (measured per fragment, so warped maps work) and the
+    /// filter radius `r` (0 for nearest lookups), plus a 1e-6 depth constant.
     Automatic,
 }
 
@@ -110,13 +110,13 @@ pub fn render_shadow_map_visibility(
     };
     let m = map.light_clip_from_world;
     let resolution = settings.focus.resolution;
-    // World size of one texel along the map's x axis (exact for orthographic maps).
-    let texel = 2.0 / (resolution as f32 * m.row(0).truncate().length().max(f32::MIN_POSITIVE));
     let (constant, offset) = match settings.bias {
         LookupBias::None => (0.0, 0.0),
         LookupBias::Constant(c) => (c, 0.0),
+        // bias::automatic with a unit texel at grazing incidence: the shader supplies the
+        // texel size and sin θ per fragment.
         LookupBias::Automatic => {
-            let b = gnomon_shadowmath::bias::automatic(texel, 1e-4, 0.0, f32::INFINITY);
+            let b = gnomon_shadowmath::bias::automatic(1.0, 0.0, 0.0, f32::INFINITY);
             (b.constant_depth, b.normal_offset_world)
         }
     };
@@ -125,7 +125,8 @@ pub fn render_shadow_map_visibility(
         light_clip_from_world: m,
         toward_light: -direction,
         constant_depth_bias: constant,
-        normal_offset_world: offset,
+        normal_offset_texels: offset,
+        map_resolution: resolution,
     };
     let target = |device: &wgpu::Device, label, w, h, format, extra| {
         device.create_texture(&wgpu::TextureDescriptor {

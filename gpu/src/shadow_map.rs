@@ -178,9 +178,13 @@ pub struct VisibilityFrame {
     pub toward_light: Vec3,
     /// Constant bias subtracted from the receiver's depth, depth units.
     pub constant_depth_bias: f32,
-    /// Normal offset at grazing incidence, world units; the shader scales it by sin θ
-    /// (`gnomon_shadowmath::bias::automatic`'s `normal_offset_world` at θ = 90°).
-    pub normal_offset_world: f32,
+    /// Normal offset in texels at grazing incidence: the shader multiplies it by sin θ and
+    /// by the world size of the map's texel at each fragment, which it measures, so the
+    /// offset is `gnomon_shadowmath::bias::automatic`'s `normal_offset_world` for
+    /// `normal_offset_texels = √2/2 + r`, on warped maps too. 0 disables it.
+    pub normal_offset_texels: f32,
+    /// The map's resolution, texels.
+    pub map_resolution: u32,
 }
 
 #[repr(C)]
@@ -316,8 +320,8 @@ impl VisibilityPass {
                 toward_light: [l.x, l.y, l.z, 0.0],
                 bias: [
                     frame.constant_depth_bias,
-                    frame.normal_offset_world,
-                    0.0,
+                    frame.normal_offset_texels,
+                    frame.map_resolution as f32,
                     0.0,
                 ],
             }),
