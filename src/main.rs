@@ -426,10 +426,10 @@ fn render_gpu(
         Ok(m) => m,
         Err(e) => return failure(&e),
     };
-    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if let Err(e) = std::fs::create_dir_all(dir) {
-            return failure(&format!("{}: {e}", dir.display()));
-        }
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
+        && let Err(e) = std::fs::create_dir_all(dir)
+    {
+        return failure(&format!("{}: {e}", dir.display()));
     }
     let png = gnomon::image_io::grey(&m.image.value, None);
     if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 1, &png) {
