@@ -17,14 +17,15 @@ fn gpu() -> GpuContext {
     GpuContext::new_headless().unwrap_or_else(|e| panic!("no GPU context: {e}"))
 }
 
-fn measure(gpu: &GpuContext, settings: ShadowMapSettings) -> HardMetrics {
-    let s = scene(MainLight::Sun);
-    let camera = s.view(None).unwrap().camera;
-    let bvh = SceneBvh::new(&s).unwrap();
-    let reference = render(
-        &s,
+fn hard_reference(
+    s: &gnomon::geometry::scene::Scene,
+    camera: &gnomon::shadowmath::Camera,
+) -> gnomon::geometry::reference::ReferenceImage {
+    let bvh = SceneBvh::new(s).unwrap();
+    render(
+        s,
         &bvh,
-        &camera,
+        camera,
         ReferenceOptions {
             width: SIZE.0,
             height: SIZE.1,
@@ -34,7 +35,13 @@ fn measure(gpu: &GpuContext, settings: ShadowMapSettings) -> HardMetrics {
         },
         &|_| {},
     )
-    .unwrap();
+    .unwrap()
+}
+
+fn measure(gpu: &GpuContext, settings: ShadowMapSettings) -> HardMetrics {
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let reference = hard_reference(&s, &camera);
     let image = render_shadow_map_visibility(gpu, &s, &camera, SIZE, &settings).unwrap();
     compare_hard(
         &reference.value,
@@ -154,21 +161,7 @@ fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
     let mut st = settings(LookupBias::Constant(5e-4), DepthCull::Back, 0.0);
     st.map_override = Some(light);
     let image = render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &st).unwrap();
-    let bvh = SceneBvh::new(&s).unwrap();
-    let reference = render(
-        &s,
-        &bvh,
-        &camera,
-        ReferenceOptions {
-            width: SIZE.0,
-            height: SIZE.1,
-            spp: 1,
-            quantity: Quantity::Hard,
-            seed: 0,
-        },
-        &|_| {},
-    )
-    .unwrap();
+    let reference = hard_reference(&s, &camera);
     let (mut behind, mut outside) = (0, 0);
     for (i, (&g, &r)) in image.value.iter().zip(&reference.value).enumerate() {
         let d = reference.depth[i];

@@ -236,17 +236,7 @@ fn basis(n: Vec3) -> (Vec3, Vec3) {
 /// A cosine-weighted direction around `n` for a sample in `[-1, 1]²` (Malley's method on
 /// the concentric disk).
 fn cosine_direction(s: Vec2, n: Vec3, t: Vec3, b: Vec3) -> Vec3 {
-    let (r, phi) = if s == Vec2::ZERO {
-        (0.0, 0.0)
-    } else if s.x.abs() > s.y.abs() {
-        (s.x, std::f32::consts::FRAC_PI_4 * (s.y / s.x))
-    } else {
-        (
-            s.y,
-            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y),
-        )
-    };
-    let (x, y) = (r * phi.cos(), r * phi.sin());
+    let Vec2 { x, y } = gnomon_shadowmath::kernels::concentric_disk(s);
     let z = (1.0 - x * x - y * y).max(0.0).sqrt();
     t * x + b * y + n * z
 }

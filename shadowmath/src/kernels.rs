@@ -131,6 +131,23 @@ pub fn stratified_square(n: u32, seed: u64) -> Vec<Vec2> {
         .collect()
 }
 
+/// Shirley and Chiu's concentric map from the square `[-1, 1]²` to the unit disk: area
+/// preserving and continuous, so stratified square samples stay stratified on the disk.
+#[must_use]
+pub fn concentric_disk(s: Vec2) -> Vec2 {
+    let (r, phi) = if s == Vec2::ZERO {
+        (0.0, 0.0)
+    } else if s.x.abs() > s.y.abs() {
+        (s.x, std::f32::consts::FRAC_PI_4 * (s.y / s.x))
+    } else {
+        (
+            s.y,
+            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y),
+        )
+    };
+    Vec2::new(r * phi.cos(), r * phi.sin())
+}
+
 /// An `n × n` box of texel offsets centred on the origin, in texels (n odd gives integer
 /// offsets, n even half-texel ones).
 #[must_use]

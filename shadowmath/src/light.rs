@@ -277,17 +277,8 @@ impl AreaLight {
                     + bitangent * (s.y * half_extents.y)
             }
             AreaShape::Disk { radius } => {
-                let (r, phi) = if s == Vec2::ZERO {
-                    (0.0, 0.0)
-                } else if s.x.abs() > s.y.abs() {
-                    (s.x, std::f32::consts::FRAC_PI_4 * (s.y / s.x))
-                } else {
-                    (
-                        s.y,
-                        std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (s.x / s.y),
-                    )
-                };
-                self.centre + (self.tangent * phi.cos() + bitangent * phi.sin()) * (r * radius)
+                let d = crate::kernels::concentric_disk(s) * radius;
+                self.centre + self.tangent * d.x + bitangent * d.y
             }
             AreaShape::Sphere { radius } => {
                 let z = s.y;
