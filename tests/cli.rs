@@ -227,3 +227,29 @@ fn bake_ao_writes_ply_and_obj() {
     ]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn render_writes_the_shadow_map_picture_and_its_error() {
+    let dir = std::env::temp_dir().join(format!("gnomon-render-{}", std::process::id()));
+    let png = dir.join("sm.png");
+    let raw = dir.join("sm.raw");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--size",
+        "96x72",
+        "--resolution",
+        "1024",
+        "-o",
+        png.to_str().unwrap(),
+        "--visibility",
+        raw.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("shadow map:") && out.contains("away from edges"), "{out}");
+    assert!(png.exists() && raw.exists());
+    let (code, _, err) = gnomon(&["render", "--technique", "volumes"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("only shadow-map"), "{err}");
+    let (code, _, _) = gnomon(&["render", "--bias", "constant=-1"]);
+    assert_eq!(code, 2);
+}
