@@ -245,7 +245,10 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
         raw.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("shadow map:") && out.contains("away from edges"), "{out}");
+    assert!(
+        out.contains("shadow map:") && out.contains("away from edges"),
+        "{out}"
+    );
     assert!(png.exists() && raw.exists());
     let (code, _, err) = gnomon(&["render", "--technique", "volumes"]);
     assert_eq!(code, 2);

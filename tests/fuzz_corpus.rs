@@ -65,8 +65,9 @@ fn caps_corpus() {
 
 #[test]
 fn shadowmath_corpus() {
-    for (_, bytes) in files("shadowmath") {
+    for (path, bytes) in files("shadowmath") {
         if let Some(input) = structured::<harness::MathInput>(&bytes) {
+            eprintln!("{}: {input:?}", path.display());
             harness::shadowmath(&input);
         }
     }

@@ -24,6 +24,9 @@ pub enum FocusError {
     NothingVisible,
     /// The map resolution is zero.
     ZeroResolution,
+    /// The scene bounds are not finite, or the camera, slice and scene are so large or so
+    /// small that the map's matrix overflows `f32`.
+    NonFinite,
 }
 
 impl fmt::Display for FocusError {
@@ -33,6 +36,10 @@ impl fmt::Display for FocusError {
             Self::Frustum(e) => write!(f, "{e}"),
             Self::NothingVisible => write!(f, "the view slice does not meet the scene bounds"),
             Self::ZeroResolution => write!(f, "shadow map resolution is zero"),
+            Self::NonFinite => write!(
+                f,
+                "scene bounds not finite, or camera, slice and scene too large or small for f32"
+            ),
         }
     }
 }
@@ -177,8 +184,27 @@ fn ortho_fit(view: Mat4, receivers: &[Vec3], casters: &[Vec3]) -> Mat4 {
 /// `scene` visible in `camera`'s slice `[near, far]`, with casters anywhere in `scene`.
 ///
 /// # Errors
-/// [`FocusError`] for a bad light, slice or resolution, or a slice that misses the scene.
+/// [`FocusError`] for a bad light, slice or resolution, a slice that misses the scene, or
+/// inputs whose matrix would not be finite (the result is always finite).
 pub fn fit_directional(
+    camera: &Camera,
+    slice: (f32, f32),
+    direction: Vec3,
+    scene: &Aabb,
+    options: FocusOptions,
+) -> Result<FocusedMap, FocusError> {
+    if !(scene.min.is_finite() && scene.max.is_finite()) {
+        return Err(FocusError::NonFinite);
+    }
+    let map = fit_directional_unchecked(camera, slice, direction, scene, options)?;
+    if map.light_clip_from_world.is_finite() {
+        Ok(map)
+    } else {
+        Err(FocusError::NonFinite)
+    }
+}
+
+fn fit_directional_unchecked(
     camera: &Camera,
     slice: (f32, f32),
     direction: Vec3,

@@ -288,3 +288,62 @@ fn cascades_cover_their_slices_and_blend() {
         Some((0, 0.0))
     );
 }
+
+/// Found by the `shadowmath` fuzz target (fuzz/corpus/shadowmath/crash-nonfinite-map): a
+/// 4e-21 rad field of view, a camera 2e9 m away and a 2.7e36 m scene overflowed the map's
+/// matrix, which came back non-finite instead of as an error.
+#[test]
+fn overflowing_inputs_are_an_error_not_a_non_finite_map() {
+    let camera = Camera::look_at(
+        Vec3::new(1.794_245_2e-36, -2_154_065_700.0, 1.037_234_1e-8),
+        Vec3::new(-0.000_169_941_02, -15_267_403.0, 1.228_695_3e-28),
+        Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 4.084_007_6e-21,
+            aspect: 1.5,
+            near: 0.1,
+            far: None,
+        },
+    )
+    .unwrap();
+    let scene = Aabb::new(
+        Vec3::new(f32::NAN, f32::NAN, 9.1834e-41),
+        Vec3::new(0.0, -2.658_456e36, -1.197_909_4e-13),
+    );
+    for fit in [Fit::Scene, Fit::Tight, Fit::Stable] {
+        for warp in [
+            Warp::None,
+            Warp::Psm,
+            Warp::Lispsm {
+                near_override: None,
+            },
+            Warp::Tsm { focus: 0.5 },
+        ] {
+            let o = FocusOptions {
+                fit,
+                warp,
+                resolution: 40598,
+            };
+            match fit_directional(
+                &camera,
+                (0.1, 3.421_471e26),
+                Vec3::new(-519.681_64, -518.1745, 6.117_232_6e13),
+                &scene,
+                o,
+            ) {
+                Ok(m) => assert!(m.light_clip_from_world.is_finite(), "{fit:?} {warp:?}"),
+                Err(e) => assert!(!e.to_string().is_empty()),
+            }
+        }
+    }
+    // A NaN scene box is refused outright.
+    let nan = Aabb {
+        min: Vec3::NAN,
+        max: Vec3::ONE,
+    };
+    let o = FocusOptions::default();
+    assert_eq!(
+        fit_directional(&camera, (0.1, 10.0), Vec3::NEG_Y, &nan, o),
+        Err(FocusError::NonFinite)
+    );
+}
