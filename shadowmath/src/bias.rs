@@ -101,7 +101,8 @@ pub struct AutoBias {
 /// the last place at depth 1 (`4 · 2^-24`) plus rasterisation interpolation, 1e-6 in all.
 ///
 /// It fails (light leaks) through occluders thinner than `d`, and it cannot remove acne
-/// caused by the occluder itself being under-sampled.
+/// caused by the occluder itself being under-sampled. Results beyond `f32`'s range saturate
+/// at `f32::MAX`.
 #[must_use]
 pub fn automatic(
     texel_size_world: f32,
@@ -111,11 +112,15 @@ pub fn automatic(
 ) -> AutoBias {
     let c = cos_theta.clamp(1e-4, 1.0);
     let sin = (1.0 - c * c).max(0.0).sqrt();
-    let reach =
-        (std::f32::consts::FRAC_1_SQRT_2 + filter_radius_texels.max(0.0)) * texel_size_world;
+    // In f64, saturated to f32's range: absurd but finite inputs (a 1e22 m texel) give the
+    // largest finite bias, not infinity or NaN.
+    let reach = (std::f64::consts::FRAC_1_SQRT_2 + f64::from(filter_radius_texels.max(0.0)))
+        * f64::from(texel_size_world);
+    let saturate = |x: f64| x.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32;
+    let offset = reach * f64::from(sin);
     AutoBias {
-        normal_offset_world: reach * sin,
-        slope_world: (reach * sin / c).min(max_slope_world),
+        normal_offset_world: saturate(offset),
+        slope_world: saturate(offset / f64::from(c)).min(max_slope_world),
         constant_depth: 1e-6,
     }
 }
@@ -168,6 +173,14 @@ mod tests {
         let g = automatic(0.05, 1e-6, 1.0, 10.0);
         assert!(g.normal_offset_world <= (std::f32::consts::FRAC_1_SQRT_2 + 1.0) * 0.05 + 1e-6);
         assert_eq!(g.slope_world, 10.0);
+    }
+
+    /// Found by the `shadowmath` fuzz target (fuzz/corpus/shadowmath/crash-auto-bias): a
+    /// 1.7e22 texel with a 1.7e22-texel filter overflowed to infinity.
+    #[test]
+    fn automatic_bias_saturates_instead_of_overflowing() {
+        let b = automatic(1.687_047e22, 1.685_236_6e22, 1.685_236_6e22, 1.685_236_6e22);
+        assert!(b.normal_offset_world.is_finite() && b.slope_world.is_finite());
     }
 
     #[test]
