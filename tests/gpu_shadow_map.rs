@@ -195,3 +195,55 @@ fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
         "{behind} behind, {outside} outside"
     );
 }
+
+#[test]
+fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
+    use gnomon::geometry::scene::Scene;
+    let gpu = gpu();
+    let s: Scene = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
+    let vis =
+        gnomon_gpu::render_planar_visibility(&gpu, &s, &camera, SIZE, 0, plane, 2e-3).unwrap();
+    let reference = hard_reference(&s, &camera);
+    // Ground pixels: facing straight up at height 0 (instance 0's top).
+    let (mut ground, mut ground_bad, mut others_shadowed_ref, mut others_shadowed_gpu) =
+        (0, 0, 0, 0);
+    for (i, &v) in vis.iter().enumerate() {
+        let n = reference.normal[i];
+        if !reference.depth[i].is_finite() {
+            continue;
+        }
+        let (x, y) = (
+            (i as u32 % SIZE.0) as f32 + 0.5,
+            (i as u32 / SIZE.0) as f32 + 0.5,
+        );
+        let (_, dir) = gnomon::geometry::reference::primary_ray(&camera, SIZE.0, SIZE.1, x, y);
+        let p = camera.eye + dir * (reference.depth[i] / dir.dot(camera.forward.normalize()));
+        let lit_gpu = v >= 0.5;
+        let lit_ref = reference.value[i] >= 0.5;
+        if n.y > 0.999 && p.y.abs() < 1e-3 {
+            ground += 1;
+            ground_bad += usize::from(lit_gpu != lit_ref);
+        } else if n.dot(-gnomon::builtin::sun_direction()) > 0.0 {
+            // Other surfaces facing the light: the reference has shadows there, planar none.
+            others_shadowed_ref += usize::from(!lit_ref);
+            others_shadowed_gpu += usize::from(!lit_gpu);
+        }
+    }
+    let fraction = ground_bad as f64 / ground as f64;
+    println!(
+        "planar: ground mismatch {:.3}% of {ground}; shadows on other lit surfaces: reference {others_shadowed_ref}, planar {others_shadowed_gpu}",
+        100.0 * fraction
+    );
+    assert!(ground > 10_000);
+    assert!(fraction <= 0.01, "ground mismatch {fraction}");
+    assert!(
+        others_shadowed_ref > 50,
+        "the reference should shadow some objects"
+    );
+    assert_eq!(
+        others_shadowed_gpu, 0,
+        "planar shadows fell on something other than the plane"
+    );
+}

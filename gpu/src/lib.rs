@@ -26,11 +26,13 @@
 #![warn(missing_docs)]
 
 mod context;
+mod planar;
 mod render;
 mod scene;
 mod shadow_map;
 
 pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
+pub use planar::{PLANAR_DEPTH_FORMAT, render_planar_visibility};
 pub use render::{LookupBias, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility};
 pub use scene::{GpuScene, Vertex};
 pub use shadow_map::{

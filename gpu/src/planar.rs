@@ -1,0 +1,299 @@
+//! The `Planar` technique (lecture, "Flat shadows"): casters projected onto one receiver
+//! plane with `gnomon_shadowmath::planar_shadow_matrix`, darkening each plane pixel once
+//! through the stencil. Its limits are the lecture's: no self-shadowing and no curved or
+//! other receivers.
+
+use crate::context::{GpuContext, GpuError};
+use crate::scene::Vertex;
+use crate::shadow_map::VISIBILITY_FORMAT;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
+use gnomon_geometry::scene::{Scene, SceneLight};
+use gnomon_shadowmath::{Camera, Light, planar_shadow_matrix};
+use wgpu::util::DeviceExt;
+
+/// The depth-stencil format of the planar pass.
+pub const PLANAR_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct PlanarUniform {
+    clip_from_world: [[f32; 4]; 4],
+    plane_from_world: [[f32; 4]; 4],
+    plane: [f32; 4],
+    toward_light: [f32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<PlanarUniform>() == 160);
+
+fn triangles(scene: &Scene, pick: impl Fn(usize) -> bool) -> Vec<Vertex> {
+    let mut out = Vec::new();
+    for (i, inst) in scene.instances.iter().enumerate() {
+        if !pick(i) {
+            continue;
+        }
+        let mesh = &scene.meshes[inst.mesh];
+        for t in mesh.triangles() {
+            let [a, b, c] = t.map(|k| {
+                inst.transform
+                    .transform_point3(mesh.positions()[k as usize])
+            });
+            let n = (b - a).cross(c - a).normalize_or_zero().to_array();
+            out.extend([a, b, c].map(|p| Vertex {
+                position: p.to_array(),
+                normal: n,
+            }));
+        }
+    }
+    out
+}
+
+/// Renders flat-shadow visibility (1 = lit) of `scene`'s directional main light through
+/// `camera`: instance `receiver` is the receiver, lying on `plane` (`(n, d)` with `n·p + d
+/// = 0`, `n` toward the light); the projected shadows are drawn `lift` world units above
+/// it, against depth fighting.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light; validation
+/// errors.
+pub fn render_planar_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    receiver: usize,
+    plane: Vec4,
+    lift: f32,
+) -> Result<Vec<f32>, GpuError> {
+    scene
+        .validate()
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    if receiver >= scene.instances.len() {
+        return Err(GpuError::InvalidArgument(format!("no instance {receiver}")));
+    }
+    let Some(SceneLight::Hard(light @ Light::Directional { direction })) =
+        scene.lights.first().copied()
+    else {
+        return Err(GpuError::InvalidArgument(
+            "planar shadows here need a directional main light".into(),
+        ));
+    };
+    let n = plane.truncate().normalize_or_zero();
+    let lifted = n.extend(plane.w / plane.truncate().length().max(f32::MIN_POSITIVE) - lift);
+    let m = planar_shadow_matrix(lifted, light.homogeneous())
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    let uniform = PlanarUniform {
+        clip_from_world: camera.clip_from_world().to_cols_array_2d(),
+        plane_from_world: m.to_cols_array_2d(),
+        plane: lifted.to_array(),
+        toward_light: (-direction).extend(0.0).to_array(),
+    };
+    let ground = triangles(scene, |i| i == receiver);
+    let others = triangles(scene, |i| i != receiver);
+    let casters = triangles(scene, |i| scene.instances[i].caster);
+    let texture = |device: &wgpu::Device, label, format, usage| {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
+            view_formats: &[],
+        })
+    };
+    let vis = gpu.scoped(|device| {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon planar.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/planar.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon planar layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("gnomon planar uniform"),
+            contents: bytemuck::bytes_of(&uniform),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon planar bind group"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: ubuf.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("gnomon planar pipeline layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let face = |compare, pass_op| wgpu::StencilFaceState {
+            compare,
+            fail_op: wgpu::StencilOperation::Keep,
+            depth_fail_op: wgpu::StencilOperation::Keep,
+            pass_op,
+        };
+        let pipeline =
+            |label, vs, fs, depth_write, depth_compare, stencil_face: wgpu::StencilFaceState| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &shader,
+                        entry_point: Some(vs),
+                        compilation_options: wgpu::PipelineCompilationOptions::default(),
+                        buffers: &[Some(Vertex::LAYOUT)],
+                    },
+                    primitive: wgpu::PrimitiveState::default(),
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: PLANAR_DEPTH_FORMAT,
+                        depth_write_enabled: Some(depth_write),
+                        depth_compare: Some(depth_compare),
+                        stencil: wgpu::StencilState {
+                            front: stencil_face,
+                            back: stencil_face,
+                            read_mask: 0xff,
+                            write_mask: 0xff,
+                        },
+                        bias: wgpu::DepthBiasState::default(),
+                    }),
+                    multisample: wgpu::MultisampleState::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &shader,
+                        entry_point: Some(fs),
+                        compilation_options: wgpu::PipelineCompilationOptions::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: VISIBILITY_FORMAT,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        // Scene: every pixel's stencil is replaced by the draw's reference (1 on the
+        // receiver, 0 elsewhere). Shadows: only where the stencil is 1, then bumped to 2 so
+        // that overlapping shadow triangles darken a pixel once.
+        let scene_pipe = pipeline(
+            "gnomon planar scene pipeline",
+            "vs_scene",
+            "fs_scene",
+            true,
+            wgpu::CompareFunction::Less,
+            face(
+                wgpu::CompareFunction::Always,
+                wgpu::StencilOperation::Replace,
+            ),
+        );
+        let shadow_pipe = pipeline(
+            "gnomon planar shadow pipeline",
+            "vs_shadow",
+            "fs_shadow",
+            false,
+            wgpu::CompareFunction::Less,
+            face(
+                wgpu::CompareFunction::Equal,
+                wgpu::StencilOperation::IncrementClamp,
+            ),
+        );
+        let vbuf = |label, v: &[Vertex]| {
+            let dummy = [Vertex::zeroed()];
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(if v.is_empty() { &dummy } else { v }),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        };
+        let (gb, ob, cb) = (
+            vbuf("gnomon planar receiver", &ground),
+            vbuf("gnomon planar others", &others),
+            vbuf("gnomon planar casters", &casters),
+        );
+        let vis = texture(
+            device,
+            "gnomon planar visibility",
+            VISIBILITY_FORMAT,
+            wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = texture(
+            device,
+            "gnomon planar depth",
+            PLANAR_DEPTH_FORMAT,
+            wgpu::TextureUsages::empty(),
+        );
+        let (vis_view, depth_view) = (
+            vis.create_view(&wgpu::TextureViewDescriptor::default()),
+            depth.create_view(&wgpu::TextureViewDescriptor::default()),
+        );
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon planar frame"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("gnomon planar pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &vis_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_pipeline(&scene_pipe);
+            for (buf, count, reference) in [(&gb, ground.len(), 1), (&ob, others.len(), 0)] {
+                if count > 0 {
+                    pass.set_stencil_reference(reference);
+                    pass.set_vertex_buffer(0, buf.slice(..));
+                    pass.draw(0..count as u32, 0..1);
+                }
+            }
+            if !casters.is_empty() {
+                pass.set_pipeline(&shadow_pipe);
+                pass.set_stencil_reference(1);
+                pass.set_vertex_buffer(0, cb.slice(..));
+                pass.draw(0..casters.len() as u32, 0..1);
+            }
+        }
+        gpu.queue().submit([encoder.finish()]);
+        vis
+    })?;
+    let bytes = gpu.read_texture(&vis)?;
+    Ok(bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect())
+}
