@@ -82,7 +82,8 @@ enum Command {
         /// The view.
         #[arg(long)]
         view: Option<String>,
-        /// The technique: shadow-map.
+        /// The technique: shadow-map, or planar (flat shadows cast on the scene's first
+        /// instance, lying on y = 0; the shadow-map options do not apply).
         #[arg(long, default_value = "shadow-map")]
         technique: String,
         /// Shadow-map resolution.
@@ -279,9 +280,9 @@ fn main() -> ExitCode {
             output,
             visibility,
         }) => {
-            if technique != "shadow-map" {
+            if technique != "shadow-map" && technique != "planar" {
                 return usage(&format!(
-                    "--technique {technique:?}: only shadow-map is implemented so far"
+                    "--technique {technique:?}: only shadow-map and planar are implemented so far"
                 ));
             }
             let Some(size) = parse_size(&size) else {
@@ -306,6 +307,7 @@ fn main() -> ExitCode {
                 &scene,
                 view.as_deref(),
                 size,
+                &technique,
                 &settings,
                 &output,
                 visibility.as_deref(),
@@ -399,10 +401,12 @@ fn volume(
     ExitCode::SUCCESS
 }
 
+#[allow(clippy::too_many_arguments)]
 fn render_gpu(
     scene: &gnomon_geometry::scene::Scene,
     view: Option<&str>,
     size: (u32, u32),
+    technique: &str,
     settings: &gnomon::gpu::ShadowMapSettings,
     output: &Path,
     visibility: Option<&Path>,
@@ -422,16 +426,31 @@ fn render_gpu(
             ));
         }
     };
-    let m = match gnomon::technique::measure_shadow_map(&gpu, scene, &camera, size, settings) {
-        Ok(m) => m,
-        Err(e) => return failure(&e),
+    let (value, line, note) = if technique == "planar" {
+        match gnomon::technique::measure_planar(&gpu, scene, &camera, size) {
+            Ok(m) => (
+                m.value.clone(),
+                gnomon::technique::planar_line("planar", &m),
+                None,
+            ),
+            Err(e) => return failure(&e),
+        }
+    } else {
+        match gnomon::technique::measure_shadow_map(&gpu, scene, &camera, size, settings) {
+            Ok(m) => (
+                m.image.value.clone(),
+                gnomon::technique::report_line("shadow map", &m),
+                m.image.map.diagnostics.degenerated,
+            ),
+            Err(e) => return failure(&e),
+        }
     };
     if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
         && let Err(e) = std::fs::create_dir_all(dir)
     {
         return failure(&format!("{}: {e}", dir.display()));
     }
-    let png = gnomon::image_io::grey(&m.image.value, None);
+    let png = gnomon::image_io::grey(&value, None);
     if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 1, &png) {
         return failure(&e);
     }
@@ -439,16 +458,16 @@ fn render_gpu(
         let raw = gnomon::image_io::RawImage {
             width: size.0,
             height: size.1,
-            value: m.image.value.clone(),
-            mask: vec![true; m.image.value.len()],
+            mask: vec![true; value.len()],
+            value,
         };
         if let Err(e) = gnomon::image_io::write_raw(path, &raw) {
             return failure(&e);
         }
     }
     println!("adapter: {}", gpu.adapter_info().name);
-    println!("{}", gnomon::technique::report_line("shadow map", &m));
-    if let Some(d) = m.image.map.diagnostics.degenerated {
+    println!("{line}");
+    if let Some(d) = note {
         println!("note: {d}");
     }
     println!("wrote {}", output.display());
@@ -663,8 +682,30 @@ fn builtin() -> ExitCode {
             }
         }
     }
+    if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
+        let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+        match gnomon::technique::measure_planar(&gpu, &scene, &scene.views[0].camera, (256, 192)) {
+            Ok(m) => {
+                println!(
+                    "  {}",
+                    gnomon::technique::planar_line("planar (flat) shadows", &m)
+                );
+                let png = gnomon::image_io::grey(&m.value, None);
+                if let Err(e) =
+                    gnomon::image_io::write_png(&out.join("planar.png"), 256, 192, 1, &png)
+                {
+                    eprintln!("gnomon: {e}");
+                    ok = false;
+                }
+            }
+            Err(e) => {
+                eprintln!("gnomon: planar: {e}");
+                ok = false;
+            }
+        }
+    }
     println!(
-        "\nnot yet on the GPU: planar and projected-texture shadows, cascades, volumes, soft shadows, AO."
+        "\nnot yet on the GPU: projected-texture shadows, cascades, volumes, soft shadows, AO."
     );
     if ok {
         ExitCode::SUCCESS

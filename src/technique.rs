@@ -148,3 +148,98 @@ pub fn report_line(name: &str, m: &Measured) -> String {
         m.gpu_seconds
     )
 }
+
+/// Planar shadows measured on their receiver plane.
+#[derive(Debug, Clone)]
+pub struct PlanarMeasured {
+    /// The GPU visibility.
+    pub value: Vec<f32>,
+    /// Receiver-plane pixels compared.
+    pub plane_pixels: usize,
+    /// Of those, the ones whose lit/shadowed state differs from the reference.
+    pub plane_mismatched: usize,
+    /// Shadowed pixels the reference has on other light-facing surfaces (planar shadows
+    /// cannot show them).
+    pub missing_elsewhere: usize,
+    /// GPU wall time, seconds.
+    pub gpu_seconds: f64,
+}
+
+/// Renders planar shadows onto the plane y = 0, cast on scene instance 0 (the built-in
+/// scene's ground), and compares them with the hard reference on that plane.
+///
+/// # Errors
+/// GPU or reference errors, as messages.
+pub fn measure_planar(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+) -> Result<PlanarMeasured, String> {
+    let started = Instant::now();
+    let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
+    let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)
+        .map_err(|e| e.to_string())?;
+    let gpu_seconds = started.elapsed().as_secs_f64();
+    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
+    let reference = render(
+        scene,
+        &bvh,
+        camera,
+        ReferenceOptions {
+            width: size.0,
+            height: size.1,
+            spp: 1,
+            quantity: Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .map_err(|e| e.to_string())?;
+    let toward = match scene.lights.first() {
+        Some(gnomon_geometry::scene::SceneLight::Hard(gnomon_shadowmath::Light::Directional {
+            direction,
+        })) => -*direction,
+        _ => return Err("planar shadows here need a directional main light".into()),
+    };
+    let (mut plane_pixels, mut plane_mismatched, mut missing_elsewhere) = (0, 0, 0);
+    for (i, &v) in value.iter().enumerate() {
+        let d = reference.depth[i];
+        if !d.is_finite() {
+            continue;
+        }
+        let (x, y) = (
+            (i as u32 % size.0) as f32 + 0.5,
+            (i as u32 / size.0) as f32 + 0.5,
+        );
+        let (_, dir) = gnomon_geometry::reference::primary_ray(camera, size.0, size.1, x, y);
+        let p = camera.eye + dir * (d / dir.dot(camera.forward.normalize()));
+        let n = reference.normal[i];
+        let lit_ref = reference.value[i] >= 0.5;
+        if n.y > 0.999 && p.y.abs() < 1e-3 {
+            plane_pixels += 1;
+            plane_mismatched += usize::from((v >= 0.5) != lit_ref);
+        } else if n.dot(toward) > 0.0 && !lit_ref {
+            missing_elsewhere += 1;
+        }
+    }
+    Ok(PlanarMeasured {
+        value,
+        plane_pixels,
+        plane_mismatched,
+        missing_elsewhere,
+        gpu_seconds,
+    })
+}
+
+/// One report line for planar shadows.
+#[must_use]
+pub fn planar_line(name: &str, m: &PlanarMeasured) -> String {
+    format!(
+        "{name:>28}: {:>7.3}% mismatched on the receiver plane ({} px); {} reference shadow px on other surfaces it cannot show; {:.2} s on the GPU",
+        100.0 * m.plane_mismatched as f64 / m.plane_pixels.max(1) as f64,
+        m.plane_pixels,
+        m.missing_elsewhere,
+        m.gpu_seconds
+    )
+}

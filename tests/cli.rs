@@ -250,9 +250,22 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
         "{out}"
     );
     assert!(png.exists() && raw.exists());
+    let planar = dir.join("planar.png");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--technique",
+        "planar",
+        "--size",
+        "96x72",
+        "-o",
+        planar.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("mismatched on the receiver plane"), "{out}");
+    assert!(planar.exists());
     let (code, _, err) = gnomon(&["render", "--technique", "volumes"]);
     assert_eq!(code, 2);
-    assert!(err.contains("only shadow-map"), "{err}");
+    assert!(err.contains("only shadow-map and planar"), "{err}");
     let (code, _, _) = gnomon(&["render", "--bias", "constant=-1"]);
     assert_eq!(code, 2);
 }
