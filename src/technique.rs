@@ -89,6 +89,29 @@ pub struct Measured {
     pub gpu_seconds: f64,
 }
 
+/// The CPU hard-visibility reference of the same pixels.
+fn hard_reference(
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+) -> Result<gnomon_geometry::reference::ReferenceImage, String> {
+    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
+    render(
+        scene,
+        &bvh,
+        camera,
+        ReferenceOptions {
+            width: size.0,
+            height: size.1,
+            spp: 1,
+            quantity: Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .map_err(|e| e.to_string())
+}
+
 /// Renders the shadow-map visibility and compares it with a hard reference of the same
 /// pixels.
 ///
@@ -105,21 +128,7 @@ pub fn measure_shadow_map(
     let image = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, size, settings)
         .map_err(|e| e.to_string())?;
     let gpu_seconds = started.elapsed().as_secs_f64();
-    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
-    let reference = render(
-        scene,
-        &bvh,
-        camera,
-        ReferenceOptions {
-            width: size.0,
-            height: size.1,
-            spp: 1,
-            quantity: Quantity::Hard,
-            seed: 0,
-        },
-        &|_| {},
-    )
-    .map_err(|e| e.to_string())?;
+    let reference = hard_reference(scene, camera, size)?;
     let metrics = compare_hard(
         &reference.value,
         &image.value,
@@ -181,21 +190,7 @@ pub fn measure_planar(
     let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)
         .map_err(|e| e.to_string())?;
     let gpu_seconds = started.elapsed().as_secs_f64();
-    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
-    let reference = render(
-        scene,
-        &bvh,
-        camera,
-        ReferenceOptions {
-            width: size.0,
-            height: size.1,
-            spp: 1,
-            quantity: Quantity::Hard,
-            seed: 0,
-        },
-        &|_| {},
-    )
-    .map_err(|e| e.to_string())?;
+    let reference = hard_reference(scene, camera, size)?;
     let toward = match scene.lights.first() {
         Some(gnomon_geometry::scene::SceneLight::Hard(gnomon_shadowmath::Light::Directional {
             direction,
@@ -208,12 +203,7 @@ pub fn measure_planar(
         if !d.is_finite() {
             continue;
         }
-        let (x, y) = (
-            (i as u32 % size.0) as f32 + 0.5,
-            (i as u32 / size.0) as f32 + 0.5,
-        );
-        let (_, dir) = gnomon_geometry::reference::primary_ray(camera, size.0, size.1, x, y);
-        let p = camera.eye + dir * (d / dir.dot(camera.forward.normalize()));
+        let p = gnomon_geometry::reference::pixel_world_position(camera, size.0, size.1, i, d);
         let n = reference.normal[i];
         let lit_ref = reference.value[i] >= 0.5;
         if n.y > 0.999 && p.y.abs() < 1e-3 {

@@ -168,12 +168,7 @@ fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
         if !d.is_finite() {
             continue;
         }
-        let (x, y) = (
-            (i as u32 % SIZE.0) as f32 + 0.5,
-            (i as u32 / SIZE.0) as f32 + 0.5,
-        );
-        let (_, dir) = gnomon::geometry::reference::primary_ray(&camera, SIZE.0, SIZE.1, x, y);
-        let p = camera.eye + dir * (d / dir.dot(camera.forward.normalize()));
+        let p = gnomon::geometry::reference::pixel_world_position(&camera, SIZE.0, SIZE.1, i, d);
         if let MapSample::NotCovered = sample_position(light, p) {
             let w = (light * p.extend(1.0)).w;
             if w <= 0.0 {
@@ -214,12 +209,13 @@ fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
         if !reference.depth[i].is_finite() {
             continue;
         }
-        let (x, y) = (
-            (i as u32 % SIZE.0) as f32 + 0.5,
-            (i as u32 / SIZE.0) as f32 + 0.5,
+        let p = gnomon::geometry::reference::pixel_world_position(
+            &camera,
+            SIZE.0,
+            SIZE.1,
+            i,
+            reference.depth[i],
         );
-        let (_, dir) = gnomon::geometry::reference::primary_ray(&camera, SIZE.0, SIZE.1, x, y);
-        let p = camera.eye + dir * (reference.depth[i] / dir.dot(camera.forward.normalize()));
         let lit_gpu = v >= 0.5;
         let lit_ref = reference.value[i] >= 0.5;
         if n.y > 0.999 && p.y.abs() < 1e-3 {

@@ -112,6 +112,24 @@ pub fn primary_ray(camera: &Camera, width: u32, height: u32, x: f32, y: f32) -> 
     (a, (b - a).normalize())
 }
 
+/// The world point of pixel `index` (row-major) at view depth `depth` (along the camera's
+/// forward direction, as [`ReferenceImage::depth`] stores it).
+#[must_use]
+pub fn pixel_world_position(
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    index: usize,
+    depth: f32,
+) -> Vec3 {
+    let (x, y) = (
+        (index as u32 % width) as f32 + 0.5,
+        (index as u32 / width) as f32 + 0.5,
+    );
+    let (_, dir) = primary_ray(camera, width, height, x, y);
+    camera.eye + dir * (depth / dir.dot(camera.forward.normalize()))
+}
+
 /// An offset that lifts ray origins off their surface: relative to the scene's size.
 fn epsilon(bvh_scale: f32) -> f32 {
     1e-4 * bvh_scale.max(1e-3)

@@ -175,9 +175,7 @@ fn hard_visibility_matches_the_shadow_volume_count() {
         if !d.is_finite() {
             continue;
         }
-        let (x, y) = ((i % 64) as f32 + 0.5, (i / 64) as f32 + 0.5);
-        let (_, dir) = gnomon_geometry::reference::primary_ray(&cam, 64, 48, x, y);
-        let p = cam.eye + dir * (d / dir.dot(cam.forward.normalize()));
+        let p = gnomon_geometry::reference::pixel_world_position(&cam, 64, 48, i, d);
         // Ground pixels only (the sphere shadows itself by facing).
         if p.y.abs() > 1e-3 {
             continue;

@@ -5,7 +5,7 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::scene::Vertex;
-use crate::shadow_map::VISIBILITY_FORMAT;
+use crate::shadow_map::{VISIBILITY_FORMAT, render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 use gnomon_geometry::scene::{Scene, SceneLight};
@@ -91,22 +91,6 @@ pub fn render_planar_visibility(
     let ground = triangles(scene, |i| i == receiver);
     let others = triangles(scene, |i| i != receiver);
     let casters = triangles(scene, |i| scene.instances[i].caster);
-    let texture = |device: &wgpu::Device, label, format, usage| {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
-            view_formats: &[],
-        })
-    };
     let vis = gpu.scoped(|device| {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("gnomon planar.wgsl"),
@@ -114,16 +98,7 @@ pub fn render_planar_visibility(
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon planar layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
         });
         let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("gnomon planar uniform"),
@@ -226,15 +201,17 @@ pub fn render_planar_visibility(
             vbuf("gnomon planar others", &others),
             vbuf("gnomon planar casters", &casters),
         );
-        let vis = texture(
+        let vis = render_target(
             device,
             "gnomon planar visibility",
+            size,
             VISIBILITY_FORMAT,
             wgpu::TextureUsages::COPY_SRC,
         );
-        let depth = texture(
+        let depth = render_target(
             device,
             "gnomon planar depth",
+            size,
             PLANAR_DEPTH_FORMAT,
             wgpu::TextureUsages::empty(),
         );

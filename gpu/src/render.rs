@@ -5,7 +5,7 @@ use crate::context::{GpuContext, GpuError};
 use crate::scene::GpuScene;
 use crate::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthPassOptions, SHADOW_FORMAT, ShadowDepthPass, VISIBILITY_FORMAT,
-    VisibilityFrame, VisibilityPass,
+    VisibilityFrame, VisibilityPass, render_target,
 };
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{
@@ -128,47 +128,28 @@ pub fn render_shadow_map_visibility(
         normal_offset_texels: offset,
         map_resolution: resolution,
     };
-    let target = |device: &wgpu::Device, label, w, h, format, extra| {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | extra,
-            view_formats: &[],
-        })
-    };
     let visibility = gpu.scoped(|device| {
         let gpu_scene = GpuScene::upload(device, scene);
         let depth_pass = ShadowDepthPass::new(device, settings.depth);
         let vis_pass = VisibilityPass::new(device);
-        let shadow = target(
+        let shadow = render_target(
             device,
             "gnomon shadow map",
-            resolution,
-            resolution,
+            (resolution, resolution),
             SHADOW_FORMAT,
             wgpu::TextureUsages::TEXTURE_BINDING,
         );
-        let vis = target(
+        let vis = render_target(
             device,
             "gnomon visibility",
-            size.0,
-            size.1,
+            size,
             VISIBILITY_FORMAT,
             wgpu::TextureUsages::COPY_SRC,
         );
-        let depth = target(
+        let depth = render_target(
             device,
             "gnomon camera depth",
-            size.0,
-            size.1,
+            size,
             CAMERA_DEPTH_FORMAT,
             wgpu::TextureUsages::empty(),
         );
