@@ -16,7 +16,7 @@
 //! let sphere = procedural::icosphere(2, 1.0).unwrap();
 //! assert!(MeshReport::new(&sphere, ReportOptions::default()).is_closed());
 //! ```
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod aliasing;
@@ -24,7 +24,9 @@ pub mod bake;
 pub mod builtin;
 pub mod check;
 pub mod image_io;
+pub mod memory;
 pub mod reference;
+pub mod scale;
 pub mod scene_file;
 pub mod technique;
 pub mod volume;

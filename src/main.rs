@@ -165,7 +165,19 @@ enum Command {
         #[arg(short, long, value_name = "OUT.obj")]
         output: PathBuf,
     },
+    /// Put a procedural torus knot of about N triangles through the whole CPU pipeline
+    /// (validation, adjacency, report, caster, silhouettes, volume) and print the heap each
+    /// stage keeps, its peak while building, and its time.
+    Scale {
+        /// About how many triangles (from 1000 to 200 million).
+        #[arg(long, default_value_t = 10_000_000)]
+        triangles: usize,
+    },
 }
+
+/// Counts heap bytes for `gnomon scale`; otherwise the system allocator.
+#[global_allocator]
+static HEAP: gnomon::memory::CountingAllocator = gnomon::memory::CountingAllocator::new();
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -326,6 +338,18 @@ fn main() -> ExitCode {
             k,
             heat_map,
         }) => compare(&reference, &test, k, heat_map.as_deref()),
+        Some(Command::Scale { triangles }) => {
+            if !(1000..=200_000_000).contains(&triangles) {
+                return usage("--triangles must be between 1000 and 200000000");
+            }
+            match gnomon::scale::run(triangles, &HEAP) {
+                Ok(report) => {
+                    println!("{report}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => failure(&e),
+            }
+        }
         Some(Command::Aliasing {
             resolution,
             size,

@@ -155,6 +155,38 @@ pub enum CasterError {
     /// Policy [`OpenMeshPolicy::Reject`] and the mesh is not closed, edge-manifold and
     /// consistently wound.
     Rejected(Box<MeshReport>),
+    /// The mesh (with its caps) is too large for a volume whose vertex ids and index count
+    /// fit `u32`: see [`MAX_CASTER_VERTICES`] and [`MAX_CASTER_TRIANGLES`].
+    TooLarge {
+        /// The caster's vertex count.
+        vertices: usize,
+        /// The caster's triangle count, caps included.
+        triangles: usize,
+    },
+}
+
+/// The most vertices a caster may have: a volume holds two copies of each vertex, and
+/// every id of the volume must fit `u32`.
+pub const MAX_CASTER_VERTICES: usize = (u32::MAX / 2) as usize;
+
+/// The most triangles a caster may have (caps included): a volume has at most two caps of
+/// `F` triangles and two side triangles per half-edge, `8F` triangles in all, and its index
+/// count `24F` must fit `u32` so that one draw call can take it.
+pub const MAX_CASTER_TRIANGLES: usize = (u32::MAX / 24) as usize;
+
+/// Checks a caster's counts alone, before any buffer of that size is built.
+///
+/// # Errors
+/// [`CasterError::TooLarge`] when `vertices` exceeds [`MAX_CASTER_VERTICES`] or
+/// `triangles` exceeds [`MAX_CASTER_TRIANGLES`].
+pub fn check_caster_counts(vertices: usize, triangles: usize) -> Result<(), CasterError> {
+    if vertices > MAX_CASTER_VERTICES || triangles > MAX_CASTER_TRIANGLES {
+        return Err(CasterError::TooLarge {
+            vertices,
+            triangles,
+        });
+    }
+    Ok(())
 }
 
 impl fmt::Display for CasterError {
@@ -168,6 +200,15 @@ impl fmt::Display for CasterError {
                 r.boundary_edges.count,
                 r.non_manifold_edges.count,
                 r.inconsistently_wound_edges.count
+            ),
+            Self::TooLarge {
+                vertices,
+                triangles,
+            } => write!(
+                f,
+                "caster too large for a u32-indexed shadow volume: {vertices} vertices (limit \
+                 {MAX_CASTER_VERTICES}), {triangles} triangles with caps (limit \
+                 {MAX_CASTER_TRIANGLES})"
             ),
         }
     }
@@ -215,11 +256,14 @@ impl Caster {
     ///
     /// # Errors
     /// [`CasterError::Empty`] for a mesh without triangles; [`CasterError::Rejected`] under
-    /// [`OpenMeshPolicy::Reject`] for a mesh that is not closed, edge-manifold and oriented.
+    /// [`OpenMeshPolicy::Reject`] for a mesh that is not closed, edge-manifold and oriented;
+    /// [`CasterError::TooLarge`] past [`MAX_CASTER_VERTICES`] or [`MAX_CASTER_TRIANGLES`]
+    /// (caps included).
     pub fn new(mesh: &Mesh, policy: OpenMeshPolicy) -> Result<Self, CasterError> {
         if mesh.is_empty() {
             return Err(CasterError::Empty);
         }
+        check_caster_counts(mesh.vertex_count(), mesh.triangle_count())?;
         let adjacency = Adjacency::new(mesh);
         let report = MeshReport::with_adjacency(mesh, &adjacency, ReportOptions::default());
         if policy == OpenMeshPolicy::Reject && !(report.is_closed() && report.is_oriented()) {
@@ -243,6 +287,7 @@ impl Caster {
             }
         }
         let cap_triangles = triangles.len() - mesh.triangle_count();
+        check_caster_counts(mesh.vertex_count(), triangles.len())?;
         let positions = mesh.positions().to_vec();
         let adjacency = if cap_triangles > 0 {
             let capped = Mesh::new(positions.clone(), triangles.clone())
@@ -417,6 +462,21 @@ fn cap_loop(
 mod tests {
     use super::*;
     use crate::procedural;
+
+    #[test]
+    fn caster_counts_keep_volume_ids_and_index_counts_in_u32() {
+        assert!(check_caster_counts(MAX_CASTER_VERTICES, MAX_CASTER_TRIANGLES).is_ok());
+        // The far copy of the last vertex is the largest id a volume uses.
+        assert!(2 * MAX_CASTER_VERTICES - 1 <= u32::MAX as usize);
+        // Two caps of F triangles and two sides per half-edge, three indices each.
+        assert!(3 * (2 * MAX_CASTER_TRIANGLES + 6 * MAX_CASTER_TRIANGLES) <= u32::MAX as usize);
+        let err = check_caster_counts(MAX_CASTER_VERTICES + 1, 1).unwrap_err();
+        assert!(matches!(err, CasterError::TooLarge { vertices, .. } if vertices == MAX_CASTER_VERTICES + 1));
+        let err = check_caster_counts(3, MAX_CASTER_TRIANGLES + 1).unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("178956971 triangles"), "{text}");
+        assert!(text.contains("too large"), "{text}");
+    }
 
     #[test]
     fn closed_meshes_use_light_facing_caps() {

@@ -41,7 +41,8 @@ mod volume;
 mod winding;
 
 pub use caster::{
-    CapFailure, CapFormulation, Caster, CasterError, CasterReport, OpenMeshPolicy, UncappedLoop,
+    CapFailure, CapFormulation, Caster, CasterError, CasterReport, MAX_CASTER_TRIANGLES,
+    MAX_CASTER_VERTICES, OpenMeshPolicy, UncappedLoop, check_caster_counts,
 };
 pub use culling::{Sphere, light_scissor, near_rectangle, needs_z_fail, shadow_can_reach};
 pub use extract::{DirectedEdge, NaiveSilhouette, Silhouette, VolumeError};
