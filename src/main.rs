@@ -95,12 +95,29 @@ enum Command {
         /// Warp: none, psm, lispsm or tsm.
         #[arg(long, default_value = "none")]
         warp: String,
-        /// Bias: none, auto or constant=DEPTH.
+        /// Receiver bias: none, auto, constant=D, slope=C,S,MAX (depth units),
+        /// relative=EPSILON, normal-offset=TEXELS or receiver-plane=C.
         #[arg(long, default_value = "auto")]
         bias: String,
         /// Depth-pass culling: back, front or none.
         #[arg(long, default_value = "back")]
         cull: String,
+        /// The depth pass's raster bias (wgpu DepthBiasState): CONSTANT,SLOPE.
+        #[arg(long, default_value = "0,0")]
+        raster_bias: String,
+        /// Cascades (1 to 4; 1 is a single map), each fitted and warped as --fit/--warp say.
+        #[arg(long, default_value_t = 1)]
+        cascades: usize,
+        /// Cascade splits: uniform, log or practical=λ.
+        #[arg(long, default_value = "practical=0.75")]
+        splits: String,
+        /// Cascade blend band, a fraction of each cascade (0..1).
+        #[arg(long, default_value_t = 0.0)]
+        blend: f32,
+        /// What to draw: visibility, or a debug view: cascade (one colour per cascade) or
+        /// texels (shadow-map texels per screen pixel, blue < 1 < red).
+        #[arg(long, default_value = "visibility")]
+        debug: String,
         /// Image size, WxH.
         #[arg(long, default_value = "512x384")]
         size: String,
@@ -288,6 +305,11 @@ fn main() -> ExitCode {
             warp,
             bias,
             cull,
+            raster_bias,
+            cascades,
+            splits,
+            blend,
+            debug,
             size,
             output,
             visibility,
@@ -302,12 +324,22 @@ fn main() -> ExitCode {
                     "--size {size:?} is not WxH with positive integers"
                 ));
             };
-            let settings =
-                match gnomon::technique::shadow_map_settings(resolution, &fit, &warp, &bias, &cull)
-                {
-                    Ok(s) => s,
-                    Err(e) => return usage(&e),
-                };
+            let args = gnomon::technique::ShadowMapArgs {
+                resolution,
+                fit,
+                warp,
+                bias,
+                cull,
+                raster_bias,
+                cascades,
+                splits,
+                blend,
+                debug,
+            };
+            let settings = match gnomon::technique::shadow_map_settings(&args) {
+                Ok(s) => s,
+                Err(e) => return usage(&e),
+            };
             let scene = match scene {
                 Some(path) => match gnomon::scene_file::load_scene(&path) {
                     Ok(s) => s,
@@ -464,7 +496,11 @@ fn render_gpu(
             Ok(m) => (
                 m.image.value.clone(),
                 gnomon::technique::report_line("shadow map", &m),
-                m.image.map.diagnostics.degenerated,
+                m.image
+                    .maps
+                    .iter()
+                    .flatten()
+                    .find_map(|m| m.diagnostics.degenerated),
             ),
             Err(e) => return failure(&e),
         }
@@ -474,8 +510,14 @@ fn render_gpu(
     {
         return failure(&format!("{}: {e}", dir.display()));
     }
-    let png = gnomon::image_io::grey(&value, None);
-    if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 1, &png) {
+    let written = if settings.output == gnomon::gpu::VisibilityOutput::Visibility {
+        let png = gnomon::image_io::grey(&value, None);
+        gnomon::image_io::write_png(output, size.0, size.1, 1, &png)
+    } else {
+        let rgb = gnomon::technique::debug_colours(settings.output, &value);
+        gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
+    };
+    if let Err(e) = written {
         return failure(&e);
     }
     if let Some(path) = visibility {
@@ -483,14 +525,33 @@ fn render_gpu(
             width: size.0,
             height: size.1,
             mask: vec![true; value.len()],
-            value,
+            value: value.clone(),
         };
         if let Err(e) = gnomon::image_io::write_raw(path, &raw) {
             return failure(&e);
         }
     }
     println!("adapter: {}", gpu.adapter_info().name);
-    println!("{line}");
+    match settings.output {
+        gnomon::gpu::VisibilityOutput::Visibility => println!("{line}"),
+        gnomon::gpu::VisibilityOutput::CascadeIndex => {
+            let mut counts = [0usize; gnomon::gpu::MAX_CASCADES];
+            for v in value.iter().filter(|v| **v >= 1.0) {
+                counts[(*v as usize - 1).min(counts.len() - 1)] += 1;
+            }
+            println!("pixels per cascade: {counts:?}");
+        }
+        gnomon::gpu::VisibilityOutput::TexelsPerPixel => {
+            let mut v: Vec<f32> = value.iter().copied().filter(|v| *v > 0.0).collect();
+            v.sort_by(f32::total_cmp);
+            if let (Some(lo), Some(hi)) = (v.first(), v.last()) {
+                println!(
+                    "shadow-map texels per pixel: min {lo:.3}, median {:.3}, max {hi:.3}",
+                    v[v.len() / 2]
+                );
+            }
+        }
+    }
     if let Some(d) = note {
         println!("note: {d}");
     }
@@ -677,7 +738,14 @@ fn builtin() -> ExitCode {
                 ("shadow map, unfocused", "scene", "none", "auto", "back"),
                 ("shadow map, LiSPSM", "tight", "lispsm", "auto", "back"),
             ] {
-                let settings = gnomon::technique::shadow_map_settings(2048, fit, warp, bias, cull)
+                let args = gnomon::technique::ShadowMapArgs {
+                    fit: fit.into(),
+                    warp: warp.into(),
+                    bias: bias.into(),
+                    cull: cull.into(),
+                    ..gnomon::technique::ShadowMapArgs::default()
+                };
+                let settings = gnomon::technique::shadow_map_settings(&args)
                     .expect("built-in settings are valid");
                 match gnomon::technique::measure_shadow_map(
                     &gpu,

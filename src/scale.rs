@@ -3,12 +3,12 @@
 //! each stage keeps, its peak while building, and its time.
 
 use crate::memory::{CountingAllocator, peak_resident_bytes};
+use glam::Vec3;
 use gnomon_geometry::silhouette::{
     Caster, Extrusion, HierarchicalSilhouette, OpenMeshPolicy, ShadowVolume, Silhouette,
     SilhouetteHierarchy, VolumeLight,
 };
 use gnomon_geometry::{Adjacency, Mesh, MeshReport, ReportOptions, procedural};
-use glam::Vec3;
 use std::fmt;
 use std::time::Instant;
 
@@ -105,7 +105,9 @@ fn stage<T>(
 /// The torus-knot resolution closest to `triangles` (`2 * segments * tube` triangles).
 fn knot_resolution(triangles: usize) -> (u32, u32) {
     let tube = ((triangles as f64 / 2.0).sqrt() / 8.0).clamp(3.0, 256.0) as u32;
-    let segments = (triangles as f64 / (2.0 * f64::from(tube))).round().clamp(3.0, 65_536.0);
+    let segments = (triangles as f64 / (2.0 * f64::from(tube)))
+        .round()
+        .clamp(3.0, 65_536.0);
     (segments as u32, tube)
 }
 
@@ -144,12 +146,16 @@ pub fn run(triangles: usize, heap: &CountingAllocator) -> Result<ScaleReport, St
             return Err(format!("the knot is not closed and oriented: {report}"));
         }
     }
-    let caster = stage(heap, "caster (own adjacency, planes, twins)", &mut stages, || {
-        Caster::new(&mesh, OpenMeshPolicy::CapHoles).map_err(|e| e.to_string())
-    })?;
+    let caster = stage(
+        heap,
+        "caster (own adjacency, planes, twins)",
+        &mut stages,
+        || Caster::new(&mesh, OpenMeshPolicy::CapHoles).map_err(|e| e.to_string()),
+    )?;
     track(heap);
     let bounds = caster.bounds();
-    let light = VolumeLight::Point(bounds.max + (bounds.max - bounds.min) * Vec3::new(0.5, 0.8, 1.1));
+    let light =
+        VolumeLight::Point(bounds.max + (bounds.max - bounds.min) * Vec3::new(0.5, 0.8, 1.1));
     let silhouette = stage(heap, "silhouette (linear)", &mut stages, || {
         let mut s = Silhouette::new();
         caster
@@ -170,13 +176,18 @@ pub fn run(triangles: usize, heap: &CountingAllocator) -> Result<ScaleReport, St
         Ok(s)
     })?;
     track(heap);
-    let volume = stage(heap, "shadow volume (z-fail, infinite)", &mut stages, || {
-        let mut v = ShadowVolume::new();
-        caster
-            .extrude(&silhouette, Extrusion::Infinite, &mut v)
-            .map_err(|e| e.to_string())?;
-        Ok(v)
-    })?;
+    let volume = stage(
+        heap,
+        "shadow volume (z-fail, infinite)",
+        &mut stages,
+        || {
+            let mut v = ShadowVolume::new();
+            caster
+                .extrude(&silhouette, Extrusion::Infinite, &mut v)
+                .map_err(|e| e.to_string())?;
+            Ok(v)
+        },
+    )?;
     track(heap);
 
     if silhouette.sorted_edges() != hierarchical.sorted_edges() {

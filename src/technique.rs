@@ -6,62 +6,190 @@ use gnomon_geometry::compare::{HardMetrics, compare_hard};
 use gnomon_geometry::reference::{Quantity, ReferenceOptions, render};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
-    DepthCull, DepthPassOptions, GpuContext, LookupBias, ShadowMapSettings, VisibilityImage,
+    CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, MAX_CASCADES,
+    ShadowMapSettings, VisibilityImage, VisibilityOutput,
 };
-use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
+use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
+
+/// The shadow-map options of the CLI, as text (see `gnomon render --help`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShadowMapArgs {
+    /// Map resolution, texels.
+    pub resolution: u32,
+    /// scene, tight or stable.
+    pub fit: String,
+    /// none, psm, lispsm or tsm.
+    pub warp: String,
+    /// none, auto, constant=D, slope=C,S,MAX, relative=E, normal-offset=T or
+    /// receiver-plane=C.
+    pub bias: String,
+    /// back, front or none.
+    pub cull: String,
+    /// The raster depth bias of the depth pass: CONSTANT,SLOPE.
+    pub raster_bias: String,
+    /// Cascade count (1 = a single map).
+    pub cascades: usize,
+    /// uniform, log or practical=λ.
+    pub splits: String,
+    /// Blend band, a fraction of each cascade.
+    pub blend: f32,
+    /// The output: visibility, cascade or texels.
+    pub debug: String,
+}
+
+impl Default for ShadowMapArgs {
+    fn default() -> Self {
+        Self {
+            resolution: 2048,
+            fit: "tight".into(),
+            warp: "none".into(),
+            bias: "auto".into(),
+            cull: "back".into(),
+            raster_bias: "0,0".into(),
+            cascades: 1,
+            splits: "practical=0.75".into(),
+            blend: 0.0,
+            debug: "visibility".into(),
+        }
+    }
+}
+
+/// Parses `NAME=A,B,...` into its numbers: `Some` when `text` starts with `NAME=` and has
+/// `count` finite, non-negative numbers.
+fn numbers(text: &str, name: &str, count: usize) -> Option<Option<Vec<f32>>> {
+    let rest = text.strip_prefix(name)?.strip_prefix('=')?;
+    let v: Vec<f32> = rest
+        .split(',')
+        .map(|x| x.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .ok()
+        .unwrap_or_default();
+    Some((v.len() == count && v.iter().all(|x| x.is_finite() && *x >= 0.0)).then_some(v))
+}
+
+fn parse_bias(text: &str) -> Result<LookupBias, String> {
+    let bad = || {
+        format!(
+            "--bias {text:?} is not none, auto, constant=D, slope=C,S,MAX, relative=E, \
+             normal-offset=T or receiver-plane=C (non-negative numbers)"
+        )
+    };
+    match text {
+        "none" => return Ok(LookupBias::None),
+        "auto" | "automatic" => return Ok(LookupBias::Automatic),
+        _ => {}
+    }
+    type Make = fn(&[f32]) -> LookupBias;
+    let forms: [(&str, usize, Make); 5] = [
+        ("constant", 1, |v| LookupBias::Constant(v[0])),
+        ("slope", 3, |v| LookupBias::SlopeScaled {
+            constant: v[0],
+            slope: v[1],
+            max: v[2],
+        }),
+        ("relative", 1, |v| LookupBias::Relative(v[0])),
+        ("normal-offset", 1, |v| LookupBias::NormalOffset(v[0])),
+        ("receiver-plane", 1, |v| LookupBias::ReceiverPlane(v[0])),
+    ];
+    for (name, count, make) in forms {
+        if let Some(v) = numbers(text, name, count) {
+            return v.map(|v| make(&v)).ok_or_else(bad);
+        }
+    }
+    Err(bad())
+}
 
 /// Parses the shadow-map options of the CLI.
 ///
 /// # Errors
 /// A message naming the bad option.
-pub fn shadow_map_settings(
-    resolution: u32,
-    fit: &str,
-    warp: &str,
-    bias: &str,
-    cull: &str,
-) -> Result<ShadowMapSettings, String> {
-    let fit = match fit {
+pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, String> {
+    let fit = match args.fit.as_str() {
         "scene" => Fit::Scene,
         "tight" => Fit::Tight,
         "stable" => Fit::Stable,
-        _ => return Err(format!("--fit {fit:?} is not one of scene, tight, stable")),
+        f => return Err(format!("--fit {f:?} is not one of scene, tight, stable")),
     };
-    let warp = match warp {
+    let warp = match args.warp.as_str() {
         "none" => Warp::None,
         "psm" => Warp::Psm,
         "lispsm" => Warp::Lispsm {
             near_override: None,
         },
         "tsm" => Warp::Tsm { focus: 0.5 },
-        _ => {
-            return Err(format!(
-                "--warp {warp:?} is not one of none, psm, lispsm, tsm"
-            ));
+        w => {
+            return Err(format!("--warp {w:?} is not one of none, psm, lispsm, tsm"));
         }
     };
-    let bias = match bias {
-        "none" => LookupBias::None,
-        "auto" | "automatic" => LookupBias::Automatic,
-        other => match other.strip_prefix("constant=").map(str::parse::<f32>) {
-            Some(Ok(c)) if c.is_finite() && c >= 0.0 => LookupBias::Constant(c),
-            _ => {
-                return Err(format!(
-                    "--bias {other:?} is not none, auto or constant=DEPTH (a non-negative number)"
-                ));
-            }
-        },
-    };
-    let cull = match cull {
+    let bias = parse_bias(&args.bias)?;
+    let cull = match args.cull.as_str() {
         "back" => DepthCull::Back,
         "front" => DepthCull::Front,
         "none" => DepthCull::None,
-        _ => return Err(format!("--cull {cull:?} is not one of back, front, none")),
+        c => return Err(format!("--cull {c:?} is not one of back, front, none")),
     };
+    let raster: Vec<&str> = args.raster_bias.split(',').collect();
+    let (depth_bias_constant, depth_bias_slope) = match raster.as_slice() {
+        [c, s] => match (c.trim().parse::<i32>(), s.trim().parse::<f32>()) {
+            (Ok(c), Ok(s)) if s.is_finite() => (c, s),
+            _ => {
+                return Err(format!(
+                    "--raster-bias {:?} is not CONSTANT,SLOPE",
+                    args.raster_bias
+                ));
+            }
+        },
+        _ => {
+            return Err(format!(
+                "--raster-bias {:?} is not CONSTANT,SLOPE",
+                args.raster_bias
+            ));
+        }
+    };
+    let resolution = args.resolution;
     if !(16..=16384).contains(&resolution) {
         return Err(format!("--resolution {resolution} is outside 16..=16384"));
     }
+    let cascades = match args.cascades {
+        0 => return Err("--cascades must be at least 1".into()),
+        1 => None,
+        n if n > MAX_CASCADES => {
+            return Err(format!("--cascades {n}: at most {MAX_CASCADES}"));
+        }
+        count => {
+            let scheme = match args.splits.as_str() {
+                "uniform" => SplitScheme::Uniform,
+                "log" | "logarithmic" => SplitScheme::Logarithmic,
+                other => match numbers(other, "practical", 1).flatten() {
+                    Some(v) if v[0] <= 1.0 => SplitScheme::Practical { lambda: v[0] },
+                    _ => {
+                        return Err(format!(
+                            "--splits {other:?} is not uniform, log or practical=λ (0..1)"
+                        ));
+                    }
+                },
+            };
+            if !(0.0..=1.0).contains(&args.blend) {
+                return Err(format!("--blend {} is outside 0..1", args.blend));
+            }
+            Some(CascadeSettings {
+                count,
+                scheme,
+                blend_band: args.blend,
+            })
+        }
+    };
+    let output = match args.debug.as_str() {
+        "visibility" | "none" => VisibilityOutput::Visibility,
+        "cascade" => VisibilityOutput::CascadeIndex,
+        "texels" => VisibilityOutput::TexelsPerPixel,
+        d => {
+            return Err(format!(
+                "--debug {d:?} is not one of visibility, cascade, texels"
+            ));
+        }
+    };
     Ok(ShadowMapSettings {
         focus: FocusOptions {
             fit,
@@ -70,12 +198,53 @@ pub fn shadow_map_settings(
         },
         depth: DepthPassOptions {
             cull,
-            depth_bias_constant: 0,
-            depth_bias_slope: 0.0,
+            depth_bias_constant,
+            depth_bias_slope,
         },
         bias,
         map_override: None,
+        cascades,
+        output,
     })
+}
+
+/// The debug views as RGB: cascade index as one colour per cascade (lighter in the blend
+/// band), texels per pixel on a log scale (blue below one texel per pixel, through white
+/// at one, to red at 8 or more). Background pixels (value 0) are black.
+#[must_use]
+pub fn debug_colours(output: VisibilityOutput, values: &[f32]) -> Vec<u8> {
+    const CASCADE: [[u8; 3]; 4] = [[230, 80, 60], [70, 170, 80], [60, 110, 220], [230, 200, 60]];
+    let mut rgb = Vec::with_capacity(values.len() * 3);
+    for &v in values {
+        let c = match output {
+            VisibilityOutput::Visibility => {
+                let g = (v.clamp(0.0, 1.0) * 255.0) as u8;
+                [g, g, g]
+            }
+            VisibilityOutput::CascadeIndex if v < 1.0 => [0, 0, 0],
+            VisibilityOutput::CascadeIndex => {
+                let i = (v.floor() as usize - 1).min(CASCADE.len() - 1);
+                let blend = (v - v.floor()) * 2.0;
+                CASCADE[i].map(|x| (f32::from(x) + (255.0 - f32::from(x)) * 0.5 * blend) as u8)
+            }
+            VisibilityOutput::TexelsPerPixel => {
+                if v <= 0.0 {
+                    [0, 0, 0]
+                } else {
+                    // log2 in [-3, 3] → blue, white, red.
+                    let t = (v.log2() / 3.0).clamp(-1.0, 1.0);
+                    let s = |x: f32| (255.0 * x.clamp(0.0, 1.0)) as u8;
+                    if t < 0.0 {
+                        [s(1.0 + t), s(1.0 + t), 255]
+                    } else {
+                        [255, s(1.0 - t), s(1.0 - t)]
+                    }
+                }
+            }
+        };
+        rgb.extend_from_slice(&c);
+    }
+    rgb
 }
 
 /// A GPU render measured against the CPU reference.
@@ -232,4 +401,125 @@ pub fn planar_line(name: &str, m: &PlanarMeasured) -> String {
         m.missing_elsewhere,
         m.gpu_seconds
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parsed(f: impl FnOnce(&mut ShadowMapArgs)) -> Result<ShadowMapSettings, String> {
+        let mut a = ShadowMapArgs::default();
+        f(&mut a);
+        shadow_map_settings(&a)
+    }
+
+    #[test]
+    fn every_bias_form_parses_and_bad_ones_name_the_option() {
+        for (text, want) in [
+            ("none", LookupBias::None),
+            ("auto", LookupBias::Automatic),
+            ("constant=0.005", LookupBias::Constant(0.005)),
+            (
+                "slope=0.0001,0.002,0.02",
+                LookupBias::SlopeScaled {
+                    constant: 0.0001,
+                    slope: 0.002,
+                    max: 0.02,
+                },
+            ),
+            ("relative=0.01", LookupBias::Relative(0.01)),
+            ("normal-offset=1.5", LookupBias::NormalOffset(1.5)),
+            ("receiver-plane=0.00001", LookupBias::ReceiverPlane(0.00001)),
+        ] {
+            let s = parsed(|a| a.bias = text.into()).unwrap();
+            assert_eq!(s.bias, want, "{text}");
+        }
+        for bad in [
+            "slope=1,2",
+            "constant=-1",
+            "constant=nan",
+            "relative=",
+            "offset=1",
+            "normal-offset=inf",
+        ] {
+            let e = parsed(|a| a.bias = bad.into()).unwrap_err();
+            assert!(e.starts_with("--bias"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn cascade_raster_and_debug_options() {
+        let s = parsed(|a| {
+            a.cascades = 4;
+            a.splits = "practical=0.5".into();
+            a.blend = 0.1;
+            a.raster_bias = "2,1.5".into();
+            a.debug = "cascade".into();
+        })
+        .unwrap();
+        let c = s.cascades.unwrap();
+        assert_eq!(c.count, 4);
+        assert_eq!(c.scheme, SplitScheme::Practical { lambda: 0.5 });
+        assert_eq!(s.depth.depth_bias_constant, 2);
+        assert_eq!(s.depth.depth_bias_slope, 1.5);
+        assert_eq!(s.output, VisibilityOutput::CascadeIndex);
+        assert!(parsed(|a| a.cascades = 1).unwrap().cascades.is_none());
+        for (what, f) in [
+            (
+                "--cascades",
+                Box::new(|a: &mut ShadowMapArgs| a.cascades = 5) as Box<dyn Fn(&mut ShadowMapArgs)>,
+            ),
+            (
+                "--cascades",
+                Box::new(|a: &mut ShadowMapArgs| a.cascades = 0),
+            ),
+            (
+                "--splits",
+                Box::new(|a: &mut ShadowMapArgs| {
+                    a.cascades = 2;
+                    a.splits = "practical=2".into();
+                }),
+            ),
+            (
+                "--blend",
+                Box::new(|a: &mut ShadowMapArgs| {
+                    a.cascades = 2;
+                    a.blend = 1.5;
+                }),
+            ),
+            (
+                "--raster-bias",
+                Box::new(|a: &mut ShadowMapArgs| a.raster_bias = "1".into()),
+            ),
+            (
+                "--debug",
+                Box::new(|a: &mut ShadowMapArgs| a.debug = "x".into()),
+            ),
+        ] {
+            let e = parsed(|a| f(a)).unwrap_err();
+            assert!(e.starts_with(what), "{what}: {e}");
+        }
+    }
+
+    #[test]
+    fn debug_colours_separate_cascades_and_densities() {
+        let rgb = debug_colours(
+            VisibilityOutput::CascadeIndex,
+            &[1.0, 2.0, 3.0, 4.0, 1.5, 0.0],
+        );
+        let px: Vec<&[u8]> = rgb.chunks(3).collect();
+        for i in 0..4 {
+            for j in 0..i {
+                assert_ne!(px[i], px[j]);
+            }
+        }
+        // A blend band lightens its cascade's colour; the background is black.
+        assert!(px[4].iter().zip(px[0]).all(|(b, a)| b > a));
+        assert_eq!(px[5], &[0, 0, 0]);
+        let t = debug_colours(VisibilityOutput::TexelsPerPixel, &[0.0, 0.125, 1.0, 8.0]);
+        assert_eq!(&t[0..3], &[0, 0, 0]);
+        assert_eq!(&t[3..6], &[0, 0, 255]);
+        assert_eq!(&t[6..9], &[255, 255, 255]);
+        assert_eq!(&t[9..12], &[255, 0, 0]);
+    }
 }

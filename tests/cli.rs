@@ -274,7 +274,10 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
 fn scale_runs_the_pipeline_and_refuses_silly_sizes() {
     let (code, out, err) = gnomon(&["scale", "--triangles", "20000"]);
     assert_eq!(code, 0, "{out}{err}");
-    assert!(out.contains("| shadow volume (z-fail, infinite) |"), "{out}");
+    assert!(
+        out.contains("| shadow volume (z-fail, infinite) |"),
+        "{out}"
+    );
     assert!(out.contains("peak heap"), "{out}");
     let (code, _, err) = gnomon(&["scale", "--triangles", "5"]);
     assert_eq!(code, 2);

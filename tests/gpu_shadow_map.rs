@@ -5,10 +5,10 @@ use gnomon::builtin::{MainLight, scene};
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::compare::{HardMetrics, compare_hard};
 use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
-use gnomon::shadowmath::{Fit, FocusOptions, Warp};
+use gnomon::shadowmath::{Fit, FocusOptions, SplitScheme, Warp};
 use gnomon_gpu::{
-    DepthCull, DepthPassOptions, GpuContext, LookupBias, ShadowMapSettings,
-    render_shadow_map_visibility,
+    CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, ShadowMapSettings,
+    VisibilityOutput, render_shadow_map_visibility,
 };
 
 const SIZE: (u32, u32) = (256, 192);
@@ -66,7 +66,7 @@ fn settings(bias: LookupBias, cull: DepthCull, slope: f32) -> ShadowMapSettings 
             depth_bias_slope: slope,
         },
         bias,
-        map_override: None,
+        ..ShadowMapSettings::default()
     }
 }
 
@@ -242,4 +242,197 @@ fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
         others_shadowed_gpu, 0,
         "planar shadows fell on something other than the plane"
     );
+}
+
+#[test]
+fn every_bias_method_of_the_lecture() {
+    let gpu = gpu();
+    let none = measure(&gpu, settings(LookupBias::None, DepthCull::Back, 0.0));
+    let constant = measure(
+        &gpu,
+        settings(LookupBias::Constant(5e-3), DepthCull::Back, 0.0),
+    );
+    // The slope-scaled bias derived from the focused map itself (no hand tuning).
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let fitted = render_shadow_map_visibility(
+        &gpu,
+        &s,
+        &camera,
+        (8, 8),
+        &settings(LookupBias::None, DepthCull::Back, 0.0),
+    )
+    .unwrap();
+    let map = fitted.maps[0].as_ref().unwrap().light_clip_from_world;
+    let slope = LookupBias::slope_scaled_for_map(map, 2048, 8.0).unwrap();
+    println!("derived: {slope:?}");
+    let rows = [
+        ("slope-scaled (derived)", slope, 0.0),
+        ("relative 1e-2", LookupBias::Relative(1e-2), 0.0),
+        ("normal offset 1.5", LookupBias::NormalOffset(1.5), 0.0),
+        ("receiver plane", LookupBias::ReceiverPlane(1e-5), 0.0),
+        ("raster slope 2", LookupBias::None, 2.0),
+        ("automatic", LookupBias::Automatic, 0.0),
+    ];
+    report("none", &none);
+    report("constant 5e-3", &constant);
+    for (name, bias, raster_slope) in rows {
+        let m = measure(&gpu, settings(bias, DepthCull::Back, raster_slope));
+        report(name, &m);
+        if name.starts_with("slope-scaled") {
+            // The lecture's claim for slope-scaled bias: no more acne than the constant,
+            // and fewer leaks (the constant is too large on flat-on surfaces).
+            assert!(
+                acne(&m) <= acne(&constant),
+                "slope-scaled acne {}",
+                acne(&m)
+            );
+            assert!(
+                m.false_lit < constant.false_lit,
+                "slope-scaled leaks {} vs constant {}",
+                m.false_lit,
+                constant.false_lit
+            );
+        }
+        // Each method removes nearly all of the acne of the raw comparison ...
+        assert!(
+            acne(&m) < acne(&none) / 20.0,
+            "{name}: acne {} vs {} without bias",
+            acne(&m),
+            acne(&none)
+        );
+        // ... and none of them leaks much more light than the small constant.
+        assert!(
+            m.false_lit <= constant.false_lit * 3 + 50,
+            "{name}: {} false-lit pixels vs {} for the constant",
+            m.false_lit,
+            constant.false_lit
+        );
+    }
+}
+
+/// The lecture's aliasing remedies in the grazing view, as boundary-band mismatch.
+fn aliasing_rows(gpu: &GpuContext, resolution: u32) -> Vec<(&'static str, HardMetrics)> {
+    let lispsm = Warp::Lispsm {
+        near_override: None,
+    };
+    let cascades = Some(CascadeSettings {
+        count: 4,
+        scheme: SplitScheme::Practical { lambda: 0.75 },
+        blend_band: 0.0,
+    });
+    let rows: [(&'static str, Fit, Warp, Option<CascadeSettings>); 5] = [
+        ("unfocused", Fit::Scene, Warp::None, None),
+        ("focused", Fit::Tight, Warp::None, None),
+        ("LiSPSM", Fit::Tight, lispsm, None),
+        ("4 cascades", Fit::Tight, Warp::None, cascades.clone()),
+        ("4 cascades + LiSPSM", Fit::Tight, lispsm, cascades),
+    ];
+    rows.into_iter()
+        .map(|(name, fit, warp, cascades)| {
+            let st = ShadowMapSettings {
+                focus: FocusOptions {
+                    fit,
+                    warp,
+                    resolution,
+                },
+                cascades,
+                ..ShadowMapSettings::default()
+            };
+            let m = measure(gpu, st);
+            println!(
+                "{name:>20} ({resolution}²): boundary band {:.2}% of {} px, all {:.3}%, away {:.3}%",
+                100.0 * m.band_fraction(),
+                m.pixels - m.away_pixels,
+                100.0 * m.mismatch_fraction(),
+                100.0 * m.away_fraction()
+            );
+            (name, m)
+        })
+        .collect()
+}
+
+#[test]
+fn aliasing_remedies_reduce_the_boundary_error() {
+    let gpu = gpu();
+    let rows = aliasing_rows(&gpu, 512);
+    // Each remedy cuts the error at shadow edges below the one before it.
+    for w in rows.windows(2) {
+        assert!(
+            w[1].1.band_fraction() < w[0].1.band_fraction(),
+            "{} {} is not below {} {}",
+            w[1].0,
+            w[1].1.band_fraction(),
+            w[0].0,
+            w[0].1.band_fraction()
+        );
+    }
+    // Nothing of it is acne or garbage.
+    for (name, m) in &rows {
+        assert!(
+            m.away_fraction() < 0.01,
+            "{name}: away {}",
+            m.away_fraction()
+        );
+    }
+}
+
+#[test]
+fn debug_views_show_cascades_and_texel_density() {
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let reference = hard_reference(&s, &camera);
+    let view = |output, cascades: Option<CascadeSettings>| {
+        let st = ShadowMapSettings {
+            cascades,
+            output,
+            ..ShadowMapSettings::default()
+        };
+        render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &st).unwrap()
+    };
+    let four = Some(CascadeSettings {
+        count: 4,
+        scheme: SplitScheme::Practical { lambda: 0.75 },
+        blend_band: 0.0,
+    });
+    let index = view(VisibilityOutput::CascadeIndex, four.clone());
+    assert_eq!(index.maps.len(), 4);
+    // Every cascade is used, and the index never decreases with view depth.
+    let mut by_depth: Vec<(f32, f32)> = Vec::new();
+    for (i, &v) in index.value.iter().enumerate() {
+        let d = reference.depth[i];
+        if d.is_finite() {
+            let p =
+                gnomon::geometry::reference::pixel_world_position(&camera, SIZE.0, SIZE.1, i, d);
+            by_depth.push((camera.forward.dot(p - camera.eye), v));
+        }
+    }
+    by_depth.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for c in 0..4 {
+        assert!(
+            by_depth.iter().any(|&(_, v)| v == (c + 1) as f32),
+            "cascade {c} unused"
+        );
+    }
+    let inversions = by_depth.windows(2).filter(|w| w[1].1 < w[0].1).count();
+    assert!(
+        inversions <= by_depth.len() / 500,
+        "{inversions} inversions"
+    );
+    // Texels per pixel: cascades give the near ground more texels than one map does.
+    let single = view(VisibilityOutput::TexelsPerPixel, None);
+    let cascaded = view(VisibilityOutput::TexelsPerPixel, four);
+    let bottom = |img: &gnomon_gpu::VisibilityImage| {
+        let row = (SIZE.1 - 4) as usize * SIZE.0 as usize;
+        let v: Vec<f32> = img.value[row..row + SIZE.0 as usize].to_vec();
+        v.iter().sum::<f32>() / v.len() as f32
+    };
+    println!(
+        "texels per pixel at the bottom row: single map {:.2}, 4 cascades {:.2}",
+        bottom(&single),
+        bottom(&cascaded)
+    );
+    assert!(bottom(&single) > 0.0);
+    assert!(bottom(&cascaded) > 1.5 * bottom(&single));
 }

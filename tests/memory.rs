@@ -39,7 +39,10 @@ fn pipeline_heap_per_triangle_stays_within_bounds() {
         ("shadow volume", 40.0),
     ] {
         let bytes = per_triangle(name);
-        assert!(bytes > 0.0 && bytes <= most, "{name}: {bytes} B/triangle > {most}");
+        assert!(
+            bytes > 0.0 && bytes <= most,
+            "{name}: {bytes} B/triangle > {most}"
+        );
     }
     let peak = report.peak_heap_bytes as f64 / report.triangles as f64;
     assert!(peak <= 320.0, "peak heap {peak} B/triangle");

@@ -35,6 +35,16 @@ impl HardMetrics {
     pub fn away_fraction(&self) -> f64 {
         ratio(self.away_mismatched, self.away_pixels)
     }
+
+    /// Mismatched over compared pixels within `k` of a boundary: the aliasing error
+    /// (jagged, shifted or blurred shadow edges).
+    #[must_use]
+    pub fn band_fraction(&self) -> f64 {
+        ratio(
+            self.mismatched - self.away_mismatched,
+            self.pixels - self.away_pixels,
+        )
+    }
 }
 
 fn ratio(a: usize, b: usize) -> f64 {

@@ -1,21 +1,45 @@
-// Camera pass: per pixel, the visibility of the main light from a shadow map (1 = lit),
-// following gnomon-shadowmath's lookup semantics: w <= 0, or uv or depth outside [0, 1],
-// is "not covered" and lit; a surface facing away from the light is 0.
+// Camera pass: per pixel, the visibility of the main light from a shadow map or a cascade
+// of maps in a texture array (1 = lit), following gnomon-shadowmath's lookup semantics:
+// w <= 0, or uv or depth outside [0, 1], is "not covered" and lit; a surface facing away
+// from the light is 0. The output can instead be a debug value: the cascade index, or the
+// shadow-map texels per screen pixel (0 stays the background).
+
+const MAX_CASCADES: u32 = 4u;
+
+// Bias modes (bias.w).
+const BIAS_PLAIN: u32 = 0u; // constant depth bias and normal offset (either may be 0)
+const BIAS_SLOPE: u32 = 1u; // slope * tan(theta) + constant, clamped
+const BIAS_RELATIVE: u32 = 2u; // depth * (1 - epsilon)
+const BIAS_RECEIVER_PLANE: u32 = 3u; // the receiver's plane evaluated at the texel centre
+
+// Outputs (cascade.z).
+const OUT_VISIBILITY: u32 = 0u;
+const OUT_CASCADE: u32 = 1u;
+const OUT_TEXELS_PER_PIXEL: u32 = 2u;
 
 struct Frame {
     clip_from_world: mat4x4<f32>,
-    light_clip_from_world: mat4x4<f32>,
+    // View depth of a world point: dot(xyz, p) + w (distance along the view direction).
+    view_depth: vec4<f32>,
     // xyz: unit direction toward the light (directional light), w unused.
     toward_light: vec4<f32>,
     // x: constant depth bias (depth units); y: normal offset in texels at grazing
     // incidence (scaled by sin(theta) and by the world size of the map's texel at the
     // point, measured per fragment so that warped maps get their local texel size);
-    // z: the map's resolution in texels; w unused.
+    // z: the map's resolution in texels; w: bias mode.
     bias: vec4<f32>,
+    // x: slope factor; y: the slope bias's clamp; z: relative epsilon; w unused.
+    bias2: vec4<f32>,
+    // x: cascade count (1 for a single map); y: blend band (fraction of each cascade);
+    // z: output; w unused.
+    cascade: vec4<f32>,
+    // The count + 1 split distances (view depth), in order.
+    splits: array<vec4<f32>, 2>,
+    light_clip_from_world: array<mat4x4<f32>, MAX_CASCADES>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(1) var shadow_map: texture_depth_2d_array;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
 
 struct VertexIn {
@@ -38,15 +62,19 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
-fn map_uv(p: vec3<f32>) -> vec2<f32> {
-    let c = frame.light_clip_from_world * vec4<f32>(p, 1.0);
+fn split(i: u32) -> f32 {
+    return frame.splits[i / 4u][i % 4u];
+}
+
+fn map_uv(m: mat4x4<f32>, p: vec3<f32>) -> vec2<f32> {
+    let c = m * vec4<f32>(p, 1.0);
     return vec2<f32>(c.x, -c.y) / (2.0 * c.w);
 }
 
-// The world size of one texel of the map at `p`, across the light: the larger of the
+// The world size of one texel of map `m` at `p`, across the light: the larger of the
 // texel's two sides, from finite differences of the map's uv along two directions
 // perpendicular to the light.
-fn texel_size_world(p: vec3<f32>, l: vec3<f32>) -> f32 {
+fn texel_size_world(m: mat4x4<f32>, p: vec3<f32>, l: vec3<f32>) -> f32 {
     var helper = vec3<f32>(0.0, 1.0, 0.0);
     if (abs(l.y) > 0.9) {
         helper = vec3<f32>(1.0, 0.0, 0.0);
@@ -54,40 +82,115 @@ fn texel_size_world(p: vec3<f32>, l: vec3<f32>) -> f32 {
     let a = normalize(cross(l, helper));
     let b = cross(l, a);
     let h = max(1e-3, 1e-4 * length(p));
-    let uv = map_uv(p);
-    let ga = length(map_uv(p + a * h) - uv) / h;
-    let gb = length(map_uv(p + b * h) - uv) / h;
-    let g = max(min(ga, gb), 1e-12);
+    let uv = map_uv(m, p);
+    let ga = length(map_uv(m, p + a * h) - uv) / h;
+    let gb = length(map_uv(m, p + b * h) - uv) / h;
+    let g = clamp(min(ga, gb), 1e-12, 1e12);
     return 1.0 / (g * frame.bias.z);
+}
+
+// The map's (uv, depth) of `p` in cascade `i`, and its w.
+fn map_point(i: u32, p: vec3<f32>) -> vec4<f32> {
+    let c = frame.light_clip_from_world[i] * vec4<f32>(p, 1.0);
+    let ndc = c.xyz / c.w;
+    return vec4<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, ndc.z, c.w);
+}
+
+// Visibility of `world` (normal `n`, cos_theta = n . l) in cascade `i`. `gradient` is the
+// receiver's depth gradient in uv (receiver-plane mode), `has_gradient` whether it exists.
+fn lookup(i: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient: vec2<f32>,
+          has_gradient: bool) -> f32 {
+    let l = frame.toward_light.xyz;
+    let m = frame.light_clip_from_world[i];
+    if ((m * vec4<f32>(world, 1.0)).w <= 0.0) {
+        return 1.0;
+    }
+    let sin_theta = sqrt(max(0.0, 1.0 - cos_theta * cos_theta));
+    var offset = 0.0;
+    if (frame.bias.y > 0.0) {
+        offset = frame.bias.y * texel_size_world(m, world, l) * sin_theta;
+    }
+    let q = map_point(i, world + n * offset);
+    if (q.w <= 0.0) {
+        return 1.0;
+    }
+    let uv = q.xy;
+    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || q.z < 0.0 || q.z > 1.0) {
+        return 1.0;
+    }
+    let mode = u32(frame.bias.w);
+    var reference = q.z - frame.bias.x;
+    if (mode == BIAS_SLOPE) {
+        let c = min(cos_theta, 1.0);
+        let tan_theta = sqrt(max(0.0, 1.0 - c * c)) / c;
+        reference = q.z - min(frame.bias2.x * tan_theta + frame.bias.x, frame.bias2.y);
+    } else if (mode == BIAS_RELATIVE) {
+        reference = q.z * (1.0 - frame.bias2.z);
+    } else if (mode == BIAS_RECEIVER_PLANE && has_gradient) {
+        let res = frame.bias.z;
+        let centre = (floor(uv * res) + 0.5) / res;
+        reference = q.z + dot(gradient, centre - uv) - frame.bias.x;
+    }
+    let layer = i32(i);
+    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, layer, reference);
 }
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    // The cascade and its blend weight (shadowmath::cascade_blend).
+    let count = u32(frame.cascade.x);
+    let depth = dot(frame.view_depth.xyz, in.world) + frame.view_depth.w;
+    var i = 0u;
+    for (var k = 1u; k < count; k = k + 1u) {
+        if (depth >= split(k)) {
+            i = k;
+        }
+    }
+    var blend = 0.0;
+    if (i + 1u < count && frame.cascade.y > 0.0) {
+        let start = split(i);
+        let end = split(i + 1u);
+        let band_start = end - (end - start) * min(frame.cascade.y, 1.0);
+        if (depth >= band_start) {
+            blend = clamp((depth - band_start) / (end - band_start), 0.0, 1.0);
+        }
+    }
+
+    // Derivatives in uniform control flow: the receiver plane in the map, and the map's
+    // texels per screen pixel.
+    let q = map_point(i, in.world);
+    let dx = dpdx(q.xyz);
+    let dy = dpdy(q.xyz);
+    let det = dx.x * dy.y - dx.y * dy.x;
+    let has_gradient = abs(det) > 1.2e-7 * (dot(dx.xy, dx.xy) + dot(dy.xy, dy.xy));
+    var gradient = vec2<f32>(0.0);
+    if (has_gradient) {
+        gradient = vec2<f32>(dx.z * dy.y - dy.z * dx.y, dx.x * dy.z - dy.x * dx.z) / det;
+    }
+    let output = u32(frame.cascade.z);
+    if (output == OUT_CASCADE) {
+        return vec4<f32>(f32(i + 1u) + blend * 0.5, 0.0, 0.0, 1.0);
+    }
+    if (output == OUT_TEXELS_PER_PIXEL) {
+        let footprint = max(length(dx.xy), length(dy.xy)) * frame.bias.z;
+        return vec4<f32>(footprint, 0.0, 0.0, 1.0);
+    }
+
     // The geometric normal facing the camera, as the reference does.
     var n = normalize(in.normal);
     if (!front) {
         n = -n;
     }
-    let l = frame.toward_light.xyz;
-    let cos_theta = dot(n, l);
+    let cos_theta = dot(n, frame.toward_light.xyz);
     if (cos_theta <= 0.0) {
         return vec4<f32>(0.0, 0.0, 0.0, 1.0);
     }
-    let sin_theta = sqrt(max(0.0, 1.0 - cos_theta * cos_theta));
-    var offset = 0.0;
-    if (frame.bias.y > 0.0) {
-        offset = frame.bias.y * texel_size_world(in.world, l) * sin_theta;
+    var lit = lookup(i, in.world, n, cos_theta, gradient, has_gradient);
+    if (blend > 0.0) {
+        // The next cascade's own gradient is not known here; its receiver-plane mode falls
+        // back to the plain comparison inside the band.
+        let next = lookup(i + 1u, in.world, n, cos_theta, vec2<f32>(0.0), false);
+        lit = mix(lit, next, blend);
     }
-    let p = in.world + n * offset;
-    let c = frame.light_clip_from_world * vec4<f32>(p, 1.0);
-    if (c.w <= 0.0) {
-        return vec4<f32>(1.0, 0.0, 0.0, 1.0);
-    }
-    let ndc = c.xyz / c.w;
-    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z < 0.0 || ndc.z > 1.0) {
-        return vec4<f32>(1.0, 0.0, 0.0, 1.0);
-    }
-    let lit = textureSampleCompareLevel(shadow_map, shadow_sampler, uv, ndc.z - frame.bias.x);
     return vec4<f32>(lit, 0.0, 0.0, 1.0);
 }

@@ -33,10 +33,13 @@ mod shadow_map;
 
 pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
 pub use planar::{PLANAR_DEPTH_FORMAT, render_planar_visibility};
-pub use render::{LookupBias, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility};
+pub use render::{
+    CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
+};
 pub use scene::{GpuScene, Vertex};
 pub use shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, SHADOW_FORMAT, ShadowDepthPass,
-    VISIBILITY_FORMAT, VisibilityFrame, VisibilityPass,
+    CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, LookupBias, MAX_CASCADES, SHADOW_FORMAT,
+    ShadowDepthPass, ShadowMapArray, VISIBILITY_FORMAT, VisibilityFrame, VisibilityOutput,
+    VisibilityPass,
 };
 pub use wgpu;

@@ -4,31 +4,32 @@
 use crate::context::{GpuContext, GpuError};
 use crate::scene::GpuScene;
 use crate::shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthPassOptions, SHADOW_FORMAT, ShadowDepthPass, VISIBILITY_FORMAT,
-    VisibilityFrame, VisibilityPass, render_target,
+    CAMERA_DEPTH_FORMAT, DepthPassOptions, LookupBias, MAX_CASCADES, ShadowDepthPass,
+    ShadowMapArray, VISIBILITY_FORMAT, VisibilityFrame, VisibilityOutput, VisibilityPass,
+    render_target,
 };
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{
-    Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, fit_directional,
+    Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, SplitScheme, fit_cascades,
+    fit_directional,
 };
 
-/// How the receiver's lookup is biased.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum LookupBias {
-    /// None: the raw comparison (acne everywhere surfaces face the light at an angle).
-    None,
-    /// A constant in depth units.
-    Constant(f32),
-    /// gnomon-shadowmath's automatic bias: a normal offset of `(√2/2 + r) t sin θ` from
-    /// the map's local texel size `t` (measured per fragment, so warped maps work) and the
-    /// filter radius `r` (0 for nearest lookups), plus a 1e-6 depth constant.
-    Automatic,
+/// Cascaded shadow maps: the view range cut into slices, one focused (and optionally
+/// warped, by the settings' `focus.warp`) map per slice, in one texture array.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CascadeSettings {
+    /// 1 to [`MAX_CASCADES`].
+    pub count: usize,
+    /// How the range is cut.
+    pub scheme: SplitScheme,
+    /// The fraction (0..1) of each cascade's range that fades into the next.
+    pub blend_band: f32,
 }
 
 /// The shadow-map technique's settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ShadowMapSettings {
-    /// Focusing, warp and resolution.
+    /// Focusing, warp and resolution (per cascade when cascaded).
     pub focus: FocusOptions,
     /// Depth-pass culling and raster bias.
     pub depth: DepthPassOptions,
@@ -37,6 +38,10 @@ pub struct ShadowMapSettings {
     /// Use this `light_clip_from_world` instead of fitting one (custom fits, tests of the
     /// not-covered policy). Its texel size for the automatic bias is taken from its x row.
     pub map_override: Option<glam::Mat4>,
+    /// Cascades; a single map when `None`.
+    pub cascades: Option<CascadeSettings>,
+    /// Visibility, or a debug view.
+    pub output: VisibilityOutput,
 }
 
 impl Default for ShadowMapSettings {
@@ -46,6 +51,8 @@ impl Default for ShadowMapSettings {
             depth: DepthPassOptions::default(),
             bias: LookupBias::Automatic,
             map_override: None,
+            cascades: None,
+            output: VisibilityOutput::Visibility,
         }
     }
 }
@@ -57,10 +64,15 @@ pub struct VisibilityImage {
     pub width: u32,
     /// Height, pixels.
     pub height: u32,
-    /// Visibility per pixel, row-major from the top-left; 0 for background.
+    /// Visibility (or the debug value) per pixel, row-major from the top-left; 0 for
+    /// background.
     pub value: Vec<f32>,
-    /// The fitted map.
-    pub map: FocusedMap,
+    /// The fitted maps, one per cascade; `None` for a cascade that sees nothing of the
+    /// scene (everything in it is lit).
+    pub maps: Vec<Option<FocusedMap>>,
+    /// The split distances (view depth), `maps.len() + 1` of them; for a single map, the
+    /// camera's near and far.
+    pub splits: Vec<f32>,
 }
 
 /// The bounds of every instance's world-space vertices.
@@ -96,49 +108,31 @@ pub fn render_shadow_map_visibility(
     };
     let bounds = scene_bounds(scene)
         .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
-    let (near, far) = match camera.projection {
-        Projection::Perspective { near, far, .. } => (near, far.unwrap_or(1e3)),
-        Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),
-    };
-    let map = match settings.map_override {
-        Some(m) => FocusedMap {
-            light_clip_from_world: m,
-            diagnostics: gnomon_shadowmath::FocusDiagnostics::default(),
-        },
-        None => fit_directional(camera, (near, far), direction, &bounds, settings.focus)
-            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?,
-    };
-    let m = map.light_clip_from_world;
+    let (near, far) = view_range(camera, &bounds);
+    let (maps, splits) = fit_maps(camera, (near, far), direction, &bounds, settings)?;
     let resolution = settings.focus.resolution;
-    let (constant, offset) = match settings.bias {
-        LookupBias::None => (0.0, 0.0),
-        LookupBias::Constant(c) => (c, 0.0),
-        // bias::automatic with a unit texel at grazing incidence: the shader supplies the
-        // texel size and sin θ per fragment.
-        LookupBias::Automatic => {
-            let b = gnomon_shadowmath::bias::automatic(1.0, 0.0, 0.0, f32::INFINITY);
-            (b.constant_depth, b.normal_offset_world)
-        }
-    };
-    let frame = VisibilityFrame {
-        clip_from_world: camera.clip_from_world(),
-        light_clip_from_world: m,
-        toward_light: -direction,
-        constant_depth_bias: constant,
-        normal_offset_texels: offset,
-        map_resolution: resolution,
-    };
-    let visibility = gpu.scoped(|device| {
+    let mut frame = VisibilityFrame::single(
+        camera,
+        glam::Mat4::ZERO,
+        -direction,
+        settings.bias,
+        resolution,
+    );
+    for (slot, m) in maps.iter().enumerate() {
+        // A cascade that sees nothing maps every point to w = 0: not covered, lit.
+        frame.light_clip_from_world[slot] = m
+            .as_ref()
+            .map_or(glam::Mat4::ZERO, |m| m.light_clip_from_world);
+    }
+    frame.cascade_count = maps.len() as u32;
+    frame.splits[..splits.len()].copy_from_slice(&splits);
+    frame.blend_band = settings.cascades.as_ref().map_or(0.0, |c| c.blend_band);
+    frame.output = settings.output;
+    let visibility = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
         let gpu_scene = GpuScene::upload(device, scene);
         let depth_pass = ShadowDepthPass::new(device, settings.depth);
         let vis_pass = VisibilityPass::new(device);
-        let shadow = render_target(
-            device,
-            "gnomon shadow map",
-            (resolution, resolution),
-            SHADOW_FORMAT,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        );
+        let shadow = ShadowMapArray::new(device, resolution, maps.len() as u32);
         let vis = render_target(
             device,
             "gnomon visibility",
@@ -153,24 +147,29 @@ pub fn render_shadow_map_visibility(
             CAMERA_DEPTH_FORMAT,
             wgpu::TextureUsages::empty(),
         );
-        let shadow_view = shadow.create_view(&wgpu::TextureViewDescriptor::default());
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("gnomon shadow map frame"),
         });
-        depth_pass.record(gpu.queue(), &mut encoder, &gpu_scene, m, &shadow_view);
+        let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = frame.light_clip_from_world
+            [..maps.len()]
+            .iter()
+            .copied()
+            .zip(&shadow.layer_views)
+            .collect();
+        depth_pass.record(gpu.queue(), &mut encoder, &gpu_scene, &layers)?;
         vis_pass.record(
             device,
             gpu.queue(),
             &mut encoder,
             &gpu_scene,
             &frame,
-            &shadow_view,
+            &shadow.array_view,
             &vis.create_view(&wgpu::TextureViewDescriptor::default()),
             &depth.create_view(&wgpu::TextureViewDescriptor::default()),
         );
         gpu.queue().submit([encoder.finish()]);
-        vis
-    })?;
+        Ok(vis)
+    })??;
     let bytes = gpu.read_texture(&visibility)?;
     let value = bytes
         .chunks_exact(4)
@@ -180,6 +179,73 @@ pub fn render_shadow_map_visibility(
         width: size.0,
         height: size.1,
         value,
-        map,
+        maps,
+        splits,
     })
+}
+
+/// The camera's near plane, and its far plane pulled in to the farthest corner of the
+/// scene's box (cascades spent beyond the scene would be wasted).
+fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
+    let (near, far) = match camera.projection {
+        Projection::Perspective { near, far, .. } => (near, far.unwrap_or(f32::INFINITY)),
+        Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),
+    };
+    let deepest = bounds
+        .corners()
+        .iter()
+        .map(|&c| camera.forward.dot(c - camera.eye))
+        .fold(f32::NEG_INFINITY, f32::max);
+    let far = far.min(deepest.max(near * 2.0));
+    (near, far)
+}
+
+/// The maps and splits the settings ask for.
+fn fit_maps(
+    camera: &Camera,
+    (near, far): (f32, f32),
+    direction: glam::Vec3,
+    bounds: &Aabb,
+    settings: &ShadowMapSettings,
+) -> Result<(Vec<Option<FocusedMap>>, Vec<f32>), GpuError> {
+    let bad = |e: String| GpuError::InvalidArgument(e);
+    if let Some(m) = settings.map_override {
+        let map = FocusedMap {
+            light_clip_from_world: m,
+            diagnostics: gnomon_shadowmath::FocusDiagnostics::default(),
+        };
+        return Ok((vec![Some(map)], vec![near, far]));
+    }
+    match &settings.cascades {
+        None => {
+            let map = fit_directional(camera, (near, far), direction, bounds, settings.focus)
+                .map_err(|e| bad(e.to_string()))?;
+            Ok((vec![Some(map)], vec![near, far]))
+        }
+        Some(c) => {
+            if !(1..=MAX_CASCADES).contains(&c.count) {
+                return Err(bad(format!(
+                    "{} cascades; 1 to {MAX_CASCADES} are supported",
+                    c.count
+                )));
+            }
+            if !(0.0..=1.0).contains(&c.blend_band) {
+                return Err(bad(format!(
+                    "cascade blend band {} is outside 0..1",
+                    c.blend_band
+                )));
+            }
+            let cascades = fit_cascades(
+                camera,
+                (near, far),
+                c.count,
+                &c.scheme,
+                direction,
+                bounds,
+                settings.focus,
+            )
+            .map_err(|e| bad(e.to_string()))?;
+            Ok((cascades.maps, cascades.splits))
+        }
+    }
 }

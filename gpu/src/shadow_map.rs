@@ -3,9 +3,13 @@
 //! camera pixel's visibility (1 = lit) by comparing against it. Both draw into textures the
 //! caller owns, so another renderer can reuse them with its own device.
 
+use crate::context::GpuError;
 use crate::scene::{GpuScene, Vertex};
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
+
+/// The most maps one visibility pass reads: cascades share one texture array.
+pub const MAX_CASCADES: usize = 4;
 
 /// The shadow map's format.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -38,12 +42,15 @@ pub struct DepthPassOptions {
     pub depth_bias_slope: f32,
 }
 
-/// Renders casters into a depth map from the light.
+/// Renders casters into depth maps from the light: one map, or one layer per cascade.
 #[derive(Debug)]
 pub struct ShadowDepthPass {
     pipeline: wgpu::RenderPipeline,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    /// Bytes between the per-layer matrices in `uniform` (the device's uniform offset
+    /// alignment).
+    stride: u64,
 }
 
 #[repr(C)]
@@ -62,13 +69,25 @@ impl ShadowDepthPass {
             label: Some("gnomon shadow_depth.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/shadow_depth.wgsl").into()),
         });
+        let mut entry = uniform_entry(0, wgpu::ShaderStages::VERTEX);
+        if let wgpu::BindingType::Buffer {
+            has_dynamic_offset,
+            min_binding_size,
+            ..
+        } = &mut entry.ty
+        {
+            *has_dynamic_offset = true;
+            *min_binding_size = wgpu::BufferSize::new(std::mem::size_of::<LightUniform>() as u64);
+        }
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon shadow depth layout"),
-            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX)],
+            entries: &[entry],
         });
+        let stride = u64::from(device.limits().min_uniform_buffer_offset_alignment)
+            .max(std::mem::size_of::<LightUniform>() as u64);
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("gnomon shadow depth uniform"),
-            size: std::mem::size_of::<LightUniform>() as u64,
+            size: stride * MAX_CASCADES as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -77,7 +96,11 @@ impl ShadowDepthPass {
             layout: &layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
-                resource: uniform.as_entire_binding(),
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &uniform,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<LightUniform>() as u64),
+                }),
             }],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -123,26 +146,51 @@ impl ShadowDepthPass {
             pipeline,
             uniform,
             bind_group,
+            stride,
         }
     }
 
-    /// Records the depth pass of `scene`'s casters into `target` (a [`SHADOW_FORMAT`]
-    /// view), cleared to 1 first.
+    /// Records one depth pass per layer: `scene`'s casters seen through each matrix into its
+    /// target (a 2-D [`SHADOW_FORMAT`] view, for example one layer of an array), cleared to
+    /// 1 first. The matrices are written to the pass's buffer at once, so record it once
+    /// per submission.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for more than [`MAX_CASCADES`] layers.
     pub fn record(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         scene: &GpuScene,
-        light_clip_from_world: Mat4,
+        layers: &[(Mat4, &wgpu::TextureView)],
+    ) -> Result<(), GpuError> {
+        if layers.len() > MAX_CASCADES {
+            return Err(GpuError::InvalidArgument(format!(
+                "{} shadow-map layers; at most {MAX_CASCADES}",
+                layers.len()
+            )));
+        }
+        for (slot, (m, target)) in layers.iter().enumerate() {
+            let offset = self.stride * slot as u64;
+            queue.write_buffer(
+                &self.uniform,
+                offset,
+                bytemuck::bytes_of(&LightUniform {
+                    light_clip_from_world: m.to_cols_array_2d(),
+                }),
+            );
+            self.record_layer(encoder, scene, offset as u32, target);
+        }
+        Ok(())
+    }
+
+    fn record_layer(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        offset: u32,
         target: &wgpu::TextureView,
     ) {
-        queue.write_buffer(
-            &self.uniform,
-            0,
-            bytemuck::bytes_of(&LightUniform {
-                light_clip_from_world: light_clip_from_world.to_cols_array_2d(),
-            }),
-        );
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gnomon shadow depth pass"),
             color_attachments: &[],
@@ -160,11 +208,91 @@ impl ShadowDepthPass {
         });
         if scene.caster_count > 0 {
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_bind_group(0, &self.bind_group, &[offset]);
             pass.set_vertex_buffer(0, scene.casters.slice(..));
             pass.draw(0..scene.caster_count, 0..1);
         }
     }
+}
+
+/// How the receiver's lookup is biased (the lecture's "Other bias methods").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LookupBias {
+    /// None: the raw comparison (acne everywhere surfaces face the light at an angle).
+    None,
+    /// A constant in depth units subtracted from the receiver's depth.
+    Constant(f32),
+    /// `gnomon_shadowmath::bias::slope_scaled_depth`: `slope * tan θ + constant`, clamped
+    /// to `max`, all in depth units.
+    SlopeScaled {
+        /// Depth units.
+        constant: f32,
+        /// Depth units per unit of tan θ.
+        slope: f32,
+        /// The clamp, depth units.
+        max: f32,
+    },
+    /// `gnomon_shadowmath::bias::is_lit_relative`: lit when `depth * (1 - epsilon)` is
+    /// not beyond the stored depth.
+    Relative(f32),
+    /// `gnomon_shadowmath::bias::normal_offset_world` with this many texels at grazing
+    /// incidence, the texel size measured per fragment.
+    NormalOffset(f32),
+    /// Receiver-plane depth bias (Isidoro 2006): the receiver's plane, from its screen
+    /// derivatives, is evaluated at the centre of the texel the lookup reads, plus this
+    /// constant. Falls back to the constant alone where the plane is edge-on in the map.
+    ReceiverPlane(f32),
+    /// gnomon-shadowmath's automatic bias: a normal offset of `(√2/2 + r) t sin θ` from
+    /// the map's local texel size `t` (measured per fragment, so warped maps work) and the
+    /// filter radius `r` (0 for nearest lookups), plus a 1e-6 depth constant.
+    Automatic,
+}
+
+impl LookupBias {
+    /// A slope-scaled bias derived from an orthographic map instead of tuned by hand: the
+    /// depth change across half a texel diagonal per unit of tan θ, `slope = (√2/2) t z'`,
+    /// where `t` is the map's texel size in world units (from its x row) and `z'` its depth
+    /// per world unit (its z row), plus a 1e-6 constant for Depth32Float rounding, clamped
+    /// at `max_texels` texels of lateral error. `None` for a matrix that is not an
+    /// orthographic map (w depends on position) or is singular.
+    #[must_use]
+    pub fn slope_scaled_for_map(
+        light_clip_from_world: Mat4,
+        resolution: u32,
+        max_texels: f32,
+    ) -> Option<Self> {
+        let m = light_clip_from_world;
+        let w_row = m.row(3);
+        if w_row.truncate().length_squared() > 0.0 || w_row.w == 0.0 || resolution == 0 {
+            return None;
+        }
+        let x_per_world = m.row(0).truncate().length() / w_row.w;
+        let z_per_world = m.row(2).truncate().length() / w_row.w;
+        if !(x_per_world > 0.0 && z_per_world > 0.0 && x_per_world.is_finite()) {
+            return None;
+        }
+        let texel = 2.0 / (x_per_world * resolution as f32);
+        let slope = std::f32::consts::FRAC_1_SQRT_2 * texel * z_per_world;
+        Some(Self::SlopeScaled {
+            constant: 1e-6,
+            slope,
+            max: slope * max_texels.max(0.0),
+        })
+    }
+}
+
+/// What the visibility pass writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VisibilityOutput {
+    /// Visibility of the main light, 1 = lit.
+    #[default]
+    Visibility,
+    /// One plus the cascade index (0 stays the background), plus half the blend weight of
+    /// the next cascade in a blend band.
+    CascadeIndex,
+    /// Shadow-map texels per screen pixel (the larger side of a pixel's footprint in the
+    /// map, in texels): above 1 the map is finer than the screen, below 1 it is blocky.
+    TexelsPerPixel,
 }
 
 /// Per-frame values of the visibility pass.
@@ -172,31 +300,112 @@ impl ShadowDepthPass {
 pub struct VisibilityFrame {
     /// The camera.
     pub clip_from_world: Mat4,
-    /// The shadow map's matrix.
-    pub light_clip_from_world: Mat4,
+    /// The view depth of a world point is `dot(xyz, p) + w` (the camera's forward axis);
+    /// cascades are chosen by it.
+    pub view_depth: Vec4,
+    /// The maps' matrices, one per layer of the shadow-map array; the first
+    /// `cascade_count` are used.
+    pub light_clip_from_world: [Mat4; MAX_CASCADES],
+    /// 1 for a single map, up to [`MAX_CASCADES`].
+    pub cascade_count: u32,
+    /// The `cascade_count + 1` split distances in view depth; unused entries are ignored.
+    pub splits: [f32; MAX_CASCADES + 1],
+    /// The fraction of each cascade's depth range (0..1) that fades into the next.
+    pub blend_band: f32,
     /// Unit direction toward the (directional) light.
     pub toward_light: Vec3,
-    /// Constant bias subtracted from the receiver's depth, depth units.
-    pub constant_depth_bias: f32,
-    /// Normal offset in texels at grazing incidence: the shader multiplies it by sin θ and
-    /// by the world size of the map's texel at each fragment, which it measures, so the
-    /// offset is `gnomon_shadowmath::bias::automatic`'s `normal_offset_world` for
-    /// `normal_offset_texels = √2/2 + r`, on warped maps too. 0 disables it.
-    pub normal_offset_texels: f32,
+    /// The receiver-side bias.
+    pub bias: LookupBias,
     /// The map's resolution, texels.
     pub map_resolution: u32,
+    /// What to write.
+    pub output: VisibilityOutput,
+}
+
+impl VisibilityFrame {
+    /// One map, `light_clip_from_world`, for `camera`, writing visibility.
+    #[must_use]
+    pub fn single(
+        camera: &gnomon_shadowmath::Camera,
+        light_clip_from_world: Mat4,
+        toward_light: Vec3,
+        bias: LookupBias,
+        map_resolution: u32,
+    ) -> Self {
+        let mut maps = [Mat4::ZERO; MAX_CASCADES];
+        maps[0] = light_clip_from_world;
+        Self {
+            clip_from_world: camera.clip_from_world(),
+            view_depth: camera.forward.extend(-camera.forward.dot(camera.eye)),
+            light_clip_from_world: maps,
+            cascade_count: 1,
+            splits: [0.0; MAX_CASCADES + 1],
+            blend_band: 0.0,
+            toward_light,
+            bias,
+            map_resolution,
+            output: VisibilityOutput::Visibility,
+        }
+    }
 }
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 struct FrameUniform {
     clip_from_world: [[f32; 4]; 4],
-    light_clip_from_world: [[f32; 4]; 4],
+    view_depth: [f32; 4],
     toward_light: [f32; 4],
     bias: [f32; 4],
+    bias2: [f32; 4],
+    cascade: [f32; 4],
+    splits: [f32; 8],
+    light_clip_from_world: [[[f32; 4]; 4]; MAX_CASCADES],
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 160);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 432);
+
+impl FrameUniform {
+    fn new(frame: &VisibilityFrame) -> Self {
+        let l = frame.toward_light.normalize_or_zero();
+        // bias: constant, normal offset texels, resolution, mode; bias2: slope, max, epsilon.
+        let (constant, offset, mode, bias2) = match frame.bias {
+            LookupBias::None => (0.0, 0.0, 0.0, [0.0; 4]),
+            LookupBias::Constant(c) => (c, 0.0, 0.0, [0.0; 4]),
+            LookupBias::SlopeScaled {
+                constant,
+                slope,
+                max,
+            } => (constant, 0.0, 1.0, [slope, max, 0.0, 0.0]),
+            LookupBias::Relative(e) => (0.0, 0.0, 2.0, [0.0, 0.0, e, 0.0]),
+            LookupBias::NormalOffset(t) => (0.0, t, 0.0, [0.0; 4]),
+            LookupBias::ReceiverPlane(c) => (c, 0.0, 3.0, [0.0; 4]),
+            LookupBias::Automatic => {
+                // bias::automatic with a unit texel at grazing incidence: the shader
+                // supplies the texel size and sin θ per fragment.
+                let b = gnomon_shadowmath::bias::automatic(1.0, 0.0, 0.0, f32::INFINITY);
+                (b.constant_depth, b.normal_offset_world, 0.0, [0.0; 4])
+            }
+        };
+        let output = match frame.output {
+            VisibilityOutput::Visibility => 0.0,
+            VisibilityOutput::CascadeIndex => 1.0,
+            VisibilityOutput::TexelsPerPixel => 2.0,
+        };
+        let count = frame.cascade_count.clamp(1, MAX_CASCADES as u32);
+        let mut splits = [0.0; 8];
+        splits[..=MAX_CASCADES].copy_from_slice(&frame.splits);
+        Self {
+            clip_from_world: frame.clip_from_world.to_cols_array_2d(),
+            view_depth: frame.view_depth.to_array(),
+            toward_light: [l.x, l.y, l.z, 0.0],
+            bias: [constant, offset, frame.map_resolution as f32, mode],
+            bias2,
+            cascade: [count as f32, frame.blend_band.clamp(0.0, 1.0), output, 0.0],
+            splits,
+            light_clip_from_world: frame.light_clip_from_world.map(|m| m.to_cols_array_2d()),
+        }
+    }
+}
 
 /// Writes per-pixel visibility (R32Float, 1 = lit) from a shadow map.
 #[derive(Debug)]
@@ -224,7 +433,7 @@ impl VisibilityPass {
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Texture {
                         sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
                         multisampled: false,
                     },
                     count: None,
@@ -297,7 +506,9 @@ impl VisibilityPass {
 
     /// Records the camera pass: `scene` into `visibility` (a [`VISIBILITY_FORMAT`] view,
     /// cleared to 0) with `depth` (a [`CAMERA_DEPTH_FORMAT`] view, cleared to 1), reading
-    /// `shadow_map` (a [`SHADOW_FORMAT`] view).
+    /// `shadow_map` (a [`SHADOW_FORMAT`] 2-D array view with at least
+    /// `frame.cascade_count` layers). The frame is written to the pass's buffer at once, so
+    /// record it once per submission.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -310,21 +521,10 @@ impl VisibilityPass {
         visibility: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
-        let l = frame.toward_light.normalize_or_zero();
         queue.write_buffer(
             &self.uniform,
             0,
-            bytemuck::bytes_of(&FrameUniform {
-                clip_from_world: frame.clip_from_world.to_cols_array_2d(),
-                light_clip_from_world: frame.light_clip_from_world.to_cols_array_2d(),
-                toward_light: [l.x, l.y, l.z, 0.0],
-                bias: [
-                    frame.constant_depth_bias,
-                    frame.normal_offset_texels,
-                    frame.map_resolution as f32,
-                    0.0,
-                ],
-            }),
+            bytemuck::bytes_of(&FrameUniform::new(frame)),
         );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("gnomon visibility bind group"),
@@ -414,4 +614,60 @@ pub(crate) fn render_target(
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | extra,
         view_formats: &[],
     })
+}
+
+/// A shadow-map texture array of `layers` square layers of `resolution` texels, with its
+/// array view (for [`VisibilityPass`]) and one 2-D view per layer (for
+/// [`ShadowDepthPass`]).
+#[derive(Debug)]
+pub struct ShadowMapArray {
+    /// The texture.
+    pub texture: wgpu::Texture,
+    /// All layers, as a 2-D array view.
+    pub array_view: wgpu::TextureView,
+    /// Each layer, as a 2-D view.
+    pub layer_views: Vec<wgpu::TextureView>,
+}
+
+impl ShadowMapArray {
+    /// Creates the texture and its views. `layers` is clamped to 1..=[`MAX_CASCADES`].
+    #[must_use]
+    pub fn new(device: &wgpu::Device, resolution: u32, layers: u32) -> Self {
+        let layers = layers.clamp(1, MAX_CASCADES as u32);
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("gnomon shadow map array"),
+            size: wgpu::Extent3d {
+                width: resolution,
+                height: resolution,
+                depth_or_array_layers: layers,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let array_view = texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("gnomon shadow map array view"),
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..wgpu::TextureViewDescriptor::default()
+        });
+        let layer_views = (0..layers)
+            .map(|layer| {
+                texture.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some("gnomon shadow map layer view"),
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: layer,
+                    array_layer_count: Some(1),
+                    ..wgpu::TextureViewDescriptor::default()
+                })
+            })
+            .collect();
+        Self {
+            texture,
+            array_view,
+            layer_views,
+        }
+    }
 }

@@ -471,7 +471,9 @@ mod tests {
         // Two caps of F triangles and two sides per half-edge, three indices each.
         assert!(3 * (2 * MAX_CASTER_TRIANGLES + 6 * MAX_CASTER_TRIANGLES) <= u32::MAX as usize);
         let err = check_caster_counts(MAX_CASTER_VERTICES + 1, 1).unwrap_err();
-        assert!(matches!(err, CasterError::TooLarge { vertices, .. } if vertices == MAX_CASTER_VERTICES + 1));
+        assert!(
+            matches!(err, CasterError::TooLarge { vertices, .. } if vertices == MAX_CASTER_VERTICES + 1)
+        );
         let err = check_caster_counts(3, MAX_CASTER_TRIANGLES + 1).unwrap_err();
         let text = err.to_string();
         assert!(text.contains("178956971 triangles"), "{text}");
