@@ -718,35 +718,7 @@ fn builtin() -> ExitCode {
             println!("  adapter: {}", gpu.adapter_info().name);
             let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
             let camera = scene.views[0].camera;
-            for (name, fit, warp, bias, cull) in [
-                ("shadow map, no bias", "tight", "none", "none", "back"),
-                (
-                    "shadow map, constant 5e-3",
-                    "tight",
-                    "none",
-                    "constant=0.005",
-                    "back",
-                ),
-                (
-                    "shadow map, automatic bias",
-                    "tight",
-                    "none",
-                    "auto",
-                    "back",
-                ),
-                ("shadow map, front faces", "tight", "none", "none", "front"),
-                ("shadow map, unfocused", "scene", "none", "auto", "back"),
-                ("shadow map, LiSPSM", "tight", "lispsm", "auto", "back"),
-            ] {
-                let args = gnomon::technique::ShadowMapArgs {
-                    fit: fit.into(),
-                    warp: warp.into(),
-                    bias: bias.into(),
-                    cull: cull.into(),
-                    ..gnomon::technique::ShadowMapArgs::default()
-                };
-                let settings = gnomon::technique::shadow_map_settings(&args)
-                    .expect("built-in settings are valid");
+            for (name, settings) in gnomon::technique::default_rows(&gpu, &scene, &camera) {
                 match gnomon::technique::measure_shadow_map(
                     &gpu,
                     &scene,
@@ -755,10 +727,10 @@ fn builtin() -> ExitCode {
                     &settings,
                 ) {
                     Ok(m) => {
-                        println!("  {}", gnomon::technique::report_line(name, &m));
+                        println!("  {}", gnomon::technique::report_line(&name, &m));
                         let file = out.join(format!(
-                            "{}.png",
-                            name.replace([' ', ','], "-").replace("--", "-")
+                            "shadow-map-{}.png",
+                            gnomon::technique::file_stem(&name)
                         ));
                         let png = gnomon::image_io::grey(&m.image.value, None);
                         if let Err(e) = gnomon::image_io::write_png(&file, 256, 192, 1, &png) {
@@ -797,7 +769,7 @@ fn builtin() -> ExitCode {
         }
     }
     println!(
-        "\nnot yet on the GPU: projected-texture shadows, cascades, volumes, soft shadows, AO."
+        "\nnot yet on the GPU: projected-texture shadows, spot and point maps, volumes, soft shadows, AO."
     );
     if ok {
         ExitCode::SUCCESS

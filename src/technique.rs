@@ -247,6 +247,94 @@ pub fn debug_colours(output: VisibilityOutput, values: &[f32]) -> Vec<u8> {
     rgb
 }
 
+/// The default run's shadow-map rows: the lecture's bias pictures and bias methods on a
+/// focused 2048² map, then the aliasing remedies on 512² maps (where their differences
+/// show at 256×192): unfocused, focused, LiSPSM, 4 cascades, 4 cascades + LiSPSM.
+///
+/// The slope-scaled row's slope is derived from the focused map
+/// ([`LookupBias::slope_scaled_for_map`]), fitted by a tiny render first; the row is left
+/// out if that fails.
+#[must_use]
+pub fn default_rows(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+) -> Vec<(String, ShadowMapSettings)> {
+    let with = |f: &dyn Fn(&mut ShadowMapArgs)| {
+        let mut a = ShadowMapArgs::default();
+        f(&mut a);
+        shadow_map_settings(&a).expect("built-in settings are valid")
+    };
+    let mut rows: Vec<(String, ShadowMapSettings)> = Vec::new();
+    for (name, bias) in [
+        ("no bias", "none"),
+        ("constant 5e-3", "constant=0.005"),
+        ("constant 1.5e-2", "constant=0.015"),
+        ("relative 1e-2", "relative=0.01"),
+        ("normal offset 1.5 texels", "normal-offset=1.5"),
+        ("receiver plane", "receiver-plane=0.00001"),
+        ("automatic bias", "auto"),
+    ] {
+        rows.push((name.into(), with(&|a| a.bias = bias.into())));
+    }
+    let plain = with(&|a| a.bias = "none".into());
+    if let Ok(fitted) = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, (8, 8), &plain)
+        && let Some(Some(map)) = fitted.maps.first()
+        && let Some(bias) = LookupBias::slope_scaled_for_map(map.light_clip_from_world, 2048, 8.0)
+    {
+        let mut s = plain.clone();
+        s.bias = bias;
+        rows.push(("slope-scaled (derived)".into(), s));
+    }
+    rows.push((
+        "raster slope bias 2".into(),
+        with(&|a| {
+            a.bias = "none".into();
+            a.raster_bias = "0,2".into();
+        }),
+    ));
+    rows.push((
+        "front faces, no bias".into(),
+        with(&|a| {
+            a.bias = "none".into();
+            a.cull = "front".into();
+        }),
+    ));
+    for (name, fit, warp, cascades) in [
+        ("512²: unfocused", "scene", "none", 1),
+        ("512²: focused", "tight", "none", 1),
+        ("512²: LiSPSM", "tight", "lispsm", 1),
+        ("512²: 4 cascades", "tight", "none", 4),
+        ("512²: 4 cascades + LiSPSM", "tight", "lispsm", 4),
+    ] {
+        rows.push((
+            name.into(),
+            with(&|a| {
+                a.resolution = 512;
+                a.fit = fit.into();
+                a.warp = warp.into();
+                a.cascades = cascades;
+            }),
+        ));
+    }
+    rows
+}
+
+/// A row name as a file name: lower-case ASCII letters and digits, runs of anything else
+/// as one `-`.
+#[must_use]
+pub fn file_stem(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
 /// A GPU render measured against the CPU reference.
 #[derive(Debug, Clone)]
 pub struct Measured {
@@ -318,8 +406,9 @@ pub fn measure_shadow_map(
 pub fn report_line(name: &str, m: &Measured) -> String {
     let h = &m.metrics;
     format!(
-        "{name:>28}: {:>7.3}% mismatched, {:>6.3}% away from edges (acne {}, leaks {} px), {:.2} s on the GPU",
+        "{name:>28}: {:>7.3}% mismatched, {:>5.2}% in the edge band, {:>6.3}% away from edges (acne {}, leaks {} px), {:.2} s on the GPU",
         100.0 * h.mismatch_fraction(),
+        100.0 * h.band_fraction(),
         100.0 * h.away_fraction(),
         h.away_false_shadow,
         h.away_false_lit,
@@ -499,6 +588,15 @@ mod tests {
             let e = parsed(|a| f(a)).unwrap_err();
             assert!(e.starts_with(what), "{what}: {e}");
         }
+    }
+
+    #[test]
+    fn file_stems_are_plain() {
+        assert_eq!(
+            file_stem("512²: 4 cascades + LiSPSM"),
+            "512-4-cascades-lispsm"
+        );
+        assert_eq!(file_stem("constant 5e-3"), "constant-5e-3");
     }
 
     #[test]
