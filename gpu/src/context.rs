@@ -219,6 +219,18 @@ impl GpuContext {
         Ok(value)
     }
 
+    /// Blocks until every submitted command has finished (what per-pass CPU wall-clock
+    /// timing waits on).
+    ///
+    /// # Errors
+    /// [`GpuError::DeviceLost`] when the wait fails.
+    pub fn wait_idle(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::DeviceLost(e.to_string()))
+    }
+
     /// Errors raised outside any scope since the last call, and device loss.
     ///
     /// # Errors

@@ -26,17 +26,21 @@
 #![warn(missing_docs)]
 
 mod context;
+mod frame;
 mod planar;
 mod render;
 mod scene;
+mod shading;
 mod shadow_map;
 
 pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
-pub use planar::{PLANAR_DEPTH_FORMAT, render_planar_visibility};
+pub use frame::{Frame, PassTime, Technique, render_frame};
+pub use planar::{PLANAR_DEPTH_FORMAT, PlanarPass, render_planar_visibility};
 pub use render::{
     CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
 };
 pub use scene::{GpuScene, Vertex};
+pub use shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, LookupBias, MAX_CASCADES, SHADOW_FORMAT,
     ShadowDepthPass, ShadowMapArray, VISIBILITY_FORMAT, VisibilityFrame, VisibilityOutput,

@@ -4,7 +4,7 @@
 //! other receivers.
 
 use crate::context::{GpuContext, GpuError};
-use crate::scene::Vertex;
+use crate::scene::{Vertex, flatten, vertex_buffer};
 use crate::shadow_map::{VISIBILITY_FORMAT, render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -26,72 +26,59 @@ struct PlanarUniform {
 
 const _: () = assert!(std::mem::size_of::<PlanarUniform>() == 160);
 
-fn triangles(scene: &Scene, pick: impl Fn(usize) -> bool) -> Vec<Vertex> {
-    let mut out = Vec::new();
-    for (i, inst) in scene.instances.iter().enumerate() {
-        if !pick(i) {
-            continue;
-        }
-        let mesh = &scene.meshes[inst.mesh];
-        for t in mesh.triangles() {
-            let [a, b, c] = t.map(|k| {
-                inst.transform
-                    .transform_point3(mesh.positions()[k as usize])
-            });
-            let n = (b - a).cross(c - a).normalize_or_zero().to_array();
-            out.extend([a, b, c].map(|p| Vertex {
-                position: p.to_array(),
-                normal: n,
-            }));
-        }
-    }
-    out
+/// The `Planar` technique as a reusable pass: built once for a scene, camera, receiver
+/// and plane, recorded into caller-owned targets.
+#[derive(Debug)]
+pub struct PlanarPass {
+    scene_pipe: wgpu::RenderPipeline,
+    shadow_pipe: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+    buffers: [wgpu::Buffer; 3],
+    counts: [u32; 3],
 }
 
-/// Renders flat-shadow visibility (1 = lit) of `scene`'s directional main light through
-/// `camera`: instance `receiver` is the receiver, lying on `plane` (`(n, d)` with `n·p + d
-/// = 0`, `n` toward the light); the projected shadows are drawn `lift` world units above
-/// it, against depth fighting.
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light; validation
-/// errors.
-pub fn render_planar_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    receiver: usize,
-    plane: Vec4,
-    lift: f32,
-) -> Result<Vec<f32>, GpuError> {
-    scene
-        .validate()
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    if receiver >= scene.instances.len() {
-        return Err(GpuError::InvalidArgument(format!("no instance {receiver}")));
-    }
-    let Some(SceneLight::Hard(light @ Light::Directional { direction })) =
-        scene.lights.first().copied()
-    else {
-        return Err(GpuError::InvalidArgument(
-            "planar shadows here need a directional main light".into(),
-        ));
-    };
-    let n = plane.truncate().normalize_or_zero();
-    let lifted = n.extend(plane.w / plane.truncate().length().max(f32::MIN_POSITIVE) - lift);
-    let m = planar_shadow_matrix(lifted, light.homogeneous())
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    let uniform = PlanarUniform {
-        clip_from_world: camera.clip_from_world().to_cols_array_2d(),
-        plane_from_world: m.to_cols_array_2d(),
-        plane: lifted.to_array(),
-        toward_light: (-direction).extend(0.0).to_array(),
-    };
-    let ground = triangles(scene, |i| i == receiver);
-    let others = triangles(scene, |i| i != receiver);
-    let casters = triangles(scene, |i| scene.instances[i].caster);
-    let vis = gpu.scoped(|device| {
+impl PlanarPass {
+    /// Prepares flat shadows of `scene`'s directional main light through `camera`:
+    /// instance `receiver` is the receiver, lying on `plane` (`(n, d)` with `n·p + d = 0`,
+    /// `n` toward the light); the projected shadows are drawn `lift` world units above it,
+    /// against depth fighting.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light.
+    pub fn new(
+        device: &wgpu::Device,
+        scene: &Scene,
+        camera: &Camera,
+        receiver: usize,
+        plane: Vec4,
+        lift: f32,
+    ) -> Result<Self, GpuError> {
+        scene
+            .validate()
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        if receiver >= scene.instances.len() {
+            return Err(GpuError::InvalidArgument(format!("no instance {receiver}")));
+        }
+        let Some(SceneLight::Hard(light @ Light::Directional { direction })) =
+            scene.lights.first().copied()
+        else {
+            return Err(GpuError::InvalidArgument(
+                "planar shadows here need a directional main light".into(),
+            ));
+        };
+        let n = plane.truncate().normalize_or_zero();
+        let lifted = n.extend(plane.w / plane.truncate().length().max(f32::MIN_POSITIVE) - lift);
+        let m = planar_shadow_matrix(lifted, light.homogeneous())
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        let uniform = PlanarUniform {
+            clip_from_world: camera.clip_from_world().to_cols_array_2d(),
+            plane_from_world: m.to_cols_array_2d(),
+            plane: lifted.to_array(),
+            toward_light: (-direction).extend(0.0).to_array(),
+        };
+        let ground = flatten(scene, |i| i == receiver);
+        let others = flatten(scene, |i| i != receiver);
+        let casters = flatten(scene, |i| scene.instances[i].caster);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("gnomon planar.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/planar.wgsl").into()),
@@ -188,19 +175,94 @@ pub fn render_planar_visibility(
                 wgpu::StencilOperation::IncrementClamp,
             ),
         );
-        let vbuf = |label, v: &[Vertex]| {
-            let dummy = [Vertex::zeroed()];
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytemuck::cast_slice(if v.is_empty() { &dummy } else { v }),
-                usage: wgpu::BufferUsages::VERTEX,
-            })
-        };
-        let (gb, ob, cb) = (
-            vbuf("gnomon planar receiver", &ground),
-            vbuf("gnomon planar others", &others),
-            vbuf("gnomon planar casters", &casters),
-        );
+        Ok(Self {
+            scene_pipe,
+            shadow_pipe,
+            bind_group,
+            buffers: [
+                vertex_buffer(device, "gnomon planar receiver", &ground),
+                vertex_buffer(device, "gnomon planar others", &others),
+                vertex_buffer(device, "gnomon planar casters", &casters),
+            ],
+            counts: [ground.len(), others.len(), casters.len()].map(|n| n as u32),
+        })
+    }
+
+    /// Records the pass into `visibility` (a [`VISIBILITY_FORMAT`] view, cleared to 0)
+    /// with `depth` (a [`PLANAR_DEPTH_FORMAT`] view, cleared).
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        visibility: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) {
+        let (scene_pipe, shadow_pipe, bind_group) =
+            (&self.scene_pipe, &self.shadow_pipe, &self.bind_group);
+        let [gb, ob, cb] = &self.buffers;
+        let [ground, others, casters] = self.counts;
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("gnomon planar pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: visibility,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, bind_group, &[]);
+            pass.set_pipeline(scene_pipe);
+            for (buf, count, reference) in [(gb, ground, 1), (ob, others, 0)] {
+                if count > 0 {
+                    pass.set_stencil_reference(reference);
+                    pass.set_vertex_buffer(0, buf.slice(..));
+                    pass.draw(0..count, 0..1);
+                }
+            }
+            if casters > 0 {
+                pass.set_pipeline(shadow_pipe);
+                pass.set_stencil_reference(1);
+                pass.set_vertex_buffer(0, cb.slice(..));
+                pass.draw(0..casters, 0..1);
+            }
+        }
+    }
+}
+
+/// Renders flat-shadow visibility (1 = lit) of `scene`'s directional main light through
+/// `camera` with a [`PlanarPass`] (see there for `receiver`, `plane` and `lift`).
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light; validation
+/// errors.
+pub fn render_planar_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    receiver: usize,
+    plane: Vec4,
+    lift: f32,
+) -> Result<Vec<f32>, GpuError> {
+    let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
+        let pass = PlanarPass::new(device, scene, camera, receiver, plane, lift)?;
         let vis = render_target(
             device,
             "gnomon planar visibility",
@@ -222,52 +284,10 @@ pub fn render_planar_visibility(
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("gnomon planar frame"),
         });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("gnomon planar pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &vis_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.set_pipeline(&scene_pipe);
-            for (buf, count, reference) in [(&gb, ground.len(), 1), (&ob, others.len(), 0)] {
-                if count > 0 {
-                    pass.set_stencil_reference(reference);
-                    pass.set_vertex_buffer(0, buf.slice(..));
-                    pass.draw(0..count as u32, 0..1);
-                }
-            }
-            if !casters.is_empty() {
-                pass.set_pipeline(&shadow_pipe);
-                pass.set_stencil_reference(1);
-                pass.set_vertex_buffer(0, cb.slice(..));
-                pass.draw(0..casters.len() as u32, 0..1);
-            }
-        }
+        pass.record(&mut encoder, &vis_view, &depth_view);
         gpu.queue().submit([encoder.finish()]);
-        vis
-    })?;
+        Ok(vis)
+    })??;
     let bytes = gpu.read_texture(&vis)?;
     Ok(bytes
         .chunks_exact(4)

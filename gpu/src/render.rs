@@ -97,37 +97,10 @@ pub fn render_shadow_map_visibility(
     size: (u32, u32),
     settings: &ShadowMapSettings,
 ) -> Result<VisibilityImage, GpuError> {
-    scene
-        .validate()
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    let Some(SceneLight::Hard(Light::Directional { direction })) = scene.lights.first().copied()
-    else {
-        return Err(GpuError::InvalidArgument(
-            "the shadow-map renderer needs a directional main light".into(),
-        ));
-    };
-    let bounds = scene_bounds(scene)
-        .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
-    let (near, far) = view_range(camera, &bounds);
-    let (maps, splits) = fit_maps(camera, (near, far), direction, &bounds, settings)?;
+    let direction = main_direction(scene)?;
+    let (maps, splits) = fit_for_camera(scene, camera, direction, settings)?;
     let resolution = settings.focus.resolution;
-    let mut frame = VisibilityFrame::single(
-        camera,
-        glam::Mat4::ZERO,
-        -direction,
-        settings.bias,
-        resolution,
-    );
-    for (slot, m) in maps.iter().enumerate() {
-        // A cascade that sees nothing maps every point to w = 0: not covered, lit.
-        frame.light_clip_from_world[slot] = m
-            .as_ref()
-            .map_or(glam::Mat4::ZERO, |m| m.light_clip_from_world);
-    }
-    frame.cascade_count = maps.len() as u32;
-    frame.splits[..splits.len()].copy_from_slice(&splits);
-    frame.blend_band = settings.cascades.as_ref().map_or(0.0, |c| c.blend_band);
-    frame.output = settings.output;
+    let frame = visibility_frame(camera, direction, &maps, &splits, settings);
     let visibility = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
         let gpu_scene = GpuScene::upload(device, scene);
         let depth_pass = ShadowDepthPass::new(device, settings.depth);
@@ -182,6 +155,60 @@ pub fn render_shadow_map_visibility(
         maps,
         splits,
     })
+}
+
+/// The scene's directional main light, after validating the scene.
+pub(crate) fn main_direction(scene: &Scene) -> Result<glam::Vec3, GpuError> {
+    scene
+        .validate()
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    match scene.lights.first().copied() {
+        Some(SceneLight::Hard(Light::Directional { direction })) => Ok(direction),
+        _ => Err(GpuError::InvalidArgument(
+            "this renderer needs a directional main light".into(),
+        )),
+    }
+}
+
+/// The maps (one per cascade) and splits for `camera`.
+pub(crate) fn fit_for_camera(
+    scene: &Scene,
+    camera: &Camera,
+    direction: glam::Vec3,
+    settings: &ShadowMapSettings,
+) -> Result<(Vec<Option<FocusedMap>>, Vec<f32>), GpuError> {
+    let bounds = scene_bounds(scene)
+        .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+    let (near, far) = view_range(camera, &bounds);
+    fit_maps(camera, (near, far), direction, &bounds, settings)
+}
+
+/// The visibility pass's frame for these maps.
+pub(crate) fn visibility_frame(
+    camera: &Camera,
+    direction: glam::Vec3,
+    maps: &[Option<FocusedMap>],
+    splits: &[f32],
+    settings: &ShadowMapSettings,
+) -> VisibilityFrame {
+    let mut frame = VisibilityFrame::single(
+        camera,
+        glam::Mat4::ZERO,
+        -direction,
+        settings.bias,
+        settings.focus.resolution,
+    );
+    for (slot, m) in maps.iter().enumerate() {
+        // A cascade that sees nothing maps every point to w = 0: not covered, lit.
+        frame.light_clip_from_world[slot] = m
+            .as_ref()
+            .map_or(glam::Mat4::ZERO, |m| m.light_clip_from_world);
+    }
+    frame.cascade_count = maps.len() as u32;
+    frame.splits[..splits.len()].copy_from_slice(splits);
+    frame.blend_band = settings.cascades.as_ref().map_or(0.0, |c| c.blend_band);
+    frame.output = settings.output;
+    frame
 }
 
 /// The camera's near plane, and its far plane pulled in to the farthest corner of the

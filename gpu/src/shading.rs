@@ -1,0 +1,224 @@
+//! The lecture's shading model as a pass: ambient only in shadow, ambient + diffuse +
+//! specular (Blinn-Phong) when lit, with the main light's visibility read from any
+//! technique's visibility target at the same pixel.
+
+use crate::scene::{GpuScene, Vertex};
+use crate::shadow_map::{CAMERA_DEPTH_FORMAT, uniform_entry};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3};
+
+/// The shaded picture's format: linear shading, stored as sRGB.
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Per-frame values of the shading pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadingFrame {
+    /// The camera.
+    pub clip_from_world: Mat4,
+    /// The eye position.
+    pub eye: Vec3,
+    /// Unit direction toward the (directional) main light.
+    pub toward_light: Vec3,
+    /// The light's colour times its intensity, linear RGB.
+    pub light: Vec3,
+    /// The ambient fraction of each albedo (the scene's ambient intensity).
+    pub ambient: f32,
+    /// The background colour, linear RGB.
+    pub background: Vec3,
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ShadingUniform {
+    clip_from_world: [[f32; 4]; 4],
+    eye: [f32; 4],
+    toward_light: [f32; 4],
+    light: [f32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<ShadingUniform>() == 112);
+
+/// Shades the scene with the main light's visibility.
+#[derive(Debug)]
+pub struct ShadingPass {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    uniform: wgpu::Buffer,
+}
+
+impl ShadingPass {
+    /// Creates the pass's pipeline and buffer.
+    #[must_use]
+    pub fn new(device: &wgpu::Device) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon shading.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/shading.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon shading layout"),
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon shading uniform"),
+            size: std::mem::size_of::<ShadingUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("gnomon shading pipeline layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gnomon shading pipeline"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[Some(Vertex::LAYOUT)],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: CAMERA_DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOUR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            pipeline,
+            layout,
+            uniform,
+        }
+    }
+
+    /// Records the pass: `scene` into `colour` (a [`COLOUR_FORMAT`] view, cleared to the
+    /// background) with `depth` (a [`CAMERA_DEPTH_FORMAT`] view, cleared to 1), reading
+    /// `visibility` (an R32Float view of the same size). Record it once per submission.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        frame: &ShadingFrame,
+        visibility: &wgpu::TextureView,
+        colour: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) {
+        let l = frame.toward_light.normalize_or_zero();
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::bytes_of(&ShadingUniform {
+                clip_from_world: frame.clip_from_world.to_cols_array_2d(),
+                eye: frame.eye.extend(1.0).to_array(),
+                toward_light: l.extend(0.0).to_array(),
+                light: frame.light.extend(frame.ambient).to_array(),
+            }),
+        );
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon shading bind group"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(visibility),
+                },
+            ],
+        });
+        let b = frame.background;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon shading pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: colour,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: f64::from(b.x),
+                        g: f64::from(b.y),
+                        b: f64::from(b.z),
+                        a: 1.0,
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if scene.all_count > 0 {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_vertex_buffer(0, scene.all.slice(..));
+            pass.draw(0..scene.all_count, 0..1);
+        }
+    }
+}
+
+/// Records a pass that only clears `target` (a colour view) to `value` in its first
+/// channel: the visibility of the `None` technique (everything lit).
+pub fn clear_target(encoder: &mut wgpu::CommandEncoder, target: &wgpu::TextureView, value: f64) {
+    let _pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("gnomon clear pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: value,
+                    g: value,
+                    b: value,
+                    a: 1.0,
+                }),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+}

@@ -1,0 +1,124 @@
+//! Shaded frames on the GPU (lavapipe in CI): the lecture's shading model composed with each
+//! technique's visibility, checked against a CPU evaluation, and the per-pass timing. Fails
+//! when no adapter exists.
+
+use gnomon::builtin::{MainLight, scene};
+use gnomon_gpu::{GpuContext, ShadowMapSettings, Technique, render_frame};
+
+const SIZE: (u32, u32) = (256, 192);
+
+fn gpu() -> GpuContext {
+    GpuContext::new_headless().unwrap_or_else(|e| panic!("no GPU context: {e}"))
+}
+
+/// sRGB encoding of a linear value, as the colour target stores it.
+fn srgb(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+#[test]
+fn shading_is_ambient_in_shadow_and_blinn_phong_when_lit() {
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let none = render_frame(&gpu, &s, &camera, SIZE, &Technique::None, 1).unwrap();
+    let mapped = render_frame(
+        &gpu,
+        &s,
+        &camera,
+        SIZE,
+        &Technique::ShadowMap(ShadowMapSettings::default()),
+        1,
+    )
+    .unwrap();
+    assert_eq!(none.colour.len(), (SIZE.0 * SIZE.1 * 4) as usize);
+    // Without shadows every covered pixel is lit.
+    let covered = none.visibility.iter().filter(|v| **v == 1.0).count();
+    assert!(covered > 20_000, "{covered} covered pixels");
+    // The ground's ambient colour: albedo 0.7 times ambient 0.15, sRGB-encoded.
+    let ambient = (srgb(0.7 * 0.15) * 255.0).round() as i32;
+    let (mut shadowed, mut same_when_lit, mut lit, mut dark) = (0, 0, 0, 0);
+    for i in 0..none.visibility.len() {
+        let (a, b) = (
+            &none.colour[4 * i..4 * i + 3],
+            &mapped.colour[4 * i..4 * i + 3],
+        );
+        if mapped.visibility[i] == 1.0 {
+            lit += 1;
+            same_when_lit += usize::from(a == b);
+        } else if mapped.visibility[i] == 0.0 && a != b {
+            // In shadow (the background, 0 in the visibility, is unchanged): darker than
+            // the unshadowed frame.
+            dark += 1;
+            assert!(
+                b.iter().zip(a).all(|(x, y)| x <= y),
+                "pixel {i}: {b:?} vs {a:?}"
+            );
+            let grey = b[0] == b[1] && b[1] == b[2];
+            if grey && (i32::from(b[0]) - ambient).abs() <= 1 {
+                shadowed += 1;
+            }
+        }
+    }
+    println!(
+        "{lit} lit pixels ({same_when_lit} identical to the unshadowed frame), {dark} in \
+         shadow, {shadowed} of them grey at the ground's ambient level {ambient}"
+    );
+    assert_eq!(
+        same_when_lit, lit,
+        "lit pixels must shade as without shadows"
+    );
+    assert!(
+        shadowed > 300,
+        "only {shadowed} pixels at the ambient level"
+    );
+    // Blinn-Phong on a lit ground pixel: the lower middle of the view sees the ground.
+    let light = -gnomon::builtin::sun_direction();
+    let i = ((SIZE.1 - 10) * SIZE.0 + SIZE.0 / 2) as usize;
+    let want = 0.7 * 0.15 + 0.7 * light.y.max(0.0);
+    let got = f32::from(none.colour[4 * i]) / 255.0;
+    // The specular term (0.1 at most, exponent 32) is tiny this far from the mirror angle.
+    assert!(
+        (got - srgb(want)).abs() < 0.03,
+        "ground pixel {got} vs {}",
+        srgb(want)
+    );
+}
+
+#[test]
+fn every_technique_reports_its_passes() {
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    for (technique, names) in [
+        (Technique::None, vec!["clear visibility", "shading"]),
+        (
+            Technique::Planar {
+                receiver: 0,
+                plane: glam::Vec4::new(0.0, 1.0, 0.0, 0.0),
+            },
+            vec!["planar", "shading"],
+        ),
+        (
+            Technique::ShadowMap(ShadowMapSettings::default()),
+            vec!["shadow depth", "visibility", "shading"],
+        ),
+    ] {
+        let f = render_frame(&gpu, &s, &camera, SIZE, &technique, 2).unwrap();
+        let got: Vec<&str> = f.passes.iter().map(|p| p.name).collect();
+        assert_eq!(got, names);
+        assert!(f.passes.iter().all(|p| p.seconds > 0.0 && p.seconds < 10.0));
+    }
+    // Bad input is an error, not a panic.
+    let bad = Technique::Planar {
+        receiver: 99,
+        plane: glam::Vec4::Y,
+    };
+    assert!(render_frame(&gpu, &s, &camera, SIZE, &bad, 1).is_err());
+    assert!(render_frame(&gpu, &s, &camera, (0, 4), &Technique::None, 1).is_err());
+}
