@@ -72,9 +72,9 @@ enum Command {
         #[arg(short, long, default_value = "out")]
         output: PathBuf,
     },
-    /// Render a technique on the GPU (shadow-map for now): the visibility of the main light
-    /// as a grey PNG, optionally the raw visibility, and its error against the CPU
-    /// reference of the same pixels.
+    /// Render a technique on the GPU: the shaded picture (ambient in shadow, Blinn-Phong
+    /// when lit) as a PNG, optionally the main light's raw visibility, and the visibility's
+    /// error against the CPU reference of the same pixels.
     Render {
         /// A scene file (TOML); the built-in scene with the sun when absent.
         #[arg(long)]
@@ -82,8 +82,10 @@ enum Command {
         /// The view.
         #[arg(long)]
         view: Option<String>,
-        /// The technique: shadow-map, or planar (flat shadows cast on the scene's first
-        /// instance, lying on y = 0; the shadow-map options do not apply).
+        /// The technique: shadow-map; planar (flat shadows cast on the scene's first
+        /// instance, lying on y = 0) or projected-texture (a 2048² slide of the casters
+        /// projected onto the first instance), where the shadow-map options do not apply;
+        /// or none (no shadows).
         #[arg(long, default_value = "shadow-map")]
         technique: String,
         /// Shadow-map resolution.
@@ -314,9 +316,11 @@ fn main() -> ExitCode {
             output,
             visibility,
         }) => {
-            if technique != "shadow-map" && technique != "planar" {
+            if !["none", "planar", "projected-texture", "shadow-map"].contains(&technique.as_str())
+            {
                 return usage(&format!(
-                    "--technique {technique:?}: only shadow-map and planar are implemented so far"
+                    "--technique {technique:?} is not one of none, planar, projected-texture, \
+                     shadow-map (volumes and soft shadows are not on the GPU yet)"
                 ));
             }
             let Some(size) = parse_size(&size) else {
@@ -482,37 +486,71 @@ fn render_gpu(
             ));
         }
     };
-    let (value, line, note) = if technique == "planar" {
-        match gnomon::technique::measure_planar(&gpu, scene, &camera, size) {
-            Ok(m) => (
-                m.value.clone(),
-                gnomon::technique::planar_line("planar", &m),
-                None,
+    let ground = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
+    let (frame_technique, measured) = match technique {
+        "none" => (gnomon::gpu::Technique::None, None),
+        "planar" => (
+            gnomon::gpu::Technique::Planar {
+                receiver: 0,
+                plane: ground,
+            },
+            Some(
+                gnomon::technique::measure_planar(&gpu, scene, &camera, size)
+                    .map(|m| (gnomon::technique::planar_line("planar", &m), None)),
             ),
-            Err(e) => return failure(&e),
-        }
-    } else {
-        match gnomon::technique::measure_shadow_map(&gpu, scene, &camera, size, settings) {
-            Ok(m) => (
-                m.image.value.clone(),
-                gnomon::technique::report_line("shadow map", &m),
-                m.image
-                    .maps
-                    .iter()
-                    .flatten()
-                    .find_map(|m| m.diagnostics.degenerated),
+        ),
+        "projected-texture" => (
+            gnomon::gpu::Technique::ProjectedTexture {
+                receivers: vec![0],
+                resolution: 2048,
+            },
+            Some(
+                gnomon::technique::measure_projected(&gpu, scene, &camera, size).map(|m| {
+                    (
+                        gnomon::technique::planar_line("projected texture", &m),
+                        None,
+                    )
+                }),
             ),
-            Err(e) => return failure(&e),
-        }
+        ),
+        _ => (
+            gnomon::gpu::Technique::ShadowMap(settings.clone()),
+            Some(
+                gnomon::technique::measure_shadow_map(&gpu, scene, &camera, size, settings).map(
+                    |m| {
+                        let note = m
+                            .image
+                            .maps
+                            .iter()
+                            .flatten()
+                            .find_map(|m| m.diagnostics.degenerated);
+                        (gnomon::technique::report_line("shadow map", &m), note)
+                    },
+                ),
+            ),
+        ),
     };
+    let (line, note) = match measured.transpose() {
+        Ok(m) => m.unwrap_or_else(|| ("no shadows: everything is lit".into(), None)),
+        Err(e) => return failure(&e),
+    };
+    let frame = match gnomon::gpu::render_frame(&gpu, scene, &camera, size, &frame_technique, 1) {
+        Ok(f) => f,
+        Err(e) => return failure(&e.to_string()),
+    };
+    let value = frame.visibility.clone();
     if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
         && let Err(e) = std::fs::create_dir_all(dir)
     {
         return failure(&format!("{}: {e}", dir.display()));
     }
     let written = if settings.output == gnomon::gpu::VisibilityOutput::Visibility {
-        let png = gnomon::image_io::grey(&value, None);
-        gnomon::image_io::write_png(output, size.0, size.1, 1, &png)
+        let rgb: Vec<u8> = frame
+            .colour
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
     } else {
         let rgb = gnomon::technique::debug_colours(settings.output, &value);
         gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
@@ -768,9 +806,56 @@ fn builtin() -> ExitCode {
             }
         }
     }
-    println!(
-        "\nnot yet on the GPU: projected-texture shadows, spot and point maps, volumes, soft shadows, AO."
-    );
+    if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
+        let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+        let camera = scene.views[0].camera;
+        match gnomon::technique::measure_projected(&gpu, &scene, &camera, (256, 192)) {
+            Ok(m) => {
+                println!(
+                    "  {}",
+                    gnomon::technique::planar_line("projected texture", &m)
+                );
+                let png = gnomon::image_io::grey(&m.value, None);
+                if let Err(e) = gnomon::image_io::write_png(
+                    &out.join("projected-texture.png"),
+                    256,
+                    192,
+                    1,
+                    &png,
+                ) {
+                    eprintln!("gnomon: {e}");
+                    ok = false;
+                }
+            }
+            Err(e) => {
+                eprintln!("gnomon: projected texture: {e}");
+                ok = false;
+            }
+        }
+        let mut wide = camera;
+        if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut wide.projection {
+            *aspect = 1280.0 / 720.0;
+        }
+        println!(
+            "\nGPU timing, shaded frames at 1280x720 (CPU wall-clock per pass on {}; \
+             written to out/frame-*.png and out/timing.md):",
+            gpu.adapter_info().name
+        );
+        match gnomon::technique::timing_table(&gpu, &scene, &wide, (1280, 720), 5, Some(out)) {
+            Ok(table) => {
+                print!("{table}");
+                if let Err(e) = std::fs::write(out.join("timing.md"), &table) {
+                    eprintln!("gnomon: out/timing.md: {e}");
+                    ok = false;
+                }
+            }
+            Err(e) => {
+                eprintln!("gnomon: timing: {e}");
+                ok = false;
+            }
+        }
+    }
+    println!("\nnot yet on the GPU: spot and point maps, volumes, soft shadows, AO.");
     if ok {
         ExitCode::SUCCESS
     } else {

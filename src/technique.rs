@@ -7,7 +7,7 @@ use gnomon_geometry::reference::{Quantity, ReferenceOptions, render};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, MAX_CASCADES,
-    ShadowMapSettings, VisibilityImage, VisibilityOutput,
+    ShadowMapSettings, Technique, VisibilityImage, VisibilityOutput,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
@@ -320,6 +320,92 @@ pub fn default_rows(
     rows
 }
 
+/// The timing table: every GPU technique's frame (technique passes plus shading) at
+/// `size`, each pass's median CPU wall-clock over `frames` frames (each pass submitted and
+/// waited for alone), and the frame's total as a ratio to the `None` frame measured in the
+/// same run. Returns the Markdown table; with `pictures`, also writes each shaded frame
+/// there as `frame-NAME.png`.
+///
+/// # Errors
+/// GPU or file errors, as messages.
+pub fn timing_table(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    frames: u32,
+    pictures: Option<&std::path::Path>,
+) -> Result<String, String> {
+    let map = |f: &dyn Fn(&mut ShadowMapArgs)| {
+        let mut a = ShadowMapArgs::default();
+        f(&mut a);
+        shadow_map_settings(&a).map(Technique::ShadowMap)
+    };
+    let rows: Vec<(&str, Technique)> = vec![
+        ("none", Technique::None),
+        (
+            "planar",
+            Technique::Planar {
+                receiver: 0,
+                plane: glam::Vec4::new(0.0, 1.0, 0.0, 0.0),
+            },
+        ),
+        (
+            "projected texture 2048²",
+            Technique::ProjectedTexture {
+                receivers: vec![0],
+                resolution: 2048,
+            },
+        ),
+        ("shadow map 2048², automatic bias", map(&|_| {})?),
+        (
+            "shadow map 2048², LiSPSM",
+            map(&|a| a.warp = "lispsm".into())?,
+        ),
+        ("4 cascades 2048²", map(&|a| a.cascades = 4)?),
+        (
+            "4 cascades 1024², blend 0.1",
+            map(&|a| {
+                a.cascades = 4;
+                a.resolution = 1024;
+                a.blend = 0.1;
+            })?,
+        ),
+    ];
+    let mut out = format!(
+        "| technique ({}×{}) | passes (median ms each) | frame (ms) | × none |\n|---|---|---|---|\n",
+        size.0, size.1
+    );
+    let mut baseline = None;
+    for (name, technique) in rows {
+        let f = gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, frames)
+            .map_err(|e| format!("{name}: {e}"))?;
+        if let Some(dir) = pictures {
+            let rgb: Vec<u8> = f
+                .colour
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect();
+            let file = dir.join(format!("frame-{}.png", file_stem(name)));
+            crate::image_io::write_png(&file, size.0, size.1, 3, &rgb)?;
+        }
+        let total = f.total_seconds();
+        let base = *baseline.get_or_insert(total);
+        let passes: Vec<String> = f
+            .passes
+            .iter()
+            .map(|p| format!("{} {:.1}", p.name, 1e3 * p.seconds))
+            .collect();
+        out.push_str(&format!(
+            "| {name} | {} | {:.1} | {:.2} |\n",
+            passes.join(", "),
+            1e3 * total,
+            total / base
+        ));
+    }
+    Ok(out)
+}
+
 /// A row name as a file name: lower-case ASCII letters and digits, runs of anything else
 /// as one `-`.
 #[must_use]
@@ -416,7 +502,7 @@ pub fn report_line(name: &str, m: &Measured) -> String {
     )
 }
 
-/// Planar shadows measured on their receiver plane.
+/// Planar or projected-texture shadows measured on their receiver plane.
 #[derive(Debug, Clone)]
 pub struct PlanarMeasured {
     /// The GPU visibility.
@@ -425,8 +511,8 @@ pub struct PlanarMeasured {
     pub plane_pixels: usize,
     /// Of those, the ones whose lit/shadowed state differs from the reference.
     pub plane_mismatched: usize,
-    /// Shadowed pixels the reference has on other light-facing surfaces (planar shadows
-    /// cannot show them).
+    /// Shadowed pixels the reference has on other light-facing surfaces that the technique
+    /// shows lit (planar and projected-texture shadows cannot show them).
     pub missing_elsewhere: usize,
     /// GPU wall time, seconds.
     pub gpu_seconds: f64,
@@ -447,13 +533,42 @@ pub fn measure_planar(
     let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
     let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)
         .map_err(|e| e.to_string())?;
-    let gpu_seconds = started.elapsed().as_secs_f64();
+    measure_on_ground(scene, camera, size, value, started.elapsed().as_secs_f64())
+}
+
+/// Renders projected-texture shadows onto scene instance 0 (the built-in scene's ground,
+/// on y = 0) from a 2048² texture, and compares them with the hard reference on that
+/// plane.
+///
+/// # Errors
+/// GPU or reference errors, as messages.
+pub fn measure_projected(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+) -> Result<PlanarMeasured, String> {
+    let started = Instant::now();
+    let value = gnomon_gpu::render_projected_visibility(gpu, scene, camera, size, &[0], 2048)
+        .map_err(|e| e.to_string())?;
+    measure_on_ground(scene, camera, size, value, started.elapsed().as_secs_f64())
+}
+
+/// Compares `value` with the hard reference on the plane y = 0, and counts the reference's
+/// shadowed pixels elsewhere on light-facing surfaces.
+fn measure_on_ground(
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    value: Vec<f32>,
+    gpu_seconds: f64,
+) -> Result<PlanarMeasured, String> {
     let reference = hard_reference(scene, camera, size)?;
     let toward = match scene.lights.first() {
         Some(gnomon_geometry::scene::SceneLight::Hard(gnomon_shadowmath::Light::Directional {
             direction,
         })) => -*direction,
-        _ => return Err("planar shadows here need a directional main light".into()),
+        _ => return Err("ground shadows here need a directional main light".into()),
     };
     let (mut plane_pixels, mut plane_mismatched, mut missing_elsewhere) = (0, 0, 0);
     for (i, &v) in value.iter().enumerate() {
@@ -467,7 +582,7 @@ pub fn measure_planar(
         if n.y > 0.999 && p.y.abs() < 1e-3 {
             plane_pixels += 1;
             plane_mismatched += usize::from((v >= 0.5) != lit_ref);
-        } else if n.dot(toward) > 0.0 && !lit_ref {
+        } else if n.dot(toward) > 0.0 && !lit_ref && v >= 0.5 {
             missing_elsewhere += 1;
         }
     }

@@ -191,17 +191,14 @@ fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
     );
 }
 
-#[test]
-fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
-    use gnomon::geometry::scene::Scene;
-    let gpu = gpu();
-    let s: Scene = scene(MainLight::Sun);
-    let camera = s.view(None).unwrap().camera;
-    let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
-    let vis =
-        gnomon_gpu::render_planar_visibility(&gpu, &s, &camera, SIZE, 0, plane, 2e-3).unwrap();
-    let reference = hard_reference(&s, &camera);
-    // Ground pixels: facing straight up at height 0 (instance 0's top).
+/// Ground pixels (facing straight up at height 0, instance 0's top) and their mismatches,
+/// then the shadowed pixels on other light-facing surfaces: in the reference, and in `vis`.
+fn ground_and_elsewhere(
+    vis: &[f32],
+    s: &gnomon::geometry::scene::Scene,
+    camera: &gnomon::shadowmath::Camera,
+) -> (usize, usize, usize, usize) {
+    let reference = hard_reference(s, camera);
     let (mut ground, mut ground_bad, mut others_shadowed_ref, mut others_shadowed_gpu) =
         (0, 0, 0, 0);
     for (i, &v) in vis.iter().enumerate() {
@@ -210,7 +207,7 @@ fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
             continue;
         }
         let p = gnomon::geometry::reference::pixel_world_position(
-            &camera,
+            camera,
             SIZE.0,
             SIZE.1,
             i,
@@ -222,26 +219,55 @@ fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
             ground += 1;
             ground_bad += usize::from(lit_gpu != lit_ref);
         } else if n.dot(-gnomon::builtin::sun_direction()) > 0.0 {
-            // Other surfaces facing the light: the reference has shadows there, planar none.
             others_shadowed_ref += usize::from(!lit_ref);
             others_shadowed_gpu += usize::from(!lit_gpu);
         }
     }
+    (ground, ground_bad, others_shadowed_ref, others_shadowed_gpu)
+}
+
+#[test]
+fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
+    let vis =
+        gnomon_gpu::render_planar_visibility(&gpu, &s, &camera, SIZE, 0, plane, 2e-3).unwrap();
+    let (ground, ground_bad, others_ref, others_gpu) = ground_and_elsewhere(&vis, &s, &camera);
     let fraction = ground_bad as f64 / ground as f64;
     println!(
-        "planar: ground mismatch {:.3}% of {ground}; shadows on other lit surfaces: reference {others_shadowed_ref}, planar {others_shadowed_gpu}",
+        "planar: ground mismatch {:.3}% of {ground}; shadows on other lit surfaces: reference {others_ref}, planar {others_gpu}",
         100.0 * fraction
     );
     assert!(ground > 10_000);
     assert!(fraction <= 0.01, "ground mismatch {fraction}");
-    assert!(
-        others_shadowed_ref > 50,
-        "the reference should shadow some objects"
-    );
+    assert!(others_ref > 50, "the reference should shadow some objects");
     assert_eq!(
-        others_shadowed_gpu, 0,
+        others_gpu, 0,
         "planar shadows fell on something other than the plane"
     );
+}
+
+#[test]
+fn projected_texture_shadows_match_on_their_receiver_and_nowhere_else() {
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let vis = gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[0], 2048).unwrap();
+    let (ground, ground_bad, others_ref, others_gpu) = ground_and_elsewhere(&vis, &s, &camera);
+    let fraction = ground_bad as f64 / ground as f64;
+    println!(
+        "projected texture: ground mismatch {:.3}% of {ground}; shadows on other lit surfaces: reference {others_ref}, projected {others_gpu}",
+        100.0 * fraction
+    );
+    assert!(ground > 10_000);
+    assert!(fraction <= 0.01, "ground mismatch {fraction}");
+    // The lecture's limit: occluders do not shadow themselves or each other.
+    assert_eq!(others_gpu, 0, "a non-receiver was shadowed");
+    // Bad input is an error.
+    assert!(gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[99], 256).is_err());
+    assert!(gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[0], 0).is_err());
 }
 
 #[test]

@@ -71,9 +71,12 @@ fn map_uv(m: mat4x4<f32>, p: vec3<f32>) -> vec2<f32> {
     return vec2<f32>(c.x, -c.y) / (2.0 * c.w);
 }
 
-// The world size of one texel of map `m` at `p`, across the light: the larger of the
-// texel's two sides, from finite differences of the map's uv along two directions
-// perpendicular to the light.
+// The world size of one texel of map `m` at `p`, across the light, as the side of the
+// square texel with the same half diagonal: texels of focused and warped maps are not
+// square, and the lookup can land up to half the longer diagonal from the texel centre.
+// The map's uv Jacobian on the plane perpendicular to the light comes from finite
+// differences along two directions there; its inverse takes the texel's diagonals
+// (1/res)(1, +-1) back to world lengths.
 fn texel_size_world(m: mat4x4<f32>, p: vec3<f32>, l: vec3<f32>) -> f32 {
     var helper = vec3<f32>(0.0, 1.0, 0.0);
     if (abs(l.y) > 0.9) {
@@ -83,10 +86,17 @@ fn texel_size_world(m: mat4x4<f32>, p: vec3<f32>, l: vec3<f32>) -> f32 {
     let b = cross(l, a);
     let h = max(1e-3, 1e-4 * length(p));
     let uv = map_uv(m, p);
-    let ga = length(map_uv(m, p + a * h) - uv) / h;
-    let gb = length(map_uv(m, p + b * h) - uv) / h;
-    let g = clamp(min(ga, gb), 1e-12, 1e12);
-    return 1.0 / (g * frame.bias.z);
+    let ja = (map_uv(m, p + a * h) - uv) / h;
+    let jb = (map_uv(m, p + b * h) - uv) / h;
+    let det = ja.x * jb.y - jb.x * ja.y;
+    let scale = max(dot(ja, ja), dot(jb, jb));
+    if (!(abs(det) > 1e-12 * scale) || !(scale > 0.0)) {
+        // Edge-on to the light: no meaningful texel size.
+        return 0.0;
+    }
+    let d1 = length(vec2<f32>(jb.y - jb.x, ja.x - ja.y)) / abs(det);
+    let d2 = length(vec2<f32>(jb.y + jb.x, -ja.x - ja.y)) / abs(det);
+    return min(max(d1, d2) / (1.41421356 * frame.bias.z), 1e12);
 }
 
 // The map's (uv, depth) of `p` in cascade `i`, and its w.

@@ -5,6 +5,7 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
+use crate::projected::{ProjectedTexturePass, projected_light_matrix};
 use crate::render::{ShadowMapSettings, fit_for_camera, main_direction, visibility_frame};
 use crate::scene::GpuScene;
 use crate::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
@@ -28,6 +29,13 @@ pub enum Technique {
         receiver: usize,
         /// Its plane `(n, d)`, `n` toward the light.
         plane: Vec4,
+    },
+    /// Projected-texture shadows on chosen receivers (see [`ProjectedTexturePass`]).
+    ProjectedTexture {
+        /// The receiving instances.
+        receivers: Vec<usize>,
+        /// The texture's resolution, texels.
+        resolution: u32,
     },
     /// Shadow maps, cascaded or not.
     ShadowMap(ShadowMapSettings),
@@ -99,6 +107,12 @@ pub fn render_frame(
         ambient: scene.ambient,
         background: Vec3::new(0.05, 0.06, 0.08),
     };
+    let projected_matrix = match technique {
+        Technique::ProjectedTexture { resolution, .. } => {
+            Some(projected_light_matrix(scene, camera, *resolution)?)
+        }
+        _ => None,
+    };
     let shadow_fit = match technique {
         Technique::ShadowMap(settings) => {
             let (maps, splits) = fit_for_camera(scene, camera, direction, settings)?;
@@ -139,6 +153,7 @@ pub fn render_frame(
             // Technique passes, declared before the closures that borrow them.
             let planar;
             let planar_depth;
+            let projected;
             let shadow;
             let mut passes: Vec<(&'static str, Record<'_>)> = Vec::new();
             match (technique, &shadow_fit) {
@@ -164,6 +179,37 @@ pub fn render_frame(
                         "planar",
                         Box::new(|e| {
                             planar.record(e, &vis_view, &planar_depth);
+                            Ok(())
+                        }),
+                    ));
+                }
+                (
+                    Technique::ProjectedTexture {
+                        receivers,
+                        resolution,
+                    },
+                    _,
+                ) => {
+                    let m = projected_matrix.expect("fitted above");
+                    projected = ProjectedTexturePass::new(
+                        device,
+                        scene,
+                        camera,
+                        receivers,
+                        m,
+                        *resolution,
+                    )?;
+                    passes.push((
+                        "projected texture",
+                        Box::new(|e| {
+                            projected.record_texture(e);
+                            Ok(())
+                        }),
+                    ));
+                    passes.push((
+                        "projected receivers",
+                        Box::new(|e| {
+                            projected.record_receivers(e, &vis_view, &depth_view);
                             Ok(())
                         }),
                     ));

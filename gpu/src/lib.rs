@@ -28,6 +28,7 @@
 mod context;
 mod frame;
 mod planar;
+mod projected;
 mod render;
 mod scene;
 mod shading;
@@ -36,6 +37,7 @@ mod shadow_map;
 pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
 pub use frame::{Frame, PassTime, Technique, render_frame};
 pub use planar::{PLANAR_DEPTH_FORMAT, PlanarPass, render_planar_visibility};
+pub use projected::{PROJECTED_FORMAT, ProjectedTexturePass, render_projected_visibility};
 pub use render::{
     CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
 };

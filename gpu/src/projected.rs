@@ -1,0 +1,386 @@
+//! The `ProjectedTexture` technique (lecture, "Using textures"): occluders rendered black
+//! into a white texture from the light, projected onto chosen receivers. Its limits are the
+//! lecture's: no self-shadowing, only the chosen receivers, and no depth (a receiver in
+//! front of an occluder is darkened too).
+
+use crate::context::{GpuContext, GpuError};
+use crate::render::{ShadowMapSettings, fit_for_camera, main_direction};
+use crate::scene::{Vertex, flatten, vertex_buffer};
+use crate::shadow_map::{CAMERA_DEPTH_FORMAT, VISIBILITY_FORMAT, render_target, uniform_entry};
+use bytemuck::{Pod, Zeroable};
+use glam::Mat4;
+use gnomon_geometry::scene::Scene;
+use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
+use wgpu::util::DeviceExt;
+
+/// The projected texture's format.
+pub const PROJECTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ProjectedUniform {
+    clip_from_world: [[f32; 4]; 4],
+    light_clip_from_world: [[f32; 4]; 4],
+    toward_light: [f32; 4],
+    flags: [f32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<ProjectedUniform>() == 160);
+
+/// Projected-texture shadows as a reusable pass: built once for a scene, camera, receiver
+/// set and light matrix; recorded into caller-owned targets.
+#[derive(Debug)]
+pub struct ProjectedTexturePass {
+    occluder_pipe: wgpu::RenderPipeline,
+    receiver_pipe: wgpu::RenderPipeline,
+    /// Bind groups: [receiver draws, other draws].
+    bind_groups: [wgpu::BindGroup; 2],
+    occluder_group: wgpu::BindGroup,
+    texture_view: wgpu::TextureView,
+    /// Occluders, receivers, others.
+    buffers: [wgpu::Buffer; 3],
+    counts: [u32; 3],
+    /// The light's matrix.
+    pub light_clip_from_world: Mat4,
+}
+
+impl ProjectedTexturePass {
+    /// Prepares the technique for `scene`'s directional main light through `camera`:
+    /// instances `receivers` receive, every other caster occludes, into a `resolution`²
+    /// texture through the light's `light_clip_from_world`.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a bad scene, light, receiver index or resolution.
+    pub fn new(
+        device: &wgpu::Device,
+        scene: &Scene,
+        camera: &Camera,
+        receivers: &[usize],
+        light_clip_from_world: Mat4,
+        resolution: u32,
+    ) -> Result<Self, GpuError> {
+        let direction = main_direction(scene)?;
+        if let Some(&r) = receivers.iter().find(|&&r| r >= scene.instances.len()) {
+            return Err(GpuError::InvalidArgument(format!("no instance {r}")));
+        }
+        if !(1..=device.limits().max_texture_dimension_2d).contains(&resolution) {
+            return Err(GpuError::InvalidArgument(format!(
+                "projected texture resolution {resolution}"
+            )));
+        }
+        if !light_clip_from_world.is_finite() {
+            return Err(GpuError::InvalidArgument(
+                "the light matrix is not finite".into(),
+            ));
+        }
+        let receives = |i: usize| receivers.contains(&i);
+        let occluders = flatten(scene, |i| scene.instances[i].caster && !receives(i));
+        let received = flatten(scene, receives);
+        let others = flatten(scene, |i| !receives(i));
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon projected.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/projected.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon projected layout"),
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let occluder_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon projected occluder layout"),
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
+        });
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("gnomon projected texture"),
+            size: wgpu::Extent3d {
+                width: resolution,
+                height: resolution,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: PROJECTED_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let texture_view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        // Bilinear: the slide's edges are as soft as its texels.
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("gnomon projected sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..wgpu::SamplerDescriptor::default()
+        });
+        let uniform = |receiver: bool| {
+            let u = ProjectedUniform {
+                clip_from_world: camera.clip_from_world().to_cols_array_2d(),
+                light_clip_from_world: light_clip_from_world.to_cols_array_2d(),
+                toward_light: (-direction).normalize_or_zero().extend(0.0).to_array(),
+                flags: [if receiver { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+            };
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("gnomon projected uniform"),
+                contents: bytemuck::bytes_of(&u),
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
+        let (receiving, other) = (uniform(true), uniform(false));
+        let group = |buffer: &wgpu::Buffer| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("gnomon projected bind group"),
+                layout: &layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: buffer.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&texture_view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&sampler),
+                    },
+                ],
+            })
+        };
+        let bind_groups = [group(&receiving), group(&other)];
+        let occluder_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon projected occluder bind group"),
+            layout: &occluder_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: other.as_entire_binding(),
+            }],
+        });
+        let pipeline = |label, layout: &wgpu::BindGroupLayout, vs, fs, format, depth: bool| {
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(layout)],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[Some(Vertex::LAYOUT)],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: depth.then_some(wgpu::DepthStencilState {
+                    format: CAMERA_DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let occluder_pipe = pipeline(
+            "gnomon projected occluder pipeline",
+            &occluder_layout,
+            "vs_occluder",
+            "fs_occluder",
+            PROJECTED_FORMAT,
+            false,
+        );
+        let receiver_pipe = pipeline(
+            "gnomon projected receiver pipeline",
+            &layout,
+            "vs_receiver",
+            "fs_receiver",
+            VISIBILITY_FORMAT,
+            true,
+        );
+        Ok(Self {
+            occluder_pipe,
+            receiver_pipe,
+            bind_groups,
+            occluder_group,
+            texture_view,
+            buffers: [
+                vertex_buffer(device, "gnomon projected occluders", &occluders),
+                vertex_buffer(device, "gnomon projected receivers", &received),
+                vertex_buffer(device, "gnomon projected others", &others),
+            ],
+            counts: [occluders.len(), received.len(), others.len()].map(|n| n as u32),
+            light_clip_from_world,
+        })
+    }
+
+    /// Records the occluders into the texture (cleared to white).
+    pub fn record_texture(&self, encoder: &mut wgpu::CommandEncoder) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon projected texture pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.texture_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if self.counts[0] > 0 {
+            pass.set_pipeline(&self.occluder_pipe);
+            pass.set_bind_group(0, &self.occluder_group, &[]);
+            pass.set_vertex_buffer(0, self.buffers[0].slice(..));
+            pass.draw(0..self.counts[0], 0..1);
+        }
+    }
+
+    /// Records the camera pass: the scene into `visibility` (a [`VISIBILITY_FORMAT`] view,
+    /// cleared to 0) with `depth` (a [`CAMERA_DEPTH_FORMAT`] view, cleared to 1), the
+    /// texture projected onto the receivers.
+    pub fn record_receivers(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        visibility: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon projected receiver pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: visibility,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.receiver_pipe);
+        for (k, group) in [(1, &self.bind_groups[0]), (2, &self.bind_groups[1])] {
+            if self.counts[k] > 0 {
+                pass.set_bind_group(0, group, &[]);
+                pass.set_vertex_buffer(0, self.buffers[k].slice(..));
+                pass.draw(0..self.counts[k], 0..1);
+            }
+        }
+    }
+}
+
+/// The light matrix of projected-texture shadows: a map fitted to the view like a
+/// focused shadow map (tight, unwarped) of `resolution` texels.
+pub(crate) fn projected_light_matrix(
+    scene: &Scene,
+    camera: &Camera,
+    resolution: u32,
+) -> Result<Mat4, GpuError> {
+    let direction = main_direction(scene)?;
+    let settings = ShadowMapSettings {
+        focus: FocusOptions {
+            fit: Fit::Tight,
+            warp: Warp::None,
+            resolution,
+        },
+        ..ShadowMapSettings::default()
+    };
+    let (maps, _) = fit_for_camera(scene, camera, direction, &settings)?;
+    maps.into_iter()
+        .flatten()
+        .next()
+        .map(|m| m.light_clip_from_world)
+        .ok_or_else(|| GpuError::InvalidArgument("the light sees nothing of the view".into()))
+}
+
+/// Renders projected-texture visibility (1 = lit) of `scene`'s directional main light
+/// through `camera`, with instances `receivers` receiving and a `resolution`² texture
+/// fitted to the view.
+///
+/// # Errors
+/// As [`ProjectedTexturePass::new`]; validation errors.
+pub fn render_projected_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    receivers: &[usize],
+    resolution: u32,
+) -> Result<Vec<f32>, GpuError> {
+    let m = projected_light_matrix(scene, camera, resolution)?;
+    let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
+        let pass = ProjectedTexturePass::new(device, scene, camera, receivers, m, resolution)?;
+        let vis = render_target(
+            device,
+            "gnomon projected visibility",
+            size,
+            VISIBILITY_FORMAT,
+            wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = render_target(
+            device,
+            "gnomon projected depth",
+            size,
+            CAMERA_DEPTH_FORMAT,
+            wgpu::TextureUsages::empty(),
+        );
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon projected frame"),
+        });
+        pass.record_texture(&mut encoder);
+        pass.record_receivers(
+            &mut encoder,
+            &vis.create_view(&wgpu::TextureViewDescriptor::default()),
+            &depth.create_view(&wgpu::TextureViewDescriptor::default()),
+        );
+        gpu.queue().submit([encoder.finish()]);
+        Ok(vis)
+    })??;
+    let bytes = gpu.read_texture(&vis)?;
+    Ok(bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect())
+}
