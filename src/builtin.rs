@@ -37,6 +37,9 @@ pub enum MainLight {
     Sun,
     /// A point light 8 m up (hard shadows).
     Point,
+    /// A spot light at the point light's place, aimed at the origin, 50° half angle (hard
+    /// shadows).
+    Spot,
     /// A disk of radius 1.5 m, 15 m away in the sun's direction (soft shadows).
     Area,
 }
@@ -153,6 +156,12 @@ pub fn scene(light: MainLight) -> Scene {
         MainLight::Sun => SceneLight::Hard(Light::directional(sun).expect("unit sun")),
         MainLight::Point => {
             SceneLight::Hard(Light::point(Vec3::new(1.0, 8.0, 1.5)).expect("finite"))
+        }
+        MainLight::Spot => {
+            let position = Vec3::new(1.0, 8.0, 1.5);
+            SceneLight::Hard(
+                Light::spot(position, -position, 50f32.to_radians()).expect("valid spot"),
+            )
         }
         MainLight::Area => SceneLight::Area(
             AreaLight::new(-sun * 15.0, sun, Vec3::X, AreaShape::Disk { radius: 1.5 })

@@ -19,6 +19,8 @@ struct Cli {
     command: Option<Command>,
 }
 
+// Parsed once per run: the size of the largest variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Report a mesh's topology: manifoldness, orientation, components, Euler characteristic,
@@ -47,13 +49,13 @@ enum Command {
         step: u32,
     },
     /// Render a ray-traced reference image of the built-in scene: hard visibility of the
-    /// sun (or `hard-point` for the point light), soft visibility of the area light, or
+    /// sun (or `hard-point` / `hard-spot` for the point or spot light), soft visibility of the area light, or
     /// ambient occlusion. Writes DIR/QUANTITY.png and DIR/QUANTITY.raw.
     Reference {
         /// A scene file (TOML, see the README); the built-in scene when absent.
         #[arg(long)]
         scene: Option<PathBuf>,
-        /// hard, hard-point, soft or ao.
+        /// hard, hard-point, hard-spot, soft or ao.
         #[arg(long, default_value = "hard")]
         quantity: String,
         /// The view: grazing (default), overview or light-facing.
@@ -116,6 +118,10 @@ enum Command {
         /// Cascade blend band, a fraction of each cascade (0..1).
         #[arg(long, default_value_t = 0.0)]
         blend: f32,
+        /// The built-in scene's main light: sun, point (a cube map) or spot (one
+        /// perspective map). Ignored with --scene.
+        #[arg(long, default_value = "sun")]
+        light: String,
         /// What to draw: visibility, or a debug view: cascade (one colour per cascade) or
         /// texels (shadow-map texels per screen pixel, blue < 1 < red).
         #[arg(long, default_value = "visibility")]
@@ -311,6 +317,7 @@ fn main() -> ExitCode {
             cascades,
             splits,
             blend,
+            light,
             debug,
             size,
             output,
@@ -349,7 +356,14 @@ fn main() -> ExitCode {
                     Ok(s) => s,
                     Err(e) => return failure(&e),
                 },
-                None => gnomon::builtin::scene(gnomon::builtin::MainLight::Sun),
+                None => gnomon::builtin::scene(match light.as_str() {
+                    "sun" => gnomon::builtin::MainLight::Sun,
+                    "point" => gnomon::builtin::MainLight::Point,
+                    "spot" => gnomon::builtin::MainLight::Spot,
+                    other => {
+                        return usage(&format!("--light {other:?} is not one of sun, point, spot"));
+                    }
+                }),
             };
             render_gpu(
                 &scene,
@@ -807,6 +821,45 @@ fn builtin() -> ExitCode {
         }
     }
     if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
+        for (name, light) in [
+            ("point light, cube map", gnomon::builtin::MainLight::Point),
+            (
+                "spot light (lit outside cone)",
+                gnomon::builtin::MainLight::Spot,
+            ),
+        ] {
+            let scene = gnomon::builtin::scene(light);
+            let Some(view) = scene.view(Some("overview")) else {
+                continue;
+            };
+            let settings = gnomon::gpu::ShadowMapSettings::default();
+            match gnomon::technique::measure_shadow_map(
+                &gpu,
+                &scene,
+                &view.camera,
+                (256, 192),
+                &settings,
+            ) {
+                Ok(m) => {
+                    println!("  {}", gnomon::technique::report_line(name, &m));
+                    let file = out.join(format!(
+                        "shadow-map-{}.png",
+                        gnomon::technique::file_stem(name)
+                    ));
+                    let png = gnomon::image_io::grey(&m.image.value, None);
+                    if let Err(e) = gnomon::image_io::write_png(&file, 256, 192, 1, &png) {
+                        eprintln!("gnomon: {e}");
+                        ok = false;
+                    }
+                }
+                Err(e) => {
+                    eprintln!("gnomon: {name}: {e}");
+                    ok = false;
+                }
+            }
+        }
+    }
+    if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
         let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
         let camera = scene.views[0].camera;
         match gnomon::technique::measure_projected(&gpu, &scene, &camera, (256, 192)) {
@@ -855,7 +908,7 @@ fn builtin() -> ExitCode {
             }
         }
     }
-    println!("\nnot yet on the GPU: spot and point maps, volumes, soft shadows, AO.");
+    println!("\nnot yet on the GPU: stencil shadow volumes, soft shadows, AO.");
     if ok {
         ExitCode::SUCCESS
     } else {

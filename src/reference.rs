@@ -36,6 +36,7 @@ pub fn parse_quantity(
     match text {
         "hard" => Ok(("hard", Quantity::Hard, MainLight::Sun)),
         "hard-point" => Ok(("hard-point", Quantity::Hard, MainLight::Point)),
+        "hard-spot" => Ok(("hard-spot", Quantity::Hard, MainLight::Spot)),
         "soft" => Ok(("soft", Quantity::Soft, MainLight::Area)),
         "ao" => Ok((
             "ao",
@@ -45,7 +46,7 @@ pub fn parse_quantity(
             MainLight::Sun,
         )),
         _ => Err(format!(
-            "quantity {text:?} is not one of hard, hard-point, soft, ao"
+            "quantity {text:?} is not one of hard, hard-point, hard-spot, soft, ao"
         )),
     }
 }

@@ -462,3 +462,114 @@ fn debug_views_show_cascades_and_texel_density() {
     assert!(bottom(&single) > 0.0);
     assert!(bottom(&cascaded) > 1.5 * bottom(&single));
 }
+
+/// The visibility of a spot or point main light against the reference, over `mask`.
+fn measure_light(
+    gpu: &GpuContext,
+    s: &gnomon::geometry::scene::Scene,
+    settings: &ShadowMapSettings,
+    mask: impl Fn(glam::Vec3) -> bool,
+) -> HardMetrics {
+    let camera = s.view(Some("overview")).unwrap().camera;
+    let reference = hard_reference(s, &camera);
+    let image = render_shadow_map_visibility(gpu, s, &camera, SIZE, settings).unwrap();
+    let keep: Vec<bool> = (0..reference.value.len())
+        .map(|i| {
+            reference.receiver[i] && {
+                let d = reference.depth[i];
+                mask(gnomon::geometry::reference::pixel_world_position(
+                    &camera, SIZE.0, SIZE.1, i, d,
+                ))
+            }
+        })
+        .collect();
+    compare_hard(
+        &reference.value,
+        &image.value,
+        &keep,
+        SIZE.0 as usize,
+        SIZE.1 as usize,
+        2,
+    )
+}
+
+#[test]
+fn point_lights_use_seamless_cube_maps() {
+    let gpu = gpu();
+    let s = scene(MainLight::Point);
+    let Some(gnomon::geometry::scene::SceneLight::Hard(gnomon::shadowmath::Light::Point {
+        position,
+    })) = s.lights.first().copied()
+    else {
+        panic!("the built-in point light")
+    };
+    let st = ShadowMapSettings::default();
+    let all = measure_light(&gpu, &s, &st, |_| true);
+    report("point light, cube", &all);
+    assert!(all.pixels > 10_000);
+    assert!(all.away_fraction() <= 0.005, "away {}", all.away_fraction());
+    assert!(acne(&all) <= 0.001, "acne {}", acne(&all));
+    // Near the faces' seams (the two largest axes of the light-to-point direction within
+    // 3% of each other) the error is no worse than elsewhere.
+    let seam = |p: glam::Vec3| {
+        let mut a = (p - position).abs().to_array();
+        a.sort_by(f32::total_cmp);
+        a[1] > 0.97 * a[2]
+    };
+    let near_seams = measure_light(&gpu, &s, &st, seam);
+    report("point light, seams", &near_seams);
+    assert!(
+        near_seams.away_pixels > 500,
+        "{} seam pixels",
+        near_seams.away_pixels
+    );
+    assert!(
+        near_seams.away_fraction() <= 0.005,
+        "seams: {}",
+        near_seams.away_fraction()
+    );
+    // Without bias the faces show acne: the cube faces are really compared.
+    let raw = measure_light(
+        &gpu,
+        &s,
+        &ShadowMapSettings {
+            bias: LookupBias::None,
+            ..ShadowMapSettings::default()
+        },
+        |_| true,
+    );
+    assert!(acne(&raw) > 0.05, "no acne without bias? {}", acne(&raw));
+}
+
+#[test]
+fn spot_lights_use_one_perspective_map() {
+    use gnomon::shadowmath::Light;
+    let gpu = gpu();
+    let s = scene(MainLight::Spot);
+    let Some(gnomon::geometry::scene::SceneLight::Hard(Light::Spot {
+        position,
+        direction,
+        half_angle_radians: half,
+    })) = s.lights.first().copied()
+    else {
+        panic!("the built-in spot light")
+    };
+    // Inside the cone only: outside it the map does not cover, and no light arrives.
+    let inside = |p: glam::Vec3| (p - position).normalize().dot(direction) > (0.95 * half).cos();
+    let m = measure_light(&gpu, &s, &ShadowMapSettings::default(), inside);
+    report("spot light", &m);
+    assert!(m.pixels > 5_000, "{} pixels in the cone", m.pixels);
+    assert!(m.away_fraction() <= 0.005, "away {}", m.away_fraction());
+    assert!(acne(&m) <= 0.001, "acne {}", acne(&m));
+    // Cascades and warps belong to directional lights: asking is an error, not a picture.
+    let camera = s.view(None).unwrap().camera;
+    let cascaded = ShadowMapSettings {
+        cascades: Some(CascadeSettings {
+            count: 2,
+            scheme: SplitScheme::Uniform,
+            blend_band: 0.0,
+        }),
+        ..ShadowMapSettings::default()
+    };
+    assert!(render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &cascaded).is_err());
+}

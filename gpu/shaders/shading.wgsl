@@ -6,7 +6,8 @@ struct Shading {
     clip_from_world: mat4x4<f32>,
     // xyz: the eye position.
     eye: vec4<f32>,
-    // xyz: unit direction toward the (directional) light.
+    // w = 0: xyz is the unit direction toward a directional light; otherwise xyz is the
+    // position of a point or spot light.
     toward_light: vec4<f32>,
     // rgb: light colour times intensity; w: ambient fraction of the albedo.
     light: vec4<f32>,
@@ -47,7 +48,10 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (!front) {
         n = -n;
     }
-    let l = shading.toward_light.xyz;
+    var l = shading.toward_light.xyz;
+    if (shading.toward_light.w > 0.0) {
+        l = normalize(shading.toward_light.xyz - in.world);
+    }
     let v = normalize(shading.eye.xyz - in.world);
     let h = normalize(l + v);
     let albedo = in.material.rgb;

@@ -4,7 +4,12 @@
 // from the light is 0. The output can instead be a debug value: the cascade index, or the
 // shadow-map texels per screen pixel (0 stays the background).
 
-const MAX_CASCADES: u32 = 4u;
+const MAX_LAYERS: u32 = 6u;
+
+// Light kinds (toward_light.w).
+const LIGHT_DIRECTIONAL: u32 = 0u; // xyz: unit direction toward the light
+const LIGHT_SPOT: u32 = 1u; // xyz: position; one perspective map
+const LIGHT_POINT: u32 = 2u; // xyz: position; six cube faces in layers 0..6
 
 // Bias modes (bias.w).
 const BIAS_PLAIN: u32 = 0u; // constant depth bias and normal offset (either may be 0)
@@ -21,7 +26,7 @@ struct Frame {
     clip_from_world: mat4x4<f32>,
     // View depth of a world point: dot(xyz, p) + w (distance along the view direction).
     view_depth: vec4<f32>,
-    // xyz: unit direction toward the light (directional light), w unused.
+    // See the light kinds above.
     toward_light: vec4<f32>,
     // x: constant depth bias (depth units); y: normal offset in texels at grazing
     // incidence (scaled by sin(theta) and by the world size of the map's texel at the
@@ -35,7 +40,7 @@ struct Frame {
     cascade: vec4<f32>,
     // The count + 1 split distances (view depth), in order.
     splits: array<vec4<f32>, 2>,
-    light_clip_from_world: array<mat4x4<f32>, MAX_CASCADES>,
+    light_clip_from_world: array<mat4x4<f32>, MAX_LAYERS>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -60,6 +65,31 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.world = v.position;
     out.normal = v.normal;
     return out;
+}
+
+fn light_kind() -> u32 {
+    return u32(frame.toward_light.w);
+}
+
+// The unit direction from `p` toward the light.
+fn toward(p: vec3<f32>) -> vec3<f32> {
+    if (light_kind() == LIGHT_DIRECTIONAL) {
+        return frame.toward_light.xyz;
+    }
+    return normalize(frame.toward_light.xyz - p);
+}
+
+// The cube face (layer) of the direction `r` from a point light: the major axis, as cube
+// sampling chooses it, in the order +X, -X, +Y, -Y, +Z, -Z.
+fn cube_face(r: vec3<f32>) -> u32 {
+    let a = abs(r);
+    if (a.x >= a.y && a.x >= a.z) {
+        return select(1u, 0u, r.x > 0.0);
+    }
+    if (a.y >= a.z) {
+        return select(3u, 2u, r.y > 0.0);
+    }
+    return select(5u, 4u, r.z > 0.0);
 }
 
 fn split(i: u32) -> f32 {
@@ -108,9 +138,13 @@ fn map_point(i: u32, p: vec3<f32>) -> vec4<f32> {
 
 // Visibility of `world` (normal `n`, cos_theta = n . l) in cascade `i`. `gradient` is the
 // receiver's depth gradient in uv (receiver-plane mode), `has_gradient` whether it exists.
-fn lookup(i: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient: vec2<f32>,
+fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient: vec2<f32>,
           has_gradient: bool) -> f32 {
-    let l = frame.toward_light.xyz;
+    let l = toward(world);
+    var i = cascade;
+    if (light_kind() == LIGHT_POINT) {
+        i = cube_face(world - frame.toward_light.xyz);
+    }
     let m = frame.light_clip_from_world[i];
     if ((m * vec4<f32>(world, 1.0)).w <= 0.0) {
         return 1.0;
@@ -120,7 +154,12 @@ fn lookup(i: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient: vec2
     if (frame.bias.y > 0.0) {
         offset = frame.bias.y * texel_size_world(m, world, l) * sin_theta;
     }
-    let q = map_point(i, world + n * offset);
+    let p = world + n * offset;
+    if (light_kind() == LIGHT_POINT) {
+        // The offset point may cross into the neighbouring face: look it up there.
+        i = cube_face(p - frame.toward_light.xyz);
+    }
+    let q = map_point(i, p);
     if (q.w <= 0.0) {
         return 1.0;
     }
@@ -155,6 +194,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
         if (depth >= split(k)) {
             i = k;
         }
+    }
+    if (light_kind() == LIGHT_POINT) {
+        i = cube_face(in.world - frame.toward_light.xyz);
     }
     var blend = 0.0;
     if (i + 1u < count && frame.cascade.y > 0.0) {
@@ -191,7 +233,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (!front) {
         n = -n;
     }
-    let cos_theta = dot(n, frame.toward_light.xyz);
+    let cos_theta = dot(n, toward(in.world));
     if (cos_theta <= 0.0) {
         return vec4<f32>(0.0, 0.0, 0.0, 1.0);
     }

@@ -6,7 +6,9 @@
 use crate::context::{GpuContext, GpuError};
 use crate::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 use crate::projected::{ProjectedTexturePass, projected_light_matrix};
-use crate::render::{ShadowMapSettings, fit_for_camera, main_direction, visibility_frame};
+use crate::render::{
+    ShadowMapSettings, depth_options, fit_for_camera, frame_light, main_light, visibility_frame,
+};
 use crate::scene::GpuScene;
 use crate::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 use crate::shadow_map::{
@@ -98,11 +100,11 @@ pub fn render_frame(
     if size.0 == 0 || size.1 == 0 {
         return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
     }
-    let direction = main_direction(scene)?;
+    let light = main_light(scene)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
         eye: camera.eye,
-        toward_light: -direction,
+        light_source: frame_light(&light),
         light: Vec3::ONE,
         ambient: scene.ambient,
         background: Vec3::new(0.05, 0.06, 0.08),
@@ -115,9 +117,10 @@ pub fn render_frame(
     };
     let shadow_fit = match technique {
         Technique::ShadowMap(settings) => {
-            let (maps, splits) = fit_for_camera(scene, camera, direction, settings)?;
-            Some(visibility_frame(
-                camera, direction, &maps, &splits, settings,
+            let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
+            Some((
+                visibility_frame(camera, &light, &maps, &splits, settings),
+                maps.len(),
             ))
         }
         _ => None,
@@ -214,10 +217,10 @@ pub fn render_frame(
                         }),
                     ));
                 }
-                (Technique::ShadowMap(settings), Some(frame)) => {
-                    let count = frame.cascade_count as usize;
+                (Technique::ShadowMap(settings), Some((frame, count))) => {
+                    let count = *count;
                     shadow = (
-                        ShadowDepthPass::new(device, settings.depth),
+                        ShadowDepthPass::new(device, depth_options(&light, settings)),
                         VisibilityPass::new(device),
                         ShadowMapArray::new(device, settings.focus.resolution, count as u32),
                     );

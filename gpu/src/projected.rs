@@ -319,6 +319,7 @@ pub(crate) fn projected_light_matrix(
     resolution: u32,
 ) -> Result<Mat4, GpuError> {
     let direction = main_direction(scene)?;
+    let light = gnomon_shadowmath::Light::Directional { direction };
     let settings = ShadowMapSettings {
         focus: FocusOptions {
             fit: Fit::Tight,
@@ -327,7 +328,7 @@ pub(crate) fn projected_light_matrix(
         },
         ..ShadowMapSettings::default()
     };
-    let (maps, _) = fit_for_camera(scene, camera, direction, &settings)?;
+    let (maps, _) = fit_for_camera(scene, camera, &light, &settings)?;
     maps.into_iter()
         .flatten()
         .next()

@@ -4,14 +4,14 @@
 use crate::context::{GpuContext, GpuError};
 use crate::scene::GpuScene;
 use crate::shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthPassOptions, LookupBias, MAX_CASCADES, ShadowDepthPass,
+    CAMERA_DEPTH_FORMAT, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES, ShadowDepthPass,
     ShadowMapArray, VISIBILITY_FORMAT, VisibilityFrame, VisibilityOutput, VisibilityPass,
     render_target,
 };
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{
-    Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, SplitScheme, fit_cascades,
-    fit_directional,
+    Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, SplitScheme, cube_face_matrices,
+    fit_cascades, fit_directional, point_light_range, spot_light_matrix,
 };
 
 /// Cascaded shadow maps: the view range cut into slices, one focused (and optionally
@@ -85,11 +85,14 @@ fn scene_bounds(scene: &Scene) -> Option<Aabb> {
     }))
 }
 
-/// Renders the visibility of `scene`'s main light (directional) through `camera`.
+/// Renders the visibility of `scene`'s main light through `camera`: a focused, warped or
+/// cascaded map for a directional light, one perspective map for a spot light, six cube
+/// faces for a point light.
 ///
 /// # Errors
-/// [`GpuError::InvalidArgument`] for a main light that is not directional, an invalid
-/// scene or a fit that fails; any validation error of the passes.
+/// [`GpuError::InvalidArgument`] for an area main light, an invalid scene, cascades or
+/// warps asked of a spot or point light, or a fit that fails; any validation error of the
+/// passes.
 pub fn render_shadow_map_visibility(
     gpu: &GpuContext,
     scene: &Scene,
@@ -97,13 +100,13 @@ pub fn render_shadow_map_visibility(
     size: (u32, u32),
     settings: &ShadowMapSettings,
 ) -> Result<VisibilityImage, GpuError> {
-    let direction = main_direction(scene)?;
-    let (maps, splits) = fit_for_camera(scene, camera, direction, settings)?;
+    let light = main_light(scene)?;
+    let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
     let resolution = settings.focus.resolution;
-    let frame = visibility_frame(camera, direction, &maps, &splits, settings);
+    let frame = visibility_frame(camera, &light, &maps, &splits, settings);
     let visibility = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
         let gpu_scene = GpuScene::upload(device, scene);
-        let depth_pass = ShadowDepthPass::new(device, settings.depth);
+        let depth_pass = ShadowDepthPass::new(device, depth_options(&light, settings));
         let vis_pass = VisibilityPass::new(device);
         let shadow = ShadowMapArray::new(device, resolution, maps.len() as u32);
         let vis = render_target(
@@ -157,6 +160,15 @@ pub fn render_shadow_map_visibility(
     })
 }
 
+/// The depth pass's options for this light: cube faces are mirrored.
+pub(crate) fn depth_options(light: &Light, settings: &ShadowMapSettings) -> DepthPassOptions {
+    if matches!(light, Light::Point { .. }) {
+        settings.depth.mirrored()
+    } else {
+        settings.depth
+    }
+}
+
 /// The scene's directional main light, after validating the scene.
 pub(crate) fn main_direction(scene: &Scene) -> Result<glam::Vec3, GpuError> {
     scene
@@ -170,23 +182,78 @@ pub(crate) fn main_direction(scene: &Scene) -> Result<glam::Vec3, GpuError> {
     }
 }
 
-/// The maps (one per cascade) and splits for `camera`.
+/// The scene's hard main light (directional, spot or point), after validating the scene.
+pub(crate) fn main_light(scene: &Scene) -> Result<Light, GpuError> {
+    scene
+        .validate()
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    match scene.lights.first().copied() {
+        Some(SceneLight::Hard(light)) => Ok(light),
+        _ => Err(GpuError::InvalidArgument(
+            "shadow maps need a hard main light (directional, spot or point), not an area light"
+                .into(),
+        )),
+    }
+}
+
+/// The visibility pass's view of a light.
+pub(crate) fn frame_light(light: &Light) -> FrameLight {
+    match *light {
+        Light::Directional { direction } => FrameLight::Directional(-direction),
+        Light::Spot { position, .. } => FrameLight::Spot(position),
+        Light::Point { position } => FrameLight::Point(position),
+    }
+}
+
+/// The maps (one per cascade, one for a spot light, six cube faces for a point light) and
+/// the splits for `camera`.
 pub(crate) fn fit_for_camera(
     scene: &Scene,
     camera: &Camera,
-    direction: glam::Vec3,
+    light: &Light,
     settings: &ShadowMapSettings,
 ) -> Result<(Vec<Option<FocusedMap>>, Vec<f32>), GpuError> {
     let bounds = scene_bounds(scene)
         .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
     let (near, far) = view_range(camera, &bounds);
-    fit_maps(camera, (near, far), direction, &bounds, settings)
+    let map = |m: glam::Mat4| FocusedMap {
+        light_clip_from_world: m,
+        diagnostics: gnomon_shadowmath::FocusDiagnostics::default(),
+    };
+    let only_directional =
+        |what: &str| GpuError::InvalidArgument(format!("{what} apply to directional lights only"));
+    match *light {
+        Light::Directional { direction } => {
+            fit_maps(camera, (near, far), direction, &bounds, settings)
+        }
+        _ if settings.cascades.is_some() => Err(only_directional("cascades")),
+        _ if settings.focus.warp != gnomon_shadowmath::Warp::None => Err(only_directional("warps")),
+        Light::Spot { .. } => {
+            let m = match settings.map_override {
+                Some(m) => m,
+                None => spot_light_matrix(light, &bounds).ok_or_else(|| {
+                    GpuError::InvalidArgument("the spot light points away from the scene".into())
+                })?,
+            };
+            Ok((vec![Some(map(m))], vec![near, far]))
+        }
+        Light::Point { position } => {
+            let (n, f) = point_light_range(position, &bounds).ok_or_else(|| {
+                GpuError::InvalidArgument("the point light's range is empty".into())
+            })?;
+            let faces = cube_face_matrices(position, n, f);
+            Ok((
+                faces.iter().map(|&m| Some(map(m))).collect(),
+                vec![near, far],
+            ))
+        }
+    }
 }
 
 /// The visibility pass's frame for these maps.
 pub(crate) fn visibility_frame(
     camera: &Camera,
-    direction: glam::Vec3,
+    light: &Light,
     maps: &[Option<FocusedMap>],
     splits: &[f32],
     settings: &ShadowMapSettings,
@@ -194,7 +261,7 @@ pub(crate) fn visibility_frame(
     let mut frame = VisibilityFrame::single(
         camera,
         glam::Mat4::ZERO,
-        -direction,
+        frame_light(light),
         settings.bias,
         settings.focus.resolution,
     );
@@ -204,7 +271,11 @@ pub(crate) fn visibility_frame(
             .as_ref()
             .map_or(glam::Mat4::ZERO, |m| m.light_clip_from_world);
     }
-    frame.cascade_count = maps.len() as u32;
+    frame.cascade_count = if matches!(light, Light::Directional { .. }) {
+        maps.len() as u32
+    } else {
+        1
+    };
     frame.splits[..splits.len()].copy_from_slice(splits);
     frame.blend_band = settings.cascades.as_ref().map_or(0.0, |c| c.blend_band);
     frame.output = settings.output;

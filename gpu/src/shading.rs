@@ -3,7 +3,7 @@
 //! technique's visibility target at the same pixel.
 
 use crate::scene::{GpuScene, Vertex};
-use crate::shadow_map::{CAMERA_DEPTH_FORMAT, uniform_entry};
+use crate::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
@@ -17,8 +17,8 @@ pub struct ShadingFrame {
     pub clip_from_world: Mat4,
     /// The eye position.
     pub eye: Vec3,
-    /// Unit direction toward the (directional) main light.
-    pub toward_light: Vec3,
+    /// The main light (spot lights shade as point lights: the cone is not modelled).
+    pub light_source: FrameLight,
     /// The light's colour times its intensity, linear RGB.
     pub light: Vec3,
     /// The ambient fraction of each albedo (the scene's ambient intensity).
@@ -134,14 +134,13 @@ impl ShadingPass {
         colour: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
-        let l = frame.toward_light.normalize_or_zero();
         queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&ShadingUniform {
                 clip_from_world: frame.clip_from_world.to_cols_array_2d(),
                 eye: frame.eye.extend(1.0).to_array(),
-                toward_light: l.extend(0.0).to_array(),
+                toward_light: frame.light_source.to_uniform(),
                 light: frame.light.extend(frame.ambient).to_array(),
             }),
         );

@@ -8,8 +8,45 @@ use crate::scene::{GpuScene, Vertex};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
-/// The most maps one visibility pass reads: cascades share one texture array.
+/// The most cascades one visibility pass reads: cascades share one texture array.
 pub const MAX_CASCADES: usize = 4;
+/// The most layers of a shadow-map array: the six faces of a point light's cube map.
+pub const MAX_LAYERS: usize = 6;
+
+/// The main light as the visibility pass sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrameLight {
+    /// A directional light: the unit direction toward it. Maps are orthographic (or warped)
+    /// and may be cascaded.
+    Directional(Vec3),
+    /// A spot light at this position: one perspective map (layer 0).
+    Spot(Vec3),
+    /// A point light at this position: six cube faces in layers 0..6 in the order of
+    /// `gnomon_shadowmath::cube_face_matrices` (+X, −X, +Y, −Y, +Z, −Z). Each lookup takes
+    /// the face of the major axis of its (offset) point's direction from the light, the
+    /// cube-map rule, so the faces meet without seams.
+    Point(Vec3),
+}
+
+impl FrameLight {
+    /// The unit direction from `p` toward the light.
+    #[must_use]
+    pub fn toward(&self, p: Vec3) -> Vec3 {
+        match *self {
+            Self::Directional(l) => l.normalize_or_zero(),
+            Self::Spot(q) | Self::Point(q) => (q - p).normalize_or_zero(),
+        }
+    }
+
+    /// The uniform form: xyz, and w = 0 (directional), 1 (spot) or 2 (point).
+    pub(crate) fn to_uniform(self) -> [f32; 4] {
+        match self {
+            Self::Directional(l) => l.normalize_or_zero().extend(0.0).to_array(),
+            Self::Spot(q) => q.extend(1.0).to_array(),
+            Self::Point(q) => q.extend(2.0).to_array(),
+        }
+    }
+}
 
 /// The shadow map's format.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -40,6 +77,22 @@ pub struct DepthPassOptions {
     pub depth_bias_constant: i32,
     /// Raster depth bias: slope factor (multiplies the depth slope of each triangle).
     pub depth_bias_slope: f32,
+}
+
+impl DepthPassOptions {
+    /// The same options for mirrored maps (cube faces), whose triangles wind the other
+    /// way: back and front culling swap.
+    #[must_use]
+    pub fn mirrored(self) -> Self {
+        Self {
+            cull: match self.cull {
+                DepthCull::Back => DepthCull::Front,
+                DepthCull::Front => DepthCull::Back,
+                DepthCull::None => DepthCull::None,
+            },
+            ..self
+        }
+    }
 }
 
 /// Renders casters into depth maps from the light: one map, or one layer per cascade.
@@ -87,7 +140,7 @@ impl ShadowDepthPass {
             .max(std::mem::size_of::<LightUniform>() as u64);
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("gnomon shadow depth uniform"),
-            size: stride * MAX_CASCADES as u64,
+            size: stride * MAX_LAYERS as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -156,7 +209,7 @@ impl ShadowDepthPass {
     /// per submission.
     ///
     /// # Errors
-    /// [`GpuError::InvalidArgument`] for more than [`MAX_CASCADES`] layers.
+    /// [`GpuError::InvalidArgument`] for more than [`MAX_LAYERS`] layers.
     pub fn record(
         &self,
         queue: &wgpu::Queue,
@@ -164,9 +217,9 @@ impl ShadowDepthPass {
         scene: &GpuScene,
         layers: &[(Mat4, &wgpu::TextureView)],
     ) -> Result<(), GpuError> {
-        if layers.len() > MAX_CASCADES {
+        if layers.len() > MAX_LAYERS {
             return Err(GpuError::InvalidArgument(format!(
-                "{} shadow-map layers; at most {MAX_CASCADES}",
+                "{} shadow-map layers; at most {MAX_LAYERS}",
                 layers.len()
             )));
         }
@@ -303,17 +356,17 @@ pub struct VisibilityFrame {
     /// The view depth of a world point is `dot(xyz, p) + w` (the camera's forward axis);
     /// cascades are chosen by it.
     pub view_depth: Vec4,
-    /// The maps' matrices, one per layer of the shadow-map array; the first
-    /// `cascade_count` are used.
-    pub light_clip_from_world: [Mat4; MAX_CASCADES],
-    /// 1 for a single map, up to [`MAX_CASCADES`].
+    /// The maps' matrices, one per layer of the shadow-map array: the first
+    /// `cascade_count` are used, or all six faces of a point light.
+    pub light_clip_from_world: [Mat4; MAX_LAYERS],
+    /// 1 for a single map, up to [`MAX_CASCADES`] (directional lights only).
     pub cascade_count: u32,
     /// The `cascade_count + 1` split distances in view depth; unused entries are ignored.
     pub splits: [f32; MAX_CASCADES + 1],
     /// The fraction of each cascade's depth range (0..1) that fades into the next.
     pub blend_band: f32,
-    /// Unit direction toward the (directional) light.
-    pub toward_light: Vec3,
+    /// The main light.
+    pub light: FrameLight,
     /// The receiver-side bias.
     pub bias: LookupBias,
     /// The map's resolution, texels.
@@ -328,11 +381,11 @@ impl VisibilityFrame {
     pub fn single(
         camera: &gnomon_shadowmath::Camera,
         light_clip_from_world: Mat4,
-        toward_light: Vec3,
+        light: FrameLight,
         bias: LookupBias,
         map_resolution: u32,
     ) -> Self {
-        let mut maps = [Mat4::ZERO; MAX_CASCADES];
+        let mut maps = [Mat4::ZERO; MAX_LAYERS];
         maps[0] = light_clip_from_world;
         Self {
             clip_from_world: camera.clip_from_world(),
@@ -341,7 +394,7 @@ impl VisibilityFrame {
             cascade_count: 1,
             splits: [0.0; MAX_CASCADES + 1],
             blend_band: 0.0,
-            toward_light,
+            light,
             bias,
             map_resolution,
             output: VisibilityOutput::Visibility,
@@ -359,14 +412,13 @@ struct FrameUniform {
     bias2: [f32; 4],
     cascade: [f32; 4],
     splits: [f32; 8],
-    light_clip_from_world: [[[f32; 4]; 4]; MAX_CASCADES],
+    light_clip_from_world: [[[f32; 4]; 4]; MAX_LAYERS],
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 432);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560);
 
 impl FrameUniform {
     fn new(frame: &VisibilityFrame) -> Self {
-        let l = frame.toward_light.normalize_or_zero();
         // bias: constant, normal offset texels, resolution, mode; bias2: slope, max, epsilon.
         let (constant, offset, mode, bias2) = match frame.bias {
             LookupBias::None => (0.0, 0.0, 0.0, [0.0; 4]),
@@ -397,7 +449,7 @@ impl FrameUniform {
         Self {
             clip_from_world: frame.clip_from_world.to_cols_array_2d(),
             view_depth: frame.view_depth.to_array(),
-            toward_light: [l.x, l.y, l.z, 0.0],
+            toward_light: frame.light.to_uniform(),
             bias: [constant, offset, frame.map_resolution as f32, mode],
             bias2,
             cascade: [count as f32, frame.blend_band.clamp(0.0, 1.0), output, 0.0],
@@ -630,10 +682,10 @@ pub struct ShadowMapArray {
 }
 
 impl ShadowMapArray {
-    /// Creates the texture and its views. `layers` is clamped to 1..=[`MAX_CASCADES`].
+    /// Creates the texture and its views. `layers` is clamped to 1..=[`MAX_LAYERS`].
     #[must_use]
     pub fn new(device: &wgpu::Device, resolution: u32, layers: u32) -> Self {
-        let layers = layers.clamp(1, MAX_CASCADES as u32);
+        let layers = layers.clamp(1, MAX_LAYERS as u32);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("gnomon shadow map array"),
             size: wgpu::Extent3d {

@@ -54,7 +54,10 @@ pub use focus::{
     Fit, FocusDiagnostics, FocusError, FocusOptions, FocusedMap, Warp, fit_directional,
 };
 pub use frustum::{Frustum, FrustumError};
-pub use light::{AreaLight, AreaShape, Light, LightError, cube_face_matrices};
+pub use light::{
+    AreaLight, AreaShape, Light, LightError, cube_face_matrices, point_light_range,
+    spot_light_matrix,
+};
 pub use lookup::{MapSample, is_lit, sample_position};
 pub use planar::{
     PlanarError, planar_shadow_matrix, plane_from_point_normal, projected_texture_matrix,

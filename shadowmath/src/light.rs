@@ -180,6 +180,73 @@ pub fn cube_face_matrices(position: Vec3, near: f32, far: f32) -> [Mat4; 6] {
     })
 }
 
+/// The depth range `(near, far)` of a point light's cube faces over `scene`: `far` is 1%
+/// beyond the farthest corner, and `near` is a little inside the nearest any scene point's
+/// major-axis distance can be (its distance over √3), but at least `far / 10⁴` so that depth
+/// precision stays usable when the light is inside the box. `None` for a non-finite input.
+#[must_use]
+pub fn point_light_range(position: Vec3, scene: &crate::Aabb) -> Option<(f32, f32)> {
+    if !(position.is_finite() && scene.min.is_finite() && scene.max.is_finite()) {
+        return None;
+    }
+    let farthest = scene
+        .corners()
+        .iter()
+        .map(|c| c.distance(position))
+        .fold(0.0f32, f32::max);
+    let far = (farthest * 1.01).max(1e-3);
+    let nearest = position.clamp(scene.min, scene.max).distance(position);
+    let near = (0.99 * nearest / 3f32.sqrt()).max(far * 1e-4);
+    (near.is_finite() && far.is_finite() && near < far).then_some((near, far))
+}
+
+/// The perspective shadow map of a spot light over `scene`: the cone's full angle as the
+/// field of view (square), from `position` along `direction`, depth in [0, 1] from just
+/// before the scene's nearest corner along the axis (at least `far / 10⁴`) to 1% beyond its
+/// farthest. Points outside the cone fall outside the map (not covered: lit). `None` when
+/// the light is not a spot light, the whole scene lies behind it, or an input is not
+/// finite.
+#[must_use]
+pub fn spot_light_matrix(light: &Light, scene: &crate::Aabb) -> Option<Mat4> {
+    let Light::Spot {
+        position,
+        direction,
+        half_angle_radians,
+    } = *light
+    else {
+        return None;
+    };
+    let along: Vec<f32> = scene
+        .corners()
+        .iter()
+        .map(|c| (*c - position).dot(direction))
+        .collect();
+    let far = along.iter().copied().fold(f32::NEG_INFINITY, f32::max) * 1.01;
+    if !(far > 0.0 && far.is_finite()) {
+        return None;
+    }
+    let nearest = along.iter().copied().fold(f32::INFINITY, f32::min);
+    let near = (0.99 * nearest).max(far * 1e-4);
+    let up = if direction.y.abs() > 0.9 {
+        Vec3::X
+    } else {
+        Vec3::Y
+    };
+    let camera = crate::Camera::look_at(
+        position,
+        position + direction,
+        up,
+        crate::Projection::Perspective {
+            fov_y_radians: 2.0 * half_angle_radians,
+            aspect: 1.0,
+            near,
+            far: Some(far),
+        },
+    )
+    .ok()?;
+    Some(camera.clip_from_world())
+}
+
 /// The shape of an area light, sizes in world units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AreaShape {
@@ -296,6 +363,60 @@ impl AreaLight {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn point_light_range_holds_every_scene_point_on_every_face() {
+        use proptest::prelude::*;
+        proptest!(|(px in -20.0f32..20.0, py in -20.0f32..20.0, pz in -20.0f32..20.0,
+                    sx in 0.1f32..10.0, sy in 0.1f32..10.0, sz in 0.1f32..10.0,
+                    t in prop::array::uniform3(0.0f32..1.0))| {
+            let scene = crate::Aabb::new(Vec3::ZERO, Vec3::new(sx, sy, sz));
+            let light = Vec3::new(px, py, pz);
+            let (near, far) = point_light_range(light, &scene).unwrap();
+            let p = scene.min + (scene.max - scene.min) * Vec3::from(t);
+            prop_assume!(p.distance(light) > 1e-2);
+            // The face whose major axis is largest holds p with depth in [0, 1].
+            let faces = cube_face_matrices(light, near, far);
+            let r = p - light;
+            let a = r.abs();
+            let face = if a.x >= a.y && a.x >= a.z {
+                if r.x > 0.0 { 0 } else { 1 }
+            } else if a.y >= a.z {
+                if r.y > 0.0 { 2 } else { 3 }
+            } else if r.z > 0.0 { 4 } else { 5 };
+            let c = faces[face] * p.extend(1.0);
+            let ndc = c.truncate() / c.w;
+            prop_assert!(c.w > 0.0);
+            prop_assert!(ndc.x.abs() <= 1.0 + 1e-4 && ndc.y.abs() <= 1.0 + 1e-4, "{ndc}");
+            prop_assert!((-1e-4..=1.0 + 1e-4).contains(&ndc.z), "depth {}", ndc.z);
+        });
+        assert!(point_light_range(Vec3::NAN, &crate::Aabb::new(Vec3::ZERO, Vec3::ONE)).is_none());
+    }
+
+    #[test]
+    fn spot_light_maps_cover_the_cone_and_fail_cleanly() {
+        use proptest::prelude::*;
+        let scene = crate::Aabb::new(Vec3::splat(-5.0), Vec3::splat(5.0));
+        proptest!(|(half in 0.1f32..1.4, dx in -1.0f32..1.0, dz in -1.0f32..1.0,
+                    t in prop::array::uniform3(0.0f32..1.0))| {
+            let light = Light::spot(Vec3::new(0.0, 12.0, 0.0), Vec3::new(dx, -1.0, dz), half).unwrap();
+            let Light::Spot { position, direction, .. } = light else { unreachable!() };
+            let m = spot_light_matrix(&light, &scene).unwrap();
+            let p = scene.min + (scene.max - scene.min) * Vec3::from(t);
+            let c = m * p.extend(1.0);
+            let ndc = c.truncate() / c.w;
+            prop_assert!((-1e-4..=1.0 + 1e-4).contains(&ndc.z), "depth {}", ndc.z);
+            // Inside the cone (with a margin for the square map's corners) means inside the map.
+            let inside = (p - position).normalize().dot(direction) > (half * 0.99).cos();
+            if inside {
+                prop_assert!(ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0, "{ndc}");
+            }
+        });
+        // Not a spot light, or the scene behind it: no map.
+        assert!(spot_light_matrix(&Light::point(Vec3::ZERO).unwrap(), &scene).is_none());
+        let away = Light::spot(Vec3::new(0.0, 12.0, 0.0), Vec3::Y, 0.5).unwrap();
+        assert!(spot_light_matrix(&away, &scene).is_none());
+    }
+
     use super::*;
 
     #[test]
