@@ -263,11 +263,65 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("mismatched on the receiver plane"), "{out}");
     assert!(planar.exists());
+    for (technique, says) in [
+        ("projected-texture", "mismatched on the receiver plane"),
+        ("none", "everything is lit"),
+    ] {
+        let file = dir.join(format!("{technique}.png"));
+        let (code, out, err) = gnomon(&[
+            "render",
+            "--technique",
+            technique,
+            "--size",
+            "96x72",
+            "-o",
+            file.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(says), "{technique}: {out}");
+        assert!(file.exists());
+    }
+    let debug = dir.join("cascades.png");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--cascades",
+        "4",
+        "--debug",
+        "cascade",
+        "--size",
+        "96x72",
+        "-o",
+        debug.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("pixels per cascade"), "{out}");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--light",
+        "point",
+        "--size",
+        "96x72",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("shadow map:"), "{out}");
     let (code, _, err) = gnomon(&["render", "--technique", "volumes"]);
     assert_eq!(code, 2);
-    assert!(err.contains("only shadow-map and planar"), "{err}");
-    let (code, _, _) = gnomon(&["render", "--bias", "constant=-1"]);
-    assert_eq!(code, 2);
+    assert!(err.contains("is not one of none, planar"), "{err}");
+    for bad in [
+        &["render", "--bias", "constant=-1"][..],
+        &["render", "--cascades", "9"],
+        &["render", "--light", "moon"],
+        &["render", "--debug", "x"],
+    ] {
+        let (code, _, err) = gnomon(bad);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+    }
+    // Cascades of a point light: a clear error, not a picture.
+    let (code, _, err) = gnomon(&["render", "--light", "point", "--cascades", "2"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("directional lights only"), "{err}");
 }
 
 #[test]
