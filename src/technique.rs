@@ -373,7 +373,7 @@ pub fn timing_table(
         ),
     ];
     let mut out = format!(
-        "| technique ({}×{}) | passes (median ms each) | frame (ms) | × none |\n|---|---|---|---|\n",
+        "| technique ({}×{}) | passes: median ms wall-clock (timestamps) | frame (ms) | × none |\n|---|---|---|---|\n",
         size.0, size.1
     );
     let mut baseline = None;
@@ -394,7 +394,10 @@ pub fn timing_table(
         let passes: Vec<String> = f
             .passes
             .iter()
-            .map(|p| format!("{} {:.1}", p.name, 1e3 * p.seconds))
+            .map(|p| match p.gpu_seconds {
+                Some(g) => format!("{} {:.1} ({:.1})", p.name, 1e3 * p.seconds, 1e3 * g),
+                None => format!("{} {:.1}", p.name, 1e3 * p.seconds),
+            })
             .collect();
         out.push_str(&format!(
             "| {name} | {} | {:.1} | {:.2} |\n",

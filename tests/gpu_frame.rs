@@ -3,7 +3,7 @@
 //! when no adapter exists.
 
 use gnomon::builtin::{MainLight, scene};
-use gnomon_gpu::{GpuContext, ShadowMapSettings, Technique, render_frame};
+use gnomon_gpu::{GpuContext, ShadowMapSettings, Technique, render_frame, wgpu};
 
 const SIZE: (u32, u32) = (256, 192);
 
@@ -113,6 +113,17 @@ fn every_technique_reports_its_passes() {
         let got: Vec<&str> = f.passes.iter().map(|p| p.name).collect();
         assert_eq!(got, names);
         assert!(f.passes.iter().all(|p| p.seconds > 0.0 && p.seconds < 10.0));
+        // Timestamps where the device has them (lavapipe does), never longer than the
+        // submit-and-wait around them.
+        let stamps =
+            wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
+        for p in &f.passes {
+            match p.gpu_seconds {
+                Some(g) => assert!(g >= 0.0 && g <= p.seconds * 1.5 + 1e-3, "{p:?}"),
+                None => assert!(!gpu.features().contains(stamps), "{p:?}"),
+            }
+        }
+        println!("{:?}", f.passes);
     }
     // Bad input is an error, not a panic.
     let bad = Technique::Planar {

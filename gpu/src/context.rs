@@ -6,12 +6,13 @@ use std::sync::{Arc, Mutex};
 /// Features used when the adapter has them. Without them:
 /// - `DEPTH_CLIP_CONTROL`: infinite shadow volumes need a far plane at infinity instead of
 ///   depth clamping;
-/// - `TIMESTAMP_QUERY` (and inside passes): per-pass GPU times are replaced by CPU wall-clock
-///   times;
+/// - `TIMESTAMP_QUERY` with `TIMESTAMP_QUERY_INSIDE_ENCODERS`: per-pass GPU times (timestamps
+///   around each pass's commands); without them only CPU wall-clock times are reported;
 /// - `DEPTH32FLOAT_STENCIL8`: stencil passes use `Depth24PlusStencil8`.
 pub const OPTIONAL_FEATURES: wgpu::Features = wgpu::Features::DEPTH_CLIP_CONTROL
     .union(wgpu::Features::TIMESTAMP_QUERY)
     .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES)
+    .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS)
     .union(wgpu::Features::DEPTH32FLOAT_STENCIL8);
 
 /// Why GPU work failed.
@@ -217,6 +218,29 @@ impl GpuContext {
         }
         self.check_health()?;
         Ok(value)
+    }
+
+    /// Reads a whole buffer that has `MAP_READ` usage.
+    ///
+    /// # Errors
+    /// [`GpuError::Map`] when mapping fails.
+    pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Map(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| GpuError::Map(e.to_string()))?
+            .map_err(|e| GpuError::Map(e.to_string()))?;
+        let bytes = buffer
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Map(e.to_string()))?
+            .to_vec();
+        buffer.unmap();
+        Ok(bytes)
     }
 
     /// Blocks until every submitted command has finished (what per-pass CPU wall-clock

@@ -50,6 +50,10 @@ pub struct PassTime {
     pub name: &'static str,
     /// The median over the timed frames, seconds of CPU wall-clock (submit and wait).
     pub seconds: f64,
+    /// The median GPU time between timestamps written before and after the pass's
+    /// commands, seconds; `None` without the timestamp features (see
+    /// [`crate::OPTIONAL_FEATURES`]). On a software adapter this is CPU time too.
+    pub gpu_seconds: Option<f64>,
 }
 
 /// A shaded frame.
@@ -72,6 +76,75 @@ impl Frame {
     #[must_use]
     pub fn total_seconds(&self) -> f64 {
         self.passes.iter().map(|p| p.seconds).sum()
+    }
+}
+
+/// Timestamp queries around each pass, where the device has the features.
+struct Timestamps {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    passes: usize,
+    period_ns: f32,
+}
+
+impl Timestamps {
+    fn new(gpu: &GpuContext, passes: usize) -> Option<Self> {
+        let needed =
+            wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
+        if !gpu.features().contains(needed) || passes == 0 {
+            return None;
+        }
+        let device = gpu.device();
+        let count = 2 * passes as u32;
+        let bytes = u64::from(count) * wgpu::QUERY_SIZE as u64;
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: bytes,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Some(Self {
+            set: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("gnomon pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count,
+            }),
+            resolve: buffer(
+                "gnomon timestamp resolve",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            read: buffer(
+                "gnomon timestamp readback",
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            ),
+            passes,
+            period_ns: gpu.queue().get_timestamp_period(),
+        })
+    }
+
+    /// The last frame's seconds per pass.
+    fn read(&self, gpu: &GpuContext) -> Result<Vec<f64>, GpuError> {
+        let mut encoder = gpu
+            .device()
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("gnomon timestamp resolve"),
+            });
+        let count = 2 * self.passes as u32;
+        encoder.resolve_query_set(&self.set, 0..count, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, None);
+        gpu.queue().submit([encoder.finish()]);
+        let bytes = gpu.read_buffer(&self.read)?;
+        let ticks: Vec<u64> = bytes
+            .chunks_exact(8)
+            .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .collect();
+        Ok(ticks
+            .chunks_exact(2)
+            .map(|t| t[1].saturating_sub(t[0]) as f64 * f64::from(self.period_ns) * 1e-9)
+            .collect())
     }
 }
 
@@ -272,7 +345,9 @@ pub fn render_frame(
                     Ok(())
                 }),
             ));
+            let stamps = Timestamps::new(gpu, passes.len());
             let mut times: Vec<Vec<f64>> = vec![Vec::new(); passes.len()];
+            let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); passes.len()];
             for frame_index in 0..=frames.max(1) {
                 for (k, (name, record)) in passes.iter().enumerate() {
                     let started = Instant::now();
@@ -280,20 +355,34 @@ pub fn render_frame(
                         device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                             label: Some(name),
                         });
+                    if let Some(t) = &stamps {
+                        encoder.write_timestamp(&t.set, 2 * k as u32);
+                    }
                     record(&mut encoder)?;
+                    if let Some(t) = &stamps {
+                        encoder.write_timestamp(&t.set, 2 * k as u32 + 1);
+                    }
                     queue.submit([encoder.finish()]);
                     gpu.wait_idle()?;
                     if frame_index > 0 {
                         times[k].push(started.elapsed().as_secs_f64());
                     }
                 }
+                if let Some(t) = &stamps
+                    && frame_index > 0
+                {
+                    for (k, s) in t.read(gpu)?.into_iter().enumerate() {
+                        gpu_times[k].push(s);
+                    }
+                }
             }
             let passes = passes
                 .iter()
-                .zip(times)
-                .map(|((name, _), t)| PassTime {
+                .zip(times.into_iter().zip(gpu_times))
+                .map(|((name, _), (t, g))| PassTime {
                     name,
                     seconds: median(t),
+                    gpu_seconds: stamps.as_ref().map(|_| median(g)),
                 })
                 .collect();
             Ok((colour, vis, passes))
