@@ -133,3 +133,66 @@ fn every_technique_reports_its_passes() {
     assert!(render_frame(&gpu, &s, &camera, SIZE, &bad, 1).is_err());
     assert!(render_frame(&gpu, &s, &camera, (0, 4), &Technique::None, 1).is_err());
 }
+
+#[test]
+fn instances_of_one_mesh_share_a_draw_and_mirrors_render_right() {
+    let gpu = gpu();
+    let mut s = scene(MainLight::Sun);
+    let uploaded = gnomon_gpu::GpuScene::upload(gpu.device(), &s);
+    let draws = uploaded.draws(|_| true);
+    // The three stacked boxes are consecutive instances of one mesh: one instanced draw.
+    assert!(draws.len() < s.instances.len(), "{draws:?}");
+    assert!(
+        draws.iter().any(|(_, _, instances)| instances.len() == 3),
+        "{draws:?}"
+    );
+    let drawn: u32 = draws.iter().map(|d| d.2.len() as u32).sum();
+    assert_eq!(drawn as usize, s.instances.len());
+    // Mirror the knot and squash a box: the GPU still matches the reference.
+    for inst in s
+        .instances
+        .iter_mut()
+        .filter(|i| i.mesh == 1 || i.mesh == 3)
+        .take(2)
+    {
+        inst.transform *= glam::Affine3A::from_scale(glam::Vec3::new(-1.0, 0.7, 1.0));
+    }
+    let camera = s.view(None).unwrap().camera;
+    let image = gnomon_gpu::render_shadow_map_visibility(
+        &gpu,
+        &s,
+        &camera,
+        SIZE,
+        &ShadowMapSettings::default(),
+    )
+    .unwrap();
+    let bvh = gnomon::geometry::bvh::SceneBvh::new(&s).unwrap();
+    let reference = gnomon::geometry::reference::render(
+        &s,
+        &bvh,
+        &camera,
+        gnomon::geometry::reference::ReferenceOptions {
+            width: SIZE.0,
+            height: SIZE.1,
+            spp: 1,
+            quantity: gnomon::geometry::reference::Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let m = gnomon::geometry::compare::compare_hard(
+        &reference.value,
+        &image.value,
+        &reference.receiver,
+        SIZE.0 as usize,
+        SIZE.1 as usize,
+        2,
+    );
+    println!(
+        "mirrored instances: {:.3}% away from edges, {:.3}% in all",
+        100.0 * m.away_fraction(),
+        100.0 * m.mismatch_fraction()
+    );
+    assert!(m.away_fraction() <= 0.005, "away {}", m.away_fraction());
+}

@@ -254,7 +254,7 @@ pub fn render_frame(
                     passes.push((
                         "planar",
                         Box::new(|e| {
-                            planar.record(e, &vis_view, &planar_depth);
+                            planar.record(e, &gpu_scene, &vis_view, &planar_depth);
                             Ok(())
                         }),
                     ));
@@ -278,14 +278,14 @@ pub fn render_frame(
                     passes.push((
                         "projected texture",
                         Box::new(|e| {
-                            projected.record_texture(e);
+                            projected.record_texture(e, &gpu_scene);
                             Ok(())
                         }),
                     ));
                     passes.push((
                         "projected receivers",
                         Box::new(|e| {
-                            projected.record_receivers(e, &vis_view, &depth_view);
+                            projected.record_receivers(e, &gpu_scene, &vis_view, &depth_view);
                             Ok(())
                         }),
                     ));

@@ -4,7 +4,7 @@
 //! other receivers.
 
 use crate::context::{GpuContext, GpuError};
-use crate::scene::{Vertex, flatten, vertex_buffer};
+use crate::scene::{GpuScene, SCENE_LAYOUTS};
 use crate::shadow_map::{VISIBILITY_FORMAT, render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -33,8 +33,7 @@ pub struct PlanarPass {
     scene_pipe: wgpu::RenderPipeline,
     shadow_pipe: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
-    buffers: [wgpu::Buffer; 3],
-    counts: [u32; 3],
+    receiver: usize,
 }
 
 impl PlanarPass {
@@ -76,9 +75,6 @@ impl PlanarPass {
             plane: lifted.to_array(),
             toward_light: (-direction).extend(0.0).to_array(),
         };
-        let ground = flatten(scene, |i| i == receiver);
-        let others = flatten(scene, |i| i != receiver);
-        let casters = flatten(scene, |i| scene.instances[i].caster);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("gnomon planar.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/planar.wgsl").into()),
@@ -120,7 +116,7 @@ impl PlanarPass {
                         module: &shader,
                         entry_point: Some(vs),
                         compilation_options: wgpu::PipelineCompilationOptions::default(),
-                        buffers: &[Some(Vertex::LAYOUT)],
+                        buffers: &SCENE_LAYOUTS,
                     },
                     primitive: wgpu::PrimitiveState::default(),
                     depth_stencil: Some(wgpu::DepthStencilState {
@@ -179,27 +175,23 @@ impl PlanarPass {
             scene_pipe,
             shadow_pipe,
             bind_group,
-            buffers: [
-                vertex_buffer(device, "gnomon planar receiver", &ground),
-                vertex_buffer(device, "gnomon planar others", &others),
-                vertex_buffer(device, "gnomon planar casters", &casters),
-            ],
-            counts: [ground.len(), others.len(), casters.len()].map(|n| n as u32),
+            receiver,
         })
     }
 
-    /// Records the pass into `visibility` (a [`VISIBILITY_FORMAT`] view, cleared to 0)
-    /// with `depth` (a [`PLANAR_DEPTH_FORMAT`] view, cleared).
+    /// Records the pass: `scene` (the upload of the scene this pass was built for) into
+    /// `visibility` (a [`VISIBILITY_FORMAT`] view, cleared to 0) with `depth` (a
+    /// [`PLANAR_DEPTH_FORMAT`] view, cleared).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
         visibility: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
         let (scene_pipe, shadow_pipe, bind_group) =
             (&self.scene_pipe, &self.shadow_pipe, &self.bind_group);
-        let [gb, ob, cb] = &self.buffers;
-        let [ground, others, casters] = self.counts;
+        let receiver = self.receiver;
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("gnomon planar pass"),
@@ -229,19 +221,13 @@ impl PlanarPass {
             });
             pass.set_bind_group(0, bind_group, &[]);
             pass.set_pipeline(scene_pipe);
-            for (buf, count, reference) in [(gb, ground, 1), (ob, others, 0)] {
-                if count > 0 {
-                    pass.set_stencil_reference(reference);
-                    pass.set_vertex_buffer(0, buf.slice(..));
-                    pass.draw(0..count, 0..1);
-                }
-            }
-            if casters > 0 {
-                pass.set_pipeline(shadow_pipe);
-                pass.set_stencil_reference(1);
-                pass.set_vertex_buffer(0, cb.slice(..));
-                pass.draw(0..casters, 0..1);
-            }
+            pass.set_stencil_reference(1);
+            scene.draw(&mut pass, |i| i == receiver);
+            pass.set_stencil_reference(0);
+            scene.draw(&mut pass, |i| i != receiver);
+            pass.set_pipeline(shadow_pipe);
+            pass.set_stencil_reference(1);
+            scene.draw_casters(&mut pass);
         }
     }
 }
@@ -263,6 +249,7 @@ pub fn render_planar_visibility(
 ) -> Result<Vec<f32>, GpuError> {
     let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
         let pass = PlanarPass::new(device, scene, camera, receiver, plane, lift)?;
+        let gpu_scene = GpuScene::upload(device, scene);
         let vis = render_target(
             device,
             "gnomon planar visibility",
@@ -284,7 +271,7 @@ pub fn render_planar_visibility(
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("gnomon planar frame"),
         });
-        pass.record(&mut encoder, &vis_view, &depth_view);
+        pass.record(&mut encoder, &gpu_scene, &vis_view, &depth_view);
         gpu.queue().submit([encoder.finish()]);
         Ok(vis)
     })??;

@@ -5,7 +5,7 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::render::{ShadowMapSettings, fit_for_camera, main_direction};
-use crate::scene::{Vertex, flatten, vertex_buffer};
+use crate::scene::{GpuScene, SCENE_LAYOUTS};
 use crate::shadow_map::{CAMERA_DEPTH_FORMAT, VISIBILITY_FORMAT, render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
@@ -37,9 +37,7 @@ pub struct ProjectedTexturePass {
     bind_groups: [wgpu::BindGroup; 2],
     occluder_group: wgpu::BindGroup,
     texture_view: wgpu::TextureView,
-    /// Occluders, receivers, others.
-    buffers: [wgpu::Buffer; 3],
-    counts: [u32; 3],
+    receivers: Vec<usize>,
     /// The light's matrix.
     pub light_clip_from_world: Mat4,
 }
@@ -73,10 +71,6 @@ impl ProjectedTexturePass {
                 "the light matrix is not finite".into(),
             ));
         }
-        let receives = |i: usize| receivers.contains(&i);
-        let occluders = flatten(scene, |i| scene.instances[i].caster && !receives(i));
-        let received = flatten(scene, receives);
-        let others = flatten(scene, |i| !receives(i));
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("gnomon projected.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/projected.wgsl").into()),
@@ -185,7 +179,7 @@ impl ProjectedTexturePass {
                     module: &shader,
                     entry_point: Some(vs),
                     compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[Some(Vertex::LAYOUT)],
+                    buffers: &SCENE_LAYOUTS,
                 },
                 primitive: wgpu::PrimitiveState::default(),
                 depth_stencil: depth.then_some(wgpu::DepthStencilState {
@@ -232,18 +226,14 @@ impl ProjectedTexturePass {
             bind_groups,
             occluder_group,
             texture_view,
-            buffers: [
-                vertex_buffer(device, "gnomon projected occluders", &occluders),
-                vertex_buffer(device, "gnomon projected receivers", &received),
-                vertex_buffer(device, "gnomon projected others", &others),
-            ],
-            counts: [occluders.len(), received.len(), others.len()].map(|n| n as u32),
+            receivers: receivers.to_vec(),
             light_clip_from_world,
         })
     }
 
-    /// Records the occluders into the texture (cleared to white).
-    pub fn record_texture(&self, encoder: &mut wgpu::CommandEncoder) {
+    /// Records the occluders of `scene` (the upload of the scene this pass was built for)
+    /// into the texture (cleared to white).
+    pub fn record_texture(&self, encoder: &mut wgpu::CommandEncoder, scene: &GpuScene) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gnomon projected texture pass"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -260,12 +250,11 @@ impl ProjectedTexturePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if self.counts[0] > 0 {
-            pass.set_pipeline(&self.occluder_pipe);
-            pass.set_bind_group(0, &self.occluder_group, &[]);
-            pass.set_vertex_buffer(0, self.buffers[0].slice(..));
-            pass.draw(0..self.counts[0], 0..1);
-        }
+        pass.set_pipeline(&self.occluder_pipe);
+        pass.set_bind_group(0, &self.occluder_group, &[]);
+        scene.draw(&mut pass, |i| {
+            scene.is_caster(i) && !self.receivers.contains(&i)
+        });
     }
 
     /// Records the camera pass: the scene into `visibility` (a [`VISIBILITY_FORMAT`] view,
@@ -274,6 +263,7 @@ impl ProjectedTexturePass {
     pub fn record_receivers(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
         visibility: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
@@ -301,13 +291,10 @@ impl ProjectedTexturePass {
             multiview_mask: None,
         });
         pass.set_pipeline(&self.receiver_pipe);
-        for (k, group) in [(1, &self.bind_groups[0]), (2, &self.bind_groups[1])] {
-            if self.counts[k] > 0 {
-                pass.set_bind_group(0, group, &[]);
-                pass.set_vertex_buffer(0, self.buffers[k].slice(..));
-                pass.draw(0..self.counts[k], 0..1);
-            }
-        }
+        pass.set_bind_group(0, &self.bind_groups[0], &[]);
+        scene.draw(&mut pass, |i| self.receivers.contains(&i));
+        pass.set_bind_group(0, &self.bind_groups[1], &[]);
+        scene.draw(&mut pass, |i| !self.receivers.contains(&i));
     }
 }
 
@@ -353,6 +340,7 @@ pub fn render_projected_visibility(
     let m = projected_light_matrix(scene, camera, resolution)?;
     let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
         let pass = ProjectedTexturePass::new(device, scene, camera, receivers, m, resolution)?;
+        let gpu_scene = GpuScene::upload(device, scene);
         let vis = render_target(
             device,
             "gnomon projected visibility",
@@ -370,9 +358,10 @@ pub fn render_projected_visibility(
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("gnomon projected frame"),
         });
-        pass.record_texture(&mut encoder);
+        pass.record_texture(&mut encoder, &gpu_scene);
         pass.record_receivers(
             &mut encoder,
+            &gpu_scene,
             &vis.create_view(&wgpu::TextureViewDescriptor::default()),
             &depth.create_view(&wgpu::TextureViewDescriptor::default()),
         );

@@ -1,104 +1,275 @@
-//! Scene upload: every instance's triangles in world space, one vertex per corner with the
-//! face's normal (flat shading, the exact geometry the ray tracer sees).
+//! Scene upload: each mesh once, in object space, as an indexed vertex buffer with flat
+//! (face) normals; each instance as a row of an instance buffer (transform, normal matrix,
+//! material). Draws are instanced: consecutive instances of one mesh go in one draw call.
+//!
+//! Flat shading keeps the exact geometry the ray tracer sees: a vertex is shared only by
+//! faces with the same normal (a cube has 24 vertices, a flat ground 4), so the index
+//! buffer saves what it can without smoothing.
 
 use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Vec3};
 use gnomon_geometry::scene::Scene;
+use std::collections::HashMap;
+use std::ops::Range;
 use wgpu::util::DeviceExt;
 
-/// One vertex: world position, face normal and the instance's material.
+/// One vertex, in object space: position and face normal.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
 pub struct Vertex {
-    /// World position.
+    /// Object-space position.
     pub position: [f32; 3],
-    /// Unit face normal (counter-clockwise side).
+    /// Unit face normal (counter-clockwise side), object space.
     pub normal: [f32; 3],
-    /// Albedo (linear RGB) and specular reflectance.
-    pub material: [f32; 4],
-    /// Blinn-Phong exponent.
-    pub shininess: f32,
-    /// Padding to 16-byte multiples.
-    pub pad: f32,
 }
 
-const _: () = assert!(std::mem::size_of::<Vertex>() == 48);
+const _: () = assert!(std::mem::size_of::<Vertex>() == 24);
 
 impl Vertex {
-    /// The vertex buffer layout: position at location 0, normal at 1, albedo + specular at
-    /// 2, shininess at 3. Passes that do not shade read locations 0 and 1 only.
+    /// Slot 0: position at location 0, normal at location 1.
     pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
-        array_stride: 48,
+        array_stride: 24,
         step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+    };
+}
+
+/// One instance: `world_from_object`, the matrix that carries object normals to world
+/// normals, and the material.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
+pub struct InstanceData {
+    /// `world_from_object`, columns.
+    pub model: [[f32; 4]; 4],
+    /// The cofactor matrix of the model's 3×3 part (columns, padded): it maps an object
+    /// face's `(b - a) × (c - a)` to the world face's, for mirroring transforms too.
+    pub normal: [[f32; 4]; 3],
+    /// Albedo (linear RGB) and specular reflectance.
+    pub material: [f32; 4],
+    /// Blinn-Phong exponent, then padding.
+    pub shininess: [f32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
+
+impl InstanceData {
+    /// Slot 1, one step per instance: the model's columns at locations 2–5, the normal
+    /// matrix's at 6–8, albedo + specular at 9, shininess at 10.
+    pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+        array_stride: 144,
+        step_mode: wgpu::VertexStepMode::Instance,
         attributes: &wgpu::vertex_attr_array![
-            0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x4, 7 => Float32x4, 8 => Float32x4,
+            9 => Float32x4, 10 => Float32x4
         ],
     };
 }
 
-/// The world-space triangles of the instances `pick` selects, one vertex per corner with
-/// the face normal and the instance's material.
-pub(crate) fn flatten(scene: &Scene, pick: impl Fn(usize) -> bool) -> Vec<Vertex> {
-    let mut out = Vec::new();
-    for (i, inst) in scene.instances.iter().enumerate() {
-        if !pick(i) {
-            continue;
-        }
-        let mesh = &scene.meshes[inst.mesh];
-        let m = &inst.material;
-        let material = m.albedo.extend(m.specular).to_array();
-        for t in mesh.triangles() {
-            let [a, b, c] = t.map(|k| {
-                inst.transform
-                    .transform_point3(mesh.positions()[k as usize])
+/// The vertex buffer layouts every scene pipeline uses: [`Vertex`] then [`InstanceData`].
+pub const SCENE_LAYOUTS: [Option<wgpu::VertexBufferLayout<'static>>; 2] =
+    [Some(Vertex::LAYOUT), Some(InstanceData::LAYOUT)];
+
+/// The flat-shaded, indexed form of one mesh: vertices shared by faces of equal normal.
+pub(crate) fn flat_mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vertex>, Vec<u32>) {
+    let mut vertices = Vec::new();
+    let mut indices = Vec::with_capacity(triangles.len() * 3);
+    let mut seen: HashMap<(u32, [i32; 3]), u32> = HashMap::new();
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        // Coplanar faces give normals that differ in the last bits: share within 2^-20.
+        let key_n = n.to_array().map(|x| (x * 1_048_576.0).round() as i32);
+        for &i in t {
+            let next = vertices.len() as u32;
+            let v = *seen.entry((i, key_n)).or_insert_with(|| {
+                vertices.push(Vertex {
+                    position: positions[i as usize].to_array(),
+                    normal: n.to_array(),
+                });
+                next
             });
-            let normal = (b - a).cross(c - a).normalize_or_zero().to_array();
-            out.extend([a, b, c].map(|p| Vertex {
-                position: p.to_array(),
-                normal,
-                material,
-                shininess: m.shininess,
-                pad: 0.0,
-            }));
+            indices.push(v);
         }
     }
-    out
+    (vertices, indices)
 }
 
-/// A vertex buffer of `data` (one dummy vertex when empty: a zero-size buffer cannot be
-/// bound).
-pub(crate) fn vertex_buffer(device: &wgpu::Device, label: &str, data: &[Vertex]) -> wgpu::Buffer {
-    let dummy = [Vertex::zeroed()];
-    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some(label),
-        contents: bytemuck::cast_slice(if data.is_empty() { &dummy } else { data }),
-        usage: wgpu::BufferUsages::VERTEX,
-    })
-}
-
-/// A scene's triangles on the GPU, split into casters and all triangles.
+/// A scene on the GPU: meshes once, instances in their own buffer.
 #[derive(Debug)]
 pub struct GpuScene {
-    /// Every triangle (for the camera pass).
-    pub all: wgpu::Buffer,
-    /// Vertices in `all`.
-    pub all_count: u32,
-    /// The casters' triangles (for depth passes).
-    pub casters: wgpu::Buffer,
-    /// Vertices in `casters`.
-    pub caster_count: u32,
+    /// Every mesh's vertices, one after the other.
+    pub vertices: wgpu::Buffer,
+    /// Every mesh's indices, relative to its first vertex.
+    pub indices: wgpu::Buffer,
+    /// One [`InstanceData`] per scene instance, in scene order.
+    pub instances: wgpu::Buffer,
+    /// Per mesh: its index range and first vertex.
+    meshes: Vec<(Range<u32>, i32)>,
+    /// Per instance: its mesh and whether it casts.
+    instance_mesh: Vec<usize>,
+    instance_caster: Vec<bool>,
 }
 
 impl GpuScene {
     /// Uploads `scene` (which should be valid: see `Scene::validate`).
     #[must_use]
     pub fn upload(device: &wgpu::Device, scene: &Scene) -> Self {
-        let all = flatten(scene, |_| true);
-        let casters = flatten(scene, |i| scene.instances[i].caster);
-        Self {
-            all: vertex_buffer(device, "gnomon scene: all triangles", &all),
-            all_count: all.len() as u32,
-            casters: vertex_buffer(device, "gnomon scene: casters", &casters),
-            caster_count: casters.len() as u32,
+        let (mut vertices, mut indices, mut meshes) = (Vec::new(), Vec::new(), Vec::new());
+        for mesh in &scene.meshes {
+            let (v, i) = flat_mesh(mesh.positions(), mesh.triangles());
+            let first = indices.len() as u32;
+            meshes.push((first..first + i.len() as u32, vertices.len() as i32));
+            vertices.extend(v);
+            indices.extend(i);
         }
+        let instances: Vec<InstanceData> = scene
+            .instances
+            .iter()
+            .map(|inst| {
+                let m = glam::Mat4::from(inst.transform);
+                let linear = Mat3::from(inst.transform.matrix3);
+                // cof(M) = det(M) M^-T; written out so that singular M stays finite.
+                let cofactor = Mat3::from_cols(
+                    linear.y_axis.cross(linear.z_axis),
+                    linear.z_axis.cross(linear.x_axis),
+                    linear.x_axis.cross(linear.y_axis),
+                );
+                let mat = &inst.material;
+                InstanceData {
+                    model: m.to_cols_array_2d(),
+                    normal: [cofactor.x_axis, cofactor.y_axis, cofactor.z_axis]
+                        .map(|c| c.extend(0.0).to_array()),
+                    material: mat.albedo.extend(mat.specular).to_array(),
+                    shininess: [mat.shininess, 0.0, 0.0, 0.0],
+                }
+            })
+            .collect();
+        let buffer = |label, bytes: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                // A zero-size buffer cannot be bound: keep a few zero bytes.
+                contents: if bytes.is_empty() { &[0; 144] } else { bytes },
+                usage,
+            })
+        };
+        Self {
+            vertices: buffer(
+                "gnomon scene vertices",
+                bytemuck::cast_slice(&vertices),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: buffer(
+                "gnomon scene indices",
+                bytemuck::cast_slice(&indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            instances: buffer(
+                "gnomon scene instances",
+                bytemuck::cast_slice(&instances),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            meshes,
+            instance_mesh: scene.instances.iter().map(|i| i.mesh).collect(),
+            instance_caster: scene.instances.iter().map(|i| i.caster).collect(),
+        }
+    }
+
+    /// The instanced draws of the instances `pick` selects: runs of consecutive picked
+    /// instances of one mesh, as (index range, base vertex, instance range).
+    #[must_use]
+    pub fn draws(&self, pick: impl Fn(usize) -> bool) -> Vec<(Range<u32>, i32, Range<u32>)> {
+        let mut out: Vec<(Range<u32>, i32, Range<u32>)> = Vec::new();
+        for (i, &mesh) in self.instance_mesh.iter().enumerate() {
+            if !pick(i) || self.meshes[mesh].0.is_empty() {
+                continue;
+            }
+            let i = i as u32;
+            match out.last_mut() {
+                Some((range, _, instances))
+                    if instances.end == i && *range == self.meshes[mesh].0 =>
+                {
+                    instances.end += 1;
+                }
+                _ => out.push((self.meshes[mesh].0.clone(), self.meshes[mesh].1, i..i + 1)),
+            }
+        }
+        out
+    }
+
+    /// Records the draws of the instances `pick` selects into `pass`, whose pipeline uses
+    /// [`SCENE_LAYOUTS`].
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pick: impl Fn(usize) -> bool) {
+        let draws = self.draws(pick);
+        if draws.is_empty() {
+            return;
+        }
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, self.instances.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        for (indices, base, instances) in draws {
+            pass.draw_indexed(indices, base, instances);
+        }
+    }
+
+    /// Records every instance.
+    pub fn draw_all(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw(pass, |_| true);
+    }
+
+    /// Records the casters.
+    pub fn draw_casters(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw(pass, |i| self.instance_caster[i]);
+    }
+
+    /// Whether instance `i` casts shadows.
+    #[must_use]
+    pub fn is_caster(&self, i: usize) -> bool {
+        self.instance_caster.get(i).copied().unwrap_or(false)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gnomon_geometry::procedural;
+
+    #[test]
+    fn flat_meshes_share_vertices_only_between_faces_of_one_normal() {
+        let cube = procedural::cuboid(Vec3::ONE, 1).unwrap();
+        let (v, i) = flat_mesh(cube.positions(), cube.triangles());
+        assert_eq!(i.len(), cube.triangle_count() * 3);
+        assert_eq!(v.len(), 24, "a cube's six faces have four corners each");
+        // Every triangle keeps its geometry and gets its own face normal.
+        for (t, tri) in i.chunks(3).zip(cube.triangles()) {
+            for (k, &c) in t.iter().enumerate() {
+                assert_eq!(
+                    v[c as usize].position,
+                    cube.positions()[tri[k] as usize].to_array()
+                );
+            }
+            let [a, b, c] = tri.map(|k| cube.positions()[k as usize]);
+            let n = (b - a).cross(c - a).normalize();
+            for &c in t {
+                assert!(Vec3::from(v[c as usize].normal).dot(n) > 0.9999);
+            }
+        }
+    }
+
+    #[test]
+    fn the_cofactor_matrix_carries_face_normals_through_mirrors() {
+        let m = Mat3::from_cols(
+            Vec3::new(-2.0, 0.0, 0.0),
+            Vec3::new(0.3, 1.0, 0.0),
+            Vec3::new(0.0, 0.2, 0.5),
+        );
+        let cof = Mat3::from_cols(
+            m.y_axis.cross(m.z_axis),
+            m.z_axis.cross(m.x_axis),
+            m.x_axis.cross(m.y_axis),
+        );
+        let (a, b) = (Vec3::new(1.0, 0.2, -0.3), Vec3::new(-0.4, 0.9, 0.1));
+        let world = (m * a).cross(m * b);
+        assert!((cof * a.cross(b) - world).length() < 1e-5);
     }
 }

@@ -2,7 +2,7 @@
 //! specular (Blinn-Phong) when lit, with the main light's visibility read from any
 //! technique's visibility target at the same pixel.
 
-use crate::scene::{GpuScene, Vertex};
+use crate::scene::{GpuScene, SCENE_LAYOUTS};
 use crate::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
@@ -88,7 +88,7 @@ impl ShadingPass {
                 module: &shader,
                 entry_point: Some("vs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[Some(Vertex::LAYOUT)],
+                buffers: &SCENE_LAYOUTS,
             },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(wgpu::DepthStencilState {
@@ -187,12 +187,9 @@ impl ShadingPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if scene.all_count > 0 {
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.set_vertex_buffer(0, scene.all.slice(..));
-            pass.draw(0..scene.all_count, 0..1);
-        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        scene.draw_all(&mut pass);
     }
 }
 

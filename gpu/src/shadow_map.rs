@@ -4,7 +4,7 @@
 //! caller owns, so another renderer can reuse them with its own device.
 
 use crate::context::GpuError;
-use crate::scene::{GpuScene, Vertex};
+use crate::scene::{GpuScene, SCENE_LAYOUTS};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
@@ -173,7 +173,7 @@ impl ShadowDepthPass {
                 module: &shader,
                 entry_point: Some("vs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[Some(Vertex::LAYOUT)],
+                buffers: &SCENE_LAYOUTS,
             },
             primitive: wgpu::PrimitiveState {
                 cull_mode,
@@ -259,12 +259,9 @@ impl ShadowDepthPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if scene.caster_count > 0 {
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[offset]);
-            pass.set_vertex_buffer(0, scene.casters.slice(..));
-            pass.draw(0..scene.caster_count, 0..1);
-        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[offset]);
+        scene.draw_casters(&mut pass);
     }
 }
 
@@ -524,7 +521,7 @@ impl VisibilityPass {
                 module: &shader,
                 entry_point: Some("vs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[Some(Vertex::LAYOUT)],
+                buffers: &SCENE_LAYOUTS,
             },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(wgpu::DepthStencilState {
@@ -619,12 +616,9 @@ impl VisibilityPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if scene.all_count > 0 {
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.set_vertex_buffer(0, scene.all.slice(..));
-            pass.draw(0..scene.all_count, 0..1);
-        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        scene.draw_all(&mut pass);
     }
 }
 
