@@ -118,6 +118,10 @@ enum Command {
         /// Cascade blend band, a fraction of each cascade (0..1).
         #[arg(long, default_value_t = 0.0)]
         blend: f32,
+        /// One warp per cascade, near to far, e.g. lispsm,lispsm,none,none (default: --warp
+        /// for every cascade).
+        #[arg(long, default_value = "")]
+        cascade_warps: String,
         /// The built-in scene's main light: sun, point (a cube map) or spot (one
         /// perspective map). Ignored with --scene.
         #[arg(long, default_value = "sun")]
@@ -317,6 +321,7 @@ fn main() -> ExitCode {
             cascades,
             splits,
             blend,
+            cascade_warps,
             light,
             debug,
             size,
@@ -345,6 +350,7 @@ fn main() -> ExitCode {
                 cascades,
                 splits,
                 blend,
+                cascade_warps,
                 debug,
             };
             let settings = match gnomon::technique::shadow_map_settings(&args) {

@@ -34,6 +34,8 @@ pub struct ShadowMapArgs {
     pub splits: String,
     /// Blend band, a fraction of each cascade.
     pub blend: f32,
+    /// Per-cascade warps, comma-separated (none, psm, lispsm, tsm); empty: `warp` for all.
+    pub cascade_warps: String,
     /// The output: visibility, cascade or texels.
     pub debug: String,
 }
@@ -50,6 +52,7 @@ impl Default for ShadowMapArgs {
             cascades: 1,
             splits: "practical=0.75".into(),
             blend: 0.0,
+            cascade_warps: String::new(),
             debug: "visibility".into(),
         }
     }
@@ -111,17 +114,18 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
         "stable" => Fit::Stable,
         f => return Err(format!("--fit {f:?} is not one of scene, tight, stable")),
     };
-    let warp = match args.warp.as_str() {
-        "none" => Warp::None,
-        "psm" => Warp::Psm,
-        "lispsm" => Warp::Lispsm {
+    let parse_warp = |w: &str, option: &str| match w {
+        "none" => Ok(Warp::None),
+        "psm" => Ok(Warp::Psm),
+        "lispsm" => Ok(Warp::Lispsm {
             near_override: None,
-        },
-        "tsm" => Warp::Tsm { focus: 0.5 },
-        w => {
-            return Err(format!("--warp {w:?} is not one of none, psm, lispsm, tsm"));
-        }
+        }),
+        "tsm" => Ok(Warp::Tsm { focus: 0.5 }),
+        _ => Err(format!(
+            "{option} {w:?} is not one of none, psm, lispsm, tsm"
+        )),
     };
+    let warp = parse_warp(&args.warp, "--warp")?;
     let bias = parse_bias(&args.bias)?;
     let cull = match args.cull.as_str() {
         "back" => DepthCull::Back,
@@ -173,10 +177,27 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
             if !(0.0..=1.0).contains(&args.blend) {
                 return Err(format!("--blend {} is outside 0..1", args.blend));
             }
+            let warps = if args.cascade_warps.is_empty() {
+                Vec::new()
+            } else {
+                let w = args
+                    .cascade_warps
+                    .split(',')
+                    .map(|w| parse_warp(w.trim(), "--cascade-warps"))
+                    .collect::<Result<Vec<_>, _>>()?;
+                if w.len() != count {
+                    return Err(format!(
+                        "--cascade-warps has {} warps for {count} cascades",
+                        w.len()
+                    ));
+                }
+                w
+            };
             Some(CascadeSettings {
                 count,
                 scheme,
                 blend_band: args.blend,
+                warps,
             })
         }
     };
@@ -671,6 +692,20 @@ mod tests {
         assert_eq!(s.depth.depth_bias_slope, 1.5);
         assert_eq!(s.output, VisibilityOutput::CascadeIndex);
         assert!(parsed(|a| a.cascades = 1).unwrap().cascades.is_none());
+        let mixed = parsed(|a| {
+            a.cascades = 2;
+            a.cascade_warps = "lispsm, none".into();
+        })
+        .unwrap();
+        assert_eq!(
+            mixed.cascades.unwrap().warps,
+            vec![
+                Warp::Lispsm {
+                    near_override: None
+                },
+                Warp::None
+            ]
+        );
         for (what, f) in [
             (
                 "--cascades",
@@ -701,6 +736,20 @@ mod tests {
             (
                 "--debug",
                 Box::new(|a: &mut ShadowMapArgs| a.debug = "x".into()),
+            ),
+            (
+                "--cascade-warps",
+                Box::new(|a: &mut ShadowMapArgs| {
+                    a.cascades = 2;
+                    a.cascade_warps = "lispsm".into();
+                }),
+            ),
+            (
+                "--cascade-warps",
+                Box::new(|a: &mut ShadowMapArgs| {
+                    a.cascades = 2;
+                    a.cascade_warps = "lispsm,bent".into();
+                }),
             ),
         ] {
             let e = parsed(|a| f(a)).unwrap_err();

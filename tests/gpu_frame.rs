@@ -196,3 +196,61 @@ fn instances_of_one_mesh_share_a_draw_and_mirrors_render_right() {
     );
     assert!(m.away_fraction() <= 0.005, "away {}", m.away_fraction());
 }
+
+#[test]
+fn spot_lights_light_only_their_cone() {
+    let gpu = gpu();
+    let s = scene(MainLight::Spot);
+    let Some(gnomon::geometry::scene::SceneLight::Hard(gnomon::shadowmath::Light::Spot {
+        position,
+        direction,
+        half_angle_radians,
+    })) = s.lights.first().copied()
+    else {
+        panic!("the built-in spot light")
+    };
+    let camera = s.view(Some("overview")).unwrap().camera;
+    let f = render_frame(&gpu, &s, &camera, SIZE, &Technique::None, 1).unwrap();
+    let bvh = gnomon::geometry::bvh::SceneBvh::new(&s).unwrap();
+    let r = gnomon::geometry::reference::render(
+        &s,
+        &bvh,
+        &camera,
+        gnomon::geometry::reference::ReferenceOptions {
+            width: SIZE.0,
+            height: SIZE.1,
+            spp: 1,
+            quantity: gnomon::geometry::reference::Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let ambient = (srgb(0.7 * 0.15) * 255.0).round() as i32;
+    let (mut outside, mut outside_dark, mut inside, mut inside_bright) = (0, 0, 0, 0);
+    for i in 0..f.visibility.len() {
+        let d = r.depth[i];
+        if !d.is_finite() || r.normal[i].y < 0.999 {
+            continue;
+        }
+        let p = gnomon::geometry::reference::pixel_world_position(&camera, SIZE.0, SIZE.1, i, d);
+        if p.y.abs() > 1e-3 {
+            continue;
+        }
+        let c = (p - position).normalize().dot(direction);
+        let red = i32::from(f.colour[4 * i]);
+        if c < 0.98 * half_angle_radians.cos() {
+            outside += 1;
+            outside_dark += usize::from((red - ambient).abs() <= 1);
+        } else if c > 1.02 * half_angle_radians.cos() {
+            inside += 1;
+            inside_bright += usize::from(red > ambient + 20);
+        }
+    }
+    println!(
+        "ground: {outside} px outside the cone ({outside_dark} ambient), {inside} inside ({inside_bright} lit)"
+    );
+    assert!(outside > 1000 && inside > 1000);
+    assert_eq!(outside_dark, outside, "direct light outside the cone");
+    assert_eq!(inside_bright, inside, "no direct light inside the cone");
+}

@@ -346,6 +346,7 @@ fn aliasing_rows(gpu: &GpuContext, resolution: u32) -> Vec<(&'static str, HardMe
         count: 4,
         scheme: SplitScheme::Practical { lambda: 0.75 },
         blend_band: 0.0,
+        warps: Vec::new(),
     });
     let rows: [(&'static str, Fit, Warp, Option<CascadeSettings>); 5] = [
         ("unfocused", Fit::Scene, Warp::None, None),
@@ -421,6 +422,7 @@ fn debug_views_show_cascades_and_texel_density() {
         count: 4,
         scheme: SplitScheme::Practical { lambda: 0.75 },
         blend_band: 0.0,
+        warps: Vec::new(),
     });
     let index = view(VisibilityOutput::CascadeIndex, four.clone());
     assert_eq!(index.maps.len(), 4);
@@ -568,8 +570,42 @@ fn spot_lights_use_one_perspective_map() {
             count: 2,
             scheme: SplitScheme::Uniform,
             blend_band: 0.0,
+            warps: Vec::new(),
         }),
         ..ShadowMapSettings::default()
     };
     assert!(render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &cascaded).is_err());
+}
+
+#[test]
+fn each_cascade_can_have_its_own_warp() {
+    let gpu = gpu();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let lispsm = Warp::Lispsm {
+        near_override: None,
+    };
+    let settings = |warps: Vec<Warp>| ShadowMapSettings {
+        cascades: Some(CascadeSettings {
+            count: 4,
+            scheme: SplitScheme::Practical { lambda: 0.75 },
+            blend_band: 0.0,
+            warps,
+        }),
+        ..ShadowMapSettings::default()
+    };
+    let mixed = settings(vec![lispsm, lispsm, Warp::None, Warp::None]);
+    let image = render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &mixed).unwrap();
+    let warped: Vec<bool> = image
+        .maps
+        .iter()
+        .map(|m| m.as_ref().unwrap().diagnostics.lispsm_near.is_some())
+        .collect();
+    assert_eq!(warped, vec![true, true, false, false]);
+    let m = measure(&gpu, mixed);
+    report("LiSPSM near, none far", &m);
+    assert!(m.away_fraction() <= 0.005);
+    // A list that does not match the count is an error.
+    let wrong = settings(vec![lispsm]);
+    assert!(render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &wrong).is_err());
 }

@@ -11,6 +11,8 @@ struct Shading {
     toward_light: vec4<f32>,
     // rgb: light colour times intensity; w: ambient fraction of the albedo.
     light: vec4<f32>,
+    // A spot light's cone: xyz its unit axis, w the cosine of its half angle (-2: none).
+    cone: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> shading: Shading;
@@ -78,7 +80,10 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (n_dot_l > 0.0) {
         specular = in.material.a * pow(max(dot(n, h), 0.0), in.shininess);
     }
-    let lit = textureLoad(visibility, vec2<i32>(in.clip.xy), 0).r;
+    var lit = textureLoad(visibility, vec2<i32>(in.clip.xy), 0).r;
+    if (dot(-l, shading.cone.xyz) < shading.cone.w) {
+        lit = 0.0;
+    }
     let direct = shading.light.rgb * (albedo * n_dot_l + vec3<f32>(specular));
     let colour = albedo * shading.light.w + clamp(lit, 0.0, 1.0) * direct;
     return vec4<f32>(colour, 1.0);

@@ -178,6 +178,14 @@ pub fn render_frame(
         clip_from_world: camera.clip_from_world(),
         eye: camera.eye,
         light_source: frame_light(&light),
+        cone: match light {
+            gnomon_shadowmath::Light::Spot {
+                direction,
+                half_angle_radians,
+                ..
+            } => Some((direction, half_angle_radians.cos())),
+            _ => None,
+        },
         light: Vec3::ONE,
         ambient: scene.ambient,
         background: Vec3::new(0.05, 0.06, 0.08),

@@ -24,6 +24,10 @@ pub struct CascadeSettings {
     pub scheme: SplitScheme,
     /// The fraction (0..1) of each cascade's range that fades into the next.
     pub blend_band: f32,
+    /// One warp per cascade, near to far ("cascades + warping" with a different warp per
+    /// slice, for example LiSPSM near and none far); empty: every cascade uses the
+    /// settings' `focus.warp`.
+    pub warps: Vec<gnomon_shadowmath::Warp>,
 }
 
 /// The shadow-map technique's settings.
@@ -333,7 +337,14 @@ fn fit_maps(
                     c.blend_band
                 )));
             }
-            let cascades = fit_cascades(
+            if !c.warps.is_empty() && c.warps.len() != c.count {
+                return Err(bad(format!(
+                    "{} per-cascade warps for {} cascades",
+                    c.warps.len(),
+                    c.count
+                )));
+            }
+            let mut cascades = fit_cascades(
                 camera,
                 (near, far),
                 c.count,
@@ -343,6 +354,23 @@ fn fit_maps(
                 settings.focus,
             )
             .map_err(|e| bad(e.to_string()))?;
+            // Per-cascade warps: refit the slices whose warp differs.
+            for (k, warp) in c.warps.iter().enumerate() {
+                if *warp == settings.focus.warp {
+                    continue;
+                }
+                let options = FocusOptions {
+                    warp: *warp,
+                    ..settings.focus
+                };
+                let slice = (cascades.splits[k], cascades.splits[k + 1]);
+                cascades.maps[k] = match fit_directional(camera, slice, direction, bounds, options)
+                {
+                    Ok(m) => Some(m),
+                    Err(gnomon_shadowmath::FocusError::NothingVisible) => None,
+                    Err(e) => return Err(bad(e.to_string())),
+                };
+            }
             Ok((cascades.maps, cascades.splits))
         }
     }

@@ -17,8 +17,11 @@ pub struct ShadingFrame {
     pub clip_from_world: Mat4,
     /// The eye position.
     pub eye: Vec3,
-    /// The main light (spot lights shade as point lights: the cone is not modelled).
+    /// The main light.
     pub light_source: FrameLight,
+    /// A spot light's cone: its unit axis (from the light) and the cosine of its half
+    /// angle. Outside it there is no direct light (a hard edge, as visibility has).
+    pub cone: Option<(Vec3, f32)>,
     /// The light's colour times its intensity, linear RGB.
     pub light: Vec3,
     /// The ambient fraction of each albedo (the scene's ambient intensity).
@@ -34,9 +37,10 @@ struct ShadingUniform {
     eye: [f32; 4],
     toward_light: [f32; 4],
     light: [f32; 4],
+    cone: [f32; 4],
 }
 
-const _: () = assert!(std::mem::size_of::<ShadingUniform>() == 112);
+const _: () = assert!(std::mem::size_of::<ShadingUniform>() == 128);
 
 /// Shades the scene with the main light's visibility.
 #[derive(Debug)]
@@ -142,6 +146,10 @@ impl ShadingPass {
                 eye: frame.eye.extend(1.0).to_array(),
                 toward_light: frame.light_source.to_uniform(),
                 light: frame.light.extend(frame.ambient).to_array(),
+                // No cone: a cosine of -2 admits every direction.
+                cone: frame.cone.map_or([0.0, 0.0, 0.0, -2.0], |(axis, cos)| {
+                    axis.normalize_or_zero().extend(cos).to_array()
+                }),
             }),
         );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
