@@ -715,6 +715,78 @@ fn compare(reference: &Path, test: &Path, k: u32, heat_map: Option<&Path>) -> Ex
     ExitCode::SUCCESS
 }
 
+/// The default run's GPU rows, each printed and its visibility written to `out`: the
+/// shadow-map rows of [`gnomon::technique::default_rows`], point and spot lights, planar and
+/// projected-texture shadows. Whether all succeeded.
+fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
+    let mut ok = true;
+    let mut row = |name: &str, file: &str, result: Result<(String, Vec<f32>), String>| match result
+    {
+        Ok((line, value)) => {
+            println!("  {line}");
+            let png = gnomon::image_io::grey(&value, None);
+            let path = out.join(format!("{file}.png"));
+            if let Err(e) = gnomon::image_io::write_png(&path, 256, 192, 1, &png) {
+                eprintln!("gnomon: {e}");
+                ok = false;
+            }
+        }
+        Err(e) => {
+            eprintln!("gnomon: {name}: {e}");
+            ok = false;
+        }
+    };
+    let size = (256, 192);
+    let sun = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let camera = sun.views[0].camera;
+    let shadow_map = |scene: &gnomon_geometry::scene::Scene,
+                      camera: &gnomon_shadowmath::Camera,
+                      name: &str,
+                      settings: &gnomon::gpu::ShadowMapSettings| {
+        gnomon::technique::measure_shadow_map(gpu, scene, camera, size, settings)
+            .map(|m| (gnomon::technique::report_line(name, &m), m.image.value))
+    };
+    for (name, settings) in gnomon::technique::default_rows(gpu, &sun, &camera) {
+        let file = format!("shadow-map-{}", gnomon::technique::file_stem(&name));
+        row(&name, &file, shadow_map(&sun, &camera, &name, &settings));
+    }
+    for (name, light) in [
+        ("point light, cube map", gnomon::builtin::MainLight::Point),
+        (
+            "spot light (lit outside cone)",
+            gnomon::builtin::MainLight::Spot,
+        ),
+    ] {
+        let scene = gnomon::builtin::scene(light);
+        let Some(view) = scene.view(Some("overview")) else {
+            continue;
+        };
+        let file = format!("shadow-map-{}", gnomon::technique::file_stem(name));
+        let settings = gnomon::gpu::ShadowMapSettings::default();
+        row(
+            name,
+            &file,
+            shadow_map(&scene, &view.camera, name, &settings),
+        );
+    }
+    let on_ground = |name: &str, m: gnomon::technique::PlanarMeasured| {
+        (gnomon::technique::planar_line(name, &m), m.value)
+    };
+    row(
+        "planar",
+        "planar",
+        gnomon::technique::measure_planar(gpu, &sun, &camera, size)
+            .map(|m| on_ground("planar (flat) shadows", m)),
+    );
+    row(
+        "projected texture",
+        "projected-texture",
+        gnomon::technique::measure_projected(gpu, &sun, &camera, size)
+            .map(|m| on_ground("projected texture", m)),
+    );
+    ok
+}
+
 fn parse_size(text: &str) -> Option<(u32, u32)> {
     let (w, h) = text.split_once(['x', 'X'])?;
     let (w, h) = (w.trim().parse().ok()?, h.trim().parse().ok()?);
@@ -774,123 +846,12 @@ fn builtin() -> ExitCode {
         }
         Ok(gpu) => {
             println!("  adapter: {}", gpu.adapter_info().name);
-            let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-            let camera = scene.views[0].camera;
-            for (name, settings) in gnomon::technique::default_rows(&gpu, &scene, &camera) {
-                match gnomon::technique::measure_shadow_map(
-                    &gpu,
-                    &scene,
-                    &camera,
-                    (256, 192),
-                    &settings,
-                ) {
-                    Ok(m) => {
-                        println!("  {}", gnomon::technique::report_line(&name, &m));
-                        let file = out.join(format!(
-                            "shadow-map-{}.png",
-                            gnomon::technique::file_stem(&name)
-                        ));
-                        let png = gnomon::image_io::grey(&m.image.value, None);
-                        if let Err(e) = gnomon::image_io::write_png(&file, 256, 192, 1, &png) {
-                            eprintln!("gnomon: {e}");
-                            ok = false;
-                        }
-                    }
-                    Err(e) => {
-                        eprintln!("gnomon: {name}: {e}");
-                        ok = false;
-                    }
-                }
-            }
-        }
-    }
-    if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
-        let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-        match gnomon::technique::measure_planar(&gpu, &scene, &scene.views[0].camera, (256, 192)) {
-            Ok(m) => {
-                println!(
-                    "  {}",
-                    gnomon::technique::planar_line("planar (flat) shadows", &m)
-                );
-                let png = gnomon::image_io::grey(&m.value, None);
-                if let Err(e) =
-                    gnomon::image_io::write_png(&out.join("planar.png"), 256, 192, 1, &png)
-                {
-                    eprintln!("gnomon: {e}");
-                    ok = false;
-                }
-            }
-            Err(e) => {
-                eprintln!("gnomon: planar: {e}");
-                ok = false;
-            }
-        }
-    }
-    if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
-        for (name, light) in [
-            ("point light, cube map", gnomon::builtin::MainLight::Point),
-            (
-                "spot light (lit outside cone)",
-                gnomon::builtin::MainLight::Spot,
-            ),
-        ] {
-            let scene = gnomon::builtin::scene(light);
-            let Some(view) = scene.view(Some("overview")) else {
-                continue;
-            };
-            let settings = gnomon::gpu::ShadowMapSettings::default();
-            match gnomon::technique::measure_shadow_map(
-                &gpu,
-                &scene,
-                &view.camera,
-                (256, 192),
-                &settings,
-            ) {
-                Ok(m) => {
-                    println!("  {}", gnomon::technique::report_line(name, &m));
-                    let file = out.join(format!(
-                        "shadow-map-{}.png",
-                        gnomon::technique::file_stem(name)
-                    ));
-                    let png = gnomon::image_io::grey(&m.image.value, None);
-                    if let Err(e) = gnomon::image_io::write_png(&file, 256, 192, 1, &png) {
-                        eprintln!("gnomon: {e}");
-                        ok = false;
-                    }
-                }
-                Err(e) => {
-                    eprintln!("gnomon: {name}: {e}");
-                    ok = false;
-                }
-            }
+            ok &= gpu_rows(&gpu, out);
         }
     }
     if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
         let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
         let camera = scene.views[0].camera;
-        match gnomon::technique::measure_projected(&gpu, &scene, &camera, (256, 192)) {
-            Ok(m) => {
-                println!(
-                    "  {}",
-                    gnomon::technique::planar_line("projected texture", &m)
-                );
-                let png = gnomon::image_io::grey(&m.value, None);
-                if let Err(e) = gnomon::image_io::write_png(
-                    &out.join("projected-texture.png"),
-                    256,
-                    192,
-                    1,
-                    &png,
-                ) {
-                    eprintln!("gnomon: {e}");
-                    ok = false;
-                }
-            }
-            Err(e) => {
-                eprintln!("gnomon: projected texture: {e}");
-                ok = false;
-            }
-        }
         let mut wide = camera;
         if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut wide.projection {
             *aspect = 1280.0 / 720.0;

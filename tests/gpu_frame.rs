@@ -11,6 +11,28 @@ fn gpu() -> GpuContext {
     GpuContext::new_headless().unwrap_or_else(|e| panic!("no GPU context: {e}"))
 }
 
+/// The CPU hard-visibility reference of the same pixels.
+fn hard_reference(
+    s: &gnomon::geometry::scene::Scene,
+    camera: &gnomon::shadowmath::Camera,
+) -> gnomon::geometry::reference::ReferenceImage {
+    let bvh = gnomon::geometry::bvh::SceneBvh::new(s).unwrap();
+    gnomon::geometry::reference::render(
+        s,
+        &bvh,
+        camera,
+        gnomon::geometry::reference::ReferenceOptions {
+            width: SIZE.0,
+            height: SIZE.1,
+            spp: 1,
+            quantity: gnomon::geometry::reference::Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap()
+}
+
 /// sRGB encoding of a linear value, as the colour target stores it.
 fn srgb(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
@@ -166,21 +188,7 @@ fn instances_of_one_mesh_share_a_draw_and_mirrors_render_right() {
         &ShadowMapSettings::default(),
     )
     .unwrap();
-    let bvh = gnomon::geometry::bvh::SceneBvh::new(&s).unwrap();
-    let reference = gnomon::geometry::reference::render(
-        &s,
-        &bvh,
-        &camera,
-        gnomon::geometry::reference::ReferenceOptions {
-            width: SIZE.0,
-            height: SIZE.1,
-            spp: 1,
-            quantity: gnomon::geometry::reference::Quantity::Hard,
-            seed: 0,
-        },
-        &|_| {},
-    )
-    .unwrap();
+    let reference = hard_reference(&s, &camera);
     let m = gnomon::geometry::compare::compare_hard(
         &reference.value,
         &image.value,
@@ -211,21 +219,7 @@ fn spot_lights_light_only_their_cone() {
     };
     let camera = s.view(Some("overview")).unwrap().camera;
     let f = render_frame(&gpu, &s, &camera, SIZE, &Technique::None, 1).unwrap();
-    let bvh = gnomon::geometry::bvh::SceneBvh::new(&s).unwrap();
-    let r = gnomon::geometry::reference::render(
-        &s,
-        &bvh,
-        &camera,
-        gnomon::geometry::reference::ReferenceOptions {
-            width: SIZE.0,
-            height: SIZE.1,
-            spp: 1,
-            quantity: gnomon::geometry::reference::Quantity::Hard,
-            seed: 0,
-        },
-        &|_| {},
-    )
-    .unwrap();
+    let r = hard_reference(&s, &camera);
     let ambient = (srgb(0.7 * 0.15) * 255.0).round() as i32;
     let (mut outside, mut outside_dark, mut inside, mut inside_bright) = (0, 0, 0, 0);
     for i in 0..f.visibility.len() {

@@ -330,26 +330,12 @@ impl GpuContext {
             self.queue.submit([encoder.finish()]);
             buffer
         })?;
-        let (tx, rx) = std::sync::mpsc::channel();
-        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Map(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| GpuError::Map(e.to_string()))?
-            .map_err(|e| GpuError::Map(e.to_string()))?;
-        let view = buffer
-            .get_mapped_range(..)
-            .map_err(|e| GpuError::Map(e.to_string()))?;
+        let bytes = self.read_buffer(&buffer)?;
         let mut out = Vec::with_capacity((row * height) as usize);
         for y in 0..height as usize {
             let start = y * padded as usize;
-            out.extend_from_slice(&view[start..start + row as usize]);
+            out.extend_from_slice(&bytes[start..start + row as usize]);
         }
-        drop(view);
-        buffer.unmap();
         self.check_health()?;
         Ok(out)
     }

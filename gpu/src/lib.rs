@@ -41,7 +41,7 @@ pub use projected::{PROJECTED_FORMAT, ProjectedTexturePass, render_projected_vis
 pub use render::{
     CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
 };
-pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, Vertex};
+pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex};
 pub use shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES,

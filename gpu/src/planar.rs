@@ -4,7 +4,7 @@
 //! other receivers.
 
 use crate::context::{GpuContext, GpuError};
-use crate::scene::{GpuScene, SCENE_LAYOUTS};
+use crate::scene::{GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
 use crate::shadow_map::{VISIBILITY_FORMAT, render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -75,10 +75,11 @@ impl PlanarPass {
             plane: lifted.to_array(),
             toward_light: (-direction).extend(0.0).to_array(),
         };
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon planar.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/planar.wgsl").into()),
-        });
+        let shader = scene_shader(
+            device,
+            "gnomon planar.wgsl",
+            include_str!("../shaders/planar.wgsl"),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon planar layout"),
             entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
@@ -96,56 +97,36 @@ impl PlanarPass {
                 resource: ubuf.as_entire_binding(),
             }],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gnomon planar pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = one_group_layout(device, "gnomon planar pipeline layout", &layout);
         let face = |compare, pass_op| wgpu::StencilFaceState {
             compare,
             fail_op: wgpu::StencilOperation::Keep,
             depth_fail_op: wgpu::StencilOperation::Keep,
             pass_op,
         };
-        let pipeline =
-            |label, vs, fs, depth_write, depth_compare, stencil_face: wgpu::StencilFaceState| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &shader,
-                        entry_point: Some(vs),
-                        compilation_options: wgpu::PipelineCompilationOptions::default(),
-                        buffers: &SCENE_LAYOUTS,
-                    },
-                    primitive: wgpu::PrimitiveState::default(),
-                    depth_stencil: Some(wgpu::DepthStencilState {
-                        format: PLANAR_DEPTH_FORMAT,
-                        depth_write_enabled: Some(depth_write),
-                        depth_compare: Some(depth_compare),
-                        stencil: wgpu::StencilState {
-                            front: stencil_face,
-                            back: stencil_face,
-                            read_mask: 0xff,
-                            write_mask: 0xff,
-                        },
-                        bias: wgpu::DepthBiasState::default(),
-                    }),
-                    multisample: wgpu::MultisampleState::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &shader,
-                        entry_point: Some(fs),
-                        compilation_options: wgpu::PipelineCompilationOptions::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: VISIBILITY_FORMAT,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+        let pipeline = |label, vs, fs, depth_write, stencil_face: wgpu::StencilFaceState| {
+            let mut depth = depth_state(
+                PLANAR_DEPTH_FORMAT,
+                depth_write,
+                wgpu::CompareFunction::Less,
+            );
+            depth.stencil = wgpu::StencilState {
+                front: stencil_face,
+                back: stencil_face,
+                read_mask: 0xff,
+                write_mask: 0xff,
             };
+            scene_pipeline(
+                device,
+                label,
+                &pipeline_layout,
+                &shader,
+                vs,
+                Some((fs, VISIBILITY_FORMAT)),
+                Some(depth),
+                None,
+            )
+        };
         // Scene: every pixel's stencil is replaced by the draw's reference (1 on the
         // receiver, 0 elsewhere). Shadows: only where the stencil is 1, then bumped to 2 so
         // that overlapping shadow triangles darken a pixel once.
@@ -154,7 +135,6 @@ impl PlanarPass {
             "vs_scene",
             "fs_scene",
             true,
-            wgpu::CompareFunction::Less,
             face(
                 wgpu::CompareFunction::Always,
                 wgpu::StencilOperation::Replace,
@@ -165,7 +145,6 @@ impl PlanarPass {
             "vs_shadow",
             "fs_shadow",
             false,
-            wgpu::CompareFunction::Less,
             face(
                 wgpu::CompareFunction::Equal,
                 wgpu::StencilOperation::IncrementClamp,

@@ -5,7 +5,9 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::render::{ShadowMapSettings, fit_for_camera, main_direction};
-use crate::scene::{GpuScene, SCENE_LAYOUTS};
+use crate::scene::{
+    GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
+};
 use crate::shadow_map::{CAMERA_DEPTH_FORMAT, VISIBILITY_FORMAT, render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
@@ -71,10 +73,11 @@ impl ProjectedTexturePass {
                 "the light matrix is not finite".into(),
             ));
         }
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon projected.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/projected.wgsl").into()),
-        });
+        let shader = scene_shader(
+            device,
+            "gnomon projected.wgsl",
+            include_str!("../shaders/projected.wgsl"),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon projected layout"),
             entries: &[
@@ -167,42 +170,16 @@ impl ProjectedTexturePass {
             }],
         });
         let pipeline = |label, layout: &wgpu::BindGroupLayout, vs, fs, format, depth: bool| {
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[Some(layout)],
-                immediate_size: 0,
-            });
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some(vs),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &SCENE_LAYOUTS,
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: depth.then_some(wgpu::DepthStencilState {
-                    format: CAMERA_DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: wgpu::StencilState::default(),
-                    bias: wgpu::DepthBiasState::default(),
-                }),
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(fs),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            scene_pipeline(
+                device,
+                label,
+                &one_group_layout(device, label, layout),
+                &shader,
+                vs,
+                Some((fs, format)),
+                depth.then(|| depth_state(CAMERA_DEPTH_FORMAT, true, wgpu::CompareFunction::Less)),
+                None,
+            )
         };
         let occluder_pipe = pipeline(
             "gnomon projected occluder pipeline",
@@ -234,22 +211,13 @@ impl ProjectedTexturePass {
     /// Records the occluders of `scene` (the upload of the scene this pass was built for)
     /// into the texture (cleared to white).
     pub fn record_texture(&self, encoder: &mut wgpu::CommandEncoder, scene: &GpuScene) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon projected texture pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.texture_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon projected texture pass",
+            &self.texture_view,
+            wgpu::Color::WHITE,
+            None,
+        );
         pass.set_pipeline(&self.occluder_pipe);
         pass.set_bind_group(0, &self.occluder_group, &[]);
         scene.draw(&mut pass, |i| {
@@ -267,29 +235,13 @@ impl ProjectedTexturePass {
         visibility: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon projected receiver pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: visibility,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon projected receiver pass",
+            visibility,
+            wgpu::Color::BLACK,
+            Some(depth),
+        );
         pass.set_pipeline(&self.receiver_pipe);
         pass.set_bind_group(0, &self.bind_groups[0], &[]);
         scene.draw(&mut pass, |i| self.receivers.contains(&i));

@@ -70,6 +70,127 @@ impl InstanceData {
 pub const SCENE_LAYOUTS: [Option<wgpu::VertexBufferLayout<'static>>; 2] =
     [Some(Vertex::LAYOUT), Some(InstanceData::LAYOUT)];
 
+/// The WGSL every scene shader starts with (`gpu/shaders/scene_vertex.wgsl`): `VertexIn`
+/// for [`SCENE_LAYOUTS`], `world_position` and `world_normal`.
+pub const SCENE_VERTEX_WGSL: &str = include_str!("../shaders/scene_vertex.wgsl");
+
+/// A shader module of [`SCENE_VERTEX_WGSL`] followed by `body`.
+pub(crate) fn scene_shader(device: &wgpu::Device, label: &str, body: &str) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(format!("{SCENE_VERTEX_WGSL}\n{body}").into()),
+    })
+}
+
+/// A render pipeline over the scene's vertex buffers ([`SCENE_LAYOUTS`]), one colour target
+/// at most (`fragment`: entry point and format, no blending), triangles with `cull`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn scene_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    vertex: &str,
+    fragment: Option<(&str, wgpu::TextureFormat)>,
+    depth_stencil: Option<wgpu::DepthStencilState>,
+    cull_mode: Option<wgpu::Face>,
+) -> wgpu::RenderPipeline {
+    let targets = fragment.map(|(_, format)| {
+        [Some(wgpu::ColorTargetState {
+            format,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })]
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some(vertex),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &SCENE_LAYOUTS,
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode,
+            ..wgpu::PrimitiveState::default()
+        },
+        depth_stencil,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: fragment
+            .zip(targets.as_ref())
+            .map(|((entry, _), targets)| wgpu::FragmentState {
+                module: shader,
+                entry_point: Some(entry),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets,
+            }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// Begins a pass that clears `colour` to `clear` and, when given, `depth` to 1.
+pub(crate) fn clearing_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    colour: &wgpu::TextureView,
+    clear: wgpu::Color,
+    depth: Option<&wgpu::TextureView>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: colour,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(clear),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: depth.map(|view| wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// Depth testing with `compare`, writing when `write`, no stencil or bias.
+pub(crate) fn depth_state(
+    format: wgpu::TextureFormat,
+    write: bool,
+    compare: wgpu::CompareFunction,
+) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    }
+}
+
+/// A pipeline layout of one bind group.
+pub(crate) fn one_group_layout(
+    device: &wgpu::Device,
+    label: &str,
+    group: &wgpu::BindGroupLayout,
+) -> wgpu::PipelineLayout {
+    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(group)],
+        immediate_size: 0,
+    })
+}
+
 /// The flat-shaded, indexed form of one mesh: vertices shared by faces of equal normal.
 pub(crate) fn flat_mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vertex>, Vec<u32>) {
     let mut vertices = Vec::new();

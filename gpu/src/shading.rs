@@ -2,7 +2,9 @@
 //! specular (Blinn-Phong) when lit, with the main light's visibility read from any
 //! technique's visibility target at the same pixel.
 
-use crate::scene::{GpuScene, SCENE_LAYOUTS};
+use crate::scene::{
+    GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
+};
 use crate::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
@@ -54,10 +56,11 @@ impl ShadingPass {
     /// Creates the pass's pipeline and buffer.
     #[must_use]
     pub fn new(device: &wgpu::Device) -> Self {
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon shading.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/shading.wgsl").into()),
-        });
+        let shader = scene_shader(
+            device,
+            "gnomon shading.wgsl",
+            include_str!("../shaders/shading.wgsl"),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon shading layout"),
             entries: &[
@@ -80,42 +83,21 @@ impl ShadingPass {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gnomon shading pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("gnomon shading pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &SCENE_LAYOUTS,
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: CAMERA_DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOUR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline_layout = one_group_layout(device, "gnomon shading pipeline layout", &layout);
+        let pipeline = scene_pipeline(
+            device,
+            "gnomon shading pipeline",
+            &pipeline_layout,
+            &shader,
+            "vs_main",
+            Some(("fs_main", COLOUR_FORMAT)),
+            Some(depth_state(
+                CAMERA_DEPTH_FORMAT,
+                true,
+                wgpu::CompareFunction::Less,
+            )),
+            None,
+        );
         Self {
             pipeline,
             layout,
@@ -167,34 +149,18 @@ impl ShadingPass {
             ],
         });
         let b = frame.background;
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon shading pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: colour,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: f64::from(b.x),
-                        g: f64::from(b.y),
-                        b: f64::from(b.z),
-                        a: 1.0,
-                    }),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon shading pass",
+            colour,
+            wgpu::Color {
+                r: f64::from(b.x),
+                g: f64::from(b.y),
+                b: f64::from(b.z),
+                a: 1.0,
+            },
+            Some(depth),
+        );
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &bind_group, &[]);
         scene.draw_all(&mut pass);
@@ -204,25 +170,16 @@ impl ShadingPass {
 /// Records a pass that only clears `target` (a colour view) to `value` in its first
 /// channel: the visibility of the `None` technique (everything lit).
 pub fn clear_target(encoder: &mut wgpu::CommandEncoder, target: &wgpu::TextureView, value: f64) {
-    let _pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("gnomon clear pass"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: target,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color {
-                    r: value,
-                    g: value,
-                    b: value,
-                    a: 1.0,
-                }),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
+    let _pass = clearing_pass(
+        encoder,
+        "gnomon clear pass",
+        target,
+        wgpu::Color {
+            r: value,
+            g: value,
+            b: value,
+            a: 1.0,
+        },
+        None,
+    );
 }

@@ -4,7 +4,9 @@
 //! caller owns, so another renderer can reuse them with its own device.
 
 use crate::context::GpuError;
-use crate::scene::{GpuScene, SCENE_LAYOUTS};
+use crate::scene::{
+    GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
+};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
@@ -118,10 +120,11 @@ impl ShadowDepthPass {
     /// Creates the pass's pipeline and buffers.
     #[must_use]
     pub fn new(device: &wgpu::Device, options: DepthPassOptions) -> Self {
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon shadow_depth.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/shadow_depth.wgsl").into()),
-        });
+        let shader = scene_shader(
+            device,
+            "gnomon shadow_depth.wgsl",
+            include_str!("../shaders/shadow_depth.wgsl"),
+        );
         let mut entry = uniform_entry(0, wgpu::ShaderStages::VERTEX);
         if let wgpu::BindingType::Buffer {
             has_dynamic_offset,
@@ -156,45 +159,29 @@ impl ShadowDepthPass {
                 }),
             }],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gnomon shadow depth pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout =
+            one_group_layout(device, "gnomon shadow depth pipeline layout", &layout);
         let cull_mode = match options.cull {
             DepthCull::Back => Some(wgpu::Face::Back),
             DepthCull::Front => Some(wgpu::Face::Front),
             DepthCull::None => None,
         };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("gnomon shadow depth pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &SCENE_LAYOUTS,
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode,
-                ..wgpu::PrimitiveState::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState {
-                    constant: options.depth_bias_constant,
-                    slope_scale: options.depth_bias_slope,
-                    clamp: 0.0,
-                },
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
+        let mut depth = depth_state(SHADOW_FORMAT, true, wgpu::CompareFunction::Less);
+        depth.bias = wgpu::DepthBiasState {
+            constant: options.depth_bias_constant,
+            slope_scale: options.depth_bias_slope,
+            clamp: 0.0,
+        };
+        let pipeline = scene_pipeline(
+            device,
+            "gnomon shadow depth pipeline",
+            &pipeline_layout,
+            &shader,
+            "vs_main",
+            None,
+            Some(depth),
+            cull_mode,
+        );
         Self {
             pipeline,
             uniform,
@@ -469,10 +456,11 @@ impl VisibilityPass {
     /// Creates the pass's pipeline, sampler and buffers.
     #[must_use]
     pub fn new(device: &wgpu::Device) -> Self {
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon visibility.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/visibility.wgsl").into()),
-        });
+        let shader = scene_shader(
+            device,
+            "gnomon visibility.wgsl",
+            include_str!("../shaders/visibility.wgsl"),
+        );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon visibility layout"),
             entries: &[
@@ -509,42 +497,22 @@ impl VisibilityPass {
             min_filter: wgpu::FilterMode::Nearest,
             ..wgpu::SamplerDescriptor::default()
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gnomon visibility pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("gnomon visibility pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &SCENE_LAYOUTS,
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: CAMERA_DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: VISIBILITY_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline_layout =
+            one_group_layout(device, "gnomon visibility pipeline layout", &layout);
+        let pipeline = scene_pipeline(
+            device,
+            "gnomon visibility pipeline",
+            &pipeline_layout,
+            &shader,
+            "vs_main",
+            Some(("fs_main", VISIBILITY_FORMAT)),
+            Some(depth_state(
+                CAMERA_DEPTH_FORMAT,
+                true,
+                wgpu::CompareFunction::Less,
+            )),
+            None,
+        );
         Self {
             pipeline,
             layout,
@@ -593,29 +561,13 @@ impl VisibilityPass {
                 },
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon visibility pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: visibility,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon visibility pass",
+            visibility,
+            wgpu::Color::BLACK,
+            Some(depth),
+        );
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &bind_group, &[]);
         scene.draw_all(&mut pass);
