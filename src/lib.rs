@@ -5,8 +5,8 @@
 //! | crate | what it holds |
 //! |---|---|
 //! | [`shadowmath`] | bounds, lights, cameras, focusing, warps, cascades, bias, kernels |
-//! | [`gpu`] | wgpu passes: shadow maps (more techniques to come) |
-//! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair, silhouettes, shadow volumes |
+//! | [`gpu`] | wgpu passes: planar, projected-texture and shadow-map shadows (every bias, focusing, warps, cascades, spot and point lights), shading, timing |
+//! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair, silhouettes, shadow volumes, scenes, BVH, ray-traced references |
 //!
 //! # Example
 //!

@@ -1,8 +1,21 @@
 //! Headless wgpu rendering for gnomon, built on the pure crates.
 //!
-//! This crate owns everything that touches a GPU. Today it holds the headless context:
-//! adapter selection, optional features with fallbacks, validation errors returned as
-//! values, device-loss tracking, and texture readback. The shadow passes build on it.
+//! This crate owns everything that touches a GPU: the headless context (adapter selection,
+//! optional features with fallbacks, validation errors returned as values, device-loss
+//! tracking, readback, timestamps), the instanced scene upload ([`GpuScene`]), and the
+//! techniques as reusable passes that record into caller-owned targets:
+//!
+//! | pass | technique |
+//! |---|---|
+//! | [`ShadowDepthPass`] + [`VisibilityPass`] | shadow maps: every bias, focusing, warps, cascades in a [`ShadowMapArray`], spot and point (cube) lights, debug views |
+//! | [`PlanarPass`] | flat shadows on a receiver plane, through the stencil |
+//! | [`ProjectedTexturePass`] | projected-texture shadows on chosen receivers |
+//! | [`ShadingPass`] | the lecture's shading (ambient in shadow, Blinn-Phong when lit) from any technique's visibility |
+//!
+//! [`render_frame`] composes them for a [`Technique`] and times each pass;
+//! [`render_shadow_map_visibility`], [`render_planar_visibility`] and
+//! [`render_projected_visibility`] return a technique's visibility alone, for comparison
+//! with the CPU reference.
 //!
 //! # Conventions
 //!

@@ -1,5 +1,6 @@
-//! A thin renderer composing the passes, for the CLI and the tests: shadow-map visibility
-//! of a scene's directional main light through a camera.
+//! The shadow-map technique end to end, for the CLI and the tests: the maps fitted with
+//! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
+//! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
 use crate::context::{GpuContext, GpuError};
 use crate::scene::GpuScene;
@@ -40,7 +41,8 @@ pub struct ShadowMapSettings {
     /// The receiver-side bias.
     pub bias: LookupBias,
     /// Use this `light_clip_from_world` instead of fitting one (custom fits, tests of the
-    /// not-covered policy). Its texel size for the automatic bias is taken from its x row.
+    /// not-covered policy), for directional and spot lights; point lights always use their
+    /// cube faces. The automatic bias measures its texels per fragment like any map's.
     pub map_override: Option<glam::Mat4>,
     /// Cascades; a single map when `None`.
     pub cascades: Option<CascadeSettings>,
