@@ -119,10 +119,16 @@ fn the_lecture_bias_pictures() {
         &gpu,
         settings(LookupBias::Constant(1.5e-2), DepthCull::Back, 0.0),
     );
+    // Smaller still: in this map's depth units 5e-3 already removes all the acne.
+    let tiny = measure(
+        &gpu,
+        settings(LookupBias::Constant(5e-4), DepthCull::Back, 0.0),
+    );
     let auto = measure(&gpu, settings(LookupBias::Automatic, DepthCull::Back, 0.0));
     let front = measure(&gpu, settings(LookupBias::None, DepthCull::Front, 0.0));
     for (n, m) in [
         ("no bias", &none),
+        ("constant 5e-4", &tiny),
         ("constant 5e-3", &small),
         ("constant 1.5e-2", &large),
         ("automatic", &auto),
@@ -134,6 +140,11 @@ fn the_lecture_bias_pictures() {
     assert!(acne(&none) > 0.2, "no acne without bias? {}", acne(&none));
     // A small constant reduces it; a large one removes it and leaks light near contacts.
     assert!(acne(&small) < acne(&none) / 100.0);
+    assert!(
+        acne(&tiny) < acne(&none) / 2.0 && acne(&tiny) > acne(&small),
+        "a smaller constant should reduce the acne but leave some: {}",
+        acne(&tiny)
+    );
     assert!(acne(&large) <= acne(&small));
     assert!(
         large.false_lit > small.false_lit,

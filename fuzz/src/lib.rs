@@ -239,7 +239,7 @@ pub fn shadowmath(input: &MathInput) {
         && f[2].abs() < 1e30
     {
         assert!(
-            b.normal_offset_world.is_finite(),
+            b.normal_offset_world.is_finite() && b.corner_world.is_finite(),
             "automatic bias not finite"
         );
     }

@@ -33,7 +33,8 @@ struct Frame {
     // point, measured per fragment so that warped maps get their local texel size);
     // z: the map's resolution in texels; w: bias mode.
     bias: vec4<f32>,
-    // x: slope factor; y: the slope bias's clamp; z: relative epsilon; w unused.
+    // x: slope factor; y: the slope bias's clamp; z: relative epsilon; w: depth bias in
+    // texels (the depth change over that many texel widths along the light).
     bias2: vec4<f32>,
     // x: cascade count (1 for a single map); y: blend band (fraction of each cascade);
     // z: output; w unused.
@@ -148,8 +149,15 @@ fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient
     }
     let sin_theta = sqrt(max(0.0, 1.0 - cos_theta * cos_theta));
     var offset = 0.0;
-    if (frame.bias.y > 0.0) {
-        offset = frame.bias.y * texel_size_world(m, world, l) * sin_theta;
+    var texel_depth = 0.0;
+    if (frame.bias.y > 0.0 || frame.bias2.w > 0.0) {
+        let t = texel_size_world(m, world, l);
+        offset = frame.bias.y * t * sin_theta;
+        // The map's depth change over one texel's width along the light, for the
+        // texel-depth term: covers a nearer surface sharing the texel (concave corners).
+        let h = max(1e-3, 1e-4 * length(world));
+        let dz = abs(map_point(i, world - l * h).z - map_point(i, world).z) / h;
+        texel_depth = frame.bias2.w * t * dz;
     }
     let p = world + n * offset;
     if (light_kind() == LIGHT_POINT) {
@@ -165,7 +173,7 @@ fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient
         return 1.0;
     }
     let mode = u32(frame.bias.w);
-    var reference = q.z - frame.bias.x;
+    var reference = q.z - frame.bias.x - texel_depth;
     if (mode == BIAS_SLOPE) {
         let c = min(cos_theta, 1.0);
         let tan_theta = sqrt(max(0.0, 1.0 - c * c)) / c;

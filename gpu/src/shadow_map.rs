@@ -280,8 +280,10 @@ pub enum LookupBias {
     /// constant. Falls back to the constant alone where the plane is edge-on in the map.
     ReceiverPlane(f32),
     /// gnomon-shadowmath's automatic bias: a normal offset of `(√2/2 + r) t sin θ` from
-    /// the map's local texel size `t` (measured per fragment, so warped maps work) and the
-    /// filter radius `r` (0 for nearest lookups), plus a 1e-6 depth constant.
+    /// the map's local texel size `t` (measured per fragment from the map's uv Jacobian,
+    /// so warped and non-square texels work) and the filter radius `r` (0 for nearest
+    /// lookups), a corner margin of half a texel width along the light, and a 1e-6 depth
+    /// constant.
     Automatic,
 }
 
@@ -418,8 +420,14 @@ impl FrameUniform {
             LookupBias::Automatic => {
                 // bias::automatic with a unit texel at grazing incidence: the shader
                 // supplies the texel size and sin θ per fragment.
+                // corner_world for a unit texel is the margin in texel widths.
                 let b = gnomon_shadowmath::bias::automatic(1.0, 0.0, 0.0, f32::INFINITY);
-                (b.constant_depth, b.normal_offset_world, 0.0, [0.0; 4])
+                (
+                    b.constant_depth,
+                    b.normal_offset_world,
+                    0.0,
+                    [0.0, 0.0, 0.0, b.corner_world],
+                )
             }
         };
         let output = match frame.output {

@@ -85,6 +85,11 @@ pub struct AutoBias {
     pub slope_world: f32,
     /// A constant in depth units covering the depth buffer's rounding.
     pub constant_depth: f32,
+    /// A margin along the light of `t / 2` world units (half a texel width): it covers a
+    /// second, nearer surface that shares the texel with the receiver, as in the concave
+    /// corner where a wall meets the ground, which the normal offset (derived for the
+    /// receiver's own plane) does not.
+    pub corner_world: f32,
 }
 
 /// Derives the bias that covers the depth error of one texel (plus the filter's reach).
@@ -99,6 +104,10 @@ pub struct AutoBias {
 /// `d = Δ cos θ = (√2/2 + r) t sin θ` removes the acne and stays bounded at grazing angles
 /// (it tends to `(√2/2 + r) t`). The constant covers Depth32Float rounding: four units in
 /// the last place at depth 1 (`4 · 2^-24`) plus rasterisation interpolation, 1e-6 in all.
+/// The corner margin, half a texel width along the light, covers the texels that a
+/// receiver shares with another surface nearer the light (measured on the GPU it removed
+/// the acne at wall–ground corners and on point-light cube seams, for 0.5% of leaks at
+/// most; see BENCHMARKS.md).
 ///
 /// It fails (light leaks) through occluders thinner than `d`, and it cannot remove acne
 /// caused by the occluder itself being under-sampled. Results beyond `f32`'s range saturate
@@ -122,6 +131,7 @@ pub fn automatic(
         normal_offset_world: saturate(offset),
         slope_world: saturate(offset / f64::from(c)).min(max_slope_world),
         constant_depth: 1e-6,
+        corner_world: saturate(0.5 * f64::from(texel_size_world)),
     }
 }
 
@@ -173,6 +183,9 @@ mod tests {
         let g = automatic(0.05, 1e-6, 1.0, 10.0);
         assert!(g.normal_offset_world <= (std::f32::consts::FRAC_1_SQRT_2 + 1.0) * 0.05 + 1e-6);
         assert_eq!(g.slope_world, 10.0);
+        // The corner margin is half a texel whatever the angle.
+        assert!((g.corner_world - 0.025).abs() < 1e-7);
+        assert!((automatic(0.1, 1.0, 0.0, 1.0).corner_world - 0.05).abs() < 1e-7);
     }
 
     /// Found by the `shadowmath` fuzz target (fuzz/corpus/shadowmath/crash-auto-bias): a
@@ -181,6 +194,7 @@ mod tests {
     fn automatic_bias_saturates_instead_of_overflowing() {
         let b = automatic(1.687_047e22, 1.685_236_6e22, 1.685_236_6e22, 1.685_236_6e22);
         assert!(b.normal_offset_world.is_finite() && b.slope_world.is_finite());
+        assert!(b.corner_world.is_finite());
     }
 
     #[test]
