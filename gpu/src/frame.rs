@@ -160,7 +160,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// median time.
 ///
 /// # Errors
-/// [`GpuError::InvalidArgument`] for a scene without a directional main light or bad
+/// [`GpuError::InvalidArgument`] for an empty size, an area main light (and a main light
+/// that is not directional for the planar and projected-texture techniques), or bad
 /// technique settings; any validation error.
 pub fn render_frame(
     gpu: &GpuContext,
