@@ -82,6 +82,17 @@ pub fn triangulate_polygon(corners: &[Vec3]) -> Result<Vec<[u32; 3]>, PolygonErr
     if n < 3 {
         return Err(PolygonError::TooFewCorners { corners: n });
     }
+    // A corner visited twice: spade's bulk loader, given duplicate points and constraint
+    // edges through them at once, can loop forever (found by fuzzing: a 14-corner face
+    // with repeats and one coordinate of 6e15), so it never sees them.
+    let mut keys: Vec<[u32; 3]> = corners
+        .iter()
+        .map(|p| (*p + Vec3::ZERO).to_array().map(f32::to_bits))
+        .collect();
+    keys.sort_unstable();
+    if keys.windows(2).any(|w| w[0] == w[1]) {
+        return Err(PolygonError::RepeatedCorner);
+    }
     let normal = newell_normal(corners);
     if normal.length_squared() == 0.0 || !normal.is_finite() {
         return Err(PolygonError::NoArea);
@@ -254,6 +265,45 @@ mod tests {
         ]);
         assert_eq!(
             triangulate_polygon(&pinched),
+            Err(PolygonError::RepeatedCorner)
+        );
+    }
+
+    /// Found by fuzzing `obj_import`: spade's bulk loader looped forever on this face (corners
+    /// visited twice, one coordinate of 6e15). It must return an error at once; the thread
+    /// and the timeout turn a regression into a failure instead of a hung test run.
+    #[test]
+    fn repeated_corners_with_huge_coordinates_do_not_hang() {
+        let big = Vec3::new(1.0, 0.0, 6_000_001_700_000_000.0);
+        let p = |x: f32, y: f32| Vec3::new(x, y, 0.0);
+        let face = vec![
+            p(1.0, 2.0),
+            p(0.0, 2.0),
+            big,
+            p(2.0, 2.0),
+            big,
+            p(1.0, 1.0),
+            p(2.0, 2.0),
+            p(1.0, 2.0),
+            big,
+            big,
+            p(0.0, 3.0),
+            big,
+            p(2.0, 2.0),
+            p(0.0, 3.0),
+        ];
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(triangulate_polygon(&face));
+        });
+        let got = rx
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .expect("triangulate_polygon hung");
+        assert_eq!(got, Err(PolygonError::RepeatedCorner));
+        // -0 and +0 are one corner.
+        let signed = v(&[[0.0, 0.0], [2.0, 0.0], [1.0, 1.0], [-0.0, -0.0], [0.0, 2.0]]);
+        assert_eq!(
+            triangulate_polygon(&signed),
             Err(PolygonError::RepeatedCorner)
         );
     }
