@@ -90,46 +90,13 @@ enum Command {
         /// or none (no shadows).
         #[arg(long, default_value = "shadow-map")]
         technique: String,
-        /// Shadow-map resolution.
-        #[arg(long, default_value_t = 2048)]
-        resolution: u32,
-        /// Map fit: scene, tight or stable.
-        #[arg(long, default_value = "tight")]
-        fit: String,
-        /// Warp: none, psm, lispsm or tsm.
-        #[arg(long, default_value = "none")]
-        warp: String,
-        /// Receiver bias: none, auto, constant=D, slope=C,S,MAX (depth units),
-        /// relative=EPSILON, normal-offset=TEXELS or receiver-plane=C.
-        #[arg(long, default_value = "auto")]
-        bias: String,
-        /// Depth-pass culling: back, front or none.
-        #[arg(long, default_value = "back")]
-        cull: String,
-        /// The depth pass's raster bias (wgpu DepthBiasState): CONSTANT,SLOPE.
-        #[arg(long, default_value = "0,0")]
-        raster_bias: String,
-        /// Cascades (1 to 4; 1 is a single map), each fitted and warped as --fit/--warp say.
-        #[arg(long, default_value_t = 1)]
-        cascades: usize,
-        /// Cascade splits: uniform, log or practical=λ.
-        #[arg(long, default_value = "practical=0.75")]
-        splits: String,
-        /// Cascade blend band, a fraction of each cascade (0..1).
-        #[arg(long, default_value_t = 0.0)]
-        blend: f32,
-        /// One warp per cascade, near to far, e.g. lispsm,lispsm,none,none (default: --warp
-        /// for every cascade).
-        #[arg(long, default_value = "")]
-        cascade_warps: String,
+        /// The shadow-map options.
+        #[command(flatten)]
+        shadow_map: gnomon::technique::ShadowMapArgs,
         /// The built-in scene's main light: sun, point (a cube map) or spot (one
         /// perspective map). Ignored with --scene.
         #[arg(long, default_value = "sun")]
         light: String,
-        /// What to draw: visibility, or a debug view: cascade (one colour per cascade) or
-        /// texels (shadow-map texels per screen pixel, blue < 1 < red).
-        #[arg(long, default_value = "visibility")]
-        debug: String,
         /// Image size, WxH.
         #[arg(long, default_value = "512x384")]
         size: String,
@@ -312,18 +279,8 @@ fn main() -> ExitCode {
             scene,
             view,
             technique,
-            resolution,
-            fit,
-            warp,
-            bias,
-            cull,
-            raster_bias,
-            cascades,
-            splits,
-            blend,
-            cascade_warps,
+            shadow_map,
             light,
-            debug,
             size,
             output,
             visibility,
@@ -340,20 +297,7 @@ fn main() -> ExitCode {
                     "--size {size:?} is not WxH with positive integers"
                 ));
             };
-            let args = gnomon::technique::ShadowMapArgs {
-                resolution,
-                fit,
-                warp,
-                bias,
-                cull,
-                raster_bias,
-                cascades,
-                splits,
-                blend,
-                cascade_warps,
-                debug,
-            };
-            let settings = match gnomon::technique::shadow_map_settings(&args) {
+            let settings = match gnomon::technique::shadow_map_settings(&shadow_map) {
                 Ok(s) => s,
                 Err(e) => return usage(&e),
             };
@@ -507,6 +451,8 @@ fn render_gpu(
         }
     };
     let ground = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
+    // The reference of these pixels, for every technique but none.
+    let reference = || gnomon::technique::hard_reference(scene, &camera, size);
     let (frame_technique, measured) = match technique {
         "none" => (gnomon::gpu::Technique::None, None),
         "planar" => (
@@ -515,7 +461,8 @@ fn render_gpu(
                 plane: ground,
             },
             Some(
-                gnomon::technique::measure_planar(&gpu, scene, &camera, size)
+                reference()
+                    .and_then(|r| gnomon::technique::measure_planar(&gpu, scene, &camera, size, &r))
                     .map(|m| (gnomon::technique::planar_line("planar", &m), None)),
             ),
         ),
@@ -525,19 +472,28 @@ fn render_gpu(
                 resolution: 2048,
             },
             Some(
-                gnomon::technique::measure_projected(&gpu, scene, &camera, size).map(|m| {
-                    (
-                        gnomon::technique::planar_line("projected texture", &m),
-                        None,
-                    )
-                }),
+                reference()
+                    .and_then(|r| {
+                        gnomon::technique::measure_projected(&gpu, scene, &camera, size, &r)
+                    })
+                    .map(|m| {
+                        (
+                            gnomon::technique::planar_line("projected texture", &m),
+                            None,
+                        )
+                    }),
             ),
         ),
         _ => (
             gnomon::gpu::Technique::ShadowMap(settings.clone()),
             Some(
-                gnomon::technique::measure_shadow_map(&gpu, scene, &camera, size, settings).map(
-                    |m| {
+                reference()
+                    .and_then(|r| {
+                        gnomon::technique::measure_shadow_map(
+                            &gpu, scene, &camera, size, settings, &r,
+                        )
+                    })
+                    .map(|m| {
                         let note = m
                             .image
                             .maps
@@ -545,8 +501,7 @@ fn render_gpu(
                             .flatten()
                             .find_map(|m| m.diagnostics.degenerated);
                         (gnomon::technique::report_line("shadow map", &m), note)
-                    },
-                ),
+                    }),
             ),
         ),
     };
@@ -739,16 +694,29 @@ fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
     let size = (256, 192);
     let sun = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
     let camera = sun.views[0].camera;
+    // One reference per scene and view, shared by every row that renders it.
+    let sun_reference = match gnomon::technique::hard_reference(&sun, &camera, size) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("gnomon: reference: {e}");
+            return false;
+        }
+    };
     let shadow_map = |scene: &gnomon_geometry::scene::Scene,
                       camera: &gnomon_shadowmath::Camera,
+                      reference: &gnomon_geometry::reference::ReferenceImage,
                       name: &str,
                       settings: &gnomon::gpu::ShadowMapSettings| {
-        gnomon::technique::measure_shadow_map(gpu, scene, camera, size, settings)
+        gnomon::technique::measure_shadow_map(gpu, scene, camera, size, settings, reference)
             .map(|m| (gnomon::technique::report_line(name, &m), m.image.value))
     };
     for (name, settings) in gnomon::technique::default_rows(gpu, &sun, &camera) {
         let file = format!("shadow-map-{}", gnomon::technique::file_stem(&name));
-        row(&name, &file, shadow_map(&sun, &camera, &name, &settings));
+        row(
+            &name,
+            &file,
+            shadow_map(&sun, &camera, &sun_reference, &name, &settings),
+        );
     }
     for (name, light) in [
         ("point light, cube map", gnomon::builtin::MainLight::Point),
@@ -763,11 +731,9 @@ fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
         };
         let file = format!("shadow-map-{}", gnomon::technique::file_stem(name));
         let settings = gnomon::gpu::ShadowMapSettings::default();
-        row(
-            name,
-            &file,
-            shadow_map(&scene, &view.camera, name, &settings),
-        );
+        let measured = gnomon::technique::hard_reference(&scene, &view.camera, size)
+            .and_then(|r| shadow_map(&scene, &view.camera, &r, name, &settings));
+        row(name, &file, measured);
     }
     let on_ground = |name: &str, m: gnomon::technique::PlanarMeasured| {
         (gnomon::technique::planar_line(name, &m), m.value)
@@ -775,13 +741,13 @@ fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
     row(
         "planar",
         "planar",
-        gnomon::technique::measure_planar(gpu, &sun, &camera, size)
+        gnomon::technique::measure_planar(gpu, &sun, &camera, size, &sun_reference)
             .map(|m| on_ground("planar (flat) shadows", m)),
     );
     row(
         "projected texture",
         "projected-texture",
-        gnomon::technique::measure_projected(gpu, &sun, &camera, size)
+        gnomon::technique::measure_projected(gpu, &sun, &camera, size, &sun_reference)
             .map(|m| on_ground("projected texture", m)),
     );
     ok

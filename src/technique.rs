@@ -3,7 +3,7 @@
 
 use gnomon_geometry::bvh::SceneBvh;
 use gnomon_geometry::compare::{HardMetrics, compare_hard};
-use gnomon_geometry::reference::{Quantity, ReferenceOptions, render};
+use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, MAX_CASCADES,
@@ -12,49 +12,52 @@ use gnomon_gpu::{
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
 
-/// The shadow-map options of the CLI, as text (see `gnomon render --help`).
-#[derive(Debug, Clone, PartialEq)]
+/// The shadow-map options of `gnomon render`, as text: the command flattens this struct
+/// into its arguments, and [`shadow_map_settings`] parses it. `Default` is the command's
+/// defaults.
+#[derive(Debug, Clone, PartialEq, clap::Parser)]
 pub struct ShadowMapArgs {
-    /// Map resolution, texels.
+    /// Shadow-map resolution.
+    #[arg(long, default_value_t = 2048)]
     pub resolution: u32,
-    /// scene, tight or stable.
+    /// Map fit: scene, tight or stable.
+    #[arg(long, default_value = "tight")]
     pub fit: String,
-    /// none, psm, lispsm or tsm.
+    /// Warp: none, psm, lispsm or tsm.
+    #[arg(long, default_value = "none")]
     pub warp: String,
-    /// none, auto, constant=D, slope=C,S,MAX, relative=E, normal-offset=T or
-    /// receiver-plane=C.
+    /// Receiver bias: none, auto, constant=D, slope=C,S,MAX (depth units),
+    /// relative=EPSILON, normal-offset=TEXELS or receiver-plane=C.
+    #[arg(long, default_value = "auto")]
     pub bias: String,
-    /// back, front or none.
+    /// Depth-pass culling: back, front or none.
+    #[arg(long, default_value = "back")]
     pub cull: String,
-    /// The raster depth bias of the depth pass: CONSTANT,SLOPE.
+    /// The depth pass's raster bias (wgpu DepthBiasState): CONSTANT,SLOPE.
+    #[arg(long, default_value = "0,0")]
     pub raster_bias: String,
-    /// Cascade count (1 = a single map).
+    /// Cascades (1 to 4; 1 is a single map), each fitted and warped as --fit/--warp say.
+    #[arg(long, default_value_t = 1)]
     pub cascades: usize,
-    /// uniform, log or practical=λ.
+    /// Cascade splits: uniform, log or practical=λ.
+    #[arg(long, default_value = "practical=0.75")]
     pub splits: String,
-    /// Blend band, a fraction of each cascade.
+    /// Cascade blend band, a fraction of each cascade (0..1).
+    #[arg(long, default_value_t = 0.0)]
     pub blend: f32,
-    /// Per-cascade warps, comma-separated (none, psm, lispsm, tsm); empty: `warp` for all.
+    /// One warp per cascade, near to far, e.g. lispsm,lispsm,none,none (default: --warp
+    /// for every cascade).
+    #[arg(long, default_value = "")]
     pub cascade_warps: String,
-    /// The output: visibility, cascade or texels.
+    /// What to draw: visibility, or a debug view: cascade (one colour per cascade) or
+    /// texels (shadow-map texels per screen pixel, blue < 1 < red).
+    #[arg(long, default_value = "visibility")]
     pub debug: String,
 }
 
 impl Default for ShadowMapArgs {
     fn default() -> Self {
-        Self {
-            resolution: 2048,
-            fit: "tight".into(),
-            warp: "none".into(),
-            bias: "auto".into(),
-            cull: "back".into(),
-            raster_bias: "0,0".into(),
-            cascades: 1,
-            splits: "practical=0.75".into(),
-            blend: 0.0,
-            cascade_warps: String::new(),
-            debug: "visibility".into(),
-        }
+        <Self as clap::Parser>::parse_from(["render"])
     }
 }
 
@@ -456,8 +459,12 @@ pub struct Measured {
     pub gpu_seconds: f64,
 }
 
-/// The CPU hard-visibility reference of the same pixels.
-fn hard_reference(
+/// The CPU hard-visibility reference of `camera`'s `size` pixels, which the `measure_*`
+/// functions compare against (compute it once per scene and view).
+///
+/// # Errors
+/// BVH or reference errors, as messages.
+pub fn hard_reference(
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
@@ -479,8 +486,8 @@ fn hard_reference(
     .map_err(|e| e.to_string())
 }
 
-/// Renders the shadow-map visibility and compares it with a hard reference of the same
-/// pixels.
+/// Renders the shadow-map visibility and compares it with `reference`, the hard reference
+/// of the same pixels ([`hard_reference`]).
 ///
 /// # Errors
 /// GPU or reference errors, as messages.
@@ -490,12 +497,12 @@ pub fn measure_shadow_map(
     camera: &Camera,
     size: (u32, u32),
     settings: &ShadowMapSettings,
+    reference: &ReferenceImage,
 ) -> Result<Measured, String> {
     let started = Instant::now();
     let image = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, size, settings)
         .map_err(|e| e.to_string())?;
     let gpu_seconds = started.elapsed().as_secs_f64();
-    let reference = hard_reference(scene, camera, size)?;
     let metrics = compare_hard(
         &reference.value,
         &image.value,
@@ -543,7 +550,7 @@ pub struct PlanarMeasured {
 }
 
 /// Renders planar shadows onto the plane y = 0, cast on scene instance 0 (the built-in
-/// scene's ground), and compares them with the hard reference on that plane.
+/// scene's ground), and compares them with `reference` ([`hard_reference`]) on that plane.
 ///
 /// # Errors
 /// GPU or reference errors, as messages.
@@ -552,16 +559,24 @@ pub fn measure_planar(
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
+    reference: &ReferenceImage,
 ) -> Result<PlanarMeasured, String> {
     let started = Instant::now();
     let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
     let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)
         .map_err(|e| e.to_string())?;
-    measure_on_ground(scene, camera, size, value, started.elapsed().as_secs_f64())
+    measure_on_ground(
+        scene,
+        camera,
+        size,
+        value,
+        started.elapsed().as_secs_f64(),
+        reference,
+    )
 }
 
 /// Renders projected-texture shadows onto scene instance 0 (the built-in scene's ground,
-/// on y = 0) from a 2048² texture, and compares them with the hard reference on that
+/// on y = 0) from a 2048² texture, and compares them with `reference` ([`hard_reference`]) on that
 /// plane.
 ///
 /// # Errors
@@ -571,11 +586,19 @@ pub fn measure_projected(
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
+    reference: &ReferenceImage,
 ) -> Result<PlanarMeasured, String> {
     let started = Instant::now();
     let value = gnomon_gpu::render_projected_visibility(gpu, scene, camera, size, &[0], 2048)
         .map_err(|e| e.to_string())?;
-    measure_on_ground(scene, camera, size, value, started.elapsed().as_secs_f64())
+    measure_on_ground(
+        scene,
+        camera,
+        size,
+        value,
+        started.elapsed().as_secs_f64(),
+        reference,
+    )
 }
 
 /// Compares `value` with the hard reference on the plane y = 0, and counts the reference's
@@ -586,8 +609,8 @@ fn measure_on_ground(
     size: (u32, u32),
     value: Vec<f32>,
     gpu_seconds: f64,
+    reference: &ReferenceImage,
 ) -> Result<PlanarMeasured, String> {
-    let reference = hard_reference(scene, camera, size)?;
     let toward = match scene.lights.first() {
         Some(gnomon_geometry::scene::SceneLight::Hard(gnomon_shadowmath::Light::Directional {
             direction,

@@ -220,6 +220,19 @@ impl GpuContext {
         Ok(value)
     }
 
+    /// Reads a single-channel 32-bit float texture (such as a visibility target) back, row
+    /// by row from the top-left.
+    ///
+    /// # Errors
+    /// As [`read_texture`](Self::read_texture).
+    pub fn read_f32_texture(&self, texture: &wgpu::Texture) -> Result<Vec<f32>, GpuError> {
+        Ok(self
+            .read_texture(texture)?
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect())
+    }
+
     /// Reads a whole buffer that has `MAP_READ` usage.
     ///
     /// # Errors

@@ -398,11 +398,7 @@ pub fn render_frame(
         },
     )??;
     let colour = gpu.read_texture(&colour)?;
-    let visibility = gpu
-        .read_texture(&visibility)?
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-        .collect();
+    let visibility = gpu.read_f32_texture(&visibility)?;
     Ok(Frame {
         width: size.0,
         height: size.1,

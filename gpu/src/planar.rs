@@ -254,9 +254,5 @@ pub fn render_planar_visibility(
         gpu.queue().submit([encoder.finish()]);
         Ok(vis)
     })??;
-    let bytes = gpu.read_texture(&vis)?;
-    Ok(bytes
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-        .collect())
+    gpu.read_f32_texture(&vis)
 }

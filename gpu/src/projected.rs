@@ -8,7 +8,9 @@ use crate::render::{ShadowMapSettings, fit_for_camera, main_direction};
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };
-use crate::shadow_map::{CAMERA_DEPTH_FORMAT, VISIBILITY_FORMAT, render_target, uniform_entry};
+use crate::shadow_map::{
+    CAMERA_DEPTH_FORMAT, VISIBILITY_FORMAT, render_target, texture_entry, uniform_entry,
+};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
@@ -82,16 +84,11 @@ impl ProjectedTexturePass {
             label: Some("gnomon projected layout"),
             entries: &[
                 uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                texture_entry(
+                    1,
+                    wgpu::TextureSampleType::Float { filterable: true },
+                    wgpu::TextureViewDimension::D2,
+                ),
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
                     visibility: wgpu::ShaderStages::FRAGMENT,
@@ -320,9 +317,5 @@ pub fn render_projected_visibility(
         gpu.queue().submit([encoder.finish()]);
         Ok(vis)
     })??;
-    let bytes = gpu.read_texture(&vis)?;
-    Ok(bytes
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-        .collect())
+    gpu.read_f32_texture(&vis)
 }

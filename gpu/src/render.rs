@@ -152,11 +152,7 @@ pub fn render_shadow_map_visibility(
         gpu.queue().submit([encoder.finish()]);
         Ok(vis)
     })??;
-    let bytes = gpu.read_texture(&visibility)?;
-    let value = bytes
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-        .collect();
+    let value = gpu.read_f32_texture(&visibility)?;
     Ok(VisibilityImage {
         width: size.0,
         height: size.1,

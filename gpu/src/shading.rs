@@ -5,7 +5,7 @@
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };
-use crate::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, uniform_entry};
+use crate::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, texture_entry, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
@@ -65,16 +65,11 @@ impl ShadingPass {
             label: Some("gnomon shading layout"),
             entries: &[
                 uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                texture_entry(
+                    1,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D2,
+                ),
             ],
         });
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
