@@ -175,7 +175,26 @@ enum Command {
 #[global_allocator]
 static HEAP: gnomon::memory::CountingAllocator = gnomon::memory::CountingAllocator::new();
 
+/// Lavapipe (Mesa 22.3) tries a Wayland connection while wgpu creates its Vulkan instance,
+/// and libwayland prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment."
+/// twice when that variable is unset or relative, which a headless user cannot act on.
+/// Where it is unset or relative, point it at the temporary directory: the connection
+/// attempt then fails quietly (no compositor socket there), and nothing else this program
+/// runs reads the variable. A desktop session's own value is left alone.
+fn quiet_window_system_probes() {
+    let valid = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| Path::new(&d).is_absolute());
+    if !valid {
+        // SAFETY: called first thing in `main`, before any other thread exists, so no
+        // thread can read the environment while it changes.
+        #[allow(unsafe_code)]
+        unsafe {
+            std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+        }
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_window_system_probes();
     let cli = Cli::parse();
     match cli.command {
         None => builtin(),
@@ -444,15 +463,14 @@ fn render_gpu(
     }
     let gpu = match gnomon::gpu::GpuContext::new_headless() {
         Ok(g) => g,
-        Err(e) => {
-            return failure(&format!(
-                "no GPU adapter ({e}); install mesa-vulkan-drivers for lavapipe"
-            ));
-        }
+        Err(e) => return failure(&e.to_string()),
     };
     let ground = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
     // The reference of these pixels, for every technique but none.
-    let reference = || gnomon::technique::hard_reference(scene, &camera, size);
+    let reference = || {
+        gnomon::technique::hard_reference(scene, &camera, size)
+            .map_err(gnomon::technique::RowError::from)
+    };
     let (frame_technique, measured) = match technique {
         "none" => (gnomon::gpu::Technique::None, None),
         "planar" => (
@@ -507,7 +525,7 @@ fn render_gpu(
     };
     let (line, note) = match measured.transpose() {
         Ok(m) => m.unwrap_or_else(|| ("no shadows: everything is lit".into(), None)),
-        Err(e) => return failure(&e),
+        Err(e) => return failure(&e.to_string()),
     };
     let frame = match gnomon::gpu::render_frame(&gpu, scene, &camera, size, &frame_technique, 1) {
         Ok(f) => f,
@@ -544,7 +562,7 @@ fn render_gpu(
             return failure(&e);
         }
     }
-    println!("adapter: {}", gpu.adapter_info().name);
+    println!("adapter: {}", gpu.describe());
     match settings.output {
         gnomon::gpu::VisibilityOutput::Visibility => println!("{line}"),
         gnomon::gpu::VisibilityOutput::CascadeIndex => {
@@ -675,22 +693,27 @@ fn compare(reference: &Path, test: &Path, k: u32, heat_map: Option<&Path>) -> Ex
 /// projected-texture shadows. Whether all succeeded.
 fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
     let mut ok = true;
-    let mut row = |name: &str, file: &str, result: Result<(String, Vec<f32>), String>| match result
-    {
-        Ok((line, value)) => {
-            println!("  {line}");
-            let png = gnomon::image_io::grey(&value, None);
-            let path = out.join(format!("{file}.png"));
-            if let Err(e) = gnomon::image_io::write_png(&path, 256, 192, 1, &png) {
-                eprintln!("gnomon: {e}");
+    let mut row =
+        |name: &str,
+         file: &str,
+         result: Result<(String, Vec<f32>), gnomon::technique::RowError>| match result {
+            Ok((line, value)) => {
+                println!("  {line}");
+                let png = gnomon::image_io::grey(&value, None);
+                let path = out.join(format!("{file}.png"));
+                if let Err(e) = gnomon::image_io::write_png(&path, 256, 192, 1, &png) {
+                    eprintln!("gnomon: {e}");
+                    ok = false;
+                }
+            }
+            Err(gnomon::technique::RowError::Unsupported(e)) => {
+                println!("  {name:>28}: skipped, {e}");
+            }
+            Err(gnomon::technique::RowError::Failed(e)) => {
+                eprintln!("gnomon: {name}: {e}");
                 ok = false;
             }
-        }
-        Err(e) => {
-            eprintln!("gnomon: {name}: {e}");
-            ok = false;
-        }
-    };
+        };
     let size = (256, 192);
     let sun = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
     let camera = sun.views[0].camera;
@@ -732,6 +755,7 @@ fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
         let file = format!("shadow-map-{}", gnomon::technique::file_stem(name));
         let settings = gnomon::gpu::ShadowMapSettings::default();
         let measured = gnomon::technique::hard_reference(&scene, &view.camera, size)
+            .map_err(gnomon::technique::RowError::from)
             .and_then(|r| shadow_map(&scene, &view.camera, &r, name, &settings));
         row(name, &file, measured);
     }
@@ -806,16 +830,19 @@ fn builtin() -> ExitCode {
         }
     }
     println!("\nGPU techniques (visibility of the sun, 256x192, against the reference above):");
-    match gnomon::gpu::GpuContext::new_headless() {
+    let gpu = match gnomon::gpu::GpuContext::new_headless() {
         Err(e) => {
-            println!("  skipped: no GPU adapter ({e}); install mesa-vulkan-drivers for lavapipe")
+            println!("  skipped, no GPU rows: {e}");
+            None
         }
         Ok(gpu) => {
-            println!("  adapter: {}", gpu.adapter_info().name);
+            println!("  adapter: {}", gpu.describe());
+            println!("  capabilities: {}", gpu.capabilities());
             ok &= gpu_rows(&gpu, out);
+            Some(gpu)
         }
-    }
-    if let Ok(gpu) = gnomon::gpu::GpuContext::new_headless() {
+    };
+    if let Some(gpu) = gpu {
         let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
         let camera = scene.views[0].camera;
         let mut wide = camera;
@@ -825,7 +852,7 @@ fn builtin() -> ExitCode {
         println!(
             "\nGPU timing, shaded frames at 1280x720 (CPU wall-clock per pass on {}; \
              written to out/frame-*.png and out/timing.md):",
-            gpu.adapter_info().name
+            gpu.describe()
         );
         match gnomon::technique::timing_table(&gpu, &scene, &wide, (1280, 720), 5, Some(out)) {
             Ok(table) => {

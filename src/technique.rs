@@ -402,8 +402,14 @@ pub fn timing_table(
     );
     let mut baseline = None;
     for (name, technique) in rows {
-        let f = gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, frames)
-            .map_err(|e| format!("{name}: {e}"))?;
+        let f = match gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, frames) {
+            Ok(f) => f,
+            Err(e @ gnomon_gpu::GpuError::Unsupported { .. }) if baseline.is_some() => {
+                out.push_str(&format!("| {name} | skipped: {e} | | |\n"));
+                continue;
+            }
+            Err(e) => return Err(format!("{name}: {e}")),
+        };
         if let Some(dir) = pictures {
             let rgb: Vec<u8> = f
                 .colour
@@ -459,6 +465,39 @@ pub struct Measured {
     pub gpu_seconds: f64,
 }
 
+/// Why a row of the report has no numbers.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RowError {
+    /// The adapter cannot run the technique: the row is listed as skipped, with the
+    /// capability it needs, and the run goes on.
+    Unsupported(String),
+    /// Anything else: the run fails.
+    Failed(String),
+}
+
+impl std::fmt::Display for RowError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Unsupported(e) | Self::Failed(e) => f.write_str(e),
+        }
+    }
+}
+
+impl From<String> for RowError {
+    fn from(e: String) -> Self {
+        Self::Failed(e)
+    }
+}
+
+impl From<gnomon_gpu::GpuError> for RowError {
+    fn from(e: gnomon_gpu::GpuError) -> Self {
+        match e {
+            gnomon_gpu::GpuError::Unsupported { .. } => Self::Unsupported(e.to_string()),
+            _ => Self::Failed(e.to_string()),
+        }
+    }
+}
+
 /// The CPU hard-visibility reference of `camera`'s `size` pixels, which the `measure_*`
 /// functions compare against (compute it once per scene and view).
 ///
@@ -490,7 +529,7 @@ pub fn hard_reference(
 /// of the same pixels ([`hard_reference`]).
 ///
 /// # Errors
-/// GPU or reference errors, as messages.
+/// GPU or reference errors; [`RowError::Unsupported`] where the adapter lacks a capability.
 pub fn measure_shadow_map(
     gpu: &GpuContext,
     scene: &Scene,
@@ -498,10 +537,9 @@ pub fn measure_shadow_map(
     size: (u32, u32),
     settings: &ShadowMapSettings,
     reference: &ReferenceImage,
-) -> Result<Measured, String> {
+) -> Result<Measured, RowError> {
     let started = Instant::now();
-    let image = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, size, settings)
-        .map_err(|e| e.to_string())?;
+    let image = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, size, settings)?;
     let gpu_seconds = started.elapsed().as_secs_f64();
     let metrics = compare_hard(
         &reference.value,
@@ -553,18 +591,17 @@ pub struct PlanarMeasured {
 /// scene's ground), and compares them with `reference` ([`hard_reference`]) on that plane.
 ///
 /// # Errors
-/// GPU or reference errors, as messages.
+/// GPU or reference errors; [`RowError::Unsupported`] where the adapter lacks a capability.
 pub fn measure_planar(
     gpu: &GpuContext,
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
     reference: &ReferenceImage,
-) -> Result<PlanarMeasured, String> {
+) -> Result<PlanarMeasured, RowError> {
     let started = Instant::now();
     let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
-    let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)
-        .map_err(|e| e.to_string())?;
+    let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)?;
     measure_on_ground(
         scene,
         camera,
@@ -580,17 +617,16 @@ pub fn measure_planar(
 /// plane.
 ///
 /// # Errors
-/// GPU or reference errors, as messages.
+/// GPU or reference errors; [`RowError::Unsupported`] where the adapter lacks a capability.
 pub fn measure_projected(
     gpu: &GpuContext,
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
     reference: &ReferenceImage,
-) -> Result<PlanarMeasured, String> {
+) -> Result<PlanarMeasured, RowError> {
     let started = Instant::now();
-    let value = gnomon_gpu::render_projected_visibility(gpu, scene, camera, size, &[0], 2048)
-        .map_err(|e| e.to_string())?;
+    let value = gnomon_gpu::render_projected_visibility(gpu, scene, camera, size, &[0], 2048)?;
     measure_on_ground(
         scene,
         camera,
@@ -610,12 +646,16 @@ fn measure_on_ground(
     value: Vec<f32>,
     gpu_seconds: f64,
     reference: &ReferenceImage,
-) -> Result<PlanarMeasured, String> {
+) -> Result<PlanarMeasured, RowError> {
     let toward = match scene.lights.first() {
         Some(gnomon_geometry::scene::SceneLight::Hard(gnomon_shadowmath::Light::Directional {
             direction,
         })) => -*direction,
-        _ => return Err("ground shadows here need a directional main light".into()),
+        _ => {
+            return Err(RowError::Failed(
+                "ground shadows here need a directional main light".into(),
+            ));
+        }
     };
     let (mut plane_pixels, mut plane_mismatched, mut missing_elsewhere) = (0, 0, 0);
     for (i, &v) in value.iter().enumerate() {

@@ -2,14 +2,12 @@
 //! technique's visibility, checked against a CPU evaluation, and the per-pass timing. Fails
 //! when no adapter exists.
 
+mod support;
+
 use gnomon::builtin::{MainLight, scene};
-use gnomon_gpu::{GpuContext, ShadowMapSettings, Technique, render_frame, wgpu};
+use gnomon_gpu::{ShadowMapSettings, Technique, render_frame, wgpu};
 
 const SIZE: (u32, u32) = (256, 192);
-
-fn gpu() -> GpuContext {
-    GpuContext::new_headless().unwrap_or_else(|e| panic!("no GPU context: {e}"))
-}
 
 /// The CPU hard-visibility reference of the same pixels.
 fn hard_reference(
@@ -45,7 +43,7 @@ fn srgb(x: f32) -> f32 {
 
 #[test]
 fn shading_is_ambient_in_shadow_and_blinn_phong_when_lit() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let none = render_frame(&gpu, &s, &camera, SIZE, &Technique::None, 1).unwrap();
@@ -114,7 +112,7 @@ fn shading_is_ambient_in_shadow_and_blinn_phong_when_lit() {
 
 #[test]
 fn every_technique_reports_its_passes() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     for (technique, names) in [
@@ -158,9 +156,10 @@ fn every_technique_reports_its_passes() {
 
 #[test]
 fn instances_of_one_mesh_share_a_draw_and_mirrors_render_right() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let mut s = scene(MainLight::Sun);
-    let uploaded = gnomon_gpu::GpuScene::upload(gpu.device(), &s);
+    let uploaded =
+        gnomon_gpu::GpuScene::upload(gpu.device(), gpu.capabilities(), &s).expect("upload");
     let draws = uploaded.draws(|_| true);
     // The three stacked boxes are consecutive instances of one mesh: one instanced draw.
     assert!(draws.len() < s.instances.len(), "{draws:?}");
@@ -207,7 +206,7 @@ fn instances_of_one_mesh_share_a_draw_and_mirrors_render_right() {
 
 #[test]
 fn spot_lights_light_only_their_cone() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Spot);
     let Some(gnomon::geometry::scene::SceneLight::Hard(gnomon::shadowmath::Light::Spot {
         position,

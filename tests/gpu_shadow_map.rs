@@ -1,6 +1,8 @@
 //! The shadow-map technique on the GPU (lavapipe in CI) against the CPU ray-traced
 //! reference of the built-in scene. Fails when no adapter exists.
 
+mod support;
+
 use gnomon::builtin::{MainLight, scene};
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::compare::{HardMetrics, compare_hard};
@@ -12,10 +14,6 @@ use gnomon_gpu::{
 };
 
 const SIZE: (u32, u32) = (256, 192);
-
-fn gpu() -> GpuContext {
-    GpuContext::new_headless().unwrap_or_else(|e| panic!("no GPU context: {e}"))
-}
 
 fn hard_reference(
     s: &gnomon::geometry::scene::Scene,
@@ -90,7 +88,7 @@ fn report(name: &str, m: &HardMetrics) {
 
 #[test]
 fn focused_map_with_automatic_bias_matches_the_reference() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let m = measure(&gpu, settings(LookupBias::Automatic, DepthCull::Back, 0.0));
     report("automatic bias", &m);
     assert!(m.pixels > 10_000);
@@ -109,7 +107,7 @@ fn focused_map_with_automatic_bias_matches_the_reference() {
 
 #[test]
 fn the_lecture_bias_pictures() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let none = measure(&gpu, settings(LookupBias::None, DepthCull::Back, 0.0));
     let small = measure(
         &gpu,
@@ -161,7 +159,7 @@ fn the_lecture_bias_pictures() {
 fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
     use glam::Vec3;
     use gnomon::shadowmath::{MapSample, sample_position};
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     // A perspective "spot" map 6 m up at the middle of the ground, looking forward and down:
@@ -239,7 +237,7 @@ fn ground_and_elsewhere(
 
 #[test]
 fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
@@ -262,7 +260,7 @@ fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
 
 #[test]
 fn projected_texture_shadows_match_on_their_receiver_and_nowhere_else() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let vis = gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[0], 2048).unwrap();
@@ -283,7 +281,7 @@ fn projected_texture_shadows_match_on_their_receiver_and_nowhere_else() {
 
 #[test]
 fn every_bias_method_of_the_lecture() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let none = measure(&gpu, settings(LookupBias::None, DepthCull::Back, 0.0));
     let constant = measure(
         &gpu,
@@ -392,7 +390,7 @@ fn aliasing_rows(gpu: &GpuContext, resolution: u32) -> Vec<(&'static str, HardMe
 
 #[test]
 fn aliasing_remedies_reduce_the_boundary_error() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let rows = aliasing_rows(&gpu, 512);
     // Each remedy cuts the error at shadow edges below the one before it.
     for w in rows.windows(2) {
@@ -417,7 +415,7 @@ fn aliasing_remedies_reduce_the_boundary_error() {
 
 #[test]
 fn debug_views_show_cascades_and_texel_density() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let reference = hard_reference(&s, &camera);
@@ -508,7 +506,7 @@ fn measure_light(
 
 #[test]
 fn point_lights_use_seamless_cube_maps() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Point);
     let Some(gnomon::geometry::scene::SceneLight::Hard(gnomon::shadowmath::Light::Point {
         position,
@@ -557,7 +555,7 @@ fn point_lights_use_seamless_cube_maps() {
 #[test]
 fn spot_lights_use_one_perspective_map() {
     use gnomon::shadowmath::Light;
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Spot);
     let Some(gnomon::geometry::scene::SceneLight::Hard(Light::Spot {
         position,
@@ -590,7 +588,7 @@ fn spot_lights_use_one_perspective_map() {
 
 #[test]
 fn each_cascade_can_have_its_own_warp() {
-    let gpu = gpu();
+    let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let lispsm = Warp::Lispsm {

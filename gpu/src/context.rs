@@ -1,7 +1,13 @@
 //! The headless device: adapter choice, features, error capture, readback.
 
+use crate::capabilities::Capabilities;
 use std::fmt;
 use std::sync::{Arc, Mutex};
+
+/// An adapter's name and backend, as every command prints it.
+fn describe(info: &wgpu::AdapterInfo) -> String {
+    format!("{}, {}", info.name, info.backend.to_str())
+}
 
 /// Features used when the adapter has them. Without them:
 /// - `DEPTH_CLIP_CONTROL`: infinite shadow volumes need a far plane at infinity instead of
@@ -44,6 +50,13 @@ pub enum GpuError {
     Map(String),
     /// Invalid arguments to a helper of this crate.
     InvalidArgument(String),
+    /// The adapter lacks a capability that a technique needs (see [`Capabilities`]).
+    Unsupported {
+        /// What cannot run.
+        technique: String,
+        /// The capability it needs, as the adapter reports it.
+        needs: String,
+    },
 }
 
 impl fmt::Display for GpuError {
@@ -51,7 +64,7 @@ impl fmt::Display for GpuError {
         match self {
             Self::NoAdapter { backends } => write!(
                 f,
-                "no GPU adapter found on backends {backends}; install a Vulkan driver (Debian: mesa-vulkan-drivers) or set WGPU_BACKEND"
+                "no GPU adapter found on backends {backends}; {INSTALL_HINT}"
             ),
             Self::NoMatchingAdapter { wanted, found } => write!(
                 f,
@@ -65,6 +78,10 @@ impl fmt::Display for GpuError {
             Self::DeviceLost(e) => write!(f, "GPU device lost: {e}"),
             Self::Map(e) => write!(f, "buffer mapping failed: {e}"),
             Self::InvalidArgument(e) => write!(f, "invalid argument: {e}"),
+            Self::Unsupported { technique, needs } => write!(
+                f,
+                "{technique} is not supported on this adapter: it needs {needs}"
+            ),
         }
     }
 }
@@ -81,38 +98,58 @@ impl From<wgpu::Error> for GpuError {
     }
 }
 
-/// A headless wgpu device with its queue, the adapter it came from, and error tracking.
+/// What to install for a software adapter, for the messages that find none.
+pub const INSTALL_HINT: &str = "for a software adapter install Mesa's Vulkan driver \
+    (Debian: apt-get install mesa-vulkan-drivers) or its GL drivers (Debian: apt-get install \
+    libegl-mesa0 libgl1-mesa-dri), or pick a backend with WGPU_BACKEND=vulkan|gl";
+
+/// A headless wgpu device with its queue, the adapter it came from, its capabilities, and
+/// error tracking.
 #[derive(Debug)]
 pub struct GpuContext {
     adapter: wgpu::Adapter,
     device: wgpu::Device,
     queue: wgpu::Queue,
+    capabilities: Capabilities,
     uncaptured: Arc<Mutex<Vec<String>>>,
     lost: Arc<Mutex<Option<String>>>,
 }
 
-/// Preference order: hardware first, software last.
-fn rank(t: wgpu::DeviceType) -> u8 {
-    match t {
+/// Preference order: hardware before software; then Vulkan, then Metal and DX12, then GL
+/// (the downlevel backend, with fewer formats); then discrete, integrated, virtual, CPU.
+fn rank(info: &wgpu::AdapterInfo) -> (bool, u8, u8) {
+    let software = info.device_type == wgpu::DeviceType::Cpu;
+    let backend = match info.backend {
+        wgpu::Backend::Vulkan => 0,
+        wgpu::Backend::Metal | wgpu::Backend::Dx12 => 1,
+        wgpu::Backend::Gl => 3,
+        _ => 2,
+    };
+    let device = match info.device_type {
         wgpu::DeviceType::DiscreteGpu => 0,
         wgpu::DeviceType::IntegratedGpu => 1,
         wgpu::DeviceType::VirtualGpu => 2,
         wgpu::DeviceType::Cpu => 3,
         wgpu::DeviceType::Other => 4,
-    }
+    };
+    (software, backend, device)
 }
 
 impl GpuContext {
     /// Creates a device without a window.
     ///
-    /// Backends come from `WGPU_BACKEND` (default: all). When `WGPU_ADAPTER_NAME` is set, the
-    /// first adapter whose name contains it (case-insensitive) is used; otherwise the
-    /// adapters are ranked discrete, integrated, virtual, CPU (lavapipe, llvmpipe), other.
-    /// The features in [`OPTIONAL_FEATURES`] that the adapter has are enabled.
+    /// Backends come from `WGPU_BACKEND` (default: all, without probing any window system).
+    /// When `WGPU_ADAPTER_NAME` is set, the first adapter whose name contains it
+    /// (case-insensitive) is used; otherwise hardware comes before software, Vulkan before
+    /// Metal/DX12 before GL, and discrete before integrated, virtual and CPU adapters. On a
+    /// machine with Mesa's GL drivers and lavapipe, that is lavapipe; with GL drivers alone,
+    /// llvmpipe through GL. The features in [`OPTIONAL_FEATURES`] that the adapter has are
+    /// enabled, and its [`Capabilities`] are read.
     ///
     /// # Errors
-    /// [`GpuError::NoAdapter`], [`GpuError::NoMatchingAdapter`] or
-    /// [`GpuError::RequestDevice`].
+    /// [`GpuError::NoAdapter`] (with what to install), [`GpuError::NoMatchingAdapter`],
+    /// [`GpuError::RequestDevice`], or [`GpuError::Unsupported`] for an adapter that cannot
+    /// render any visibility format.
     pub fn new_headless() -> Result<Self, GpuError> {
         let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         let backends = desc.backends;
@@ -123,11 +160,11 @@ impl GpuContext {
                 backends: format!("{backends:?}"),
             });
         }
-        adapters.sort_by_key(|a| rank(a.get_info().device_type));
+        adapters.sort_by_key(|a| rank(&a.get_info()));
         let adapter = match std::env::var("WGPU_ADAPTER_NAME") {
             Ok(wanted) if !wanted.is_empty() => {
                 let needle = wanted.to_lowercase();
-                let found: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+                let found: Vec<String> = adapters.iter().map(|a| describe(&a.get_info())).collect();
                 adapters
                     .into_iter()
                     .find(|a| a.get_info().name.to_lowercase().contains(&needle))
@@ -143,6 +180,7 @@ impl GpuContext {
             ..Default::default()
         }))
         .map_err(|e| GpuError::RequestDevice(e.to_string()))?;
+        let capabilities = Capabilities::new(&adapter, &device)?;
         let uncaptured = Arc::new(Mutex::new(Vec::new()));
         let sink = Arc::clone(&uncaptured);
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
@@ -161,9 +199,23 @@ impl GpuContext {
             adapter,
             device,
             queue,
+            capabilities,
             uncaptured,
             lost,
         })
+    }
+
+    /// What the adapter can do; every pass and technique asks it.
+    #[must_use]
+    pub fn capabilities(&self) -> &Capabilities {
+        &self.capabilities
+    }
+
+    /// The adapter and backend in one line, for example `llvmpipe (LLVM 15.0.6, 256 bits),
+    /// gl`.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        describe(&self.adapter.get_info())
     }
 
     /// The device.
@@ -220,16 +272,30 @@ impl GpuContext {
         Ok(value)
     }
 
-    /// Reads a single-channel 32-bit float texture (such as a visibility target) back, row
-    /// by row from the top-left.
+    /// Reads a single-channel texture (such as a visibility target) back as `f32`, row by
+    /// row from the top-left: `R32Float` as it is, `R16Float` widened, `R8Unorm` as
+    /// `value / 255`.
     ///
     /// # Errors
-    /// As [`read_texture`](Self::read_texture).
+    /// [`GpuError::InvalidArgument`] for any other format; as
+    /// [`read_texture`](Self::read_texture).
     pub fn read_f32_texture(&self, texture: &wgpu::Texture) -> Result<Vec<f32>, GpuError> {
+        let format = texture.format();
+        let decode: fn(&[u8]) -> f32 = match format {
+            wgpu::TextureFormat::R32Float => |b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+            wgpu::TextureFormat::R16Float => |b| half::f16::from_le_bytes([b[0], b[1]]).to_f32(),
+            wgpu::TextureFormat::R8Unorm => |b| f32::from(b[0]) / 255.0,
+            _ => {
+                return Err(GpuError::InvalidArgument(format!(
+                    "{format:?} is not a single-channel float or unorm format"
+                )));
+            }
+        };
+        let texel = format.block_copy_size(None).unwrap_or(4) as usize;
         Ok(self
             .read_texture(texture)?
-            .chunks_exact(4)
-            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .chunks_exact(texel)
+            .map(decode)
             .collect())
     }
 
@@ -293,9 +359,16 @@ impl GpuContext {
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] for block-compressed or depth-stencil formats whose
-    /// aspect cannot be copied; any validation error, and mapping failures.
+    /// aspect cannot be copied; [`GpuError::Unsupported`] for a depth texture on an adapter
+    /// without depth copies (GL); any validation error, and mapping failures.
     pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<u8>, GpuError> {
         let format = texture.format();
+        if format.is_depth_stencil_format() && !self.capabilities.depth_readback {
+            return Err(GpuError::Unsupported {
+                technique: "depth readback".into(),
+                needs: "depth-to-buffer copies (downlevel DEPTH_TEXTURE_AND_BUFFER_COPIES)".into(),
+            });
+        }
         let aspect = if format.is_depth_stencil_format() {
             wgpu::TextureAspect::DepthOnly
         } else {

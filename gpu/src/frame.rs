@@ -7,13 +7,13 @@ use crate::context::{GpuContext, GpuError};
 use crate::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 use crate::projected::{ProjectedTexturePass, projected_light_matrix};
 use crate::render::{
-    ShadowMapSettings, depth_options, fit_for_camera, frame_light, main_light, visibility_frame,
+    ShadowMapSettings, check_shadow_map, depth_options, fit_for_camera, frame_light, main_light,
+    visibility_frame,
 };
 use crate::scene::GpuScene;
 use crate::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 use crate::shadow_map::{
-    CAMERA_DEPTH_FORMAT, ShadowDepthPass, ShadowMapArray, VISIBILITY_FORMAT, VisibilityPass,
-    render_target,
+    CAMERA_DEPTH_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityPass, render_target,
 };
 use glam::{Vec3, Vec4};
 use gnomon_geometry::scene::Scene;
@@ -174,6 +174,11 @@ pub fn render_frame(
     if size.0 == 0 || size.1 == 0 {
         return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
     }
+    let caps = gpu.capabilities();
+    caps.check_texture_side("frames", size.0.max(size.1))?;
+    if let Technique::ShadowMap(settings) = technique {
+        check_shadow_map(caps, settings)?;
+    }
     let light = main_light(scene)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
@@ -210,13 +215,13 @@ pub fn render_frame(
     let (colour, visibility, passes) = gpu.scoped(
         |device| -> Result<(wgpu::Texture, wgpu::Texture, Vec<PassTime>), GpuError> {
             let queue = gpu.queue();
-            let gpu_scene = GpuScene::upload(device, scene);
+            let gpu_scene = GpuScene::upload(device, caps, scene)?;
             let shading = ShadingPass::new(device);
             let vis = render_target(
                 device,
                 "gnomon frame visibility",
                 size,
-                VISIBILITY_FORMAT,
+                caps.visibility_format,
                 wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
             );
             let colour = render_target(
@@ -252,7 +257,15 @@ pub fn render_frame(
                     ));
                 }
                 (Technique::Planar { receiver, plane }, _) => {
-                    planar = PlanarPass::new(device, scene, camera, *receiver, *plane, 2e-3)?;
+                    planar = PlanarPass::new(
+                        device,
+                        caps.visibility_format,
+                        scene,
+                        camera,
+                        *receiver,
+                        *plane,
+                        2e-3,
+                    )?;
                     planar_depth = view(&render_target(
                         device,
                         "gnomon frame planar depth",
@@ -278,6 +291,7 @@ pub fn render_frame(
                     let m = projected_matrix.expect("fitted above");
                     projected = ProjectedTexturePass::new(
                         device,
+                        caps.visibility_format,
                         scene,
                         camera,
                         receivers,
@@ -303,8 +317,8 @@ pub fn render_frame(
                     let count = *count;
                     shadow = (
                         ShadowDepthPass::new(device, depth_options(&light, settings)),
-                        VisibilityPass::new(device),
-                        ShadowMapArray::new(device, settings.focus.resolution, count as u32),
+                        VisibilityPass::new(device, caps.visibility_format),
+                        ShadowMapArray::new(device, caps, settings.focus.resolution, count as u32),
                     );
                     let (depth_pass, vis_pass, maps) = (&shadow.0, &shadow.1, &shadow.2);
                     let gs = &gpu_scene;

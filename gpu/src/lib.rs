@@ -38,6 +38,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod capabilities;
 mod context;
 mod frame;
 mod planar;
@@ -47,7 +48,8 @@ mod scene;
 mod shading;
 mod shadow_map;
 
-pub use context::{GpuContext, GpuError, OPTIONAL_FEATURES};
+pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
+pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
 pub use frame::{Frame, PassTime, Technique, render_frame};
 pub use planar::{PLANAR_DEPTH_FORMAT, PlanarPass, render_planar_visibility};
 pub use projected::{PROJECTED_FORMAT, ProjectedTexturePass, render_projected_visibility};
@@ -58,7 +60,7 @@ pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex
 pub use shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES,
-    MAX_LAYERS, SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VISIBILITY_FORMAT, VisibilityFrame,
-    VisibilityOutput, VisibilityPass,
+    MAX_LAYERS, SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
+    VisibilityPass,
 };
 pub use wgpu;

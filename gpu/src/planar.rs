@@ -5,7 +5,7 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::scene::{GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
-use crate::shadow_map::{VISIBILITY_FORMAT, render_target, uniform_entry};
+use crate::shadow_map::{render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 use gnomon_geometry::scene::{Scene, SceneLight};
@@ -40,12 +40,14 @@ impl PlanarPass {
     /// Prepares flat shadows of `scene`'s directional main light through `camera`:
     /// instance `receiver` is the receiver, lying on `plane` (`(n, d)` with `n·p + d = 0`,
     /// `n` toward the light); the projected shadows are drawn `lift` world units above it,
-    /// against depth fighting.
+    /// against depth fighting, into a visibility target of `visibility_format` (see
+    /// [`crate::VISIBILITY_FORMATS`]).
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light.
     pub fn new(
         device: &wgpu::Device,
+        visibility_format: wgpu::TextureFormat,
         scene: &Scene,
         camera: &Camera,
         receiver: usize,
@@ -122,7 +124,7 @@ impl PlanarPass {
                 &pipeline_layout,
                 &shader,
                 vs,
-                Some((fs, VISIBILITY_FORMAT)),
+                Some((fs, visibility_format)),
                 Some(depth),
                 None,
             )
@@ -159,7 +161,7 @@ impl PlanarPass {
     }
 
     /// Records the pass: `scene` (the upload of the scene this pass was built for) into
-    /// `visibility` (a [`VISIBILITY_FORMAT`] view, cleared to 0) with `depth` (a
+    /// `visibility` (a view of the format the pass was made for, cleared to 0) with `depth` (a
     /// [`PLANAR_DEPTH_FORMAT`] view, cleared).
     pub fn record(
         &self,
@@ -227,13 +229,22 @@ pub fn render_planar_visibility(
     lift: f32,
 ) -> Result<Vec<f32>, GpuError> {
     let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
-        let pass = PlanarPass::new(device, scene, camera, receiver, plane, lift)?;
-        let gpu_scene = GpuScene::upload(device, scene);
+        let caps = gpu.capabilities();
+        let pass = PlanarPass::new(
+            device,
+            caps.visibility_format,
+            scene,
+            camera,
+            receiver,
+            plane,
+            lift,
+        )?;
+        let gpu_scene = GpuScene::upload(device, caps, scene)?;
         let vis = render_target(
             device,
             "gnomon planar visibility",
             size,
-            VISIBILITY_FORMAT,
+            caps.visibility_format,
             wgpu::TextureUsages::COPY_SRC,
         );
         let depth = render_target(

@@ -8,9 +8,7 @@ use crate::render::{ShadowMapSettings, fit_for_camera, main_direction};
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };
-use crate::shadow_map::{
-    CAMERA_DEPTH_FORMAT, VISIBILITY_FORMAT, render_target, texture_entry, uniform_entry,
-};
+use crate::shadow_map::{CAMERA_DEPTH_FORMAT, render_target, texture_entry, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
@@ -49,12 +47,14 @@ pub struct ProjectedTexturePass {
 impl ProjectedTexturePass {
     /// Prepares the technique for `scene`'s directional main light through `camera`:
     /// instances `receivers` receive, every other caster occludes, into a `resolution`²
-    /// texture through the light's `light_clip_from_world`.
+    /// texture through the light's `light_clip_from_world`, writing visibility of
+    /// `visibility_format` (see [`crate::VISIBILITY_FORMATS`]).
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] for a bad scene, light, receiver index or resolution.
     pub fn new(
         device: &wgpu::Device,
+        visibility_format: wgpu::TextureFormat,
         scene: &Scene,
         camera: &Camera,
         receivers: &[usize],
@@ -191,7 +191,7 @@ impl ProjectedTexturePass {
             &layout,
             "vs_receiver",
             "fs_receiver",
-            VISIBILITY_FORMAT,
+            visibility_format,
             true,
         );
         Ok(Self {
@@ -222,7 +222,7 @@ impl ProjectedTexturePass {
         });
     }
 
-    /// Records the camera pass: the scene into `visibility` (a [`VISIBILITY_FORMAT`] view,
+    /// Records the camera pass: the scene into `visibility` (a view of the format the pass was made for,
     /// cleared to 0) with `depth` (a [`CAMERA_DEPTH_FORMAT`] view, cleared to 1), the
     /// texture projected onto the receivers.
     pub fn record_receivers(
@@ -288,13 +288,22 @@ pub fn render_projected_visibility(
 ) -> Result<Vec<f32>, GpuError> {
     let m = projected_light_matrix(scene, camera, resolution)?;
     let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
-        let pass = ProjectedTexturePass::new(device, scene, camera, receivers, m, resolution)?;
-        let gpu_scene = GpuScene::upload(device, scene);
+        let caps = gpu.capabilities();
+        let pass = ProjectedTexturePass::new(
+            device,
+            caps.visibility_format,
+            scene,
+            camera,
+            receivers,
+            m,
+            resolution,
+        )?;
+        let gpu_scene = GpuScene::upload(device, caps, scene)?;
         let vis = render_target(
             device,
             "gnomon projected visibility",
             size,
-            VISIBILITY_FORMAT,
+            caps.visibility_format,
             wgpu::TextureUsages::COPY_SRC,
         );
         let depth = render_target(

@@ -2,12 +2,12 @@
 //! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
 //! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
+use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
 use crate::scene::GpuScene;
 use crate::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES, ShadowDepthPass,
-    ShadowMapArray, VISIBILITY_FORMAT, VisibilityFrame, VisibilityOutput, VisibilityPass,
-    render_target,
+    ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass, render_target,
 };
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{
@@ -106,20 +106,22 @@ pub fn render_shadow_map_visibility(
     size: (u32, u32),
     settings: &ShadowMapSettings,
 ) -> Result<VisibilityImage, GpuError> {
+    let caps = gpu.capabilities();
+    check_shadow_map(caps, settings)?;
     let light = main_light(scene)?;
     let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
     let resolution = settings.focus.resolution;
     let frame = visibility_frame(camera, &light, &maps, &splits, settings);
     let visibility = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
-        let gpu_scene = GpuScene::upload(device, scene);
+        let gpu_scene = GpuScene::upload(device, caps, scene)?;
         let depth_pass = ShadowDepthPass::new(device, depth_options(&light, settings));
-        let vis_pass = VisibilityPass::new(device);
-        let shadow = ShadowMapArray::new(device, resolution, maps.len() as u32);
+        let vis_pass = VisibilityPass::new(device, caps.visibility_format);
+        let shadow = ShadowMapArray::new(device, caps, resolution, maps.len() as u32);
         let vis = render_target(
             device,
             "gnomon visibility",
             size,
-            VISIBILITY_FORMAT,
+            caps.visibility_format,
             wgpu::TextureUsages::COPY_SRC,
         );
         let depth = render_target(
@@ -160,6 +162,29 @@ pub fn render_shadow_map_visibility(
         maps,
         splits,
     })
+}
+
+/// `Ok` when the adapter can run the shadow-map technique with `settings`: comparison
+/// sampling of `Depth32Float`, the map's resolution, and a float visibility target for the
+/// debug views.
+pub(crate) fn check_shadow_map(
+    caps: &Capabilities,
+    settings: &ShadowMapSettings,
+) -> Result<(), GpuError> {
+    if !caps.depth_comparison {
+        return Err(GpuError::Unsupported {
+            technique: "shadow maps".into(),
+            needs: "Depth32Float render attachments sampled with a comparison sampler".into(),
+        });
+    }
+    caps.check_texture_side("shadow maps", settings.focus.resolution)?;
+    if settings.output != VisibilityOutput::Visibility && !caps.visibility_is_float() {
+        return Err(GpuError::Unsupported {
+            technique: format!("the {:?} debug view", settings.output),
+            needs: "a renderable float format (R32Float or R16Float) for values above 1".into(),
+        });
+    }
+    Ok(())
 }
 
 /// The depth pass's options for this light: cube faces are mirrored.

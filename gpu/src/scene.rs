@@ -6,6 +6,8 @@
 //! faces with the same normal (a cube has 24 vertices, a flat ground 4), so the index
 //! buffer saves what it can without smoothing.
 
+use crate::capabilities::Capabilities;
+use crate::context::GpuError;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Vec3};
 use gnomon_geometry::scene::Scene;
@@ -233,14 +235,42 @@ pub struct GpuScene {
 }
 
 impl GpuScene {
-    /// Uploads `scene` (which should be valid: see `Scene::validate`).
-    #[must_use]
-    pub fn upload(device: &wgpu::Device, scene: &Scene) -> Self {
+    /// Uploads `scene` (which should be valid: see `Scene::validate`). Indices are relative
+    /// to each mesh's first vertex where the adapter has base vertices, absolute otherwise.
+    ///
+    /// # Errors
+    /// [`GpuError::Unsupported`] when the scene has more vertices than the adapter's index
+    /// range ([`Capabilities::max_index_value`]; 2^24 on GLES-class adapters).
+    pub fn upload(
+        device: &wgpu::Device,
+        capabilities: &Capabilities,
+        scene: &Scene,
+    ) -> Result<Self, GpuError> {
         let (mut vertices, mut indices, mut meshes) = (Vec::new(), Vec::new(), Vec::new());
         for mesh in &scene.meshes {
-            let (v, i) = flat_mesh(mesh.positions(), mesh.triangles());
+            let (v, mut i) = flat_mesh(mesh.positions(), mesh.triangles());
             let first = indices.len() as u32;
-            meshes.push((first..first + i.len() as u32, vertices.len() as i32));
+            let base = vertices.len();
+            if base + v.len() > capabilities.max_index_value as usize + 1 {
+                return Err(GpuError::Unsupported {
+                    technique: "uploading this scene".into(),
+                    needs: format!(
+                        "index values up to {} (the scene has {} vertices after flat-normal \
+                         splitting; the adapter's largest index is {}, downlevel \
+                         FULL_DRAW_INDEX_UINT32)",
+                        base + v.len() - 1,
+                        base + v.len(),
+                        capabilities.max_index_value
+                    ),
+                });
+            }
+            let base_vertex = if capabilities.base_vertex {
+                base as i32
+            } else {
+                i.iter_mut().for_each(|x| *x += base as u32);
+                0
+            };
+            meshes.push((first..first + i.len() as u32, base_vertex));
             vertices.extend(v);
             indices.extend(i);
         }
@@ -274,7 +304,7 @@ impl GpuScene {
                 usage,
             })
         };
-        Self {
+        Ok(Self {
             vertices: buffer(
                 "gnomon scene vertices",
                 bytemuck::cast_slice(&vertices),
@@ -293,7 +323,7 @@ impl GpuScene {
             meshes,
             instance_mesh: scene.instances.iter().map(|i| i.mesh).collect(),
             instance_caster: scene.instances.iter().map(|i| i.caster).collect(),
-        }
+        })
     }
 
     /// The instanced draws of the instances `pick` selects: runs of consecutive picked

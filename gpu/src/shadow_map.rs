@@ -3,6 +3,7 @@
 //! camera pixel's visibility (1 = lit) by comparing against it. Both draw into textures the
 //! caller owns, so another renderer can reuse them with its own device.
 
+use crate::capabilities::Capabilities;
 use crate::context::GpuError;
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
@@ -52,8 +53,6 @@ impl FrameLight {
 
 /// The shadow map's format.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// The visibility target's format.
-pub const VISIBILITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// The camera depth buffer's format.
 pub const CAMERA_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -451,7 +450,8 @@ impl FrameUniform {
     }
 }
 
-/// Writes per-pixel visibility (R32Float, 1 = lit) from a shadow map.
+/// Writes per-pixel visibility (1 = lit) from a shadow map, into a target of the format
+/// it was made for (see [`crate::VISIBILITY_FORMATS`]).
 #[derive(Debug)]
 pub struct VisibilityPass {
     pipeline: wgpu::RenderPipeline,
@@ -461,9 +461,9 @@ pub struct VisibilityPass {
 }
 
 impl VisibilityPass {
-    /// Creates the pass's pipeline, sampler and buffers.
+    /// Creates the pass's pipeline, sampler and buffers, writing `visibility_format`.
     #[must_use]
-    pub fn new(device: &wgpu::Device) -> Self {
+    pub fn new(device: &wgpu::Device, visibility_format: wgpu::TextureFormat) -> Self {
         let shader = scene_shader(
             device,
             "gnomon visibility.wgsl",
@@ -508,7 +508,7 @@ impl VisibilityPass {
             &pipeline_layout,
             &shader,
             "vs_main",
-            Some(("fs_main", VISIBILITY_FORMAT)),
+            Some(("fs_main", visibility_format)),
             Some(depth_state(
                 CAMERA_DEPTH_FORMAT,
                 true,
@@ -524,7 +524,7 @@ impl VisibilityPass {
         }
     }
 
-    /// Records the camera pass: `scene` into `visibility` (a [`VISIBILITY_FORMAT`] view,
+    /// Records the camera pass: `scene` into `visibility` (a view of the pass's format,
     /// cleared to 0) with `depth` (a [`CAMERA_DEPTH_FORMAT`] view, cleared to 1), reading
     /// `shadow_map` (a [`SHADOW_FORMAT`] 2-D array view with at least
     /// `frame.cascade_count` layers). The frame is written to the pass's buffer at once, so
@@ -637,7 +637,8 @@ pub(crate) fn render_target(
 
 /// A shadow-map texture array of `layers` square layers of `resolution` texels, with its
 /// array view (for [`VisibilityPass`]) and one 2-D view per layer (for
-/// [`ShadowDepthPass`]).
+/// [`ShadowDepthPass`]). Where the adapter cannot view every layer count as an array (GL),
+/// the texture has a spare layer or two ([`Capabilities::array_layers`]).
 #[derive(Debug)]
 pub struct ShadowMapArray {
     /// The texture.
@@ -651,14 +652,20 @@ pub struct ShadowMapArray {
 impl ShadowMapArray {
     /// Creates the texture and its views. `layers` is clamped to 1..=[`MAX_LAYERS`].
     #[must_use]
-    pub fn new(device: &wgpu::Device, resolution: u32, layers: u32) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        capabilities: &Capabilities,
+        resolution: u32,
+        layers: u32,
+    ) -> Self {
         let layers = layers.clamp(1, MAX_LAYERS as u32);
+        let allocated = capabilities.array_layers(layers);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("gnomon shadow map array"),
             size: wgpu::Extent3d {
                 width: resolution,
                 height: resolution,
-                depth_or_array_layers: layers,
+                depth_or_array_layers: allocated,
             },
             mip_level_count: 1,
             sample_count: 1,

@@ -1,0 +1,57 @@
+//! What every GPU test shares: the context, or a loud skip.
+//!
+//! A GPU test that finds no adapter FAILS, with what to install. Skipping takes an explicit
+//! `GNOMON_SKIP_GPU=1`; each skipped test then writes `SKIPPED: ...` straight to the
+//! terminal (past the test harness's capture), numbered, so the run shows how many were
+//! skipped.
+
+#![allow(dead_code)]
+
+use gnomon_gpu::GpuContext;
+use std::io::Write;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+static SKIPPED: AtomicUsize = AtomicUsize::new(0);
+
+/// Whether `GNOMON_SKIP_GPU=1` asks to skip the GPU tests.
+pub fn skip_requested() -> bool {
+    std::env::var("GNOMON_SKIP_GPU").is_ok_and(|v| v == "1")
+}
+
+/// Records one skipped test, visibly.
+pub fn skipped(test: &str, why: &str) {
+    let n = SKIPPED.fetch_add(1, Ordering::SeqCst) + 1;
+    let _ = writeln!(
+        std::io::stderr().lock(),
+        "SKIPPED: {test}: {why} ({n} skipped in this test binary)"
+    );
+}
+
+/// The GPU context, or `None` when `GNOMON_SKIP_GPU=1` (the skip is counted and shown).
+///
+/// # Panics
+/// When no adapter can be had: a GPU test never passes by finding no GPU.
+pub fn gpu(test: &str) -> Option<GpuContext> {
+    if skip_requested() {
+        skipped(test, "GNOMON_SKIP_GPU=1");
+        return None;
+    }
+    match GpuContext::new_headless() {
+        Ok(g) => Some(g),
+        Err(e) => panic!(
+            "{test}: no GPU context, so this GPU test cannot run: {e}. \
+             To skip the GPU tests on purpose, set GNOMON_SKIP_GPU=1"
+        ),
+    }
+}
+
+/// A GPU test's context: `let gpu = gpu!();` returns from the test when skipping.
+#[macro_export]
+macro_rules! gpu {
+    () => {
+        match support::gpu(concat!(module_path!(), "::", line!())) {
+            Some(g) => g,
+            None => return,
+        }
+    };
+}
