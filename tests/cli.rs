@@ -3,9 +3,18 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+mod support;
+
 fn gnomon(args: &[&str]) -> (i32, String, String) {
+    gnomon_with(args, &[])
+}
+
+/// Runs the command with `env` set, and without XDG_RUNTIME_DIR (as on a headless machine).
+fn gnomon_with(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_gnomon"))
         .args(args)
+        .env_remove("XDG_RUNTIME_DIR")
+        .envs(env.iter().copied())
         .output()
         .expect("gnomon runs");
     (
@@ -24,12 +33,68 @@ fn temp_file(name: &str, contents: &[u8]) -> PathBuf {
 }
 
 #[test]
-fn the_default_run_reports_the_builtin_meshes() {
-    let (code, out, _) = gnomon(&[]);
-    assert_eq!(code, 0, "{out}");
+fn the_default_run_reports_the_builtin_meshes_and_every_gpu_row() {
+    let (code, out, err) = gnomon(&[]);
+    assert_eq!(code, 0, "{out}\n{err}");
     assert!(
         out.contains("torus knot") && out.contains("closed true"),
         "{out}"
+    );
+    assert!(
+        !out.contains("XDG_RUNTIME_DIR") && !err.contains("XDG_RUNTIME_DIR"),
+        "window-system probing noise: {err}"
+    );
+    if support::skip_requested() {
+        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1: its GPU rows");
+        return;
+    }
+    // The GPU part ran: an adapter with its backend, and rows with numbers, not a skip.
+    let adapter = out
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("adapter: "))
+        .unwrap_or_else(|| panic!("no adapter line: {out}"));
+    assert!(adapter.contains(", "), "adapter and backend: {adapter}");
+    if let Ok(backend) = std::env::var("WGPU_BACKEND") {
+        assert!(adapter.ends_with(&backend.to_lowercase()), "{adapter}");
+    }
+    for row in [
+        "automatic bias:",
+        "512²: 4 cascades:",
+        "point light, cube map:",
+        "planar (flat) shadows:",
+        "projected texture:",
+    ] {
+        let line = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(row))
+            .unwrap_or_else(|| panic!("no {row:?} row: {out}"));
+        assert!(line.contains("% mismatched"), "{line}");
+    }
+    assert!(
+        !out.contains("skipped"),
+        "rows skipped on this adapter: {out}"
+    );
+    assert!(out.contains("| none |"), "timing table: {out}");
+}
+
+#[test]
+fn without_an_adapter_the_default_run_does_its_cpu_part_and_says_what_to_install() {
+    // No adapter exists for Metal on this platform: what a machine without GPU drivers sees.
+    let no_gpu = [("WGPU_BACKEND", "metal")];
+    let (code, out, err) = gnomon_with(&[], &no_gpu);
+    assert_eq!(code, 0, "the CPU part worked: {out}\n{err}");
+    assert!(out.contains("reference images"), "{out}");
+    assert!(
+        out.contains("skipped, no GPU rows: no GPU adapter"),
+        "{out}"
+    );
+    assert!(out.contains("mesa-vulkan-drivers"), "{out}");
+    // A command that needs the GPU fails, naming the same fix.
+    let (code, _, err) = gnomon_with(&["render", "--size", "32x24"], &no_gpu);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("no GPU adapter") && err.contains("mesa-vulkan-drivers"),
+        "{err}"
     );
 }
 
@@ -230,6 +295,13 @@ fn bake_ao_writes_ply_and_obj() {
 
 #[test]
 fn render_writes_the_shadow_map_picture_and_its_error() {
+    if support::skip_requested() {
+        support::skipped(
+            "render_writes_the_shadow_map_picture_and_its_error",
+            "GNOMON_SKIP_GPU=1",
+        );
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("gnomon-render-{}", std::process::id()));
     let png = dir.join("sm.png");
     let raw = dir.join("sm.raw");

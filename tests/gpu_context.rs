@@ -249,7 +249,7 @@ fn gl_adapters_get_the_downlevel_answers_the_notes_list() {
     let info = gpu.adapter_info();
     if !info.name.contains("llvmpipe") {
         support::skipped(
-            "gl_adapters_get_the_downlevel_answers_the_notes_list",
+            &support::test_name(),
             &format!("checks Mesa's software adapters, not {}", gpu.describe()),
         );
         return;

@@ -157,7 +157,7 @@ impl Capabilities {
         let mut n = layers.max(1);
         if !self.any_array_layer_count {
             n = n.max(2);
-            if n % 6 == 0 {
+            if n.is_multiple_of(6) {
                 n += 1;
             }
         }
@@ -239,7 +239,7 @@ mod tests {
         assert_eq!(gl.array_layers(12), 13);
         for n in 1..40 {
             let m = gl.array_layers(n);
-            assert!(m >= n && m >= 2 && m % 6 != 0, "{n} -> {m}");
+            assert!(m >= n && m >= 2 && !m.is_multiple_of(6), "{n} -> {m}");
         }
         let vk = caps(wgpu::Backend::Vulkan);
         for n in 1..40 {

@@ -18,7 +18,7 @@ pub fn skip_requested() -> bool {
     std::env::var("GNOMON_SKIP_GPU").is_ok_and(|v| v == "1")
 }
 
-/// Records one skipped test, visibly.
+/// Records one skipped test (or part of one), visibly.
 pub fn skipped(test: &str, why: &str) {
     let n = SKIPPED.fetch_add(1, Ordering::SeqCst) + 1;
     let _ = writeln!(
@@ -27,11 +27,21 @@ pub fn skipped(test: &str, why: &str) {
     );
 }
 
+/// The running test's name (the test harness names each test's thread after it).
+pub fn test_name() -> String {
+    std::thread::current()
+        .name()
+        .unwrap_or("a GPU test")
+        .to_string()
+}
+
 /// The GPU context, or `None` when `GNOMON_SKIP_GPU=1` (the skip is counted and shown).
 ///
 /// # Panics
 /// When no adapter can be had: a GPU test never passes by finding no GPU.
-pub fn gpu(test: &str) -> Option<GpuContext> {
+pub fn gpu() -> Option<GpuContext> {
+    let test = test_name();
+    let test = test.as_str();
     if skip_requested() {
         skipped(test, "GNOMON_SKIP_GPU=1");
         return None;
@@ -49,7 +59,7 @@ pub fn gpu(test: &str) -> Option<GpuContext> {
 #[macro_export]
 macro_rules! gpu {
     () => {
-        match support::gpu(concat!(module_path!(), "::", line!())) {
+        match support::gpu() {
             Some(g) => g,
             None => return,
         }
