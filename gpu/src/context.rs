@@ -152,6 +152,21 @@ impl GpuContext {
     /// render any visibility format.
     pub fn new_headless() -> Result<Self, GpuError> {
         let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        Self::from_instance(desc)
+    }
+
+    /// As [`new_headless`](Self::new_headless), on `backends` only whatever `WGPU_BACKEND`
+    /// says (to compare backends in one process).
+    ///
+    /// # Errors
+    /// As [`new_headless`](Self::new_headless).
+    pub fn new_headless_on(backends: wgpu::Backends) -> Result<Self, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        desc.backends = backends;
+        Self::from_instance(desc)
+    }
+
+    fn from_instance(desc: wgpu::InstanceDescriptor) -> Result<Self, GpuError> {
         let backends = desc.backends;
         let instance = wgpu::Instance::new(desc);
         let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
