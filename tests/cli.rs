@@ -248,6 +248,22 @@ fn reference_and_compare_round_trip() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("mismatched 0 (0.000%)"), "{out}");
     assert!(heat.exists());
+    // Seven receiver pixels flipped: compare must count exactly those seven.
+    let mut flipped = gnomon::image_io::read_raw(&hard).expect("raw");
+    let receivers: Vec<usize> = (0..flipped.value.len())
+        .filter(|&i| flipped.mask[i])
+        .step_by(97)
+        .take(7)
+        .collect();
+    assert_eq!(receivers.len(), 7);
+    for &i in &receivers {
+        flipped.value[i] = 1.0 - flipped.value[i];
+    }
+    let other = dir.join("flipped.raw");
+    gnomon::image_io::write_raw(&other, &flipped).expect("write");
+    let (code, out, err) = gnomon(&["compare", hard.to_str().unwrap(), other.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("hard: mismatched 7 ("), "{out}");
     let (code, out, _) = gnomon(&["compare", hard.to_str().unwrap(), ao.to_str().unwrap()]);
     assert_eq!(code, 0);
     assert!(out.contains("MAE"), "{out}");

@@ -125,6 +125,13 @@ fn every_technique_reports_its_passes() {
             vec!["planar", "shading"],
         ),
         (
+            Technique::ProjectedTexture {
+                receivers: vec![0],
+                resolution: 512,
+            },
+            vec!["projected texture", "projected receivers", "shading"],
+        ),
+        (
             Technique::ShadowMap(ShadowMapSettings::default()),
             vec!["shadow depth", "visibility", "shading"],
         ),

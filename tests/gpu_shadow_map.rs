@@ -336,9 +336,11 @@ fn every_bias_method_of_the_lecture() {
             acne(&m),
             acne(&none)
         );
-        // ... and none of them leaks much more light than the small constant.
+        // ... and none of them leaks more light than the small constant, within 10%
+        // (measured: relative 1e-2 ties it at 1.0x, the rest 0.28x to 0.67x). The lecture's
+        // "too large" constant 1.5e-2 leaks 3.4x as much and would fail here.
         assert!(
-            m.false_lit <= constant.false_lit * 3 + 50,
+            m.false_lit * 10 <= constant.false_lit * 11,
             "{name}: {} false-lit pixels vs {} for the constant",
             m.false_lit,
             constant.false_lit

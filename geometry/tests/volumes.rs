@@ -457,8 +457,35 @@ fn directional_volumes_have_one_apex_and_no_far_cap() {
         *v.vertices.last().unwrap(),
         Vec4::new(-0.3, -1.0, -0.2, 0.0)
     );
-    // Below the knot: in shadow; above it: lit.
-    assert!(volume_winding_number(&v.vertices, &v.indices, Vec3::new(-0.3 * 3.0, -3.0, -0.6)) >= 0);
+    // Below the knot: in shadow. Take the face that most faces the light and a point 10
+    // units down the light's direction from its centroid: the shadow ray from that point
+    // meets the face's interior, so the z-fail count there is positive.
+    let toward = Vec3::new(0.3, 1.0, 0.2).normalize();
+    let p = knot.positions();
+    let (centroid, facing) = knot
+        .triangles()
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| p[i as usize]);
+            (
+                (a + b + c) / 3.0,
+                (b - a).cross(c - a).normalize().dot(toward),
+            )
+        })
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .unwrap();
+    assert!(facing > 0.99, "a face looks at the light: {facing}");
+    let below = centroid - 10.0 * toward;
+    let w = volume_winding_number(&v.vertices, &v.indices, below);
+    assert!(w >= 1, "in shadow: winding {w} at {below}");
+    // Above it: lit. Every point of the knot is below this one along the light.
+    let top = p.iter().map(|q| q.dot(toward)).fold(f32::MIN, f32::max);
+    let above = centroid + (top - centroid.dot(toward) + 1.0) * toward;
+    assert_eq!(
+        volume_winding_number(&v.vertices, &v.indices, above),
+        0,
+        "lit at {above}"
+    );
 }
 
 #[test]

@@ -218,6 +218,16 @@ pub(crate) fn flat_mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vert
     (vertices, indices)
 }
 
+/// The cofactor matrix cof(M) = det(M) M^-T, which carries face normals (cross products of
+/// edges) through `m`, mirrors included; written out so that a singular `m` stays finite.
+fn cofactor(m: Mat3) -> Mat3 {
+    Mat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    )
+}
+
 /// A scene on the GPU: meshes once, instances in their own buffer.
 #[derive(Debug)]
 pub struct GpuScene {
@@ -279,13 +289,7 @@ impl GpuScene {
             .iter()
             .map(|inst| {
                 let m = glam::Mat4::from(inst.transform);
-                let linear = Mat3::from(inst.transform.matrix3);
-                // cof(M) = det(M) M^-T; written out so that singular M stays finite.
-                let cofactor = Mat3::from_cols(
-                    linear.y_axis.cross(linear.z_axis),
-                    linear.z_axis.cross(linear.x_axis),
-                    linear.x_axis.cross(linear.y_axis),
-                );
+                let cofactor = cofactor(Mat3::from(inst.transform.matrix3));
                 let mat = &inst.material;
                 InstanceData {
                     model: m.to_cols_array_2d(),
@@ -414,13 +418,16 @@ mod tests {
             Vec3::new(0.3, 1.0, 0.0),
             Vec3::new(0.0, 0.2, 0.5),
         );
-        let cof = Mat3::from_cols(
-            m.y_axis.cross(m.z_axis),
-            m.z_axis.cross(m.x_axis),
-            m.x_axis.cross(m.y_axis),
-        );
+        // The shipped function, checked against its definition: (M a) x (M b) = cof(M) (a x b),
+        // and cof(M) = det(M) M^-T for an invertible M (here a mirror, det < 0).
+        let cof = super::cofactor(m);
         let (a, b) = (Vec3::new(1.0, 0.2, -0.3), Vec3::new(-0.4, 0.9, 0.1));
         let world = (m * a).cross(m * b);
         assert!((cof * a.cross(b) - world).length() < 1e-5);
+        let expected = m.determinant() * m.inverse().transpose();
+        assert!(cof.abs_diff_eq(expected, 1e-5), "{cof} vs {expected}");
+        assert!(m.determinant() < 0.0);
+        // A singular matrix keeps a finite cofactor.
+        assert!(super::cofactor(Mat3::from_cols(m.x_axis, m.x_axis, m.z_axis)).is_finite());
     }
 }

@@ -332,7 +332,8 @@ fn overflowing_inputs_are_an_error_not_a_non_finite_map() {
                 o,
             ) {
                 Ok(m) => assert!(m.light_clip_from_world.is_finite(), "{fit:?} {warp:?}"),
-                Err(e) => assert!(!e.to_string().is_empty()),
+                // Overflow is the one refusal these inputs may get.
+                Err(e) => assert_eq!(e, FocusError::NonFinite, "{fit:?} {warp:?}: {e}"),
             }
         }
     }
