@@ -100,11 +100,9 @@ fn without_an_adapter_the_default_run_does_its_cpu_part_and_says_what_to_install
 
 #[test]
 fn check_prints_the_bunny_boundary_loops() {
-    let bunny =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/models/stanford-bunny.obj");
-    if !bunny.exists() {
+    let Some(bunny) = support::model("stanford-bunny.obj") else {
         return;
-    }
+    };
     let (code, out, err) = gnomon(&["check", bunny.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("closed: no"), "{out}");

@@ -1,6 +1,8 @@
 //! The shared real meshes, checked against their measured topology
 //! (`../shared/models/README.md`), as indexed in the file, without welding.
 
+mod support;
+
 use gnomon::geometry::{MeshReport, ObjOptions, ReportOptions, load_obj};
 use std::path::PathBuf;
 
@@ -85,10 +87,11 @@ const TABLE: [Expected; 6] = [
 
 #[test]
 fn reports_agree_with_the_measured_topology_table() {
-    let Some(dir) = models_dir() else {
-        eprintln!("../shared/models is absent: the real-mesh checks did not run");
+    // Every model in the table, or a counted skip (a failure under CI=true).
+    if TABLE.iter().any(|e| support::model(e.file).is_none()) {
         return;
-    };
+    }
+    let dir = models_dir().expect("the models are there");
     for e in &TABLE {
         let import = load_obj(dir.join(e.file), ObjOptions::default())
             .unwrap_or_else(|err| panic!("{}: {err}", e.file));

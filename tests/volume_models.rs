@@ -5,16 +5,12 @@ use gnomon::geometry::silhouette::*;
 use gnomon::geometry::{Mesh, ObjOptions, load_obj};
 use gnomon::shadowmath::rng::SplitMix64;
 use std::collections::HashMap;
-use std::path::PathBuf;
 
+mod support;
+
+/// A shared model, or a counted skip where it is absent (a failure under `CI=true`).
 fn load(file: &str) -> Option<Mesh> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/models")
-        .join(file);
-    if !path.is_file() {
-        eprintln!("skipping {file}: ../shared/models is absent");
-        return None;
-    }
+    let path = support::model(file)?;
     Some(load_obj(&path, ObjOptions::default()).unwrap().mesh)
 }
 

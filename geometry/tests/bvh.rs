@@ -86,7 +86,21 @@ fn bad_coordinates_are_refused_and_empty_scenes_miss() {
 fn shared_models_match_brute_force() {
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models");
     if !dir.is_dir() {
-        eprintln!("skipping: ../shared/models is absent");
+        // CI always has the models: a missing folder there is a broken checkout.
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "{} is absent under CI=true",
+            dir.display()
+        );
+        // Straight to the terminal, past the harness's capture.
+        let _ = std::io::Write::write_all(
+            &mut std::io::stderr(),
+            format!(
+                "SKIPPED: shared_models_match_brute_force: {} is absent\n",
+                dir.display()
+            )
+            .as_bytes(),
+        );
         return;
     }
     for (k, name) in ["spot", "fandisk", "rocker-arm", "stanford-bunny"]

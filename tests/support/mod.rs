@@ -65,3 +65,26 @@ macro_rules! gpu {
         }
     };
 }
+
+/// A shared real mesh, `../shared/models/FILE`, or `None` (a printed, counted skip) where
+/// it is absent.
+///
+/// # Panics
+/// When it is absent under `CI=true`: CI always has the models, so a missing one there is
+/// a broken checkout, not a reason to pass.
+pub fn model(file: &str) -> Option<std::path::PathBuf> {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/models")
+        .join(file);
+    if path.is_file() {
+        return Some(path);
+    }
+    let why = format!("{} is absent", path.display());
+    assert!(
+        std::env::var("CI").map_or(true, |v| v != "true"),
+        "{}: {why}, and CI always has ../shared/models",
+        test_name()
+    );
+    skipped(&test_name(), &why);
+    None
+}
