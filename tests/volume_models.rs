@@ -14,8 +14,9 @@ fn load(file: &str) -> Option<Mesh> {
     Some(load_obj(&path, ObjOptions::default()).unwrap().mesh)
 }
 
-/// Random point lights around the mesh (1.2 to 4 bounding diagonals from its centre) and
-/// random directional lights.
+/// Random point lights around the mesh, 0.6 to 2.0 bounding diagonals from its centre (so
+/// outside its bounding sphere, half a diagonal, and close enough for wide silhouettes), and
+/// one directional light in four.
 fn lights(mesh: &Mesh, seed: u64, n: usize) -> Vec<VolumeLight> {
     let b = mesh.bounds().unwrap();
     let mut rng = SplitMix64::new(seed);
