@@ -5,30 +5,6 @@ mod support;
 
 use gnomon_gpu::{GpuError, wgpu};
 
-/// A single-layer 2-D texture of `size` texels, labelled, with `usage`.
-fn test_texture(
-    device: &wgpu::Device,
-    label: &str,
-    (width, height): (u32, u32),
-    format: wgpu::TextureFormat,
-    usage: wgpu::TextureUsages,
-) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage,
-        view_formats: &[],
-    })
-}
-
 #[test]
 fn a_clear_reads_back_exactly_with_row_padding() {
     let gpu = gpu!();
@@ -37,12 +13,12 @@ fn a_clear_reads_back_exactly_with_row_padding() {
     let (width, height) = (67, 13);
     let texture = gpu
         .scoped(|device| {
-            let texture = test_texture(
+            let texture = gnomon_gpu::render_target(
                 device,
                 "test target",
                 (width, height),
                 wgpu::TextureFormat::Rgba8Unorm,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                wgpu::TextureUsages::COPY_SRC,
             );
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -139,14 +115,12 @@ fn the_visibility_format_is_renderable_and_reads_back_as_f32() {
     {
         let texture = gpu
             .scoped(|device| {
-                let texture = test_texture(
+                let texture = gnomon_gpu::render_target(
                     device,
                     "test visibility",
                     (9, 3),
                     format,
-                    wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::COPY_SRC
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
                 );
                 let mut encoder = device.create_command_encoder(&Default::default());
                 gnomon_gpu::clear_target(
@@ -195,12 +169,12 @@ fn what_the_adapter_cannot_do_is_a_named_error_not_a_validation_error() {
     // refused by name where it cannot (GL).
     let depth = gpu
         .scoped(|device| {
-            let texture = test_texture(
+            let texture = gnomon_gpu::render_target(
                 device,
                 "test depth",
                 (5, 4),
                 wgpu::TextureFormat::Depth32Float,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                wgpu::TextureUsages::COPY_SRC,
             );
             let mut encoder = device.create_command_encoder(&Default::default());
             encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

@@ -61,6 +61,6 @@ pub use shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES,
     MAX_LAYERS, SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
-    VisibilityPass,
+    VisibilityPass, render_target,
 };
 pub use wgpu;

@@ -611,8 +611,10 @@ pub(crate) fn uniform_entry(
     }
 }
 
-/// A single-sample 2-D texture usable as a render attachment (plus `extra` usages).
-pub(crate) fn render_target(
+/// A single-sample, single-layer 2-D texture of `(width, height)` texels usable as a render
+/// attachment (plus `extra` usages): the targets every pass of this crate draws into.
+#[must_use]
+pub fn render_target(
     device: &wgpu::Device,
     label: &str,
     (width, height): (u32, u32),
