@@ -1,47 +1,19 @@
-//! A thin renderer composing the passes into a shaded frame: a technique writes the main
-//! light's visibility, then [`ShadingPass`] shades with it. Each pass is submitted and
+//! A thin renderer composing a technique with shading: the technique (see
+//! [`crate::techniques`]) writes the main light's visibility, then [`ShadingPass`] shades
+//! with it. Each pass is submitted and
 //! waited for on its own, so its CPU wall-clock time is its cost (on lavapipe that is
 //! the rasteriser's time; on a hardware GPU it includes a submission round trip).
 
 use crate::context::{GpuContext, GpuError};
-use crate::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
-use crate::projected::{ProjectedTexturePass, projected_light_matrix};
-use crate::render::{
-    ShadowMapSettings, check_shadow_map, depth_options, fit_for_camera, frame_light, main_light,
-    visibility_frame,
-};
-use crate::scene::GpuScene;
-use crate::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
-use crate::shadow_map::{
-    CAMERA_DEPTH_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityPass, render_target,
-};
-use glam::{Vec3, Vec4};
+use crate::passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass};
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
+use crate::scene::{GpuScene, main_light};
+use crate::techniques::shadow_map::frame_light;
+use crate::techniques::{FrameTargets, Prepare, Technique, prepare};
+use glam::Vec3;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
 use std::time::Instant;
-
-/// The techniques a frame can use for the main light's visibility.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Technique {
-    /// No shadows: everything is lit (the timing baseline).
-    None,
-    /// Flat shadows on one receiver plane (see [`PlanarPass`]).
-    Planar {
-        /// The receiving instance.
-        receiver: usize,
-        /// Its plane `(n, d)`, `n` toward the light.
-        plane: Vec4,
-    },
-    /// Projected-texture shadows on chosen receivers (see [`ProjectedTexturePass`]).
-    ProjectedTexture {
-        /// The receiving instances.
-        receivers: Vec<usize>,
-        /// The texture's resolution, texels.
-        resolution: u32,
-    },
-    /// Shadow maps, cascaded or not.
-    ShadowMap(ShadowMapSettings),
-}
 
 /// One pass's time.
 #[derive(Debug, Clone, PartialEq)]
@@ -148,8 +120,6 @@ impl Timestamps {
     }
 }
 
-type Record<'a> = Box<dyn Fn(&mut wgpu::CommandEncoder) -> Result<(), GpuError> + 'a>;
-
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v.get(v.len() / 2).copied().unwrap_or(0.0)
@@ -176,9 +146,6 @@ pub fn render_frame(
     }
     let caps = gpu.capabilities();
     caps.check_texture_side("frames", size.0.max(size.1))?;
-    if let Technique::ShadowMap(settings) = technique {
-        check_shadow_map(caps, settings)?;
-    }
     let light = main_light(scene)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
@@ -196,25 +163,17 @@ pub fn render_frame(
         ambient: scene.ambient,
         background: Vec3::new(0.05, 0.06, 0.08),
     };
-    let projected_matrix = match technique {
-        Technique::ProjectedTexture { resolution, .. } => {
-            Some(projected_light_matrix(scene, camera, *resolution)?)
-        }
-        _ => None,
-    };
-    let shadow_fit = match technique {
-        Technique::ShadowMap(settings) => {
-            let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
-            Some((
-                visibility_frame(camera, &light, &maps, &splits, settings),
-                maps.len(),
-            ))
-        }
-        _ => None,
-    };
     let (colour, visibility, passes) = gpu.scoped(
         |device| -> Result<(wgpu::Texture, wgpu::Texture, Vec<PassTime>), GpuError> {
             let queue = gpu.queue();
+            let at = Prepare {
+                device,
+                capabilities: caps,
+                scene,
+                camera,
+                size,
+            };
+            let mut prepared = prepare(technique, &at)?;
             let gpu_scene = GpuScene::upload(device, caps, scene)?;
             let shading = ShadingPass::new(device);
             let vis = render_target(
@@ -240,139 +199,20 @@ pub fn render_frame(
             );
             let view = |t: &wgpu::Texture| t.create_view(&wgpu::TextureViewDescriptor::default());
             let (vis_view, colour_view, depth_view) = (view(&vis), view(&colour), view(&depth));
-            // Technique passes, declared before the closures that borrow them.
-            let planar;
-            let planar_depth;
-            let projected;
-            let shadow;
-            let mut passes: Vec<(&'static str, Record<'_>)> = Vec::new();
-            match (technique, &shadow_fit) {
-                (Technique::None, _) => {
-                    passes.push((
-                        "clear visibility",
-                        Box::new(|e| {
-                            clear_target(e, &vis_view, 1.0);
-                            Ok(())
-                        }),
-                    ));
-                }
-                (Technique::Planar { receiver, plane }, _) => {
-                    planar = PlanarPass::new(
-                        device,
-                        caps.visibility_format,
-                        scene,
-                        camera,
-                        *receiver,
-                        *plane,
-                        2e-3,
-                    )?;
-                    planar_depth = view(&render_target(
-                        device,
-                        "gnomon frame planar depth",
-                        size,
-                        PLANAR_DEPTH_FORMAT,
-                        wgpu::TextureUsages::empty(),
-                    ));
-                    passes.push((
-                        "planar",
-                        Box::new(|e| {
-                            planar.record(e, &gpu_scene, &vis_view, &planar_depth);
-                            Ok(())
-                        }),
-                    ));
-                }
-                (
-                    Technique::ProjectedTexture {
-                        receivers,
-                        resolution,
-                    },
-                    _,
-                ) => {
-                    let m = projected_matrix.expect("fitted above");
-                    projected = ProjectedTexturePass::new(
-                        device,
-                        caps.visibility_format,
-                        scene,
-                        camera,
-                        receivers,
-                        m,
-                        *resolution,
-                    )?;
-                    passes.push((
-                        "projected texture",
-                        Box::new(|e| {
-                            projected.record_texture(e, &gpu_scene);
-                            Ok(())
-                        }),
-                    ));
-                    passes.push((
-                        "projected receivers",
-                        Box::new(|e| {
-                            projected.record_receivers(e, &gpu_scene, &vis_view, &depth_view);
-                            Ok(())
-                        }),
-                    ));
-                }
-                (Technique::ShadowMap(settings), Some((frame, count))) => {
-                    let count = *count;
-                    shadow = (
-                        ShadowDepthPass::new(device, depth_options(&light, settings)),
-                        VisibilityPass::new(device, caps.visibility_format),
-                        ShadowMapArray::new(device, caps, settings.focus.resolution, count as u32),
-                    );
-                    let (depth_pass, vis_pass, maps) = (&shadow.0, &shadow.1, &shadow.2);
-                    let gs = &gpu_scene;
-                    passes.push((
-                        "shadow depth",
-                        Box::new(move |e| {
-                            let layers: Vec<_> = frame.light_clip_from_world[..count]
-                                .iter()
-                                .copied()
-                                .zip(&maps.layer_views)
-                                .collect();
-                            depth_pass.record(queue, e, gs, &layers)
-                        }),
-                    ));
-                    passes.push((
-                        "visibility",
-                        Box::new(|e| {
-                            vis_pass.record(
-                                device,
-                                queue,
-                                e,
-                                gs,
-                                frame,
-                                &maps.array_view,
-                                &vis_view,
-                                &depth_view,
-                            );
-                            Ok(())
-                        }),
-                    ));
-                }
-                (Technique::ShadowMap(_), None) => unreachable!("fitted above"),
-            }
-            passes.push((
-                "shading",
-                Box::new(|e| {
-                    shading.record(
-                        device,
-                        queue,
-                        e,
-                        &gpu_scene,
-                        &shading_frame,
-                        &vis_view,
-                        &colour_view,
-                        &depth_view,
-                    );
-                    Ok(())
-                }),
-            ));
-            let stamps = Timestamps::new(gpu, passes.len());
-            let mut times: Vec<Vec<f64>> = vec![Vec::new(); passes.len()];
-            let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); passes.len()];
+            let targets = FrameTargets {
+                device,
+                queue,
+                scene: &gpu_scene,
+                visibility: &vis_view,
+            };
+            let mut names: Vec<&'static str> = prepared.passes().to_vec();
+            names.push("shading");
+            let shading_index = names.len() - 1;
+            let stamps = Timestamps::new(gpu, names.len());
+            let mut times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+            let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
             for frame_index in 0..=frames.max(1) {
-                for (k, (name, record)) in passes.iter().enumerate() {
+                for (k, name) in names.iter().enumerate() {
                     let started = Instant::now();
                     let mut encoder =
                         device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -381,7 +221,20 @@ pub fn render_frame(
                     if let Some(t) = &stamps {
                         encoder.write_timestamp(&t.set, 2 * k as u32);
                     }
-                    record(&mut encoder)?;
+                    if k == shading_index {
+                        shading.record(
+                            device,
+                            queue,
+                            &mut encoder,
+                            &gpu_scene,
+                            &shading_frame,
+                            &vis_view,
+                            &colour_view,
+                            &depth_view,
+                        );
+                    } else {
+                        prepared.record(k, &targets, &mut encoder)?;
+                    }
                     if let Some(t) = &stamps {
                         encoder.write_timestamp(&t.set, 2 * k as u32 + 1);
                     }
@@ -399,10 +252,10 @@ pub fn render_frame(
                     }
                 }
             }
-            let passes = passes
+            let passes = names
                 .iter()
                 .zip(times.into_iter().zip(gpu_times))
-                .map(|((name, _), (t, g))| PassTime {
+                .map(|(name, (t, g))| PassTime {
                     name,
                     seconds: median(t),
                     gpu_seconds: stamps.as_ref().map(|_| median(g)),

@@ -41,26 +41,27 @@
 mod capabilities;
 mod context;
 mod frame;
-mod planar;
-mod projected;
-mod render;
+mod passes;
 mod scene;
-mod shading;
-mod shadow_map;
+pub mod techniques;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
 pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
-pub use frame::{Frame, PassTime, Technique, render_frame};
-pub use planar::{PLANAR_DEPTH_FORMAT, PlanarPass, render_planar_visibility};
-pub use projected::{PROJECTED_FORMAT, ProjectedTexturePass, render_projected_visibility};
-pub use render::{
-    CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
-};
-pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex};
-pub use shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
-pub use shadow_map::{
+pub use frame::{Frame, PassTime, render_frame};
+pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
+pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
+pub use passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
+pub use passes::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES,
     MAX_LAYERS, SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
     VisibilityPass, render_target,
+};
+pub use passes::stencil_volume::{CAP_DEPTH_BIAS, StencilVolumePass, VolumeDraw};
+pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex};
+pub use techniques::{
+    CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique, Prepare, ShadowMapSettings,
+    StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats, prepare,
+    render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
+    render_stencil_visibility, render_visibility,
 };
 pub use wgpu;

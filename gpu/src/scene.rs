@@ -10,7 +10,8 @@ use crate::capabilities::Capabilities;
 use crate::context::GpuError;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Vec3};
-use gnomon_geometry::scene::Scene;
+use gnomon_geometry::scene::{Scene, SceneLight};
+use gnomon_shadowmath::Light;
 use std::collections::HashMap;
 use std::ops::Range;
 use wgpu::util::DeviceExt;
@@ -381,6 +382,33 @@ impl GpuScene {
     #[must_use]
     pub fn is_caster(&self, i: usize) -> bool {
         self.instance_caster.get(i).copied().unwrap_or(false)
+    }
+}
+
+/// The scene's directional main light, after validating the scene.
+pub(crate) fn main_direction(scene: &Scene) -> Result<glam::Vec3, GpuError> {
+    scene
+        .validate()
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    match scene.lights.first().copied() {
+        Some(SceneLight::Hard(Light::Directional { direction })) => Ok(direction),
+        _ => Err(GpuError::InvalidArgument(
+            "this renderer needs a directional main light".into(),
+        )),
+    }
+}
+
+/// The scene's hard main light (directional, spot or point), after validating the scene.
+pub(crate) fn main_light(scene: &Scene) -> Result<Light, GpuError> {
+    scene
+        .validate()
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    match scene.lights.first().copied() {
+        Some(SceneLight::Hard(light)) => Ok(light),
+        _ => Err(GpuError::InvalidArgument(
+            "shadow maps need a hard main light (directional, spot or point), not an area light"
+                .into(),
+        )),
     }
 }
 

@@ -122,7 +122,7 @@ impl ShadowDepthPass {
         let shader = scene_shader(
             device,
             "gnomon shadow_depth.wgsl",
-            include_str!("../shaders/shadow_depth.wgsl"),
+            include_str!("../../shaders/shadow_depth.wgsl"),
         );
         let mut entry = uniform_entry(0, wgpu::ShaderStages::VERTEX);
         if let wgpu::BindingType::Buffer {
@@ -467,7 +467,7 @@ impl VisibilityPass {
         let shader = scene_shader(
             device,
             "gnomon visibility.wgsl",
-            include_str!("../shaders/visibility.wgsl"),
+            include_str!("../../shaders/visibility.wgsl"),
         );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon visibility layout"),

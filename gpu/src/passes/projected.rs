@@ -3,16 +3,16 @@
 //! lecture's: no self-shadowing, only the chosen receivers, and no depth (a receiver in
 //! front of an occluder is darkened too).
 
-use crate::context::{GpuContext, GpuError};
-use crate::render::{ShadowMapSettings, fit_for_camera, main_direction};
+use crate::context::GpuError;
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
+use crate::scene::main_direction;
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };
-use crate::shadow_map::{CAMERA_DEPTH_FORMAT, render_target, texture_entry, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
-use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
+use gnomon_shadowmath::Camera;
 use wgpu::util::DeviceExt;
 
 /// The projected texture's format.
@@ -78,7 +78,7 @@ impl ProjectedTexturePass {
         let shader = scene_shader(
             device,
             "gnomon projected.wgsl",
-            include_str!("../shaders/projected.wgsl"),
+            include_str!("../../shaders/projected.wgsl"),
         );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon projected layout"),
@@ -245,86 +245,4 @@ impl ProjectedTexturePass {
         pass.set_bind_group(0, &self.bind_groups[1], &[]);
         scene.draw(&mut pass, |i| !self.receivers.contains(&i));
     }
-}
-
-/// The light matrix of projected-texture shadows: a map fitted to the view like a
-/// focused shadow map (tight, unwarped) of `resolution` texels.
-pub(crate) fn projected_light_matrix(
-    scene: &Scene,
-    camera: &Camera,
-    resolution: u32,
-) -> Result<Mat4, GpuError> {
-    let direction = main_direction(scene)?;
-    let light = gnomon_shadowmath::Light::Directional { direction };
-    let settings = ShadowMapSettings {
-        focus: FocusOptions {
-            fit: Fit::Tight,
-            warp: Warp::None,
-            resolution,
-        },
-        ..ShadowMapSettings::default()
-    };
-    let (maps, _) = fit_for_camera(scene, camera, &light, &settings)?;
-    maps.into_iter()
-        .flatten()
-        .next()
-        .map(|m| m.light_clip_from_world)
-        .ok_or_else(|| GpuError::InvalidArgument("the light sees nothing of the view".into()))
-}
-
-/// Renders projected-texture visibility (1 = lit) of `scene`'s directional main light
-/// through `camera`, with instances `receivers` receiving and a `resolution`² texture
-/// fitted to the view.
-///
-/// # Errors
-/// As [`ProjectedTexturePass::new`]; validation errors.
-pub fn render_projected_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    receivers: &[usize],
-    resolution: u32,
-) -> Result<Vec<f32>, GpuError> {
-    let m = projected_light_matrix(scene, camera, resolution)?;
-    let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
-        let caps = gpu.capabilities();
-        let pass = ProjectedTexturePass::new(
-            device,
-            caps.visibility_format,
-            scene,
-            camera,
-            receivers,
-            m,
-            resolution,
-        )?;
-        let gpu_scene = GpuScene::upload(device, caps, scene)?;
-        let vis = render_target(
-            device,
-            "gnomon projected visibility",
-            size,
-            caps.visibility_format,
-            wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = render_target(
-            device,
-            "gnomon projected depth",
-            size,
-            CAMERA_DEPTH_FORMAT,
-            wgpu::TextureUsages::empty(),
-        );
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("gnomon projected frame"),
-        });
-        pass.record_texture(&mut encoder, &gpu_scene);
-        pass.record_receivers(
-            &mut encoder,
-            &gpu_scene,
-            &vis.create_view(&wgpu::TextureViewDescriptor::default()),
-            &depth.create_view(&wgpu::TextureViewDescriptor::default()),
-        );
-        gpu.queue().submit([encoder.finish()]);
-        Ok(vis)
-    })??;
-    gpu.read_f32_texture(&vis)
 }

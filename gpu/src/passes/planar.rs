@@ -3,9 +3,9 @@
 //! through the stencil. Its limits are the lecture's: no self-shadowing and no curved or
 //! other receivers.
 
-use crate::context::{GpuContext, GpuError};
+use crate::context::GpuError;
+use crate::passes::shadow_map::uniform_entry;
 use crate::scene::{GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
-use crate::shadow_map::{render_target, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 use gnomon_geometry::scene::{Scene, SceneLight};
@@ -80,7 +80,7 @@ impl PlanarPass {
         let shader = scene_shader(
             device,
             "gnomon planar.wgsl",
-            include_str!("../shaders/planar.wgsl"),
+            include_str!("../../shaders/planar.wgsl"),
         );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon planar layout"),
@@ -211,59 +211,4 @@ impl PlanarPass {
             scene.draw_casters(&mut pass);
         }
     }
-}
-
-/// Renders flat-shadow visibility (1 = lit) of `scene`'s directional main light through
-/// `camera` with a [`PlanarPass`] (see there for `receiver`, `plane` and `lift`).
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light; validation
-/// errors.
-pub fn render_planar_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    receiver: usize,
-    plane: Vec4,
-    lift: f32,
-) -> Result<Vec<f32>, GpuError> {
-    let vis = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
-        let caps = gpu.capabilities();
-        let pass = PlanarPass::new(
-            device,
-            caps.visibility_format,
-            scene,
-            camera,
-            receiver,
-            plane,
-            lift,
-        )?;
-        let gpu_scene = GpuScene::upload(device, caps, scene)?;
-        let vis = render_target(
-            device,
-            "gnomon planar visibility",
-            size,
-            caps.visibility_format,
-            wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = render_target(
-            device,
-            "gnomon planar depth",
-            size,
-            PLANAR_DEPTH_FORMAT,
-            wgpu::TextureUsages::empty(),
-        );
-        let (vis_view, depth_view) = (
-            vis.create_view(&wgpu::TextureViewDescriptor::default()),
-            depth.create_view(&wgpu::TextureViewDescriptor::default()),
-        );
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("gnomon planar frame"),
-        });
-        pass.record(&mut encoder, &gpu_scene, &vis_view, &depth_view);
-        gpu.queue().submit([encoder.finish()]);
-        Ok(vis)
-    })??;
-    gpu.read_f32_texture(&vis)
 }

@@ -2,14 +2,15 @@
 //! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
 //! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
+use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
-use crate::scene::GpuScene;
-use crate::shadow_map::{
+use crate::passes::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES, ShadowDepthPass,
     ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass, render_target,
 };
-use gnomon_geometry::scene::{Scene, SceneLight};
+use crate::scene::main_light;
+use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::{
     Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, SplitScheme, cube_face_matrices,
     fit_cascades, fit_directional, point_light_range, spot_light_matrix,
@@ -82,7 +83,7 @@ pub struct VisibilityImage {
 }
 
 /// The bounds of every instance's world-space vertices.
-fn scene_bounds(scene: &Scene) -> Option<Aabb> {
+pub(crate) fn scene_bounds(scene: &Scene) -> Option<Aabb> {
     Aabb::from_points(scene.instances.iter().flat_map(|i| {
         scene.meshes[i.mesh]
             .positions()
@@ -106,62 +107,98 @@ pub fn render_shadow_map_visibility(
     size: (u32, u32),
     settings: &ShadowMapSettings,
 ) -> Result<VisibilityImage, GpuError> {
-    let caps = gpu.capabilities();
-    check_shadow_map(caps, settings)?;
-    let light = main_light(scene)?;
-    let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
-    let resolution = settings.focus.resolution;
-    let frame = visibility_frame(camera, &light, &maps, &splits, settings);
-    let visibility = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
-        let gpu_scene = GpuScene::upload(device, caps, scene)?;
-        let depth_pass = ShadowDepthPass::new(device, depth_options(&light, settings));
-        let vis_pass = VisibilityPass::new(device, caps.visibility_format);
-        let shadow = ShadowMapArray::new(device, caps, resolution, maps.len() as u32);
-        let vis = render_target(
-            device,
-            "gnomon visibility",
-            size,
-            caps.visibility_format,
-            wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = render_target(
-            device,
-            "gnomon camera depth",
-            size,
-            CAMERA_DEPTH_FORMAT,
-            wgpu::TextureUsages::empty(),
-        );
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("gnomon shadow map frame"),
-        });
-        let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = frame.light_clip_from_world
-            [..maps.len()]
-            .iter()
-            .copied()
-            .zip(&shadow.layer_views)
-            .collect();
-        depth_pass.record(gpu.queue(), &mut encoder, &gpu_scene, &layers)?;
-        vis_pass.record(
-            device,
-            gpu.queue(),
-            &mut encoder,
-            &gpu_scene,
-            &frame,
-            &shadow.array_view,
-            &vis.create_view(&wgpu::TextureViewDescriptor::default()),
-            &depth.create_view(&wgpu::TextureViewDescriptor::default()),
-        );
-        gpu.queue().submit([encoder.finish()]);
-        Ok(vis)
-    })??;
-    let value = gpu.read_f32_texture(&visibility)?;
+    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
+        ShadowMapTechnique::prepare(at, settings)
+    })?;
     Ok(VisibilityImage {
         width: size.0,
         height: size.1,
         value,
-        maps,
-        splits,
+        maps: technique.maps,
+        splits: technique.splits,
     })
+}
+
+/// The shadow-map technique, prepared: the fitted maps, the depth pass into them and the
+/// camera's visibility pass.
+pub(crate) struct ShadowMapTechnique {
+    maps: Vec<Option<FocusedMap>>,
+    splits: Vec<f32>,
+    frame: VisibilityFrame,
+    depth_pass: ShadowDepthPass,
+    visibility_pass: VisibilityPass,
+    array: ShadowMapArray,
+    camera_depth: wgpu::TextureView,
+}
+
+impl ShadowMapTechnique {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        settings: &ShadowMapSettings,
+    ) -> Result<Self, GpuError> {
+        check_shadow_map(at.capabilities, settings)?;
+        let light = main_light(at.scene)?;
+        let (maps, splits) = fit_for_camera(at.scene, at.camera, &light, settings)?;
+        let frame = visibility_frame(at.camera, &light, &maps, &splits, settings);
+        let device = at.device;
+        Ok(Self {
+            depth_pass: ShadowDepthPass::new(device, depth_options(&light, settings)),
+            visibility_pass: VisibilityPass::new(device, at.capabilities.visibility_format),
+            array: ShadowMapArray::new(
+                device,
+                at.capabilities,
+                settings.focus.resolution,
+                maps.len() as u32,
+            ),
+            camera_depth: render_target(
+                device,
+                "gnomon camera depth",
+                at.size,
+                CAMERA_DEPTH_FORMAT,
+                wgpu::TextureUsages::empty(),
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default()),
+            maps,
+            splits,
+            frame,
+        })
+    }
+}
+
+impl FrameTechnique for ShadowMapTechnique {
+    fn passes(&self) -> &[&'static str] {
+        &["shadow depth", "visibility"]
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        if pass == 0 {
+            let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = self.frame.light_clip_from_world
+                [..self.maps.len()]
+                .iter()
+                .copied()
+                .zip(&self.array.layer_views)
+                .collect();
+            self.depth_pass
+                .record(targets.queue, encoder, targets.scene, &layers)
+        } else {
+            self.visibility_pass.record(
+                targets.device,
+                targets.queue,
+                encoder,
+                targets.scene,
+                &self.frame,
+                &self.array.array_view,
+                targets.visibility,
+                &self.camera_depth,
+            );
+            Ok(())
+        }
+    }
 }
 
 /// `Ok` when the adapter can run the shadow-map technique with `settings`: comparison
@@ -193,33 +230,6 @@ pub(crate) fn depth_options(light: &Light, settings: &ShadowMapSettings) -> Dept
         settings.depth.mirrored()
     } else {
         settings.depth
-    }
-}
-
-/// The scene's directional main light, after validating the scene.
-pub(crate) fn main_direction(scene: &Scene) -> Result<glam::Vec3, GpuError> {
-    scene
-        .validate()
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    match scene.lights.first().copied() {
-        Some(SceneLight::Hard(Light::Directional { direction })) => Ok(direction),
-        _ => Err(GpuError::InvalidArgument(
-            "this renderer needs a directional main light".into(),
-        )),
-    }
-}
-
-/// The scene's hard main light (directional, spot or point), after validating the scene.
-pub(crate) fn main_light(scene: &Scene) -> Result<Light, GpuError> {
-    scene
-        .validate()
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    match scene.lights.first().copied() {
-        Some(SceneLight::Hard(light)) => Ok(light),
-        _ => Err(GpuError::InvalidArgument(
-            "shadow maps need a hard main light (directional, spot or point), not an area light"
-                .into(),
-        )),
     }
 }
 
@@ -311,7 +321,7 @@ pub(crate) fn visibility_frame(
 
 /// The camera's near plane, and its far plane pulled in to the farthest corner of the
 /// scene's box (cascades spent beyond the scene would be wasted).
-fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
+pub(crate) fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
     let (near, far) = match camera.projection {
         Projection::Perspective { near, far, .. } => (near, far.unwrap_or(f32::INFINITY)),
         Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),

@@ -2,10 +2,10 @@
 //! specular (Blinn-Phong) when lit, with the main light's visibility read from any
 //! technique's visibility target at the same pixel.
 
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, texture_entry, uniform_entry};
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };
-use crate::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, texture_entry, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
@@ -59,7 +59,7 @@ impl ShadingPass {
         let shader = scene_shader(
             device,
             "gnomon shading.wgsl",
-            include_str!("../shaders/shading.wgsl"),
+            include_str!("../../shaders/shading.wgsl"),
         );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon shading layout"),

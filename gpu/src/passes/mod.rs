@@ -1,0 +1,9 @@
+//! Reusable passes: each a struct owning its pipelines, bind-group layouts and buffers,
+//! with a `record` method that draws into textures the caller owns, so that another
+//! renderer can reuse it with its own `wgpu::Device`.
+
+pub(crate) mod planar;
+pub(crate) mod projected;
+pub(crate) mod shading;
+pub(crate) mod shadow_map;
+pub(crate) mod stencil_volume;

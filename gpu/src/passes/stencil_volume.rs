@@ -1,0 +1,406 @@
+//! Stencil shadow volumes as a reusable pass (lecture, "Shadow volumes", "How do we
+//! count?", "Z-pass", "Z-fail"): a depth pre-pass that also writes the facing term, the
+//! volumes counted in the stencil with two-sided increment/decrement wrap in one pipeline,
+//! and a full-screen pass that writes 0 where the count is not 0.
+//!
+//! The volumes come from the caller as homogeneous vertices (`w = 0` at infinity) and
+//! index ranges, as gnomon-geometry's `ShadowVolume` lays them out; the pass does not care
+//! whether they were extruded on the CPU or the GPU.
+
+use crate::capabilities::Capabilities;
+use crate::passes::shadow_map::{FrameLight, uniform_entry};
+use crate::scene::{GpuScene, one_group_layout, scene_pipeline, scene_shader};
+use bytemuck::{Pod, Zeroable};
+use glam::Mat4;
+use std::ops::Range;
+
+/// How one caster's volume counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VolumeMode {
+    /// z-pass where the volume cannot reach the camera's near rectangle, z-fail where it
+    /// may (`gnomon_geometry::silhouette::needs_z_fail`). The default.
+    #[default]
+    Auto,
+    /// z-pass (Heidmann 1991) for every caster: sides only, counted where they pass the
+    /// depth test. Wrong when the eye is inside a volume.
+    ZPass,
+    /// z-fail (Everitt & Kilgard 2002, "Carmack's reverse") for every caster: sides and
+    /// both caps, counted where they fail the depth test.
+    ZFail,
+}
+
+/// One caster's volume in the pass's buffers.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VolumeDraw {
+    /// z-fail (sides and caps) or z-pass (sides only).
+    pub z_fail: bool,
+    /// The side triangles, as an index range.
+    pub sides: Range<u32>,
+    /// The near and far caps, one after the other, as an index range (drawn for z-fail
+    /// only).
+    pub caps: Range<u32>,
+}
+
+/// The depth bias of the cap pipeline, in the format's depth units and per unit of depth
+/// slope: it pushes each near cap behind the caster faces it lies on, so that the
+/// pre-pass's depth of those faces always fails the cap's depth test (the caster's lit
+/// faces count as "in front of" their own cap, as the z-fail rule needs). The cap vertices
+/// are transformed on the CPU and the faces on the GPU, so they differ in the last bits.
+pub const CAP_DEPTH_BIAS: (i32, f32) = (16, 2.0);
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct VolumeUniform {
+    clip_from_world: [[f32; 4]; 4],
+    light: [f32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<VolumeUniform>() == 80);
+
+/// The stencil shadow-volume pass.
+#[derive(Debug)]
+pub struct StencilVolumePass {
+    prepass: wgpu::RenderPipeline,
+    z_pass: wgpu::RenderPipeline,
+    z_fail_sides: wgpu::RenderPipeline,
+    z_fail_caps: wgpu::RenderPipeline,
+    shadow: wgpu::RenderPipeline,
+    uniform: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+/// The homogeneous volume vertex: one `vec4<f32>` at location 0.
+const VOLUME_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: 16,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![0 => Float32x4],
+};
+
+impl StencilVolumePass {
+    /// Creates the pipelines for a visibility target of `visibility_format` and a
+    /// depth-stencil target of `capabilities.depth_stencil_format`. With `unclipped_depth`
+    /// the volume pipelines clamp depth instead of clipping it (infinite volumes under an
+    /// ordinary projection); the caller checks [`Capabilities::unclipped_depth`] first.
+    #[must_use]
+    pub fn new(
+        device: &wgpu::Device,
+        capabilities: &Capabilities,
+        visibility_format: wgpu::TextureFormat,
+        unclipped_depth: bool,
+    ) -> Self {
+        let ds_format = capabilities.depth_stencil_format;
+        let shader = scene_shader(
+            device,
+            "gnomon stencil_volume.wgsl",
+            include_str!("../../shaders/stencil_volume.wgsl"),
+        );
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon stencil volume layout"),
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
+        });
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon stencil volume uniform"),
+            size: std::mem::size_of::<VolumeUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon stencil volume bind group"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout =
+            one_group_layout(device, "gnomon stencil volume pipeline layout", &layout);
+        let prepass = scene_pipeline(
+            device,
+            "gnomon stencil volume pre-pass",
+            &pipeline_layout,
+            &shader,
+            "vs_scene",
+            Some(("fs_scene", visibility_format)),
+            Some(wgpu::DepthStencilState {
+                format: ds_format,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            None,
+        );
+        let keep = wgpu::StencilOperation::Keep;
+        let face = |depth_fail_op, pass_op| wgpu::StencilFaceState {
+            compare: wgpu::CompareFunction::Always,
+            fail_op: keep,
+            depth_fail_op,
+            pass_op,
+        };
+        let (inc, dec) = (
+            wgpu::StencilOperation::IncrementWrap,
+            wgpu::StencilOperation::DecrementWrap,
+        );
+        // Triangles wind counter-clockwise seen from outside the volume, so front faces
+        // enter it and back faces leave it.
+        let z_pass_stencil = (face(keep, inc), face(keep, dec));
+        let z_fail_stencil = (face(dec, keep), face(inc, keep));
+        let volume = |label: &str, (front, back), bias: (i32, f32)| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs_volume"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[Some(VOLUME_LAYOUT)],
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: None,
+                    unclipped_depth,
+                    ..wgpu::PrimitiveState::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: ds_format,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState {
+                        front,
+                        back,
+                        read_mask: 0xff,
+                        write_mask: 0xff,
+                    },
+                    bias: wgpu::DepthBiasState {
+                        constant: bias.0,
+                        slope_scale: bias.1,
+                        clamp: 0.0,
+                    },
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: None,
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let z_pass = volume("gnomon z-pass volumes", z_pass_stencil, (0, 0.0));
+        let z_fail_sides = volume("gnomon z-fail volume sides", z_fail_stencil, (0, 0.0));
+        let z_fail_caps = volume("gnomon z-fail volume caps", z_fail_stencil, CAP_DEPTH_BIAS);
+        let shadow = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gnomon stencil volume shadow"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_fullscreen"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: ds_format,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: wgpu::StencilState {
+                    front: wgpu::StencilFaceState {
+                        compare: wgpu::CompareFunction::NotEqual,
+                        fail_op: keep,
+                        depth_fail_op: keep,
+                        pass_op: keep,
+                    },
+                    back: wgpu::StencilFaceState::IGNORE,
+                    read_mask: 0xff,
+                    write_mask: 0,
+                },
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_shadow"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: visibility_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            prepass,
+            z_pass,
+            z_fail_sides,
+            z_fail_caps,
+            shadow,
+            uniform,
+            bind_group,
+        }
+    }
+
+    /// Writes the frame: the camera matrix of the pre-pass and the volumes, and the light
+    /// (for the facing term). Call before recording the frame's passes.
+    pub fn write_frame(&self, queue: &wgpu::Queue, clip_from_world: Mat4, light: FrameLight) {
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::bytes_of(&VolumeUniform {
+                clip_from_world: clip_from_world.to_cols_array_2d(),
+                light: light.to_uniform(),
+            }),
+        );
+    }
+
+    /// The depth pre-pass: `scene` into `depth_stencil` (cleared: depth 1, stencil 0) and
+    /// its facing term into `visibility` (cleared to 0).
+    pub fn record_prepass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        visibility: &wgpu::TextureView,
+        depth_stencil: &wgpu::TextureView,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon stencil volume pre-pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: visibility,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth_stencil,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0),
+                    store: wgpu::StoreOp::Store,
+                }),
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.prepass);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        scene.draw_all(&mut pass);
+    }
+
+    /// The volumes of one light: the stencil of `depth_stencil` (whose depth the pre-pass
+    /// wrote) is cleared to 0, then each draw of `draws` counts its volume from `vertices`
+    /// (homogeneous `vec4<f32>`) and `indices` (`u32`, absolute). Empty ranges draw
+    /// nothing. `scissor` (`[x0, y0, x1, y1)` pixels, from
+    /// `gnomon_geometry::silhouette::light_scissor`) limits the counting to the light's
+    /// reach; `None` is the whole target.
+    pub fn record_volumes(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        depth_stencil: &wgpu::TextureView,
+        vertices: &wgpu::Buffer,
+        indices: &wgpu::Buffer,
+        draws: &[VolumeDraw],
+        scissor: Option<[u32; 4]>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon stencil volumes"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth_stencil,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0),
+                    store: wgpu::StoreOp::Store,
+                }),
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if draws
+            .iter()
+            .all(|d| d.sides.is_empty() && (!d.z_fail || d.caps.is_empty()))
+        {
+            return;
+        }
+        if let Some([x0, y0, x1, y1]) = scissor {
+            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+        }
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        for (pipeline, pick) in [
+            (&self.z_pass, 0),
+            (&self.z_fail_sides, 1),
+            (&self.z_fail_caps, 2),
+        ] {
+            let ranges: Vec<Range<u32>> = draws
+                .iter()
+                .filter_map(|d| match pick {
+                    0 if !d.z_fail => Some(d.sides.clone()),
+                    1 if d.z_fail => Some(d.sides.clone()),
+                    2 if d.z_fail => Some(d.caps.clone()),
+                    _ => None,
+                })
+                .filter(|r| !r.is_empty())
+                .collect();
+            if ranges.is_empty() {
+                continue;
+            }
+            pass.set_pipeline(pipeline);
+            for r in ranges {
+                pass.draw_indexed(r, 0, 0..1);
+            }
+        }
+    }
+
+    /// The shadow: 0 written into `visibility` wherever the stencil of `depth_stencil` is
+    /// not 0, inside `scissor` (as for [`record_volumes`](Self::record_volumes)).
+    pub fn record_shadow(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        visibility: &wgpu::TextureView,
+        depth_stencil: &wgpu::TextureView,
+        scissor: Option<[u32; 4]>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon stencil volume shadow"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: visibility,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth_stencil,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if let Some([x0, y0, x1, y1]) = scissor {
+            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+        }
+        pass.set_pipeline(&self.shadow);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_stencil_reference(0);
+        pass.draw(0..3, 0..1);
+    }
+}

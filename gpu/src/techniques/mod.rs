@@ -1,0 +1,214 @@
+//! The lecture's techniques, one module each, behind one small interface
+//! ([`FrameTechnique`]): a technique is prepared once per scene, camera and size, and
+//! then records the main light's visibility into a target the caller owns, as a list of
+//! named passes (so that the frame can time each one).
+//!
+//! [`Technique`] is the data that names a technique and its settings; [`prepare`] is the
+//! one place that turns it into the technique's code. Everything downstream
+//! ([`crate::render_frame`], [`render_visibility`]) goes through the interface and knows no
+//! technique by name.
+
+mod none;
+mod planar;
+mod projected;
+pub(crate) mod shadow_map;
+pub(crate) mod stencil_volume;
+
+pub use planar::render_planar_visibility;
+pub use projected::render_projected_visibility;
+pub use shadow_map::{
+    CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
+};
+pub use stencil_volume::{
+    ExtrusionMode, StencilVolumeSettings, VolumeMode, VolumeStats, render_stencil_visibility,
+};
+
+use crate::capabilities::Capabilities;
+use crate::context::{GpuContext, GpuError};
+use crate::passes::shadow_map::render_target;
+use crate::scene::GpuScene;
+use glam::Vec4;
+use gnomon_geometry::scene::Scene;
+use gnomon_shadowmath::Camera;
+
+/// The techniques a frame can use for the main light's visibility.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Technique {
+    /// No shadows: everything is lit (the timing baseline).
+    None,
+    /// Flat shadows on one receiver plane (see [`crate::PlanarPass`]).
+    Planar {
+        /// The receiving instance.
+        receiver: usize,
+        /// Its plane `(n, d)`, `n` toward the light.
+        plane: Vec4,
+    },
+    /// Projected-texture shadows on chosen receivers (see [`crate::ProjectedTexturePass`]).
+    ProjectedTexture {
+        /// The receiving instances.
+        receivers: Vec<usize>,
+        /// The texture's resolution, texels.
+        resolution: u32,
+    },
+    /// Shadow maps, cascaded or not.
+    ShadowMap(ShadowMapSettings),
+    /// Stencil shadow volumes (see [`crate::StencilVolumePass`]).
+    StencilVolume(StencilVolumeSettings),
+}
+
+/// What a technique is prepared for. The device and capabilities are the context's; the
+/// scene, camera and size are the frame's.
+#[derive(Debug, Clone, Copy)]
+pub struct Prepare<'a> {
+    /// The device the technique's resources are made on.
+    pub device: &'a wgpu::Device,
+    /// The adapter's capabilities (formats, features, limits).
+    pub capabilities: &'a Capabilities,
+    /// The scene (validated by the technique).
+    pub scene: &'a Scene,
+    /// The camera.
+    pub camera: &'a Camera,
+    /// The frame's size, pixels.
+    pub size: (u32, u32),
+}
+
+/// What a technique records into, each frame: owned by the caller.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameTargets<'a> {
+    /// The device.
+    pub device: &'a wgpu::Device,
+    /// Its queue (for uniform and buffer writes before the pass is submitted).
+    pub queue: &'a wgpu::Queue,
+    /// The upload of the scene the technique was prepared for.
+    pub scene: &'a GpuScene,
+    /// The main light's visibility, a [`Capabilities::visibility_format`] view of the
+    /// prepared size: 1 = lit, 0 = shadowed or facing away; the technique writes every
+    /// pixel (0 for the background).
+    pub visibility: &'a wgpu::TextureView,
+}
+
+/// One technique, prepared: its passes, recorded in order each frame.
+pub trait FrameTechnique {
+    /// The names of the passes, in the order [`record`](Self::record) takes them.
+    fn passes(&self) -> &[&'static str];
+
+    /// Records pass `pass` (an index into [`passes`](Self::passes)) into `encoder`. Each
+    /// pass may be submitted on its own, and every pass is recorded once per frame, in
+    /// order.
+    ///
+    /// # Errors
+    /// Errors of the technique's per-frame work (for example a CPU silhouette step).
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError>;
+}
+
+impl<T: FrameTechnique + ?Sized> FrameTechnique for Box<T> {
+    fn passes(&self) -> &[&'static str] {
+        (**self).passes()
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        (**self).record(pass, targets, encoder)
+    }
+}
+
+/// Prepares `technique`: the one place that maps [`Technique`] to its code.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for bad settings or a scene the technique cannot take;
+/// [`GpuError::Unsupported`] where the adapter lacks what it needs.
+pub fn prepare(
+    technique: &Technique,
+    at: &Prepare<'_>,
+) -> Result<Box<dyn FrameTechnique>, GpuError> {
+    Ok(match technique {
+        Technique::None => Box::new(none::Unshadowed),
+        Technique::Planar { receiver, plane } => {
+            Box::new(planar::Planar::prepare(at, *receiver, *plane)?)
+        }
+        Technique::ProjectedTexture {
+            receivers,
+            resolution,
+        } => Box::new(projected::Projected::prepare(at, receivers, *resolution)?),
+        Technique::ShadowMap(settings) => {
+            Box::new(shadow_map::ShadowMapTechnique::prepare(at, settings)?)
+        }
+        Technique::StencilVolume(settings) => {
+            Box::new(stencil_volume::StencilVolumes::prepare(at, settings)?)
+        }
+    })
+}
+
+/// Prepares a technique with `make`, records every pass into one submission, and returns
+/// the visibility (row-major from the top-left) with the prepared technique.
+pub(crate) fn run_visibility<T: FrameTechnique>(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    make: impl FnOnce(&Prepare<'_>) -> Result<T, GpuError>,
+) -> Result<(Vec<f32>, T), GpuError> {
+    if size.0 == 0 || size.1 == 0 {
+        return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
+    }
+    let caps = gpu.capabilities();
+    caps.check_texture_side("frames", size.0.max(size.1))?;
+    let (vis, technique) = gpu.scoped(|device| -> Result<_, GpuError> {
+        let at = Prepare {
+            device,
+            capabilities: caps,
+            scene,
+            camera,
+            size,
+        };
+        let mut technique = make(&at)?;
+        let gpu_scene = GpuScene::upload(device, caps, scene)?;
+        let vis = render_target(
+            device,
+            "gnomon visibility",
+            size,
+            caps.visibility_format,
+            wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let view = vis.create_view(&wgpu::TextureViewDescriptor::default());
+        let targets = FrameTargets {
+            device,
+            queue: gpu.queue(),
+            scene: &gpu_scene,
+            visibility: &view,
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon visibility frame"),
+        });
+        for k in 0..technique.passes().len() {
+            technique.record(k, &targets, &mut encoder)?;
+        }
+        gpu.queue().submit([encoder.finish()]);
+        Ok((vis, technique))
+    })??;
+    Ok((gpu.read_f32_texture(&vis)?, technique))
+}
+
+/// Renders the main light's visibility (1 = lit) of `scene` through `camera` with any
+/// technique, row-major from the top-left, 0 for the background.
+///
+/// # Errors
+/// As [`prepare`], for an empty size, and any validation error.
+pub fn render_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    technique: &Technique,
+) -> Result<Vec<f32>, GpuError> {
+    run_visibility(gpu, scene, camera, size, |at| prepare(technique, at)).map(|(v, _)| v)
+}

@@ -1,0 +1,24 @@
+//! No shadows: every pixel is lit. The timing baseline of every frame.
+
+use super::{FrameTargets, FrameTechnique};
+use crate::context::GpuError;
+use crate::passes::shading::clear_target;
+
+/// Clears the visibility to 1.
+pub(crate) struct Unshadowed;
+
+impl FrameTechnique for Unshadowed {
+    fn passes(&self) -> &[&'static str] {
+        &["clear visibility"]
+    }
+
+    fn record(
+        &mut self,
+        _pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        clear_target(encoder, targets.visibility, 1.0);
+        Ok(())
+    }
+}

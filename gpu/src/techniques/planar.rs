@@ -1,0 +1,93 @@
+//! Flat shadows (lecture, "Flat shadows") as a technique: one [`PlanarPass`] with its own
+//! depth-stencil target.
+
+use super::{FrameTargets, FrameTechnique, Prepare};
+use crate::context::{GpuContext, GpuError};
+use crate::passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
+use crate::passes::shadow_map::render_target;
+use glam::Vec4;
+use gnomon_geometry::scene::Scene;
+use gnomon_shadowmath::Camera;
+
+/// How far above the receiver plane the projected shadows are drawn, world units (against
+/// depth fighting with the receiver).
+pub(crate) const PLANAR_LIFT: f32 = 2e-3;
+
+pub(crate) struct Planar {
+    pass: PlanarPass,
+    depth: wgpu::TextureView,
+}
+
+impl Planar {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        receiver: usize,
+        plane: Vec4,
+    ) -> Result<Self, GpuError> {
+        Self::prepare_lifted(at, receiver, plane, PLANAR_LIFT)
+    }
+
+    fn prepare_lifted(
+        at: &Prepare<'_>,
+        receiver: usize,
+        plane: Vec4,
+        lift: f32,
+    ) -> Result<Self, GpuError> {
+        let pass = PlanarPass::new(
+            at.device,
+            at.capabilities.visibility_format,
+            at.scene,
+            at.camera,
+            receiver,
+            plane,
+            lift,
+        )?;
+        let depth = render_target(
+            at.device,
+            "gnomon planar depth",
+            at.size,
+            PLANAR_DEPTH_FORMAT,
+            wgpu::TextureUsages::empty(),
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        Ok(Self { pass, depth })
+    }
+}
+
+impl FrameTechnique for Planar {
+    fn passes(&self) -> &[&'static str] {
+        &["planar"]
+    }
+
+    fn record(
+        &mut self,
+        _pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        self.pass
+            .record(encoder, targets.scene, targets.visibility, &self.depth);
+        Ok(())
+    }
+}
+
+/// Renders flat-shadow visibility (1 = lit) of `scene`'s directional main light through
+/// `camera` with a [`PlanarPass`] (see there for `receiver`, `plane` and `lift`).
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light; validation
+/// errors.
+pub fn render_planar_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    receiver: usize,
+    plane: Vec4,
+    lift: f32,
+) -> Result<Vec<f32>, GpuError> {
+    super::run_visibility(gpu, scene, camera, size, |at| {
+        Planar::prepare_lifted(at, receiver, plane, lift)
+    })
+    .map(|(v, _)| v)
+}

@@ -1,0 +1,117 @@
+//! Projected-texture shadows (lecture, "Using textures") as a technique: the occluder
+//! texture, then the receivers.
+
+use super::shadow_map::{ShadowMapSettings, fit_for_camera};
+use super::{FrameTargets, FrameTechnique, Prepare, Technique, render_visibility};
+use crate::context::{GpuContext, GpuError};
+use crate::passes::projected::ProjectedTexturePass;
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
+use crate::scene::main_direction;
+use glam::Mat4;
+use gnomon_geometry::scene::Scene;
+use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
+
+pub(crate) struct Projected {
+    pass: ProjectedTexturePass,
+    depth: wgpu::TextureView,
+}
+
+impl Projected {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        receivers: &[usize],
+        resolution: u32,
+    ) -> Result<Self, GpuError> {
+        let m = projected_light_matrix(at.scene, at.camera, resolution)?;
+        let pass = ProjectedTexturePass::new(
+            at.device,
+            at.capabilities.visibility_format,
+            at.scene,
+            at.camera,
+            receivers,
+            m,
+            resolution,
+        )?;
+        let depth = render_target(
+            at.device,
+            "gnomon projected depth",
+            at.size,
+            CAMERA_DEPTH_FORMAT,
+            wgpu::TextureUsages::empty(),
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        Ok(Self { pass, depth })
+    }
+}
+
+impl FrameTechnique for Projected {
+    fn passes(&self) -> &[&'static str] {
+        &["projected texture", "projected receivers"]
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        if pass == 0 {
+            self.pass.record_texture(encoder, targets.scene);
+        } else {
+            self.pass
+                .record_receivers(encoder, targets.scene, targets.visibility, &self.depth);
+        }
+        Ok(())
+    }
+}
+
+/// The light matrix of projected-texture shadows: a map fitted to the view like a
+/// focused shadow map (tight, unwarped) of `resolution` texels.
+pub(crate) fn projected_light_matrix(
+    scene: &Scene,
+    camera: &Camera,
+    resolution: u32,
+) -> Result<Mat4, GpuError> {
+    let direction = main_direction(scene)?;
+    let light = gnomon_shadowmath::Light::Directional { direction };
+    let settings = ShadowMapSettings {
+        focus: FocusOptions {
+            fit: Fit::Tight,
+            warp: Warp::None,
+            resolution,
+        },
+        ..ShadowMapSettings::default()
+    };
+    let (maps, _) = fit_for_camera(scene, camera, &light, &settings)?;
+    maps.into_iter()
+        .flatten()
+        .next()
+        .map(|m| m.light_clip_from_world)
+        .ok_or_else(|| GpuError::InvalidArgument("the light sees nothing of the view".into()))
+}
+
+/// Renders projected-texture visibility (1 = lit) of `scene`'s directional main light
+/// through `camera`, with instances `receivers` receiving and a `resolution`² texture
+/// fitted to the view.
+///
+/// # Errors
+/// As [`ProjectedTexturePass::new`]; validation errors.
+pub fn render_projected_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    receivers: &[usize],
+    resolution: u32,
+) -> Result<Vec<f32>, GpuError> {
+    render_visibility(
+        gpu,
+        scene,
+        camera,
+        size,
+        &Technique::ProjectedTexture {
+            receivers: receivers.to_vec(),
+            resolution,
+        },
+    )
+}

@@ -1,0 +1,458 @@
+//! Stencil shadow volumes (lecture, "Shadow volumes" to "CC Shadow volumes") as a
+//! technique: each caster instance prepared once in world space with gnomon-geometry's
+//! [`Caster`], its silhouette and volume built on the CPU each frame, and the volumes
+//! counted by [`StencilVolumePass`].
+//!
+//! A caster that gnomon-geometry cannot turn into a volume under the chosen
+//! [`OpenMeshPolicy`] (for example an open mesh under `Reject`) makes the technique
+//! refuse the scene with an error that names the instance: it does not fall back to another
+//! technique for that caster, because a picture that mixes techniques without saying so
+//! would be measured as if it were one.
+
+use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
+use crate::context::{GpuContext, GpuError};
+use crate::passes::shadow_map::{FrameLight, render_target};
+use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
+use crate::scene::main_light;
+use crate::techniques::shadow_map::{frame_light, scene_bounds, view_range};
+use glam::{Mat4, Vec4};
+use gnomon_geometry::Mesh;
+use gnomon_geometry::scene::Scene;
+use gnomon_geometry::silhouette::{
+    Caster, Extrusion, OpenMeshPolicy, ShadowVolume, Silhouette, Sphere, VolumeLight,
+    light_scissor, needs_z_fail, shadow_can_reach,
+};
+use gnomon_shadowmath::{Aabb, Camera, Frustum, Projection};
+use std::time::Instant;
+
+pub use crate::passes::stencil_volume::VolumeMode;
+
+/// How the volumes reach "infinity".
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum ExtrusionMode {
+    /// Far vertices at infinity (`w = 0`), drawn with the camera's projection made
+    /// infinite-far (the pre-pass uses it too, so that depths agree). Needs a perspective
+    /// camera. The default.
+    #[default]
+    InfiniteFar,
+    /// Far vertices at infinity, drawn with the camera's own projection and depth clamping
+    /// instead of clipping (`wgpu::Features::DEPTH_CLIP_CONTROL`,
+    /// [`Capabilities::unclipped_depth`](crate::Capabilities::unclipped_depth)).
+    UnclippedDepth,
+    /// Far vertices this many world units beyond each caster vertex; shadows end there.
+    /// Works with any camera, orthographic included.
+    Finite {
+        /// World units, positive.
+        distance: f32,
+    },
+}
+
+/// The stencil-volume technique's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StencilVolumeSettings {
+    /// z-pass, z-fail, or per caster.
+    pub mode: VolumeMode,
+    /// How far the volumes reach.
+    pub extrusion: ExtrusionMode,
+    /// What a caster that is not closed becomes (gnomon-geometry's policy; the default caps
+    /// planar holes).
+    pub policy: OpenMeshPolicy,
+    /// CC shadow volumes (Lloyd et al. 2004): casters whose shadow cannot reach a receiver
+    /// in view are not drawn.
+    pub cc_culling: bool,
+}
+
+/// What the last frame's volumes were.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct VolumeStats {
+    /// Caster instances in the scene.
+    pub casters: usize,
+    /// Of those, the ones CC culling left out.
+    pub culled: usize,
+    /// Of the drawn ones, the ones counted with z-fail.
+    pub z_fail: usize,
+    /// Silhouette edges, with multiplicity, over the drawn casters.
+    pub silhouette_edges: usize,
+    /// Volume triangles drawn (sides, and caps for z-fail).
+    pub triangles: usize,
+}
+
+/// One caster instance, in world space.
+struct WorldCaster {
+    caster: Caster,
+    z_fail: bool,
+    culled: bool,
+}
+
+pub(crate) struct StencilVolumes {
+    pass: StencilVolumePass,
+    light: VolumeLight,
+    extrusion: Extrusion,
+    casters: Vec<WorldCaster>,
+    clip_from_world: Mat4,
+    frame_light: FrameLight,
+    /// The pixels the volumes are counted in; `None` when no receiver is in view.
+    scissor: Option<[u32; 4]>,
+    depth_stencil: wgpu::TextureView,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    draws: Vec<VolumeDraw>,
+    silhouette: Silhouette,
+    volume: ShadowVolume,
+    vertex_data: Vec<Vec4>,
+    index_data: Vec<u32>,
+    max_index_value: u32,
+    pub(crate) stats: VolumeStats,
+    /// The CPU seconds of the last silhouette and extrusion step.
+    pub(crate) cpu_seconds: f64,
+}
+
+/// `mesh` carried to world space by `transform`, with its winding kept outward under a
+/// mirroring transform.
+fn world_mesh(mesh: &Mesh, transform: glam::Affine3A) -> Result<Mesh, String> {
+    let mut m = mesh
+        .map_positions(|p| transform.transform_point3(p))
+        .map_err(|e| e.to_string())?;
+    if transform.matrix3.determinant() < 0.0 {
+        for f in 0..m.triangle_count() {
+            m.flip_face(gnomon_geometry::FaceId(f as u32));
+        }
+    }
+    Ok(m)
+}
+
+fn bounds_sphere(b: &Aabb) -> Sphere {
+    Sphere::around(b)
+}
+
+impl StencilVolumes {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        settings: &StencilVolumeSettings,
+    ) -> Result<Self, GpuError> {
+        let caps = at.capabilities;
+        let scene = at.scene;
+        let light = main_light(scene)?;
+        let volume_light = VolumeLight::from(light)
+            .validate()
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        let bad = |e: String| GpuError::InvalidArgument(e);
+        let (volume_camera, extrusion, unclipped) = match settings.extrusion {
+            ExtrusionMode::InfiniteFar => {
+                let Projection::Perspective {
+                    fov_y_radians,
+                    aspect,
+                    near,
+                    ..
+                } = at.camera.projection
+                else {
+                    return Err(bad(
+                        "infinite shadow volumes need a perspective camera; use a finite \
+                         extrusion with an orthographic one"
+                            .into(),
+                    ));
+                };
+                let mut c = *at.camera;
+                c.projection = Projection::Perspective {
+                    fov_y_radians,
+                    aspect,
+                    near,
+                    far: None,
+                };
+                (c, Extrusion::Infinite, false)
+            }
+            ExtrusionMode::UnclippedDepth => {
+                if !caps.unclipped_depth {
+                    return Err(GpuError::Unsupported {
+                        technique: "shadow volumes extruded to infinity by depth clamping".into(),
+                        needs: "wgpu::Features::DEPTH_CLIP_CONTROL (unclipped depth)".into(),
+                    });
+                }
+                if matches!(at.camera.projection, Projection::Orthographic { .. }) {
+                    return Err(bad(
+                        "infinite shadow volumes need a perspective camera; use a finite \
+                         extrusion with an orthographic one"
+                            .into(),
+                    ));
+                }
+                (*at.camera, Extrusion::Infinite, true)
+            }
+            ExtrusionMode::Finite { distance } => {
+                if !(distance.is_finite() && distance > 0.0) {
+                    return Err(bad(format!(
+                        "finite extrusion distance {distance} must be positive"
+                    )));
+                }
+                (*at.camera, Extrusion::Finite { distance }, false)
+            }
+        };
+        let volume_camera = volume_camera.with_reverse_z(false);
+
+        // World-space casters, and the receivers' spheres for CC culling.
+        let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
+        let (near, far) = view_range(at.camera, &bounds);
+        let view = Frustum::slice(at.camera, near, far).map_err(|e| bad(e.to_string()))?;
+        let mut receivers: Vec<Sphere> = Vec::new();
+        let mut receivers_box: Option<Aabb> = None;
+        let mut casters = Vec::new();
+        for (i, inst) in scene.instances.iter().enumerate() {
+            let mesh = &scene.meshes[inst.mesh];
+            if !(inst.caster || inst.receiver) || mesh.is_empty() {
+                continue;
+            }
+            let world =
+                world_mesh(mesh, inst.transform).map_err(|e| bad(format!("instance {i}: {e}")))?;
+            let Some(b) = world.bounds() else { continue };
+            if inst.receiver {
+                // The visible part of the receiver's box, or nothing when it is out of view.
+                let visible = view.intersect_aabb(&b);
+                if let Some(v) = Aabb::from_points(visible) {
+                    receivers.push(bounds_sphere(&v));
+                    receivers_box = Some(receivers_box.map_or(v, |r| r.union(&v)));
+                }
+            }
+            if !inst.caster {
+                continue;
+            }
+            let caster = Caster::new(&world, settings.policy).map_err(|e| {
+                bad(format!(
+                    "instance {i} (mesh {}) cannot cast a shadow volume under {:?}: {e}",
+                    inst.mesh, settings.policy
+                ))
+            })?;
+            let cb = caster.bounds();
+            let z_fail = match settings.mode {
+                VolumeMode::ZPass => false,
+                VolumeMode::ZFail => true,
+                VolumeMode::Auto => needs_z_fail(&cb, volume_light, &volume_camera),
+            };
+            casters.push(WorldCaster {
+                caster,
+                z_fail,
+                culled: false,
+            });
+        }
+        if settings.cc_culling {
+            for c in &mut casters {
+                let s = bounds_sphere(&c.caster.bounds());
+                c.culled = !receivers
+                    .iter()
+                    .any(|&r| shadow_can_reach(s, volume_light, r));
+            }
+        }
+        // Shadows matter only on receivers in view: scissor to their box (`None`: no
+        // receiver is in view, and no volume is drawn).
+        let scissor = receivers_box.and_then(|b| {
+            light_scissor(
+                &volume_camera.clip_from_world(),
+                bounds_sphere(&b),
+                at.size.0,
+                at.size.1,
+            )
+        });
+        let (mut vertex_cap, mut index_cap) = (0usize, 0usize);
+        for c in casters.iter().filter(|c| !c.culled) {
+            vertex_cap += 2 * c.caster.positions().len();
+            index_cap += 6 * c.caster.max_silhouette_edges() + 6 * c.caster.face_count();
+        }
+        if vertex_cap > caps.max_index_value as usize + 1 {
+            return Err(GpuError::Unsupported {
+                technique: "these shadow volumes".into(),
+                needs: format!(
+                    "index values up to {vertex_cap} (the adapter's largest index is {})",
+                    caps.max_index_value
+                ),
+            });
+        }
+        let device = at.device;
+        let buffer = |label, bytes: usize, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                // Never zero-sized: an empty scene still binds a buffer, and draws nothing.
+                size: (bytes.max(16) as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT),
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let vertices = buffer(
+            "gnomon shadow volume vertices",
+            vertex_cap * 16,
+            wgpu::BufferUsages::VERTEX,
+        );
+        let indices = buffer(
+            "gnomon shadow volume indices",
+            index_cap * 4,
+            wgpu::BufferUsages::INDEX,
+        );
+        let stats = VolumeStats {
+            casters: casters.len(),
+            culled: casters.iter().filter(|c| c.culled).count(),
+            ..VolumeStats::default()
+        };
+        let pass = StencilVolumePass::new(device, caps, caps.visibility_format, unclipped);
+        Ok(Self {
+            pass,
+            light: volume_light,
+            extrusion,
+            casters,
+            clip_from_world: volume_camera.clip_from_world(),
+            scissor,
+            frame_light: frame_light(&light),
+            depth_stencil: render_target(
+                device,
+                "gnomon stencil volume depth-stencil",
+                at.size,
+                caps.depth_stencil_format,
+                wgpu::TextureUsages::empty(),
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default()),
+            vertices,
+            indices,
+            draws: Vec::new(),
+            silhouette: Silhouette::new(),
+            volume: ShadowVolume::new(),
+            vertex_data: Vec::with_capacity(vertex_cap),
+            index_data: Vec::with_capacity(index_cap),
+            max_index_value: caps.max_index_value,
+            stats,
+            cpu_seconds: 0.0,
+        })
+    }
+
+    /// The CPU step: every drawn caster's silhouette and volume, into the buffers.
+    fn build_volumes(&mut self, queue: &wgpu::Queue) -> Result<(), GpuError> {
+        let started = Instant::now();
+        self.vertex_data.clear();
+        self.index_data.clear();
+        self.draws.clear();
+        let (mut edges, mut z_fail) = (0, 0);
+        for c in self.casters.iter().filter(|c| !c.culled) {
+            let bad = |e: gnomon_geometry::silhouette::VolumeError| {
+                GpuError::InvalidArgument(format!("shadow volume: {e}"))
+            };
+            c.caster
+                .silhouette(self.light, &mut self.silhouette)
+                .map_err(bad)?;
+            c.caster
+                .extrude(&self.silhouette, self.extrusion, &mut self.volume)
+                .map_err(bad)?;
+            edges += self.silhouette.edges().len();
+            z_fail += usize::from(c.z_fail);
+            let base = self.vertex_data.len() as u32;
+            let first = self.index_data.len() as u32;
+            self.vertex_data.extend_from_slice(&self.volume.vertices);
+            self.index_data
+                .extend(self.volume.indices.iter().map(|&i| i + base));
+            let at = |r: usize| first + r as u32;
+            self.draws.push(VolumeDraw {
+                z_fail: c.z_fail,
+                sides: at(self.volume.sides.start)..at(self.volume.sides.end),
+                caps: at(self.volume.near_cap.start)..at(self.volume.far_cap.end),
+            });
+        }
+        debug_assert!(
+            self.vertex_data.len() <= self.max_index_value as usize + 1,
+            "checked in prepare"
+        );
+        if !self.vertex_data.is_empty() {
+            queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&self.vertex_data));
+        }
+        if !self.index_data.is_empty() {
+            queue.write_buffer(&self.indices, 0, bytemuck::cast_slice(&self.index_data));
+        }
+        self.stats.silhouette_edges = edges;
+        self.stats.z_fail = z_fail;
+        self.stats.triangles = self
+            .draws
+            .iter()
+            .map(|d| d.sides.len() + if d.z_fail { d.caps.len() } else { 0 })
+            .sum::<usize>()
+            / 3;
+        self.cpu_seconds = started.elapsed().as_secs_f64();
+        Ok(())
+    }
+}
+
+impl FrameTechnique for StencilVolumes {
+    fn passes(&self) -> &[&'static str] {
+        &[
+            "volume silhouettes (cpu)",
+            "volume depth pre-pass",
+            "stencil volumes",
+            "volume shadow",
+        ]
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        match pass {
+            0 => {
+                self.pass
+                    .write_frame(targets.queue, self.clip_from_world, self.frame_light);
+                self.build_volumes(targets.queue)
+            }
+            1 => {
+                self.pass.record_prepass(
+                    encoder,
+                    targets.scene,
+                    targets.visibility,
+                    &self.depth_stencil,
+                );
+                Ok(())
+            }
+            2 => {
+                let draws: &[VolumeDraw] = if self.scissor.is_some() {
+                    &self.draws
+                } else {
+                    &[]
+                };
+                self.pass.record_volumes(
+                    encoder,
+                    &self.depth_stencil,
+                    &self.vertices,
+                    &self.indices,
+                    draws,
+                    self.scissor,
+                );
+                Ok(())
+            }
+            _ => {
+                if self.scissor.is_some() {
+                    self.pass.record_shadow(
+                        encoder,
+                        targets.visibility,
+                        &self.depth_stencil,
+                        self.scissor,
+                    );
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Renders stencil-volume visibility (1 = lit) of `scene`'s main light (directional, spot
+/// or point; a spot light's volumes ignore its cone, which shading applies) through
+/// `camera`, and what the volumes were.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for an area main light, a caster the policy rejects (named
+/// by instance), an infinite extrusion with an orthographic camera, or a bad finite
+/// distance; [`GpuError::Unsupported`] for [`ExtrusionMode::UnclippedDepth`] without
+/// depth-clip control, or volumes past the adapter's index range; validation errors.
+pub fn render_stencil_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    settings: &StencilVolumeSettings,
+) -> Result<(Vec<f32>, VolumeStats), GpuError> {
+    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
+        StencilVolumes::prepare(at, settings)
+    })?;
+    Ok((value, technique.stats))
+}

@@ -1,0 +1,329 @@
+//! Stencil shadow volumes on the GPU (lavapipe or llvmpipe GL) against the CPU ray-traced
+//! hard-shadow reference: z-pass, z-fail and auto, the eye inside a volume, extrusion by an
+//! infinite projection and by depth clamping, and CC culling. Fails when no adapter exists.
+
+mod support;
+
+use gnomon::builtin::{MainLight, scene};
+use gnomon::geometry::bvh::SceneBvh;
+use gnomon::geometry::compare::{HardMetrics, compare_hard};
+use gnomon::geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
+use gnomon::geometry::scene::Scene;
+use gnomon::shadowmath::{Camera, Projection};
+use gnomon_gpu::{
+    ExtrusionMode, GpuContext, GpuError, StencilVolumeSettings, VolumeMode, VolumeStats,
+    render_stencil_visibility,
+};
+
+const SIZE: (u32, u32) = (256, 192);
+
+fn hard_reference(s: &Scene, camera: &Camera) -> ReferenceImage {
+    let bvh = SceneBvh::new(s).unwrap();
+    render(
+        s,
+        &bvh,
+        camera,
+        ReferenceOptions {
+            width: SIZE.0,
+            height: SIZE.1,
+            spp: 1,
+            quantity: Quantity::Hard,
+            seed: 0,
+        },
+        &|_| {},
+    )
+    .unwrap()
+}
+
+fn volumes(
+    gpu: &GpuContext,
+    s: &Scene,
+    camera: &Camera,
+    mode: VolumeMode,
+    extrusion: ExtrusionMode,
+) -> (Vec<f32>, VolumeStats) {
+    let settings = StencilVolumeSettings {
+        mode,
+        extrusion,
+        ..StencilVolumeSettings::default()
+    };
+    render_stencil_visibility(gpu, s, camera, SIZE, &settings).unwrap()
+}
+
+fn metrics(reference: &ReferenceImage, value: &[f32]) -> HardMetrics {
+    compare_hard(
+        &reference.value,
+        value,
+        &reference.receiver,
+        SIZE.0 as usize,
+        SIZE.1 as usize,
+        1,
+    )
+}
+
+/// The tolerances against the reference. The reference lifts each shadow ray 1e-4 of the
+/// scene's size off its surface (2 cm in the built-in scene), which moves shadow boundaries
+/// on the receivers by up to a pixel at this size (checked pixel by pixel when these tests
+/// were written: every mismatch lay on a shadow edge, and a ray lifted 1e-5 instead agreed
+/// with the volumes). So: at most 0.5% of receiver pixels and 5% of the shadow-edge pixels
+/// (k = 1), and all but 5 in 10^4 of the pixels away from edges. The stray ones seen were
+/// thin contact shadows (a box's face just under the overhang of the box resting on it)
+/// that the volumes draw and the lifted reference ray misses, and a pixel on a caster's
+/// outline, where the rasteriser and the ray tracer hit different facets.
+const MAX_MISMATCH: f64 = 5e-3;
+const MAX_EDGE_MISMATCH: f64 = 0.05;
+const MAX_AWAY: f64 = 5e-4;
+
+fn assert_matches(what: &str, m: &HardMetrics) {
+    assert!(
+        m.mismatch_fraction() <= MAX_MISMATCH,
+        "{what}: {:.4}% mismatched ({m:?})",
+        100.0 * m.mismatch_fraction()
+    );
+    let edge_pixels = (m.pixels - m.away_pixels).max(1);
+    assert!(
+        (m.mismatched - m.away_mismatched) as f64 <= MAX_EDGE_MISMATCH * edge_pixels as f64,
+        "{what}: {} of {edge_pixels} shadow-edge pixels mismatched ({m:?})",
+        m.mismatched - m.away_mismatched
+    );
+    assert!(
+        m.away_fraction() <= MAX_AWAY,
+        "{what}: {:.4}% mismatched away from edges ({m:?})",
+        100.0 * m.away_fraction()
+    );
+}
+
+#[test]
+fn z_fail_matches_the_reference_for_sun_and_point_light() {
+    let gpu = gpu!();
+    for light in [MainLight::Sun, MainLight::Point] {
+        let s = scene(light);
+        for view in ["grazing", "overview"] {
+            let camera = s.view(Some(view)).unwrap().camera;
+            let reference = hard_reference(&s, &camera);
+            for extrusion in [ExtrusionMode::InfiniteFar, ExtrusionMode::UnclippedDepth] {
+                if extrusion == ExtrusionMode::UnclippedDepth && !gpu.capabilities().unclipped_depth
+                {
+                    support::skipped(&support::test_name(), "no DEPTH_CLIP_CONTROL");
+                    continue;
+                }
+                let (value, stats) = volumes(&gpu, &s, &camera, VolumeMode::ZFail, extrusion);
+                let m = metrics(&reference, &value);
+                eprintln!("{light:?} {view} {extrusion:?}: {m:?} {stats:?}");
+                assert_matches(&format!("{light:?} {view} {extrusion:?}"), &m);
+                assert_eq!(stats.z_fail, stats.casters - stats.culled);
+                assert!(stats.silhouette_edges > 0 && stats.triangles > 0);
+            }
+        }
+    }
+}
+
+#[test]
+fn z_pass_and_z_fail_agree_when_the_eye_is_outside_every_volume() {
+    let gpu = gpu!();
+    let s = scene(MainLight::Sun);
+    for view in ["grazing", "overview"] {
+        let camera = s.view(Some(view)).unwrap().camera;
+        let extrusion = ExtrusionMode::InfiniteFar;
+        let (pass, ps) = volumes(&gpu, &s, &camera, VolumeMode::ZPass, extrusion);
+        let (fail, fs) = volumes(&gpu, &s, &camera, VolumeMode::ZFail, extrusion);
+        let (auto, a) = volumes(&gpu, &s, &camera, VolumeMode::Auto, extrusion);
+        assert_eq!((ps.z_fail, fs.z_fail), (0, fs.casters));
+        assert_eq!(
+            a.z_fail, 0,
+            "{view}: auto picks z-pass when no volume nears the eye"
+        );
+        let differ = pass.iter().zip(&fail).filter(|(p, f)| p != f).count();
+        assert_eq!(
+            differ, 0,
+            "{view}: z-pass and z-fail differ on {differ} pixels"
+        );
+        assert_eq!(auto, pass);
+        // The z-pass volumes are sides only: fewer triangles for the same silhouettes.
+        assert_eq!(ps.silhouette_edges, fs.silhouette_edges);
+        assert!(ps.triangles < fs.triangles);
+    }
+}
+
+/// A camera inside the shadow volume of the slab 6 m up (instance 10), looking down at the
+/// ground: the lecture's "what if the eye is in shadow?".
+fn camera_in_shadow() -> Camera {
+    let sun = gnomon::builtin::sun_direction();
+    let slab_bottom_centre = glam::Vec3::new(0.5, 6.0, 4.0);
+    let eye = slab_bottom_centre + sun * 2.0;
+    Camera::look_at(
+        eye,
+        glam::Vec3::new(-1.0, 0.0, 0.0),
+        glam::Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 60f32.to_radians(),
+            aspect: 4.0 / 3.0,
+            near: 0.1,
+            far: Some(200.0),
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn with_the_eye_in_shadow_z_pass_is_wrong_and_z_fail_and_auto_are_right() {
+    let gpu = gpu!();
+    let s = scene(MainLight::Sun);
+    let camera = camera_in_shadow();
+    let reference = hard_reference(&s, &camera);
+    let extrusion = ExtrusionMode::InfiniteFar;
+    let (pass, _) = volumes(&gpu, &s, &camera, VolumeMode::ZPass, extrusion);
+    let (fail, _) = volumes(&gpu, &s, &camera, VolumeMode::ZFail, extrusion);
+    let (auto, a) = volumes(&gpu, &s, &camera, VolumeMode::Auto, extrusion);
+    let (mp, mf, ma) = (
+        metrics(&reference, &pass),
+        metrics(&reference, &fail),
+        metrics(&reference, &auto),
+    );
+    eprintln!("z-pass {mp:?}\nz-fail {mf:?}\nauto {ma:?} {a:?}");
+    // z-pass counts one too few wherever the eye's volume covers the view: lit and shadow
+    // swap there, which is most of the picture.
+    assert!(
+        mp.mismatch_fraction() > 0.3,
+        "z-pass should fail with the eye in shadow: {mp:?}"
+    );
+    assert_matches("z-fail, eye in shadow", &mf);
+    assert_matches("auto, eye in shadow", &ma);
+    assert!(
+        a.z_fail >= 1 && a.z_fail < a.casters,
+        "auto uses z-fail for the slab over the eye only: {a:?}"
+    );
+}
+
+#[test]
+fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
+    let gpu = gpu!();
+    let s = scene(MainLight::Sun);
+    // Close on the box stack: most casters' shadows fall outside this view.
+    let camera = Camera::look_at(
+        glam::Vec3::new(6.0, 7.0, 2.0),
+        glam::Vec3::new(2.5, 0.5, 2.0),
+        glam::Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 30f32.to_radians(),
+            aspect: 4.0 / 3.0,
+            near: 0.1,
+            far: Some(200.0),
+        },
+    )
+    .unwrap();
+    let render = |cc_culling| {
+        let settings = StencilVolumeSettings {
+            cc_culling,
+            ..StencilVolumeSettings::default()
+        };
+        render_stencil_visibility(&gpu, &s, &camera, SIZE, &settings).unwrap()
+    };
+    let (plain, ps) = render(false);
+    let (culled, cs) = render(true);
+    eprintln!("without CC {ps:?}\nwith CC {cs:?}");
+    assert_eq!(ps.culled, 0);
+    assert!(
+        cs.culled >= 1,
+        "CC culls casters whose shadows fall out of view: {cs:?}"
+    );
+    assert!(cs.triangles < ps.triangles);
+    assert_eq!(plain, culled, "CC culling changed the picture");
+    let reference = hard_reference(&s, &camera);
+    assert_matches("CC", &metrics(&reference, &culled));
+}
+
+#[test]
+fn bad_settings_and_missing_capabilities_are_errors() {
+    let gpu = gpu!();
+    let s = scene(MainLight::Sun);
+    let camera = s.view(None).unwrap().camera;
+    let run = |settings: StencilVolumeSettings, camera: &Camera| {
+        render_stencil_visibility(&gpu, &s, camera, SIZE, &settings)
+    };
+    let finite = |distance| StencilVolumeSettings {
+        extrusion: ExtrusionMode::Finite { distance },
+        ..StencilVolumeSettings::default()
+    };
+    for d in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        assert!(matches!(
+            run(finite(d), &camera),
+            Err(GpuError::InvalidArgument(_))
+        ));
+    }
+    let ortho = Camera::look_at(
+        glam::Vec3::new(0.0, 10.0, 10.0),
+        glam::Vec3::ZERO,
+        glam::Vec3::Y,
+        Projection::Orthographic {
+            half_width: 8.0,
+            half_height: 6.0,
+            near: 0.1,
+            far: 50.0,
+        },
+    )
+    .unwrap();
+    let e = run(StencilVolumeSettings::default(), &ortho).unwrap_err();
+    assert!(e.to_string().contains("orthographic"), "{e}");
+    // A finite extrusion works with the orthographic camera, and past the scene it is the
+    // same picture as the infinite one.
+    let (value, stats) = run(finite(500.0), &ortho).unwrap();
+    assert!(stats.triangles > 0 && value.iter().any(|&v| v == 0.0));
+    let unclipped = StencilVolumeSettings {
+        extrusion: ExtrusionMode::UnclippedDepth,
+        ..StencilVolumeSettings::default()
+    };
+    match run(unclipped, &camera) {
+        Ok(_) => assert!(gpu.capabilities().unclipped_depth),
+        Err(GpuError::Unsupported { .. }) => assert!(!gpu.capabilities().unclipped_depth),
+        Err(e) => panic!("{e}"),
+    }
+    let (finite_value, _) = run(finite(500.0), &camera).unwrap();
+    let (infinite_value, _) = run(StencilVolumeSettings::default(), &camera).unwrap();
+    let differ = finite_value
+        .iter()
+        .zip(&infinite_value)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differ <= (SIZE.0 * SIZE.1 / 1000) as usize,
+        "a 500 m finite extrusion differs from the infinite one on {differ} pixels"
+    );
+}
+
+#[test]
+fn an_open_caster_under_reject_is_refused_by_name() {
+    let gpu = gpu!();
+    let mut s = scene(MainLight::Sun);
+    let open = gnomon::geometry::Mesh::new(
+        vec![
+            glam::Vec3::new(0.0, 1.0, 0.0),
+            glam::Vec3::new(1.0, 1.0, 0.0),
+            glam::Vec3::new(0.0, 1.0, 1.0),
+        ],
+        vec![[0, 2, 1]],
+    )
+    .unwrap();
+    s.meshes.push(open);
+    let mut inst = s.instances[1].clone();
+    inst.mesh = s.meshes.len() - 1;
+    s.instances.push(inst);
+    let camera = s.view(None).unwrap().camera;
+    let settings = StencilVolumeSettings {
+        policy: gnomon::geometry::silhouette::OpenMeshPolicy::Reject,
+        ..StencilVolumeSettings::default()
+    };
+    let e = render_stencil_visibility(&gpu, &s, &camera, SIZE, &settings).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains(&format!("instance {}", s.instances.len() - 1)),
+        "{text}"
+    );
+    // Doom's rule takes the open triangle.
+    let doom = StencilVolumeSettings {
+        policy: gnomon::geometry::silhouette::OpenMeshPolicy::DoomBoundary,
+        ..StencilVolumeSettings::default()
+    };
+    let (_, stats) = render_stencil_visibility(&gpu, &s, &camera, SIZE, &doom).unwrap();
+    assert_eq!(stats.casters, 12);
+}
