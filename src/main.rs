@@ -84,15 +84,16 @@ enum Command {
         /// The view.
         #[arg(long)]
         view: Option<String>,
-        /// The technique: shadow-map; planar (flat shadows cast on the scene's first
-        /// instance, lying on y = 0) or projected-texture (a 2048² slide of the casters
-        /// projected onto the first instance), where the shadow-map options do not apply;
-        /// or none (no shadows).
-        #[arg(long, default_value = "shadow-map")]
-        technique: String,
+        /// The technique. The shadow-map options apply to shadow-map, the volume options
+        /// to stencil-volume.
+        #[arg(long, value_enum, default_value = "shadow-map")]
+        technique: gnomon::technique::TechniqueName,
         /// The shadow-map options.
         #[command(flatten)]
         shadow_map: gnomon::technique::ShadowMapArgs,
+        /// The stencil-volume options.
+        #[command(flatten)]
+        volumes: gnomon::technique::VolumeArgs,
         /// The built-in scene's main light: sun, point (a cube map) or spot (one
         /// perspective map). Ignored with --scene.
         #[arg(long, default_value = "sun")]
@@ -299,24 +300,22 @@ fn main() -> ExitCode {
             view,
             technique,
             shadow_map,
+            volumes,
             light,
             size,
             output,
             visibility,
         }) => {
-            if !["none", "planar", "projected-texture", "shadow-map"].contains(&technique.as_str())
-            {
-                return usage(&format!(
-                    "--technique {technique:?} is not one of none, planar, projected-texture, \
-                     shadow-map (volumes and soft shadows are not on the GPU yet)"
-                ));
-            }
             let Some(size) = parse_size(&size) else {
                 return usage(&format!(
                     "--size {size:?} is not WxH with positive integers"
                 ));
             };
             let settings = match gnomon::technique::shadow_map_settings(&shadow_map) {
+                Ok(s) => s,
+                Err(e) => return usage(&e),
+            };
+            let volume_settings = match gnomon::technique::volume_settings(&volumes) {
                 Ok(s) => s,
                 Err(e) => return usage(&e),
             };
@@ -338,8 +337,9 @@ fn main() -> ExitCode {
                 &scene,
                 view.as_deref(),
                 size,
-                &technique,
+                technique,
                 &settings,
+                &volume_settings,
                 &output,
                 visibility.as_deref(),
             )
@@ -449,8 +449,9 @@ fn render_gpu(
     scene: &gnomon_geometry::scene::Scene,
     view: Option<&str>,
     size: (u32, u32),
-    technique: &str,
+    technique: gnomon::technique::TechniqueName,
     settings: &gnomon::gpu::ShadowMapSettings,
+    volume_settings: &gnomon::gpu::StencilVolumeSettings,
     output: &Path,
     visibility: Option<&Path>,
 ) -> ExitCode {
@@ -471,9 +472,10 @@ fn render_gpu(
         gnomon::technique::hard_reference(scene, &camera, size)
             .map_err(gnomon::technique::RowError::from)
     };
+    use gnomon::technique::TechniqueName;
     let (frame_technique, measured) = match technique {
-        "none" => (gnomon::gpu::Technique::None, None),
-        "planar" => (
+        TechniqueName::None => (gnomon::gpu::Technique::None, None),
+        TechniqueName::Planar => (
             gnomon::gpu::Technique::Planar {
                 receiver: 0,
                 plane: ground,
@@ -484,7 +486,7 @@ fn render_gpu(
                     .map(|m| (gnomon::technique::planar_line("planar", &m), None)),
             ),
         ),
-        "projected-texture" => (
+        TechniqueName::ProjectedTexture => (
             gnomon::gpu::Technique::ProjectedTexture {
                 receivers: vec![0],
                 resolution: 2048,
@@ -502,7 +504,29 @@ fn render_gpu(
                     }),
             ),
         ),
-        _ => (
+        TechniqueName::StencilVolume => (
+            gnomon::gpu::Technique::StencilVolume(*volume_settings),
+            Some(
+                reference()
+                    .and_then(|r| {
+                        gnomon::technique::measure_stencil(
+                            &gpu,
+                            scene,
+                            &camera,
+                            size,
+                            volume_settings,
+                            &r,
+                        )
+                    })
+                    .map(|(m, stats)| {
+                        (
+                            gnomon::technique::volume_line("stencil volumes", &m, &stats),
+                            None,
+                        )
+                    }),
+            ),
+        ),
+        TechniqueName::ShadowMap => (
             gnomon::gpu::Technique::ShadowMap(settings.clone()),
             Some(
                 reference()
@@ -537,7 +561,12 @@ fn render_gpu(
     {
         return failure(&format!("{}: {e}", dir.display()));
     }
-    let written = if settings.output == gnomon::gpu::VisibilityOutput::Visibility {
+    let debug_view = if technique == TechniqueName::ShadowMap {
+        settings.output
+    } else {
+        gnomon::gpu::VisibilityOutput::Visibility
+    };
+    let written = if debug_view == gnomon::gpu::VisibilityOutput::Visibility {
         let rgb: Vec<u8> = frame
             .colour
             .chunks_exact(4)
@@ -545,7 +574,7 @@ fn render_gpu(
             .collect();
         gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
     } else {
-        let rgb = gnomon::technique::debug_colours(settings.output, &value);
+        let rgb = gnomon::technique::debug_colours(debug_view, &value);
         gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
     };
     if let Err(e) = written {
@@ -563,7 +592,7 @@ fn render_gpu(
         }
     }
     println!("adapter: {}", gpu.describe());
-    match settings.output {
+    match debug_view {
         gnomon::gpu::VisibilityOutput::Visibility => println!("{line}"),
         gnomon::gpu::VisibilityOutput::CascadeIndex => {
             let mut counts = [0usize; gnomon::gpu::MAX_CASCADES];
@@ -759,6 +788,37 @@ fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
             .and_then(|r| shadow_map(&scene, &view.camera, &r, name, &settings));
         row(name, &file, measured);
     }
+    for (name, settings) in gnomon::technique::volume_rows() {
+        let file = gnomon::technique::file_stem(name);
+        row(
+            name,
+            &file,
+            gnomon::technique::measure_stencil(gpu, &sun, &camera, size, &settings, &sun_reference)
+                .map(|(m, stats)| {
+                    (
+                        gnomon::technique::volume_line(name, &m, &stats),
+                        m.image.value,
+                    )
+                }),
+        );
+    }
+    let point = gnomon::builtin::scene(gnomon::builtin::MainLight::Point);
+    if let Some(view) = point.view(Some("overview")) {
+        let name = "volumes z-fail, point light";
+        let settings = gnomon::technique::volume_rows()[1].1;
+        let measured = gnomon::technique::hard_reference(&point, &view.camera, size)
+            .map_err(gnomon::technique::RowError::from)
+            .and_then(|r| {
+                gnomon::technique::measure_stencil(gpu, &point, &view.camera, size, &settings, &r)
+            })
+            .map(|(m, stats)| {
+                (
+                    gnomon::technique::volume_line(name, &m, &stats),
+                    m.image.value,
+                )
+            });
+        row(name, &gnomon::technique::file_stem(name), measured);
+    }
     let on_ground = |name: &str, m: gnomon::technique::PlanarMeasured| {
         (gnomon::technique::planar_line(name, &m), m.value)
     };
@@ -868,7 +928,7 @@ fn builtin() -> ExitCode {
             }
         }
     }
-    println!("\nnot yet on the GPU: stencil shadow volumes, soft shadows, AO.");
+    println!("\nnot yet on the GPU: soft shadows, AO, GPU-compute silhouettes, stencil overdraw.");
     if ok {
         ExitCode::SUCCESS
     } else {

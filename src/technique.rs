@@ -5,9 +5,11 @@ use gnomon_geometry::bvh::SceneBvh;
 use gnomon_geometry::compare::{HardMetrics, compare_hard};
 use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
 use gnomon_geometry::scene::Scene;
+use gnomon_geometry::silhouette::OpenMeshPolicy;
 use gnomon_gpu::{
-    CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, MAX_CASCADES,
-    ShadowMapSettings, Technique, VisibilityImage, VisibilityOutput,
+    CascadeSettings, DepthCull, DepthPassOptions, ExtrusionMode, GpuContext, LookupBias,
+    MAX_CASCADES, ShadowMapSettings, StencilVolumeSettings, Technique, VisibilityImage,
+    VisibilityOutput, VolumeMode, VolumeStats,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
@@ -59,6 +61,134 @@ impl Default for ShadowMapArgs {
     fn default() -> Self {
         <Self as clap::Parser>::parse_from(["render"])
     }
+}
+
+/// The techniques `gnomon render --technique` takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TechniqueName {
+    /// No shadows.
+    None,
+    /// Flat shadows cast on the scene's first instance, lying on y = 0.
+    Planar,
+    /// A 2048² slide of the casters projected onto the first instance.
+    ProjectedTexture,
+    /// Shadow maps (the shadow-map options apply).
+    ShadowMap,
+    /// Stencil shadow volumes (the volume options apply).
+    StencilVolume,
+}
+
+/// `--volume-mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum VolumeModeArg {
+    /// z-pass, and z-fail for the casters whose volume may reach the near plane.
+    Auto,
+    /// z-pass for every caster (wrong with the eye in shadow).
+    Zpass,
+    /// z-fail for every caster.
+    Zfail,
+}
+
+/// `--extrusion`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExtrusionArg {
+    /// To infinity, drawn with an infinite-far projection.
+    InfiniteFar,
+    /// To infinity, drawn with depth clamping (needs DEPTH_CLIP_CONTROL).
+    UnclippedDepth,
+    /// `--extrude-distance` world units beyond each caster vertex.
+    Finite,
+}
+
+/// `--policy`: what an open or non-manifold caster becomes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PolicyArg {
+    /// Cap planar holes, then Doom's rule.
+    Cap,
+    /// Doom 3's rule for boundary edges.
+    Doom,
+    /// Refuse the scene.
+    Reject,
+}
+
+/// The stencil-volume options of `gnomon render`.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct VolumeArgs {
+    /// How volumes count.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub volume_mode: VolumeModeArg,
+    /// How volumes reach infinity.
+    #[arg(long, value_enum, default_value = "infinite-far")]
+    pub extrusion: ExtrusionArg,
+    /// The distance of --extrusion finite, world units.
+    #[arg(long, default_value_t = 500.0)]
+    pub extrude_distance: f32,
+    /// CC shadow volumes: skip casters whose shadow cannot reach a receiver in view.
+    #[arg(long)]
+    pub cc: bool,
+    /// What an open or non-manifold caster becomes.
+    #[arg(long, value_enum, default_value = "cap")]
+    pub policy: PolicyArg,
+}
+
+impl Default for VolumeArgs {
+    fn default() -> Self {
+        Self {
+            volume_mode: VolumeModeArg::Auto,
+            extrusion: ExtrusionArg::InfiniteFar,
+            extrude_distance: 500.0,
+            cc: false,
+            policy: PolicyArg::Cap,
+        }
+    }
+}
+
+/// The stencil-volume settings the options ask for.
+///
+/// # Errors
+/// A message for a finite distance that is not positive.
+pub fn volume_settings(args: &VolumeArgs) -> Result<StencilVolumeSettings, String> {
+    let extrusion = match args.extrusion {
+        ExtrusionArg::InfiniteFar => ExtrusionMode::InfiniteFar,
+        ExtrusionArg::UnclippedDepth => ExtrusionMode::UnclippedDepth,
+        ExtrusionArg::Finite => {
+            let d = args.extrude_distance;
+            if !(d.is_finite() && d > 0.0) {
+                return Err(format!("--extrude-distance {d} must be positive"));
+            }
+            ExtrusionMode::Finite { distance: d }
+        }
+    };
+    Ok(StencilVolumeSettings {
+        mode: match args.volume_mode {
+            VolumeModeArg::Auto => VolumeMode::Auto,
+            VolumeModeArg::Zpass => VolumeMode::ZPass,
+            VolumeModeArg::Zfail => VolumeMode::ZFail,
+        },
+        extrusion,
+        policy: match args.policy {
+            PolicyArg::Cap => OpenMeshPolicy::CapHoles,
+            PolicyArg::Doom => OpenMeshPolicy::DoomBoundary,
+            PolicyArg::Reject => OpenMeshPolicy::Reject,
+        },
+        cc_culling: args.cc,
+    })
+}
+
+/// The default run's stencil-volume rows: z-pass, z-fail, auto and auto + CC.
+#[must_use]
+pub fn volume_rows() -> Vec<(&'static str, StencilVolumeSettings)> {
+    let with = |mode, cc_culling| StencilVolumeSettings {
+        mode,
+        cc_culling,
+        ..StencilVolumeSettings::default()
+    };
+    vec![
+        ("volumes z-pass", with(VolumeMode::ZPass, false)),
+        ("volumes z-fail", with(VolumeMode::ZFail, false)),
+        ("volumes auto", with(VolumeMode::Auto, false)),
+        ("volumes auto + CC", with(VolumeMode::Auto, true)),
+    ]
 }
 
 /// Parses `NAME=A,B,...` into its numbers: `Some` when `text` starts with `NAME=` and has
@@ -395,6 +525,18 @@ pub fn timing_table(
                 a.blend = 0.1;
             })?,
         ),
+        (
+            "stencil volumes z-pass",
+            Technique::StencilVolume(volume_rows()[0].1),
+        ),
+        (
+            "stencil volumes z-fail",
+            Technique::StencilVolume(volume_rows()[1].1),
+        ),
+        (
+            "stencil volumes auto + CC",
+            Technique::StencilVolume(volume_rows()[3].1),
+        ),
     ];
     let mut out = format!(
         "| technique ({}×{}) | passes: median ms wall-clock (timestamps) | frame (ms) | × none |\n|---|---|---|---|\n",
@@ -554,6 +696,61 @@ pub fn measure_shadow_map(
         metrics,
         gpu_seconds,
     })
+}
+
+/// Renders stencil-volume visibility and compares it with `reference` ([`hard_reference`]),
+/// returning what the volumes were too.
+///
+/// # Errors
+/// GPU or reference errors; [`RowError::Unsupported`] where the adapter lacks a capability.
+pub fn measure_stencil(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    settings: &StencilVolumeSettings,
+    reference: &ReferenceImage,
+) -> Result<(Measured, VolumeStats), RowError> {
+    let started = Instant::now();
+    let (value, stats) = gnomon_gpu::render_stencil_visibility(gpu, scene, camera, size, settings)?;
+    let gpu_seconds = started.elapsed().as_secs_f64();
+    let metrics = compare_hard(
+        &reference.value,
+        &value,
+        &reference.receiver,
+        size.0 as usize,
+        size.1 as usize,
+        2,
+    );
+    let image = VisibilityImage {
+        width: size.0,
+        height: size.1,
+        value,
+        maps: Vec::new(),
+        splits: Vec::new(),
+    };
+    Ok((
+        Measured {
+            image,
+            metrics,
+            gpu_seconds,
+        },
+        stats,
+    ))
+}
+
+/// One report line for stencil volumes: the metrics, then what was drawn.
+#[must_use]
+pub fn volume_line(name: &str, m: &Measured, stats: &VolumeStats) -> String {
+    format!(
+        "{}; {} casters ({} culled, {} z-fail), {} silhouette edges, {} volume triangles",
+        report_line(name, m),
+        stats.casters,
+        stats.culled,
+        stats.z_fail,
+        stats.silhouette_edges,
+        stats.triangles
+    )
 }
 
 /// One report line for a measured render.

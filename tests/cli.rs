@@ -394,7 +394,39 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
     assert!(out.contains("shadow map:"), "{out}");
     let (code, _, err) = gnomon(&["render", "--technique", "volumes"]);
     assert_eq!(code, 2);
-    assert!(err.contains("is not one of none, planar"), "{err}");
+    assert!(err.contains("invalid value 'volumes'"), "{err}");
+    assert!(
+        err.contains("stencil-volume"),
+        "clap lists the techniques: {err}"
+    );
+    // Stencil volumes, z-fail with the eye outside: measured and drawn.
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--technique",
+        "stencil-volume",
+        "--volume-mode",
+        "zfail",
+        "--cc",
+        "--size",
+        "96x72",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("stencil volumes:") && out.contains("z-fail)"),
+        "{out}"
+    );
+    let (code, _, err) = gnomon(&[
+        "render",
+        "--technique",
+        "stencil-volume",
+        "--extrusion",
+        "finite",
+        "--extrude-distance=-3",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--extrude-distance"), "{err}");
     for bad in [
         &["render", "--bias", "constant=-1"][..],
         &["render", "--cascades", "9"],

@@ -102,5 +102,23 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
         assert!(m[0].abs_diff(m[1]) <= SLACK_PIXELS, "{name}: {m:?}");
         compared += 1;
     }
-    assert!(compared >= 17, "only {compared} rows compared");
+    for (name, settings) in gnomon::technique::volume_rows() {
+        let [a, b] = [&vk, &gl].map(|g| {
+            gnomon::technique::measure_stencil(g, &sun, &camera, SIZE, &settings, &reference)
+                .unwrap_or_else(|e| panic!("{name} on {}: {e}", g.describe()))
+        });
+        eprintln!(
+            "{name:>28}: vulkan {}, gl {}",
+            a.0.metrics.mismatched, b.0.metrics.mismatched
+        );
+        assert_eq!(a.1, b.1, "{name}: the same volumes on both backends");
+        assert!(
+            a.0.metrics.mismatched.abs_diff(b.0.metrics.mismatched) <= SLACK_PIXELS,
+            "{name}: {:?} {:?}",
+            a.0.metrics,
+            b.0.metrics
+        );
+        compared += 1;
+    }
+    assert!(compared >= 21, "only {compared} rows compared");
 }

@@ -135,10 +135,23 @@ fn every_technique_reports_its_passes() {
             Technique::ShadowMap(ShadowMapSettings::default()),
             vec!["shadow depth", "visibility", "shading"],
         ),
+        (
+            Technique::StencilVolume(gnomon_gpu::StencilVolumeSettings::default()),
+            vec![
+                "volume silhouettes (cpu)",
+                "volume depth pre-pass",
+                "stencil volumes",
+                "volume shadow",
+                "shading",
+            ],
+        ),
     ] {
         let f = render_frame(&gpu, &s, &camera, SIZE, &technique, 2).unwrap();
         let got: Vec<&str> = f.passes.iter().map(|p| p.name).collect();
         assert_eq!(got, names);
+        // The frame's visibility is the technique's own, through the one interface.
+        let alone = gnomon_gpu::render_visibility(&gpu, &s, &camera, SIZE, &technique).unwrap();
+        assert_eq!(f.visibility, alone, "{technique:?}");
         assert!(f.passes.iter().all(|p| p.seconds > 0.0 && p.seconds < 10.0));
         // Timestamps where the device has them (lavapipe does), never longer than the
         // submit-and-wait around them.

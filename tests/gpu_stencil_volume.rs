@@ -268,7 +268,7 @@ fn bad_settings_and_missing_capabilities_are_errors() {
     // A finite extrusion works with the orthographic camera, and past the scene it is the
     // same picture as the infinite one.
     let (value, stats) = run(finite(500.0), &ortho).unwrap();
-    assert!(stats.triangles > 0 && value.iter().any(|&v| v == 0.0));
+    assert!(stats.triangles > 0 && value.contains(&0.0));
     let unclipped = StencilVolumeSettings {
         extrusion: ExtrusionMode::UnclippedDepth,
         ..StencilVolumeSettings::default()
