@@ -5,9 +5,8 @@
 mod support;
 
 use gnomon::builtin::{MainLight, scene};
-use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::compare::{HardMetrics, compare_hard};
-use gnomon::geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
+use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::Scene;
 use gnomon::shadowmath::{Camera, Projection};
 use gnomon_gpu::{
@@ -18,21 +17,7 @@ use gnomon_gpu::{
 const SIZE: (u32, u32) = (256, 192);
 
 fn hard_reference(s: &Scene, camera: &Camera) -> ReferenceImage {
-    let bvh = SceneBvh::new(s).unwrap();
-    render(
-        s,
-        &bvh,
-        camera,
-        ReferenceOptions {
-            width: SIZE.0,
-            height: SIZE.1,
-            spp: 1,
-            quantity: Quantity::Hard,
-            seed: 0,
-        },
-        &|_| {},
-    )
-    .unwrap()
+    gnomon::technique::hard_reference(s, camera, SIZE).unwrap()
 }
 
 fn volumes(

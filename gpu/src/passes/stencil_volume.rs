@@ -76,6 +76,25 @@ const VOLUME_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayou
     attributes: &wgpu::vertex_attr_array![0 => Float32x4],
 };
 
+/// The depth-stencil attachment of `view`: each aspect loaded or cleared, and stored.
+fn depth_stencil_attachment(
+    view: &wgpu::TextureView,
+    depth: wgpu::LoadOp<f32>,
+    stencil: wgpu::LoadOp<u32>,
+) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations {
+            load: depth,
+            store: wgpu::StoreOp::Store,
+        }),
+        stencil_ops: Some(wgpu::Operations {
+            load: stencil,
+            store: wgpu::StoreOp::Store,
+        }),
+    }
+}
+
 impl StencilVolumePass {
     /// Creates the pipelines for a visibility target of `visibility_format` and a
     /// depth-stencil target of `capabilities.depth_stencil_format`. With `unclipped_depth`
@@ -270,17 +289,11 @@ impl StencilVolumePass {
                     store: wgpu::StoreOp::Store,
                 },
             })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth_stencil,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(0),
-                    store: wgpu::StoreOp::Store,
-                }),
-            }),
+            depth_stencil_attachment: Some(depth_stencil_attachment(
+                depth_stencil,
+                wgpu::LoadOp::Clear(1.0),
+                wgpu::LoadOp::Clear(0),
+            )),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
@@ -308,17 +321,11 @@ impl StencilVolumePass {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gnomon stencil volumes"),
             color_attachments: &[],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth_stencil,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(0),
-                    store: wgpu::StoreOp::Store,
-                }),
-            }),
+            depth_stencil_attachment: Some(depth_stencil_attachment(
+                depth_stencil,
+                wgpu::LoadOp::Load,
+                wgpu::LoadOp::Clear(0),
+            )),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
@@ -380,17 +387,11 @@ impl StencilVolumePass {
                     store: wgpu::StoreOp::Store,
                 },
             })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth_stencil,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-            }),
+            depth_stencil_attachment: Some(depth_stencil_attachment(
+                depth_stencil,
+                wgpu::LoadOp::Load,
+                wgpu::LoadOp::Load,
+            )),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
