@@ -23,7 +23,6 @@ use gnomon_geometry::silhouette::{
     light_scissor, needs_z_fail, shadow_can_reach,
 };
 use gnomon_shadowmath::{Aabb, Camera, Frustum, Projection};
-use std::time::Instant;
 
 pub use crate::passes::stencil_volume::VolumeMode;
 
@@ -103,8 +102,6 @@ pub(crate) struct StencilVolumes {
     index_data: Vec<u32>,
     max_index_value: u32,
     pub(crate) stats: VolumeStats,
-    /// The CPU seconds of the last silhouette and extrusion step.
-    pub(crate) cpu_seconds: f64,
 }
 
 /// `mesh` carried to world space by `transform`, with its winding kept outward under a
@@ -119,10 +116,6 @@ fn world_mesh(mesh: &Mesh, transform: glam::Affine3A) -> Result<Mesh, String> {
         }
     }
     Ok(m)
-}
-
-fn bounds_sphere(b: &Aabb) -> Sphere {
-    Sphere::around(b)
 }
 
 impl StencilVolumes {
@@ -207,7 +200,7 @@ impl StencilVolumes {
                 // The visible part of the receiver's box, or nothing when it is out of view.
                 let visible = view.intersect_aabb(&b);
                 if let Some(v) = Aabb::from_points(visible) {
-                    receivers.push(bounds_sphere(&v));
+                    receivers.push(Sphere::around(&v));
                     receivers_box = Some(receivers_box.map_or(v, |r| r.union(&v)));
                 }
             }
@@ -234,7 +227,7 @@ impl StencilVolumes {
         }
         if settings.cc_culling {
             for c in &mut casters {
-                let s = bounds_sphere(&c.caster.bounds());
+                let s = Sphere::around(&c.caster.bounds());
                 c.culled = !receivers
                     .iter()
                     .any(|&r| shadow_can_reach(s, volume_light, r));
@@ -245,7 +238,7 @@ impl StencilVolumes {
         let scissor = receivers_box.and_then(|b| {
             light_scissor(
                 &volume_camera.clip_from_world(),
-                bounds_sphere(&b),
+                Sphere::around(&b),
                 at.size.0,
                 at.size.1,
             )
@@ -315,13 +308,11 @@ impl StencilVolumes {
             index_data: Vec::with_capacity(index_cap),
             max_index_value: caps.max_index_value,
             stats,
-            cpu_seconds: 0.0,
         })
     }
 
     /// The CPU step: every drawn caster's silhouette and volume, into the buffers.
     fn build_volumes(&mut self, queue: &wgpu::Queue) -> Result<(), GpuError> {
-        let started = Instant::now();
         self.vertex_data.clear();
         self.index_data.clear();
         self.draws.clear();
@@ -368,7 +359,6 @@ impl StencilVolumes {
             .map(|d| d.sides.len() + if d.z_fail { d.caps.len() } else { 0 })
             .sum::<usize>()
             / 3;
-        self.cpu_seconds = started.elapsed().as_secs_f64();
         Ok(())
     }
 }
