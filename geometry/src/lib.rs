@@ -54,7 +54,7 @@ pub use adjacency::{Adjacency, EdgeKind};
 pub use ids::{EdgeId, FaceId, HalfEdgeId, VertexId};
 pub use mesh::{Degeneracy, MAX_TRIANGLES, MAX_VERTICES, Mesh, MeshError, check_counts};
 pub use obj::{ObjError, ObjImport, ObjOptions, ObjWarning, load_obj, parse_obj, write_obj};
-pub use polygon::{PolygonError, newell_normal, triangulate_polygon};
+pub use polygon::{MAX_SPAN_OVER_EDGE, PolygonError, newell_normal, triangulate_polygon};
 pub use repair::{OrientationRepair, orient};
 pub use report::{BoundaryLoop, Defect, MeshReport, ReportOptions};
 pub use weld::{WeldError, WeldOptions, Welded, weld};

@@ -6,6 +6,12 @@ use spade::{ConstrainedDelaunayTriangulation, HasPosition, Point2, Triangulation
 use std::collections::VecDeque;
 use std::fmt;
 
+/// The largest ratio of a non-convex polygon's extent in its plane to its shortest edge
+/// that [`triangulate_polygon`] accepts: 2^30, six bits past what `f32` corners resolve.
+/// Found by fuzzing `obj_import`: a five-corner face with one coordinate of 6e13 and the
+/// others near 1 made spade's bulk loader loop forever.
+pub const MAX_SPAN_OVER_EDGE: f64 = 1_073_741_824.0;
+
 /// Why a polygon could not be triangulated exactly.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PolygonError {
@@ -20,7 +26,9 @@ pub enum PolygonError {
     RepeatedCorner,
     /// Two edges of the polygon cross.
     SelfIntersecting,
-    /// A coordinate is outside the range spade's exact predicates accept.
+    /// A coordinate is outside the range spade's exact predicates accept, or the polygon
+    /// spans more than [`MAX_SPAN_OVER_EDGE`] times its shortest edge (a range no `f32`
+    /// input places faithfully, and one on which spade's bulk loader can loop forever).
     OutOfRange,
 }
 
@@ -110,6 +118,20 @@ pub fn triangulate_polygon(corners: &[Vec3]) -> Result<Vec<[u32; 3]>, PolygonErr
         .collect();
     if is_convex(&flat) {
         return Ok((1..n as u32 - 1).map(|i| [0, i, i + 1]).collect());
+    }
+    let (lo, hi) = flat.iter().fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), &[x, y]| ([lo[0].min(x), lo[1].min(y)], [hi[0].max(x), hi[1].max(y)]),
+    );
+    let span = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let shortest = (0..n)
+        .map(|i| {
+            let (a, b) = (flat[i], flat[(i + 1) % n]);
+            (a[0] - b[0]).hypot(a[1] - b[1])
+        })
+        .fold(f64::INFINITY, f64::min);
+    if !(span <= shortest * MAX_SPAN_OVER_EDGE) {
+        return Err(PolygonError::OutOfRange);
     }
     let vertices: Vec<Corner> = flat
         .iter()
@@ -267,6 +289,41 @@ mod tests {
             triangulate_polygon(&pinched),
             Err(PolygonError::RepeatedCorner)
         );
+    }
+
+    /// Found by fuzzing `obj_import` (CI, 2026-12-15): spade's bulk loader looped forever on
+    /// this non-convex face, one corner 6e13 away from the others. It is out of range now.
+    #[test]
+    fn a_face_spanning_far_more_than_its_edges_is_out_of_range_not_a_hang() {
+        let face = vec![
+            Vec3::new(1.0, 2.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(1.0, 0.0, 60_000_018_000_000.0),
+            Vec3::new(2.0, 2.0, 0.0),
+            Vec3::new(0.0, 3.0, 0.0),
+        ];
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(triangulate_polygon(&face));
+        });
+        let got = rx
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .expect("triangulate_polygon hung");
+        assert_eq!(got, Err(PolygonError::OutOfRange));
+        // A non-convex L stretched a million times along x is within range, and still
+        // triangulates into its four triangles.
+        let l: Vec<Vec3> = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]
+        .iter()
+        .map(|&(x, y)| Vec3::new(x * 1e6, y, 0.0))
+        .collect();
+        assert_eq!(triangulate_polygon(&l).map(|t| t.len()), Ok(4));
     }
 
     /// Found by fuzzing `obj_import`: spade's bulk loader looped forever on this face (corners
