@@ -130,7 +130,9 @@ pub fn triangulate_polygon(corners: &[Vec3]) -> Result<Vec<[u32; 3]>, PolygonErr
             (a[0] - b[0]).hypot(a[1] - b[1])
         })
         .fold(f64::INFINITY, f64::min);
-    if !(span <= shortest * MAX_SPAN_OVER_EDGE) {
+    // NaN spans fail this too.
+    let in_range = span <= shortest * MAX_SPAN_OVER_EDGE;
+    if !in_range {
         return Err(PolygonError::OutOfRange);
     }
     let vertices: Vec<Corner> = flat
