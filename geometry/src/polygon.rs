@@ -293,6 +293,17 @@ mod tests {
         );
     }
 
+    /// `triangulate_polygon(&face)` on a thread: a hang fails the test instead of stalling
+    /// the run.
+    fn within_20_seconds(face: Vec<Vec3>) -> Result<Vec<[u32; 3]>, PolygonError> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(triangulate_polygon(&face));
+        });
+        rx.recv_timeout(std::time::Duration::from_secs(20))
+            .expect("triangulate_polygon hung")
+    }
+
     /// Found by fuzzing `obj_import` (CI, 2026-12-15): spade's bulk loader looped forever on
     /// this non-convex face, one corner 6e13 away from the others. It is out of range now.
     #[test]
@@ -304,13 +315,7 @@ mod tests {
             Vec3::new(2.0, 2.0, 0.0),
             Vec3::new(0.0, 3.0, 0.0),
         ];
-        let (tx, rx) = std::sync::mpsc::channel();
-        std::thread::spawn(move || {
-            let _ = tx.send(triangulate_polygon(&face));
-        });
-        let got = rx
-            .recv_timeout(std::time::Duration::from_secs(20))
-            .expect("triangulate_polygon hung");
+        let got = within_20_seconds(face);
         assert_eq!(got, Err(PolygonError::OutOfRange));
         // A non-convex L stretched a million times along x is within range, and still
         // triangulates into its four triangles.
@@ -351,13 +356,7 @@ mod tests {
             p(2.0, 2.0),
             p(0.0, 3.0),
         ];
-        let (tx, rx) = std::sync::mpsc::channel();
-        std::thread::spawn(move || {
-            let _ = tx.send(triangulate_polygon(&face));
-        });
-        let got = rx
-            .recv_timeout(std::time::Duration::from_secs(20))
-            .expect("triangulate_polygon hung");
+        let got = within_20_seconds(face);
         assert_eq!(got, Err(PolygonError::RepeatedCorner));
         // -0 and +0 are one corner.
         let signed = v(&[[0.0, 0.0], [2.0, 0.0], [1.0, 1.0], [-0.0, -0.0], [0.0, 2.0]]);

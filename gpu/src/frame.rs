@@ -9,7 +9,7 @@ use crate::passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass};
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::scene::{GpuScene, main_light};
 use crate::techniques::shadow_map::frame_light;
-use crate::techniques::{FrameTargets, Prepare, Technique, prepare};
+use crate::techniques::{FrameTargets, Prepare, Technique, check_frame_size, prepare};
 use glam::Vec3;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
@@ -141,11 +141,8 @@ pub fn render_frame(
     technique: &Technique,
     frames: u32,
 ) -> Result<Frame, GpuError> {
-    if size.0 == 0 || size.1 == 0 {
-        return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
-    }
     let caps = gpu.capabilities();
-    caps.check_texture_side("frames", size.0.max(size.1))?;
+    check_frame_size(caps, size)?;
     let light = main_light(scene)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),

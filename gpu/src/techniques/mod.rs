@@ -72,6 +72,30 @@ pub struct Prepare<'a> {
     pub size: (u32, u32),
 }
 
+impl Prepare<'_> {
+    /// A view of a new render attachment of the prepared size (for a technique's own depth
+    /// or depth-stencil target).
+    #[must_use]
+    pub fn attachment(&self, label: &str, format: wgpu::TextureFormat) -> wgpu::TextureView {
+        render_target(
+            self.device,
+            label,
+            self.size,
+            format,
+            wgpu::TextureUsages::empty(),
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default())
+    }
+}
+
+/// `Ok` for a frame size the adapter can render: not empty, within its largest texture.
+pub(crate) fn check_frame_size(caps: &Capabilities, size: (u32, u32)) -> Result<(), GpuError> {
+    if size.0 == 0 || size.1 == 0 {
+        return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
+    }
+    caps.check_texture_side("frames", size.0.max(size.1))
+}
+
 /// What a technique records into, each frame: owned by the caller.
 #[derive(Debug, Clone, Copy)]
 pub struct FrameTargets<'a> {
@@ -157,11 +181,8 @@ pub(crate) fn run_visibility<T: FrameTechnique>(
     size: (u32, u32),
     make: impl FnOnce(&Prepare<'_>) -> Result<T, GpuError>,
 ) -> Result<(Vec<f32>, T), GpuError> {
-    if size.0 == 0 || size.1 == 0 {
-        return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
-    }
     let caps = gpu.capabilities();
-    caps.check_texture_side("frames", size.0.max(size.1))?;
+    check_frame_size(caps, size)?;
     let (vis, technique) = gpu.scoped(|device| -> Result<_, GpuError> {
         let at = Prepare {
             device,

@@ -4,7 +4,6 @@
 use super::{FrameTargets, FrameTechnique, Prepare};
 use crate::context::{GpuContext, GpuError};
 use crate::passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
-use crate::passes::shadow_map::render_target;
 use glam::Vec4;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
@@ -42,14 +41,7 @@ impl Planar {
             plane,
             lift,
         )?;
-        let depth = render_target(
-            at.device,
-            "gnomon planar depth",
-            at.size,
-            PLANAR_DEPTH_FORMAT,
-            wgpu::TextureUsages::empty(),
-        )
-        .create_view(&wgpu::TextureViewDescriptor::default());
+        let depth = at.attachment("gnomon planar depth", PLANAR_DEPTH_FORMAT);
         Ok(Self { pass, depth })
     }
 }

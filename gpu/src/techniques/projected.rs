@@ -5,7 +5,7 @@ use super::shadow_map::{ShadowMapSettings, fit_for_camera};
 use super::{FrameTargets, FrameTechnique, Prepare, Technique, render_visibility};
 use crate::context::{GpuContext, GpuError};
 use crate::passes::projected::ProjectedTexturePass;
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
+use crate::passes::shadow_map::CAMERA_DEPTH_FORMAT;
 use crate::scene::main_direction;
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
@@ -32,14 +32,7 @@ impl Projected {
             m,
             resolution,
         )?;
-        let depth = render_target(
-            at.device,
-            "gnomon projected depth",
-            at.size,
-            CAMERA_DEPTH_FORMAT,
-            wgpu::TextureUsages::empty(),
-        )
-        .create_view(&wgpu::TextureViewDescriptor::default());
+        let depth = at.attachment("gnomon projected depth", CAMERA_DEPTH_FORMAT);
         Ok(Self { pass, depth })
     }
 }

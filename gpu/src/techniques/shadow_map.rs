@@ -7,7 +7,7 @@ use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
 use crate::passes::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES, ShadowDepthPass,
-    ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass, render_target,
+    ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass,
 };
 use crate::scene::main_light;
 use gnomon_geometry::scene::Scene;
@@ -150,14 +150,7 @@ impl ShadowMapTechnique {
                 settings.focus.resolution,
                 maps.len() as u32,
             ),
-            camera_depth: render_target(
-                device,
-                "gnomon camera depth",
-                at.size,
-                CAMERA_DEPTH_FORMAT,
-                wgpu::TextureUsages::empty(),
-            )
-            .create_view(&wgpu::TextureViewDescriptor::default()),
+            camera_depth: at.attachment("gnomon camera depth", CAMERA_DEPTH_FORMAT),
             maps,
             splits,
             frame,

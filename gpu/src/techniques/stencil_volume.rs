@@ -11,7 +11,7 @@
 
 use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
 use crate::context::{GpuContext, GpuError};
-use crate::passes::shadow_map::{FrameLight, render_target};
+use crate::passes::shadow_map::FrameLight;
 use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
 use crate::scene::main_light;
 use crate::techniques::shadow_map::{frame_light, scene_bounds, view_range};
@@ -291,14 +291,10 @@ impl StencilVolumes {
             clip_from_world: volume_camera.clip_from_world(),
             scissor,
             frame_light: frame_light(&light),
-            depth_stencil: render_target(
-                device,
+            depth_stencil: at.attachment(
                 "gnomon stencil volume depth-stencil",
-                at.size,
                 caps.depth_stencil_format,
-                wgpu::TextureUsages::empty(),
-            )
-            .create_view(&wgpu::TextureViewDescriptor::default()),
+            ),
             vertices,
             indices,
             draws: Vec::new(),
