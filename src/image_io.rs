@@ -142,3 +142,46 @@ pub fn heat_map(a: &[f32], b: &[f32], mask: &[bool], scale: f32) -> Vec<u8> {
     }
     out
 }
+
+/// A hard-shadow error map (RGB) of `test` against `reference` (both thresholded at 0.5):
+/// agreeing pixels in a dim grey of the reference (so the scene stays readable), false
+/// shadow (acne, shadowed where the reference is lit) red, false light (leaks, lit where it
+/// is shadowed) cyan; pixels outside the mask dark blue.
+#[must_use]
+pub fn hard_error_map(reference: &[f32], test: &[f32], mask: &[bool]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(reference.len() * 3);
+    for ((&r, &t), &m) in reference.iter().zip(test).zip(mask) {
+        let (lit_r, lit_t) = (r >= 0.5, t >= 0.5);
+        out.extend_from_slice(&match (m, lit_r, lit_t) {
+            (false, ..) => [0, 0, 48],
+            (true, true, false) => [255, 40, 40],
+            (true, false, true) => [40, 230, 255],
+            (true, true, true) => [96, 96, 96],
+            (true, false, false) => [40, 40, 40],
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_hard_error_map_tells_acne_from_leaks() {
+        let reference = [1.0, 0.0, 1.0, 0.0, 1.0];
+        let test = [1.0, 0.0, 0.0, 1.0, 0.0];
+        let mask = [true, true, true, true, false];
+        let rgb = hard_error_map(&reference, &test, &mask);
+        let px: Vec<&[u8]> = rgb.chunks(3).collect();
+        assert_eq!(px.len(), 5);
+        assert_eq!(px[2], [255, 40, 40], "acne is red");
+        assert_eq!(px[3], [40, 230, 255], "a leak is cyan");
+        assert_eq!(px[4], [0, 0, 48], "outside the mask");
+        assert!(
+            px[0][0] > px[1][0],
+            "lit agreement is lighter than shadowed agreement"
+        );
+        assert!(px[0][0] < 128, "agreement stays dim beside an error");
+    }
+}

@@ -26,6 +26,7 @@ pub mod check;
 pub mod image_io;
 pub mod memory;
 pub mod reference;
+pub mod report;
 pub mod scale;
 pub mod scene_file;
 pub mod technique;

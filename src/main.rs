@@ -23,6 +23,28 @@ struct Cli {
 #[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// The main job, also what `gnomon` with no command runs: render the scene with every
+    /// technique and its CPU reference, and write OUT/index.html (each technique beside the
+    /// reference, with its error and its cost), OUT/report.json and OUT/report.md.
+    Showcase {
+        /// The measured pictures' size, WxH.
+        #[arg(long, default_value = "256x192")]
+        size: String,
+        /// A scene file (TOML); the built-in scene when absent. Rows that need the built-in
+        /// scene (its point and spot lights, its ground plane) are listed as not run.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Only these technique families, comma-separated (the no-shadow frame is still
+        /// timed, as the baseline).
+        #[arg(long, value_enum, value_delimiter = ',')]
+        techniques: Option<Vec<gnomon::technique::TechniqueName>>,
+        /// The output directory.
+        #[arg(short, long, default_value = "out")]
+        out: PathBuf,
+        /// One timed frame per row at 640x360 and 16 spp references: for a quick look.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Report a mesh's topology: manifoldness, orientation, components, Euler characteristic,
     /// boundary loops, degenerate faces.
     Check {
@@ -198,7 +220,31 @@ fn main() -> ExitCode {
     quiet_window_system_probes();
     let cli = Cli::parse();
     match cli.command {
-        None => builtin(),
+        None => showcase(&gnomon::report::measure::Options::default()),
+        Some(Command::Showcase {
+            size,
+            scene,
+            techniques,
+            out,
+            quick,
+        }) => {
+            let Some(size) = parse_size(&size) else {
+                return usage(&format!(
+                    "--size {size:?} is not WxH with positive integers"
+                ));
+            };
+            let mut options = gnomon::report::measure::Options {
+                size,
+                scene,
+                techniques,
+                out,
+                ..gnomon::report::measure::Options::default()
+            };
+            if quick {
+                options = options.quick();
+            }
+            showcase(&options)
+        }
         Some(Command::Check { file, weld, json }) => {
             if let Some(d) = weld.filter(|d| !(d.is_finite() && *d >= 0.0)) {
                 eprintln!("gnomon: --weld {d} is not a finite non-negative distance");
@@ -717,126 +763,6 @@ fn compare(reference: &Path, test: &Path, k: u32, heat_map: Option<&Path>) -> Ex
     ExitCode::SUCCESS
 }
 
-/// The default run's GPU rows, each printed and its visibility written to `out`: the
-/// shadow-map rows of [`gnomon::technique::default_rows`], point and spot lights, planar and
-/// projected-texture shadows. Whether all succeeded.
-fn gpu_rows(gpu: &gnomon::gpu::GpuContext, out: &Path) -> bool {
-    let mut ok = true;
-    let mut row =
-        |name: &str,
-         file: &str,
-         result: Result<(String, Vec<f32>), gnomon::technique::RowError>| match result {
-            Ok((line, value)) => {
-                println!("  {line}");
-                let png = gnomon::image_io::grey(&value, None);
-                let path = out.join(format!("{file}.png"));
-                if let Err(e) = gnomon::image_io::write_png(&path, 256, 192, 1, &png) {
-                    eprintln!("gnomon: {e}");
-                    ok = false;
-                }
-            }
-            Err(gnomon::technique::RowError::Unsupported(e)) => {
-                println!("  {name:>28}: skipped, {e}");
-            }
-            Err(gnomon::technique::RowError::Failed(e)) => {
-                eprintln!("gnomon: {name}: {e}");
-                ok = false;
-            }
-        };
-    let size = (256, 192);
-    let sun = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-    let camera = sun.views[0].camera;
-    // One reference per scene and view, shared by every row that renders it.
-    let sun_reference = match gnomon::technique::hard_reference(&sun, &camera, size) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("gnomon: reference: {e}");
-            return false;
-        }
-    };
-    let shadow_map = |scene: &gnomon_geometry::scene::Scene,
-                      camera: &gnomon_shadowmath::Camera,
-                      reference: &gnomon_geometry::reference::ReferenceImage,
-                      name: &str,
-                      settings: &gnomon::gpu::ShadowMapSettings| {
-        gnomon::technique::measure_shadow_map(gpu, scene, camera, size, settings, reference)
-            .map(|m| (gnomon::technique::report_line(name, &m), m.image.value))
-    };
-    for (name, settings) in gnomon::technique::default_rows(gpu, &sun, &camera) {
-        let file = format!("shadow-map-{}", gnomon::technique::file_stem(&name));
-        row(
-            &name,
-            &file,
-            shadow_map(&sun, &camera, &sun_reference, &name, &settings),
-        );
-    }
-    for (name, light) in [
-        ("point light, cube map", gnomon::builtin::MainLight::Point),
-        (
-            "spot light (lit outside cone)",
-            gnomon::builtin::MainLight::Spot,
-        ),
-    ] {
-        let scene = gnomon::builtin::scene(light);
-        let Some(view) = scene.view(Some("overview")) else {
-            continue;
-        };
-        let file = format!("shadow-map-{}", gnomon::technique::file_stem(name));
-        let settings = gnomon::gpu::ShadowMapSettings::default();
-        let measured = gnomon::technique::hard_reference(&scene, &view.camera, size)
-            .map_err(gnomon::technique::RowError::from)
-            .and_then(|r| shadow_map(&scene, &view.camera, &r, name, &settings));
-        row(name, &file, measured);
-    }
-    for (name, settings) in gnomon::technique::volume_rows() {
-        let file = gnomon::technique::file_stem(name);
-        row(
-            name,
-            &file,
-            gnomon::technique::measure_stencil(gpu, &sun, &camera, size, &settings, &sun_reference)
-                .map(|(m, stats)| {
-                    (
-                        gnomon::technique::volume_line(name, &m, &stats),
-                        m.image.value,
-                    )
-                }),
-        );
-    }
-    let point = gnomon::builtin::scene(gnomon::builtin::MainLight::Point);
-    if let Some(view) = point.view(Some("overview")) {
-        let name = "volumes z-fail, point light";
-        let settings = gnomon::technique::volume_rows()[1].1;
-        let measured = gnomon::technique::hard_reference(&point, &view.camera, size)
-            .map_err(gnomon::technique::RowError::from)
-            .and_then(|r| {
-                gnomon::technique::measure_stencil(gpu, &point, &view.camera, size, &settings, &r)
-            })
-            .map(|(m, stats)| {
-                (
-                    gnomon::technique::volume_line(name, &m, &stats),
-                    m.image.value,
-                )
-            });
-        row(name, &gnomon::technique::file_stem(name), measured);
-    }
-    let on_ground = |name: &str, m: gnomon::technique::PlanarMeasured| {
-        (gnomon::technique::planar_line(name, &m), m.value)
-    };
-    row(
-        "planar",
-        "planar",
-        gnomon::technique::measure_planar(gpu, &sun, &camera, size, &sun_reference)
-            .map(|m| on_ground("planar (flat) shadows", m)),
-    );
-    row(
-        "projected texture",
-        "projected-texture",
-        gnomon::technique::measure_projected(gpu, &sun, &camera, size, &sun_reference)
-            .map(|m| on_ground("projected texture", m)),
-    );
-    ok
-}
-
 fn parse_size(text: &str) -> Option<(u32, u32)> {
     let (w, h) = text.split_once(['x', 'X'])?;
     let (w, h) = (w.trim().parse().ok()?, h.trim().parse().ok()?);
@@ -853,82 +779,69 @@ fn failure(message: &str) -> ExitCode {
     ExitCode::FAILURE
 }
 
-/// The default run: the built-in scene's meshes, then its ray-traced references (hard,
-/// soft and AO) written to `out/` with their timings. GPU techniques join as they land.
-fn builtin() -> ExitCode {
-    println!("gnomon: built-in scene");
+/// The main job (`gnomon` alone, or `gnomon showcase`): the scene's meshes, then every
+/// technique measured against its reference and timed, written as `OUT/index.html`,
+/// `OUT/report.json` and `OUT/report.md`, with a one-line-per-row summary.
+fn showcase(options: &gnomon::report::measure::Options) -> ExitCode {
     let mut ok = true;
-    for (name, mesh) in gnomon::builtin::meshes() {
-        let r = MeshReport::new(&mesh, ReportOptions::default());
-        println!(
-            "{name:>12}: {:>7} triangles, closed {}, oriented {}, genus {}",
-            r.face_count,
-            r.is_closed(),
-            r.is_oriented(),
-            r.genus().map_or("-".to_string(), |g| g.to_string())
-        );
-        ok &= r.is_closed() && r.is_oriented();
-    }
-    let out = Path::new("out");
-    println!("\nreference images (CPU ray tracing, view 'grazing', 256x192), written to out/:");
-    for (quantity, spp) in [("hard", 1), ("soft", 64), ("ao", 64)] {
-        let (name, q, light) = gnomon::reference::parse_quantity(quantity, 2.0).expect("known");
-        let scene = gnomon::builtin::scene(light);
-        match gnomon::reference::run(name, q, &scene, None, (256, 192), spp, Some(out), false) {
-            Ok(r) => println!(
-                "{:>12}: {:>3} spp, {:>6.2} s, {:>6.2} Mrays/s, mean standard error {:.4}",
-                r.name,
-                spp,
-                r.seconds,
-                r.rays as f64 / r.seconds / 1e6,
-                r.mean_std_error
-            ),
-            Err(e) => {
-                eprintln!("gnomon: {e}");
-                ok = false;
+    match &options.scene {
+        Some(path) => println!("gnomon: scene {}", path.display()),
+        None => {
+            println!("gnomon: built-in scene");
+            for (name, mesh) in gnomon::builtin::meshes() {
+                let r = MeshReport::new(&mesh, ReportOptions::default());
+                println!(
+                    "{name:>12}: {:>7} triangles, closed {}, oriented {}, genus {}",
+                    r.face_count,
+                    r.is_closed(),
+                    r.is_oriented(),
+                    r.genus().map_or("-".to_string(), |g| g.to_string())
+                );
+                ok &= r.is_closed() && r.is_oriented();
             }
         }
     }
-    println!("\nGPU techniques (visibility of the sun, 256x192, against the reference above):");
     let gpu = match gnomon::gpu::GpuContext::new_headless() {
+        Ok(gpu) => Some(gpu),
         Err(e) => {
             println!("  skipped, no GPU rows: {e}");
             None
         }
-        Ok(gpu) => {
-            println!("  adapter: {}", gpu.describe());
-            println!("  capabilities: {}", gpu.capabilities());
-            ok &= gpu_rows(&gpu, out);
-            Some(gpu)
-        }
     };
-    if let Some(gpu) = gpu {
-        let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-        let camera = scene.views[0].camera;
-        let mut wide = camera;
-        if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut wide.projection {
-            *aspect = 1280.0 / 720.0;
-        }
+    let report = match gnomon::report::measure::run(gpu.as_ref(), options) {
+        Ok(r) => r,
+        Err(e) => return failure(&e),
+    };
+    println!(
+        "\nreference images (CPU ray tracing, {}x{}), written to {}:",
+        options.size.0,
+        options.size.1,
+        options.out.display()
+    );
+    for r in &report.references {
         println!(
-            "\nGPU timing, shaded frames at 1280x720 (CPU wall-clock per pass on {}; \
-             written to out/frame-*.png and out/timing.md):",
-            gpu.describe()
+            "{:>24}: {:>3} spp, {:>6.2} s, mean standard error {:.4}",
+            r.name, r.spp, r.seconds, r.mean_std_error
         );
-        match gnomon::technique::timing_table(&gpu, &scene, &wide, (1280, 720), 5, Some(out)) {
-            Ok(table) => {
-                print!("{table}");
-                if let Err(e) = std::fs::write(out.join("timing.md"), &table) {
-                    eprintln!("gnomon: out/timing.md: {e}");
-                    ok = false;
-                }
-            }
-            Err(e) => {
-                eprintln!("gnomon: timing: {e}");
-                ok = false;
-            }
+    }
+    if gpu.is_some() {
+        println!(
+            "\nGPU techniques (main light's visibility at {}x{} against the reference; shaded frames timed at {}x{}):",
+            options.size.0, options.size.1, options.timing_size.0, options.timing_size.1
+        );
+        print!("{}", gnomon::report::text::summary(&report));
+        ok &= report.ok();
+    }
+    match gnomon::report::write(&report, &options.out) {
+        Ok(page) => println!(
+            "\nwrote {} (and report.json, report.md beside it)",
+            page.display()
+        ),
+        Err(e) => {
+            eprintln!("gnomon: {e}");
+            ok = false;
         }
     }
-    println!("\nnot yet on the GPU: soft shadows, AO, GPU-compute silhouettes, stencil overdraw.");
     if ok {
         ExitCode::SUCCESS
     } else {

@@ -8,8 +8,8 @@ use gnomon_geometry::scene::Scene;
 use gnomon_geometry::silhouette::OpenMeshPolicy;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, ExtrusionMode, GpuContext, LookupBias,
-    MAX_CASCADES, ShadowMapSettings, StencilVolumeSettings, Technique, VisibilityImage,
-    VisibilityOutput, VolumeMode, VolumeStats,
+    MAX_CASCADES, ShadowMapSettings, StencilVolumeSettings, VisibilityImage, VisibilityOutput,
+    VolumeMode, VolumeStats,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
@@ -472,113 +472,6 @@ pub fn default_rows(
         ));
     }
     rows
-}
-
-/// The timing table: every GPU technique's frame (technique passes plus shading) at
-/// `size`, each pass's median CPU wall-clock over `frames` frames (each pass submitted and
-/// waited for alone), and the frame's total as a ratio to the `None` frame measured in the
-/// same run. Returns the Markdown table; with `pictures`, also writes each shaded frame
-/// there as `frame-NAME.png`.
-///
-/// # Errors
-/// GPU or file errors, as messages.
-pub fn timing_table(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    frames: u32,
-    pictures: Option<&std::path::Path>,
-) -> Result<String, String> {
-    let map = |f: &dyn Fn(&mut ShadowMapArgs)| {
-        let mut a = ShadowMapArgs::default();
-        f(&mut a);
-        shadow_map_settings(&a).map(Technique::ShadowMap)
-    };
-    let rows: Vec<(&str, Technique)> = vec![
-        ("none", Technique::None),
-        (
-            "planar",
-            Technique::Planar {
-                receiver: 0,
-                plane: glam::Vec4::new(0.0, 1.0, 0.0, 0.0),
-            },
-        ),
-        (
-            "projected texture 2048²",
-            Technique::ProjectedTexture {
-                receivers: vec![0],
-                resolution: 2048,
-            },
-        ),
-        ("shadow map 2048², automatic bias", map(&|_| {})?),
-        (
-            "shadow map 2048², LiSPSM",
-            map(&|a| a.warp = "lispsm".into())?,
-        ),
-        ("4 cascades 2048²", map(&|a| a.cascades = 4)?),
-        (
-            "4 cascades 1024², blend 0.1",
-            map(&|a| {
-                a.cascades = 4;
-                a.resolution = 1024;
-                a.blend = 0.1;
-            })?,
-        ),
-        (
-            "stencil volumes z-pass",
-            Technique::StencilVolume(volume_rows()[0].1),
-        ),
-        (
-            "stencil volumes z-fail",
-            Technique::StencilVolume(volume_rows()[1].1),
-        ),
-        (
-            "stencil volumes auto + CC",
-            Technique::StencilVolume(volume_rows()[3].1),
-        ),
-    ];
-    let mut out = format!(
-        "| technique ({}×{}) | passes: median ms wall-clock (timestamps) | frame (ms) | × none |\n|---|---|---|---|\n",
-        size.0, size.1
-    );
-    let mut baseline = None;
-    for (name, technique) in rows {
-        let f = match gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, frames) {
-            Ok(f) => f,
-            Err(e @ gnomon_gpu::GpuError::Unsupported { .. }) if baseline.is_some() => {
-                out.push_str(&format!("| {name} | skipped: {e} | | |\n"));
-                continue;
-            }
-            Err(e) => return Err(format!("{name}: {e}")),
-        };
-        if let Some(dir) = pictures {
-            let rgb: Vec<u8> = f
-                .colour
-                .chunks_exact(4)
-                .flat_map(|p| [p[0], p[1], p[2]])
-                .collect();
-            let file = dir.join(format!("frame-{}.png", file_stem(name)));
-            crate::image_io::write_png(&file, size.0, size.1, 3, &rgb)?;
-        }
-        let total = f.total_seconds();
-        let base = *baseline.get_or_insert(total);
-        let passes: Vec<String> = f
-            .passes
-            .iter()
-            .map(|p| match p.gpu_seconds {
-                Some(g) => format!("{} {:.1} ({:.1})", p.name, 1e3 * p.seconds, 1e3 * g),
-                None => format!("{} {:.1}", p.name, 1e3 * p.seconds),
-            })
-            .collect();
-        out.push_str(&format!(
-            "| {name} | {} | {:.1} | {:.2} |\n",
-            passes.join(", "),
-            1e3 * total,
-            total / base
-        ));
-    }
-    Ok(out)
 }
 
 /// A row name as a file name: lower-case ASCII letters and digits, runs of anything else

@@ -1,0 +1,812 @@
+//! Measuring the report: the CPU references, then every row (its visibility against the
+//! reference, its error heat map, its shaded frame and its frame time against `none`).
+
+use super::{Group, Method, RowSpec, rows};
+use crate::builtin::MainLight;
+use crate::image_io::{grey, hard_error_map, write_png};
+use crate::technique::{
+    RowError, TechniqueName, hard_reference, measure_planar, measure_projected, measure_shadow_map,
+    measure_stencil,
+};
+use gnomon_geometry::compare::{HardMetrics, compare_hard};
+use gnomon_geometry::reference::ReferenceImage;
+use gnomon_geometry::scene::Scene;
+use gnomon_geometry::{MeshReport, ReportOptions};
+use gnomon_gpu::GpuContext;
+use gnomon_shadowmath::{Camera, Projection};
+use serde::Serialize;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// What to measure, and where to write it.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// The measured pictures' size, pixels (references, visibility, shaded frames).
+    pub size: (u32, u32),
+    /// The timed frames' size, pixels.
+    pub timing_size: (u32, u32),
+    /// Timed frames per row (after one untimed warm-up frame).
+    pub frames: u32,
+    /// Samples per pixel of the soft-shadow and AO references.
+    pub spp: u32,
+    /// A scene file; the built-in scene when `None`.
+    pub scene: Option<PathBuf>,
+    /// Only these technique families (the `none` row is always timed, as the baseline).
+    pub techniques: Option<Vec<TechniqueName>>,
+    /// The output directory.
+    pub out: PathBuf,
+    /// Show progress bars (on a terminal).
+    pub progress: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            size: (256, 192),
+            timing_size: (1280, 720),
+            frames: 5,
+            spp: 64,
+            scene: None,
+            techniques: None,
+            out: PathBuf::from("out"),
+            progress: true,
+        }
+    }
+}
+
+impl Options {
+    /// `--quick`: one timed frame per row at 640×360, 16 spp references.
+    #[must_use]
+    pub fn quick(mut self) -> Self {
+        self.timing_size = (640, 360);
+        self.frames = 1;
+        self.spp = 16;
+        self
+    }
+}
+
+/// A mesh of the scene and its topology.
+#[derive(Debug, Clone, Serialize)]
+pub struct MeshLine {
+    /// Its name.
+    pub name: String,
+    /// Triangles.
+    pub triangles: usize,
+    /// Closed (every edge has two faces).
+    pub closed: bool,
+    /// Consistently oriented.
+    pub oriented: bool,
+    /// Genus, where defined.
+    pub genus: Option<u64>,
+}
+
+/// A CPU reference image.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReferenceLine {
+    /// What it shows (`hard`, `soft`, `ao`, or `hard` of another light and view).
+    pub name: String,
+    /// Its picture, relative to the page.
+    pub image: String,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Wall time, seconds.
+    pub seconds: f64,
+    /// Mean standard error over receiver pixels.
+    pub mean_std_error: f32,
+}
+
+/// Hard-shadow metrics of a row against the reference, over the reference's receiver
+/// pixels (k = 2 for "away from edges").
+#[derive(Debug, Clone, Serialize)]
+pub struct Metrics {
+    /// Receiver pixels compared.
+    pub receiver_pixels: usize,
+    /// Mismatched lit/shadowed state, percent of the receiver pixels.
+    pub mismatch_percent: f64,
+    /// Mismatch within 2 pixels of a reference shadow edge, percent of those pixels.
+    pub band_percent: f64,
+    /// Mismatch further than 2 pixels from any reference edge, percent of those pixels.
+    pub away_percent: f64,
+    /// Away from edges: shadowed where the reference is lit (acne), pixels.
+    pub acne_px: usize,
+    /// Away from edges: lit where the reference is shadowed (leaks), pixels.
+    pub leaks_px: usize,
+    /// For flat and projected shadows: the same on the receiver plane alone.
+    pub plane: Option<PlaneMetrics>,
+}
+
+impl Metrics {
+    fn from_hard(h: &HardMetrics) -> Self {
+        Self {
+            receiver_pixels: h.pixels,
+            mismatch_percent: 100.0 * h.mismatch_fraction(),
+            band_percent: 100.0 * h.band_fraction(),
+            away_percent: 100.0 * h.away_fraction(),
+            acne_px: h.away_false_shadow,
+            leaks_px: h.away_false_lit,
+            plane: None,
+        }
+    }
+}
+
+/// Flat and projected shadows on their receiver plane.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlaneMetrics {
+    /// Receiver-plane pixels compared.
+    pub pixels: usize,
+    /// Mismatched there, percent.
+    pub mismatch_percent: f64,
+    /// Reference shadow pixels on other light-facing surfaces that the technique cannot
+    /// show.
+    pub missing_elsewhere: usize,
+}
+
+/// One pass of a timed frame.
+#[derive(Debug, Clone, Serialize)]
+pub struct PassCost {
+    /// The pass.
+    pub name: String,
+    /// Median CPU wall-clock, milliseconds (submitted and waited for alone).
+    pub ms: f64,
+    /// Median time between GPU timestamps, milliseconds, where the adapter has them.
+    pub gpu_ms: Option<f64>,
+}
+
+/// A row's timed frame.
+#[derive(Debug, Clone, Serialize)]
+pub struct Cost {
+    /// The frame: the sum of its passes, milliseconds.
+    pub frame_ms: f64,
+    /// The frame over the `none` frame of the same run.
+    pub ratio_to_none: f64,
+    /// Its passes.
+    pub passes: Vec<PassCost>,
+}
+
+/// Whether a row has numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Measured.
+    Measured,
+    /// The adapter cannot run it, or the scene does not suit it: the reason says which.
+    Skipped,
+    /// It failed: the run exits non-zero.
+    Failed,
+}
+
+/// A row's pictures, relative to the page.
+#[derive(Debug, Clone, Serialize)]
+pub struct Images {
+    /// The shaded frame.
+    pub shaded: String,
+    /// The main light's visibility.
+    pub visibility: String,
+    /// The error heat map against the reference.
+    pub error: String,
+    /// The reference it is compared with.
+    pub reference: String,
+}
+
+/// A measured row.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Its group.
+    pub group: Group,
+    /// Its name.
+    pub name: String,
+    /// Its technique family (the `--technique` name).
+    pub technique: String,
+    /// The lecture's line about it.
+    pub caption: String,
+    /// The light (`sun`, `point` or `spot` of the built-in scene, `scene` for a file's).
+    pub light: String,
+    /// The view.
+    pub view: String,
+    /// Whether it has numbers.
+    pub status: Status,
+    /// Why not, for skipped and failed rows.
+    pub reason: Option<String>,
+    /// The metrics.
+    pub metrics: Option<Metrics>,
+    /// The timed frame.
+    pub cost: Option<Cost>,
+    /// Technique-specific facts (for volumes: casters, culled, z-fail, edges, triangles).
+    pub notes: Option<String>,
+    /// The pictures.
+    pub images: Option<Images>,
+}
+
+/// An extra panel of a group: a table or a debug picture.
+#[derive(Debug, Clone, Serialize)]
+pub struct Panel {
+    /// Its group.
+    pub group: Group,
+    /// Its title.
+    pub title: String,
+    /// A Markdown table or text.
+    pub text: Option<String>,
+    /// A picture, relative to the page.
+    pub image: Option<String>,
+}
+
+/// The whole report.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// `gnomon` and its version.
+    pub generator: String,
+    /// When it was made (UTC).
+    pub date: String,
+    /// The machine: CPU model and cores.
+    pub machine: String,
+    /// The adapter and backend, or why there is none.
+    pub adapter: String,
+    /// The adapter's capabilities, as `gnomon` prints them.
+    pub capabilities: Option<String>,
+    /// The scene: `built-in` or the file.
+    pub scene: String,
+    /// The measured pictures' size.
+    pub size: (u32, u32),
+    /// The timed frames' size.
+    pub timing_size: (u32, u32),
+    /// Timed frames per row.
+    pub frames: u32,
+    /// The scene's meshes (built-in scene only).
+    pub meshes: Vec<MeshLine>,
+    /// The CPU references.
+    pub references: Vec<ReferenceLine>,
+    /// The technique rows.
+    pub rows: Vec<Row>,
+    /// Extra panels (the aliasing table, the texel-density view).
+    pub panels: Vec<Panel>,
+}
+
+impl Report {
+    /// Whether no row failed and the GPU part ran.
+    #[must_use]
+    pub fn ok(&self) -> bool {
+        self.rows.iter().all(|r| r.status != Status::Failed)
+    }
+}
+
+/// A bar over `len` steps (hidden off a terminal or when not asked for).
+fn bar(progress: bool, len: usize, what: &str) -> indicatif::ProgressBar {
+    let bar = if progress {
+        indicatif::ProgressBar::new(len as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{prefix:>12} [{bar:30}] {pos}/{len} {msg}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_prefix(what.to_string());
+    bar
+}
+
+fn machine() -> String {
+    let cores = std::thread::available_parallelism().map_or(0, std::num::NonZero::get);
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find_map(|l| l.strip_prefix("model name"))
+                .map(|l| l.trim_start_matches([' ', '\t', ':']).trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    format!("{model}, {cores} cores, {}", std::env::consts::OS)
+}
+
+/// The UTC date and time of `seconds` since the Unix epoch, as `YYYY-MM-DD HH:MM UTC`.
+#[must_use]
+pub fn utc_date(seconds: u64) -> String {
+    let days = (seconds / 86_400) as i64;
+    let rem = seconds % 86_400;
+    // Civil date from days since 1970-01-01 (proleptic Gregorian, 400-year eras).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02} {:02}:{:02} UTC",
+        rem / 3600,
+        rem % 3600 / 60
+    )
+}
+
+fn now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    utc_date(secs)
+}
+
+fn light_name(light: MainLight) -> &'static str {
+    match light {
+        MainLight::Sun => "sun",
+        MainLight::Point => "point",
+        MainLight::Spot => "spot",
+        MainLight::Area => "area",
+    }
+}
+
+fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    camera
+}
+
+/// The scene a row renders, and the name of its light.
+fn row_scene(file: Option<&Scene>, light: MainLight) -> Option<(Scene, &'static str)> {
+    match file {
+        Some(s) => (light == MainLight::Sun).then(|| (s.clone(), "scene")),
+        None => Some((crate::builtin::scene(light), light_name(light))),
+    }
+}
+
+fn write_grey(dir: &Path, file: &str, size: (u32, u32), value: &[f32]) -> Result<(), String> {
+    write_png(&dir.join(file), size.0, size.1, 1, &grey(value, None))
+}
+
+/// What measuring a row's visibility gave.
+struct Seen {
+    value: Vec<f32>,
+    metrics: Metrics,
+    notes: Option<String>,
+}
+
+fn measure_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    method: &Method,
+    reference: &ReferenceImage,
+) -> Result<Seen, RowError> {
+    let hard = |value: &[f32]| {
+        compare_hard(
+            &reference.value,
+            value,
+            &reference.receiver,
+            size.0 as usize,
+            size.1 as usize,
+            2,
+        )
+    };
+    Ok(match method {
+        Method::None => {
+            let value =
+                gnomon_gpu::render_visibility(gpu, scene, camera, size, &method.technique())?;
+            let metrics = Metrics::from_hard(&hard(&value));
+            Seen {
+                value,
+                metrics,
+                notes: None,
+            }
+        }
+        Method::ShadowMap(settings) => {
+            let m = measure_shadow_map(gpu, scene, camera, size, settings, reference)?;
+            Seen {
+                metrics: Metrics::from_hard(&m.metrics),
+                value: m.image.value,
+                notes: None,
+            }
+        }
+        Method::Stencil(settings) => {
+            let (m, s) = measure_stencil(gpu, scene, camera, size, settings, reference)?;
+            Seen {
+                metrics: Metrics::from_hard(&m.metrics),
+                value: m.image.value,
+                notes: Some(format!(
+                    "{} casters ({} culled, {} z-fail), {} silhouette edges, {} volume triangles",
+                    s.casters, s.culled, s.z_fail, s.silhouette_edges, s.triangles
+                )),
+            }
+        }
+        Method::Planar | Method::Projected => {
+            let m = if matches!(method, Method::Planar) {
+                measure_planar(gpu, scene, camera, size, reference)?
+            } else {
+                measure_projected(gpu, scene, camera, size, reference)?
+            };
+            let mut metrics = Metrics::from_hard(&hard(&m.value));
+            metrics.plane = Some(PlaneMetrics {
+                pixels: m.plane_pixels,
+                mismatch_percent: 100.0 * m.plane_mismatched as f64 / m.plane_pixels.max(1) as f64,
+                missing_elsewhere: m.missing_elsewhere,
+            });
+            Seen {
+                value: m.value,
+                metrics,
+                notes: None,
+            }
+        }
+    })
+}
+
+fn costs(frame: &gnomon_gpu::Frame, base: f64) -> Cost {
+    let total = frame.total_seconds();
+    Cost {
+        frame_ms: 1e3 * total,
+        ratio_to_none: if base > 0.0 { total / base } else { 0.0 },
+        passes: frame
+            .passes
+            .iter()
+            .map(|p| PassCost {
+                name: p.name.to_string(),
+                ms: 1e3 * p.seconds,
+                gpu_ms: p.gpu_seconds.map(|g| 1e3 * g),
+            })
+            .collect(),
+    }
+}
+
+/// A reference image, computed once per (light, view) and written as a PNG.
+struct References<'a> {
+    out: &'a Path,
+    size: (u32, u32),
+    file_scene: Option<&'a Scene>,
+    cache: HashMap<(&'static str, String), (ReferenceImage, String)>,
+    lines: Vec<ReferenceLine>,
+}
+
+impl References<'_> {
+    fn hard(
+        &mut self,
+        light: &'static str,
+        scene: &Scene,
+        view: &str,
+        camera: &Camera,
+    ) -> Result<&(ReferenceImage, String), String> {
+        let key = (light, view.to_string());
+        if !self.cache.contains_key(&key) {
+            let started = std::time::Instant::now();
+            let image = hard_reference(scene, camera, self.size)?;
+            let file = format!(
+                "reference-hard-{light}-{}.png",
+                crate::technique::file_stem(view)
+            );
+            write_grey(self.out, &file, self.size, &image.value)?;
+            self.lines.push(ReferenceLine {
+                name: format!("hard, {light}, {view}"),
+                image: file.clone(),
+                spp: 1,
+                seconds: started.elapsed().as_secs_f64(),
+                mean_std_error: image.mean_std_error(),
+            });
+            self.cache.insert(key.clone(), (image, file));
+        }
+        Ok(&self.cache[&key])
+    }
+}
+
+/// Measures the report: references, then every row. Row failures are rows with
+/// [`Status::Failed`]; only setup errors (the scene file, the output directory, the
+/// reference renders) are `Err`.
+///
+/// # Errors
+/// A message naming what failed.
+pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String> {
+    let out = options.out.as_path();
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let file_scene = match &options.scene {
+        Some(path) => Some(crate::scene_file::load_scene(path)?),
+        None => None,
+    };
+    let meshes = if file_scene.is_none() {
+        crate::builtin::meshes()
+            .into_iter()
+            .map(|(name, mesh)| {
+                let r = MeshReport::new(&mesh, ReportOptions::default());
+                MeshLine {
+                    name: name.to_string(),
+                    triangles: r.face_count,
+                    closed: r.is_closed(),
+                    oriented: r.is_oriented(),
+                    genus: r.genus(),
+                }
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut references = References {
+        out,
+        size: options.size,
+        file_scene: file_scene.as_ref(),
+        cache: HashMap::new(),
+        lines: Vec::new(),
+    };
+    // The soft and AO references of the groups without GPU rows yet.
+    let cpu_bar = bar(options.progress, 2, "references");
+    for (quantity, spp) in [("soft", options.spp), ("ao", options.spp)] {
+        cpu_bar.set_message(quantity);
+        let (name, q, light) = crate::reference::parse_quantity(quantity, 2.0)?;
+        let scene = match references.file_scene {
+            Some(s) => s.clone(),
+            None => crate::builtin::scene(light),
+        };
+        let r = crate::reference::run(name, q, &scene, None, options.size, spp, Some(out), false)?;
+        references.lines.push(ReferenceLine {
+            name: name.to_string(),
+            image: format!("{name}.png"),
+            spp,
+            seconds: r.seconds,
+            mean_std_error: r.mean_std_error,
+        });
+        cpu_bar.inc(1);
+    }
+    cpu_bar.finish_and_clear();
+    let mut report = Report {
+        generator: format!("gnomon {}", env!("CARGO_PKG_VERSION")),
+        date: now(),
+        machine: machine(),
+        adapter: String::new(),
+        capabilities: None,
+        scene: options
+            .scene
+            .as_ref()
+            .map_or("built-in".to_string(), |p| p.display().to_string()),
+        size: options.size,
+        timing_size: options.timing_size,
+        frames: options.frames,
+        meshes,
+        references: Vec::new(),
+        rows: Vec::new(),
+        panels: Vec::new(),
+    };
+    let Some(gpu) = gpu else {
+        report.adapter = "none".into();
+        report.references = references.lines;
+        return Ok(report);
+    };
+    report.adapter = gpu.describe();
+    report.capabilities = Some(gpu.capabilities().to_string());
+    let (base_scene, _) = row_scene(file_scene.as_ref(), MainLight::Sun).expect("sun rows run");
+    let Some(base_view) = base_scene.view(None) else {
+        return Err("the scene has no view".into());
+    };
+    let base_camera = with_aspect(base_view.camera, options.size);
+    let specs = rows(gpu, &base_scene, &base_camera);
+    let row_bar = bar(options.progress, specs.len(), "techniques");
+    let mut baseline = None;
+    for spec in &specs {
+        row_bar.set_message(spec.name.clone());
+        let wanted = options
+            .techniques
+            .as_ref()
+            .is_none_or(|t| t.contains(&spec.method.family()));
+        if wanted || matches!(spec.method, Method::None) {
+            let row = measure_row(gpu, spec, options, &mut references, &mut baseline);
+            if wanted {
+                report.rows.push(row);
+            }
+        }
+        row_bar.inc(1);
+    }
+    row_bar.finish_and_clear();
+    if options
+        .techniques
+        .as_ref()
+        .is_none_or(|t| t.contains(&TechniqueName::ShadowMap))
+    {
+        report.panels = panels(
+            gpu,
+            &base_scene,
+            &base_camera,
+            options,
+            file_scene.is_none(),
+        )?;
+    }
+    report.references = references.lines;
+    Ok(report)
+}
+
+/// The aliasing group's panels: the aliasing table, and the texel-density and cascade
+/// debug views of the 512² four-cascade map.
+fn panels(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    options: &Options,
+    builtin: bool,
+) -> Result<Vec<Panel>, String> {
+    let mut panels = Vec::new();
+    if builtin {
+        panels.push(Panel {
+            group: Group::AliasingFixes,
+            title: "Aliasing factor: screen pixels per shadow-map texel over the ground (gnomon aliasing)".into(),
+            text: Some(crate::aliasing::markdown(crate::aliasing::Setup {
+                resolution: 2048,
+                size: (512, 384),
+                step: 4,
+            })),
+            image: None,
+        });
+    }
+    for (debug, title) in [
+        (
+            "texels",
+            "Texel density, 512², 4 cascades (blue: under one texel per pixel, red: magnified)",
+        ),
+        ("cascade", "Cascade index, 512², 4 cascades"),
+    ] {
+        let args = crate::technique::ShadowMapArgs {
+            resolution: 512,
+            cascades: 4,
+            debug: debug.into(),
+            ..crate::technique::ShadowMapArgs::default()
+        };
+        let settings = crate::technique::shadow_map_settings(&args)?;
+        match gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, options.size, &settings)
+        {
+            Ok(image) => {
+                let rgb = crate::technique::debug_colours(settings.output, &image.value);
+                let file = format!("debug-{debug}.png");
+                write_png(
+                    &options.out.join(&file),
+                    options.size.0,
+                    options.size.1,
+                    3,
+                    &rgb,
+                )?;
+                panels.push(Panel {
+                    group: Group::AliasingFixes,
+                    title: title.into(),
+                    text: None,
+                    image: Some(file),
+                });
+            }
+            Err(e) => panels.push(Panel {
+                group: Group::AliasingFixes,
+                title: title.into(),
+                text: Some(format!("not rendered on this adapter: {e}")),
+                image: None,
+            }),
+        }
+    }
+    Ok(panels)
+}
+
+fn measure_row(
+    gpu: &GpuContext,
+    spec: &RowSpec,
+    options: &Options,
+    references: &mut References<'_>,
+    baseline: &mut Option<f64>,
+) -> Row {
+    let mut row = Row {
+        group: spec.group,
+        name: spec.name.clone(),
+        technique: clap::ValueEnum::to_possible_value(&spec.method.family())
+            .map_or(String::new(), |v| v.get_name().to_string()),
+        caption: spec.caption.to_string(),
+        light: light_name(spec.light).to_string(),
+        view: spec.view.unwrap_or("").to_string(),
+        status: Status::Skipped,
+        reason: None,
+        metrics: None,
+        cost: None,
+        notes: None,
+        images: None,
+    };
+    let file_scene = references.file_scene.is_some();
+    if file_scene && spec.method.needs_builtin_ground() {
+        row.reason = Some("needs the built-in scene's ground plane as its receiver".into());
+        return row;
+    }
+    let Some((scene, light)) = row_scene(references.file_scene, spec.light) else {
+        row.reason = Some(format!(
+            "a {} light of the built-in scene; a scene file has its own light",
+            light_name(spec.light)
+        ));
+        return row;
+    };
+    row.light = light.to_string();
+    let Some(view) = scene.view(spec.view) else {
+        row.reason = Some(format!(
+            "the scene has no view {:?}",
+            spec.view.unwrap_or("")
+        ));
+        return row;
+    };
+    row.view = view.name.clone();
+    let camera = with_aspect(view.camera, options.size);
+    match measure_parts(
+        gpu, spec, options, references, &scene, light, &view.name, &camera, baseline,
+    ) {
+        Ok((seen, cost, images)) => {
+            row.status = Status::Measured;
+            row.metrics = Some(seen.metrics);
+            row.notes = seen.notes;
+            row.cost = Some(cost);
+            row.images = Some(images);
+        }
+        Err(RowError::Unsupported(e)) => row.reason = Some(e),
+        Err(RowError::Failed(e)) => {
+            row.status = Status::Failed;
+            row.reason = Some(e);
+        }
+    }
+    row
+}
+
+#[allow(clippy::too_many_arguments)]
+fn measure_parts(
+    gpu: &GpuContext,
+    spec: &RowSpec,
+    options: &Options,
+    references: &mut References<'_>,
+    scene: &Scene,
+    light: &'static str,
+    view: &str,
+    camera: &Camera,
+    baseline: &mut Option<f64>,
+) -> Result<(Seen, Cost, Images), RowError> {
+    let size = options.size;
+    let (reference, reference_file) = references.hard(light, scene, view, camera)?;
+    let reference_file = reference_file.clone();
+    let seen = measure_visibility(gpu, scene, camera, size, &spec.method, reference)?;
+    let stem = crate::technique::file_stem(&spec.name);
+    let dir = options.out.as_path();
+    let images = Images {
+        shaded: format!("{stem}-shaded.png"),
+        visibility: format!("{stem}-visibility.png"),
+        error: format!("{stem}-error.png"),
+        reference: reference_file,
+    };
+    write_grey(dir, &images.visibility, size, &seen.value)?;
+    let heat = hard_error_map(&reference.value, &seen.value, &reference.receiver);
+    write_png(&dir.join(&images.error), size.0, size.1, 3, &heat)?;
+    let technique = spec.method.technique();
+    let shaded = gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, 1)?;
+    let rgb: Vec<u8> = shaded
+        .colour
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    write_png(&dir.join(&images.shaded), size.0, size.1, 3, &rgb)?;
+    let wide = with_aspect(*camera, options.timing_size);
+    let timed = gnomon_gpu::render_frame(
+        gpu,
+        scene,
+        &wide,
+        options.timing_size,
+        &technique,
+        options.frames,
+    )?;
+    if matches!(spec.method, Method::None) && baseline.is_none() {
+        *baseline = Some(timed.total_seconds());
+    }
+    let cost = costs(&timed, baseline.unwrap_or(0.0));
+    Ok((seen, cost, images))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn utc_dates_are_civil_dates() {
+        assert_eq!(utc_date(0), "1970-01-01 00:00 UTC");
+        // 2000-02-29 12:34 UTC, a leap day in a century leap year.
+        assert_eq!(utc_date(951_827_640), "2000-02-29 12:34 UTC");
+        // 2026-12-15 14:25 UTC.
+        assert_eq!(utc_date(1_797_344_700), "2026-12-15 14:25 UTC");
+    }
+
+    #[test]
+    fn quick_is_cheaper_in_every_knob() {
+        let d = Options::default();
+        let q = Options::default().quick();
+        assert!(q.frames < d.frames && q.spp < d.spp);
+        assert!(q.timing_size.0 * q.timing_size.1 < d.timing_size.0 * d.timing_size.1);
+    }
+}

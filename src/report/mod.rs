@@ -1,0 +1,449 @@
+//! The main job as a report: every technique of the built-in scene (or a scene file),
+//! measured against the CPU reference and timed, written as `index.html` (one
+//! self-contained page, the images beside it), `report.json` and `report.md`, with a
+//! one-line-per-technique terminal summary.
+//!
+//! The row table ([`rows`]) is data: each [`RowSpec`] names its group, its lecture caption,
+//! its light and view, and a [`Method`]; [`measure::run`] measures every row the same way.
+//! A technique joins the report by adding its rows here.
+
+pub mod measure;
+pub mod page;
+pub mod text;
+
+use crate::builtin::MainLight;
+use crate::technique::{
+    ShadowMapArgs, TechniqueName, default_rows, shadow_map_settings, volume_rows,
+};
+use gnomon_geometry::scene::Scene;
+use gnomon_gpu::{GpuContext, ShadowMapSettings, StencilVolumeSettings, Technique};
+use gnomon_shadowmath::Camera;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// The lecture's sections, in its order: the page groups its rows under them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Group {
+    /// No shadows at all: the error and cost floor.
+    Baseline,
+    /// Flat shadows and projected textures.
+    FlatAndProjected,
+    /// Shadow maps and their bias.
+    ShadowMaps,
+    /// Focusing, warping and cascades.
+    AliasingFixes,
+    /// Stencil shadow volumes.
+    Volumes,
+    /// Soft shadows.
+    SoftShadows,
+    /// Ambient occlusion and deferred shading.
+    AmbientOcclusion,
+}
+
+impl Group {
+    /// Every group, in the page's order.
+    pub const ALL: [Self; 7] = [
+        Self::Baseline,
+        Self::FlatAndProjected,
+        Self::ShadowMaps,
+        Self::AliasingFixes,
+        Self::Volumes,
+        Self::SoftShadows,
+        Self::AmbientOcclusion,
+    ];
+
+    /// The heading.
+    #[must_use]
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Baseline => "Baseline",
+            Self::FlatAndProjected => "Flat shadows and projected textures",
+            Self::ShadowMaps => "Shadow maps and bias",
+            Self::AliasingFixes => "Aliasing: focusing, warping, cascades",
+            Self::Volumes => "Shadow volumes",
+            Self::SoftShadows => "Soft shadows",
+            Self::AmbientOcclusion => "Ambient occlusion and deferred shading",
+        }
+    }
+
+    /// What the lecture says of the group, in a sentence.
+    #[must_use]
+    pub fn summary(self) -> &'static str {
+        match self {
+            Self::Baseline => {
+                "Everything lit: the error of ignoring shadows, and the frame cost every other row is divided by."
+            }
+            Self::FlatAndProjected => {
+                "Draw the casters again, squashed onto the ground, or as a texture seen from the light: fast and simple, but no self-shadowing and no shadows on curved or other objects."
+            }
+            Self::ShadowMaps => {
+                "Render depth from the light, compare at every pixel: any geometry, cost independent of the scene, but a stored depth per texel shadows its own surface unless biased, and too much bias detaches shadows from contacts."
+            }
+            Self::AliasingFixes => {
+                "More texels do not fix a grazing ground: focus the map on what is visible, warp it (LiSPSM) so near texels are small, or cascade several maps along the view."
+            }
+            Self::Volumes => {
+                "Extrude the silhouette away from the light and count entries and exits in the stencil buffer: pixel-exact shadows, at the price of silhouettes, closed meshes and fill rate."
+            }
+            Self::SoftShadows => {
+                "Area lights give penumbrae whose width grows with the distance between caster and receiver."
+            }
+            Self::AmbientOcclusion => {
+                "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky."
+            }
+        }
+    }
+
+    /// The lecture's techniques of this group that gnomon does not render on the GPU yet;
+    /// empty where every one has rows.
+    #[must_use]
+    pub fn not_yet(self) -> &'static [&'static str] {
+        match self {
+            Self::SoftShadows => &[
+                "accumulation",
+                "PCF",
+                "pre-filtered maps",
+                "PCSS",
+                "penumbra wedges",
+                "smoothies",
+                "backprojection",
+            ],
+            Self::AmbientOcclusion => &["baked AO", "SSAO", "GTAO", "SSDO", "deferred shading"],
+            Self::Volumes => &["GPU-compute silhouettes", "stencil overdraw heat map"],
+            _ => &[],
+        }
+    }
+}
+
+/// How a row is rendered and measured.
+#[derive(Debug, Clone)]
+pub enum Method {
+    /// No shadows.
+    None,
+    /// Flat shadows on the ground plane y = 0 (instance 0 of the built-in scene).
+    Planar,
+    /// Projected-texture shadows on the ground (instance 0), 2048² texels.
+    Projected,
+    /// A shadow map with these settings.
+    ShadowMap(ShadowMapSettings),
+    /// Stencil shadow volumes with these settings.
+    Stencil(StencilVolumeSettings),
+}
+
+impl Method {
+    /// The GPU technique.
+    #[must_use]
+    pub fn technique(&self) -> Technique {
+        match self {
+            Self::None => Technique::None,
+            Self::Planar => Technique::Planar {
+                receiver: 0,
+                plane: glam::Vec4::new(0.0, 1.0, 0.0, 0.0),
+            },
+            Self::Projected => Technique::ProjectedTexture {
+                receivers: vec![0],
+                resolution: 2048,
+            },
+            Self::ShadowMap(s) => Technique::ShadowMap(s.clone()),
+            Self::Stencil(s) => Technique::StencilVolume(*s),
+        }
+    }
+
+    /// The `--technique` name of its family, which `--techniques` filters by.
+    #[must_use]
+    pub fn family(&self) -> TechniqueName {
+        match self {
+            Self::None => TechniqueName::None,
+            Self::Planar => TechniqueName::Planar,
+            Self::Projected => TechniqueName::ProjectedTexture,
+            Self::ShadowMap(_) => TechniqueName::ShadowMap,
+            Self::Stencil(_) => TechniqueName::StencilVolume,
+        }
+    }
+
+    /// Whether it needs the built-in scene (its ground plane as instance 0).
+    #[must_use]
+    pub fn needs_builtin_ground(&self) -> bool {
+        matches!(self, Self::Planar | Self::Projected)
+    }
+}
+
+/// One row of the report, before it is measured.
+#[derive(Debug, Clone)]
+pub struct RowSpec {
+    /// Its group.
+    pub group: Group,
+    /// Its name, unique in the report.
+    pub name: String,
+    /// What the lecture says about it, in a line.
+    pub caption: &'static str,
+    /// The built-in scene's main light it is rendered with (a scene file's rows use the
+    /// file's own light and only run for [`MainLight::Sun`] rows).
+    pub light: MainLight,
+    /// The view, by name; the scene's first view when `None`.
+    pub view: Option<&'static str>,
+    /// How it is rendered.
+    pub method: Method,
+}
+
+/// The captions of the shadow-map rows of [`default_rows`], by row name.
+const SHADOW_MAP_CAPTIONS: &[(&str, &str)] = &[
+    (
+        "no bias",
+        "The lecture's first picture: every lit surface shadows itself (acne), since one stored depth covers a whole texel.",
+    ),
+    (
+        "constant 5e-3",
+        "A small constant bias: the acne is gone here, at the cost of a thin light gap at contacts.",
+    ),
+    (
+        "constant 1.5e-2",
+        "A medium constant bias: shadows detach from their casters (peter-panning), light leaks at contacts.",
+    ),
+    (
+        "relative 1e-2",
+        "Relative bias, z1·(1 − ε) < z2: grows with depth, so far receivers get more.",
+    ),
+    (
+        "normal offset 1.5 texels",
+        "Move the lookup along the normal by a texel-sized step: most help where the light grazes.",
+    ),
+    (
+        "receiver plane",
+        "Receiver-plane depth bias: the depth is extrapolated across the texel from the depth gradient.",
+    ),
+    (
+        "automatic bias",
+        "gnomon's automatic bias: a normal offset sized from each fragment's own texel footprint.",
+    ),
+    (
+        "slope-scaled (derived)",
+        "Slope-dependent bias, tan(N, L)·a + b, with a and b derived from the map's texel size.",
+    ),
+    (
+        "raster slope bias 2",
+        "The same idea in the rasteriser: the depth-bias state of the light's depth pass.",
+    ),
+    (
+        "front faces, no bias",
+        "Draw only back-facing surfaces into the map (glCullFace(GL_FRONT)): closed casters stop shadowing their lit side.",
+    ),
+    (
+        "512²: unfocused",
+        "A 512² map over the whole scene: few texels land in front of the camera.",
+    ),
+    (
+        "512²: focused",
+        "The same map focused on the visible receivers and casters: more of the texels are used.",
+    ),
+    (
+        "512²: LiSPSM",
+        "Light-space perspective warping: near the viewer the texels shrink, far away they grow.",
+    ),
+    (
+        "512²: 4 cascades",
+        "Four maps along the view, split by the practical scheme: each range gets its own texel size.",
+    ),
+    (
+        "512²: 4 cascades + LiSPSM",
+        "Cascades with each map warped as well.",
+    ),
+];
+
+/// The caption of the volume rows of [`volume_rows`], by row name.
+const VOLUME_CAPTIONS: &[(&str, &str)] = &[
+    (
+        "volumes z-pass",
+        "Count the volume faces in front of each pixel: +1 entering, −1 leaving (two-sided stencil, wrapping).",
+    ),
+    (
+        "volumes z-fail",
+        "Count the faces behind each pixel instead, with near and far caps: right even when the eye is inside a volume.",
+    ),
+    (
+        "volumes auto",
+        "z-pass where no volume can reach the near plane, z-fail only for the casters whose volume can.",
+    ),
+    (
+        "volumes auto + CC",
+        "CC shadow volumes: casters whose shadow cannot reach a visible receiver are not drawn at all.",
+    ),
+];
+
+fn caption(table: &[(&str, &'static str)], name: &str) -> &'static str {
+    table
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or("", |(_, c)| c)
+}
+
+/// The report's rows, in the page's order. The slope-scaled shadow-map row is fitted on
+/// `gpu` to the scene and camera (see [`default_rows`]).
+///
+/// # Panics
+/// Never: the fixed shadow-map settings are valid (every row is measured by the tests).
+#[must_use]
+pub fn rows(gpu: &GpuContext, scene: &Scene, camera: &Camera) -> Vec<RowSpec> {
+    let row = |group, name: &str, caption, light, view, method| RowSpec {
+        group,
+        name: name.to_string(),
+        caption,
+        light,
+        view,
+        method,
+    };
+    let mut out = vec![
+        row(
+            Group::Baseline,
+            "no shadows",
+            "Every pixel lit: what a scene without shadows gets wrong, and the cost baseline.",
+            MainLight::Sun,
+            None,
+            Method::None,
+        ),
+        row(
+            Group::FlatAndProjected,
+            "planar (flat) shadows",
+            "The casters drawn again, projected onto the ground plane: no shadow on anything but the ground.",
+            MainLight::Sun,
+            None,
+            Method::Planar,
+        ),
+        row(
+            Group::FlatAndProjected,
+            "projected texture",
+            "A picture of the casters seen from the light, used as a texture on the receiver.",
+            MainLight::Sun,
+            None,
+            Method::Projected,
+        ),
+    ];
+    for (name, settings) in default_rows(gpu, scene, camera) {
+        let group = if name.starts_with("512²") {
+            Group::AliasingFixes
+        } else {
+            Group::ShadowMaps
+        };
+        let caption = caption(SHADOW_MAP_CAPTIONS, &name);
+        out.push(row(
+            group,
+            &name,
+            caption,
+            MainLight::Sun,
+            None,
+            Method::ShadowMap(settings),
+        ));
+    }
+    // The frame-cost configurations of BENCHMARKS.md's timing tables, at full resolution.
+    for (name, caption, f) in [
+        (
+            "2048²: LiSPSM",
+            "LiSPSM at the default resolution: the warp costs nothing in the frame, only in the matrix.",
+            (|a: &mut ShadowMapArgs| a.warp = "lispsm".into()) as fn(&mut ShadowMapArgs),
+        ),
+        (
+            "2048²: 4 cascades",
+            "Four full-resolution cascades: four depth passes, one lookup that picks the cascade.",
+            |a: &mut ShadowMapArgs| a.cascades = 4,
+        ),
+        (
+            "1024²: 4 cascades, blend 0.1",
+            "Four half-resolution cascades blended over the last 10% of each range, so no seam shows.",
+            |a: &mut ShadowMapArgs| {
+                a.cascades = 4;
+                a.resolution = 1024;
+                a.blend = 0.1;
+            },
+        ),
+    ] {
+        let mut args = ShadowMapArgs::default();
+        f(&mut args);
+        let settings = shadow_map_settings(&args).expect("built-in settings are valid");
+        out.push(row(
+            Group::AliasingFixes,
+            name,
+            caption,
+            MainLight::Sun,
+            None,
+            Method::ShadowMap(settings),
+        ));
+    }
+    let plain = ShadowMapSettings::default();
+    out.push(row(
+        Group::ShadowMaps,
+        "point light, cube map",
+        "An omnidirectional light needs six maps, one per cube face.",
+        MainLight::Point,
+        Some("overview"),
+        Method::ShadowMap(plain.clone()),
+    ));
+    out.push(row(
+        Group::ShadowMaps,
+        "spot light (lit outside cone)",
+        "One perspective map; outside the cone the map says nothing (the lecture's w < 0 question), and gnomon calls that lit.",
+        MainLight::Spot,
+        Some("overview"),
+        Method::ShadowMap(plain),
+    ));
+    let volumes = volume_rows();
+    for (name, settings) in &volumes {
+        out.push(row(
+            Group::Volumes,
+            name,
+            caption(VOLUME_CAPTIONS, name),
+            MainLight::Sun,
+            None,
+            Method::Stencil(*settings),
+        ));
+    }
+    out.push(row(
+        Group::Volumes,
+        "volumes z-fail, point light",
+        "A point light extrudes each silhouette edge away from its position, to infinity.",
+        MainLight::Point,
+        Some("overview"),
+        Method::Stencil(volumes[1].1),
+    ));
+    out
+}
+
+/// Writes `index.html`, `report.json` and `report.md` into `out`, and returns the page's
+/// path.
+///
+/// # Errors
+/// I/O errors, naming the file.
+pub fn write(report: &measure::Report, out: &Path) -> Result<PathBuf, String> {
+    let put = |name: &str, text: &str| {
+        let path = out.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok::<PathBuf, String>(path)
+    };
+    put("report.json", &text::json(report)?)?;
+    put("report.md", &text::markdown(report))?;
+    put("index.html", &page::html(report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_volume_row_has_a_caption_and_unknown_names_have_none() {
+        for (name, _) in volume_rows() {
+            assert!(!caption(VOLUME_CAPTIONS, name).is_empty(), "{name}");
+        }
+        assert_eq!(caption(SHADOW_MAP_CAPTIONS, "something else"), "");
+    }
+
+    #[test]
+    fn groups_are_in_the_lecture_order_and_name_what_is_missing() {
+        assert_eq!(Group::ALL[0], Group::Baseline);
+        assert_eq!(*Group::ALL.last().unwrap(), Group::AmbientOcclusion);
+        assert!(Group::SoftShadows.not_yet().contains(&"PCSS"));
+        assert!(Group::ShadowMaps.not_yet().is_empty());
+        for g in Group::ALL {
+            assert!(!g.title().is_empty() && !g.summary().is_empty());
+        }
+    }
+}
