@@ -801,17 +801,18 @@ fn showcase(options: &gnomon::report::measure::Options) -> ExitCode {
             }
         }
     }
-    let gpu = match gnomon::gpu::GpuContext::new_headless() {
-        Ok(gpu) => Some(gpu),
+    let (gpu, no_gpu) = match gnomon::gpu::GpuContext::new_headless() {
+        Ok(gpu) => (Some(gpu), None),
         Err(e) => {
             println!("  skipped, no GPU rows: {e}");
-            None
+            (None, Some(format!("no GPU rows: {e}")))
         }
     };
-    let report = match gnomon::report::measure::run(gpu.as_ref(), options) {
+    let mut report = match gnomon::report::measure::run(gpu.as_ref(), options) {
         Ok(r) => r,
         Err(e) => return failure(&e),
     };
+    report.notes.extend(no_gpu);
     println!(
         "\nreference images (CPU ray tracing, {}x{}), written to {}:",
         options.size.0,

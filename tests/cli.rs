@@ -1,6 +1,6 @@
 //! The `gnomon` command, run as a process.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod support;
@@ -69,20 +69,35 @@ fn the_default_run_reports_the_builtin_meshes_and_every_gpu_row() {
             .find(|l| l.trim_start().starts_with(row))
             .unwrap_or_else(|| panic!("no {row:?} row: {out}"));
         assert!(line.contains("% mismatched"), "{line}");
+        assert!(
+            line.contains("ms, ×") && line.contains(" none"),
+            "frame time and ratio: {line}"
+        );
     }
     assert!(
         !out.contains("skipped"),
         "rows skipped on this adapter: {out}"
     );
-    assert!(out.contains("| none |"), "timing table: {out}");
+    assert!(
+        out.contains("wrote out/index.html") && Path::new("out/report.json").is_file(),
+        "the report: {out}"
+    );
 }
 
 #[test]
 fn without_an_adapter_the_default_run_does_its_cpu_part_and_says_what_to_install() {
     // No adapter exists for Metal on this platform: what a machine without GPU drivers sees.
     let no_gpu = [("WGPU_BACKEND", "metal")];
-    let (code, out, err) = gnomon_with(&[], &no_gpu);
+    // The default run is `showcase` with its defaults; a directory of its own keeps it
+    // apart from the default-run test running beside it.
+    let dir = std::env::temp_dir().join(format!("gnomon-cli-no-gpu-{}", std::process::id()));
+    let (code, out, err) = gnomon_with(&["showcase", "--out", dir.to_str().unwrap()], &no_gpu);
     assert_eq!(code, 0, "the CPU part worked: {out}\n{err}");
+    let page = std::fs::read_to_string(dir.join("index.html")).expect("a page without GPU rows");
+    assert!(
+        page.contains("no GPU rows: no GPU adapter"),
+        "the page says why"
+    );
     assert!(out.contains("reference images"), "{out}");
     assert!(
         out.contains("skipped, no GPU rows: no GPU adapter"),

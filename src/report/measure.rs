@@ -259,6 +259,8 @@ pub struct Report {
     pub rows: Vec<Row>,
     /// Extra panels (the aliasing table, the texel-density view).
     pub panels: Vec<Panel>,
+    /// What the report left out, and why (beside the skipped rows).
+    pub notes: Vec<String>,
 }
 
 impl Report {
@@ -525,6 +527,7 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         lines: Vec::new(),
     };
     // The soft and AO references of the groups without GPU rows yet.
+    let mut notes = Vec::new();
     let cpu_bar = bar(options.progress, 2, "references");
     for (quantity, spp) in [("soft", options.spp), ("ao", options.spp)] {
         cpu_bar.set_message(quantity);
@@ -533,6 +536,17 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
             Some(s) => s.clone(),
             None => crate::builtin::scene(light),
         };
+        let area = matches!(
+            scene.lights.first(),
+            Some(gnomon_geometry::scene::SceneLight::Area(_))
+        );
+        if matches!(q, gnomon_geometry::reference::Quantity::Soft) && !area {
+            notes.push(
+                "no soft-shadow reference: the scene's main light is not an area light".into(),
+            );
+            cpu_bar.inc(1);
+            continue;
+        }
         let r = crate::reference::run(name, q, &scene, None, options.size, spp, Some(out), false)?;
         references.lines.push(ReferenceLine {
             name: name.to_string(),
@@ -561,6 +575,7 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         references: Vec::new(),
         rows: Vec::new(),
         panels: Vec::new(),
+        notes,
     };
     let Some(gpu) = gpu else {
         report.adapter = "none".into();

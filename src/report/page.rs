@@ -53,7 +53,7 @@ nav a { color: var(--accent); margin-right: 14px; text-decoration: none; }
 .row { background: var(--card); border-radius: 8px; padding: 14px 16px; margin: 14px 0; }
 .row.skipped, .row.failed { opacity: 0.85; }
 .row.failed h3 { color: #ff6b6b; }
-.pictures { display: grid; grid-template-columns: repeat(auto-fill, minmax(300px, 1fr)); gap: 12px; margin: 10px 0; }
+.pictures { display: grid; grid-template-columns: repeat(auto-fill, minmax(230px, 1fr)); gap: 12px; margin: 10px 0; }
 figure { margin: 0; }
 figure img { width: 100%; image-rendering: pixelated; display: block; cursor: zoom-in; border-radius: 3px; }
 .compare .stack { position: relative; }
@@ -330,6 +330,9 @@ pub fn html(report: &Report) -> String {
             );
         }
         out.push_str("</ul>");
+    }
+    for note in &report.notes {
+        let _ = write!(out, "<p class=\"dim note\">{}</p>", escape(note));
     }
     out.push_str("</header>\n");
     for group in Group::ALL {

@@ -86,6 +86,9 @@ pub fn summary_line(row: &Row) -> String {
 pub fn summary(report: &Report) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "  adapter: {}", report.adapter);
+    for note in &report.notes {
+        let _ = writeln!(s, "  note: {note}");
+    }
     if let Some(c) = &report.capabilities {
         let _ = writeln!(s, "  capabilities: {c}");
     }
@@ -203,6 +206,9 @@ pub fn markdown(report: &Report) -> String {
             "| {} | {} | {:.2} | {:.4} |",
             r.name, r.spp, r.seconds, r.mean_std_error
         );
+    }
+    for note in &report.notes {
+        let _ = writeln!(s, "\nNote: {note}");
     }
     let missing: Vec<String> = Group::ALL
         .iter()

@@ -1,0 +1,303 @@
+//! The main job's report, run as the command: every technique row is on the page, in
+//! report.json and in report.md, with the same numbers as the terminal summary; and the page
+//! opens in a real browser without a console error.
+
+use gnomon::report::text::{percent, ratio};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+mod support;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gnomon-report-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `gnomon showcase --quick --out DIR ARGS`; returns stdout.
+fn showcase(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_gnomon"))
+        .args(["showcase", "--quick", "--out", dir.to_str().unwrap()])
+        .args(args)
+        .env_remove("XDG_RUNTIME_DIR")
+        .output()
+        .expect("gnomon runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+fn json(dir: &Path) -> Value {
+    let text = std::fs::read_to_string(dir.join("report.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn text(dir: &Path, file: &str) -> String {
+    std::fs::read_to_string(dir.join(file)).unwrap()
+}
+
+/// The HTML of one row's article.
+fn article<'a>(page: &'a str, id: &str) -> &'a str {
+    let start = page
+        .find(&format!("id=\"{id}\""))
+        .unwrap_or_else(|| panic!("no element {id} on the page"));
+    let end = start + page[start..].find("</article>").expect("closed article");
+    &page[start..end]
+}
+
+#[test]
+fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summary_numbers() {
+    let gpu = gpu!();
+    let dir = temp_dir("rows");
+    let stdout = showcase(&dir, &[]);
+    let report = json(&dir);
+    let page = text(&dir, "index.html");
+    let markdown = text(&dir, "report.md");
+    let rows = report["rows"].as_array().expect("rows");
+
+    // The row table of the code, in order, is the report's.
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let mut camera = scene.views[0].camera;
+    if let gnomon::shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = 256.0 / 192.0;
+    }
+    let specs = gnomon::report::rows(&gpu, &scene, &camera);
+    let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    let spec_names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, spec_names);
+    // Every technique family of the command has a row.
+    for family in <gnomon::technique::TechniqueName as clap::ValueEnum>::value_variants() {
+        let name = clap::ValueEnum::to_possible_value(family).unwrap();
+        assert!(
+            rows.iter().any(|r| r["technique"] == name.get_name()),
+            "no row for --technique {}",
+            name.get_name()
+        );
+    }
+    for row in rows {
+        let name = row["name"].as_str().unwrap();
+        assert_eq!(row["status"], "measured", "{name}: {row}");
+        assert!(!row["caption"].as_str().unwrap().is_empty(), "{name}");
+        let m = &row["metrics"];
+        let c = &row["cost"];
+        let mismatch = percent(m["mismatch_percent"].as_f64().unwrap());
+        let away = percent(m["away_percent"].as_f64().unwrap());
+        let times = ratio(c["ratio_to_none"].as_f64().unwrap());
+        assert!(c["frame_ms"].as_f64().unwrap() > 0.0, "{name}");
+
+        // The terminal summary line.
+        let line = stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{name}:")))
+            .unwrap_or_else(|| panic!("no summary line for {name}:\n{stdout}"));
+        for want in [&mismatch, &away, &times] {
+            assert!(line.contains(want.as_str()), "{want} in {line}");
+        }
+        // The page's article for the row, with every picture on disk.
+        let id = format!("row-{}", gnomon::technique::file_stem(name));
+        let html = article(&page, &id);
+        for want in [&mismatch, &away, &times] {
+            assert!(html.contains(want.as_str()), "{name}: {want} on the page");
+        }
+        for (what, file) in row["images"].as_object().expect("images") {
+            let file = file.as_str().unwrap();
+            assert!(html.contains(&format!("src=\"{file}\"")), "{name}: {what}");
+            let bytes = std::fs::metadata(dir.join(file)).map_or(0, |m| m.len());
+            assert!(bytes > 100, "{name}: {file} is {bytes} bytes");
+        }
+        // The Markdown row.
+        assert!(
+            markdown.contains(&format!("| {name} | {mismatch} |")),
+            "{name} in report.md"
+        );
+        assert!(
+            markdown
+                .lines()
+                .any(|l| l.starts_with(&format!("| {name} |")) && l.contains(&times)),
+            "{name}'s frame cost in report.md"
+        );
+    }
+    // Each group has its section, and the groups without GPU rows say what is missing.
+    for group in gnomon::report::Group::ALL {
+        assert!(
+            page.contains(&format!("id=\"{}\"", gnomon::report::page::group_id(group))),
+            "{group:?}"
+        );
+        for missing in group.not_yet() {
+            assert!(page.contains(missing), "{missing}");
+            assert!(markdown.contains(missing), "{missing}");
+        }
+    }
+    // Every picture the page names exists.
+    for src in page.split("src=\"").skip(1) {
+        let file = &src[..src.find('"').unwrap()];
+        assert!(dir.join(file).is_file(), "the page shows a missing {file}");
+    }
+    assert!(
+        stdout.contains(&format!("wrote {}", dir.join("index.html").display())),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_technique_filter_and_a_scene_file_say_what_they_leave_out() {
+    if support::skip_requested() {
+        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1");
+        return;
+    }
+    let dir = temp_dir("filtered");
+    let scene = dir.join("scene.toml");
+    std::fs::write(
+        &scene,
+        r#"
+[[mesh]]
+name = "ground"
+procedural = { kind = "slab", half_size = 10.0, resolution = 4, depth = 0.5 }
+
+[[mesh]]
+name = "ball"
+procedural = { kind = "icosphere", level = 2, radius = 0.75 }
+
+[[instance]]
+mesh = "ground"
+
+[[instance]]
+mesh = "ball"
+translate = [0.0, 1.5, 0.0]
+
+[[view]]
+name = "main"
+eye = [0.0, 3.0, 7.0]
+target = [0.0, 0.5, 0.0]
+fov_y_degrees = 50.0
+near = 0.1
+
+[[light]]
+type = "directional"
+direction = [-0.4, -1.0, -0.3]
+"#,
+    )
+    .unwrap();
+    let stdout = showcase(
+        &dir,
+        &[
+            "--scene",
+            scene.to_str().unwrap(),
+            "--techniques",
+            "stencil-volume,planar",
+            "--size",
+            "64x48",
+        ],
+    );
+    let report = json(&dir);
+    let rows = report["rows"].as_array().unwrap();
+    assert!(!rows.is_empty());
+    for row in rows {
+        let family = row["technique"].as_str().unwrap();
+        assert!(family == "stencil-volume" || family == "planar", "{row}");
+        let name = row["name"].as_str().unwrap();
+        match (family, row["light"].as_str().unwrap()) {
+            // The file's light: measured against the file's reference.
+            ("stencil-volume", "scene") => {
+                assert_eq!(row["status"], "measured", "{name}");
+                assert!(row["metrics"]["mismatch_percent"].as_f64().unwrap() < 1.0);
+            }
+            // The built-in scene's point light and ground plane: listed with the reason.
+            (_, light) => {
+                assert_eq!(row["status"], "skipped", "{name} ({light})");
+                let reason = row["reason"].as_str().unwrap();
+                assert!(reason.contains("built-in scene"), "{name}: {reason}");
+                assert!(
+                    stdout.contains(&format!("{name}: skipped, {reason}")),
+                    "{stdout}"
+                );
+            }
+        }
+    }
+    let page = text(&dir, "index.html");
+    assert!(
+        page.contains("Rows not run"),
+        "the page lists the skipped rows"
+    );
+    assert!(report["scene"].as_str().unwrap().ends_with("scene.toml"));
+    assert!(report["meshes"].as_array().unwrap().is_empty());
+}
+
+/// Chromium, as Debian installs it, or `GNOMON_CHROMIUM`.
+fn chromium() -> PathBuf {
+    if let Some(p) = std::env::var_os("GNOMON_CHROMIUM") {
+        return PathBuf::from(p);
+    }
+    for name in ["chromium", "chromium-browser", "google-chrome"] {
+        if let Some(dir) = std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+            .find(|d| d.join(name).is_file())
+        {
+            return dir.join(name);
+        }
+    }
+    panic!(
+        "no Chromium to open the page with: install Debian's `chromium` (apt-get install \
+         chromium) or set GNOMON_CHROMIUM"
+    );
+}
+
+#[test]
+#[ignore = "needs Chromium: .ci/run installs Debian's chromium and runs this with --ignored"]
+fn the_page_opens_in_headless_chromium_without_a_console_error() {
+    if support::skip_requested() {
+        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1");
+        return;
+    }
+    let browser = chromium();
+    let dir = temp_dir("browser");
+    showcase(&dir, &[]);
+    let shot = dir.join("screenshot.png");
+    let (width, height) = (1280, 1800);
+    let out = Command::new(&browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--virtual-time-budget=5000",
+            &format!("--window-size={width},{height}"),
+            &format!("--screenshot={}", shot.display()),
+        ])
+        .arg(format!("file://{}", dir.join("index.html").display()))
+        .output()
+        .expect("chromium runs");
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{log}");
+    // The page logs nothing: a script error, or a picture that did not load (the page's
+    // own check), is a console line.
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "console output: {console:#?}");
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&shot).expect("a screenshot"),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    assert_eq!((info.width, info.height), (width, height));
+    // Not blank: many colours, and no one colour on most of the page.
+    let channels = info.color_type.samples();
+    let mut counts = std::collections::HashMap::new();
+    for p in pixels[..info.buffer_size()].chunks_exact(channels) {
+        *counts.entry(p[..3].to_vec()).or_insert(0usize) += 1;
+    }
+    let most = counts.values().max().copied().unwrap_or(0);
+    let total = (width * height) as usize;
+    assert!(counts.len() > 200, "{} colours", counts.len());
+    assert!(
+        most < total * 9 / 10,
+        "one colour covers {most} of {total} pixels"
+    );
+}
