@@ -29,6 +29,7 @@ pub mod reference;
 pub mod report;
 pub mod scale;
 pub mod scene_file;
+pub mod soft;
 pub mod technique;
 pub mod volume;
 

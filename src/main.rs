@@ -116,8 +116,12 @@ enum Command {
         /// The stencil-volume options.
         #[command(flatten)]
         volumes: gnomon::technique::VolumeArgs,
-        /// The built-in scene's main light: sun, point (a cube map) or spot (one
-        /// perspective map). Ignored with --scene.
+        /// The soft-shadow options (pcss, accumulation).
+        #[command(flatten)]
+        soft: gnomon::soft::SoftArgs,
+        /// The built-in scene's main light: sun, point (a cube map), spot (one
+        /// perspective map) or area (a disk, for pcf, pcss and accumulation). Ignored with
+        /// --scene.
         #[arg(long, default_value = "sun")]
         light: String,
         /// Image size, WxH.
@@ -347,6 +351,7 @@ fn main() -> ExitCode {
             technique,
             shadow_map,
             volumes,
+            soft,
             light,
             size,
             output,
@@ -374,10 +379,32 @@ fn main() -> ExitCode {
                     "sun" => gnomon::builtin::MainLight::Sun,
                     "point" => gnomon::builtin::MainLight::Point,
                     "spot" => gnomon::builtin::MainLight::Spot,
+                    "area" => gnomon::builtin::MainLight::Area,
                     other => {
-                        return usage(&format!("--light {other:?} is not one of sun, point, spot"));
+                        return usage(&format!(
+                            "--light {other:?} is not one of sun, point, spot, area"
+                        ));
                     }
                 }),
+            };
+            let soft_kind = match technique {
+                gnomon::technique::TechniqueName::Pcf => Some(gnomon::soft::SoftKind::Pcf(
+                    if shadow_map.kernel.is_none() {
+                        gnomon::gpu::Filter::Box { size: 9 }
+                    } else {
+                        settings.filter
+                    },
+                )),
+                gnomon::technique::TechniqueName::Pcss => {
+                    Some(gnomon::soft::SoftKind::Pcss(soft.light_size))
+                }
+                gnomon::technique::TechniqueName::Accumulation => {
+                    Some(gnomon::soft::SoftKind::Accumulation {
+                        samples: soft.samples,
+                        sample: soft.sample_technique,
+                    })
+                }
+                _ => None,
             };
             render_gpu(
                 &scene,
@@ -386,6 +413,7 @@ fn main() -> ExitCode {
                 technique,
                 &settings,
                 &volume_settings,
+                soft_kind.as_ref(),
                 &output,
                 visibility.as_deref(),
             )
@@ -498,6 +526,7 @@ fn render_gpu(
     technique: gnomon::technique::TechniqueName,
     settings: &gnomon::gpu::ShadowMapSettings,
     volume_settings: &gnomon::gpu::StencilVolumeSettings,
+    soft: Option<&gnomon::soft::SoftKind>,
     output: &Path,
     visibility: Option<&Path>,
 ) -> ExitCode {
@@ -520,6 +549,39 @@ fn render_gpu(
     };
     use gnomon::technique::TechniqueName;
     let (frame_technique, measured) = match technique {
+        TechniqueName::Pcf | TechniqueName::Pcss | TechniqueName::Accumulation => {
+            let Some(kind) = soft else {
+                return failure("no soft-shadow settings");
+            };
+            let t = match gnomon::soft::technique(kind, scene, &camera, settings) {
+                Ok(t) => t,
+                Err(e) => return failure(&e),
+            };
+            let area = matches!(
+                scene.lights.first(),
+                Some(gnomon_geometry::scene::SceneLight::Area(_))
+            );
+            let reference = if area {
+                gnomon::soft::soft_reference(scene, &camera, size, 256)
+            } else {
+                gnomon::technique::hard_reference(scene, &camera, size)
+            };
+            let measured = reference
+                .map_err(gnomon::technique::RowError::from)
+                .and_then(|r| gnomon::soft::measure_soft(&gpu, scene, &camera, size, &t, &r))
+                .map(|m| {
+                    let against = if area {
+                        "against the 256-spp area-light reference"
+                    } else {
+                        "against the hard reference"
+                    };
+                    (
+                        format!("{} ({against})", gnomon::soft::soft_line("soft", &m)),
+                        None,
+                    )
+                });
+            (t, Some(measured))
+        }
         TechniqueName::None => (gnomon::gpu::Technique::None, None),
         TechniqueName::Planar => (
             gnomon::gpu::Technique::Planar {

@@ -7,9 +7,9 @@ use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, ren
 use gnomon_geometry::scene::Scene;
 use gnomon_geometry::silhouette::OpenMeshPolicy;
 use gnomon_gpu::{
-    CascadeSettings, DepthCull, DepthPassOptions, ExtrusionMode, GpuContext, LookupBias,
-    MAX_CASCADES, ShadowMapSettings, StencilVolumeSettings, VisibilityImage, VisibilityOutput,
-    VolumeMode, VolumeStats,
+    CascadeSettings, DepthCull, DepthPassOptions, DiskKernel, ExtrusionMode, Filter, GpuContext,
+    KernelRadius, LookupBias, MAX_CASCADES, ShadowMapSettings, StencilVolumeSettings,
+    VisibilityImage, VisibilityOutput, VolumeMode, VolumeStats,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
@@ -55,6 +55,12 @@ pub struct ShadowMapArgs {
     /// texels (shadow-map texels per screen pixel, blue < 1 < red).
     #[arg(long, default_value = "visibility")]
     pub debug: String,
+    /// The lookup's filter: nearest (hard), hardware (the 2x2 comparison), box=N (N x N
+    /// PCF, N odd up to 17), poisson=TAPS[,RADIUS] or vogel=TAPS[,RADIUS] (a disk rotated
+    /// per pixel; RADIUS in texels, or world units with an `m` suffix, e.g. 0.05m).
+    /// `--technique pcf` defaults to box=9.
+    #[arg(long)]
+    pub kernel: Option<String>,
 }
 
 impl Default for ShadowMapArgs {
@@ -76,6 +82,14 @@ pub enum TechniqueName {
     ShadowMap,
     /// Stencil shadow volumes (the volume options apply).
     StencilVolume,
+    /// Percentage-closer filtering: a shadow map looked up through `--kernel` (box=9 by
+    /// default). With an area main light, from its centre.
+    Pcf,
+    /// Percentage-closer soft shadows of the area main light (`--light-size`).
+    Pcss,
+    /// Soft shadows of the area main light: `--samples` hard shadows averaged
+    /// (`--sample-technique`).
+    Accumulation,
 }
 
 /// `--volume-mode`.
@@ -344,7 +358,12 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
             ));
         }
     };
+    let filter = match &args.kernel {
+        Some(k) => parse_kernel(k)?,
+        None => Filter::Nearest,
+    };
     Ok(ShadowMapSettings {
+        filter,
         focus: FocusOptions {
             fit,
             warp,
@@ -399,6 +418,58 @@ pub fn debug_colours(output: VisibilityOutput, values: &[f32]) -> Vec<u8> {
         rgb.extend_from_slice(&c);
     }
     rgb
+}
+
+/// Parses `--kernel`: nearest, hardware, box=N, poisson=TAPS[,RADIUS], vogel=TAPS[,RADIUS]
+/// (RADIUS in texels, 1.5 by default, or world units with an `m` suffix).
+///
+/// # Errors
+/// A message starting with `--kernel` that names the bad part.
+pub fn parse_kernel(text: &str) -> Result<Filter, String> {
+    let bad = |why: &str| {
+        format!(
+            "--kernel {text:?}: {why} (nearest, hardware, box=N, poisson=TAPS[,RADIUS], \
+             vogel=TAPS[,RADIUS])"
+        )
+    };
+    let filter = match text.trim() {
+        "nearest" | "none" => Filter::Nearest,
+        "hardware" | "2x2" => Filter::Hardware2x2,
+        other => {
+            let (name, rest) = other.split_once('=').ok_or_else(|| bad("no '='"))?;
+            let mut parts = rest.split(',').map(str::trim);
+            let count: u32 = parts
+                .next()
+                .and_then(|n| n.parse().ok())
+                .ok_or_else(|| bad("the count is not a whole number"))?;
+            let radius = match parts.next() {
+                None => KernelRadius::Texels(1.5),
+                Some(r) => match r.strip_suffix('m') {
+                    Some(w) => KernelRadius::World(w.parse().map_err(|_| bad("bad radius"))?),
+                    None => KernelRadius::Texels(r.parse().map_err(|_| bad("bad radius"))?),
+                },
+            };
+            if parts.next().is_some() {
+                return Err(bad("too many numbers"));
+            }
+            match name {
+                "box" if rest.contains(',') => return Err(bad("a box has no radius")),
+                "box" => Filter::Box { size: count },
+                "poisson" | "vogel" => Filter::Disk {
+                    kernel: if name == "poisson" {
+                        DiskKernel::Poisson
+                    } else {
+                        DiskKernel::Vogel
+                    },
+                    taps: count,
+                    radius,
+                },
+                _ => return Err(bad("unknown kernel")),
+            }
+        }
+    };
+    filter.validate().map_err(|e| bad(&e))?;
+    Ok(filter)
 }
 
 /// The default run's shadow-map rows: the lecture's bias pictures and bias methods on a

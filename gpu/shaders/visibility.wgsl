@@ -17,6 +17,15 @@ const BIAS_SLOPE: u32 = 1u; // slope * tan(theta) + constant, clamped
 const BIAS_RELATIVE: u32 = 2u; // depth * (1 - epsilon)
 const BIAS_RECEIVER_PLANE: u32 = 3u; // the receiver's plane evaluated at the texel centre
 
+// Filters (kernel.x).
+const FILTER_NEAREST: u32 = 0u; // one nearest comparison
+const FILTER_HARDWARE: u32 = 1u; // one tap of the linear comparison sampler: the 2x2
+const FILTER_BOX: u32 = 2u; // kernel.y x kernel.y nearest comparisons
+const FILTER_DISK: u32 = 3u; // filter.y disk taps of radius kernel.z (world units if kernel.w)
+const FILTER_PCSS: u32 = 4u; // blocker search, penumbra, disk PCF (see the Frame fields)
+
+const MAX_TAPS: u32 = 64u;
+
 // Outputs (cascade.z).
 const OUT_VISIBILITY: u32 = 0u;
 const OUT_CASCADE: u32 = 1u;
@@ -42,11 +51,30 @@ struct Frame {
     // The count + 1 split distances (view depth), in order.
     splits: array<vec4<f32>, 2>,
     light_clip_from_world: array<mat4x4<f32>, MAX_LAYERS>,
+    // x: filter; y: box side or disk taps (PCSS: filter taps); z: disk radius (PCSS: the
+    // largest radius, texels); w: 1 when the disk radius is in world units (PCSS: the
+    // light's size, world units).
+    kernel: vec4<f32>,
+    // PCSS: x: search taps; y: the nearest a blocker can be to the light, world units.
+    kernel2: vec4<f32>,
+    // The inverse of layer 0's matrix: PCSS turns blocker depths into distances with it.
+    light_world_from_clip: mat4x4<f32>,
+    // Unit-disk taps, two per vec4.
+    taps: array<vec4<f32>, 32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var shadow_map: texture_depth_2d_array;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
+// The same map as raw depths (PCSS's blocker search reads them).
+@group(0) @binding(3) var shadow_depths: texture_2d_array<f32>;
+
+// The fragment's pixel, for the per-pixel rotation of disk kernels.
+var<private> pixel: vec2<f32>;
+// The receiver's depth gradient in the map's uv, when known: filter taps away from the
+// lookup compare against the receiver's plane there (receiver-plane depth bias), not
+// against the lookup's own depth, or a wide kernel shadows its own sloped surface.
+var<private> tap_gradient: vec2<f32>;
 
 // VertexIn, world_position and world_normal: scene_vertex.wgsl, prepended.
 
@@ -185,12 +213,134 @@ fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient
         let centre = (floor(uv * res) + 0.5) / res;
         reference = q.z + dot(gradient, centre - uv) - frame.bias.x;
     }
-    let layer = i32(i);
+    tap_gradient = select(vec2<f32>(0.0), gradient, has_gradient);
+    return filtered(i, uv, reference, world, l, m);
+}
+
+fn compare_at(uv: vec2<f32>, layer: i32, reference: f32) -> f32 {
     return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, layer, reference);
+}
+
+// A filter tap `offset` (uv) away from the lookup at (uv, reference), compared against
+// the receiver's plane there.
+fn compare_tap(uv: vec2<f32>, offset: vec2<f32>, layer: i32, reference: f32) -> f32 {
+    return compare_at(uv + offset, layer, tap_reference(offset, reference));
+}
+
+// The receiver plane's depth `offset` (uv) away, less a margin for the gradient's error
+// (it comes from screen-space derivatives): a quarter of the plane's own change there.
+fn tap_reference(offset: vec2<f32>, reference: f32) -> f32 {
+    return reference + dot(tap_gradient, offset) - 0.25 * length(tap_gradient) * length(offset);
+}
+
+fn tap(k: u32) -> vec2<f32> {
+    let v = frame.taps[k / 2u];
+    return select(v.xy, v.zw, k % 2u == 1u);
+}
+
+// Interleaved gradient noise (Jimenez 2014): a rotation per pixel.
+fn rotation() -> mat2x2<f32> {
+    let a = 6.2831853 * fract(52.9829189 * fract(dot(pixel, vec2<f32>(0.06711056, 0.00583715))));
+    let c = cos(a);
+    let s = sin(a);
+    return mat2x2<f32>(vec2<f32>(c, s), vec2<f32>(-s, c));
+}
+
+// The average of `count` nearest comparisons on the rotated disk of `radius` texels.
+fn disk_pcf(uv: vec2<f32>, layer: i32, reference: f32, count: u32, radius: f32) -> f32 {
+    let res = frame.bias.z;
+    let r = rotation();
+    var sum = 0.0;
+    let n = min(count, MAX_TAPS);
+    for (var k = 0u; k < n; k = k + 1u) {
+        sum = sum + compare_tap(uv, r * tap(k) * (radius / res), layer, reference);
+    }
+    return sum / f32(max(n, 1u));
+}
+
+// The distance from the light (a spot light, layer 0) of the map's depth `z` at `uv`.
+fn blocker_distance(uv: vec2<f32>, z: f32) -> f32 {
+    let ndc = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, z, 1.0);
+    let w = frame.light_world_from_clip * ndc;
+    return distance(w.xyz / w.w, frame.toward_light.xyz);
+}
+
+// PCSS (Fernando 2005) at `world`, whose map position is (uv, reference).
+fn pcss(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -> f32 {
+    let res = frame.bias.z;
+    let size = frame.kernel.w;
+    let largest = frame.kernel.z;
+    let d_r = distance(world, frame.toward_light.xyz);
+    let nearest = max(frame.kernel2.y, 1e-4);
+    if (!(t_r > 0.0)) {
+        return compare_at(uv, layer, reference);
+    }
+    // 1. Blocker search: the blockers that can hide part of the light from `world` lie in
+    // the cone from it to the light; at the nearest blocker distance that cone is
+    // size (d_r - nearest) / d_r wide, which is size (d_r - nearest) / (nearest t_r) texels
+    // of this perspective map at the receiver's texel size t_r.
+    let search = min(0.5 * size * max(d_r - nearest, 0.0) / (nearest * t_r), largest);
+    let r = rotation();
+    let dims = vec2<i32>(textureDimensions(shadow_depths).xy);
+    var blockers = 0.0;
+    var sum = 0.0;
+    let n = min(u32(frame.kernel2.x), MAX_TAPS);
+    for (var k = 0u; k < n; k = k + 1u) {
+        let offset = r * tap(k) * (search / res);
+        let t = uv + offset;
+        let texel = clamp(vec2<i32>(floor(t * res)), vec2<i32>(0), dims - vec2<i32>(1));
+        let z = textureLoad(shadow_depths, texel, layer, 0).r;
+        if (z < tap_reference(offset, reference)) {
+            sum = sum + blocker_distance(t, z);
+            blockers = blockers + 1.0;
+        }
+    }
+    if (blockers == 0.0) {
+        return 1.0;
+    }
+    // 2. The penumbra width at the receiver, world units (shadowmath::pcss_penumbra_world),
+    // 3. as a filter radius in texels (shadowmath::pcss_filter_radius_texels).
+    let d_b = sum / blockers;
+    let penumbra = select(0.0, (d_r - d_b) / d_b * size, d_r > d_b && d_b > 0.0);
+    let radius = clamp(0.5 * penumbra / t_r, 0.5, largest);
+    return disk_pcf(uv, layer, reference, u32(frame.kernel.y), radius);
+}
+
+// The filtered visibility of map `i` at (uv, reference), for `world` lit from `l`.
+fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32>,
+            m: mat4x4<f32>) -> f32 {
+    let layer = i32(i);
+    let mode = u32(frame.kernel.x);
+    let res = frame.bias.z;
+    if (mode == FILTER_BOX) {
+        let h = i32(frame.kernel.y) / 2;
+        var sum = 0.0;
+        for (var y = -h; y <= h; y = y + 1) {
+            for (var x = -h; x <= h; x = x + 1) {
+                sum = sum + compare_tap(uv, vec2<f32>(f32(x), f32(y)) / res, layer, reference);
+            }
+        }
+        let side = f32(2 * h + 1);
+        return sum / (side * side);
+    }
+    if (mode == FILTER_DISK) {
+        var radius = frame.kernel.z;
+        if (frame.kernel.w > 0.5) {
+            let t = texel_size_world(m, world, l);
+            radius = select(1.0, radius / t, t > 0.0);
+        }
+        return disk_pcf(uv, layer, reference, u32(frame.kernel.y), radius);
+    }
+    if (mode == FILTER_PCSS) {
+        return pcss(uv, layer, reference, world, texel_size_world(m, world, l));
+    }
+    // Nearest, or the hardware 2x2 (the pass binds a linear comparison sampler for it).
+    return compare_at(uv, layer, reference);
 }
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    pixel = in.clip.xy;
     // The cascade and its blend weight (shadowmath::cascade_blend).
     let count = u32(frame.cascade.x);
     let depth = dot(frame.view_depth.xyz, in.world) + frame.view_depth.w;

@@ -143,7 +143,13 @@ pub fn render_frame(
 ) -> Result<Frame, GpuError> {
     let caps = gpu.capabilities();
     check_frame_size(caps, size)?;
-    let light = main_light(scene)?;
+    // An area main light shades as its proxy spot light (see `area_light_proxy`).
+    let light = match scene.lights.first() {
+        Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
+            crate::techniques::area_light_proxy(scene, camera)?.spot
+        }
+        _ => main_light(scene)?,
+    };
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
         eye: camera.eye,

@@ -48,19 +48,22 @@ pub mod techniques;
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
 pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
 pub use frame::{Frame, PassTime, render_frame};
+pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use passes::shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES,
-    MAX_LAYERS, SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
-    VisibilityPass, render_target,
+    CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, DiskKernel, Filter, FrameLight, KernelRadius,
+    LookupBias, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS, SHADOW_FORMAT,
+    ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass,
+    render_target,
 };
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, StencilVolumePass, VolumeDraw};
 pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex};
 pub use techniques::{
-    CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique, Prepare, ShadowMapSettings,
-    StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats, prepare,
+    AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
+    MAX_ACCUMULATION_SAMPLES, Prepare, SampleTechnique, ShadowMapSettings, StencilVolumeSettings,
+    Technique, VisibilityImage, VolumeMode, VolumeStats, area_light_proxy, prepare,
     render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
     render_stencil_visibility, render_visibility,
 };

@@ -117,6 +117,8 @@ impl Group {
 }
 
 /// How a row is rendered and measured.
+// Row data, made once per run: the size of the larger variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Method {
     /// No shadows.

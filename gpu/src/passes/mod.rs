@@ -2,6 +2,7 @@
 //! with a `record` method that draws into textures the caller owns, so that another
 //! renderer can reuse it with its own `wgpu::Device`.
 
+pub(crate) mod accumulate;
 pub(crate) mod planar;
 pub(crate) mod projected;
 pub(crate) mod shading;

@@ -333,6 +333,162 @@ pub enum VisibilityOutput {
     TexelsPerPixel,
 }
 
+/// The most taps of a disk kernel (Poisson, Vogel, PCSS's search and filter).
+pub const MAX_DISK_TAPS: u32 = 64;
+/// The largest box kernel side, texels.
+pub const MAX_BOX_SIZE: u32 = 17;
+
+/// Which disk of taps a [`Filter::Disk`] or [`Filter::Pcss`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DiskKernel {
+    /// A Poisson disk (Bridson's dart throwing, `gnomon_shadowmath::poisson_disk`).
+    Poisson,
+    /// A Vogel (golden-angle) spiral, `gnomon_shadowmath::vogel_disk`.
+    #[default]
+    Vogel,
+}
+
+/// A filter radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KernelRadius {
+    /// In texels of the map that is looked up.
+    Texels(f32),
+    /// In world units across the light: converted per fragment with the local texel size,
+    /// so the kernel keeps its world size across cascades and warps.
+    World(f32),
+}
+
+/// How the visibility pass filters its comparisons (the lecture's PCF and PCSS).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Filter {
+    /// One nearest texel, compared: hard shadows, exactly the lookup semantics.
+    #[default]
+    Nearest,
+    /// The hardware 2×2: one tap of a comparison sampler with linear filtering, which
+    /// weights the four nearest comparisons bilinearly.
+    Hardware2x2,
+    /// PCF over an odd `size` × `size` box of nearest comparisons (1 to
+    /// [`MAX_BOX_SIZE`]), equally weighted.
+    Box {
+        /// The side, texels (odd).
+        size: u32,
+    },
+    /// PCF over a disk of `taps` nearest comparisons, rotated per pixel by interleaved
+    /// gradient noise, so that the banding of few taps becomes noise.
+    Disk {
+        /// Poisson or Vogel.
+        kernel: DiskKernel,
+        /// 1 to [`MAX_DISK_TAPS`].
+        taps: u32,
+        /// The disk's radius.
+        radius: KernelRadius,
+    },
+    /// Percentage-closer soft shadows (Fernando 2005), for lights with a position (spot
+    /// lights, and the proxy of an area light): a blocker search over the region the light
+    /// can be seen through, the average blocker distance, the penumbra width
+    /// `light_size (d_r − d_b) / d_b`, then disk PCF of that width.
+    Pcss {
+        /// The light's size (diameter), world units.
+        light_size: f32,
+        /// The nearest a blocker can be to the light, world units (the nearest caster):
+        /// it bounds the search region.
+        nearest_blocker: f32,
+        /// Blocker-search taps, 1 to [`MAX_DISK_TAPS`].
+        search_taps: u32,
+        /// Filter taps, 1 to [`MAX_DISK_TAPS`].
+        filter_taps: u32,
+        /// Neither the search nor the filter reaches further than this, texels.
+        max_radius_texels: f32,
+    },
+}
+
+impl Filter {
+    /// `Ok` for settings the pass can run.
+    ///
+    /// # Errors
+    /// A message naming the bad value.
+    pub fn validate(&self) -> Result<(), String> {
+        let taps_ok = |t: u32, what: &str| {
+            if (1..=MAX_DISK_TAPS).contains(&t) {
+                Ok(())
+            } else {
+                Err(format!("{what} {t} is not between 1 and {MAX_DISK_TAPS}"))
+            }
+        };
+        let positive = |x: f32, what: &str| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{what} {x} is not a finite positive number"))
+            }
+        };
+        match *self {
+            Self::Nearest | Self::Hardware2x2 => Ok(()),
+            Self::Box { size } => {
+                if size % 2 == 1 && size <= MAX_BOX_SIZE {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "box size {size} is not odd and at most {MAX_BOX_SIZE}"
+                    ))
+                }
+            }
+            Self::Disk { taps, radius, .. } => {
+                taps_ok(taps, "disk taps")?;
+                match radius {
+                    KernelRadius::Texels(r) => positive(r, "disk radius (texels)"),
+                    KernelRadius::World(r) => positive(r, "disk radius (world)"),
+                }
+            }
+            Self::Pcss {
+                light_size,
+                nearest_blocker,
+                search_taps,
+                filter_taps,
+                max_radius_texels,
+            } => {
+                positive(light_size, "PCSS light size")?;
+                positive(nearest_blocker, "PCSS nearest blocker distance")?;
+                positive(max_radius_texels, "PCSS largest radius")?;
+                taps_ok(search_taps, "PCSS search taps")?;
+                taps_ok(filter_taps, "PCSS filter taps")
+            }
+        }
+    }
+
+    /// The unit-disk taps the shader reads (empty for box and single-tap filters).
+    #[must_use]
+    pub fn disk_taps(&self) -> Vec<glam::Vec2> {
+        let disk = |kernel: DiskKernel, n: u32| match kernel {
+            DiskKernel::Vogel => gnomon_shadowmath::kernels::vogel_disk(n, 0.0),
+            DiskKernel::Poisson => {
+                // The widest spacing whose dart throwing fills the unit disk with at least
+                // n points, so that the first n cover the whole disk.
+                let n = n.max(1) as usize;
+                let mut spacing = 2.0 / (n as f32).sqrt();
+                loop {
+                    let taps = gnomon_shadowmath::kernels::poisson_disk(spacing, 4 * n, 7);
+                    if taps.len() >= n || spacing <= 0.011 {
+                        break taps.into_iter().take(n).collect();
+                    }
+                    spacing *= 0.95;
+                }
+            }
+        };
+        match *self {
+            Self::Disk { kernel, taps, .. } => disk(kernel, taps),
+            // PCSS searches and filters with one Vogel disk of the larger count: the search
+            // reads its first `search_taps`, the filter its first `filter_taps`.
+            Self::Pcss {
+                search_taps,
+                filter_taps,
+                ..
+            } => disk(DiskKernel::Vogel, search_taps.max(filter_taps)),
+            _ => Vec::new(),
+        }
+    }
+}
+
 /// Per-frame values of the visibility pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VisibilityFrame {
@@ -358,6 +514,8 @@ pub struct VisibilityFrame {
     pub map_resolution: u32,
     /// What to write.
     pub output: VisibilityOutput,
+    /// How the comparisons are filtered.
+    pub filter: Filter,
 }
 
 impl VisibilityFrame {
@@ -383,6 +541,7 @@ impl VisibilityFrame {
             bias,
             map_resolution,
             output: VisibilityOutput::Visibility,
+            filter: Filter::Nearest,
         }
     }
 }
@@ -398,9 +557,18 @@ struct FrameUniform {
     cascade: [f32; 4],
     splits: [f32; 8],
     light_clip_from_world: [[[f32; 4]; 4]; MAX_LAYERS],
+    // x: filter mode; y: box side or disk taps; z: disk radius; w: radius in world units
+    // (1) or texels (0). PCSS: y filter taps, z largest radius (texels), w light size.
+    filter: [f32; 4],
+    // PCSS: x search taps, y nearest blocker distance; zw unused.
+    filter2: [f32; 4],
+    // The inverse of layer 0's matrix (PCSS turns blocker depths into distances with it).
+    light_world_from_clip: [[f32; 4]; 4],
+    // Unit-disk taps, two per vec4.
+    taps: [[f32; 4]; (MAX_DISK_TAPS / 2) as usize],
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560 + 32 + 64 + 512);
 
 impl FrameUniform {
     fn new(frame: &VisibilityFrame) -> Self {
@@ -434,6 +602,39 @@ impl FrameUniform {
             VisibilityOutput::CascadeIndex => 1.0,
             VisibilityOutput::TexelsPerPixel => 2.0,
         };
+        let (filter, filter2) = match frame.filter {
+            Filter::Nearest => ([0.0; 4], [0.0; 4]),
+            Filter::Hardware2x2 => ([1.0, 0.0, 0.0, 0.0], [0.0; 4]),
+            Filter::Box { size } => ([2.0, size as f32, 0.0, 0.0], [0.0; 4]),
+            Filter::Disk { taps, radius, .. } => {
+                let (r, world) = match radius {
+                    KernelRadius::Texels(r) => (r, 0.0),
+                    KernelRadius::World(r) => (r, 1.0),
+                };
+                ([3.0, taps as f32, r, world], [0.0; 4])
+            }
+            Filter::Pcss {
+                light_size,
+                nearest_blocker,
+                search_taps,
+                filter_taps,
+                max_radius_texels,
+            } => (
+                [4.0, filter_taps as f32, max_radius_texels, light_size],
+                [search_taps as f32, nearest_blocker, 0.0, 0.0],
+            ),
+        };
+        let mut taps = [[0.0; 4]; (MAX_DISK_TAPS / 2) as usize];
+        for (k, t) in frame
+            .filter
+            .disk_taps()
+            .iter()
+            .take(MAX_DISK_TAPS as usize)
+            .enumerate()
+        {
+            taps[k / 2][2 * (k % 2)] = t.x;
+            taps[k / 2][2 * (k % 2) + 1] = t.y;
+        }
         let count = frame.cascade_count.clamp(1, MAX_CASCADES as u32);
         let mut splits = [0.0; 8];
         splits[..=MAX_CASCADES].copy_from_slice(&frame.splits);
@@ -446,6 +647,10 @@ impl FrameUniform {
             cascade: [count as f32, frame.blend_band.clamp(0.0, 1.0), output, 0.0],
             splits,
             light_clip_from_world: frame.light_clip_from_world.map(|m| m.to_cols_array_2d()),
+            filter,
+            filter2,
+            light_world_from_clip: frame.light_clip_from_world[0].inverse().to_cols_array_2d(),
+            taps,
         }
     }
 }
@@ -458,6 +663,7 @@ pub struct VisibilityPass {
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     sampler: wgpu::Sampler,
+    linear_sampler: wgpu::Sampler,
 }
 
 impl VisibilityPass {
@@ -484,6 +690,12 @@ impl VisibilityPass {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                     count: None,
                 },
+                // The same map read as raw depths, for PCSS's blocker search.
+                texture_entry(
+                    3,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D2Array,
+                ),
             ],
         });
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
@@ -498,6 +710,14 @@ impl VisibilityPass {
             compare: Some(wgpu::CompareFunction::LessEqual),
             mag_filter: wgpu::FilterMode::Nearest,
             min_filter: wgpu::FilterMode::Nearest,
+            ..wgpu::SamplerDescriptor::default()
+        });
+        // The hardware 2×2: the four nearest comparisons, weighted bilinearly.
+        let linear_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("gnomon shadow linear comparison sampler"),
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
             ..wgpu::SamplerDescriptor::default()
         });
         let pipeline_layout =
@@ -521,6 +741,7 @@ impl VisibilityPass {
             layout,
             uniform,
             sampler,
+            linear_sampler,
         }
     }
 
@@ -560,7 +781,17 @@ impl VisibilityPass {
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    resource: wgpu::BindingResource::Sampler(
+                        if frame.filter == Filter::Hardware2x2 {
+                            &self.linear_sampler
+                        } else {
+                            &self.sampler
+                        },
+                    ),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(shadow_map),
                 },
             ],
         });

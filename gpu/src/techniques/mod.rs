@@ -12,12 +12,16 @@ mod none;
 mod planar;
 mod projected;
 pub(crate) mod shadow_map;
+pub(crate) mod soft;
 pub(crate) mod stencil_volume;
 
 pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;
 pub use shadow_map::{
     CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
+};
+pub use soft::{
+    AccumulationSettings, AreaProxy, MAX_ACCUMULATION_SAMPLES, SampleTechnique, area_light_proxy,
 };
 pub use stencil_volume::{
     ExtrusionMode, StencilVolumeSettings, VolumeMode, VolumeStats, render_stencil_visibility,
@@ -54,6 +58,9 @@ pub enum Technique {
     ShadowMap(ShadowMapSettings),
     /// Stencil shadow volumes (see [`crate::StencilVolumePass`]).
     StencilVolume(StencilVolumeSettings),
+    /// Soft shadows of an area main light by accumulating hard shadows over samples of it
+    /// (see [`soft`]).
+    Accumulation(AccumulationSettings),
 }
 
 /// What a technique is prepared for. The device and capabilities are the context's; the
@@ -169,6 +176,7 @@ pub fn prepare(
         Technique::StencilVolume(settings) => {
             Box::new(stencil_volume::StencilVolumes::prepare(at, settings)?)
         }
+        Technique::Accumulation(settings) => Box::new(soft::Accumulation::prepare(at, settings)?),
     })
 }
 

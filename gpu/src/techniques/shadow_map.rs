@@ -6,8 +6,8 @@ use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
 use crate::passes::shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthPassOptions, FrameLight, LookupBias, MAX_CASCADES, ShadowDepthPass,
-    ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass,
+    CAMERA_DEPTH_FORMAT, DepthPassOptions, Filter, FrameLight, LookupBias, MAX_CASCADES,
+    ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass,
 };
 use crate::scene::main_light;
 use gnomon_geometry::scene::Scene;
@@ -49,6 +49,8 @@ pub struct ShadowMapSettings {
     pub cascades: Option<CascadeSettings>,
     /// Visibility, or a debug view.
     pub output: VisibilityOutput,
+    /// How the comparisons are filtered: hard (nearest), PCF or PCSS.
+    pub filter: Filter,
 }
 
 impl Default for ShadowMapSettings {
@@ -60,6 +62,7 @@ impl Default for ShadowMapSettings {
             map_override: None,
             cascades: None,
             output: VisibilityOutput::Visibility,
+            filter: Filter::Nearest,
         }
     }
 }
@@ -137,7 +140,28 @@ impl ShadowMapTechnique {
         settings: &ShadowMapSettings,
     ) -> Result<Self, GpuError> {
         check_shadow_map(at.capabilities, settings)?;
+        settings
+            .filter
+            .validate()
+            .map_err(GpuError::InvalidArgument)?;
+        // An area main light is seen through its proxy spot light: one perspective map
+        // from its centre, for PCF and PCSS.
+        let proxy = match at.scene.lights.first() {
+            Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
+                Some(super::soft::area_light_proxy(at.scene, at.camera)?)
+            }
+            _ => None,
+        };
+        let scene = proxy.as_ref().map_or(at.scene, |p| &p.scene);
+        let at = &Prepare { scene, ..*at };
         let light = main_light(at.scene)?;
+        if matches!(settings.filter, Filter::Pcss { .. }) && !matches!(light, Light::Spot { .. }) {
+            return Err(GpuError::InvalidArgument(
+                "PCSS needs a light with a position and one perspective map: a spot light, or \
+                 an area light through its proxy (area_light_proxy)"
+                    .into(),
+            ));
+        }
         let (maps, splits) = fit_for_camera(at.scene, at.camera, &light, settings)?;
         let frame = visibility_frame(at.camera, &light, &maps, &splits, settings);
         let device = at.device;
@@ -309,6 +333,7 @@ pub(crate) fn visibility_frame(
     frame.splits[..splits.len()].copy_from_slice(splits);
     frame.blend_band = settings.cascades.as_ref().map_or(0.0, |c| c.blend_band);
     frame.output = settings.output;
+    frame.filter = settings.filter;
     frame
 }
 

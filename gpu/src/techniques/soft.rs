@@ -1,0 +1,308 @@
+//! Soft shadows from an area light.
+//!
+//! - [`area_light_proxy`] stands a spot light at the area light's centre, aimed at what the
+//!   camera sees, so that one-map techniques (PCF and PCSS, [`crate::Filter`]) and the
+//!   shading can take a scene whose main light is an area light.
+//! - [`Technique::Accumulation`](super::Technique::Accumulation) averages N hard shadows,
+//!   each from a stratified point sample of the light, rendered by shadow map or by stencil
+//!   volume: the lecture's "soft shadows through sampling", and the GPU's estimate of what the
+//!   ray-traced reference computes.
+
+use super::shadow_map::{scene_bounds, view_range};
+use super::{FrameTargets, FrameTechnique, Prepare, Technique, prepare};
+use crate::context::GpuError;
+use crate::passes::accumulate::AccumulatePass;
+use crate::passes::shadow_map::render_target;
+use crate::techniques::shadow_map::ShadowMapSettings;
+use crate::techniques::stencil_volume::StencilVolumeSettings;
+use glam::Vec3;
+use gnomon_geometry::scene::{Scene, SceneLight};
+use gnomon_shadowmath::{Aabb, AreaLight, Camera, Frustum, Light};
+
+/// An area light seen as a spot light: see [`area_light_proxy`].
+#[derive(Debug, Clone)]
+pub struct AreaProxy {
+    /// The scene with the spot light as its main light.
+    pub scene: Scene,
+    /// The area light it stands for.
+    pub area: AreaLight,
+    /// The spot light at the area light's centre.
+    pub spot: Light,
+    /// The distance from the light's centre to the nearest caster's bounding box, world
+    /// units (PCSS bounds its blocker search with it).
+    pub nearest_caster: f32,
+}
+
+/// The proxy of `scene`'s area main light for `camera`: a spot light at the light's centre,
+/// aimed at the centroid of the part of the scene's box the camera sees, its cone just wide
+/// enough for all of it (at most 80° half angle). One perspective map from it serves PCF
+/// and PCSS; its cone, the shading.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] when the main light is not an area light, or the scene is
+/// empty or lies behind the light.
+pub fn area_light_proxy(scene: &Scene, camera: &Camera) -> Result<AreaProxy, GpuError> {
+    let bad = |m: &str| GpuError::InvalidArgument(m.to_string());
+    let Some(SceneLight::Area(area)) = scene.lights.first().copied() else {
+        return Err(bad("soft shadows need an area main light"));
+    };
+    let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices"))?;
+    let (near, far) = view_range(camera, &bounds);
+    let mut seen: Vec<Vec3> = Frustum::slice(camera, near, far)
+        .map(|f| f.intersect_aabb(&bounds))
+        .unwrap_or_default();
+    if seen.is_empty() {
+        seen = bounds.corners().to_vec();
+    }
+    let centroid = seen.iter().copied().sum::<Vec3>() / seen.len() as f32;
+    let axis = (centroid - area.centre).normalize_or_zero();
+    if axis == Vec3::ZERO {
+        return Err(bad(
+            "the area light sits at the middle of what the camera sees",
+        ));
+    }
+    let widest = seen
+        .iter()
+        .map(|&p| axis.angle_between((p - area.centre).normalize_or(axis)))
+        .fold(0.0_f32, f32::max);
+    let half = (widest + 1f32.to_radians()).clamp(1f32.to_radians(), 80f32.to_radians());
+    let spot = Light::spot(area.centre, axis, half).map_err(|e| bad(&e.to_string()))?;
+    let mut proxy = scene.clone();
+    proxy.lights[0] = SceneLight::Hard(spot);
+    let casters = Aabb::from_points(scene.instances.iter().filter(|i| i.caster).flat_map(|i| {
+        scene.meshes[i.mesh]
+            .positions()
+            .iter()
+            .map(move |&p| i.transform.transform_point3(p))
+    }))
+    .unwrap_or(bounds);
+    let nearest = area.centre.clamp(casters.min, casters.max);
+    Ok(AreaProxy {
+        scene: proxy,
+        area,
+        spot,
+        nearest_caster: area.centre.distance(nearest).max(1e-3),
+    })
+}
+
+/// How each hard sample of [`AccumulationSettings`] is rendered.
+// Settings, made once per frame: the size of the larger variant does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum SampleTechnique {
+    /// A spot-light shadow map from the sample, aimed as the proxy's (these settings; no
+    /// cascades or warps).
+    ShadowMap(ShadowMapSettings),
+    /// Stencil shadow volumes from the sample as a point light: exact hard shadows.
+    StencilVolume(StencilVolumeSettings),
+}
+
+/// Accumulation soft shadows: the settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AccumulationSettings {
+    /// Samples over the light, rounded up to a square (a stratified, jittered `n × n` grid,
+    /// as the reference draws them): 4, 16, 64, 256...
+    pub samples: u32,
+    /// How each sample's hard shadow is rendered.
+    pub sample: SampleTechnique,
+    /// The jitter's seed.
+    pub seed: u64,
+}
+
+impl Default for AccumulationSettings {
+    fn default() -> Self {
+        Self {
+            samples: 16,
+            sample: SampleTechnique::ShadowMap(ShadowMapSettings {
+                focus: gnomon_shadowmath::FocusOptions {
+                    resolution: 1024,
+                    ..gnomon_shadowmath::FocusOptions::default()
+                },
+                ..ShadowMapSettings::default()
+            }),
+            seed: 1,
+        }
+    }
+}
+
+/// The most samples one accumulation takes: integer sums stay exact in half floats up to
+/// 2048.
+pub const MAX_ACCUMULATION_SAMPLES: u32 = 2048;
+
+impl AccumulationSettings {
+    /// The side of the sample grid: `samples` rounded up to a square.
+    #[must_use]
+    pub fn side(&self) -> u32 {
+        f64::from(self.samples.max(1)).sqrt().ceil() as u32
+    }
+}
+
+/// The accumulation technique, prepared: the light samples and the scenes that carry them.
+pub(crate) struct Accumulation {
+    scenes: Vec<Scene>,
+    sample: SampleTechnique,
+    capabilities: crate::Capabilities,
+    camera: Camera,
+    size: (u32, u32),
+    pass: AccumulatePass,
+    sums: [wgpu::Texture; 2],
+    sample_target: wgpu::Texture,
+}
+
+impl Accumulation {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        settings: &AccumulationSettings,
+    ) -> Result<Self, GpuError> {
+        let bad = |m: String| GpuError::InvalidArgument(m);
+        let side = settings.side();
+        if side * side > MAX_ACCUMULATION_SAMPLES {
+            return Err(bad(format!(
+                "{} samples: at most {MAX_ACCUMULATION_SAMPLES}",
+                side * side
+            )));
+        }
+        let proxy = area_light_proxy(at.scene, at.camera)?;
+        let scenes = gnomon_shadowmath::kernels::stratified_square(side, settings.seed)
+            .into_iter()
+            .map(|s| {
+                let q = proxy.area.point(s);
+                let light = match &settings.sample {
+                    SampleTechnique::ShadowMap(_) => {
+                        let Light::Spot {
+                            direction,
+                            half_angle_radians,
+                            ..
+                        } = proxy.spot
+                        else {
+                            unreachable!("the proxy is a spot light")
+                        };
+                        Light::spot(q, direction, half_angle_radians)
+                    }
+                    SampleTechnique::StencilVolume(_) => Light::point(q),
+                }
+                .map_err(|e| bad(format!("light sample {q}: {e}")))?;
+                let mut scene = proxy.scene.clone();
+                scene.lights[0] = SceneLight::Hard(light);
+                Ok(scene)
+            })
+            .collect::<Result<Vec<_>, GpuError>>()?;
+        if let SampleTechnique::ShadowMap(s) = &settings.sample
+            && (s.cascades.is_some() || s.focus.warp != gnomon_shadowmath::Warp::None)
+        {
+            return Err(bad(
+                "accumulation samples are spot-light maps: no cascades or warps".into(),
+            ));
+        }
+        let device = at.device;
+        let format = at.capabilities.visibility_format;
+        let target = |label| {
+            render_target(
+                device,
+                label,
+                at.size,
+                format,
+                wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+        };
+        // Prepare the first sample now, so that bad settings fail here, not mid-frame.
+        let first = Prepare {
+            scene: &scenes[0],
+            ..*at
+        };
+        prepare(&sample_technique(&settings.sample), &first)?;
+        Ok(Self {
+            scenes,
+            sample: settings.sample.clone(),
+            capabilities: at.capabilities.clone(),
+            camera: *at.camera,
+            size: at.size,
+            pass: AccumulatePass::new(device, format),
+            sums: [
+                target("gnomon accumulation sum a"),
+                target("gnomon accumulation sum b"),
+            ],
+            sample_target: target("gnomon accumulation sample"),
+        })
+    }
+}
+
+fn sample_technique(sample: &SampleTechnique) -> Technique {
+    match sample {
+        SampleTechnique::ShadowMap(s) => Technique::ShadowMap(s.clone()),
+        SampleTechnique::StencilVolume(s) => Technique::StencilVolume(*s),
+    }
+}
+
+fn view(t: &wgpu::Texture) -> wgpu::TextureView {
+    t.create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+impl FrameTechnique for Accumulation {
+    fn passes(&self) -> &[&'static str] {
+        &["hard samples", "average"]
+    }
+
+    /// The samples are prepared, recorded and submitted one at a time inside pass 0 (so
+    /// that only one sample's maps or volumes exist at once); the caller's encoder gets the
+    /// final average. GPU timestamps around pass 0 therefore cover none of its samples: its
+    /// CPU wall-clock (submit and wait) is its cost.
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        let (device, queue) = (targets.device, targets.queue);
+        let sums = [view(&self.sums[0]), view(&self.sums[1])];
+        let n = self.scenes.len();
+        if pass == 0 {
+            let sample_view = view(&self.sample_target);
+            let technique = sample_technique(&self.sample);
+            // The running sum starts at 0: the first step adds the first sample to itself
+            // weighted 0.
+            for (k, scene) in self.scenes.iter().enumerate() {
+                let at = Prepare {
+                    device,
+                    capabilities: &self.capabilities,
+                    scene,
+                    camera: &self.camera,
+                    size: self.size,
+                };
+                let mut sample = prepare(&technique, &at)?;
+                let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("gnomon accumulation sample"),
+                });
+                let sample_targets = FrameTargets {
+                    visibility: &sample_view,
+                    ..*targets
+                };
+                for p in 0..sample.passes().len() {
+                    sample.record(p, &sample_targets, &mut sub)?;
+                }
+                let (from, to) = (&sums[k % 2], &sums[(k + 1) % 2]);
+                let step = if k == 0 {
+                    self.pass
+                        .step(device, queue, &sample_view, &sample_view, 1.0, 0.0)
+                } else {
+                    self.pass.step(device, queue, from, &sample_view, 1.0, 1.0)
+                };
+                self.pass.record(&mut sub, &step, to);
+                queue.submit([sub.finish()]);
+                if k % 8 == 7 {
+                    device
+                        .poll(wgpu::PollType::wait_indefinitely())
+                        .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
+                }
+            }
+            Ok(())
+        } else {
+            let total = &sums[n % 2];
+            let step = self
+                .pass
+                .step(device, queue, total, total, 1.0 / n as f32, 0.0);
+            self.pass.record(encoder, &step, targets.visibility);
+            Ok(())
+        }
+    }
+}

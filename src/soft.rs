@@ -1,0 +1,238 @@
+//! Soft shadows on the GPU for `gnomon render` and the report: the techniques of an area
+//! main light (PCF, PCSS, accumulation) built from the command's options, rendered, and
+//! measured against the ray-traced soft-visibility reference.
+
+use crate::technique::{RowError, ShadowMapArgs, shadow_map_settings};
+use gnomon_geometry::bvh::SceneBvh;
+use gnomon_geometry::compare::{SoftMetrics, compare_soft};
+use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
+use gnomon_geometry::scene::Scene;
+use gnomon_gpu::{
+    AccumulationSettings, Filter, GpuContext, SampleTechnique, ShadowMapSettings, Technique,
+    area_light_proxy,
+};
+use gnomon_shadowmath::Camera;
+use std::time::Instant;
+
+/// `--sample-technique`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SampleArg {
+    /// A 1024² spot-light shadow map per sample.
+    ShadowMap,
+    /// Stencil shadow volumes per sample (exact hard shadows).
+    StencilVolume,
+}
+
+/// The soft-shadow options of `gnomon render`.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct SoftArgs {
+    /// PCSS: the light's size (diameter), world units; the area light's own by default.
+    #[arg(long)]
+    pub light_size: Option<f32>,
+    /// Accumulation: samples over the light, rounded up to a square.
+    #[arg(long, default_value_t = 16)]
+    pub samples: u32,
+    /// Accumulation: how each sample's hard shadow is rendered.
+    #[arg(long, value_enum, default_value = "shadow-map")]
+    pub sample_technique: SampleArg,
+}
+
+impl Default for SoftArgs {
+    fn default() -> Self {
+        Self {
+            light_size: None,
+            samples: 16,
+            sample_technique: SampleArg::ShadowMap,
+        }
+    }
+}
+
+/// Which soft technique.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SoftKind {
+    /// A shadow map with this filter, from the area light's centre.
+    Pcf(Filter),
+    /// PCSS with this light size (`None`: the area light's).
+    Pcss(Option<f32>),
+    /// Accumulation with these samples.
+    Accumulation {
+        /// Samples (rounded up to a square).
+        samples: u32,
+        /// How each is rendered.
+        sample: SampleArg,
+    },
+}
+
+/// PCSS's taps: 32 for the blocker search, 32 for the filter, as Fernando's demo; radii
+/// capped at 24 texels.
+pub const PCSS_TAPS: (u32, u32) = (32, 32);
+
+/// The GPU technique for `kind` on `scene` (whose main light is an area light) through
+/// `camera`: its shadow map is 2048² with the automatic bias (`base` overrides the map's
+/// options for PCF and PCSS).
+///
+/// # Errors
+/// A message when the main light is not an area light (PCSS, accumulation) or the light
+/// size is not positive.
+pub fn technique(
+    kind: &SoftKind,
+    scene: &Scene,
+    camera: &Camera,
+    base: &ShadowMapSettings,
+) -> Result<Technique, String> {
+    Ok(match kind {
+        SoftKind::Pcf(filter) => Technique::ShadowMap(ShadowMapSettings {
+            filter: *filter,
+            ..base.clone()
+        }),
+        SoftKind::Pcss(size) => {
+            let proxy = area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
+            let light_size = size.unwrap_or_else(|| proxy.area.size_world());
+            if !(light_size.is_finite() && light_size > 0.0) {
+                return Err(format!("--light-size {light_size} must be positive"));
+            }
+            Technique::ShadowMap(ShadowMapSettings {
+                filter: Filter::Pcss {
+                    light_size,
+                    nearest_blocker: proxy.nearest_caster,
+                    search_taps: PCSS_TAPS.0,
+                    filter_taps: PCSS_TAPS.1,
+                    max_radius_texels: 24.0,
+                },
+                ..base.clone()
+            })
+        }
+        SoftKind::Accumulation { samples, sample } => {
+            let mut map = shadow_map_settings(&ShadowMapArgs {
+                resolution: 1024,
+                ..ShadowMapArgs::default()
+            })?;
+            map.filter = Filter::Nearest;
+            Technique::Accumulation(AccumulationSettings {
+                samples: *samples,
+                sample: match sample {
+                    SampleArg::ShadowMap => SampleTechnique::ShadowMap(map),
+                    SampleArg::StencilVolume => {
+                        SampleTechnique::StencilVolume(gnomon_gpu::StencilVolumeSettings {
+                            mode: gnomon_gpu::VolumeMode::ZFail,
+                            ..gnomon_gpu::StencilVolumeSettings::default()
+                        })
+                    }
+                },
+                seed: 1,
+            })
+        }
+    })
+}
+
+/// The ray-traced soft visibility of `camera`'s `size` pixels with `spp` light samples per
+/// pixel.
+///
+/// # Errors
+/// BVH or reference errors, as messages (an area main light is needed).
+pub fn soft_reference(
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    spp: u32,
+) -> Result<ReferenceImage, String> {
+    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
+    render(
+        scene,
+        &bvh,
+        camera,
+        ReferenceOptions {
+            width: size.0,
+            height: size.1,
+            spp,
+            quantity: Quantity::Soft,
+            seed: 3,
+        },
+        &|_| {},
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// A soft-shadow render measured against the reference.
+#[derive(Debug, Clone)]
+pub struct SoftMeasured {
+    /// The GPU visibility (0..1).
+    pub value: Vec<f32>,
+    /// MAE, RMSE and p99 of the absolute error over receiver pixels.
+    pub metrics: SoftMetrics,
+    /// Receiver pixels at least [`FALSE_LIT_MARGIN`] lighter than the reference, percent:
+    /// light bleeding and missing penumbra.
+    pub false_lit_percent: f64,
+    /// GPU wall time (upload, passes, readback), seconds.
+    pub gpu_seconds: f64,
+}
+
+/// How much lighter than the reference a pixel must be to count as falsely lit.
+pub const FALSE_LIT_MARGIN: f32 = 0.1;
+
+/// The share of `mask` pixels where `test` exceeds `reference` by [`FALSE_LIT_MARGIN`],
+/// percent.
+#[must_use]
+pub fn false_lit_percent(reference: &[f32], test: &[f32], mask: &[bool]) -> f64 {
+    let (mut n, mut lit) = (0usize, 0usize);
+    for ((&r, &t), &m) in reference.iter().zip(test).zip(mask) {
+        if m {
+            n += 1;
+            lit += usize::from(t - r >= FALSE_LIT_MARGIN);
+        }
+    }
+    100.0 * lit as f64 / n.max(1) as f64
+}
+
+/// Renders `technique`'s visibility and compares it with `reference` (the soft reference
+/// of the same pixels).
+///
+/// # Errors
+/// GPU errors; [`RowError::Unsupported`] where the adapter lacks a capability.
+pub fn measure_soft(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    technique: &Technique,
+    reference: &ReferenceImage,
+) -> Result<SoftMeasured, RowError> {
+    let started = Instant::now();
+    let value = gnomon_gpu::render_visibility(gpu, scene, camera, size, technique)?;
+    let gpu_seconds = started.elapsed().as_secs_f64();
+    Ok(SoftMeasured {
+        metrics: compare_soft(&reference.value, &value, &reference.receiver),
+        false_lit_percent: false_lit_percent(&reference.value, &value, &reference.receiver),
+        value,
+        gpu_seconds,
+    })
+}
+
+/// One line for a measured soft render.
+#[must_use]
+pub fn soft_line(name: &str, m: &SoftMeasured) -> String {
+    format!(
+        "{name:>30}: MAE {:.4}, RMSE {:.4}, p99 {:.3}, false lit {:.2}% over {} receiver pixels, {:.2} s on the GPU",
+        m.metrics.mae,
+        m.metrics.rmse,
+        m.metrics.p99,
+        m.false_lit_percent,
+        m.metrics.pixels,
+        m.gpu_seconds
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn false_light_counts_only_masked_pixels_lighter_by_the_margin() {
+        let reference = [0.0, 0.5, 0.5, 1.0, 0.0];
+        let test = [0.2, 0.55, 0.7, 1.0, 1.0];
+        let mask = [true, true, true, true, false];
+        // Pixels 0 (+0.2) and 2 (+0.2) of 4 masked ones.
+        assert!((false_lit_percent(&reference, &test, &mask) - 50.0).abs() < 1e-9);
+        assert_eq!(false_lit_percent(&[], &[], &[]), 0.0);
+    }
+}
