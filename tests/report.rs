@@ -2,7 +2,7 @@
 //! report.json and in report.md, with the same numbers as the terminal summary; and the page
 //! opens in a real browser without a console error.
 
-use gnomon::report::text::{percent, ratio};
+use gnomon::report::text::{band, percent, ratio, soft};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -84,25 +84,40 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
         let name = row["name"].as_str().unwrap();
         assert_eq!(row["status"], "measured", "{name}: {row}");
         assert!(!row["caption"].as_str().unwrap().is_empty(), "{name}");
-        let m = &row["metrics"];
         let c = &row["cost"];
-        let mismatch = percent(m["mismatch_percent"].as_f64().unwrap());
-        let away = percent(m["away_percent"].as_f64().unwrap());
         let times = ratio(c["ratio_to_none"].as_f64().unwrap());
         assert!(c["frame_ms"].as_f64().unwrap() > 0.0, "{name}");
+        // Hard rows carry hard metrics, soft rows soft ones: the two numbers each output
+        // must show, and the start of the row's Markdown line.
+        let (first, second) = if row["soft"].is_null() {
+            let m = &row["metrics"];
+            (
+                percent(m["mismatch_percent"].as_f64().unwrap()),
+                percent(m["away_percent"].as_f64().unwrap()),
+            )
+        } else {
+            assert!(row["metrics"].is_null(), "{name}");
+            let m = &row["soft"];
+            assert!(m["mae"].as_f64().unwrap() < 0.1, "{name}: {m}");
+            (
+                soft(m["mae"].as_f64().unwrap()),
+                band(m["false_lit_percent"].as_f64().unwrap()),
+            )
+        };
+        let (mismatch, away) = (&first, &second);
 
         // The terminal summary line.
         let line = stdout
             .lines()
             .find(|l| l.trim_start().starts_with(&format!("{name}:")))
             .unwrap_or_else(|| panic!("no summary line for {name}:\n{stdout}"));
-        for want in [&mismatch, &away, &times] {
+        for want in [mismatch, away, &times] {
             assert!(line.contains(want.as_str()), "{want} in {line}");
         }
         // The page's article for the row, with every picture on disk.
         let id = format!("row-{}", gnomon::technique::file_stem(name));
         let html = article(&page, &id);
-        for want in [&mismatch, &away, &times] {
+        for want in [mismatch, away, &times] {
             assert!(html.contains(want.as_str()), "{name}: {want} on the page");
         }
         for (what, file) in row["images"].as_object().expect("images") {
@@ -130,7 +145,10 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
             "{group:?}"
         );
         for missing in group.not_yet() {
-            assert!(page.contains(missing), "{missing}");
+            assert!(
+                page.contains(&gnomon::report::page::escape(missing)),
+                "{missing}"
+            );
             assert!(markdown.contains(missing), "{missing}");
         }
     }

@@ -3,7 +3,7 @@
 
 use super::{Group, Method, RowSpec, rows};
 use crate::builtin::MainLight;
-use crate::image_io::{grey, hard_error_map, write_png};
+use crate::image_io::{grey, hard_error_map, heat_map, write_png};
 use crate::technique::{
     RowError, TechniqueName, hard_reference, measure_planar, measure_projected, measure_shadow_map,
     measure_stencil,
@@ -25,10 +25,13 @@ pub struct Options {
     pub size: (u32, u32),
     /// The timed frames' size, pixels.
     pub timing_size: (u32, u32),
-    /// Timed frames per row (after one untimed warm-up frame).
+    /// Timed frames per row (after one untimed warm-up frame); frames slower than
+    /// [`SLOW_FRAME_SECONDS`] are timed once.
     pub frames: u32,
-    /// Samples per pixel of the soft-shadow and AO references.
+    /// Samples per pixel of the AO reference.
     pub spp: u32,
+    /// Samples per pixel of the soft-shadow reference the soft rows are measured against.
+    pub soft_spp: u32,
     /// A scene file; the built-in scene when `None`.
     pub scene: Option<PathBuf>,
     /// Only these technique families (the `none` row is always timed, as the baseline).
@@ -46,6 +49,7 @@ impl Default for Options {
             timing_size: (1280, 720),
             frames: 5,
             spp: 64,
+            soft_spp: 1024,
             scene: None,
             techniques: None,
             out: PathBuf::from("out"),
@@ -55,12 +59,14 @@ impl Default for Options {
 }
 
 impl Options {
-    /// `--quick`: one timed frame per row at 640×360, 16 spp references.
+    /// `--quick`: one timed frame per row at 640×360, 16-spp AO and 256-spp soft
+    /// references.
     #[must_use]
     pub fn quick(mut self) -> Self {
         self.timing_size = (640, 360);
         self.frames = 1;
         self.spp = 16;
+        self.soft_spp = 256;
         self
     }
 }
@@ -141,6 +147,22 @@ pub struct PlaneMetrics {
     pub missing_elsewhere: usize,
 }
 
+/// Soft-shadow metrics of a row against the area light's reference, over its receiver
+/// pixels.
+#[derive(Debug, Clone, Serialize)]
+pub struct SoftNumbers {
+    /// Receiver pixels compared.
+    pub receiver_pixels: usize,
+    /// Mean absolute error of the visibility.
+    pub mae: f64,
+    /// Root mean square error.
+    pub rmse: f64,
+    /// 99th percentile of the absolute error.
+    pub p99: f64,
+    /// Pixels at least 0.1 lighter than the reference, percent.
+    pub false_lit_percent: f64,
+}
+
 /// One pass of a timed frame.
 #[derive(Debug, Clone, Serialize)]
 pub struct PassCost {
@@ -207,8 +229,10 @@ pub struct Row {
     pub status: Status,
     /// Why not, for skipped and failed rows.
     pub reason: Option<String>,
-    /// The metrics.
+    /// The hard-shadow metrics.
     pub metrics: Option<Metrics>,
+    /// The soft-shadow metrics (soft rows).
+    pub soft: Option<SoftNumbers>,
     /// The timed frame.
     pub cost: Option<Cost>,
     /// Technique-specific facts (for volumes: casters, culled, z-fail, edges, triangles).
@@ -345,11 +369,29 @@ fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
     camera
 }
 
-/// The scene a row renders, and the name of its light.
-fn row_scene(file: Option<&Scene>, light: MainLight) -> Option<(Scene, &'static str)> {
-    match file {
-        Some(s) => (light == MainLight::Sun).then(|| (s.clone(), "scene")),
-        None => Some((crate::builtin::scene(light), light_name(light))),
+/// The scene a row renders and the name of its light, or why the row cannot run: a scene
+/// file runs the built-in sun's rows when its main light is hard and the area light's rows
+/// when it is an area light; the built-in point and spot lights' rows need the built-in
+/// scene.
+fn row_scene(file: Option<&Scene>, light: MainLight) -> Result<(Scene, &'static str), String> {
+    let Some(s) = file else {
+        return Ok((crate::builtin::scene(light), light_name(light)));
+    };
+    let area = matches!(
+        s.lights.first(),
+        Some(gnomon_geometry::scene::SceneLight::Area(_))
+    );
+    match light {
+        MainLight::Sun if !area => Ok((s.clone(), "scene")),
+        MainLight::Area if area => Ok((s.clone(), "scene")),
+        MainLight::Sun => Err("a hard-shadow row; the scene's main light is an area light".into()),
+        MainLight::Area => {
+            Err("a soft-shadow row; the scene's main light is not an area light".into())
+        }
+        other => Err(format!(
+            "the built-in scene's {} light; a scene file has its own light",
+            light_name(other)
+        )),
     }
 }
 
@@ -357,10 +399,14 @@ fn write_grey(dir: &Path, file: &str, size: (u32, u32), value: &[f32]) -> Result
     write_png(&dir.join(file), size.0, size.1, 1, &grey(value, None))
 }
 
+/// Frames slower than this are timed once rather than `Options::frames` times.
+pub const SLOW_FRAME_SECONDS: f64 = 0.4;
+
 /// What measuring a row's visibility gave.
 struct Seen {
     value: Vec<f32>,
-    metrics: Metrics,
+    metrics: Option<Metrics>,
+    soft: Option<SoftNumbers>,
     notes: Option<String>,
 }
 
@@ -383,20 +429,43 @@ fn measure_visibility(
         )
     };
     Ok(match method {
+        Method::Soft(_) => {
+            let technique = method.technique(scene, camera)?;
+            let m = crate::soft::measure_soft(gpu, scene, camera, size, &technique, reference)?;
+            Seen {
+                soft: Some(SoftNumbers {
+                    receiver_pixels: m.metrics.pixels,
+                    mae: m.metrics.mae,
+                    rmse: m.metrics.rmse,
+                    p99: m.metrics.p99,
+                    false_lit_percent: m.false_lit_percent,
+                }),
+                metrics: None,
+                value: m.value,
+                notes: None,
+            }
+        }
         Method::None => {
-            let value =
-                gnomon_gpu::render_visibility(gpu, scene, camera, size, &method.technique())?;
+            let value = gnomon_gpu::render_visibility(
+                gpu,
+                scene,
+                camera,
+                size,
+                &method.technique(scene, camera)?,
+            )?;
             let metrics = Metrics::from_hard(&hard(&value));
             Seen {
                 value,
-                metrics,
+                metrics: Some(metrics),
+                soft: None,
                 notes: None,
             }
         }
         Method::ShadowMap(settings) => {
             let m = measure_shadow_map(gpu, scene, camera, size, settings, reference)?;
             Seen {
-                metrics: Metrics::from_hard(&m.metrics),
+                metrics: Some(Metrics::from_hard(&m.metrics)),
+                soft: None,
                 value: m.image.value,
                 notes: None,
             }
@@ -404,7 +473,8 @@ fn measure_visibility(
         Method::Stencil(settings) => {
             let (m, s) = measure_stencil(gpu, scene, camera, size, settings, reference)?;
             Seen {
-                metrics: Metrics::from_hard(&m.metrics),
+                metrics: Some(Metrics::from_hard(&m.metrics)),
+                soft: None,
                 value: m.image.value,
                 notes: Some(format!(
                     "{} casters ({} culled, {} z-fail), {} silhouette edges, {} volume triangles",
@@ -426,7 +496,8 @@ fn measure_visibility(
             });
             Seen {
                 value: m.value,
-                metrics,
+                metrics: Some(metrics),
+                soft: None,
                 notes: None,
             }
         }
@@ -455,31 +526,43 @@ struct References<'a> {
     out: &'a Path,
     size: (u32, u32),
     file_scene: Option<&'a Scene>,
-    cache: HashMap<(&'static str, String), (ReferenceImage, String)>,
+    soft_spp: u32,
+    cache: HashMap<(bool, &'static str, String), (ReferenceImage, String)>,
     lines: Vec<ReferenceLine>,
 }
 
 impl References<'_> {
-    fn hard(
+    /// The hard reference of `scene` (or the soft one, with `soft`) through `camera`.
+    fn get(
         &mut self,
+        soft: bool,
         light: &'static str,
         scene: &Scene,
         view: &str,
         camera: &Camera,
     ) -> Result<&(ReferenceImage, String), String> {
-        let key = (light, view.to_string());
+        let key = (soft, light, view.to_string());
         if !self.cache.contains_key(&key) {
             let started = std::time::Instant::now();
-            let image = hard_reference(scene, camera, self.size)?;
+            let (image, spp, what) = if soft {
+                let spp = self.soft_spp;
+                (
+                    crate::soft::soft_reference(scene, camera, self.size, spp)?,
+                    spp,
+                    "soft",
+                )
+            } else {
+                (hard_reference(scene, camera, self.size)?, 1, "hard")
+            };
             let file = format!(
-                "reference-hard-{light}-{}.png",
+                "reference-{what}-{light}-{}.png",
                 crate::technique::file_stem(view)
             );
             write_grey(self.out, &file, self.size, &image.value)?;
             self.lines.push(ReferenceLine {
-                name: format!("hard, {light}, {view}"),
+                name: format!("{what}, {light}, {view}"),
                 image: file.clone(),
-                spp: 1,
+                spp,
                 seconds: started.elapsed().as_secs_f64(),
                 mean_std_error: image.mean_std_error(),
             });
@@ -523,30 +606,20 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         out,
         size: options.size,
         file_scene: file_scene.as_ref(),
+        soft_spp: options.soft_spp,
         cache: HashMap::new(),
         lines: Vec::new(),
     };
-    // The soft and AO references of the groups without GPU rows yet.
-    let mut notes = Vec::new();
-    let cpu_bar = bar(options.progress, 2, "references");
-    for (quantity, spp) in [("soft", options.spp), ("ao", options.spp)] {
+    // The AO reference of the group without GPU rows yet.
+    let notes = Vec::new();
+    let cpu_bar = bar(options.progress, 1, "references");
+    for (quantity, spp) in [("ao", options.spp)] {
         cpu_bar.set_message(quantity);
         let (name, q, light) = crate::reference::parse_quantity(quantity, 2.0)?;
         let scene = match references.file_scene {
             Some(s) => s.clone(),
             None => crate::builtin::scene(light),
         };
-        let area = matches!(
-            scene.lights.first(),
-            Some(gnomon_geometry::scene::SceneLight::Area(_))
-        );
-        if matches!(q, gnomon_geometry::reference::Quantity::Soft) && !area {
-            notes.push(
-                "no soft-shadow reference: the scene's main light is not an area light".into(),
-            );
-            cpu_bar.inc(1);
-            continue;
-        }
         let r = crate::reference::run(name, q, &scene, None, options.size, spp, Some(out), false)?;
         references.lines.push(ReferenceLine {
             name: name.to_string(),
@@ -584,7 +657,9 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
     };
     report.adapter = gpu.describe();
     report.capabilities = Some(gpu.capabilities().to_string());
-    let (base_scene, _) = row_scene(file_scene.as_ref(), MainLight::Sun).expect("sun rows run");
+    let base_scene = file_scene
+        .clone()
+        .unwrap_or_else(|| crate::builtin::scene(MainLight::Sun));
     let Some(base_view) = base_scene.view(None) else {
         return Err("the scene has no view".into());
     };
@@ -682,7 +757,7 @@ fn panels(
             Err(e) => panels.push(Panel {
                 group: Group::AliasingFixes,
                 title: title.into(),
-                text: Some(format!("not rendered on this adapter: {e}")),
+                text: Some(format!("not rendered: {e}")),
                 image: None,
             }),
         }
@@ -708,6 +783,7 @@ fn measure_row(
         status: Status::Skipped,
         reason: None,
         metrics: None,
+        soft: None,
         cost: None,
         notes: None,
         images: None,
@@ -717,12 +793,12 @@ fn measure_row(
         row.reason = Some("needs the built-in scene's ground plane as its receiver".into());
         return row;
     }
-    let Some((scene, light)) = row_scene(references.file_scene, spec.light) else {
-        row.reason = Some(format!(
-            "a {} light of the built-in scene; a scene file has its own light",
-            light_name(spec.light)
-        ));
-        return row;
+    let (scene, light) = match row_scene(references.file_scene, spec.light) {
+        Ok(x) => x,
+        Err(why) => {
+            row.reason = Some(why);
+            return row;
+        }
     };
     row.light = light.to_string();
     let Some(view) = scene.view(spec.view) else {
@@ -739,7 +815,8 @@ fn measure_row(
     ) {
         Ok((seen, cost, images)) => {
             row.status = Status::Measured;
-            row.metrics = Some(seen.metrics);
+            row.metrics = seen.metrics;
+            row.soft = seen.soft;
             row.notes = seen.notes;
             row.cost = Some(cost);
             row.images = Some(images);
@@ -766,7 +843,8 @@ fn measure_parts(
     baseline: &mut Option<f64>,
 ) -> Result<(Seen, Cost, Images), RowError> {
     let size = options.size;
-    let (reference, reference_file) = references.hard(light, scene, view, camera)?;
+    let soft = spec.method.is_soft();
+    let (reference, reference_file) = references.get(soft, light, scene, view, camera)?;
     let reference_file = reference_file.clone();
     let seen = measure_visibility(gpu, scene, camera, size, &spec.method, reference)?;
     let stem = crate::technique::file_stem(&spec.name);
@@ -778,9 +856,13 @@ fn measure_parts(
         reference: reference_file,
     };
     write_grey(dir, &images.visibility, size, &seen.value)?;
-    let heat = hard_error_map(&reference.value, &seen.value, &reference.receiver);
+    let heat = if soft {
+        heat_map(&reference.value, &seen.value, &reference.receiver, 0.5)
+    } else {
+        hard_error_map(&reference.value, &seen.value, &reference.receiver)
+    };
     write_png(&dir.join(&images.error), size.0, size.1, 3, &heat)?;
-    let technique = spec.method.technique();
+    let technique = spec.method.technique(scene, camera)?;
     let shaded = gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, 1)?;
     let rgb: Vec<u8> = shaded
         .colour
@@ -789,14 +871,15 @@ fn measure_parts(
         .collect();
     write_png(&dir.join(&images.shaded), size.0, size.1, 3, &rgb)?;
     let wide = with_aspect(*camera, options.timing_size);
-    let timed = gnomon_gpu::render_frame(
-        gpu,
-        scene,
-        &wide,
-        options.timing_size,
-        &technique,
-        options.frames,
-    )?;
+    let time = |frames| {
+        gnomon_gpu::render_frame(gpu, scene, &wide, options.timing_size, &technique, frames)
+    };
+    // A frame that takes longer than SLOW_FRAME_SECONDS is timed once (after its warm-up):
+    // its noise is small beside its cost, and five of them would dominate the run.
+    let mut timed = time(1)?;
+    if timed.total_seconds() < SLOW_FRAME_SECONDS && options.frames > 1 {
+        timed = time(options.frames)?;
+    }
     if matches!(spec.method, Method::None) && baseline.is_none() {
         *baseline = Some(timed.total_seconds());
     }

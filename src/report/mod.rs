@@ -12,11 +12,15 @@ pub mod page;
 pub mod text;
 
 use crate::builtin::MainLight;
+use crate::soft::{SampleArg, SoftKind};
 use crate::technique::{
     ShadowMapArgs, TechniqueName, default_rows, shadow_map_settings, volume_rows,
 };
 use gnomon_geometry::scene::Scene;
-use gnomon_gpu::{GpuContext, ShadowMapSettings, StencilVolumeSettings, Technique};
+use gnomon_gpu::{
+    DiskKernel, Filter, GpuContext, KernelRadius, ShadowMapSettings, StencilVolumeSettings,
+    Technique,
+};
 use gnomon_shadowmath::Camera;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -87,7 +91,7 @@ impl Group {
                 "Extrude the silhouette away from the light and count entries and exits in the stencil buffer: pixel-exact shadows, at the price of silhouettes, closed meshes and fill rate."
             }
             Self::SoftShadows => {
-                "Area lights give penumbrae whose width grows with the distance between caster and receiver."
+                "An area light gives penumbrae whose width grows with the distance from caster to receiver. Sampling the light is right and slow; filtering one map is fast and right only where its assumptions hold. Measured against the area light's ray-traced visibility: mean and 99th-percentile absolute error, and the share of pixels at least 0.1 too light."
             }
             Self::AmbientOcclusion => {
                 "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky."
@@ -101,10 +105,8 @@ impl Group {
     pub fn not_yet(self) -> &'static [&'static str] {
         match self {
             Self::SoftShadows => &[
-                "accumulation",
-                "PCF",
-                "pre-filtered maps",
-                "PCSS",
+                "pre-filtered maps (VSM, EVSM or moment maps)",
+                "Castaño's tent PCF",
                 "penumbra wedges",
                 "smoothies",
                 "backprojection",
@@ -131,13 +133,18 @@ pub enum Method {
     ShadowMap(ShadowMapSettings),
     /// Stencil shadow volumes with these settings.
     Stencil(StencilVolumeSettings),
+    /// A soft-shadow technique of the area main light, measured against the soft
+    /// reference.
+    Soft(SoftKind),
 }
 
 impl Method {
-    /// The GPU technique.
-    #[must_use]
-    pub fn technique(&self) -> Technique {
-        match self {
+    /// The GPU technique for `scene` through `camera`.
+    ///
+    /// # Errors
+    /// A message where the scene cannot take it (a soft technique without an area light).
+    pub fn technique(&self, scene: &Scene, camera: &Camera) -> Result<Technique, String> {
+        Ok(match self {
             Self::None => Technique::None,
             Self::Planar => Technique::Planar {
                 receiver: 0,
@@ -149,7 +156,16 @@ impl Method {
             },
             Self::ShadowMap(s) => Technique::ShadowMap(s.clone()),
             Self::Stencil(s) => Technique::StencilVolume(*s),
-        }
+            Self::Soft(kind) => {
+                crate::soft::technique(kind, scene, camera, &ShadowMapSettings::default())?
+            }
+        })
+    }
+
+    /// Whether it is measured against the soft (area-light) reference.
+    #[must_use]
+    pub fn is_soft(&self) -> bool {
+        matches!(self, Self::Soft(_))
     }
 
     /// The `--technique` name of its family, which `--techniques` filters by.
@@ -161,6 +177,9 @@ impl Method {
             Self::Projected => TechniqueName::ProjectedTexture,
             Self::ShadowMap(_) => TechniqueName::ShadowMap,
             Self::Stencil(_) => TechniqueName::StencilVolume,
+            Self::Soft(SoftKind::Pcf(_)) => TechniqueName::Pcf,
+            Self::Soft(SoftKind::Pcss(_)) => TechniqueName::Pcss,
+            Self::Soft(SoftKind::Accumulation { .. }) => TechniqueName::Accumulation,
         }
     }
 
@@ -407,7 +426,75 @@ pub fn rows(gpu: &GpuContext, scene: &Scene, camera: &Camera) -> Vec<RowSpec> {
         Some("overview"),
         Method::Stencil(volumes[1].1),
     ));
+    for (name, caption, kind) in soft_rows() {
+        out.push(row(
+            Group::SoftShadows,
+            name,
+            caption,
+            MainLight::Area,
+            None,
+            Method::Soft(kind),
+        ));
+    }
     out
+}
+
+/// The soft-shadow rows: accumulation at 4, 16 and 64 samples (and 16 with exact stencil
+/// samples), PCF (the hardware 2×2, 9×9 and 17×17 boxes, a rotated Vogel disk) and PCSS.
+#[must_use]
+pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
+    let accumulate = |samples, sample| SoftKind::Accumulation { samples, sample };
+    vec![
+        (
+            "accumulation 4",
+            "The lecture's \"soft shadows through sampling\": the average of N hard shadows from points of the light. Four samples show four overlapping shadows.",
+            accumulate(4, SampleArg::ShadowMap),
+        ),
+        (
+            "accumulation 16",
+            "Sixteen 1024² shadow maps: the error falls as 1/√N, the cost grows as N.",
+            accumulate(16, SampleArg::ShadowMap),
+        ),
+        (
+            "accumulation 64",
+            "Sixty-four samples: close to the reference, at many times the cost of one map.",
+            accumulate(64, SampleArg::ShadowMap),
+        ),
+        (
+            "accumulation 16, stencil volumes",
+            "Sixteen samples with exact hard shadows (z-fail volumes): what is left is sampling error alone.",
+            accumulate(16, SampleArg::StencilVolume),
+        ),
+        (
+            "PCF hardware 2×2",
+            "One tap of a linear comparison sampler: the four nearest comparisons weighted bilinearly, a one-texel blur of the hard edge.",
+            SoftKind::Pcf(Filter::Hardware2x2),
+        ),
+        (
+            "PCF 9×9",
+            "Percentage-closer filtering: average the comparisons, not the depths. A fixed-width penumbra, blind to how far the blocker is.",
+            SoftKind::Pcf(Filter::Box { size: 9 }),
+        ),
+        (
+            "PCF 17×17",
+            "A wider box: wider penumbrae everywhere, contacts included, where the true shadow is hard.",
+            SoftKind::Pcf(Filter::Box { size: 17 }),
+        ),
+        (
+            "PCF Vogel 16, 3 texels",
+            "Sixteen taps on a golden-angle disk rotated per pixel: the box's banding traded for noise, at a fifth of the 9×9's taps.",
+            SoftKind::Pcf(Filter::Disk {
+                kernel: DiskKernel::Vogel,
+                taps: 16,
+                radius: KernelRadius::Texels(3.0),
+            }),
+        ),
+        (
+            "PCSS",
+            "Blocker search, average blocker depth, penumbra width by similar triangles, then PCF of that width: hard at contacts, soft far away. Wrong where the blockers are not one plane.",
+            SoftKind::Pcss(None),
+        ),
+    ]
 }
 
 /// Writes `index.html`, `report.json` and `report.md` into `out`, and returns the page's

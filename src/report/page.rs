@@ -4,7 +4,7 @@
 
 use super::Group;
 use super::measure::{Panel, Report, Row, Status};
-use super::text::{band, ms, percent, ratio};
+use super::text::{band, ms, percent, ratio, soft};
 use std::fmt::Write as _;
 
 /// Escapes text for HTML content and attribute values.
@@ -162,11 +162,16 @@ fn row_html(out: &mut String, row: &Row) {
             &format!("{}: visibility", row.name),
             "visibility of the main light",
         );
+        let legend = if row.soft.is_some() {
+            "absolute error: <span class=\"legend\"><span style=\"background:#000\"></span>0<span style=\"background:#ff0000\"></span>0.17<span style=\"background:#ffff00\"></span>0.33<span style=\"background:#fff\"></span>≥ 0.5</span>"
+        } else {
+            "error: <span class=\"legend\"><span style=\"background:#ff2828\"></span>false shadow (acne)<span style=\"background:#28e6ff\"></span>false light (leak)</span>"
+        };
         figure(
             out,
             &images.error,
             &format!("{}: error against the reference", row.name),
-            "error: <span class=\"legend\"><span style=\"background:#ff2828\"></span>false shadow (acne)<span style=\"background:#28e6ff\"></span>false light (leak)</span>",
+            legend,
         );
         let _ = write!(
             out,
@@ -198,6 +203,17 @@ fn row_html(out: &mut String, row: &Row) {
                 p.missing_elsewhere
             );
         }
+    }
+    if let Some(m) = &row.soft {
+        let _ = write!(
+            out,
+            "<tr><th>MAE</th><td class=\"mae\">{}</td><th>RMSE</th><td>{}</td><th>p99</th><td>{}</td><th>false lit</th><td class=\"false-lit\">{}</td><th>pixels</th><td>{}</td></tr>",
+            soft(m.mae),
+            soft(m.rmse),
+            soft(m.p99),
+            band(m.false_lit_percent),
+            m.receiver_pixels
+        );
     }
     if let Some(c) = &row.cost {
         let passes: Vec<String> = c
@@ -351,7 +367,6 @@ pub fn html(report: &Report) -> String {
             panel_html(&mut out, panel);
         }
         let cpu_only = match group {
-            Group::SoftShadows => Some("soft"),
             Group::AmbientOcclusion => Some("ao"),
             _ => None,
         };

@@ -3,7 +3,7 @@
 //! page show the same digits.
 
 use super::Group;
-use super::measure::{Metrics, Report, Row, Status};
+use super::measure::{Metrics, Report, Row, SoftNumbers, Status};
 use std::fmt::Write as _;
 
 /// A percentage as every output prints it: three decimals.
@@ -53,15 +53,37 @@ pub fn metrics_words(m: &Metrics) -> String {
     s
 }
 
+/// The soft metrics of a row in words.
+#[must_use]
+pub fn soft_words(m: &SoftNumbers) -> String {
+    format!(
+        "MAE {}, RMSE {}, p99 {}, false lit {}",
+        soft(m.mae),
+        soft(m.rmse),
+        soft(m.p99),
+        band(m.false_lit_percent)
+    )
+}
+
+/// A soft-shadow error (MAE, RMSE, p99): four decimals.
+#[must_use]
+pub fn soft(x: f64) -> String {
+    format!("{x:.4}")
+}
+
 /// One terminal line for a row.
 #[must_use]
 pub fn summary_line(row: &Row) -> String {
     let name = &row.name;
-    match (row.status, &row.metrics, &row.cost) {
-        (Status::Measured, Some(m), Some(c)) => {
+    let words = row
+        .metrics
+        .as_ref()
+        .map(metrics_words)
+        .or_else(|| row.soft.as_ref().map(soft_words));
+    match (row.status, words, &row.cost) {
+        (Status::Measured, Some(words), Some(c)) => {
             let mut s = format!(
-                "{name:>30}: {}; frame {} ms, {} none",
-                metrics_words(m),
+                "{name:>30}: {words}; frame {} ms, {} none",
                 ms(c.frame_ms),
                 ratio(c.ratio_to_none)
             );
@@ -140,7 +162,7 @@ pub fn markdown(report: &Report) -> String {
         s,
         "## Error against the CPU reference (k = 2)\n\n| group | technique | mismatched | edge band | away from edges | acne px | leaks px | on the receiver plane | notes |\n|---|---|---|---|---|---|---|---|---|"
     );
-    for row in &report.rows {
+    for row in report.rows.iter().filter(|r| r.soft.is_none()) {
         match &row.metrics {
             Some(m) => {
                 let _ = writeln!(
@@ -164,6 +186,35 @@ pub fn markdown(report: &Report) -> String {
                     s,
                     "| {} | {} | {:?}: {} | | | | | | |",
                     row.group.title(),
+                    row.name,
+                    row.status,
+                    row.reason.as_deref().unwrap_or("")
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n## Soft shadows against the area light's reference\n\n| technique | MAE | RMSE | p99 | false lit (≥ 0.1 too light) | receiver pixels |\n|---|---|---|---|---|---|"
+    );
+    for row in report.rows.iter().filter(|r| r.group == Group::SoftShadows) {
+        match &row.soft {
+            Some(m) => {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} | {} | {} | {} |",
+                    row.name,
+                    soft(m.mae),
+                    soft(m.rmse),
+                    soft(m.p99),
+                    band(m.false_lit_percent),
+                    m.receiver_pixels
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "| {} | {:?}: {} | | | | |",
                     row.name,
                     row.status,
                     row.reason.as_deref().unwrap_or("")
@@ -260,6 +311,7 @@ mod tests {
                 ratio_to_none: 2.345,
                 passes: Vec::new(),
             }),
+            soft: None,
             notes: None,
             images: None,
         }

@@ -182,6 +182,32 @@ impl ShadowMapTechnique {
     }
 }
 
+impl ShadowMapTechnique {
+    /// Refits the maps for `scene`'s main light (another light of the same kind, giving
+    /// the same number of maps), keeping the passes and the map array: accumulation moves
+    /// one technique over the light's samples this way.
+    pub(crate) fn relight(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        settings: &ShadowMapSettings,
+    ) -> Result<(), GpuError> {
+        let light = main_light(scene)?;
+        let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
+        if maps.len() != self.maps.len() {
+            return Err(GpuError::InvalidArgument(format!(
+                "relighting {} maps with a light that needs {}",
+                self.maps.len(),
+                maps.len()
+            )));
+        }
+        self.frame = visibility_frame(camera, &light, &maps, &splits, settings);
+        self.maps = maps;
+        self.splits = splits;
+        Ok(())
+    }
+}
+
 impl FrameTechnique for ShadowMapTechnique {
     fn passes(&self) -> &[&'static str] {
         &["shadow depth", "visibility"]

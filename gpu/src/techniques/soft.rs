@@ -147,6 +147,8 @@ pub(crate) struct Accumulation {
     pass: AccumulatePass,
     sums: [wgpu::Texture; 2],
     sample_target: wgpu::Texture,
+    /// Shadow-map samples: one technique, refitted to each sample in turn.
+    map: Option<super::shadow_map::ShadowMapTechnique>,
 }
 
 impl Accumulation {
@@ -210,7 +212,15 @@ impl Accumulation {
             scene: &scenes[0],
             ..*at
         };
-        prepare(&sample_technique(&settings.sample), &first)?;
+        let map = match &settings.sample {
+            SampleTechnique::ShadowMap(s) => {
+                Some(super::shadow_map::ShadowMapTechnique::prepare(&first, s)?)
+            }
+            SampleTechnique::StencilVolume(_) => {
+                prepare(&sample_technique(&settings.sample), &first)?;
+                None
+            }
+        };
         Ok(Self {
             scenes,
             sample: settings.sample.clone(),
@@ -223,6 +233,7 @@ impl Accumulation {
                 target("gnomon accumulation sum b"),
             ],
             sample_target: target("gnomon accumulation sample"),
+            map,
         })
     }
 }
@@ -243,9 +254,9 @@ impl FrameTechnique for Accumulation {
         &["hard samples", "average"]
     }
 
-    /// The samples are prepared, recorded and submitted one at a time inside pass 0 (so
-    /// that only one sample's maps or volumes exist at once); the caller's encoder gets the
-    /// final average. GPU timestamps around pass 0 therefore cover none of its samples: its
+    /// The samples are recorded and submitted one at a time inside pass 0 (one shadow map
+    /// refitted to each sample, or one sample's volumes at a time), so that only one
+    /// sample's resources exist at once; the caller's encoder gets the final average. GPU timestamps around pass 0 therefore cover none of its samples: its
     /// CPU wall-clock (submit and wait) is its cost.
     fn record(
         &mut self,
@@ -262,14 +273,6 @@ impl FrameTechnique for Accumulation {
             // The running sum starts at 0: the first step adds the first sample to itself
             // weighted 0.
             for (k, scene) in self.scenes.iter().enumerate() {
-                let at = Prepare {
-                    device,
-                    capabilities: &self.capabilities,
-                    scene,
-                    camera: &self.camera,
-                    size: self.size,
-                };
-                let mut sample = prepare(&technique, &at)?;
                 let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("gnomon accumulation sample"),
                 });
@@ -277,8 +280,26 @@ impl FrameTechnique for Accumulation {
                     visibility: &sample_view,
                     ..*targets
                 };
-                for p in 0..sample.passes().len() {
-                    sample.record(p, &sample_targets, &mut sub)?;
+                if let (Some(map), SampleTechnique::ShadowMap(settings)) =
+                    (&mut self.map, &self.sample)
+                {
+                    // Every sample, the first too: a later frame starts where the last ended.
+                    map.relight(scene, &self.camera, settings)?;
+                    for p in 0..map.passes().len() {
+                        map.record(p, &sample_targets, &mut sub)?;
+                    }
+                } else {
+                    let at = Prepare {
+                        device,
+                        capabilities: &self.capabilities,
+                        scene,
+                        camera: &self.camera,
+                        size: self.size,
+                    };
+                    let mut sample = prepare(&technique, &at)?;
+                    for p in 0..sample.passes().len() {
+                        sample.record(p, &sample_targets, &mut sub)?;
+                    }
                 }
                 let (from, to) = (&sums[k % 2], &sums[(k + 1) % 2]);
                 let step = if k == 0 {
