@@ -613,23 +613,29 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
     // The AO reference of the group without GPU rows yet.
     let notes = Vec::new();
     let cpu_bar = bar(options.progress, 1, "references");
-    for (quantity, spp) in [("ao", options.spp)] {
-        cpu_bar.set_message(quantity);
-        let (name, q, light) = crate::reference::parse_quantity(quantity, 2.0)?;
-        let scene = match references.file_scene {
-            Some(s) => s.clone(),
-            None => crate::builtin::scene(light),
-        };
-        let r = crate::reference::run(name, q, &scene, None, options.size, spp, Some(out), false)?;
-        references.lines.push(ReferenceLine {
-            name: name.to_string(),
-            image: format!("{name}.png"),
-            spp,
-            seconds: r.seconds,
-            mean_std_error: r.mean_std_error,
-        });
-        cpu_bar.inc(1);
-    }
+    cpu_bar.set_message("ao");
+    let (name, q, light) = crate::reference::parse_quantity("ao", 2.0)?;
+    let scene = match references.file_scene {
+        Some(s) => s.clone(),
+        None => crate::builtin::scene(light),
+    };
+    let r = crate::reference::run(
+        name,
+        q,
+        &scene,
+        None,
+        options.size,
+        options.spp,
+        Some(out),
+        false,
+    )?;
+    references.lines.push(ReferenceLine {
+        name: name.to_string(),
+        image: format!("{name}.png"),
+        spp: options.spp,
+        seconds: r.seconds,
+        mean_std_error: r.mean_std_error,
+    });
     cpu_bar.finish_and_clear();
     let mut report = Report {
         generator: format!("gnomon {}", env!("CARGO_PKG_VERSION")),
