@@ -64,8 +64,11 @@ pub enum SoftKind {
 }
 
 /// PCSS's taps: 32 for the blocker search, 32 for the filter, as Fernando's demo; radii
-/// capped at 24 texels.
+/// capped at [`PCSS_MAX_RADIUS_TEXELS`].
 pub const PCSS_TAPS: (u32, u32) = (32, 32);
+
+/// PCSS's largest search and filter radius, texels.
+pub const PCSS_MAX_RADIUS_TEXELS: f32 = 32.0;
 
 /// The GPU technique for `kind` on `scene` (whose main light is an area light) through
 /// `camera`: its shadow map is 2048² with the automatic bias (`base` overrides the map's
@@ -97,7 +100,7 @@ pub fn technique(
                     nearest_blocker: proxy.nearest_caster,
                     search_taps: PCSS_TAPS.0,
                     filter_taps: PCSS_TAPS.1,
-                    max_radius_texels: 24.0,
+                    max_radius_texels: PCSS_MAX_RADIUS_TEXELS,
                 },
                 ..base.clone()
             })

@@ -1,0 +1,269 @@
+//! Soft shadows on the GPU against the area light's ray-traced visibility: accumulation
+//! converges as samples are added, stencil and shadow-map samples agree, fixed-width PCF
+//! ignores the blocker's distance, and PCSS's penumbra grows with it as the formula says.
+
+mod support;
+
+use glam::{Affine3A, Vec3};
+use gnomon::builtin::MainLight;
+use gnomon::geometry::procedural;
+use gnomon::geometry::reference::ReferenceImage;
+use gnomon::geometry::scene::{Instance, Material, Scene, SceneLight, View};
+use gnomon::shadowmath::{AreaLight, AreaShape, Camera, Projection};
+use gnomon::soft::{SampleArg, SoftKind, measure_soft, soft_reference, technique};
+
+const SIZE: (u32, u32) = (128, 96);
+
+fn builtin_area(size: (u32, u32)) -> (Scene, Camera) {
+    let scene = gnomon::builtin::scene(MainLight::Area);
+    let mut camera = scene.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    (scene, camera)
+}
+
+/// The visibility of `kind` on `scene` and its MAE against `reference`.
+fn render(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    kind: &SoftKind,
+    reference: &ReferenceImage,
+) -> (Vec<f32>, f64) {
+    render_with(gpu, scene, camera, size, kind, reference, 2048)
+}
+
+/// As [`render`], with the PCF and PCSS map at `resolution`.
+fn render_with(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    kind: &SoftKind,
+    reference: &ReferenceImage,
+    resolution: u32,
+) -> (Vec<f32>, f64) {
+    let mut base = gnomon::gpu::ShadowMapSettings::default();
+    base.focus.resolution = resolution;
+    let t = technique(kind, scene, camera, &base).unwrap();
+    let m = measure_soft(gpu, scene, camera, size, &t, reference).unwrap();
+    (m.value, m.metrics.mae)
+}
+
+#[test]
+fn accumulation_error_falls_with_the_samples_and_is_small_at_256() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin_area(SIZE);
+    let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
+    let mut maes = Vec::new();
+    for samples in [4, 16, 64, 256] {
+        let kind = SoftKind::Accumulation {
+            samples,
+            sample: SampleArg::ShadowMap,
+        };
+        let (_, mae) = render(&gpu, &scene, &camera, SIZE, &kind, &reference);
+        eprintln!("accumulation {samples}: MAE {mae:.4}");
+        maes.push(mae);
+    }
+    // Each step of 4x the samples lowers the error; the shadow maps' own aliasing sets a
+    // floor, so the last step is allowed to level off.
+    assert!(maes[0] > maes[1] && maes[1] > maes[2], "{maes:?}");
+    assert!(maes[3] <= maes[2] * 1.05, "{maes:?}");
+    assert!(maes[3] <= 0.02, "MAE at 256 samples: {maes:?}");
+}
+
+#[test]
+fn stencil_and_shadow_map_samples_give_the_same_image_within_the_maps_aliasing() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin_area(SIZE);
+    let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
+    let with = |sample| SoftKind::Accumulation {
+        samples: 16,
+        sample,
+    };
+    let (maps, map_mae) = render(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &with(SampleArg::ShadowMap),
+        &reference,
+    );
+    let (volumes, volume_mae) = render(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &with(SampleArg::StencilVolume),
+        &reference,
+    );
+    let between = gnomon::geometry::compare::compare_soft(&volumes, &maps, &reference.receiver).mae;
+    eprintln!("MAE: maps {map_mae:.4}, volumes {volume_mae:.4}, between {between:.4}");
+    // The same 16 light samples: what differs is the maps' aliasing at shadow edges.
+    assert!(between < 0.01, "maps and volumes differ by {between}");
+    // Exact hard samples are at least as close to the reference.
+    assert!(volume_mae <= map_mae * 1.05, "{volume_mae} vs {map_mae}");
+}
+
+/// A 3 m plate at `height` over a ground slab, lit by a disk of radius 1 m 10 m above the
+/// ground, seen from above.
+fn plate_scene(height: f32, size: (u32, u32)) -> (Scene, Camera) {
+    let ground = procedural::slab(20.0, 16, 0.5).unwrap();
+    let plate = procedural::cuboid(Vec3::new(1.5, 0.05, 1.5), 2).unwrap();
+    let instance = |mesh, at| Instance {
+        mesh,
+        transform: Affine3A::from_translation(at),
+        material: Material::default(),
+        caster: true,
+        receiver: true,
+    };
+    let camera = Camera::look_at(
+        Vec3::new(0.0, 9.0, 0.5),
+        Vec3::ZERO,
+        Vec3::Z,
+        Projection::Perspective {
+            fov_y_radians: 50f32.to_radians(),
+            aspect: size.0 as f32 / size.1 as f32,
+            near: 0.1,
+            far: Some(50.0),
+        },
+    )
+    .unwrap();
+    let light = AreaLight::new(
+        Vec3::new(0.0, 10.0, 0.0),
+        Vec3::NEG_Y,
+        Vec3::X,
+        AreaShape::Disk { radius: 1.0 },
+    )
+    .unwrap();
+    let scene = Scene {
+        meshes: vec![ground, plate],
+        instances: vec![
+            instance(0, Vec3::ZERO),
+            instance(1, Vec3::new(0.0, height, 0.0)),
+        ],
+        views: vec![View {
+            name: "above".into(),
+            camera,
+        }],
+        lights: vec![SceneLight::Area(light)],
+        ambient: 0.15,
+    };
+    (scene, camera)
+}
+
+/// Receiver pixels in the penumbra (visibility strictly between 0.1 and 0.9).
+fn penumbra_pixels(value: &[f32], reference: &ReferenceImage) -> usize {
+    value
+        .iter()
+        .zip(&reference.receiver)
+        .filter(|(v, r)| **r && **v > 0.1 && **v < 0.9)
+        .count()
+}
+
+#[test]
+fn pcf_penumbrae_ignore_the_blockers_distance_and_pcss_penumbrae_grow_with_it() {
+    let gpu = gpu!();
+    let size = (160, 160);
+    let pcf = SoftKind::Pcf(gnomon::gpu::Filter::Box { size: 9 });
+    let pcss = SoftKind::Pcss(None);
+    let mut counts = Vec::new();
+    for height in [0.5, 3.0] {
+        let (scene, camera) = plate_scene(height, size);
+        let reference = soft_reference(&scene, &camera, size, 1024).unwrap();
+        let truth = penumbra_pixels(&reference.value, &reference);
+        // A 512² map: about 1.7 cm texels on the ground, so that the 3 m plate's 0.86 m
+        // penumbra is a 25-texel filter radius, inside PCSS's cap.
+        let (pcf_value, _) = render_with(&gpu, &scene, &camera, size, &pcf, &reference, 512);
+        let (pcss_value, pcss_mae) =
+            render_with(&gpu, &scene, &camera, size, &pcss, &reference, 512);
+        let c = (
+            truth,
+            penumbra_pixels(&pcf_value, &reference),
+            penumbra_pixels(&pcss_value, &reference),
+        );
+        eprintln!(
+            "plate at {height} m: penumbra px reference, PCF 9x9, PCSS = {c:?}, PCSS MAE {pcss_mae:.4}"
+        );
+        counts.push(c);
+    }
+    let growth =
+        |f: fn(&(usize, usize, usize)) -> usize| f(&counts[1]) as f64 / f(&counts[0]).max(1) as f64;
+    let (truth, pcf_growth, pcss_growth) = (growth(|c| c.0), growth(|c| c.1), growth(|c| c.2));
+    eprintln!(
+        "growth from 0.5 m to 3 m: reference {truth:.2}, PCF {pcf_growth:.2}, PCSS {pcss_growth:.2}"
+    );
+    // The formula: width = size (d_r - d_b) / d_b: 0.105 m at 0.5 m, 0.857 m at 3 m.
+    assert!(truth > 4.0, "the reference's penumbra grows {truth}x");
+    // PCSS follows it (within the penumbra's own ring shrinking and the filter's cap)...
+    assert!(
+        pcss_growth > 0.6 * truth && pcss_growth < 1.4 * truth,
+        "PCSS grows {pcss_growth}x, the reference {truth}x"
+    );
+    // ...fixed-width PCF does not: its penumbra is its kernel, wherever the blocker is.
+    assert!(pcf_growth < 1.5, "PCF grows {pcf_growth}x");
+}
+
+#[test]
+fn soft_techniques_refuse_what_they_cannot_do_by_name() {
+    let gpu = gpu!();
+    // PCSS and accumulation need an area main light.
+    let sun = gnomon::builtin::scene(MainLight::Sun);
+    let camera = sun.views[0].camera;
+    for kind in [
+        SoftKind::Pcss(None),
+        SoftKind::Accumulation {
+            samples: 4,
+            sample: SampleArg::ShadowMap,
+        },
+    ] {
+        let made = technique(&kind, &sun, &camera, &Default::default()).and_then(|t| {
+            gnomon::gpu::render_visibility(&gpu, &sun, &camera, (16, 12), &t)
+                .map_err(|e| e.to_string())
+        });
+        let e = made.unwrap_err();
+        assert!(e.contains("area"), "{kind:?}: {e}");
+    }
+    // Bad kernels are named.
+    for bad in [
+        "box=4",
+        "box=19",
+        "vogel=0",
+        "vogel=65",
+        "poisson=8,-1",
+        "tent=3",
+    ] {
+        let e = gnomon::technique::parse_kernel(bad).unwrap_err();
+        assert!(e.starts_with("--kernel"), "{bad}: {e}");
+    }
+    // PCSS asked of a directional light's map.
+    let settings = gnomon::gpu::ShadowMapSettings {
+        filter: gnomon::gpu::Filter::Pcss {
+            light_size: 1.0,
+            nearest_blocker: 1.0,
+            search_taps: 16,
+            filter_taps: 16,
+            max_radius_texels: 8.0,
+        },
+        ..Default::default()
+    };
+    let e = gnomon::gpu::render_shadow_map_visibility(&gpu, &sun, &camera, (16, 12), &settings)
+        .unwrap_err();
+    assert!(e.to_string().contains("PCSS"), "{e}");
+    // Too many samples.
+    let (area, camera) = builtin_area((16, 12));
+    let t = technique(
+        &SoftKind::Accumulation {
+            samples: 5000,
+            sample: SampleArg::ShadowMap,
+        },
+        &area,
+        &camera,
+        &Default::default(),
+    )
+    .unwrap();
+    let e = gnomon::gpu::render_visibility(&gpu, &area, &camera, (16, 12), &t).unwrap_err();
+    assert!(e.to_string().contains("at most"), "{e}");
+}
