@@ -252,18 +252,20 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
     let e = gnomon::gpu::render_shadow_map_visibility(&gpu, &sun, &camera, (16, 12), &settings)
         .unwrap_err();
     assert!(e.to_string().contains("PCSS"), "{e}");
-    // Too many samples.
+    // Too many samples, or none.
     let (area, camera) = builtin_area((16, 12));
-    let t = technique(
-        &SoftKind::Accumulation {
-            samples: 5000,
-            sample: SampleArg::ShadowMap,
-        },
-        &area,
-        &camera,
-        &Default::default(),
-    )
-    .unwrap();
-    let e = gnomon::gpu::render_visibility(&gpu, &area, &camera, (16, 12), &t).unwrap_err();
-    assert!(e.to_string().contains("at most"), "{e}");
+    for (samples, says) in [(5000, "at most"), (0, "at least 1")] {
+        let t = technique(
+            &SoftKind::Accumulation {
+                samples,
+                sample: SampleArg::ShadowMap,
+            },
+            &area,
+            &camera,
+            &Default::default(),
+        )
+        .unwrap();
+        let e = gnomon::gpu::render_visibility(&gpu, &area, &camera, (16, 12), &t).unwrap_err();
+        assert!(e.to_string().contains(says), "{samples}: {e}");
+    }
 }

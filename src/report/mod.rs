@@ -529,7 +529,8 @@ mod tests {
     fn groups_are_in_the_lecture_order_and_name_what_is_missing() {
         assert_eq!(Group::ALL[0], Group::Baseline);
         assert_eq!(*Group::ALL.last().unwrap(), Group::AmbientOcclusion);
-        assert!(Group::SoftShadows.not_yet().contains(&"PCSS"));
+        assert!(Group::SoftShadows.not_yet().contains(&"penumbra wedges"));
+        assert!(!Group::SoftShadows.not_yet().iter().any(|t| t.contains("PCSS")));
         assert!(Group::ShadowMaps.not_yet().is_empty());
         for g in Group::ALL {
             assert!(!g.title().is_empty() && !g.summary().is_empty());

@@ -157,6 +157,9 @@ impl Accumulation {
         settings: &AccumulationSettings,
     ) -> Result<Self, GpuError> {
         let bad = |m: String| GpuError::InvalidArgument(m);
+        if settings.samples == 0 {
+            return Err(bad("accumulation needs at least 1 light sample".into()));
+        }
         let side = settings.side();
         if side * side > MAX_ACCUMULATION_SAMPLES {
             return Err(bad(format!(
