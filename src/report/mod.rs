@@ -432,7 +432,7 @@ pub fn rows(gpu: &GpuContext, scene: &Scene, camera: &Camera) -> Vec<RowSpec> {
             name,
             caption,
             MainLight::Area,
-            None,
+            Some("overview"),
             Method::Soft(kind),
         ));
     }
