@@ -398,6 +398,10 @@ fn main() -> ExitCode {
                 gnomon::technique::TechniqueName::Pcss => {
                     Some(gnomon::soft::SoftKind::Pcss(soft.light_size))
                 }
+                gnomon::technique::TechniqueName::Vsm => Some(gnomon::soft::SoftKind::Vsm {
+                    blur: soft.vsm_blur,
+                    bleed: soft.bleed,
+                }),
                 gnomon::technique::TechniqueName::Accumulation => {
                     Some(gnomon::soft::SoftKind::Accumulation {
                         samples: soft.samples,
@@ -549,7 +553,10 @@ fn render_gpu(
     };
     use gnomon::technique::TechniqueName;
     let (frame_technique, measured) = match technique {
-        TechniqueName::Pcf | TechniqueName::Pcss | TechniqueName::Accumulation => {
+        TechniqueName::Pcf
+        | TechniqueName::Pcss
+        | TechniqueName::Accumulation
+        | TechniqueName::Vsm => {
             let Some(kind) = soft else {
                 return failure("no soft-shadow settings");
             };

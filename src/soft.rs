@@ -9,7 +9,7 @@ use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, ren
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
     AccumulationSettings, Filter, GpuContext, SampleTechnique, ShadowMapSettings, Technique,
-    area_light_proxy,
+    VsmSettings, area_light_proxy,
 };
 use gnomon_shadowmath::Camera;
 use std::time::Instant;
@@ -35,6 +35,12 @@ pub struct SoftArgs {
     /// Accumulation: how each sample's hard shadow is rendered.
     #[arg(long, value_enum, default_value = "shadow-map")]
     pub sample_technique: SampleArg,
+    /// VSM: the moments' box blur half width, texels (0 to 16).
+    #[arg(long, default_value_t = 2)]
+    pub vsm_blur: u32,
+    /// VSM: light-bleeding reduction, 0 (none) to below 1.
+    #[arg(long, default_value_t = 0.2)]
+    pub bleed: f32,
 }
 
 impl Default for SoftArgs {
@@ -43,6 +49,8 @@ impl Default for SoftArgs {
             light_size: None,
             samples: 16,
             sample_technique: SampleArg::ShadowMap,
+            vsm_blur: 2,
+            bleed: 0.2,
         }
     }
 }
@@ -54,6 +62,14 @@ pub enum SoftKind {
     Pcf(Filter),
     /// PCSS with this light size (`None`: the area light's).
     Pcss(Option<f32>),
+    /// Variance shadow maps, 1024², with this blur half width (texels) and light-bleeding
+    /// reduction.
+    Vsm {
+        /// The blur's half width, texels.
+        blur: u32,
+        /// Light-bleeding reduction.
+        bleed: f32,
+    },
     /// Accumulation with these samples.
     Accumulation {
         /// Samples (rounded up to a square).
@@ -104,6 +120,24 @@ pub fn technique(
                 },
                 ..base.clone()
             })
+        }
+        SoftKind::Vsm { blur, bleed } => {
+            let defaults = VsmSettings::default();
+            let settings = VsmSettings {
+                map: ShadowMapSettings {
+                    focus: gnomon_shadowmath::FocusOptions {
+                        resolution: defaults.map.focus.resolution,
+                        ..base.focus
+                    },
+                    filter: Filter::Nearest,
+                    ..base.clone()
+                },
+                blur_radius: *blur,
+                bleed_reduction: *bleed,
+                ..defaults
+            };
+            settings.validate().map_err(|e| format!("vsm: {e}"))?;
+            Technique::Vsm(settings)
         }
         SoftKind::Accumulation { samples, sample } => {
             let mut map = shadow_map_settings(&ShadowMapArgs {

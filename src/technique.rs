@@ -90,6 +90,8 @@ pub enum TechniqueName {
     /// Soft shadows of the area main light: `--samples` hard shadows averaged
     /// (`--sample-technique`).
     Accumulation,
+    /// Variance shadow maps: blurred, mip-mapped moments (`--vsm-blur`, `--bleed`).
+    Vsm,
 }
 
 /// `--volume-mode`.

@@ -252,6 +252,42 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
     let e = gnomon::gpu::render_shadow_map_visibility(&gpu, &sun, &camera, (16, 12), &settings)
         .unwrap_err();
     assert!(e.to_string().contains("PCSS"), "{e}");
+    // VSM's own limits.
+    let e = technique(
+        &SoftKind::Vsm {
+            blur: 17,
+            bleed: 0.2,
+        },
+        &sun,
+        &camera,
+        &Default::default(),
+    )
+    .unwrap_err();
+    assert!(e.contains("blur radius 17"), "{e}");
+    let e = technique(
+        &SoftKind::Vsm {
+            blur: 2,
+            bleed: 1.0,
+        },
+        &sun,
+        &camera,
+        &Default::default(),
+    )
+    .unwrap_err();
+    assert!(e.contains("light-bleeding"), "{e}");
+    let point = gnomon::builtin::scene(MainLight::Point);
+    let t = technique(
+        &SoftKind::Vsm {
+            blur: 2,
+            bleed: 0.2,
+        },
+        &point,
+        &camera,
+        &Default::default(),
+    )
+    .unwrap();
+    let e = gnomon::gpu::render_visibility(&gpu, &point, &camera, (16, 12), &t).unwrap_err();
+    assert!(e.to_string().contains("cube"), "{e}");
     // Too many samples, or none.
     let (area, camera) = builtin_area((16, 12));
     for (samples, says) in [(5000, "at most"), (0, "at least 1")] {
@@ -268,4 +304,101 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         let e = gnomon::gpu::render_visibility(&gpu, &area, &camera, (16, 12), &t).unwrap_err();
         assert!(e.to_string().contains(says), "{samples}: {e}");
     }
+}
+
+/// Two plates under a sun straight above: a low one (1 m up, x in [-1, 1]) and a high one
+/// (4 m up, x in [0, 3]) whose shadow's edge, x = 0, crosses the ground the low one
+/// shadows; seen from low and to the side, under the plates. Along that edge the light's map
+/// holds both occluders side by side, at very different depths, over a receiver shadowed
+/// by the low one: where variance shadow maps bleed light.
+fn overlapping_plates(size: (u32, u32)) -> (Scene, Camera) {
+    let ground = procedural::slab(20.0, 16, 0.5).unwrap();
+    let low = procedural::cuboid(Vec3::new(1.0, 0.05, 1.0), 2).unwrap();
+    let high = procedural::cuboid(Vec3::new(1.5, 0.05, 1.5), 2).unwrap();
+    let instance = |mesh, at| Instance {
+        mesh,
+        transform: Affine3A::from_translation(at),
+        material: Material::default(),
+        caster: true,
+        receiver: true,
+    };
+    let camera = Camera::look_at(
+        Vec3::new(0.0, 0.6, -5.0),
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 40f32.to_radians(),
+            aspect: size.0 as f32 / size.1 as f32,
+            near: 0.1,
+            far: Some(50.0),
+        },
+    )
+    .unwrap();
+    let sun = gnomon::shadowmath::Light::directional(Vec3::new(0.0, -1.0, 0.0)).unwrap();
+    let scene = Scene {
+        meshes: vec![ground, low, high],
+        instances: vec![
+            instance(0, Vec3::ZERO),
+            instance(1, Vec3::new(0.0, 1.0, 0.0)),
+            instance(2, Vec3::new(1.5, 4.0, 0.0)),
+        ],
+        views: vec![View {
+            name: "under".into(),
+            camera,
+        }],
+        lights: vec![SceneLight::Hard(sun)],
+        ambient: 0.15,
+    };
+    (scene, camera)
+}
+
+/// Receiver pixels whose reference is shadowed, with every receiver pixel within `k`
+/// pixels shadowed too: the inside of shadows, where edge blur does not reach.
+fn inside_shadow(reference: &ReferenceImage, width: usize, k: usize) -> Vec<usize> {
+    let height = reference.value.len() / width;
+    let dark = |x: usize, y: usize| {
+        let i = y * width + x;
+        !reference.receiver[i] || reference.value[i] < 0.5
+    };
+    (0..reference.value.len())
+        .filter(|&i| {
+            let (x, y) = (i % width, i / width);
+            reference.receiver[i]
+                && reference.value[i] < 0.5
+                && x >= k
+                && y >= k
+                && x + k < width
+                && y + k < height
+                && (y - k..=y + k).all(|yy| (x - k..=x + k).all(|xx| dark(xx, yy)))
+        })
+        .collect()
+}
+
+#[test]
+fn variance_shadow_maps_bleed_light_where_occluders_overlap_and_the_reduction_cuts_it() {
+    let gpu = gpu!();
+    let size = (160, 160);
+    let (scene, camera) = overlapping_plates(size);
+    let reference = gnomon::technique::hard_reference(&scene, &camera, size).unwrap();
+    let inside = inside_shadow(&reference, size.0 as usize, 2);
+    let bled = |kind: &SoftKind| {
+        let (value, _) = render(&gpu, &scene, &camera, size, kind, &reference);
+        inside.iter().filter(|&&i| value[i] >= 0.1).count()
+    };
+    let vsm = |bleed| SoftKind::Vsm { blur: 2, bleed };
+    let (raw, reduced) = (bled(&vsm(0.0)), bled(&vsm(0.5)));
+    let pcf = bled(&SoftKind::Pcf(gnomon::gpu::Filter::Box { size: 5 }));
+    eprintln!(
+        "of {} px inside shadows, at least 0.1 lit: VSM {raw}, VSM with 0.5 reduction {reduced}, PCF 5x5 {pcf}",
+        inside.len()
+    );
+    assert!(
+        inside.len() > 1000,
+        "the plates cast shadows: {}",
+        inside.len()
+    );
+    // Light bleeds through inside the shadows where the occluders overlap...
+    assert!(raw > 4 * pcf.max(5), "VSM {raw} vs PCF {pcf}");
+    // ...and the reduction removes most of it.
+    assert!(reduced * 4 < raw, "reduced {reduced} vs {raw}");
 }

@@ -38,6 +38,16 @@ pub struct SceneBvh {
     pub build_time: Duration,
 }
 
+/// The traversal's ray. A direction component of -0.0 becomes +0.0 first: obvhs's
+/// traversal misses hits (that a brute-force test finds) when a component is negative
+/// zero, as `-direction` of an axis-aligned light gives (found by a VSM test scene whose
+/// sun travels in the x-y plane).
+fn traversal_ray(origin: Vec3, direction: Vec3, t_min: f32, t_max: f32) -> Ray {
+    // -0.0 + 0.0 is +0.0; every other value is unchanged.
+    let direction = direction + Vec3::ZERO;
+    Ray::new(origin.into(), direction.into(), t_min, t_max)
+}
+
 impl SceneBvh {
     /// Builds the BVH of every instance's triangles in world space (instances are
     /// flattened).
@@ -147,7 +157,7 @@ impl SceneBvh {
         t_max: f32,
     ) -> Option<Hit> {
         let bvh = self.bvh.as_ref()?;
-        let ray = Ray::new(origin.into(), direction.into(), t_min, t_max);
+        let ray = traversal_ray(origin, direction, t_min, t_max);
         let mut hit = RayHit::none();
         let found = bvh.ray_traverse(ray, &mut hit, |ray, slot| {
             self.triangles[bvh.primitive_indices[slot] as usize].intersect(ray)
@@ -177,7 +187,7 @@ impl SceneBvh {
         let Some(bvh) = self.bvh.as_ref() else {
             return false;
         };
-        let ray = Ray::new(origin.into(), direction.into(), t_min, t_max);
+        let ray = traversal_ray(origin, direction, t_min, t_max);
         !bvh.ray_traverse_miss(ray, |ray, slot| {
             let i = bvh.primitive_indices[slot] as usize;
             if self.caster[i] {
@@ -197,7 +207,7 @@ impl SceneBvh {
         t_min: f32,
         t_max: f32,
     ) -> Option<Hit> {
-        let ray = Ray::new(origin.into(), direction.into(), t_min, t_max);
+        let ray = traversal_ray(origin, direction, t_min, t_max);
         let mut best: Option<(f32, u32)> = None;
         for (i, t) in self.triangles.iter().enumerate() {
             let d = t.intersect(&ray);
@@ -206,5 +216,36 @@ impl SceneBvh {
             }
         }
         best.map(|(t, i)| self.make_hit(origin, direction, t, i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_negative_zero_direction_component_still_finds_the_hit() {
+        // A grid of small plates at y = 4 (enough triangles for inner nodes), and a ray
+        // from below whose z component is -0.0, as -direction of a light travelling in
+        // the x-y plane gives.
+        let mut tris = Vec::new();
+        for i in -4..4 {
+            for j in -4..4 {
+                let (x, z) = (i as f32 * 0.4, j as f32 * 0.4);
+                let (a, b) = (Vec3::new(x, 4.0, z), Vec3::new(x + 0.4, 4.0, z));
+                let (c, d) = (Vec3::new(x + 0.4, 4.0, z + 0.4), Vec3::new(x, 4.0, z + 0.4));
+                tris.push([a, b, c]);
+                tris.push([a, c, d]);
+            }
+        }
+        let bvh = SceneBvh::from_triangles(&tris).unwrap();
+        let origin = Vec3::new(2.5, 0.2, -0.0146);
+        let direction = -Vec3::new(0.514_495_8, -0.857_492_9, 0.0);
+        assert!(direction.z.is_sign_negative(), "the case under test: -0.0");
+        let brute = bvh.closest_hit_brute_force(origin, direction, 0.0, f32::INFINITY);
+        assert!(brute.is_some(), "the ray does cross the plates");
+        let hit = bvh.closest_hit(origin, direction, 0.0, f32::INFINITY);
+        assert_eq!(hit.map(|h| h.position), brute.map(|h| h.position));
+        assert!(bvh.occluded(origin, direction, 0.0, f32::INFINITY));
     }
 }

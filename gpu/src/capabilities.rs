@@ -71,6 +71,11 @@ pub struct Capabilities {
     /// be viewed as a 2-D array. GL cannot: its backend makes such textures `TEXTURE_2D` or
     /// `TEXTURE_CUBE_MAP`, and a 2-D array view of them reads garbage.
     pub any_array_layer_count: bool,
+    /// The format of variance shadow maps' moments, rendered, filtered and mip-mapped:
+    /// `Rg32Float` with `FLOAT32_FILTERABLE` where it is renderable, else `Rgba16Float`
+    /// (core WebGPU: renderable and filterable everywhere, at half-float precision), or
+    /// `None` where neither is.
+    pub moments_format: Option<wgpu::TextureFormat>,
 }
 
 impl Capabilities {
@@ -110,7 +115,21 @@ impl Capabilities {
             wgpu::TextureFormat::Depth24PlusStencil8
         };
         let compute = downlevel.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS);
+        let moments_format = if features.contains(wgpu::Features::FLOAT32_FILTERABLE)
+            && usable(wgpu::TextureFormat::Rg32Float, target)
+            && adapter
+                .get_texture_format_features(wgpu::TextureFormat::Rg32Float)
+                .flags
+                .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE)
+        {
+            Some(wgpu::TextureFormat::Rg32Float)
+        } else if usable(wgpu::TextureFormat::Rgba16Float, target) {
+            Some(wgpu::TextureFormat::Rgba16Float)
+        } else {
+            None
+        };
         Ok(Self {
+            moments_format,
             backend: info.backend,
             visibility_format,
             depth_stencil_format,
@@ -189,7 +208,7 @@ impl fmt::Display for Capabilities {
             f,
             "visibility {:?}, depth-stencil {:?}, depth readback {}, depth-bias clamp {}, \
              unclipped depth {}, timestamps {}, compute {} ({} storage buffers), indirect {}, \
-             max index {}, max texture {}",
+             max index {}, max texture {}, moments {}",
             self.visibility_format,
             self.depth_stencil_format,
             yes(self.depth_readback),
@@ -200,7 +219,9 @@ impl fmt::Display for Capabilities {
             self.storage_buffers_per_stage,
             yes(self.indirect),
             self.max_index_value,
-            self.max_texture_side
+            self.max_texture_side,
+            self.moments_format
+                .map_or("none".to_string(), |m| format!("{m:?}"))
         )
     }
 }
@@ -227,6 +248,7 @@ mod tests {
             max_texture_side: 8192,
             max_array_layers: 256,
             any_array_layer_count: backend != wgpu::Backend::Gl,
+            moments_format: Some(wgpu::TextureFormat::Rgba16Float),
         }
     }
 

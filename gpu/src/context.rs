@@ -14,12 +14,15 @@ fn describe(info: &wgpu::AdapterInfo) -> String {
 ///   depth clamping;
 /// - `TIMESTAMP_QUERY` with `TIMESTAMP_QUERY_INSIDE_ENCODERS`: per-pass GPU times (timestamps
 ///   around each pass's commands); without them only CPU wall-clock times are reported;
-/// - `DEPTH32FLOAT_STENCIL8`: stencil passes use `Depth24PlusStencil8`.
+/// - `DEPTH32FLOAT_STENCIL8`: stencil passes use `Depth24PlusStencil8`;
+/// - `FLOAT32_FILTERABLE`: variance shadow maps store their moments in `Rgba16Float`
+///   instead of `Rg32Float`.
 pub const OPTIONAL_FEATURES: wgpu::Features = wgpu::Features::DEPTH_CLIP_CONTROL
     .union(wgpu::Features::TIMESTAMP_QUERY)
     .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES)
     .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS)
-    .union(wgpu::Features::DEPTH32FLOAT_STENCIL8);
+    .union(wgpu::Features::DEPTH32FLOAT_STENCIL8)
+    .union(wgpu::Features::FLOAT32_FILTERABLE);
 
 /// Why GPU work failed.
 #[derive(Debug, Clone, PartialEq, Eq)]

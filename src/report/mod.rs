@@ -105,7 +105,7 @@ impl Group {
     pub fn not_yet(self) -> &'static [&'static str] {
         match self {
             Self::SoftShadows => &[
-                "pre-filtered maps (VSM, EVSM or moment maps)",
+                "EVSM or moment shadow maps",
                 "Castaño's tent PCF",
                 "penumbra wedges",
                 "smoothies",
@@ -180,6 +180,7 @@ impl Method {
             Self::Soft(SoftKind::Pcf(_)) => TechniqueName::Pcf,
             Self::Soft(SoftKind::Pcss(_)) => TechniqueName::Pcss,
             Self::Soft(SoftKind::Accumulation { .. }) => TechniqueName::Accumulation,
+            Self::Soft(SoftKind::Vsm { .. }) => TechniqueName::Vsm,
         }
     }
 
@@ -490,6 +491,22 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             }),
         ),
         (
+            "VSM 1024², blur 5×5",
+            "Pre-filtered, stored in mip-maps: depth and depth² blurred and mip-mapped, then Chebyshev's bound per pixel. Filtering is free at lookup; where occluders overlap, light bleeds through.",
+            SoftKind::Vsm {
+                blur: 2,
+                bleed: 0.2,
+            },
+        ),
+        (
+            "VSM, no bleeding reduction",
+            "The same bound without cutting its lowest 20%: the light bleeding of overlapping occluders in full.",
+            SoftKind::Vsm {
+                blur: 2,
+                bleed: 0.0,
+            },
+        ),
+        (
             "PCSS",
             "Blocker search, average blocker depth, penumbra width by similar triangles, then PCF of that width: hard at contacts, soft far away. Wrong where the blockers are not one plane.",
             SoftKind::Pcss(None),
@@ -530,7 +547,12 @@ mod tests {
         assert_eq!(Group::ALL[0], Group::Baseline);
         assert_eq!(*Group::ALL.last().unwrap(), Group::AmbientOcclusion);
         assert!(Group::SoftShadows.not_yet().contains(&"penumbra wedges"));
-        assert!(!Group::SoftShadows.not_yet().iter().any(|t| t.contains("PCSS")));
+        assert!(
+            !Group::SoftShadows
+                .not_yet()
+                .iter()
+                .any(|t| t.contains("PCSS"))
+        );
         assert!(Group::ShadowMaps.not_yet().is_empty());
         for g in Group::ALL {
             assert!(!g.title().is_empty() && !g.summary().is_empty());

@@ -8,3 +8,4 @@ pub(crate) mod projected;
 pub(crate) mod shading;
 pub(crate) mod shadow_map;
 pub(crate) mod stencil_volume;
+pub(crate) mod vsm;

@@ -14,6 +14,7 @@ mod projected;
 pub(crate) mod shadow_map;
 pub(crate) mod soft;
 pub(crate) mod stencil_volume;
+pub(crate) mod vsm;
 
 pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;
@@ -26,6 +27,7 @@ pub use soft::{
 pub use stencil_volume::{
     ExtrusionMode, StencilVolumeSettings, VolumeMode, VolumeStats, render_stencil_visibility,
 };
+pub use vsm::{MAX_VSM_BLUR, VsmSettings};
 
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
@@ -61,6 +63,8 @@ pub enum Technique {
     /// Soft shadows of an area main light by accumulating hard shadows over samples of it
     /// (see [`soft`]).
     Accumulation(AccumulationSettings),
+    /// Variance shadow maps: pre-filtered moments, blurred and mip-mapped (see [`vsm`]).
+    Vsm(VsmSettings),
 }
 
 /// What a technique is prepared for. The device and capabilities are the context's; the
@@ -177,6 +181,7 @@ pub fn prepare(
             Box::new(stencil_volume::StencilVolumes::prepare(at, settings)?)
         }
         Technique::Accumulation(settings) => Box::new(soft::Accumulation::prepare(at, settings)?),
+        Technique::Vsm(settings) => Box::new(vsm::Vsm::prepare(at, settings)?),
     })
 }
 

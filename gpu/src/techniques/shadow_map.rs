@@ -183,6 +183,16 @@ impl ShadowMapTechnique {
 }
 
 impl ShadowMapTechnique {
+    /// The visibility pass's frame: the maps' matrices and the light.
+    pub(crate) fn frame(&self) -> &VisibilityFrame {
+        &self.frame
+    }
+
+    /// The map array the depth pass renders.
+    pub(crate) fn array(&self) -> &ShadowMapArray {
+        &self.array
+    }
+
     /// Refits the maps for `scene`'s main light (another light of the same kind, giving
     /// the same number of maps), keeping the passes and the map array: accumulation moves
     /// one technique over the light's samples this way.

@@ -1,0 +1,181 @@
+//! Variance shadow maps as a technique: the shadow-map technique's depth pass, then
+//! [`VsmPass`]'s moments, blur, mip chain and Chebyshev visibility. Directional lights
+//! (one focused, unwarped map) and spot lights, so also an area light through its proxy.
+
+use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique, scene_bounds};
+use super::{FrameTargets, FrameTechnique, Prepare};
+use crate::context::GpuError;
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, Filter, FrameLight};
+use crate::passes::vsm::{VsmFrame, VsmPass, VsmTargets};
+
+/// The most texels the blur reaches on each side.
+pub const MAX_VSM_BLUR: u32 = 16;
+
+/// Variance shadow maps: the settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VsmSettings {
+    /// The depth map: its resolution, fit and raster bias (no cascades, warps or filter).
+    pub map: ShadowMapSettings,
+    /// The separable box blur's half width, texels (0 to [`MAX_VSM_BLUR`]).
+    pub blur_radius: u32,
+    /// The smallest variance, in squared depth units (directional maps: NDC depth; spot
+    /// maps: distance over the map's range).
+    pub min_variance: f32,
+    /// Light-bleeding reduction, 0 (none) to below 1.
+    pub bleed_reduction: f32,
+}
+
+impl Default for VsmSettings {
+    fn default() -> Self {
+        Self {
+            map: ShadowMapSettings {
+                focus: gnomon_shadowmath::FocusOptions {
+                    resolution: 1024,
+                    ..gnomon_shadowmath::FocusOptions::default()
+                },
+                ..ShadowMapSettings::default()
+            },
+            blur_radius: 2,
+            min_variance: 2e-6,
+            bleed_reduction: 0.2,
+        }
+    }
+}
+
+impl VsmSettings {
+    /// `Ok` for settings the technique can run.
+    ///
+    /// # Errors
+    /// A message naming the bad value.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.map.cascades.is_some() || self.map.focus.warp != gnomon_shadowmath::Warp::None {
+            return Err("variance shadow maps take one unwarped map: no cascades or warps".into());
+        }
+        if self.map.filter != Filter::Nearest {
+            return Err(
+                "variance shadow maps filter their moments, not comparisons: no PCF kernel".into(),
+            );
+        }
+        if self.blur_radius > MAX_VSM_BLUR {
+            return Err(format!(
+                "blur radius {} is above {MAX_VSM_BLUR} texels",
+                self.blur_radius
+            ));
+        }
+        if !(self.min_variance.is_finite() && self.min_variance >= 0.0) {
+            return Err(format!(
+                "minimum variance {} is not finite and >= 0",
+                self.min_variance
+            ));
+        }
+        if !(0.0..1.0).contains(&self.bleed_reduction) {
+            return Err(format!(
+                "light-bleeding reduction {} is outside 0..1",
+                self.bleed_reduction
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The VSM technique, prepared.
+pub(crate) struct Vsm {
+    map: ShadowMapTechnique,
+    pass: VsmPass,
+    targets: VsmTargets,
+    frame: VsmFrame,
+    camera_depth: wgpu::TextureView,
+}
+
+impl Vsm {
+    pub(crate) fn prepare(at: &Prepare<'_>, settings: &VsmSettings) -> Result<Self, GpuError> {
+        settings.validate().map_err(GpuError::InvalidArgument)?;
+        let Some(format) = at.capabilities.moments_format else {
+            return Err(GpuError::Unsupported {
+                technique: "variance shadow maps".into(),
+                needs:
+                    "a renderable, filterable two-channel float format (Rg32Float or Rgba16Float)"
+                        .into(),
+            });
+        };
+        let map = ShadowMapTechnique::prepare(at, &settings.map)?;
+        let light = map.frame().light;
+        let range = match light {
+            FrameLight::Point(_) => {
+                return Err(GpuError::InvalidArgument(
+                    "variance shadow maps take a directional or spot light (no cube maps)".into(),
+                ));
+            }
+            FrameLight::Directional(_) => 1.0,
+            FrameLight::Spot(p) => scene_bounds(at.scene)
+                .map_or(1.0, |b| {
+                    b.corners()
+                        .iter()
+                        .map(|c| c.distance(p))
+                        .fold(0.0_f32, f32::max)
+                })
+                .max(1e-3),
+        };
+        let resolution = settings.map.focus.resolution;
+        Ok(Self {
+            frame: VsmFrame {
+                clip_from_world: at.camera.clip_from_world(),
+                light_clip_from_world: map.frame().light_clip_from_world[0],
+                light,
+                min_variance: settings.min_variance,
+                bleed_reduction: settings.bleed_reduction,
+                range,
+                blur_radius: settings.blur_radius,
+            },
+            pass: VsmPass::new(at.device, format, at.capabilities.visibility_format),
+            targets: VsmTargets::new(at.device, format, resolution),
+            camera_depth: at.attachment("gnomon vsm camera depth", CAMERA_DEPTH_FORMAT),
+            map,
+        })
+    }
+}
+
+impl FrameTechnique for Vsm {
+    fn passes(&self) -> &[&'static str] {
+        &[
+            "shadow depth",
+            "moments and blur",
+            "mip chain",
+            "visibility",
+        ]
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        let (device, queue) = (targets.device, targets.queue);
+        let depth = &self.map.array().array_view;
+        match pass {
+            0 => self.map.record(0, targets, encoder),
+            1 => {
+                self.pass
+                    .record_moments(device, queue, encoder, &self.frame, depth, &self.targets);
+                Ok(())
+            }
+            2 => {
+                self.pass.record_mips(device, encoder, depth, &self.targets);
+                Ok(())
+            }
+            _ => {
+                self.pass.record_visibility(
+                    device,
+                    encoder,
+                    targets.scene,
+                    depth,
+                    &self.targets,
+                    targets.visibility,
+                    &self.camera_depth,
+                );
+                Ok(())
+            }
+        }
+    }
+}
