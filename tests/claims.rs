@@ -1,0 +1,211 @@
+//! The lecture's claims about soft shadows, each on a scene of `tests/scenes/claims/`, shown
+//! in numbers: the shadow of the sum is not the sum of the shadows; PCSS misses an occluder
+//! hidden from the light's centre; PCSS is approximate for a non-flat occluder.
+
+mod support;
+
+use glam::Vec3;
+use gnomon::geometry::bvh::SceneBvh;
+use gnomon::geometry::reference::ReferenceImage;
+use gnomon::geometry::scene::{Scene, SceneLight};
+use gnomon::shadowmath::{Camera, Projection};
+use gnomon::soft::{SampleArg, SoftKind, measure_soft, soft_reference, technique};
+
+fn scene(file: &str) -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes/claims")
+        .join(file);
+    gnomon::scene_file::load_scene(&path).unwrap()
+}
+
+fn camera(scene: &Scene, size: (u32, u32)) -> Camera {
+    let mut c = scene.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut c.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    c
+}
+
+/// The fraction of the area light that `p` (normal +y) sees, from a 64 × 64 grid over it:
+/// the reference's own test, at one point.
+fn seen_fraction(scene: &Scene, p: Vec3) -> f32 {
+    let SceneLight::Area(light) = scene.lights[0] else {
+        panic!("an area light")
+    };
+    let bvh = SceneBvh::new(scene).unwrap();
+    let n = 64;
+    let mut seen = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let s = glam::Vec2::new(
+                (i as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                (j as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+            );
+            let q = light.point(s);
+            let o = p + Vec3::Y * 1e-3;
+            seen += u32::from(!bvh.occluded(o, q - o, 0.0, 1.0 - 1e-4));
+        }
+    }
+    seen as f32 / (n * n) as f32
+}
+
+/// `scene` without instance `k`.
+fn without(scene: &Scene, k: usize) -> Scene {
+    let mut s = scene.clone();
+    s.instances.remove(k);
+    s
+}
+
+/// The pixel of world point `p`.
+fn pixel(camera: &Camera, size: (u32, u32), p: Vec3) -> usize {
+    let c = camera.clip_from_world() * p.extend(1.0);
+    let x = ((c.x / c.w * 0.5 + 0.5) * size.0 as f32) as usize;
+    let y = ((0.5 - c.y / c.w * 0.5) * size.1 as f32) as usize;
+    y * size.0 as usize + x
+}
+
+fn soft(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    kind: &SoftKind,
+    reference: &ReferenceImage,
+) -> gnomon::soft::SoftMeasured {
+    let t = technique(kind, scene, camera, &Default::default()).unwrap();
+    measure_soft(gpu, scene, camera, size, &t, reference).unwrap()
+}
+
+#[test]
+fn the_shadow_of_the_sum_is_not_the_sum_of_the_shadows() {
+    let s = scene("sum-of-shadows.toml");
+    // Instances: 0 ground, 1 plate A (5 m up), 2 plate B (2.5 m up).
+    let p = Vec3::new(0.0, 0.0, 0.0);
+    let (a, b, both) = (
+        seen_fraction(&without(&s, 2), p),
+        seen_fraction(&without(&s, 1), p),
+        seen_fraction(&s, p),
+    );
+    let sum_of_shadows = 1.0 - (1.0 - a) - (1.0 - b);
+    let product = a * b;
+    eprintln!(
+        "light seen from P: A alone {a:.3}, B alone {b:.3}, both {both:.3}; the sum of the \
+         shadows predicts {sum_of_shadows:.3}, the product {product:.3}"
+    );
+    assert!((a - 0.5).abs() < 0.05 && (b - 0.5).abs() < 0.05, "{a} {b}");
+    assert!(
+        (both - 0.5).abs() < 0.05,
+        "together they hide the same half: {both}"
+    );
+    assert!((both - sum_of_shadows).abs() > 0.4 && (both - product).abs() > 0.2);
+
+    // What the GPU techniques make of it, at P's pixel: accumulation samples the light as
+    // the reference does.
+    let gpu = gpu!();
+    let size = (128, 128);
+    let camera = camera(&s, size);
+    let reference = soft_reference(&s, &camera, size, 256).unwrap();
+    let at = pixel(&camera, size, p + Vec3::new(-0.05, 0.0, 0.0));
+    let accumulated = soft(
+        &gpu,
+        &s,
+        &camera,
+        size,
+        &SoftKind::Accumulation {
+            samples: 64,
+            sample: SampleArg::StencilVolume,
+        },
+        &reference,
+    );
+    let pcss = soft(&gpu, &s, &camera, size, &SoftKind::Pcss(None), &reference);
+    eprintln!(
+        "at P's pixel: reference {:.3}, accumulation {:.3}, PCSS {:.3}",
+        reference.value[at], accumulated.value[at], pcss.value[at]
+    );
+    assert!(
+        (accumulated.value[at] - reference.value[at]).abs() < 0.15,
+        "accumulation {} vs reference {}",
+        accumulated.value[at],
+        reference.value[at]
+    );
+}
+
+#[test]
+fn pcss_misses_an_occluder_hidden_from_the_lights_centre() {
+    let gpu = gpu!();
+    let size = (128, 128);
+    let s = scene("hidden-occluder.toml");
+    // Instances: 0 ground, 1 the top plate T, 2 the hidden plate H.
+    let false_lit = |scene: &Scene| {
+        let camera = camera(scene, size);
+        let reference = soft_reference(scene, &camera, size, 256).unwrap();
+        let pcss = soft(
+            &gpu,
+            scene,
+            &camera,
+            size,
+            &SoftKind::Pcss(None),
+            &reference,
+        );
+        let accumulated = soft(
+            &gpu,
+            scene,
+            &camera,
+            size,
+            &SoftKind::Accumulation {
+                samples: 64,
+                sample: SampleArg::StencilVolume,
+            },
+            &reference,
+        );
+        (pcss.false_lit_percent, accumulated.false_lit_percent)
+    };
+    let (hidden_pcss, hidden_acc) = false_lit(&s);
+    let (alone_pcss, alone_acc) = false_lit(&without(&s, 1));
+    eprintln!(
+        "false lit: with H hidden behind T, PCSS {hidden_pcss:.2}%, accumulation \
+         {hidden_acc:.2}%; H alone, PCSS {alone_pcss:.2}%, accumulation {alone_acc:.2}%"
+    );
+    // Hidden from the centre, H's shadow is missing from PCSS...
+    assert!(hidden_pcss > 1.0, "{hidden_pcss}");
+    assert!(
+        hidden_pcss > 3.0 * hidden_acc.max(0.1),
+        "{hidden_pcss} vs {hidden_acc}"
+    );
+    // ...but in plain view it is not.
+    assert!(
+        hidden_pcss > 3.0 * alone_pcss.max(0.1),
+        "{hidden_pcss} vs {alone_pcss}"
+    );
+}
+
+#[test]
+fn pcss_is_approximate_for_a_non_flat_occluder() {
+    let gpu = gpu!();
+    let size = (128, 128);
+    let s = scene("non-flat-occluder.toml");
+    let camera = camera(&s, size);
+    let reference = soft_reference(&s, &camera, size, 256).unwrap();
+    let pcss = soft(&gpu, &s, &camera, size, &SoftKind::Pcss(None), &reference);
+    let accumulated = soft(
+        &gpu,
+        &s,
+        &camera,
+        size,
+        &SoftKind::Accumulation {
+            samples: 64,
+            sample: SampleArg::StencilVolume,
+        },
+        &reference,
+    );
+    eprintln!(
+        "sphere: PCSS MAE {:.4} p99 {:.3}; accumulation (64 stencil samples) MAE {:.4} p99 {:.3}",
+        pcss.metrics.mae, pcss.metrics.p99, accumulated.metrics.mae, accumulated.metrics.p99
+    );
+    assert!(
+        pcss.metrics.mae > 1.5 * accumulated.metrics.mae,
+        "PCSS {} vs accumulation {}",
+        pcss.metrics.mae,
+        accumulated.metrics.mae
+    );
+}
