@@ -56,7 +56,7 @@ pub struct ShadowMapArgs {
     #[arg(long, default_value = "visibility")]
     pub debug: String,
     /// The lookup's filter: nearest (hard), hardware (the 2x2 comparison), box=N (N x N
-    /// PCF, N odd up to 17), poisson=TAPS[,RADIUS] or vogel=TAPS[,RADIUS] (a disk rotated
+    /// PCF, N odd up to 17), tent=3|5|7 (Castaño's tent from bilinear taps), poisson=TAPS[,RADIUS] or vogel=TAPS[,RADIUS] (a disk rotated
     /// per pixel; RADIUS in texels, or world units with an `m` suffix, e.g. 0.05m).
     /// `--technique pcf` defaults to box=9.
     #[arg(long)]
@@ -430,8 +430,8 @@ pub fn debug_colours(output: VisibilityOutput, values: &[f32]) -> Vec<u8> {
 pub fn parse_kernel(text: &str) -> Result<Filter, String> {
     let bad = |why: &str| {
         format!(
-            "--kernel {text:?}: {why} (nearest, hardware, box=N, poisson=TAPS[,RADIUS], \
-             vogel=TAPS[,RADIUS])"
+            "--kernel {text:?}: {why} (nearest, hardware, box=N, tent=3|5|7, \
+             poisson=TAPS[,RADIUS], vogel=TAPS[,RADIUS])"
         )
     };
     let filter = match text.trim() {
@@ -455,8 +455,11 @@ pub fn parse_kernel(text: &str) -> Result<Filter, String> {
                 return Err(bad("too many numbers"));
             }
             match name {
-                "box" if rest.contains(',') => return Err(bad("a box has no radius")),
+                "box" | "tent" if rest.contains(',') => {
+                    return Err(bad("a box or tent has no radius"));
+                }
                 "box" => Filter::Box { size: count },
+                "tent" => Filter::Tent { size: count },
                 "poisson" | "vogel" => Filter::Disk {
                     kernel: if name == "poisson" {
                         DiskKernel::Poisson

@@ -233,7 +233,9 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         "vogel=0",
         "vogel=65",
         "poisson=8,-1",
-        "tent=3",
+        "tent=4",
+        "tent=5,2",
+        "gauss=3",
     ] {
         let e = gnomon::technique::parse_kernel(bad).unwrap_err();
         assert!(e.starts_with("--kernel"), "{bad}: {e}");

@@ -106,7 +106,6 @@ impl Group {
         match self {
             Self::SoftShadows => &[
                 "EVSM or moment shadow maps",
-                "Castaño's tent PCF",
                 "penumbra wedges",
                 "smoothies",
                 "backprojection",
@@ -480,6 +479,11 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             "PCF 17×17",
             "A wider box: wider penumbrae everywhere, contacts included, where the true shadow is hard.",
             SoftKind::Pcf(Filter::Box { size: 17 }),
+        ),
+        (
+            "PCF tent 5×5 (Castaño)",
+            "A 5×5 tent from nine taps of the linear comparison sampler, each reading four texels at the offset that gives them the tent's weights: smooth edges for few taps.",
+            SoftKind::Pcf(Filter::Tent { size: 5 }),
         ),
         (
             "PCF Vogel 16, 3 texels",

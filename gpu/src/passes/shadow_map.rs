@@ -367,6 +367,13 @@ pub enum Filter {
     /// The hardware 2×2: one tap of a comparison sampler with linear filtering, which
     /// weights the four nearest comparisons bilinearly.
     Hardware2x2,
+    /// Castaño's tent PCF (2013): a `size` × `size` tent (3, 5 or 7 texels) from
+    /// `((size + 1) / 2)²` taps of a linear comparison sampler, weighted as
+    /// `gnomon_shadowmath::tent_taps` weights them.
+    Tent {
+        /// 3, 5 or 7.
+        size: u32,
+    },
     /// PCF over an odd `size` × `size` box of nearest comparisons (1 to
     /// [`MAX_BOX_SIZE`]), equally weighted.
     Box {
@@ -424,6 +431,13 @@ impl Filter {
         };
         match *self {
             Self::Nearest | Self::Hardware2x2 => Ok(()),
+            Self::Tent { size } => {
+                if matches!(size, 3 | 5 | 7) {
+                    Ok(())
+                } else {
+                    Err(format!("tent size {size} is not 3, 5 or 7"))
+                }
+            }
             Self::Box { size } => {
                 if size % 2 == 1 && size <= MAX_BOX_SIZE {
                     Ok(())
@@ -606,6 +620,7 @@ impl FrameUniform {
             Filter::Nearest => ([0.0; 4], [0.0; 4]),
             Filter::Hardware2x2 => ([1.0, 0.0, 0.0, 0.0], [0.0; 4]),
             Filter::Box { size } => ([2.0, size as f32, 0.0, 0.0], [0.0; 4]),
+            Filter::Tent { size } => ([5.0, size as f32, 0.0, 0.0], [0.0; 4]),
             Filter::Disk { taps, radius, .. } => {
                 let (r, world) = match radius {
                     KernelRadius::Texels(r) => (r, 0.0),
@@ -782,7 +797,7 @@ impl VisibilityPass {
                 wgpu::BindGroupEntry {
                     binding: 2,
                     resource: wgpu::BindingResource::Sampler(
-                        if frame.filter == Filter::Hardware2x2 {
+                        if matches!(frame.filter, Filter::Hardware2x2 | Filter::Tent { .. }) {
                             &self.linear_sampler
                         } else {
                             &self.sampler
