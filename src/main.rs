@@ -582,8 +582,23 @@ fn render_gpu(
                     } else {
                         "against the hard reference"
                     };
+                    // Accumulation's hard samples are 0 or 1: the per-pixel standard
+                    // error follows from the mean.
+                    let error = match t {
+                        gnomon::gpu::Technique::Accumulation(ref a) => {
+                            let n = a.side() * a.side();
+                            let e: f32 = m
+                                .value
+                                .iter()
+                                .map(|&v| gnomon::gpu::binary_standard_error(v, n))
+                                .sum::<f32>()
+                                / m.value.len().max(1) as f32;
+                            format!("; {n} samples, mean standard error {e:.4}")
+                        }
+                        _ => String::new(),
+                    };
                     (
-                        format!("{} ({against})", gnomon::soft::soft_line("soft", &m)),
+                        format!("{}{error} ({against})", gnomon::soft::soft_line("soft", &m)),
                         None,
                     )
                 });

@@ -157,6 +157,7 @@ pub fn technique(
                     }
                 },
                 seed: 1,
+                per_frame: None,
             })
         }
     })

@@ -404,3 +404,56 @@ fn variance_shadow_maps_bleed_light_where_occluders_overlap_and_the_reduction_cu
     // ...and the reduction removes most of it.
     assert!(reduced * 4 < raw, "reduced {reduced} vs {raw}");
 }
+
+#[test]
+fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin_area(SIZE);
+    let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
+    let kind = SoftKind::Accumulation {
+        samples: 16,
+        sample: SampleArg::ShadowMap,
+    };
+    let full = technique(&kind, &scene, &camera, &Default::default()).unwrap();
+    let gnomon::gpu::Technique::Accumulation(settings) = &full else {
+        panic!("accumulation")
+    };
+    let progressive = gnomon::gpu::Technique::Accumulation(gnomon::gpu::AccumulationSettings {
+        per_frame: Some(4),
+        ..settings.clone()
+    });
+    // One frame: the first 4 of the 16 samples; 4 frames (a warm-up and 3): all 16.
+    let first = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &progressive).unwrap();
+    let last = gnomon::gpu::render_frame(&gpu, &scene, &camera, SIZE, &progressive, 3)
+        .unwrap()
+        .visibility;
+    let all = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &full).unwrap();
+    let mae = |v: &[f32]| {
+        gnomon::geometry::compare::compare_soft(&reference.value, v, &reference.receiver).mae
+    };
+    let worst = last
+        .iter()
+        .zip(&all)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0_f32, f32::max);
+    eprintln!(
+        "progressive MAE after 1 frame {:.4}, after 4 {:.4}; the full sum {:.4}; largest difference from it {worst}",
+        mae(&first),
+        mae(&last),
+        mae(&all)
+    );
+    assert!(
+        worst < 1e-3,
+        "4 progressive frames are the full sum: {worst}"
+    );
+    assert!(
+        mae(&first) > 1.2 * mae(&last),
+        "{} vs {}",
+        mae(&first),
+        mae(&last)
+    );
+    // The standard error of a mean of 0/1 samples, from the mean.
+    let se = gnomon::gpu::binary_standard_error;
+    assert!((se(0.5, 4) - (0.25f32 / 3.0).sqrt()).abs() < 1e-6);
+    assert_eq!((se(0.0, 16), se(1.0, 16), se(0.5, 1)), (0.0, 0.0, 0.0));
+}

@@ -65,7 +65,8 @@ pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
     MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, Prepare, SampleTechnique, ShadowMapSettings,
     StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats, VsmSettings,
-    area_light_proxy, prepare, render_planar_visibility, render_projected_visibility,
-    render_shadow_map_visibility, render_stencil_visibility, render_visibility,
+    area_light_proxy, binary_standard_error, prepare, render_planar_visibility,
+    render_projected_visibility, render_shadow_map_visibility, render_stencil_visibility,
+    render_visibility,
 };
 pub use wgpu;

@@ -23,6 +23,7 @@ pub use shadow_map::{
 };
 pub use soft::{
     AccumulationSettings, AreaProxy, MAX_ACCUMULATION_SAMPLES, SampleTechnique, area_light_proxy,
+    binary_standard_error,
 };
 pub use stencil_volume::{
     ExtrusionMode, StencilVolumeSettings, VolumeMode, VolumeStats, render_stencil_visibility,

@@ -105,8 +105,12 @@ pub struct AccumulationSettings {
     pub samples: u32,
     /// How each sample's hard shadow is rendered.
     pub sample: SampleTechnique,
-    /// The jitter's seed.
+    /// The jitter's seed (and the order's).
     pub seed: u64,
+    /// Progressive mode: add this many samples per frame to a running sum kept across
+    /// frames, and show the mean so far, until all `samples` are in (then the picture
+    /// stays). `None` renders every sample each frame.
+    pub per_frame: Option<u32>,
 }
 
 impl Default for AccumulationSettings {
@@ -121,8 +125,22 @@ impl Default for AccumulationSettings {
                 ..ShadowMapSettings::default()
             }),
             seed: 1,
+            per_frame: None,
         }
     }
+}
+
+/// The standard error of a mean of `n` samples that are each 0 or 1, as accumulation's hard
+/// samples are (nearest shadow-map comparisons, stencil volumes): `sqrt(p (1 - p) / (n - 1))`
+/// for the mean `p`, the sample standard deviation over √n. This is what the reference
+/// reports per pixel, computed here from the mean alone; 0 for `n` < 2.
+#[must_use]
+pub fn binary_standard_error(mean: f32, n: u32) -> f32 {
+    if n < 2 {
+        return 0.0;
+    }
+    let p = mean.clamp(0.0, 1.0);
+    (p * (1.0 - p) * n as f32 / (n as f32 - 1.0) / n as f32).sqrt()
 }
 
 /// The most samples one accumulation takes: integer sums stay exact in half floats up to
@@ -149,6 +167,10 @@ pub(crate) struct Accumulation {
     sample_target: wgpu::Texture,
     /// Shadow-map samples: one technique, refitted to each sample in turn.
     map: Option<super::shadow_map::ShadowMapTechnique>,
+    /// Progressive mode's samples per frame.
+    per_frame: Option<u32>,
+    /// Samples in the running sum.
+    done: usize,
 }
 
 impl Accumulation {
@@ -168,7 +190,20 @@ impl Accumulation {
             )));
         }
         let proxy = area_light_proxy(at.scene, at.camera)?;
-        let scenes = gnomon_shadowmath::kernels::stratified_square(side, settings.seed)
+        if settings.per_frame == Some(0) {
+            return Err(bad(
+                "progressive accumulation needs at least 1 sample a frame".into(),
+            ));
+        }
+        // The strata in a shuffled order, so that every prefix (a progressive frame) is
+        // spread over the whole light; the full sum does not depend on the order.
+        let mut strata = gnomon_shadowmath::kernels::stratified_square(side, settings.seed);
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(settings.seed ^ 0x5EED);
+        for i in (1..strata.len()).rev() {
+            let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+            strata.swap(i, j);
+        }
+        let scenes = strata
             .into_iter()
             .map(|s| {
                 let q = proxy.area.point(s);
@@ -237,6 +272,8 @@ impl Accumulation {
             ],
             sample_target: target("gnomon accumulation sample"),
             map,
+            per_frame: settings.per_frame,
+            done: 0,
         })
     }
 }
@@ -273,9 +310,15 @@ impl FrameTechnique for Accumulation {
         if pass == 0 {
             let sample_view = view(&self.sample_target);
             let technique = sample_technique(&self.sample);
+            // Every sample each frame, or the next batch of a progressive sum.
+            let (start, end) = match self.per_frame {
+                None => (0, n),
+                Some(b) => (self.done, (self.done + b as usize).min(n)),
+            };
+            self.done = end;
             // The running sum starts at 0: the first step adds the first sample to itself
             // weighted 0.
-            for (k, scene) in self.scenes.iter().enumerate() {
+            for (k, scene) in self.scenes.iter().enumerate().take(end).skip(start) {
                 let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("gnomon accumulation sample"),
                 });
@@ -321,10 +364,11 @@ impl FrameTechnique for Accumulation {
             }
             Ok(())
         } else {
-            let total = &sums[n % 2];
+            let done = self.done.max(1);
+            let total = &sums[done % 2];
             let step = self
                 .pass
-                .step(device, queue, total, total, 1.0 / n as f32, 0.0);
+                .step(device, queue, total, total, 1.0 / done as f32, 0.0);
             self.pass.record(encoder, &step, targets.visibility);
             Ok(())
         }
