@@ -402,6 +402,10 @@ fn main() -> ExitCode {
                     blur: soft.vsm_blur,
                     bleed: soft.bleed,
                 }),
+                gnomon::technique::TechniqueName::Evsm => Some(gnomon::soft::SoftKind::Evsm {
+                    blur: soft.vsm_blur,
+                    bleed: soft.bleed,
+                }),
                 gnomon::technique::TechniqueName::Accumulation => {
                     Some(gnomon::soft::SoftKind::Accumulation {
                         samples: soft.samples,
@@ -556,7 +560,8 @@ fn render_gpu(
         TechniqueName::Pcf
         | TechniqueName::Pcss
         | TechniqueName::Accumulation
-        | TechniqueName::Vsm => {
+        | TechniqueName::Vsm
+        | TechniqueName::Evsm => {
             let Some(kind) = soft else {
                 return failure("no soft-shadow settings");
             };

@@ -8,8 +8,8 @@ use gnomon_geometry::compare::{SoftMetrics, compare_soft};
 use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
-    AccumulationSettings, Filter, GpuContext, SampleTechnique, ShadowMapSettings, Technique,
-    VsmSettings, area_light_proxy,
+    AccumulationSettings, Filter, GpuContext, MomentWarp, SampleTechnique, ShadowMapSettings,
+    Technique, VsmSettings, area_light_proxy,
 };
 use gnomon_shadowmath::Camera;
 use std::time::Instant;
@@ -70,6 +70,13 @@ pub enum SoftKind {
         /// Light-bleeding reduction.
         bleed: f32,
     },
+    /// Exponential variance shadow maps, 1024², likewise.
+    Evsm {
+        /// The blur's half width, texels.
+        blur: u32,
+        /// Light-bleeding reduction.
+        bleed: f32,
+    },
     /// Accumulation with these samples.
     Accumulation {
         /// Samples (rounded up to a square).
@@ -121,7 +128,7 @@ pub fn technique(
                 ..base.clone()
             })
         }
-        SoftKind::Vsm { blur, bleed } => {
+        SoftKind::Vsm { blur, bleed } | SoftKind::Evsm { blur, bleed } => {
             let defaults = VsmSettings::default();
             let settings = VsmSettings {
                 map: ShadowMapSettings {
@@ -134,6 +141,11 @@ pub fn technique(
                 },
                 blur_radius: *blur,
                 bleed_reduction: *bleed,
+                warp: if matches!(kind, SoftKind::Evsm { .. }) {
+                    MomentWarp::Exponential
+                } else {
+                    MomentWarp::Variance
+                },
                 ..defaults
             };
             settings.validate().map_err(|e| format!("vsm: {e}"))?;

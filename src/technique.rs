@@ -92,6 +92,8 @@ pub enum TechniqueName {
     Accumulation,
     /// Variance shadow maps: blurred, mip-mapped moments (`--vsm-blur`, `--bleed`).
     Vsm,
+    /// Exponential variance shadow maps (the same options).
+    Evsm,
 }
 
 /// `--volume-mode`.

@@ -389,9 +389,13 @@ fn variance_shadow_maps_bleed_light_where_occluders_overlap_and_the_reduction_cu
     };
     let vsm = |bleed| SoftKind::Vsm { blur: 2, bleed };
     let (raw, reduced) = (bled(&vsm(0.0)), bled(&vsm(0.5)));
+    let evsm = bled(&SoftKind::Evsm {
+        blur: 2,
+        bleed: 0.0,
+    });
     let pcf = bled(&SoftKind::Pcf(gnomon::gpu::Filter::Box { size: 5 }));
     eprintln!(
-        "of {} px inside shadows, at least 0.1 lit: VSM {raw}, VSM with 0.5 reduction {reduced}, PCF 5x5 {pcf}",
+        "of {} px inside shadows, at least 0.1 lit: VSM {raw}, VSM with 0.5 reduction {reduced}, EVSM {evsm}, PCF 5x5 {pcf}",
         inside.len()
     );
     assert!(
@@ -401,8 +405,9 @@ fn variance_shadow_maps_bleed_light_where_occluders_overlap_and_the_reduction_cu
     );
     // Light bleeds through inside the shadows where the occluders overlap...
     assert!(raw > 4 * pcf.max(5), "VSM {raw} vs PCF {pcf}");
-    // ...and the reduction removes most of it.
+    // ...and the reduction removes most of it, as do EVSM's exponential warps without one.
     assert!(reduced * 4 < raw, "reduced {reduced} vs {raw}");
+    assert!(evsm * 4 < raw, "EVSM {evsm} vs {raw}");
 }
 
 #[test]

@@ -76,6 +76,10 @@ pub struct Capabilities {
     /// (core WebGPU: renderable and filterable everywhere, at half-float precision), or
     /// `None` where neither is.
     pub moments_format: Option<wgpu::TextureFormat>,
+    /// The four-channel moments of exponential variance shadow maps: `Rgba32Float` with
+    /// `FLOAT32_FILTERABLE` where it is renderable, else `Rgba16Float` (whose range limits the
+    /// exponents), or `None`.
+    pub moments4_format: Option<wgpu::TextureFormat>,
 }
 
 impl Capabilities {
@@ -115,21 +119,29 @@ impl Capabilities {
             wgpu::TextureFormat::Depth24PlusStencil8
         };
         let compute = downlevel.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS);
-        let moments_format = if features.contains(wgpu::Features::FLOAT32_FILTERABLE)
-            && usable(wgpu::TextureFormat::Rg32Float, target)
-            && adapter
-                .get_texture_format_features(wgpu::TextureFormat::Rg32Float)
-                .flags
-                .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE)
-        {
+        let filterable_f32 = |format: wgpu::TextureFormat| {
+            features.contains(wgpu::Features::FLOAT32_FILTERABLE)
+                && usable(format, target)
+                && adapter
+                    .get_texture_format_features(format)
+                    .flags
+                    .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE)
+        };
+        let half = usable(wgpu::TextureFormat::Rgba16Float, target)
+            .then_some(wgpu::TextureFormat::Rgba16Float);
+        let moments_format = if filterable_f32(wgpu::TextureFormat::Rg32Float) {
             Some(wgpu::TextureFormat::Rg32Float)
-        } else if usable(wgpu::TextureFormat::Rgba16Float, target) {
-            Some(wgpu::TextureFormat::Rgba16Float)
         } else {
-            None
+            half
+        };
+        let moments4_format = if filterable_f32(wgpu::TextureFormat::Rgba32Float) {
+            Some(wgpu::TextureFormat::Rgba32Float)
+        } else {
+            half
         };
         Ok(Self {
             moments_format,
+            moments4_format,
             backend: info.backend,
             visibility_format,
             depth_stencil_format,
@@ -249,6 +261,7 @@ mod tests {
             max_array_layers: 256,
             any_array_layer_count: backend != wgpu::Backend::Gl,
             moments_format: Some(wgpu::TextureFormat::Rgba16Float),
+            moments4_format: Some(wgpu::TextureFormat::Rgba16Float),
         }
     }
 

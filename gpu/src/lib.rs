@@ -63,10 +63,10 @@ pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex};
 pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
-    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, Prepare, SampleTechnique, ShadowMapSettings,
-    StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats, VsmSettings,
-    area_light_proxy, binary_standard_error, prepare, render_planar_visibility,
-    render_projected_visibility, render_shadow_map_visibility, render_stencil_visibility,
-    render_visibility,
+    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Prepare, SampleTechnique,
+    ShadowMapSettings, StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats,
+    VsmSettings, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
+    render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
+    render_stencil_visibility, render_visibility,
 };
 pub use wgpu;

@@ -105,7 +105,7 @@ impl Group {
     pub fn not_yet(self) -> &'static [&'static str] {
         match self {
             Self::SoftShadows => &[
-                "EVSM or moment shadow maps",
+                "moment shadow maps",
                 "penumbra wedges",
                 "smoothies",
                 "backprojection",
@@ -180,6 +180,7 @@ impl Method {
             Self::Soft(SoftKind::Pcss(_)) => TechniqueName::Pcss,
             Self::Soft(SoftKind::Accumulation { .. }) => TechniqueName::Accumulation,
             Self::Soft(SoftKind::Vsm { .. }) => TechniqueName::Vsm,
+            Self::Soft(SoftKind::Evsm { .. }) => TechniqueName::Evsm,
         }
     }
 
@@ -508,6 +509,14 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             SoftKind::Vsm {
                 blur: 2,
                 bleed: 0.0,
+            },
+        ),
+        (
+            "EVSM 1024², blur 5×5",
+            "Exponential VSM: the moments of exp(c·d) and −exp(−c·d), whose bounds are far tighter where occluders overlap. The exponents follow the moments' precision.",
+            SoftKind::Evsm {
+                blur: 2,
+                bleed: 0.2,
             },
         ),
         (

@@ -28,6 +28,8 @@ pub struct VsmFrame {
     pub range: f32,
     /// The blur's half width, texels (0: none).
     pub blur_radius: u32,
+    /// EVSM's exponents (positive, negative warp); `None` for plain VSM.
+    pub exponents: Option<(f32, f32)>,
 }
 
 #[repr(C)]
@@ -38,6 +40,7 @@ struct VsmUniform {
     light_world_from_clip: [[f32; 4]; 4],
     toward_light: [f32; 4],
     params: [f32; 4],
+    warp: [f32; 4],
 }
 
 impl VsmUniform {
@@ -57,6 +60,10 @@ impl VsmUniform {
                 f.range.max(1e-6),
                 f.blur_radius as f32,
             ],
+            warp: match f.exponents {
+                Some((p, n)) => [1.0, p, n, 0.0],
+                None => [0.0; 4],
+            },
         }
     }
 }

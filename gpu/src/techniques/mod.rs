@@ -28,7 +28,7 @@ pub use soft::{
 pub use stencil_volume::{
     ExtrusionMode, StencilVolumeSettings, VolumeMode, VolumeStats, render_stencil_visibility,
 };
-pub use vsm::{MAX_VSM_BLUR, VsmSettings};
+pub use vsm::{MAX_VSM_BLUR, MomentWarp, VsmSettings, evsm_exponents};
 
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};

@@ -11,6 +11,28 @@ use crate::passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 /// The most texels the blur reaches on each side.
 pub const MAX_VSM_BLUR: u32 = 16;
 
+/// Which moments a variance shadow map keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MomentWarp {
+    /// Depth and depth² (Donnelly & Lauritzen 2006).
+    #[default]
+    Variance,
+    /// Exponential variance shadow maps (Lauritzen & McCool 2008): the moments of
+    /// `exp(c+ d)` and `-exp(-c- d)`, whose bounds bleed far less. The exponents follow the
+    /// format: (40, 5) in `Rgba32Float`, (5, 5) in `Rgba16Float` (`exp(2c)` must fit).
+    Exponential,
+}
+
+/// EVSM's exponents for a moments format.
+#[must_use]
+pub fn evsm_exponents(format: wgpu::TextureFormat) -> (f32, f32) {
+    if format == wgpu::TextureFormat::Rgba32Float {
+        (40.0, 5.0)
+    } else {
+        (5.0, 5.0)
+    }
+}
+
 /// Variance shadow maps: the settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VsmSettings {
@@ -23,6 +45,8 @@ pub struct VsmSettings {
     pub min_variance: f32,
     /// Light-bleeding reduction, 0 (none) to below 1.
     pub bleed_reduction: f32,
+    /// Plain or exponential moments.
+    pub warp: MomentWarp,
 }
 
 impl Default for VsmSettings {
@@ -38,6 +62,7 @@ impl Default for VsmSettings {
             blur_radius: 2,
             min_variance: 2e-6,
             bleed_reduction: 0.2,
+            warp: MomentWarp::Variance,
         }
     }
 }
@@ -90,11 +115,15 @@ pub(crate) struct Vsm {
 impl Vsm {
     pub(crate) fn prepare(at: &Prepare<'_>, settings: &VsmSettings) -> Result<Self, GpuError> {
         settings.validate().map_err(GpuError::InvalidArgument)?;
-        let Some(format) = at.capabilities.moments_format else {
+        let format = match settings.warp {
+            MomentWarp::Variance => at.capabilities.moments_format,
+            MomentWarp::Exponential => at.capabilities.moments4_format,
+        };
+        let Some(format) = format else {
             return Err(GpuError::Unsupported {
                 technique: "variance shadow maps".into(),
                 needs:
-                    "a renderable, filterable two-channel float format (Rg32Float or Rgba16Float)"
+                    "a renderable, filterable float format for the moments (Rg32Float, Rgba32Float or Rgba16Float)"
                         .into(),
             });
         };
@@ -126,6 +155,8 @@ impl Vsm {
                 bleed_reduction: settings.bleed_reduction,
                 range,
                 blur_radius: settings.blur_radius,
+                exponents: (settings.warp == MomentWarp::Exponential)
+                    .then(|| evsm_exponents(format)),
             },
             pass: VsmPass::new(at.device, format, at.capabilities.visibility_format),
             targets: VsmTargets::new(at.device, format, resolution),
