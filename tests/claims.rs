@@ -209,3 +209,26 @@ fn pcss_is_approximate_for_a_non_flat_occluder() {
         accumulated.metrics.mae
     );
 }
+
+#[test]
+fn pcss_cuts_large_penumbrae_short() {
+    let gpu = gpu!();
+    let size = (128, 128);
+    let s = scene("large-penumbra.toml");
+    let camera = camera(&s, size);
+    let reference = soft_reference(&s, &camera, size, 256).unwrap();
+    let penumbra = |v: &[f32]| {
+        v.iter()
+            .zip(&reference.receiver)
+            .filter(|(v, r)| **r && **v > 0.1 && **v < 0.9)
+            .count()
+    };
+    let pcss = soft(&gpu, &s, &camera, size, &SoftKind::Pcss(None), &reference);
+    let (truth, cut) = (penumbra(&reference.value), penumbra(&pcss.value));
+    eprintln!(
+        "penumbra pixels: reference {truth}, PCSS {cut}; PCSS MAE {:.4}, p99 {:.3}",
+        pcss.metrics.mae, pcss.metrics.p99
+    );
+    assert!(truth > 2000, "a wide penumbra: {truth}");
+    assert!(2 * cut < truth, "PCSS keeps {cut} of {truth} penumbra pixels");
+}
