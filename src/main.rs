@@ -402,6 +402,9 @@ fn main() -> ExitCode {
                     blur: soft.vsm_blur,
                     bleed: soft.bleed,
                 }),
+                gnomon::technique::TechniqueName::ContactHardening => {
+                    Some(gnomon::soft::SoftKind::ContactHardening(soft.light_size))
+                }
                 gnomon::technique::TechniqueName::Evsm => Some(gnomon::soft::SoftKind::Evsm {
                     blur: soft.vsm_blur,
                     bleed: soft.bleed,
@@ -561,7 +564,8 @@ fn render_gpu(
         | TechniqueName::Pcss
         | TechniqueName::Accumulation
         | TechniqueName::Vsm
-        | TechniqueName::Evsm => {
+        | TechniqueName::Evsm
+        | TechniqueName::ContactHardening => {
             let Some(kind) = soft else {
                 return failure("no soft-shadow settings");
             };

@@ -62,6 +62,9 @@ pub enum SoftKind {
     Pcf(Filter),
     /// PCSS with this light size (`None`: the area light's).
     Pcss(Option<f32>),
+    /// PCSS's blocker search alone, its taps reused for contact-hardening shadows, with
+    /// this light size.
+    ContactHardening(Option<f32>),
     /// Variance shadow maps, 1024², with this blur half width (texels) and light-bleeding
     /// reduction.
     Vsm {
@@ -111,20 +114,30 @@ pub fn technique(
             filter: *filter,
             ..base.clone()
         }),
-        SoftKind::Pcss(size) => {
+        SoftKind::Pcss(size) | SoftKind::ContactHardening(size) => {
             let proxy = area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
             let light_size = size.unwrap_or_else(|| proxy.area.size_world());
             if !(light_size.is_finite() && light_size > 0.0) {
                 return Err(format!("--light-size {light_size} must be positive"));
             }
-            Technique::ShadowMap(ShadowMapSettings {
-                filter: Filter::Pcss {
+            let filter = if matches!(kind, SoftKind::Pcss(_)) {
+                Filter::Pcss {
                     light_size,
                     nearest_blocker: proxy.nearest_caster,
                     search_taps: PCSS_TAPS.0,
                     filter_taps: PCSS_TAPS.1,
                     max_radius_texels: PCSS_MAX_RADIUS_TEXELS,
-                },
+                }
+            } else {
+                Filter::ContactHardening {
+                    light_size,
+                    nearest_blocker: proxy.nearest_caster,
+                    taps: PCSS_TAPS.0,
+                    max_radius_texels: PCSS_MAX_RADIUS_TEXELS,
+                }
+            };
+            Technique::ShadowMap(ShadowMapSettings {
+                filter,
                 ..base.clone()
             })
         }

@@ -94,6 +94,9 @@ pub enum TechniqueName {
     Vsm,
     /// Exponential variance shadow maps (the same options).
     Evsm,
+    /// PCSS's blocker search alone, its taps reused for contact hardening (after Filament's
+    /// DPCF; `--light-size`).
+    ContactHardening,
 }
 
 /// `--volume-mode`.

@@ -230,5 +230,8 @@ fn pcss_cuts_large_penumbrae_short() {
         pcss.metrics.mae, pcss.metrics.p99
     );
     assert!(truth > 2000, "a wide penumbra: {truth}");
-    assert!(2 * cut < truth, "PCSS keeps {cut} of {truth} penumbra pixels");
+    assert!(
+        2 * cut < truth,
+        "PCSS keeps {cut} of {truth} penumbra pixels"
+    );
 }

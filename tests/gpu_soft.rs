@@ -170,6 +170,7 @@ fn pcf_penumbrae_ignore_the_blockers_distance_and_pcss_penumbrae_grow_with_it() 
     let pcf = SoftKind::Pcf(gnomon::gpu::Filter::Box { size: 9 });
     let pcss = SoftKind::Pcss(None);
     let mut counts = Vec::new();
+    let mut contact = Vec::new();
     for height in [0.5, 3.0] {
         let (scene, camera) = plate_scene(height, size);
         let reference = soft_reference(&scene, &camera, size, 1024).unwrap();
@@ -179,13 +180,24 @@ fn pcf_penumbrae_ignore_the_blockers_distance_and_pcss_penumbrae_grow_with_it() 
         let (pcf_value, _) = render_with(&gpu, &scene, &camera, size, &pcf, &reference, 512);
         let (pcss_value, pcss_mae) =
             render_with(&gpu, &scene, &camera, size, &pcss, &reference, 512);
+        let (contact_value, _) = render_with(
+            &gpu,
+            &scene,
+            &camera,
+            size,
+            &SoftKind::ContactHardening(None),
+            &reference,
+            512,
+        );
         let c = (
             truth,
             penumbra_pixels(&pcf_value, &reference),
             penumbra_pixels(&pcss_value, &reference),
         );
+        contact.push(penumbra_pixels(&contact_value, &reference));
         eprintln!(
-            "plate at {height} m: penumbra px reference, PCF 9x9, PCSS = {c:?}, PCSS MAE {pcss_mae:.4}"
+            "plate at {height} m: penumbra px reference, PCF 9x9, PCSS = {c:?}, contact hardening {}, PCSS MAE {pcss_mae:.4}",
+            contact[contact.len() - 1]
         );
         counts.push(c);
     }
@@ -204,6 +216,13 @@ fn pcf_penumbrae_ignore_the_blockers_distance_and_pcss_penumbrae_grow_with_it() 
     );
     // ...fixed-width PCF does not: its penumbra is its kernel, wherever the blocker is.
     assert!(pcf_growth < 1.5, "PCF grows {pcf_growth}x");
+    // The contact-hardening variant, from the same estimate, grows too.
+    let contact_growth = contact[1] as f64 / contact[0].max(1) as f64;
+    eprintln!("contact hardening grows {contact_growth:.2}x");
+    assert!(
+        contact_growth > 0.4 * truth,
+        "contact hardening grows {contact_growth}x"
+    );
 }
 
 #[test]

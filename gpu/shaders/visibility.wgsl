@@ -24,6 +24,7 @@ const FILTER_BOX: u32 = 2u; // kernel.y x kernel.y nearest comparisons
 const FILTER_DISK: u32 = 3u; // filter.y disk taps of radius kernel.z (world units if kernel.w)
 const FILTER_PCSS: u32 = 4u; // blocker search, penumbra, disk PCF (see the Frame fields)
 const FILTER_TENT: u32 = 5u; // Castano's kernel.y x kernel.y tent from bilinear 2x2 taps
+const FILTER_CONTACT: u32 = 6u; // PCSS's blocker search alone, its taps reused (see pcss)
 
 const MAX_TAPS: u32 = 64u;
 
@@ -285,15 +286,19 @@ fn pcss(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -
     let dims = vec2<i32>(textureDimensions(shadow_depths).xy);
     var blockers = 0.0;
     var sum = 0.0;
+    // Which search taps are blocked, for the contact-hardening variant.
+    var blocked: array<f32, 64>;
     let n = min(u32(frame.kernel2.x), MAX_TAPS);
     for (var k = 0u; k < n; k = k + 1u) {
         let offset = r * tap(k) * (search / res);
         let t = uv + offset;
         let texel = clamp(vec2<i32>(floor(t * res)), vec2<i32>(0), dims - vec2<i32>(1));
         let z = textureLoad(shadow_depths, texel, layer, 0).r;
+        blocked[k] = 0.0;
         if (z < tap_reference(offset, reference)) {
             sum = sum + blocker_distance(t, z);
             blockers = blockers + 1.0;
+            blocked[k] = 1.0;
         }
     }
     if (blockers == 0.0) {
@@ -304,6 +309,19 @@ fn pcss(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -
     let d_b = sum / blockers;
     let penumbra = select(0.0, (d_r - d_b) / d_b * size, d_r > d_b && d_b > 0.0);
     let radius = clamp(0.5 * penumbra / t_r, 0.5, largest);
+    if (u32(frame.kernel.x) == FILTER_CONTACT) {
+        // Contact hardening from the search taps alone (after Filament's DPCF; this reuse is
+        // gnomon's): a Vogel disk's taps are ordered by radius, tap k at sqrt((k + 1/2) / n)
+        // of the search radius, so the first m = n (radius / search)^2 of them are the taps
+        // inside the penumbra's filter radius; their unblocked share is PCF of that width.
+        let ratio = min(radius / max(search, 1e-6), 1.0);
+        let m = clamp(u32(round(f32(n) * ratio * ratio)), min(4u, n), n);
+        var hidden = 0.0;
+        for (var k = 0u; k < m; k = k + 1u) {
+            hidden = hidden + blocked[k];
+        }
+        return 1.0 - hidden / f32(max(m, 1u));
+    }
     return disk_pcf(uv, layer, reference, u32(frame.kernel.y), radius);
 }
 
@@ -379,7 +397,7 @@ fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32
     if (mode == FILTER_TENT) {
         return tent_pcf(uv, layer, reference, u32(frame.kernel.y));
     }
-    if (mode == FILTER_PCSS) {
+    if (mode == FILTER_PCSS || mode == FILTER_CONTACT) {
         return pcss(uv, layer, reference, world, texel_size_world(m, world, l));
     }
     // Nearest, or the hardware 2x2 (the pass binds a linear comparison sampler for it).

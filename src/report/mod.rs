@@ -181,6 +181,7 @@ impl Method {
             Self::Soft(SoftKind::Accumulation { .. }) => TechniqueName::Accumulation,
             Self::Soft(SoftKind::Vsm { .. }) => TechniqueName::Vsm,
             Self::Soft(SoftKind::Evsm { .. }) => TechniqueName::Evsm,
+            Self::Soft(SoftKind::ContactHardening(_)) => TechniqueName::ContactHardening,
         }
     }
 
@@ -523,6 +524,11 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             "PCSS",
             "Blocker search, average blocker depth, penumbra width by similar triangles, then PCF of that width: hard at contacts, soft far away. Wrong where the blockers are not one plane.",
             SoftKind::Pcss(None),
+        ),
+        (
+            "contact hardening (search taps reused)",
+            "PCSS's blocker search alone, after Filament's DPCF: of the search disk's taps, ordered by radius, those inside the penumbra radius give the PCF, so shadows harden towards contacts at half PCSS's taps.",
+            SoftKind::ContactHardening(None),
         ),
     ]
 }

@@ -407,9 +407,30 @@ pub enum Filter {
         /// Neither the search nor the filter reaches further than this, texels.
         max_radius_texels: f32,
     },
+    /// PCSS's blocker search alone, its taps reused (after Filament's DPCF): the search disk's
+    /// Vogel taps are ordered by radius, so its innermost `taps (radius / search)²` taps (at
+    /// least 4) are the ones inside the penumbra radius PCSS would filter with, and their
+    /// unblocked share is that PCF, at half PCSS's taps.
+    ContactHardening {
+        /// The light's size (diameter), world units.
+        light_size: f32,
+        /// The nearest a blocker can be to the light, world units.
+        nearest_blocker: f32,
+        /// Search taps, 1 to [`MAX_DISK_TAPS`].
+        taps: u32,
+        /// The search reaches no further than this, texels.
+        max_radius_texels: f32,
+    },
 }
 
 impl Filter {
+    /// Whether it searches for blockers (PCSS and its contact-hardening variant), which
+    /// needs a light with a position.
+    #[must_use]
+    pub fn searches_blockers(&self) -> bool {
+        matches!(self, Self::Pcss { .. } | Self::ContactHardening { .. })
+    }
+
     /// `Ok` for settings the pass can run.
     ///
     /// # Errors
@@ -467,6 +488,20 @@ impl Filter {
                 taps_ok(search_taps, "PCSS search taps")?;
                 taps_ok(filter_taps, "PCSS filter taps")
             }
+            Self::ContactHardening {
+                light_size,
+                nearest_blocker,
+                taps,
+                max_radius_texels,
+            } => {
+                positive(light_size, "contact-hardening light size")?;
+                positive(
+                    nearest_blocker,
+                    "contact-hardening nearest blocker distance",
+                )?;
+                positive(max_radius_texels, "contact-hardening largest radius")?;
+                taps_ok(taps, "contact-hardening taps")
+            }
         }
     }
 
@@ -498,6 +533,7 @@ impl Filter {
                 filter_taps,
                 ..
             } => disk(DiskKernel::Vogel, search_taps.max(filter_taps)),
+            Self::ContactHardening { taps, .. } => disk(DiskKernel::Vogel, taps),
             _ => Vec::new(),
         }
     }
@@ -637,6 +673,15 @@ impl FrameUniform {
             } => (
                 [4.0, filter_taps as f32, max_radius_texels, light_size],
                 [search_taps as f32, nearest_blocker, 0.0, 0.0],
+            ),
+            Filter::ContactHardening {
+                light_size,
+                nearest_blocker,
+                taps,
+                max_radius_texels,
+            } => (
+                [6.0, taps as f32, max_radius_texels, light_size],
+                [taps as f32, nearest_blocker, 0.0, 0.0],
             ),
         };
         let mut taps = [[0.0; 4]; (MAX_DISK_TAPS / 2) as usize];

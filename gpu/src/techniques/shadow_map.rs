@@ -155,7 +155,7 @@ impl ShadowMapTechnique {
         let scene = proxy.as_ref().map_or(at.scene, |p| &p.scene);
         let at = &Prepare { scene, ..*at };
         let light = main_light(at.scene)?;
-        if matches!(settings.filter, Filter::Pcss { .. }) && !matches!(light, Light::Spot { .. }) {
+        if settings.filter.searches_blockers() && !matches!(light, Light::Spot { .. }) {
             return Err(GpuError::InvalidArgument(
                 "PCSS needs a light with a position and one perspective map: a spot light, or \
                  an area light through its proxy (area_light_proxy)"
