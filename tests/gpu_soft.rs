@@ -481,3 +481,67 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
     assert!((se(0.5, 4) - (0.25f32 / 3.0).sqrt()).abs() < 1e-6);
     assert_eq!((se(0.0, 16), se(1.0, 16), se(0.5, 1)), (0.0, 0.0, 0.0));
 }
+
+#[test]
+fn a_world_sized_pcf_kernel_keeps_its_size_across_cascades_and_a_texel_sized_one_does_not() {
+    let gpu = gpu!();
+    let size = (512, 384);
+    let sun = gnomon::builtin::scene(MainLight::Sun);
+    let mut camera = sun.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    let cascades = |filter, output| {
+        let args = gnomon::technique::ShadowMapArgs {
+            resolution: 1024,
+            cascades: 4,
+            ..Default::default()
+        };
+        let mut s = gnomon::technique::shadow_map_settings(&args).unwrap();
+        s.filter = filter;
+        s.output = output;
+        gnomon::gpu::render_shadow_map_visibility(&gpu, &sun, &camera, size, &s).unwrap()
+    };
+    let index = cascades(
+        gnomon::gpu::Filter::Nearest,
+        gnomon::gpu::VisibilityOutput::CascadeIndex,
+    );
+    // Cascade 1's texel, world units (its map is orthographic: 2 / (x scale * res)); in this
+    // view cascade 0 holds little but lit ground.
+    let near = index.maps[1].as_ref().unwrap().light_clip_from_world;
+    let texel = 2.0 / (near.row(0).truncate().length() * 1024.0);
+    let disk = |radius| gnomon::gpu::Filter::Disk {
+        kernel: gnomon::gpu::DiskKernel::Vogel,
+        taps: 32,
+        radius,
+    };
+    let texels = cascades(
+        disk(gnomon::gpu::KernelRadius::Texels(3.0)),
+        gnomon::gpu::VisibilityOutput::Visibility,
+    );
+    let world = cascades(
+        disk(gnomon::gpu::KernelRadius::World(3.0 * texel)),
+        gnomon::gpu::VisibilityOutput::Visibility,
+    );
+    // Soft pixels (0.05 < v < 0.95) per cascade.
+    let soft_in = |value: &[f32], cascade: usize| {
+        value
+            .iter()
+            .zip(&index.value)
+            .filter(|(v, c)| (**c as usize) == cascade + 1 && **v > 0.05 && **v < 0.95)
+            .count()
+    };
+    let per = |value: &[f32]| (0..4).map(|c| soft_in(value, c)).collect::<Vec<_>>();
+    let (t, w) = (per(&texels.value), per(&world.value));
+    eprintln!(
+        "cascade 1's texel {texel:.4} m; soft pixels per cascade: 3 texels {t:?}, 3 near texels in world units {w:?}"
+    );
+    // In cascade 1 the two kernels are the same size...
+    assert!(
+        (t[1] as f64) < 1.3 * w[1] as f64 && (w[1] as f64) < 1.3 * t[1] as f64,
+        "{t:?} {w:?}"
+    );
+    // ...in the far ones, whose texels are larger, the texel-sized kernel blurs more.
+    let far = |v: &[usize]| v[2] + v[3];
+    assert!(far(&t) as f64 > 1.5 * far(&w) as f64, "{t:?} {w:?}");
+}
