@@ -220,7 +220,7 @@ impl fmt::Display for Capabilities {
             f,
             "visibility {:?}, depth-stencil {:?}, depth readback {}, depth-bias clamp {}, \
              unclipped depth {}, timestamps {}, compute {} ({} storage buffers), indirect {}, \
-             max index {}, max texture {}, moments {}",
+             max index {}, max texture {}, moments {} (EVSM {})",
             self.visibility_format,
             self.depth_stencil_format,
             yes(self.depth_readback),
@@ -233,6 +233,8 @@ impl fmt::Display for Capabilities {
             self.max_index_value,
             self.max_texture_side,
             self.moments_format
+                .map_or("none".to_string(), |m| format!("{m:?}")),
+            self.moments4_format
                 .map_or("none".to_string(), |m| format!("{m:?}"))
         )
     }
