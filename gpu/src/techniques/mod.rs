@@ -62,9 +62,10 @@ pub enum Technique {
     /// Stencil shadow volumes (see [`crate::StencilVolumePass`]).
     StencilVolume(StencilVolumeSettings),
     /// Soft shadows of an area main light by accumulating hard shadows over samples of it
-    /// (see [`soft`]).
+    /// (see [`AccumulationSettings`] and [`area_light_proxy`]).
     Accumulation(AccumulationSettings),
-    /// Variance shadow maps: pre-filtered moments, blurred and mip-mapped (see [`vsm`]).
+    /// Variance shadow maps: pre-filtered moments, blurred and mip-mapped (see
+    /// [`VsmSettings`] and [`crate::VsmPass`]).
     Vsm(VsmSettings),
 }
 
