@@ -56,8 +56,9 @@ pub struct ShadowMapArgs {
     #[arg(long, default_value = "visibility")]
     pub debug: String,
     /// The lookup's filter: nearest (hard), hardware (the 2x2 comparison), box=N (N x N
-    /// PCF, N odd up to 17), tent=3|5|7 (Castaño's tent from bilinear taps), poisson=TAPS[,RADIUS] or vogel=TAPS[,RADIUS] (a disk rotated
-    /// per pixel; RADIUS in texels, or world units with an `m` suffix, e.g. 0.05m).
+    /// PCF, N odd up to 17), tent=3|5|7 (Castaño's tent from bilinear taps), poisson=TAPS
+    /// or vogel=TAPS, optionally followed by ,RADIUS (a disk rotated per pixel; RADIUS in
+    /// texels, 1.5 by default, or world units with an `m` suffix, e.g. vogel=16,0.05m).
     /// `--technique pcf` defaults to box=9.
     #[arg(long)]
     pub kernel: Option<String>,
@@ -427,8 +428,9 @@ pub fn debug_colours(output: VisibilityOutput, values: &[f32]) -> Vec<u8> {
     rgb
 }
 
-/// Parses `--kernel`: nearest, hardware, box=N, poisson=TAPS[,RADIUS], vogel=TAPS[,RADIUS]
-/// (RADIUS in texels, 1.5 by default, or world units with an `m` suffix).
+/// Parses `--kernel`: `nearest`, `hardware`, `box=N`, `tent=N`, `poisson=TAPS[,RADIUS]`,
+/// `vogel=TAPS[,RADIUS]` (RADIUS in texels, 1.5 by default, or world units with an `m`
+/// suffix).
 ///
 /// # Errors
 /// A message starting with `--kernel` that names the bad part.
