@@ -3,9 +3,8 @@
 //! measured against the ray-traced soft-visibility reference.
 
 use crate::technique::{RowError, ShadowMapArgs, shadow_map_settings};
-use gnomon_geometry::bvh::SceneBvh;
 use gnomon_geometry::compare::{SoftMetrics, compare_soft};
-use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
+use gnomon_geometry::reference::{Quantity, ReferenceImage};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
     AccumulationSettings, Filter, GpuContext, MomentWarp, SampleTechnique, ShadowMapSettings,
@@ -199,21 +198,7 @@ pub fn soft_reference(
     size: (u32, u32),
     spp: u32,
 ) -> Result<ReferenceImage, String> {
-    let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
-    render(
-        scene,
-        &bvh,
-        camera,
-        ReferenceOptions {
-            width: size.0,
-            height: size.1,
-            spp,
-            quantity: Quantity::Soft,
-            seed: 3,
-        },
-        &|_| {},
-    )
-    .map_err(|e| e.to_string())
+    crate::technique::reference_image(scene, camera, size, Quantity::Soft, spp, 3)
 }
 
 /// A soft-shadow render measured against the reference.

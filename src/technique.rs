@@ -626,6 +626,22 @@ pub fn hard_reference(
     camera: &Camera,
     size: (u32, u32),
 ) -> Result<gnomon_geometry::reference::ReferenceImage, String> {
+    reference_image(scene, camera, size, Quantity::Hard, 1, 0)
+}
+
+/// The CPU reference of `quantity` for `camera`'s `size` pixels, `spp` samples per pixel,
+/// without progress output.
+///
+/// # Errors
+/// BVH or reference errors, as messages.
+pub fn reference_image(
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    quantity: Quantity,
+    spp: u32,
+    seed: u64,
+) -> Result<gnomon_geometry::reference::ReferenceImage, String> {
     let bvh = SceneBvh::new(scene).map_err(|e| e.to_string())?;
     render(
         scene,
@@ -634,9 +650,9 @@ pub fn hard_reference(
         ReferenceOptions {
             width: size.0,
             height: size.1,
-            spp: 1,
-            quantity: Quantity::Hard,
-            seed: 0,
+            spp,
+            quantity,
+            seed,
         },
         &|_| {},
     )

@@ -61,13 +61,7 @@ fn vs_volume(@location(0) p: vec4<f32>) -> @invariant @builtin(position) vec4<f3
     return frame.clip_from_world * p;
 }
 
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-    // One triangle covering the target: (-1, -1), (3, -1), (-1, 3).
-    let x = f32(i32(i & 1u) * 4 - 1);
-    let y = f32(i32(i >> 1u) * 4 - 1);
-    return vec4<f32>(x, y, 0.0, 1.0);
-}
+// vs_fullscreen: fullscreen.wgsl, prepended.
 
 @fragment
 fn fs_shadow() -> @location(0) vec4<f32> {

@@ -39,12 +39,7 @@ fn linear_depth(p: vec3<f32>) -> f32 {
 
 // ---- Full-screen passes over the map ----
 
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-    let x = f32(i32(i & 1u) * 4 - 1);
-    let y = f32(i32(i >> 1u) * 4 - 1);
-    return vec4<f32>(x, y, 0.0, 1.0);
-}
+// vs_fullscreen: fullscreen.wgsl, prepended.
 
 // The linear depth stored at texel `c` of layer 0 of the depth map `source`.
 fn texel_depth(c: vec2<i32>) -> f32 {

@@ -60,7 +60,9 @@ pub use passes::shadow_map::{
 };
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, StencilVolumePass, VolumeDraw};
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
-pub use scene::{GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex};
+pub use scene::{
+    FULLSCREEN_WGSL, GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex,
+};
 pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
     MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Prepare, SampleTechnique,

@@ -77,11 +77,65 @@ pub const SCENE_LAYOUTS: [Option<wgpu::VertexBufferLayout<'static>>; 2] =
 /// for [`SCENE_LAYOUTS`], `world_position` and `world_normal`.
 pub const SCENE_VERTEX_WGSL: &str = include_str!("../shaders/scene_vertex.wgsl");
 
-/// A shader module of [`SCENE_VERTEX_WGSL`] followed by `body`.
+/// The full-screen triangle's vertex stage, `vs_fullscreen` (`gpu/shaders/fullscreen.wgsl`).
+pub const FULLSCREEN_WGSL: &str = include_str!("../shaders/fullscreen.wgsl");
+
+/// A shader module of [`FULLSCREEN_WGSL`] followed by `body`.
+pub(crate) fn fullscreen_shader(
+    device: &wgpu::Device,
+    label: &str,
+    body: &str,
+) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(format!("{FULLSCREEN_WGSL}\n{body}").into()),
+    })
+}
+
+/// A full-screen pipeline (`vs_fullscreen` of [`FULLSCREEN_WGSL`], no vertex buffers, no
+/// depth) writing `format` from `fragment`, no blending.
+pub(crate) fn fullscreen_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    fragment: &str,
+    format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_fullscreen"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some(fragment),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// A shader module of [`SCENE_VERTEX_WGSL`] and [`FULLSCREEN_WGSL`] followed by `body`.
 pub(crate) fn scene_shader(device: &wgpu::Device, label: &str, body: &str) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(format!("{SCENE_VERTEX_WGSL}\n{body}").into()),
+        source: wgpu::ShaderSource::Wgsl(
+            format!("{SCENE_VERTEX_WGSL}\n{FULLSCREEN_WGSL}\n{body}").into(),
+        ),
     })
 }
 

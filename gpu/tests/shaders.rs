@@ -1,10 +1,14 @@
 //! Every WGSL file under gpu/shaders parses and validates with naga, on the CPU, as the
-//! crate builds it: scene shaders with `scene_vertex.wgsl` prepended.
+//! crate builds it: `scene_vertex.wgsl` and `fullscreen.wgsl` prepended to the others.
 
 #[test]
 fn every_shader_validates() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    let prelude = gnomon_gpu::SCENE_VERTEX_WGSL;
+    let prelude = format!(
+        "{}\n{}",
+        gnomon_gpu::SCENE_VERTEX_WGSL,
+        gnomon_gpu::FULLSCREEN_WGSL
+    );
     let mut count = 0;
     for entry in std::fs::read_dir(&dir).expect("gpu/shaders exists") {
         let path = entry.unwrap().path();
@@ -12,7 +16,10 @@ fn every_shader_validates() {
             continue;
         }
         let body = std::fs::read_to_string(&path).unwrap();
-        let source = if path.file_name().is_some_and(|n| n == "scene_vertex.wgsl") {
+        let source = if path
+            .file_name()
+            .is_some_and(|n| n == "scene_vertex.wgsl" || n == "fullscreen.wgsl")
+        {
             body
         } else {
             format!("{prelude}\n{body}")

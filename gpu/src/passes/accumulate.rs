@@ -3,7 +3,7 @@
 //! sum with it and divide by the count at the end, on every adapter (no float blending).
 
 use crate::passes::shadow_map::{texture_entry, uniform_entry};
-use crate::scene::{clearing_pass, one_group_layout};
+use crate::scene::{clearing_pass, fullscreen_pipeline, fullscreen_shader, one_group_layout};
 
 /// The weighted sum of two images, as a reusable pass.
 #[derive(Debug)]
@@ -24,10 +24,11 @@ impl AccumulatePass {
     /// [`crate::Capabilities::visibility_format`]).
     #[must_use]
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon accumulate.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/accumulate.wgsl").into()),
-        });
+        let shader = fullscreen_shader(
+            device,
+            "gnomon accumulate.wgsl",
+            include_str!("../../shaders/accumulate.wgsl"),
+        );
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon accumulate layout"),
@@ -38,31 +39,14 @@ impl AccumulatePass {
             ],
         });
         let pipeline_layout = one_group_layout(device, "gnomon accumulate pipeline", &layout);
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("gnomon accumulate"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_fullscreen"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = fullscreen_pipeline(
+            device,
+            "gnomon accumulate",
+            &pipeline_layout,
+            &shader,
+            "fs_main",
+            format,
+        );
         Self { pipeline, layout }
     }
 

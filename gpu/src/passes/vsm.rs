@@ -5,7 +5,8 @@
 
 use crate::passes::shadow_map::{FrameLight, texture_entry, uniform_entry};
 use crate::scene::{
-    GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
+    GpuScene, clearing_pass, depth_state, fullscreen_pipeline, one_group_layout, scene_pipeline,
+    scene_shader,
 };
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
@@ -168,31 +169,7 @@ impl VsmPass {
         });
         let pipeline_layout = one_group_layout(device, "gnomon vsm pipeline layout", &layout);
         let fullscreen = |label, entry, format| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some("vs_fullscreen"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            fullscreen_pipeline(device, label, &pipeline_layout, &shader, entry, format)
         };
         let visibility = scene_pipeline(
             device,
