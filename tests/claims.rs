@@ -76,6 +76,22 @@ fn soft(
     measure_soft(gpu, scene, camera, size, &t, reference).unwrap()
 }
 
+/// Accumulation of 64 exact (stencil-volume) light samples: the GPU's closest match to the
+/// reference, which every claim is set against.
+fn accumulated_64(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    reference: &ReferenceImage,
+) -> gnomon::soft::SoftMeasured {
+    let kind = SoftKind::Accumulation {
+        samples: 64,
+        sample: SampleArg::StencilVolume,
+    };
+    soft(gpu, scene, camera, size, &kind, reference)
+}
+
 #[test]
 fn the_shadow_of_the_sum_is_not_the_sum_of_the_shadows() {
     let s = scene("sum-of-shadows.toml");
@@ -106,17 +122,7 @@ fn the_shadow_of_the_sum_is_not_the_sum_of_the_shadows() {
     let camera = camera(&s, size);
     let reference = soft_reference(&s, &camera, size, 256).unwrap();
     let at = pixel(&camera, size, p + Vec3::new(-0.05, 0.0, 0.0));
-    let accumulated = soft(
-        &gpu,
-        &s,
-        &camera,
-        size,
-        &SoftKind::Accumulation {
-            samples: 64,
-            sample: SampleArg::StencilVolume,
-        },
-        &reference,
-    );
+    let accumulated = accumulated_64(&gpu, &s, &camera, size, &reference);
     let pcss = soft(&gpu, &s, &camera, size, &SoftKind::Pcss(None), &reference);
     eprintln!(
         "at P's pixel: reference {:.3}, accumulation {:.3}, PCSS {:.3}",
@@ -147,17 +153,7 @@ fn pcss_misses_an_occluder_hidden_from_the_lights_centre() {
             &SoftKind::Pcss(None),
             &reference,
         );
-        let accumulated = soft(
-            &gpu,
-            scene,
-            &camera,
-            size,
-            &SoftKind::Accumulation {
-                samples: 64,
-                sample: SampleArg::StencilVolume,
-            },
-            &reference,
-        );
+        let accumulated = accumulated_64(&gpu, scene, &camera, size, &reference);
         (pcss.false_lit_percent, accumulated.false_lit_percent)
     };
     let (hidden_pcss, hidden_acc) = false_lit(&s);
@@ -187,17 +183,7 @@ fn pcss_is_approximate_for_a_non_flat_occluder() {
     let camera = camera(&s, size);
     let reference = soft_reference(&s, &camera, size, 256).unwrap();
     let pcss = soft(&gpu, &s, &camera, size, &SoftKind::Pcss(None), &reference);
-    let accumulated = soft(
-        &gpu,
-        &s,
-        &camera,
-        size,
-        &SoftKind::Accumulation {
-            samples: 64,
-            sample: SampleArg::StencilVolume,
-        },
-        &reference,
-    );
+    let accumulated = accumulated_64(&gpu, &s, &camera, size, &reference);
     eprintln!(
         "sphere: PCSS MAE {:.4} p99 {:.3}; accumulation (64 stencil samples) MAE {:.4} p99 {:.3}",
         pcss.metrics.mae, pcss.metrics.p99, accumulated.metrics.mae, accumulated.metrics.p99

@@ -107,18 +107,22 @@ fn stencil_and_shadow_map_samples_give_the_same_image_within_the_maps_aliasing()
     assert!(volume_mae <= map_mae * 1.05, "{volume_mae} vs {map_mae}");
 }
 
-/// A 3 m plate at `height` over a ground slab, lit by a disk of radius 1 m 10 m above the
-/// ground, seen from above.
-fn plate_scene(height: f32, size: (u32, u32)) -> (Scene, Camera) {
-    let ground = procedural::slab(20.0, 16, 0.5).unwrap();
-    let plate = procedural::cuboid(Vec3::new(1.5, 0.05, 1.5), 2).unwrap();
-    let instance = |mesh, at| Instance {
+/// An instance of mesh `mesh` moved to `at`, casting and receiving.
+fn caster_at(mesh: usize, at: Vec3) -> Instance {
+    Instance {
         mesh,
         transform: Affine3A::from_translation(at),
         material: Material::default(),
         caster: true,
         receiver: true,
-    };
+    }
+}
+
+/// A 3 m plate at `height` over a ground slab, lit by a disk of radius 1 m 10 m above the
+/// ground, seen from above.
+fn plate_scene(height: f32, size: (u32, u32)) -> (Scene, Camera) {
+    let ground = procedural::slab(20.0, 16, 0.5).unwrap();
+    let plate = procedural::cuboid(Vec3::new(1.5, 0.05, 1.5), 2).unwrap();
     let camera = Camera::look_at(
         Vec3::new(0.0, 9.0, 0.5),
         Vec3::ZERO,
@@ -141,8 +145,8 @@ fn plate_scene(height: f32, size: (u32, u32)) -> (Scene, Camera) {
     let scene = Scene {
         meshes: vec![ground, plate],
         instances: vec![
-            instance(0, Vec3::ZERO),
-            instance(1, Vec3::new(0.0, height, 0.0)),
+            caster_at(0, Vec3::ZERO),
+            caster_at(1, Vec3::new(0.0, height, 0.0)),
         ],
         views: vec![View {
             name: "above".into(),
@@ -336,13 +340,6 @@ fn overlapping_plates(size: (u32, u32)) -> (Scene, Camera) {
     let ground = procedural::slab(20.0, 16, 0.5).unwrap();
     let low = procedural::cuboid(Vec3::new(1.0, 0.05, 1.0), 2).unwrap();
     let high = procedural::cuboid(Vec3::new(1.5, 0.05, 1.5), 2).unwrap();
-    let instance = |mesh, at| Instance {
-        mesh,
-        transform: Affine3A::from_translation(at),
-        material: Material::default(),
-        caster: true,
-        receiver: true,
-    };
     let camera = Camera::look_at(
         Vec3::new(0.0, 0.6, -5.0),
         Vec3::new(0.0, 0.0, 0.0),
@@ -359,9 +356,9 @@ fn overlapping_plates(size: (u32, u32)) -> (Scene, Camera) {
     let scene = Scene {
         meshes: vec![ground, low, high],
         instances: vec![
-            instance(0, Vec3::ZERO),
-            instance(1, Vec3::new(0.0, 1.0, 0.0)),
-            instance(2, Vec3::new(1.5, 4.0, 0.0)),
+            caster_at(0, Vec3::ZERO),
+            caster_at(1, Vec3::new(0.0, 1.0, 0.0)),
+            caster_at(2, Vec3::new(1.5, 4.0, 0.0)),
         ],
         views: vec![View {
             name: "under".into(),
