@@ -5,7 +5,7 @@
 //! | crate | what it holds |
 //! |---|---|
 //! | [`shadowmath`] | bounds, lights, cameras, focusing, warps, cascades, bias, kernels |
-//! | [`gpu`] | wgpu passes: planar, projected-texture and shadow-map shadows (every bias, focusing, warps, cascades, spot and point lights), stencil volumes, soft shadows (PCF, PCSS, VSM/EVSM, accumulation), shading, timing |
+//! | [`gpu`] | wgpu passes: planar, projected-texture and shadow-map shadows (every bias, focusing, warps, cascades, spot and point lights), stencil volumes, soft shadows (PCF, PCSS, VSM/EVSM, accumulation), ambient occlusion (SSAO, GTAO, baked per vertex), forward and deferred shading, timing |
 //! | [`geometry`] | meshes, OBJ, welding, adjacency, manifold reports, repair, silhouettes, shadow volumes, scenes, BVH, ray-traced references |
 //!
 //! # Example
@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod aliasing;
+pub mod ao;
 pub mod bake;
 pub mod builtin;
 pub mod check;

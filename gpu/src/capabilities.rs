@@ -80,6 +80,10 @@ pub struct Capabilities {
     /// `FLOAT32_FILTERABLE` where it is renderable, else `Rgba16Float` (whose range limits the
     /// exponents), or `None`.
     pub moments4_format: Option<wgpu::TextureFormat>,
+    /// The G-buffer's normal and material targets (deferred shading, screen-space AO):
+    /// `Rgba32Float` where it is renderable (forward and deferred shading then agree to
+    /// float rounding), else `Rgba16Float` (core WebGPU, and GL), or `None` where neither is.
+    pub gbuffer_format: Option<wgpu::TextureFormat>,
 }
 
 impl Capabilities {
@@ -139,7 +143,14 @@ impl Capabilities {
         } else {
             half
         };
+        let gbuffer_format = [
+            wgpu::TextureFormat::Rgba32Float,
+            wgpu::TextureFormat::Rgba16Float,
+        ]
+        .into_iter()
+        .find(|&f| usable(f, target));
         Ok(Self {
+            gbuffer_format,
             moments_format,
             moments4_format,
             backend: info.backend,
@@ -220,7 +231,7 @@ impl fmt::Display for Capabilities {
             f,
             "visibility {:?}, depth-stencil {:?}, depth readback {}, depth-bias clamp {}, \
              unclipped depth {}, timestamps {}, compute {} ({} storage buffers), indirect {}, \
-             max index {}, max texture {}, moments {} (EVSM {})",
+             max index {}, max texture {}, moments {} (EVSM {}), G-buffer {}",
             self.visibility_format,
             self.depth_stencil_format,
             yes(self.depth_readback),
@@ -235,6 +246,8 @@ impl fmt::Display for Capabilities {
             self.moments_format
                 .map_or("none".to_string(), |m| format!("{m:?}")),
             self.moments4_format
+                .map_or("none".to_string(), |m| format!("{m:?}")),
+            self.gbuffer_format
                 .map_or("none".to_string(), |m| format!("{m:?}"))
         )
     }
@@ -264,6 +277,7 @@ mod tests {
             any_array_layer_count: backend != wgpu::Backend::Gl,
             moments_format: Some(wgpu::TextureFormat::Rgba16Float),
             moments4_format: Some(wgpu::TextureFormat::Rgba16Float),
+            gbuffer_format: Some(wgpu::TextureFormat::Rgba16Float),
         }
     }
 

@@ -1,10 +1,13 @@
-//! A thin renderer composing a technique with shading: the technique (see
-//! [`crate::techniques`]) writes the main light's visibility, then [`ShadingPass`] shades
-//! with it. Each pass is submitted and
+//! A thin renderer composing techniques with shading: a shadow technique (see
+//! [`crate::techniques`]) writes the main light's visibility, an ambient-occlusion technique
+//! may write the sky's occlusion, then either [`ShadingPass`] shades the scene forward, or a
+//! G-buffer pass and the full-screen [`DeferredLightingPass`] shade it deferred (see
+//! [`FrameSettings`]). Each pass is submitted and
 //! waited for on its own, so its CPU wall-clock time is its cost (on lavapipe that is
 //! the rasteriser's time; on a hardware GPU it includes a submission round trip).
 
 use crate::context::{GpuContext, GpuError};
+use crate::passes::deferred::{DeferredLightingPass, GBuffer, GBufferPass};
 use crate::passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass};
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::scene::{GpuScene, main_light};
@@ -39,6 +42,9 @@ pub struct Frame {
     pub colour: Vec<u8>,
     /// The main light's visibility per pixel (1 = lit; 0 for background).
     pub visibility: Vec<f32>,
+    /// The sky's occlusion per pixel (0 = open sky), where the frame had an
+    /// ambient-occlusion technique.
+    pub occlusion: Option<Vec<f32>>,
     /// Per-pass times, in order.
     pub passes: Vec<PassTime>,
 }
@@ -125,9 +131,60 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
-/// Renders `scene` through `camera` with `technique` and shades it, `frames` times after
-/// one untimed warm-up frame (at least once), and returns the last frame with each pass's
-/// median time.
+/// How a frame is shaded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShadingPath {
+    /// Each fragment is shaded as it is drawn ([`ShadingPass`]).
+    #[default]
+    Forward,
+    /// A G-buffer first ([`GBufferPass`]), then one full-screen lighting pass
+    /// ([`DeferredLightingPass`]): each pixel is shaded once, whatever the overdraw.
+    Deferred,
+}
+
+/// What a frame is made of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameSettings {
+    /// The main light's shadow technique (an occlusion technique here is an error).
+    pub shadows: Technique,
+    /// An ambient-occlusion technique ([`Technique::is_occlusion`]) whose result scales the
+    /// ambient term, or `None` for an unoccluded sky.
+    pub occlusion: Option<Technique>,
+    /// Forward or deferred shading.
+    pub path: ShadingPath,
+}
+
+impl FrameSettings {
+    /// A forward frame of `technique`: a shadow technique shadows the main light; an
+    /// ambient-occlusion technique occludes the sky of an unshadowed frame.
+    #[must_use]
+    pub fn of(technique: &Technique) -> Self {
+        if technique.is_occlusion() {
+            Self {
+                shadows: Technique::None,
+                occlusion: Some(technique.clone()),
+                path: ShadingPath::Forward,
+            }
+        } else {
+            Self {
+                shadows: technique.clone(),
+                occlusion: None,
+                path: ShadingPath::Forward,
+            }
+        }
+    }
+
+    /// The same frame, shaded along `path`.
+    #[must_use]
+    pub fn with_path(mut self, path: ShadingPath) -> Self {
+        self.path = path;
+        self
+    }
+}
+
+/// Renders `scene` through `camera` with `technique` (see [`FrameSettings::of`]) and shades
+/// it forward, `frames` times after one untimed warm-up frame (at least once), and returns
+/// the last frame with each pass's median time.
 ///
 /// # Errors
 /// [`GpuError::InvalidArgument`] for an empty size, an area main light (and a main light
@@ -141,6 +198,45 @@ pub fn render_frame(
     technique: &Technique,
     frames: u32,
 ) -> Result<Frame, GpuError> {
+    render_frame_with(
+        gpu,
+        scene,
+        camera,
+        size,
+        &FrameSettings::of(technique),
+        frames,
+    )
+}
+
+/// Renders a frame made as `settings` say, as [`render_frame`] does.
+///
+/// # Errors
+/// As [`render_frame`]; [`GpuError::InvalidArgument`] for an occlusion technique as the
+/// shadow technique or a shadow technique as the occlusion one;
+/// [`GpuError::Unsupported`] for a deferred frame without a G-buffer format.
+pub fn render_frame_with(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    settings: &FrameSettings,
+    frames: u32,
+) -> Result<Frame, GpuError> {
+    if settings.shadows.is_occlusion() {
+        return Err(GpuError::InvalidArgument(
+            "an ambient-occlusion technique cannot shadow the main light: give it as the \
+             frame's occlusion"
+                .into(),
+        ));
+    }
+    if let Some(t) = &settings.occlusion
+        && !t.is_occlusion()
+    {
+        return Err(GpuError::InvalidArgument(
+            "the frame's occlusion must be an ambient-occlusion technique".into(),
+        ));
+    }
+    let deferred = settings.path == ShadingPath::Deferred;
     let caps = gpu.capabilities();
     check_frame_size(caps, size)?;
     // An area main light shades as its proxy spot light (see `area_light_proxy`).
@@ -166,8 +262,14 @@ pub fn render_frame(
         ambient: scene.ambient,
         background: Vec3::new(0.05, 0.06, 0.08),
     };
-    let (colour, visibility, passes) = gpu.scoped(
-        |device| -> Result<(wgpu::Texture, wgpu::Texture, Vec<PassTime>), GpuError> {
+    type Rendered = (
+        wgpu::Texture,
+        wgpu::Texture,
+        Option<wgpu::Texture>,
+        Vec<PassTime>,
+    );
+    let (colour, visibility, occlusion, passes) =
+        gpu.scoped(|device| -> Result<Rendered, GpuError> {
             let queue = gpu.queue();
             let at = Prepare {
                 device,
@@ -176,9 +278,31 @@ pub fn render_frame(
                 camera,
                 size,
             };
-            let mut prepared = prepare(technique, &at)?;
+            let mut prepared = prepare(&settings.shadows, &at)?;
+            let mut occluder = match &settings.occlusion {
+                Some(t) => Some(prepare(t, &at)?),
+                None => None,
+            };
             let gpu_scene = GpuScene::upload(device, caps, scene)?;
             let shading = ShadingPass::new(device);
+            let deferred_passes = if deferred {
+                Some((
+                    GBufferPass::new(device, caps)?,
+                    DeferredLightingPass::new(device),
+                    GBuffer::new(device, caps, size)?,
+                ))
+            } else {
+                None
+            };
+            let ao = occluder.as_ref().map(|_| {
+                render_target(
+                    device,
+                    "gnomon frame occlusion",
+                    size,
+                    caps.visibility_format,
+                    wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+                )
+            });
             let vis = render_target(
                 device,
                 "gnomon frame visibility",
@@ -202,20 +326,52 @@ pub fn render_frame(
             );
             let view = |t: &wgpu::Texture| t.create_view(&wgpu::TextureViewDescriptor::default());
             let (vis_view, colour_view, depth_view) = (view(&vis), view(&colour), view(&depth));
+            let ao_view = ao.as_ref().map(view);
+            let gbuffer = deferred_passes.as_ref().map(|(_, _, g)| g);
             let targets = FrameTargets {
                 device,
                 queue,
                 scene: &gpu_scene,
                 visibility: &vis_view,
+                gbuffer,
             };
-            let mut names: Vec<&'static str> = prepared.passes().to_vec();
-            names.push("shading");
-            let shading_index = names.len() - 1;
+            let ao_targets = ao_view.as_ref().map(|v| FrameTargets {
+                visibility: v,
+                ..targets
+            });
+            // Which code records each pass.
+            enum Step {
+                GBuffer,
+                Shadows(usize),
+                Occlusion(usize),
+                Shading,
+            }
+            let mut steps: Vec<(&'static str, Step)> = Vec::new();
+            if deferred {
+                steps.push(("g-buffer", Step::GBuffer));
+            }
+            steps.extend(
+                prepared
+                    .passes()
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| (*n, Step::Shadows(k))),
+            );
+            if let Some(o) = &occluder {
+                steps.extend(
+                    o.passes()
+                        .iter()
+                        .enumerate()
+                        .map(|(k, n)| (*n, Step::Occlusion(k))),
+                );
+            }
+            steps.push((if deferred { "lighting" } else { "shading" }, Step::Shading));
+            let names: Vec<&'static str> = steps.iter().map(|(n, _)| *n).collect();
             let stamps = Timestamps::new(gpu, names.len());
             let mut times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
             let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
             for frame_index in 0..=frames.max(1) {
-                for (k, name) in names.iter().enumerate() {
+                for (k, (name, step)) in steps.iter().enumerate() {
                     let started = Instant::now();
                     let mut encoder =
                         device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -224,19 +380,42 @@ pub fn render_frame(
                     if let Some(t) = &stamps {
                         encoder.write_timestamp(&t.set, 2 * k as u32);
                     }
-                    if k == shading_index {
-                        shading.record(
+                    match (step, &deferred_passes) {
+                        (Step::GBuffer, Some((pass, _, g))) => pass.record(
+                            queue,
+                            &mut encoder,
+                            &gpu_scene,
+                            shading_frame.clip_from_world,
+                            g,
+                        ),
+                        (Step::GBuffer, None) => {}
+                        (Step::Shadows(j), _) => prepared.record(*j, &targets, &mut encoder)?,
+                        (Step::Occlusion(j), _) => {
+                            if let (Some(o), Some(t)) = (occluder.as_mut(), ao_targets.as_ref()) {
+                                o.record(*j, t, &mut encoder)?;
+                            }
+                        }
+                        (Step::Shading, Some((_, lighting, g))) => lighting.record(
+                            device,
+                            queue,
+                            &mut encoder,
+                            &shading_frame,
+                            g,
+                            &vis_view,
+                            ao_view.as_ref(),
+                            &colour_view,
+                        ),
+                        (Step::Shading, None) => shading.record(
                             device,
                             queue,
                             &mut encoder,
                             &gpu_scene,
                             &shading_frame,
                             &vis_view,
+                            ao_view.as_ref(),
                             &colour_view,
                             &depth_view,
-                        );
-                    } else {
-                        prepared.record(k, &targets, &mut encoder)?;
+                        ),
                     }
                     if let Some(t) = &stamps {
                         encoder.write_timestamp(&t.set, 2 * k as u32 + 1);
@@ -264,16 +443,20 @@ pub fn render_frame(
                     gpu_seconds: stamps.as_ref().map(|_| median(g)),
                 })
                 .collect();
-            Ok((colour, vis, passes))
-        },
-    )??;
+            Ok((colour, vis, ao, passes))
+        })??;
     let colour = gpu.read_texture(&colour)?;
     let visibility = gpu.read_f32_texture(&visibility)?;
+    let occlusion = match &occlusion {
+        Some(t) => Some(gpu.read_f32_texture(t)?),
+        None => None,
+    };
     Ok(Frame {
         width: size.0,
         height: size.1,
         colour,
         visibility,
+        occlusion,
         passes,
     })
 }

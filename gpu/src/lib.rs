@@ -13,7 +13,10 @@
 //! | [`StencilVolumePass`] | stencil shadow volumes: depth pre-pass, two-sided z-pass and z-fail, stencil test |
 //! | [`PlanarPass`] | flat shadows on a receiver plane, through the stencil |
 //! | [`ProjectedTexturePass`] | projected-texture shadows on chosen receivers |
-//! | [`ShadingPass`] | the lecture's shading (ambient in shadow, Blinn-Phong when lit) from any technique's visibility |
+//! | [`ShadingPass`] | the lecture's shading (ambient in shadow, Blinn-Phong when lit) from any technique's visibility, forward |
+//! | [`GBufferPass`] + [`DeferredLightingPass`] | deferred shading: a G-buffer, then one full-screen lighting pass with the same model |
+//! | [`ScreenAoPass`] | screen-space ambient occlusion from a G-buffer: SSAO or GTAO, then a bilateral blur |
+//! | [`VertexAoPass`] | baked per-vertex ambient occlusion, drawn |
 //!
 //! [`render_frame`] composes them for a [`Technique`] and times each pass;
 //! [`render_shadow_map_visibility`], [`render_planar_visibility`] and
@@ -50,8 +53,13 @@ pub mod techniques;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
 pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
-pub use frame::{Frame, PassTime, render_frame};
+pub use frame::{Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with};
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
+pub use passes::ao::{
+    BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
+    VertexAoPass,
+};
+pub use passes::deferred::{DeferredLightingPass, GBuffer, GBufferPass};
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
@@ -73,5 +81,8 @@ pub use techniques::{
     VsmSettings, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
     render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
     render_stencil_visibility, render_visibility,
+};
+pub use techniques::{
+    BakedAoSettings, GtaoQuality, GtaoSettings, SsaoSettings, bake_scene_vertex_ao,
 };
 pub use wgpu;

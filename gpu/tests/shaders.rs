@@ -1,5 +1,7 @@
 //! Every WGSL file under gpu/shaders parses and validates with naga, on the CPU, as the
-//! crate builds it: `scene_vertex.wgsl` and `fullscreen.wgsl` prepended to the others.
+//! crate builds it: `scene_vertex.wgsl` and `fullscreen.wgsl` prepended to the others, the
+//! shading model to the forward and deferred passes, and the AO prelude to the screen-space
+//! AO passes.
 
 #[test]
 fn every_shader_validates() {
@@ -16,13 +18,24 @@ fn every_shader_validates() {
             continue;
         }
         let body = std::fs::read_to_string(&path).unwrap();
-        let source = if path
-            .file_name()
-            .is_some_and(|n| n == "scene_vertex.wgsl" || n == "fullscreen.wgsl")
-        {
-            body
-        } else {
-            format!("{prelude}\n{body}")
+        let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        // The preludes each file is built with (see gpu/src/passes).
+        let source = match name.as_str() {
+            "scene_vertex.wgsl" | "fullscreen.wgsl" | "vertex_ao.wgsl" | "ao_common.wgsl" => body,
+            // `shade` reads the uniform its users declare.
+            "lighting.wgsl" => {
+                format!("{body}\n@group(0) @binding(0) var<uniform> shading: Shading;")
+            }
+            "shading.wgsl" | "deferred.wgsl" => {
+                format!("{prelude}\n{}\n{body}", read("lighting.wgsl"))
+            }
+            "ssao.wgsl" | "gtao.wgsl" | "ao_blur.wgsl" => format!(
+                "{}\n{}\n{body}",
+                gnomon_gpu::FULLSCREEN_WGSL,
+                read("ao_common.wgsl")
+            ),
+            _ => format!("{prelude}\n{body}"),
         };
         let module = naga::front::wgsl::parse_str(&source)
             .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));

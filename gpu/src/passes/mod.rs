@@ -3,6 +3,8 @@
 //! renderer can reuse it with its own `wgpu::Device`.
 
 pub(crate) mod accumulate;
+pub(crate) mod ao;
+pub(crate) mod deferred;
 pub(crate) mod planar;
 pub(crate) mod projected;
 pub(crate) mod shading;

@@ -1,6 +1,8 @@
-//! The lecture's shading model as a pass: ambient only in shadow, ambient + diffuse +
+//! The lecture's shading model as a forward pass: ambient only in shadow, ambient + diffuse +
 //! specular (Blinn-Phong) when lit, with the main light's visibility read from any
-//! technique's visibility target at the same pixel.
+//! technique's visibility target at the same pixel, and the ambient term scaled by the sky's
+//! visibility where an ambient-occlusion target is given. The model itself is
+//! `gpu/shaders/lighting.wgsl`, which the deferred lighting pass shares.
 
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, texture_entry, uniform_entry};
 use crate::scene::{
@@ -32,17 +34,49 @@ pub struct ShadingFrame {
     pub background: Vec3,
 }
 
+/// The WGSL of the shading model (`gpu/shaders/lighting.wgsl`): the `Shading` uniform and
+/// `shade`, shared by the forward and deferred passes.
+pub(crate) const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
+
+/// The `Shading` uniform of [`LIGHTING_WGSL`].
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
-struct ShadingUniform {
+pub(crate) struct ShadingUniform {
     clip_from_world: [[f32; 4]; 4],
+    world_from_clip: [[f32; 4]; 4],
     eye: [f32; 4],
     toward_light: [f32; 4],
     light: [f32; 4],
     cone: [f32; 4],
+    options: [f32; 4],
 }
 
-const _: () = assert!(std::mem::size_of::<ShadingUniform>() == 128);
+const _: () = assert!(std::mem::size_of::<ShadingUniform>() == 208);
+
+impl ShadingUniform {
+    /// The uniform of `frame`, with ambient occlusion read when `occlusion`.
+    pub(crate) fn new(frame: &ShadingFrame, occlusion: bool) -> Self {
+        let b = frame.background;
+        Self {
+            clip_from_world: frame.clip_from_world.to_cols_array_2d(),
+            world_from_clip: frame.clip_from_world.inverse().to_cols_array_2d(),
+            eye: frame.eye.extend(1.0).to_array(),
+            toward_light: frame.light_source.to_uniform(),
+            light: frame.light.extend(frame.ambient).to_array(),
+            // No cone: a cosine of -2 admits every direction.
+            cone: frame.cone.map_or([0.0, 0.0, 0.0, -2.0], |(axis, cos)| {
+                axis.normalize_or_zero().extend(cos).to_array()
+            }),
+            options: [f32::from(u8::from(occlusion)), b.x, b.y, b.z],
+        }
+    }
+}
+
+/// A shader module of the scene's vertex input, the full-screen triangle, the shading model
+/// and `body`.
+pub(crate) fn lit_shader(device: &wgpu::Device, label: &str, body: &str) -> wgpu::ShaderModule {
+    scene_shader(device, label, &format!("{LIGHTING_WGSL}\n{body}"))
+}
 
 /// Shades the scene with the main light's visibility.
 #[derive(Debug)]
@@ -56,7 +90,7 @@ impl ShadingPass {
     /// Creates the pass's pipeline and buffer.
     #[must_use]
     pub fn new(device: &wgpu::Device) -> Self {
-        let shader = scene_shader(
+        let shader = lit_shader(
             device,
             "gnomon shading.wgsl",
             include_str!("../../shaders/shading.wgsl"),
@@ -67,6 +101,11 @@ impl ShadingPass {
                 uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT),
                 texture_entry(
                     1,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D2,
+                ),
+                texture_entry(
+                    2,
                     wgpu::TextureSampleType::Float { filterable: false },
                     wgpu::TextureViewDimension::D2,
                 ),
@@ -102,7 +141,9 @@ impl ShadingPass {
 
     /// Records the pass: `scene` into `colour` (a [`COLOUR_FORMAT`] view, cleared to the
     /// background) with `depth` (a [`CAMERA_DEPTH_FORMAT`] view, cleared to 1), reading
-    /// `visibility` (an R32Float view of the same size). Record it once per submission.
+    /// `visibility` (a single-channel float view of the same size) and, when given,
+    /// `occlusion` (ambient occlusion, 0 = open sky, of the same size and kind). Record it
+    /// once per submission.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -112,22 +153,14 @@ impl ShadingPass {
         scene: &GpuScene,
         frame: &ShadingFrame,
         visibility: &wgpu::TextureView,
+        occlusion: Option<&wgpu::TextureView>,
         colour: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
         queue.write_buffer(
             &self.uniform,
             0,
-            bytemuck::bytes_of(&ShadingUniform {
-                clip_from_world: frame.clip_from_world.to_cols_array_2d(),
-                eye: frame.eye.extend(1.0).to_array(),
-                toward_light: frame.light_source.to_uniform(),
-                light: frame.light.extend(frame.ambient).to_array(),
-                // No cone: a cosine of -2 admits every direction.
-                cone: frame.cone.map_or([0.0, 0.0, 0.0, -2.0], |(axis, cos)| {
-                    axis.normalize_or_zero().extend(cos).to_array()
-                }),
-            }),
+            bytemuck::bytes_of(&ShadingUniform::new(frame, occlusion.is_some())),
         );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("gnomon shading bind group"),
@@ -140,6 +173,10 @@ impl ShadingPass {
                 wgpu::BindGroupEntry {
                     binding: 1,
                     resource: wgpu::BindingResource::TextureView(visibility),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(occlusion.unwrap_or(visibility)),
                 },
             ],
         });

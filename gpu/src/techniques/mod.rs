@@ -8,6 +8,7 @@
 //! ([`crate::render_frame`], [`render_visibility`]) goes through the interface and knows no
 //! technique by name.
 
+pub(crate) mod ao;
 mod none;
 mod planar;
 mod projected;
@@ -16,6 +17,7 @@ pub(crate) mod soft;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
 
+pub use ao::{BakedAoSettings, GtaoQuality, GtaoSettings, SsaoSettings, bake_scene_vertex_ao};
 pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;
 pub use shadow_map::{
@@ -32,6 +34,7 @@ pub use vsm::{MAX_VSM_BLUR, MomentWarp, VsmSettings, evsm_exponents};
 
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
+use crate::passes::deferred::GBuffer;
 use crate::passes::shadow_map::render_target;
 use crate::scene::GpuScene;
 use glam::Vec4;
@@ -67,6 +70,31 @@ pub enum Technique {
     /// Variance shadow maps: pre-filtered moments, blurred and mip-mapped (see
     /// [`VsmSettings`] and [`crate::VsmPass`]).
     Vsm(VsmSettings),
+    /// Ambient occlusion by Crytek-style SSAO (see [`SsaoSettings`]).
+    Ssao(SsaoSettings),
+    /// Ambient occlusion by GTAO's horizon search (see [`GtaoSettings`]).
+    Gtao(GtaoSettings),
+    /// Ambient occlusion baked per vertex by ray casting (see [`BakedAoSettings`]).
+    BakedVertexAo(BakedAoSettings),
+}
+
+impl Technique {
+    /// Whether it writes the sky's occlusion rather than the main light's visibility.
+    #[must_use]
+    pub fn is_occlusion(&self) -> bool {
+        matches!(self, Self::Ssao(_) | Self::Gtao(_) | Self::BakedVertexAo(_))
+    }
+
+    /// An occlusion technique's radius, world units: the reference's maximum distance.
+    #[must_use]
+    pub fn occlusion_radius(&self) -> Option<f32> {
+        match self {
+            Self::Ssao(s) => Some(s.radius),
+            Self::Gtao(s) => Some(s.radius),
+            Self::BakedVertexAo(s) => Some(s.radius),
+            _ => None,
+        }
+    }
 }
 
 /// What a technique is prepared for. The device and capabilities are the context's; the
@@ -120,8 +148,12 @@ pub struct FrameTargets<'a> {
     pub scene: &'a GpuScene,
     /// The main light's visibility, a [`Capabilities::visibility_format`] view of the
     /// prepared size: 1 = lit, 0 = shadowed or facing away; the technique writes every
-    /// pixel (0 for the background).
+    /// pixel (0 for the background). An ambient-occlusion technique writes the sky's
+    /// occlusion here instead (0 = open sky, 1 = fully occluded).
     pub visibility: &'a wgpu::TextureView,
+    /// The frame's G-buffer, already recorded this frame, where the frame is deferred:
+    /// screen-space AO reads it instead of drawing its own.
+    pub gbuffer: Option<&'a GBuffer>,
 }
 
 /// One technique, prepared: its passes, recorded in order each frame.
@@ -184,6 +216,9 @@ pub fn prepare(
         }
         Technique::Accumulation(settings) => Box::new(soft::Accumulation::prepare(at, settings)?),
         Technique::Vsm(settings) => Box::new(vsm::Vsm::prepare(at, settings)?),
+        Technique::Ssao(settings) => Box::new(ao::ScreenAo::ssao(at, settings)?),
+        Technique::Gtao(settings) => Box::new(ao::ScreenAo::gtao(at, settings)?),
+        Technique::BakedVertexAo(settings) => Box::new(ao::BakedVertexAo::prepare(at, settings)?),
     })
 }
 
@@ -221,6 +256,7 @@ pub(crate) fn run_visibility<T: FrameTechnique>(
             queue: gpu.queue(),
             scene: &gpu_scene,
             visibility: &view,
+            gbuffer: None,
         };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("gnomon visibility frame"),

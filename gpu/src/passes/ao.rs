@@ -1,0 +1,415 @@
+//! Ambient occlusion as reusable passes: screen-space AO from a [`GBuffer`] (SSAO or GTAO,
+//! then a bilateral blur: [`ScreenAoPass`]), and baked per-vertex AO drawn as it is stored
+//! ([`VertexAoPass`]). Each writes the occlusion of the sky (0 = open, 1 = fully occluded),
+//! the quantity of the ray-traced reference, into a single-channel float target.
+
+use crate::passes::deferred::GBuffer;
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
+use crate::scene::{clearing_pass, depth_state, fullscreen_pipeline, one_group_layout};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec2, Vec3};
+use gnomon_shadowmath::Camera;
+use wgpu::util::DeviceExt;
+
+/// The most SSAO kernel points.
+pub const MAX_SSAO_SAMPLES: u32 = 64;
+/// The largest blur side, pixels.
+pub const MAX_AO_BLUR: u32 = 8;
+
+/// The WGSL every screen-space AO shader starts with (`gpu/shaders/ao_common.wgsl`).
+const AO_COMMON_WGSL: &str = include_str!("../../shaders/ao_common.wgsl");
+
+/// Which screen-space estimator a [`ScreenAoPass`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScreenAoKind {
+    /// Crytek-style SSAO with a hemisphere kernel.
+    Ssao,
+    /// Horizon-based ground-truth AO.
+    Gtao,
+}
+
+/// The per-frame values of a [`ScreenAoPass`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScreenAoFrame {
+    /// The camera the G-buffer was drawn with.
+    pub camera: Camera,
+    /// The AO radius, world units: occluders further away do not count.
+    pub radius: f32,
+    /// SSAO's depth bias, world units.
+    pub bias: f32,
+    /// SSAO's kernel (unit hemisphere around +z, at most [`MAX_SSAO_SAMPLES`] points).
+    pub kernel: Vec<Vec3>,
+    /// GTAO's slices and steps per side.
+    pub slices: u32,
+    /// See [`slices`](Self::slices).
+    pub steps: u32,
+    /// GTAO's falloff width as a fraction of the radius.
+    pub falloff: f32,
+    /// The 4×4 rotation tile (unit vectors), row-major.
+    pub noise: [Vec2; 16],
+    /// The blur's side, pixels (0 or 1: no blur; at most [`MAX_AO_BLUR`]).
+    pub blur: u32,
+    /// The blur's depth tolerance, relative to the view depth.
+    pub blur_depth_tolerance: f32,
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct AoUniform {
+    view_from_world: [[f32; 4]; 4],
+    clip_from_view: [[f32; 4]; 4],
+    view_from_clip: [[f32; 4]; 4],
+    params: [f32; 4],
+    params2: [f32; 4],
+    kernel: [[f32; 4]; 64],
+    noise: [[f32; 4]; 16],
+}
+
+const _: () = assert!(std::mem::size_of::<AoUniform>() == 1504);
+
+impl AoUniform {
+    fn new(kind: ScreenAoKind, frame: &ScreenAoFrame) -> Self {
+        let clip_from_view = frame.camera.clip_from_view();
+        let mut kernel = [[0.0; 4]; 64];
+        for (k, p) in kernel.iter_mut().zip(&frame.kernel) {
+            *k = p.extend(0.0).to_array();
+        }
+        // Per tile cell: a rotation, and two values in [0, 1) for GTAO's slice angle and
+        // step jitter (the 4×4 Bayer order, and its transpose), so that the 4×4 blur sees
+        // every offset once.
+        const BAYER: [u32; 16] = [0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5];
+        let mut noise = [[0.0; 4]; 16];
+        for (i, n) in noise.iter_mut().enumerate() {
+            let transposed = (i % 4) * 4 + i / 4;
+            *n = [
+                frame.noise[i].x,
+                frame.noise[i].y,
+                (BAYER[i] as f32 + 0.5) / 16.0,
+                (BAYER[transposed] as f32 + 0.5) / 16.0,
+            ];
+        }
+        let count = match kind {
+            ScreenAoKind::Ssao => frame.kernel.len().min(MAX_SSAO_SAMPLES as usize) as f32,
+            ScreenAoKind::Gtao => frame.slices as f32,
+        };
+        Self {
+            view_from_world: frame.camera.view_from_world().to_cols_array_2d(),
+            clip_from_view: clip_from_view.to_cols_array_2d(),
+            view_from_clip: clip_from_view.inverse().to_cols_array_2d(),
+            params: [frame.radius, frame.bias, count, frame.steps as f32],
+            params2: [
+                frame.falloff,
+                frame.blur.min(MAX_AO_BLUR) as f32,
+                frame.blur_depth_tolerance,
+                0.0,
+            ],
+            kernel,
+            noise,
+        }
+    }
+}
+
+/// Screen-space AO (SSAO or GTAO) from a [`GBuffer`], then its bilateral blur.
+#[derive(Debug)]
+pub struct ScreenAoPass {
+    kind: ScreenAoKind,
+    estimate: wgpu::RenderPipeline,
+    blur: wgpu::RenderPipeline,
+    estimate_layout: wgpu::BindGroupLayout,
+    blur_layout: wgpu::BindGroupLayout,
+    uniform: wgpu::Buffer,
+}
+
+impl ScreenAoPass {
+    /// The pass of `kind` writing `format` (a single-channel float format, for example
+    /// [`crate::Capabilities::visibility_format`]).
+    #[must_use]
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, kind: ScreenAoKind) -> Self {
+        let (body, entry) = match kind {
+            ScreenAoKind::Ssao => (include_str!("../../shaders/ssao.wgsl"), "fs_ssao"),
+            ScreenAoKind::Gtao => (include_str!("../../shaders/gtao.wgsl"), "fs_gtao"),
+        };
+        let module = |label: &str, body: &str| {
+            crate::scene::fullscreen_shader(device, label, &format!("{AO_COMMON_WGSL}\n{body}"))
+        };
+        let estimate_shader = module("gnomon screen-space ao", body);
+        let blur_shader = module(
+            "gnomon ao_blur.wgsl",
+            include_str!("../../shaders/ao_blur.wgsl"),
+        );
+        let float = wgpu::TextureSampleType::Float { filterable: false };
+        let d2 = wgpu::TextureViewDimension::D2;
+        let common = [
+            uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
+            texture_entry(1, float, d2),
+            texture_entry(2, float, d2),
+        ];
+        let estimate_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon ao layout"),
+            entries: &common,
+        });
+        let mut with_raw = common.to_vec();
+        with_raw.push(texture_entry(3, float, d2));
+        let blur_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon ao blur layout"),
+            entries: &with_raw,
+        });
+        let estimate = fullscreen_pipeline(
+            device,
+            "gnomon ao pipeline",
+            &one_group_layout(device, "gnomon ao pipeline layout", &estimate_layout),
+            &estimate_shader,
+            entry,
+            format,
+        );
+        let blur = fullscreen_pipeline(
+            device,
+            "gnomon ao blur pipeline",
+            &one_group_layout(device, "gnomon ao blur pipeline layout", &blur_layout),
+            &blur_shader,
+            "fs_blur",
+            format,
+        );
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon ao uniform"),
+            size: std::mem::size_of::<AoUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self {
+            kind,
+            estimate,
+            blur,
+            estimate_layout,
+            blur_layout,
+            uniform,
+        }
+    }
+
+    fn bind(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        gbuffer: &GBuffer,
+        raw: Option<&wgpu::TextureView>,
+    ) -> wgpu::BindGroup {
+        let mut entries = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: self.uniform.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&gbuffer.depth_view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::TextureView(&gbuffer.normal_view),
+            },
+        ];
+        if let Some(raw) = raw {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 3,
+                resource: wgpu::BindingResource::TextureView(raw),
+            });
+        }
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon ao bind group"),
+            layout,
+            entries: &entries,
+        })
+    }
+
+    /// Records the estimate of `gbuffer` into `raw` (a view of the pass's format and the
+    /// G-buffer's size, with `TEXTURE_BINDING` for the blur).
+    pub fn record_estimate(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &ScreenAoFrame,
+        gbuffer: &GBuffer,
+        raw: &wgpu::TextureView,
+    ) {
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::bytes_of(&AoUniform::new(self.kind, frame)),
+        );
+        let group = self.bind(device, &self.estimate_layout, gbuffer, None);
+        let mut pass = clearing_pass(encoder, "gnomon ao pass", raw, wgpu::Color::BLACK, None);
+        pass.set_pipeline(&self.estimate);
+        pass.set_bind_group(0, &group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Records the blur of `raw` into `out` (another view of the same format and size),
+    /// with the uniform of the last [`record_estimate`](Self::record_estimate).
+    pub fn record_blur(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        gbuffer: &GBuffer,
+        raw: &wgpu::TextureView,
+        out: &wgpu::TextureView,
+    ) {
+        let group = self.bind(device, &self.blur_layout, gbuffer, Some(raw));
+        let mut pass = clearing_pass(encoder, "gnomon ao blur", out, wgpu::Color::BLACK, None);
+        pass.set_pipeline(&self.blur);
+        pass.set_bind_group(0, &group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+/// One baked vertex: world position and occlusion.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
+pub struct BakedVertex {
+    /// World position.
+    pub position: [f32; 3],
+    /// Occlusion, 0 = open sky.
+    pub occlusion: f32,
+}
+
+/// Draws triangles of [`BakedVertex`] with their interpolated occlusion.
+#[derive(Debug)]
+pub struct VertexAoPass {
+    pipeline: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+    uniform: wgpu::Buffer,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl VertexAoPass {
+    /// The pass over `vertices` and `indices` (triangles, absolute indices), writing
+    /// `format`.
+    #[must_use]
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        vertices: &[BakedVertex],
+        indices: &[u32],
+    ) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon vertex_ao.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/vertex_ao.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon baked ao layout"),
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX)],
+        });
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon baked ao uniform"),
+            size: 64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon baked ao bind group"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            }],
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gnomon baked ao pipeline"),
+            layout: Some(&one_group_layout(
+                device,
+                "gnomon baked ao pipeline layout",
+                &layout,
+            )),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_baked"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: 16,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32],
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(depth_state(
+                CAMERA_DEPTH_FORMAT,
+                true,
+                wgpu::CompareFunction::Less,
+            )),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_baked"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let buffer = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                // A zero-size buffer cannot be bound: keep a few zero bytes.
+                contents: if contents.is_empty() {
+                    &[0; 16]
+                } else {
+                    contents
+                },
+                usage,
+            })
+        };
+        Self {
+            pipeline,
+            bind_group,
+            uniform,
+            vertices: buffer(
+                "gnomon baked ao vertices",
+                bytemuck::cast_slice(vertices),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: buffer(
+                "gnomon baked ao indices",
+                bytemuck::cast_slice(indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            index_count: indices.len() as u32,
+        }
+    }
+
+    /// Records the triangles through `clip_from_world` into `out` (cleared to 0) with
+    /// `depth` (a [`CAMERA_DEPTH_FORMAT`] view of the same size, cleared to 1).
+    pub fn record(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        clip_from_world: Mat4,
+        out: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) {
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::cast_slice(&clip_from_world.to_cols_array()),
+        );
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon baked ao pass",
+            out,
+            wgpu::Color::BLACK,
+            Some(depth),
+        );
+        if self.index_count == 0 {
+            return;
+        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.index_count, 0, 0..1);
+    }
+}

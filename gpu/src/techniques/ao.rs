@@ -1,0 +1,404 @@
+//! Ambient occlusion, the lecture's last part: the sky's occlusion per pixel, written into
+//! the technique's target (0 = open sky, 1 = fully occluded), the quantity of the ray-traced
+//! reference (`gnomon_geometry::reference::Quantity::Ao`) with the same radius.
+//!
+//! - [`SsaoSettings`]: Crytek-style SSAO from a G-buffer;
+//! - [`GtaoSettings`]: ground-truth AO (horizon search) from a G-buffer;
+//! - [`BakedAoSettings`]: per-vertex AO precomputed by ray casting when the technique is
+//!   prepared, then drawn "at no extra cost".
+
+use crate::context::GpuError;
+use crate::passes::ao::{
+    BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
+    VertexAoPass,
+};
+use crate::passes::deferred::{GBuffer, GBufferPass};
+use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
+use crate::techniques::{FrameTargets, FrameTechnique, Prepare};
+use glam::{Mat4, Vec2};
+use gnomon_geometry::Mesh;
+use gnomon_geometry::bvh::SceneBvh;
+use gnomon_shadowmath::kernels::GTAO_QUALITY;
+use gnomon_shadowmath::kernels::{rotation_noise_tile, ssao_hemisphere};
+
+/// Crytek-style SSAO (see [`crate::ScreenAoPass`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SsaoSettings {
+    /// Kernel points, 1..=[`MAX_SSAO_SAMPLES`].
+    pub samples: u32,
+    /// The radius, world units (the reference's maximum distance).
+    pub radius: f32,
+    /// The depth bias, world units: how far in front of a kernel point a surface must be
+    /// to occlude it.
+    pub bias: f32,
+    /// The bilateral blur's side, pixels, 0..=[`MAX_AO_BLUR`] (0 or 1: none; 4 matches the
+    /// noise tile).
+    pub blur: u32,
+    /// The seed of the kernel and of the rotation tile.
+    pub seed: u64,
+}
+
+impl Default for SsaoSettings {
+    fn default() -> Self {
+        Self {
+            samples: 16,
+            radius: 1.0,
+            bias: 0.02,
+            blur: 4,
+            seed: 7,
+        }
+    }
+}
+
+/// GTAO's quality levels: slices × steps per side, from [`GTAO_QUALITY`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GtaoQuality {
+    /// 1 slice, 2 steps per side.
+    Low,
+    /// 2 × 2.
+    Medium,
+    /// 3 × 3.
+    High,
+    /// 9 × 3.
+    Ultra,
+}
+
+impl GtaoQuality {
+    /// Its (slices, steps per side).
+    #[must_use]
+    pub fn slices_and_steps(self) -> (u32, u32) {
+        let (_, slices, steps) = GTAO_QUALITY[self as usize];
+        (slices, steps)
+    }
+
+    /// Its name in [`GTAO_QUALITY`].
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        GTAO_QUALITY[self as usize].0
+    }
+}
+
+/// Ground-truth AO (see [`crate::ScreenAoPass`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GtaoSettings {
+    /// Slices and steps.
+    pub quality: GtaoQuality,
+    /// The radius, world units.
+    pub radius: f32,
+    /// The width over which occluders fade out before the radius, as a fraction of it
+    /// (XeGTAO uses 0.615; a small one matches the reference's hard cut-off).
+    pub falloff: f32,
+    /// The bilateral blur's side, pixels (as [`SsaoSettings::blur`]).
+    pub blur: u32,
+    /// How far below each sample the horizon is taken, along the normal, world units: the
+    /// receiver's own plane, reconstructed from depth with rounding, then stays under its
+    /// tangent horizon.
+    pub bias: f32,
+}
+
+impl Default for GtaoSettings {
+    fn default() -> Self {
+        Self {
+            quality: GtaoQuality::High,
+            radius: 1.0,
+            falloff: 0.1,
+            blur: 4,
+            bias: 0.02,
+        }
+    }
+}
+
+/// Per-vertex AO, baked by ray casting against the whole scene when prepared.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BakedAoSettings {
+    /// Cosine-weighted rays per vertex.
+    pub rays: u32,
+    /// The radius, world units.
+    pub radius: f32,
+    /// The seed of the rays.
+    pub seed: u64,
+}
+
+impl Default for BakedAoSettings {
+    fn default() -> Self {
+        Self {
+            rays: 256,
+            radius: 1.0,
+            seed: 3,
+        }
+    }
+}
+
+fn check_radius(radius: f32) -> Result<(), GpuError> {
+    if radius.is_finite() && radius > 0.0 {
+        Ok(())
+    } else {
+        Err(GpuError::InvalidArgument(format!(
+            "the AO radius must be positive and finite, not {radius}"
+        )))
+    }
+}
+
+fn check_blur(blur: u32) -> Result<(), GpuError> {
+    if blur <= MAX_AO_BLUR {
+        Ok(())
+    } else {
+        Err(GpuError::InvalidArgument(format!(
+            "the AO blur side must be at most {MAX_AO_BLUR} pixels, not {blur}"
+        )))
+    }
+}
+
+/// Screen-space AO, prepared: its G-buffer (unless the frame lends one), the estimate and
+/// the blur.
+pub(crate) struct ScreenAo {
+    gbuffer_pass: GBufferPass,
+    gbuffer: GBuffer,
+    pass: ScreenAoPass,
+    frame: ScreenAoFrame,
+    raw: wgpu::TextureView,
+    clip_from_world: Mat4,
+    names: [&'static str; 3],
+}
+
+impl ScreenAo {
+    fn new(at: &Prepare<'_>, kind: ScreenAoKind, frame: ScreenAoFrame) -> Result<Self, GpuError> {
+        check_radius(frame.radius)?;
+        check_blur(frame.blur)?;
+        let format = at.capabilities.visibility_format;
+        let raw = render_target(
+            at.device,
+            "gnomon raw ao",
+            at.size,
+            format,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        Ok(Self {
+            gbuffer_pass: GBufferPass::new(at.device, at.capabilities)?,
+            gbuffer: GBuffer::new(at.device, at.capabilities, at.size)?,
+            pass: ScreenAoPass::new(at.device, format, kind),
+            raw,
+            clip_from_world: at.camera.clip_from_world(),
+            names: match kind {
+                ScreenAoKind::Ssao => ["ao g-buffer", "ssao", "ao blur"],
+                ScreenAoKind::Gtao => ["ao g-buffer", "gtao", "ao blur"],
+            },
+            frame,
+        })
+    }
+
+    pub(crate) fn ssao(at: &Prepare<'_>, s: &SsaoSettings) -> Result<Self, GpuError> {
+        if s.samples == 0 || s.samples > MAX_SSAO_SAMPLES {
+            return Err(GpuError::InvalidArgument(format!(
+                "SSAO takes 1 to {MAX_SSAO_SAMPLES} samples, not {}",
+                s.samples
+            )));
+        }
+        if !(s.bias.is_finite() && s.bias >= 0.0) {
+            return Err(GpuError::InvalidArgument(format!(
+                "the SSAO bias must be finite and not negative, not {}",
+                s.bias
+            )));
+        }
+        let frame = ScreenAoFrame {
+            camera: *at.camera,
+            radius: s.radius,
+            bias: s.bias,
+            kernel: ssao_hemisphere(s.samples, s.seed),
+            slices: 0,
+            steps: 0,
+            falloff: 0.0,
+            noise: noise_tile(s.seed),
+            blur: s.blur,
+            blur_depth_tolerance: 0.05,
+        };
+        Self::new(at, ScreenAoKind::Ssao, frame)
+    }
+
+    pub(crate) fn gtao(at: &Prepare<'_>, s: &GtaoSettings) -> Result<Self, GpuError> {
+        if !(s.falloff.is_finite() && s.falloff > 0.0 && s.falloff <= 1.0) {
+            return Err(GpuError::InvalidArgument(format!(
+                "the GTAO falloff is a fraction of the radius in (0, 1], not {}",
+                s.falloff
+            )));
+        }
+        if !(s.bias.is_finite() && s.bias >= 0.0) {
+            return Err(GpuError::InvalidArgument(format!(
+                "the GTAO bias must be finite and not negative, not {}",
+                s.bias
+            )));
+        }
+        let (slices, steps) = s.quality.slices_and_steps();
+        let frame = ScreenAoFrame {
+            camera: *at.camera,
+            radius: s.radius,
+            bias: s.bias,
+            kernel: Vec::new(),
+            slices,
+            steps,
+            falloff: s.falloff,
+            noise: noise_tile(0),
+            blur: s.blur,
+            blur_depth_tolerance: 0.05,
+        };
+        Self::new(at, ScreenAoKind::Gtao, frame)
+    }
+}
+
+fn noise_tile(seed: u64) -> [Vec2; 16] {
+    let tile = rotation_noise_tile(4, seed);
+    std::array::from_fn(|i| tile[i])
+}
+
+impl FrameTechnique for ScreenAo {
+    fn passes(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        let gbuffer = targets.gbuffer.unwrap_or(&self.gbuffer);
+        match pass {
+            // A deferred frame lends its G-buffer: nothing to draw.
+            0 if targets.gbuffer.is_none() => self.gbuffer_pass.record(
+                targets.queue,
+                encoder,
+                targets.scene,
+                self.clip_from_world,
+                &self.gbuffer,
+            ),
+            0 => {}
+            1 => self.pass.record_estimate(
+                targets.device,
+                targets.queue,
+                encoder,
+                &self.frame,
+                gbuffer,
+                &self.raw,
+            ),
+            _ => self.pass.record_blur(
+                targets.device,
+                encoder,
+                gbuffer,
+                &self.raw,
+                targets.visibility,
+            ),
+        }
+        Ok(())
+    }
+}
+
+/// Baked per-vertex AO, prepared: the bake is done, the pass draws it.
+pub(crate) struct BakedVertexAo {
+    pass: VertexAoPass,
+    depth: wgpu::TextureView,
+    clip_from_world: Mat4,
+}
+
+/// Bakes per-vertex AO for every instance of `scene` in world space, against the whole
+/// scene: the vertices (world position, occlusion) and absolute triangle indices.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for an invalid scene.
+pub fn bake_scene_vertex_ao(
+    scene: &gnomon_geometry::scene::Scene,
+    settings: &BakedAoSettings,
+) -> Result<(Vec<BakedVertex>, Vec<u32>), GpuError> {
+    check_radius(settings.radius)?;
+    if settings.rays == 0 {
+        return Err(GpuError::InvalidArgument("AO baking needs rays".into()));
+    }
+    let bvh = SceneBvh::new(scene).map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    let (mut vertices, mut indices) = (Vec::new(), Vec::new());
+    for (k, instance) in scene.instances.iter().enumerate() {
+        let mesh = &scene.meshes[instance.mesh];
+        let mirrored = instance.transform.matrix3.determinant() < 0.0;
+        let positions: Vec<glam::Vec3> = mesh
+            .positions()
+            .iter()
+            .map(|&p| instance.transform.transform_point3(p))
+            .collect();
+        // A mirroring transform turns the winding: turn it back, so that normals face out.
+        let triangles: Vec<[u32; 3]> = mesh
+            .triangles()
+            .iter()
+            .map(|&[a, b, c]| if mirrored { [a, c, b] } else { [a, b, c] })
+            .collect();
+        let world = Mesh::new(positions, triangles)
+            .map_err(|e| GpuError::InvalidArgument(format!("instance {k}: {e}")))?;
+        let ao = gnomon_geometry::reference::bake_vertex_ao(
+            &world,
+            &bvh,
+            settings.rays,
+            settings.radius,
+            settings.seed ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+            &|_| {},
+        );
+        let base = vertices.len() as u32;
+        vertices.extend(
+            world
+                .positions()
+                .iter()
+                .zip(&ao)
+                .map(|(p, &a)| BakedVertex {
+                    position: p.to_array(),
+                    occlusion: a,
+                }),
+        );
+        indices.extend(world.triangles().iter().flatten().map(|&i| base + i));
+    }
+    Ok((vertices, indices))
+}
+
+impl BakedVertexAo {
+    pub(crate) fn prepare(at: &Prepare<'_>, settings: &BakedAoSettings) -> Result<Self, GpuError> {
+        let (vertices, indices) = bake_scene_vertex_ao(at.scene, settings)?;
+        if vertices.len() > at.capabilities.max_index_value as usize + 1 {
+            return Err(GpuError::Unsupported {
+                technique: "baked vertex AO".into(),
+                needs: format!(
+                    "index values up to {} (the adapter's largest is {})",
+                    vertices.len() - 1,
+                    at.capabilities.max_index_value
+                ),
+            });
+        }
+        Ok(Self {
+            pass: VertexAoPass::new(
+                at.device,
+                at.capabilities.visibility_format,
+                &vertices,
+                &indices,
+            ),
+            depth: at.attachment("gnomon baked ao depth", CAMERA_DEPTH_FORMAT),
+            clip_from_world: at.camera.clip_from_world(),
+        })
+    }
+}
+
+impl FrameTechnique for BakedVertexAo {
+    fn passes(&self) -> &[&'static str] {
+        &["baked ao"]
+    }
+
+    fn record(
+        &mut self,
+        _pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        self.pass.record(
+            targets.queue,
+            encoder,
+            self.clip_from_world,
+            targets.visibility,
+            &self.depth,
+        );
+        Ok(())
+    }
+}

@@ -1,0 +1,257 @@
+//! Ambient occlusion and deferred shading on the GPU: SSAO, GTAO and baked per-vertex AO
+//! against the ray-traced AO with the same radius, an open plane that must not occlude
+//! itself, determinism, and forward against deferred shading for every kind of shadow
+//! technique.
+
+mod support;
+
+use gnomon::ao::{AoArgs, AoKind, QualityArg, ao_reference, measure_ao};
+use gnomon::builtin::MainLight;
+use gnomon::geometry::scene::{Instance, Material, Scene};
+use gnomon::gpu::{FrameSettings, ShadingPath, Technique, render_frame_with};
+use gnomon::shadowmath::{Camera, Projection};
+
+const SIZE: (u32, u32) = (160, 120);
+
+fn builtin(light: MainLight, size: (u32, u32)) -> (Scene, Camera) {
+    let scene = gnomon::builtin::scene(light);
+    let mut camera = scene.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    (scene, camera)
+}
+
+fn kinds() -> Vec<AoKind> {
+    let args = AoArgs::default();
+    let samples = |n| AoArgs {
+        ao_samples: Some(n),
+        ..args.clone()
+    };
+    let quality = |quality| AoArgs {
+        quality,
+        ..args.clone()
+    };
+    vec![
+        AoKind::ssao(&samples(8)),
+        AoKind::ssao(&samples(16)),
+        AoKind::ssao(&samples(32)),
+        AoKind::gtao(&quality(QualityArg::Low)),
+        AoKind::gtao(&quality(QualityArg::High)),
+        AoKind::baked(&args),
+    ]
+}
+
+#[test]
+fn every_ao_technique_is_near_the_ray_traced_ao_of_the_builtin_scene() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin(MainLight::Sun, SIZE);
+    let reference = ao_reference(&scene, &camera, SIZE, 1.0, 256).unwrap();
+    let mut mae = Vec::new();
+    for kind in kinds() {
+        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind.technique(), &reference).unwrap();
+        eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+        mae.push((kind.name(), m.metrics.mae, m.metrics.rmse));
+    }
+    // Measured at 160×120 on lavapipe and llvmpipe (GL): SSAO 0.014, GTAO low 0.019, GTAO
+    // high 0.015, baked 0.015; the bound leaves a margin for the two rasterisers.
+    for (name, mae, _) in &mae {
+        assert!(*mae < 0.025, "{name}: MAE {mae}");
+    }
+    // GTAO's analytic integral beats its own lowest quality, and SSAO's RMSE: its errors are
+    // smaller where the occlusion is (SSAO's MAE is close on this open scene).
+    let get = |n: &str| mae.iter().find(|m| m.0 == n).unwrap();
+    assert!(get("GTAO high").1 < get("GTAO low").1, "{mae:?}");
+    assert!(get("GTAO high").2 < get("SSAO-16").2, "{mae:?}");
+}
+
+#[test]
+fn an_open_plane_does_not_occlude_itself() {
+    let gpu = gpu!();
+    let (mut scene, camera) = builtin(MainLight::Sun, SIZE);
+    scene.meshes = vec![gnomon::geometry::procedural::slab(40.0, 16, 0.5).unwrap()];
+    scene.instances = vec![Instance {
+        mesh: 0,
+        transform: glam::Affine3A::IDENTITY,
+        material: Material::default(),
+        caster: true,
+        receiver: true,
+    }];
+    let reference = ao_reference(&scene, &camera, SIZE, 1.0, 16).unwrap();
+    // Its reference is 0 everywhere: the slab's top sees the whole sky.
+    assert!(reference.value.iter().all(|&v| v == 0.0));
+    for kind in kinds().into_iter().take(5) {
+        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind.technique(), &reference).unwrap();
+        eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+        // SSAO's tangent-plane test gives exactly 0; GTAO's 16 slice angles per 4×4 tile
+        // integrate the plane's visibility to within 0.02 (measured: mean 0.004, p99 0.037).
+        assert!(
+            m.metrics.mae < 0.01,
+            "{}: MAE {}",
+            kind.name(),
+            m.metrics.mae
+        );
+        assert!(
+            m.metrics.p99 < 0.05,
+            "{}: p99 {}",
+            kind.name(),
+            m.metrics.p99
+        );
+    }
+}
+
+#[test]
+fn ssao_and_gtao_are_deterministic() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin(MainLight::Sun, SIZE);
+    for kind in [
+        AoKind::ssao(&AoArgs::default()),
+        AoKind::gtao(&AoArgs::default()),
+    ] {
+        let t = kind.technique();
+        let a = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t).unwrap();
+        let b = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t).unwrap();
+        assert_eq!(a, b, "{}", kind.name());
+        assert!(
+            a.iter().any(|&v| v > 0.1),
+            "{} found no occlusion",
+            kind.name()
+        );
+    }
+}
+
+/// The share of pixels whose channels all agree within `tolerance` (of 255).
+fn agreeing(a: &[u8], b: &[u8], tolerance: u8) -> f64 {
+    let same = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| p.iter().zip(*q).all(|(x, y)| x.abs_diff(*y) <= tolerance))
+        .count();
+    same as f64 / (a.len() / 4) as f64
+}
+
+#[test]
+fn forward_and_deferred_shading_agree_for_every_kind_of_technique() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin(MainLight::Sun, SIZE);
+    let pcf = gnomon::gpu::ShadowMapSettings {
+        filter: gnomon::technique::parse_kernel("tent=5").unwrap(),
+        ..gnomon::gpu::ShadowMapSettings::default()
+    };
+    let cases = [
+        ("none", Technique::None, None),
+        (
+            "shadow map",
+            Technique::ShadowMap(gnomon::gpu::ShadowMapSettings::default()),
+            None,
+        ),
+        ("PCF", Technique::ShadowMap(pcf), None),
+        (
+            "stencil volumes",
+            Technique::StencilVolume(gnomon::gpu::StencilVolumeSettings::default()),
+            None,
+        ),
+        (
+            "shadow map + SSAO",
+            Technique::ShadowMap(gnomon::gpu::ShadowMapSettings::default()),
+            Some(AoKind::ssao(&AoArgs::default()).technique()),
+        ),
+    ];
+    for (name, shadows, occlusion) in cases {
+        let forward = FrameSettings {
+            shadows,
+            occlusion,
+            path: ShadingPath::Forward,
+        };
+        let deferred = forward.clone().with_path(ShadingPath::Deferred);
+        let f = render_frame_with(&gpu, &scene, &camera, SIZE, &forward, 1).unwrap();
+        let d = render_frame_with(&gpu, &scene, &camera, SIZE, &deferred, 1).unwrap();
+        assert_eq!(f.visibility, d.visibility, "{name}: the same visibility");
+        let share = agreeing(&f.colour, &d.colour, 1);
+        eprintln!(
+            "{name}: {:.3}% of pixels within 1/255; passes {:?}",
+            100.0 * share,
+            d.passes.iter().map(|p| p.name).collect::<Vec<_>>()
+        );
+        assert!(share >= 0.999, "{name}: only {share} within 1/255");
+        assert_eq!(d.passes.first().map(|p| p.name), Some("g-buffer"));
+        assert_eq!(d.passes.last().map(|p| p.name), Some("lighting"));
+    }
+}
+
+#[test]
+fn occlusion_shades_the_ambient_term_only() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin(MainLight::Sun, SIZE);
+    let plain = FrameSettings::of(&Technique::None);
+    let with_ao = FrameSettings::of(&AoKind::gtao(&AoArgs::default()).technique());
+    assert_eq!(with_ao.shadows, Technique::None);
+    let a = render_frame_with(&gpu, &scene, &camera, SIZE, &plain, 1).unwrap();
+    let b = render_frame_with(&gpu, &scene, &camera, SIZE, &with_ao, 1).unwrap();
+    let occlusion = b.occlusion.expect("the frame's occlusion is read back");
+    // Occluded pixels are darker, open ones unchanged.
+    let (mut darker, mut open_same) = (0, 0);
+    for (i, &o) in occlusion.iter().enumerate() {
+        let (pa, pb) = (&a.colour[4 * i..4 * i + 3], &b.colour[4 * i..4 * i + 3]);
+        if o > 0.3 {
+            darker += usize::from(pa.iter().zip(pb).all(|(x, y)| y <= x) && pa != pb);
+        } else if o == 0.0 {
+            open_same += usize::from(pa == pb);
+        }
+    }
+    let occluded = occlusion.iter().filter(|&&o| o > 0.3).count();
+    let open = occlusion.iter().filter(|&&o| o == 0.0).count();
+    assert!(occluded > 20, "{occluded} occluded pixels");
+    assert!(
+        darker as f64 >= 0.95 * occluded as f64,
+        "{darker} of {occluded}"
+    );
+    assert_eq!(open_same, open);
+}
+
+#[test]
+fn misplaced_and_bad_ao_settings_are_errors() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin(MainLight::Sun, SIZE);
+    let ssao = AoKind::ssao(&AoArgs::default()).technique();
+    let wrong = FrameSettings {
+        shadows: ssao.clone(),
+        occlusion: None,
+        path: ShadingPath::Forward,
+    };
+    let e = render_frame_with(&gpu, &scene, &camera, SIZE, &wrong, 1).unwrap_err();
+    assert!(e.to_string().contains("ambient-occlusion"), "{e}");
+    for (bad, what) in [
+        (
+            Technique::Ssao(gnomon::gpu::SsaoSettings {
+                samples: 65,
+                ..gnomon::gpu::SsaoSettings::default()
+            }),
+            "samples",
+        ),
+        (
+            Technique::Ssao(gnomon::gpu::SsaoSettings {
+                radius: f32::NAN,
+                ..gnomon::gpu::SsaoSettings::default()
+            }),
+            "radius",
+        ),
+        (
+            Technique::Gtao(gnomon::gpu::GtaoSettings {
+                blur: 9,
+                ..gnomon::gpu::GtaoSettings::default()
+            }),
+            "blur",
+        ),
+        (
+            Technique::BakedVertexAo(gnomon::gpu::BakedAoSettings {
+                rays: 0,
+                ..gnomon::gpu::BakedAoSettings::default()
+            }),
+            "rays",
+        ),
+    ] {
+        let e = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &bad).unwrap_err();
+        assert!(e.to_string().contains(what), "{what}: {e}");
+    }
+}
