@@ -119,6 +119,12 @@ enum Command {
         /// The soft-shadow options (pcss, accumulation).
         #[command(flatten)]
         soft: gnomon::soft::SoftArgs,
+        /// The ambient-occlusion options (ssao, gtao, baked-ao).
+        #[command(flatten)]
+        ao: gnomon::ao::AoArgs,
+        /// Shade deferred: a G-buffer, then one full-screen lighting pass (any technique).
+        #[arg(long)]
+        deferred: bool,
         /// The built-in scene's main light: sun, point (a cube map), spot (one
         /// perspective map) or area (a disk, for pcf, pcss and accumulation). Ignored with
         /// --scene.
@@ -352,6 +358,8 @@ fn main() -> ExitCode {
             shadow_map,
             volumes,
             soft,
+            ao,
+            deferred,
             light,
             size,
             output,
@@ -425,6 +433,8 @@ fn main() -> ExitCode {
                 &settings,
                 &volume_settings,
                 soft_kind.as_ref(),
+                &ao,
+                deferred,
                 &output,
                 visibility.as_deref(),
             )
@@ -538,6 +548,8 @@ fn render_gpu(
     settings: &gnomon::gpu::ShadowMapSettings,
     volume_settings: &gnomon::gpu::StencilVolumeSettings,
     soft: Option<&gnomon::soft::SoftKind>,
+    ao: &gnomon::ao::AoArgs,
+    deferred: bool,
     output: &Path,
     visibility: Option<&Path>,
 ) -> ExitCode {
@@ -613,6 +625,41 @@ fn render_gpu(
                 });
             (t, Some(measured))
         }
+        TechniqueName::Ssao | TechniqueName::Gtao | TechniqueName::BakedAo => {
+            let kind = match technique {
+                TechniqueName::Ssao => gnomon::ao::AoKind::ssao(ao),
+                TechniqueName::Gtao => gnomon::ao::AoKind::gtao(ao),
+                _ => gnomon::ao::AoKind::baked(ao),
+            };
+            let t = kind.technique();
+            let measured = gnomon::ao::ao_reference(scene, &camera, size, kind.radius(), 256)
+                .map_err(gnomon::technique::RowError::from)
+                .and_then(|r| gnomon::ao::measure_ao(&gpu, scene, &camera, size, &t, &r))
+                .and_then(|m| {
+                    let line = gnomon::ao::ao_line(&kind.name(), &m);
+                    let note = match kind {
+                        // "Slow precomputation, free rendering": the bake against a frame.
+                        gnomon::ao::AoKind::Baked(settings) => {
+                            let started = std::time::Instant::now();
+                            gnomon::gpu::bake_scene_vertex_ao(scene, &settings)
+                                .map_err(gnomon::technique::RowError::from)?;
+                            Some(format!(
+                                "the bake took {:.3} s on the CPU",
+                                started.elapsed().as_secs_f64()
+                            ))
+                        }
+                        _ => None,
+                    };
+                    Ok((
+                        format!(
+                            "{line} (against the 256-spp ray-traced AO within {})",
+                            kind.radius()
+                        ),
+                        note,
+                    ))
+                });
+            (t, Some(measured))
+        }
         TechniqueName::None => (gnomon::gpu::Technique::None, None),
         TechniqueName::Planar => (
             gnomon::gpu::Technique::Planar {
@@ -680,7 +727,8 @@ fn render_gpu(
                             .maps
                             .iter()
                             .flatten()
-                            .find_map(|m| m.diagnostics.degenerated);
+                            .find_map(|m| m.diagnostics.degenerated)
+                            .map(str::to_string);
                         (gnomon::technique::report_line("shadow map", &m), note)
                     }),
             ),
@@ -690,11 +738,23 @@ fn render_gpu(
         Ok(m) => m.unwrap_or_else(|| ("no shadows: everything is lit".into(), None)),
         Err(e) => return failure(&e.to_string()),
     };
-    let frame = match gnomon::gpu::render_frame(&gpu, scene, &camera, size, &frame_technique, 1) {
+    let path = if deferred {
+        gnomon::gpu::ShadingPath::Deferred
+    } else {
+        gnomon::gpu::ShadingPath::Forward
+    };
+    let frame_settings = gnomon::gpu::FrameSettings::of(&frame_technique).with_path(path);
+    let frame = match gnomon::gpu::render_frame_with(&gpu, scene, &camera, size, &frame_settings, 1)
+    {
         Ok(f) => f,
         Err(e) => return failure(&e.to_string()),
     };
-    let value = frame.visibility.clone();
+    // An AO technique's picture is the sky's visibility, 1 - occlusion, in grey: what was
+    // measured (in the shaded frame the sun's light hides most of it).
+    let occlusion = frame.occlusion.clone();
+    let value = occlusion
+        .clone()
+        .unwrap_or_else(|| frame.visibility.clone());
     if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
         && let Err(e) = std::fs::create_dir_all(dir)
     {
@@ -705,7 +765,13 @@ fn render_gpu(
     } else {
         gnomon::gpu::VisibilityOutput::Visibility
     };
-    let written = if debug_view == gnomon::gpu::VisibilityOutput::Visibility {
+    let written = if let Some(o) = &occlusion {
+        let grey: Vec<u8> = o
+            .iter()
+            .map(|v| ((1.0 - v.clamp(0.0, 1.0)) * 255.0).round() as u8)
+            .collect();
+        gnomon::image_io::write_png(output, size.0, size.1, 1, &grey)
+    } else if debug_view == gnomon::gpu::VisibilityOutput::Visibility {
         let rgb: Vec<u8> = frame
             .colour
             .chunks_exact(4)

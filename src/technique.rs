@@ -98,6 +98,13 @@ pub enum TechniqueName {
     /// PCSS's blocker search alone, its taps reused for contact hardening (after Filament's
     /// DPCF; `--light-size`).
     ContactHardening,
+    /// Ambient occlusion by Crytek-style SSAO (`--ao-samples`, `--radius`, `--ao-blur`),
+    /// measured against the ray-traced AO of the same radius.
+    Ssao,
+    /// Ambient occlusion by GTAO (`--quality`, `--radius`, `--ao-blur`).
+    Gtao,
+    /// Ambient occlusion baked per vertex by ray casting (`--ao-samples` rays, `--radius`).
+    BakedAo,
 }
 
 /// `--volume-mode`.

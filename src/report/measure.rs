@@ -399,6 +399,31 @@ fn write_grey(dir: &Path, file: &str, size: (u32, u32), value: &[f32]) -> Result
     write_png(&dir.join(file), size.0, size.1, 1, &grey(value, None))
 }
 
+/// Which reference a row is measured against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Against {
+    Hard,
+    Soft,
+    Ao,
+}
+
+impl Against {
+    fn of(method: &Method) -> Self {
+        if method.is_soft() {
+            Self::Soft
+        } else if method.is_ao() {
+            Self::Ao
+        } else {
+            Self::Hard
+        }
+    }
+}
+
+/// 1 - AO: the sky's visibility, which AO pictures show (white is open sky).
+fn sky_visibility(ao: &[f32]) -> Vec<f32> {
+    ao.iter().map(|a| 1.0 - a).collect()
+}
+
 /// Frames slower than this are timed once rather than `Options::frames` times.
 pub const SLOW_FRAME_SECONDS: f64 = 0.4;
 
@@ -429,6 +454,31 @@ fn measure_visibility(
         )
     };
     Ok(match method {
+        Method::Ao(_) => {
+            let technique = method.technique(scene, camera)?;
+            let m = crate::ao::measure_ao(gpu, scene, camera, size, &technique, reference)?;
+            // "Too light": at least 0.1 less occlusion than the reference.
+            let too_light = crate::soft::false_lit_percent(
+                &sky_visibility(&reference.value),
+                &sky_visibility(&m.value),
+                &reference.receiver,
+            );
+            Seen {
+                soft: Some(SoftNumbers {
+                    receiver_pixels: m.metrics.pixels,
+                    mae: m.metrics.mae,
+                    rmse: m.metrics.rmse,
+                    p99: m.metrics.p99,
+                    false_lit_percent: too_light,
+                }),
+                metrics: None,
+                value: m.value,
+                notes: Some(format!(
+                    "mean AO {:.3} (reference {:.3})",
+                    m.mean.0, m.mean.1
+                )),
+            }
+        }
         Method::Soft(_) => {
             let technique = method.technique(scene, camera)?;
             let m = crate::soft::measure_soft(gpu, scene, camera, size, &technique, reference)?;
@@ -461,7 +511,7 @@ fn measure_visibility(
                 notes: None,
             }
         }
-        Method::ShadowMap(settings) => {
+        Method::ShadowMap(settings) | Method::Deferred(settings) => {
             let m = measure_shadow_map(gpu, scene, camera, size, settings, reference)?;
             Seen {
                 metrics: Some(Metrics::from_hard(&m.metrics)),
@@ -527,7 +577,8 @@ struct References<'a> {
     size: (u32, u32),
     file_scene: Option<&'a Scene>,
     soft_spp: u32,
-    cache: HashMap<(bool, &'static str, String), (ReferenceImage, String)>,
+    ao_spp: u32,
+    cache: HashMap<(Against, &'static str, String), (ReferenceImage, String)>,
     lines: Vec<ReferenceLine>,
 }
 
@@ -535,30 +586,45 @@ impl References<'_> {
     /// The hard reference of `scene` (or the soft one, with `soft`) through `camera`.
     fn get(
         &mut self,
-        soft: bool,
+        against: Against,
         light: &'static str,
         scene: &Scene,
         view: &str,
         camera: &Camera,
     ) -> Result<&(ReferenceImage, String), String> {
-        let key = (soft, light, view.to_string());
+        let key = (against, light, view.to_string());
         if !self.cache.contains_key(&key) {
             let started = std::time::Instant::now();
-            let (image, spp, what) = if soft {
-                let spp = self.soft_spp;
-                (
-                    crate::soft::soft_reference(scene, camera, self.size, spp)?,
-                    spp,
-                    "soft",
-                )
-            } else {
-                (hard_reference(scene, camera, self.size)?, 1, "hard")
+            let (image, spp, what) = match against {
+                Against::Soft => {
+                    let spp = self.soft_spp;
+                    (
+                        crate::soft::soft_reference(scene, camera, self.size, spp)?,
+                        spp,
+                        "soft",
+                    )
+                }
+                Against::Ao => {
+                    let spp = self.ao_spp;
+                    (
+                        crate::ao::ao_reference(scene, camera, self.size, super::AO_RADIUS, spp)?,
+                        spp,
+                        "ao",
+                    )
+                }
+                Against::Hard => (hard_reference(scene, camera, self.size)?, 1, "hard"),
             };
             let file = format!(
                 "reference-{what}-{light}-{}.png",
                 crate::technique::file_stem(view)
             );
-            write_grey(self.out, &file, self.size, &image.value)?;
+            // AO is shown as the sky's visibility, 1 - AO, as the rows show it.
+            let shown: Vec<f32> = if against == Against::Ao {
+                sky_visibility(&image.value)
+            } else {
+                image.value.clone()
+            };
+            write_grey(self.out, &file, self.size, &shown)?;
             self.lines.push(ReferenceLine {
                 name: format!("{what}, {light}, {view}"),
                 image: file.clone(),
@@ -607,36 +673,11 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         size: options.size,
         file_scene: file_scene.as_ref(),
         soft_spp: options.soft_spp,
+        ao_spp: options.spp,
         cache: HashMap::new(),
         lines: Vec::new(),
     };
-    // The AO reference of the group without GPU rows yet.
     let notes = Vec::new();
-    let cpu_bar = bar(options.progress, 1, "references");
-    cpu_bar.set_message("ao");
-    let (name, q, light) = crate::reference::parse_quantity("ao", 2.0)?;
-    let scene = match references.file_scene {
-        Some(s) => s.clone(),
-        None => crate::builtin::scene(light),
-    };
-    let r = crate::reference::run(
-        name,
-        q,
-        &scene,
-        None,
-        options.size,
-        options.spp,
-        Some(out),
-        false,
-    )?;
-    references.lines.push(ReferenceLine {
-        name: name.to_string(),
-        image: format!("{name}.png"),
-        spp: options.spp,
-        seconds: r.seconds,
-        mean_std_error: r.mean_std_error,
-    });
-    cpu_bar.finish_and_clear();
     let mut report = Report {
         generator: format!("gnomon {}", env!("CARGO_PKG_VERSION")),
         date: now(),
@@ -849,8 +890,9 @@ fn measure_parts(
     baseline: &mut Option<f64>,
 ) -> Result<(Seen, Cost, Images), RowError> {
     let size = options.size;
-    let soft = spec.method.is_soft();
-    let (reference, reference_file) = references.get(soft, light, scene, view, camera)?;
+    let soft = spec.method.is_soft() || spec.method.is_ao();
+    let (reference, reference_file) =
+        references.get(Against::of(&spec.method), light, scene, view, camera)?;
     let reference_file = reference_file.clone();
     let seen = measure_visibility(gpu, scene, camera, size, &spec.method, reference)?;
     let stem = crate::technique::file_stem(&spec.name);
@@ -861,15 +903,19 @@ fn measure_parts(
         error: format!("{stem}-error.png"),
         reference: reference_file,
     };
-    write_grey(dir, &images.visibility, size, &seen.value)?;
+    if spec.method.is_ao() {
+        write_grey(dir, &images.visibility, size, &sky_visibility(&seen.value))?;
+    } else {
+        write_grey(dir, &images.visibility, size, &seen.value)?;
+    }
     let heat = if soft {
         heat_map(&reference.value, &seen.value, &reference.receiver, 0.5)
     } else {
         hard_error_map(&reference.value, &seen.value, &reference.receiver)
     };
     write_png(&dir.join(&images.error), size.0, size.1, 3, &heat)?;
-    let technique = spec.method.technique(scene, camera)?;
-    let shaded = gnomon_gpu::render_frame(gpu, scene, camera, size, &technique, 1)?;
+    let frame = spec.method.frame(scene, camera)?;
+    let shaded = gnomon_gpu::render_frame_with(gpu, scene, camera, size, &frame, 1)?;
     let rgb: Vec<u8> = shaded
         .colour
         .chunks_exact(4)
@@ -878,7 +924,7 @@ fn measure_parts(
     write_png(&dir.join(&images.shaded), size.0, size.1, 3, &rgb)?;
     let wide = with_aspect(*camera, options.timing_size);
     let time = |frames| {
-        gnomon_gpu::render_frame(gpu, scene, &wide, options.timing_size, &technique, frames)
+        gnomon_gpu::render_frame_with(gpu, scene, &wide, options.timing_size, &frame, frames)
     };
     // A frame that takes longer than SLOW_FRAME_SECONDS is timed once (after its warm-up):
     // its noise is small beside its cost, and five of them would dominate the run.

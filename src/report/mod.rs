@@ -11,6 +11,7 @@ pub mod measure;
 pub mod page;
 pub mod text;
 
+use crate::ao::{AoArgs, AoKind, QualityArg};
 use crate::builtin::MainLight;
 use crate::soft::{SampleArg, SoftKind};
 use crate::technique::{
@@ -18,8 +19,8 @@ use crate::technique::{
 };
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
-    DiskKernel, Filter, GpuContext, KernelRadius, ShadowMapSettings, StencilVolumeSettings,
-    Technique,
+    DiskKernel, Filter, FrameSettings, GpuContext, KernelRadius, ShadingPath, ShadowMapSettings,
+    StencilVolumeSettings, Technique,
 };
 use gnomon_shadowmath::Camera;
 use serde::Serialize;
@@ -94,7 +95,7 @@ impl Group {
                 "An area light gives penumbrae whose width grows with the distance from caster to receiver. Sampling the light is right and slow; filtering one map is fast and right only where its assumptions hold. Measured against the area light's ray-traced visibility: mean and 99th-percentile absolute error, and the share of pixels at least 0.1 too light."
             }
             Self::AmbientOcclusion => {
-                "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky."
+                "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky. Pictures show the sky's visibility, 1 − AO, against the ray-traced AO within the same radius (1 m); the frames are deferred, with a shadow map for the sun and the AO on the ambient term. Deferred shading writes a G-buffer once and shades each pixel once."
             }
         }
     }
@@ -110,7 +111,7 @@ impl Group {
                 "smoothies",
                 "backprojection",
             ],
-            Self::AmbientOcclusion => &["baked AO", "SSAO", "GTAO", "SSDO", "deferred shading"],
+            Self::AmbientOcclusion => &["baked AO per texel", "SSDO"],
             Self::Volumes => &["GPU-compute silhouettes", "stencil overdraw heat map"],
             _ => &[],
         }
@@ -135,6 +136,11 @@ pub enum Method {
     /// A soft-shadow technique of the area main light, measured against the soft
     /// reference.
     Soft(SoftKind),
+    /// An ambient-occlusion technique, measured against the ray-traced AO of its radius;
+    /// its frame is deferred, with the default shadow map for the main light.
+    Ao(AoKind),
+    /// A shadow map with these settings, shaded deferred (measured as a shadow map).
+    Deferred(ShadowMapSettings),
 }
 
 impl Method {
@@ -158,7 +164,33 @@ impl Method {
             Self::Soft(kind) => {
                 crate::soft::technique(kind, scene, camera, &ShadowMapSettings::default())?
             }
+            Self::Ao(kind) => kind.technique(),
+            Self::Deferred(s) => Technique::ShadowMap(s.clone()),
         })
+    }
+
+    /// The frame it is shaded and timed as.
+    ///
+    /// # Errors
+    /// As [`technique`](Self::technique).
+    pub fn frame(&self, scene: &Scene, camera: &Camera) -> Result<FrameSettings, String> {
+        Ok(match self {
+            Self::Ao(kind) => FrameSettings {
+                shadows: Technique::ShadowMap(ShadowMapSettings::default()),
+                occlusion: Some(kind.technique()),
+                path: ShadingPath::Deferred,
+            },
+            Self::Deferred(_) => {
+                FrameSettings::of(&self.technique(scene, camera)?).with_path(ShadingPath::Deferred)
+            }
+            _ => FrameSettings::of(&self.technique(scene, camera)?),
+        })
+    }
+
+    /// Whether it is measured against the ray-traced AO.
+    #[must_use]
+    pub fn is_ao(&self) -> bool {
+        matches!(self, Self::Ao(_))
     }
 
     /// Whether it is measured against the soft (area-light) reference.
@@ -182,6 +214,10 @@ impl Method {
             Self::Soft(SoftKind::Vsm { .. }) => TechniqueName::Vsm,
             Self::Soft(SoftKind::Evsm { .. }) => TechniqueName::Evsm,
             Self::Soft(SoftKind::ContactHardening(_)) => TechniqueName::ContactHardening,
+            Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
+            Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
+            Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,
+            Self::Deferred(_) => TechniqueName::ShadowMap,
         }
     }
 
@@ -438,7 +474,78 @@ pub fn rows(gpu: &GpuContext, scene: &Scene, camera: &Camera) -> Vec<RowSpec> {
             Method::Soft(kind),
         ));
     }
+    out.push(row(
+        Group::AmbientOcclusion,
+        "deferred shading",
+        "The default shadow map shaded deferred: a G-buffer (depth, normal, material), then one full-screen lighting pass with the forward pass's model. The same picture as forward (tested within 1/255).",
+        MainLight::Sun,
+        None,
+        Method::Deferred(ShadowMapSettings::default()),
+    ));
+    for (name, caption, kind) in ao_rows() {
+        out.push(row(
+            Group::AmbientOcclusion,
+            name,
+            caption,
+            MainLight::Sun,
+            Some("overview"),
+            Method::Ao(kind),
+        ));
+    }
     out
+}
+
+/// The AO radius of the report's rows and reference, world units.
+pub const AO_RADIUS: f32 = 1.0;
+
+/// The ambient-occlusion rows: SSAO at 8, 16 and 32 samples, GTAO low and high, and baked
+/// per-vertex AO, all within [`AO_RADIUS`].
+#[must_use]
+pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
+    let args = AoArgs {
+        radius: AO_RADIUS,
+        ..AoArgs::default()
+    };
+    let samples = |n| {
+        AoKind::ssao(&AoArgs {
+            ao_samples: Some(n),
+            ..args.clone()
+        })
+    };
+    let quality = |quality| {
+        AoKind::gtao(&AoArgs {
+            quality,
+            ..args.clone()
+        })
+    };
+    vec![
+        (
+            "SSAO 8",
+            "Crytek-style SSAO: eight points of a hemisphere around the normal, each tested against the depth buffer, rotated by a 4×4 noise tile and blurred.",
+            samples(8),
+        ),
+        (
+            "SSAO 16",
+            "Sixteen kernel points: less noise before the blur; the depth buffer still sees only the front layer.",
+            samples(16),
+        ),
+        ("SSAO 32", "Thirty-two kernel points.", samples(32)),
+        (
+            "GTAO low",
+            "Ground-truth AO: one slice of the screen through each pixel, the highest horizon on each side, the cosine-weighted visible arc integrated exactly.",
+            quality(QualityArg::Low),
+        ),
+        (
+            "GTAO high",
+            "Three slices of three steps per side: XeGTAO's \"high\".",
+            quality(QualityArg::High),
+        ),
+        (
+            "baked per-vertex AO",
+            "Precomputed by ray casting (256 rays per vertex) and stored in the vertices: free to draw, slow to bake, static, and only as fine as the mesh (a ground of four vertices sees no contact shadow).",
+            AoKind::baked(&args),
+        ),
+    ]
 }
 
 /// The soft-shadow rows: accumulation at 4, 16 and 64 samples (and 16 with exact stencil

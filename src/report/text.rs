@@ -193,32 +193,47 @@ pub fn markdown(report: &Report) -> String {
             }
         }
     }
-    let _ = writeln!(
-        s,
-        "\n## Soft shadows against the area light's reference\n\n| technique | MAE | RMSE | p99 | false lit (≥ 0.1 too light) | receiver pixels |\n|---|---|---|---|---|---|"
-    );
-    for row in report.rows.iter().filter(|r| r.group == Group::SoftShadows) {
-        match &row.soft {
-            Some(m) => {
-                let _ = writeln!(
-                    s,
-                    "| {} | {} | {} | {} | {} | {} |",
-                    row.name,
-                    soft(m.mae),
-                    soft(m.rmse),
-                    soft(m.p99),
-                    band(m.false_lit_percent),
-                    m.receiver_pixels
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    s,
-                    "| {} | {:?}: {} | | | | |",
-                    row.name,
-                    row.status,
-                    row.reason.as_deref().unwrap_or("")
-                );
+    for (group, heading) in [
+        (
+            Group::SoftShadows,
+            "Soft shadows against the area light's reference",
+        ),
+        (
+            Group::AmbientOcclusion,
+            "Ambient occlusion against the ray-traced AO (the sky's visibility, 1 − AO)",
+        ),
+    ] {
+        let _ = writeln!(
+            s,
+            "\n## {heading}\n\n| technique | MAE | RMSE | p99 | false lit (≥ 0.1 too light) | receiver pixels |\n|---|---|---|---|---|---|"
+        );
+        for row in report
+            .rows
+            .iter()
+            .filter(|r| r.group == group && (r.soft.is_some() || r.metrics.is_none()))
+        {
+            match &row.soft {
+                Some(m) => {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {} | {} | {} | {} | {} |",
+                        row.name,
+                        soft(m.mae),
+                        soft(m.rmse),
+                        soft(m.p99),
+                        band(m.false_lit_percent),
+                        m.receiver_pixels
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {:?}: {} | | | | |",
+                        row.name,
+                        row.status,
+                        row.reason.as_deref().unwrap_or("")
+                    );
+                }
             }
         }
     }
