@@ -71,13 +71,15 @@ enum Command {
         step: u32,
     },
     /// Render a ray-traced reference image of the built-in scene: hard visibility of the
-    /// sun (or `hard-point` / `hard-spot` for the point or spot light), soft visibility of the area light, or
-    /// ambient occlusion. Writes DIR/QUANTITY.png and DIR/QUANTITY.raw.
+    /// sun (or `hard-point` / `hard-spot` for the point or spot light), soft visibility of the area light,
+    /// ambient occlusion, or the sky light that SSDO estimates (`sky`: directional occlusion
+    /// of the default sky; `sky-bounce`: plus one bounce of the sun). Writes
+    /// DIR/QUANTITY.png and DIR/QUANTITY.raw.
     Reference {
         /// A scene file (TOML, see the README); the built-in scene when absent.
         #[arg(long)]
         scene: Option<PathBuf>,
-        /// hard, hard-point, hard-spot, soft or ao.
+        /// hard, hard-point, hard-spot, soft, ao, sky or sky-bounce.
         #[arg(long, default_value = "hard")]
         quantity: String,
         /// The view: grazing (default), overview or light-facing.
@@ -89,7 +91,7 @@ enum Command {
         /// Samples per pixel (soft and ao).
         #[arg(long, default_value_t = 256)]
         spp: u32,
-        /// AO maximum distance, world units.
+        /// AO and sky maximum distance, world units.
         #[arg(long, default_value_t = 2.0)]
         ao_distance: f32,
         /// Output directory.

@@ -25,7 +25,8 @@ pub struct RenderReport {
     pub image: ReferenceImage,
 }
 
-/// Parses `hard`, `soft` or `ao`.
+/// Parses `hard`, `hard-point`, `hard-spot`, `soft`, `ao`, `sky` or `sky-bounce` (the sky
+/// quantities use the default [`gnomon_shadowmath::Sky`] and `ao_distance`).
 ///
 /// # Errors
 /// A message listing the names.
@@ -45,8 +46,25 @@ pub fn parse_quantity(
             },
             MainLight::Sun,
         )),
+        "sky" => Ok((
+            "sky",
+            Quantity::Sky {
+                max_distance: ao_distance,
+                sky: gnomon_shadowmath::Sky::default(),
+            },
+            MainLight::Sun,
+        )),
+        "sky-bounce" => Ok((
+            "sky-bounce",
+            Quantity::SkyBounce {
+                max_distance: ao_distance,
+                sky: gnomon_shadowmath::Sky::default(),
+            },
+            MainLight::Sun,
+        )),
         _ => Err(format!(
-            "quantity {text:?} is not one of hard, hard-point, hard-spot, soft, ao"
+            "quantity {text:?} is not one of hard, hard-point, hard-spot, soft, ao, sky, \
+             sky-bounce"
         )),
     }
 }
@@ -104,9 +122,14 @@ pub fn run(
     let per_hit = match quantity {
         Quantity::Hard => 1,
         // Samples are stratified on a square grid: spp rounds up to the next square.
-        Quantity::Soft | Quantity::Ao { .. } => {
+        Quantity::Soft | Quantity::Ao { .. } | Quantity::Sky { .. } => {
             let side = f64::from(spp.max(1)).sqrt().ceil() as u64;
             side * side
+        }
+        // At most one shadow ray more per blocked sky ray.
+        Quantity::SkyBounce { .. } => {
+            let side = f64::from(spp.max(1)).sqrt().ceil() as u64;
+            2 * side * side
         }
     };
     let rays = u64::from(size.0) * u64::from(size.1) + hits * per_hit;

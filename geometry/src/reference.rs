@@ -13,7 +13,8 @@ use crate::bvh::{Hit, SceneBvh};
 use crate::scene::{Scene, SceneLight};
 use glam::{Vec2, Vec3};
 use gnomon_shadowmath::rng::SplitMix64;
-use gnomon_shadowmath::{AreaLight, Camera, Light};
+use gnomon_shadowmath::sky::luminance;
+use gnomon_shadowmath::{AreaLight, Camera, Light, Sky};
 use std::fmt;
 
 /// What to compute per pixel.
@@ -28,6 +29,28 @@ pub enum Quantity {
     Ao {
         /// Occluders further than this do not count.
         max_distance: f32,
+    },
+    /// Directional occlusion of a sky (the quantity SSDO estimates): the cosine-weighted
+    /// mean of the sky's radiance over the directions that no surface blocks within
+    /// `max_distance`, `(1/π) ∫ L_sky(ω) V(ω) cos θ dω`, from `spp` rays. An open surface
+    /// gets [`Sky::irradiance`] of its normal.
+    Sky {
+        /// Occluders further than this do not count.
+        max_distance: f32,
+        /// The sky.
+        sky: Sky,
+    },
+    /// [`Quantity::Sky`] plus one diffuse bounce of the main light: a ray blocked within
+    /// `max_distance` at a surface point `q` brings, instead of the sky, the radiance of
+    /// `q` lit directly by the main light: `luminance(albedo(q)) · max(n_q·l, 0) · V(q)`
+    /// (the light's intensity is 1, a spot light's cone cuts it, `n_q` faces the ray's
+    /// origin, and `V` is hard visibility). This is what SSDO with its indirect bounce
+    /// estimates from the lit G-buffer. Needs a point, spot or directional main light.
+    SkyBounce {
+        /// Occluders further than this do not count.
+        max_distance: f32,
+        /// The sky.
+        sky: Sky,
     },
 }
 
@@ -169,6 +192,12 @@ impl Context<'_> {
             Quantity::Hard => (self.hard(&hit, n), 0.0),
             Quantity::Soft => self.soft(&hit, n, &mut rng),
             Quantity::Ao { max_distance } => self.ao(&hit, n, max_distance, &mut rng),
+            Quantity::Sky { max_distance, sky } => {
+                self.sky(&hit, n, max_distance, &sky, false, &mut rng)
+            }
+            Quantity::SkyBounce { max_distance, sky } => {
+                self.sky(&hit, n, max_distance, &sky, true, &mut rng)
+            }
         };
         (value, err, depth, n, receiver)
     }
@@ -186,6 +215,68 @@ impl Context<'_> {
             return 0.0;
         }
         f32::from(u8::from(!self.bvh.occluded(p, to_light, 0.0, t_max)))
+    }
+
+    /// The main light's direct lighting of `p` (normal `n`, facing the side to light):
+    /// `max(n·l, 0)`, times hard visibility, cut by a spot light's cone.
+    fn direct(&self, p: Vec3, n: Vec3) -> f32 {
+        let SceneLight::Hard(light) = self.scene.lights[0] else {
+            return 0.0;
+        };
+        let p = p + n * self.eps;
+        let (to_light, t_max) = match light {
+            Light::Directional { direction } => (-direction, f32::INFINITY),
+            Light::Point { position } | Light::Spot { position, .. } => (position - p, 1.0),
+        };
+        let l = to_light.normalize_or_zero();
+        if let Light::Spot {
+            direction,
+            half_angle_radians,
+            ..
+        } = light
+            && (-l).dot(direction.normalize_or_zero()) < half_angle_radians.cos()
+        {
+            return 0.0;
+        }
+        let cos = n.dot(l);
+        if cos <= 0.0 || self.bvh.occluded(p, to_light, 0.0, t_max) {
+            return 0.0;
+        }
+        cos
+    }
+
+    fn sky(
+        &self,
+        hit: &Hit,
+        n: Vec3,
+        max_distance: f32,
+        sky: &Sky,
+        bounce: bool,
+        rng: &mut SplitMix64,
+    ) -> (f32, f32) {
+        let samples = strata(self.options.spp, rng);
+        let p = hit.position + n * self.eps;
+        let (t, b) = basis(n);
+        let values: Vec<f32> = samples
+            .iter()
+            .map(|&s| {
+                let d = cosine_direction(s, n, t, b);
+                match self.bvh.closest_hit(p, d, 0.0, max_distance) {
+                    None => sky.radiance(d),
+                    Some(_) if !bounce => 0.0,
+                    Some(q) => {
+                        let nq = if q.normal.dot(d) > 0.0 {
+                            -q.normal
+                        } else {
+                            q.normal
+                        };
+                        let albedo = self.scene.instances[q.instance as usize].material.albedo;
+                        luminance(albedo) * self.direct(q.position, nq)
+                    }
+                }
+            })
+            .collect();
+        mean_and_error(&values)
     }
 
     fn soft(&self, hit: &Hit, n: Vec3, rng: &mut SplitMix64) -> (f32, f32) {
@@ -278,7 +369,13 @@ pub fn render(
     match (options.quantity, scene.lights.first()) {
         (Quantity::Hard, Some(SceneLight::Hard(_)))
         | (Quantity::Soft, Some(SceneLight::Area(_))) => {}
-        (Quantity::Ao { .. }, _) => {}
+        (Quantity::SkyBounce { .. }, Some(SceneLight::Hard(_))) => {}
+        (Quantity::Ao { .. } | Quantity::Sky { .. }, _) => {}
+        (Quantity::SkyBounce { .. }, _) => {
+            return Err(ReferenceError::WrongLight(
+                "the sky bounce needs a point, spot or directional main light",
+            ));
+        }
         (Quantity::Hard, _) => {
             return Err(ReferenceError::WrongLight(
                 "hard shadows need a point, spot or directional main light",

@@ -240,3 +240,106 @@ fn baked_vertex_ao_is_zero_on_a_sphere_and_one_minus_sin_theta_in_a_groove() {
     let ao = gnomon_geometry::reference::bake_vertex_ao(&groove, &bvh, 1024, 1e4, 3, &|_| {});
     assert!((ao[6] - 0.5).abs() < 0.05, "crease AO {}", ao[6]);
 }
+
+#[test]
+fn the_sky_quantities_agree_with_ao_and_with_each_other() {
+    let sun = SceneLight::Hard(Light::Directional {
+        direction: Vec3::new(0.3, -1.0, 0.2).normalize(),
+    });
+    let s = scene(sun);
+    let bvh = SceneBvh::new(&s).unwrap();
+    let cam = camera();
+    let options = |quantity| ReferenceOptions {
+        width: 64,
+        height: 48,
+        spp: 64,
+        quantity,
+        seed: 5,
+    };
+    let run = |q| render(&s, &bvh, &cam, options(q), &|_| {}).unwrap();
+    let max_distance = 1.0;
+    let ao = run(Quantity::Ao { max_distance });
+    // A uniform sky of radiance 1 sees exactly what AO does not.
+    let uniform = gnomon_shadowmath::Sky {
+        up: Vec3::Y,
+        zenith: 1.0,
+        horizon: 1.0,
+        ground: 1.0,
+    };
+    let open = run(Quantity::Sky {
+        max_distance,
+        sky: uniform,
+    });
+    let hits: Vec<usize> = (0..ao.value.len())
+        .filter(|&i| ao.depth[i].is_finite())
+        .collect();
+    assert!(hits.len() > 1000);
+    let agree = hits
+        .iter()
+        .filter(|&&i| (open.value[i] - (1.0 - ao.value[i])).abs() < 1e-5)
+        .count();
+    assert!(
+        agree * 1000 >= hits.len() * 999,
+        "{agree} of {}",
+        hits.len()
+    );
+    // The default sky: never above the open irradiance; equal to it where AO is 0.
+    let sky = gnomon_shadowmath::Sky::default();
+    let dim = run(Quantity::Sky { max_distance, sky });
+    let bounce = run(Quantity::SkyBounce { max_distance, sky });
+    let mut open_pixels = 0;
+    for &i in &hits {
+        let e = sky.irradiance(dim.normal[i]);
+        assert!(
+            dim.value[i] <= e + 4.0 * dim.std_error[i] + 0.02,
+            "pixel {i}"
+        );
+        if ao.value[i] == 0.0 {
+            open_pixels += 1;
+            assert!(
+                (dim.value[i] - e).abs() < 4.0 * dim.std_error[i] + 0.02,
+                "open pixel {i}: {} vs {e}",
+                dim.value[i]
+            );
+        }
+        // The same rays: a bounce only adds light to a blocked ray.
+        assert!(bounce.value[i] >= dim.value[i] - 1e-6, "pixel {i}");
+    }
+    assert!(open_pixels > 100);
+    // Within a larger radius, the sphere's lower side sees the lit ground.
+    let far = |q| render(&s, &bvh, &cam, options(q), &|_| {}).unwrap();
+    let (dim3, bounce3) = (
+        far(Quantity::Sky {
+            max_distance: 3.0,
+            sky,
+        }),
+        far(Quantity::SkyBounce {
+            max_distance: 3.0,
+            sky,
+        }),
+    );
+    let gained = hits
+        .iter()
+        .filter(|&&i| bounce3.value[i] > dim3.value[i] + 0.01)
+        .count();
+    assert!(gained > 20, "{gained} pixels gained bounce light");
+    // The bounce needs a light that shadows hard.
+    let area = AreaLight::new(
+        Vec3::Y * 5.0,
+        Vec3::NEG_Y,
+        Vec3::X,
+        AreaShape::Disk { radius: 1.0 },
+    )
+    .unwrap();
+    let soft = scene(SceneLight::Area(area));
+    let bvh = SceneBvh::new(&soft).unwrap();
+    let err = render(
+        &soft,
+        &bvh,
+        &cam,
+        options(Quantity::SkyBounce { max_distance, sky }),
+        &|_| {},
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("bounce"));
+}

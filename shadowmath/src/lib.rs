@@ -43,6 +43,7 @@ mod lookup;
 mod planar;
 mod polyhedron;
 pub mod rng;
+pub mod sky;
 
 pub use aabb::Aabb;
 pub use camera::{Camera, CameraError, Projection};
@@ -64,3 +65,4 @@ pub use planar::{
     uv_from_clip,
 };
 pub use polyhedron::ConvexPolyhedron;
+pub use sky::{Sky, SkyError};
