@@ -627,19 +627,38 @@ fn render_gpu(
                 });
             (t, Some(measured))
         }
-        TechniqueName::Ssao | TechniqueName::Gtao | TechniqueName::BakedAo => {
+        TechniqueName::Ssao
+        | TechniqueName::Gtao
+        | TechniqueName::BakedAo
+        | TechniqueName::Ssdo => {
             let kind = match technique {
                 TechniqueName::Ssao => gnomon::ao::AoKind::ssao(ao),
                 TechniqueName::Gtao => gnomon::ao::AoKind::gtao(ao),
+                TechniqueName::Ssdo => gnomon::ao::AoKind::ssdo(ao),
                 _ => gnomon::ao::AoKind::baked(ao),
             };
             let t = kind.technique();
-            let measured = gnomon::ao::ao_reference(scene, &camera, size, kind.radius(), 256)
+            let measured = gnomon::ao::ao_reference(scene, &camera, size, kind.quantity(), 256)
                 .map_err(gnomon::technique::RowError::from)
-                .and_then(|r| gnomon::ao::measure_ao(&gpu, scene, &camera, size, &t, &r))
-                .and_then(|m| {
+                .and_then(|r| {
+                    gnomon::ao::measure_ao(&gpu, scene, &camera, size, &kind, &r).map(|m| (m, r))
+                })
+                .and_then(|(m, r)| {
                     let line = gnomon::ao::ao_line(&kind.name(), &m);
                     let note = match kind {
+                        // SSDO beside its baseline, SSAO with as many samples times the
+                        // open sky, against the same reference.
+                        gnomon::ao::AoKind::Ssdo(s) => {
+                            let baseline = gnomon::ao::AoKind::ssdo_baseline(&s);
+                            let mut b =
+                                gnomon::ao::measure_ao(&gpu, scene, &camera, size, &baseline, &r)?;
+                            // Measured against SSDO's reference, with or without the bounce.
+                            b.quantity = kind.quantity_name();
+                            Some(format!(
+                                "baseline {}",
+                                gnomon::ao::ao_line(&baseline.name(), &b).trim_start()
+                            ))
+                        }
                         // "Slow precomputation, free rendering": the bake against a frame.
                         gnomon::ao::AoKind::Baked(settings) => {
                             let started = std::time::Instant::now();
@@ -654,7 +673,8 @@ fn render_gpu(
                     };
                     Ok((
                         format!(
-                            "{line} (against the 256-spp ray-traced AO within {})",
+                            "{line} (against the 256-spp ray-traced {} within {})",
+                            kind.quantity_name(),
                             kind.radius()
                         ),
                         note,
@@ -745,7 +765,16 @@ fn render_gpu(
     } else {
         gnomon::gpu::ShadingPath::Forward
     };
-    let frame_settings = gnomon::gpu::FrameSettings::of(&frame_technique).with_path(path);
+    // SSDO's bounce reads the main light's visibility: its frame has the default shadow map.
+    let frame_settings = if frame_technique.writes_sky_light() {
+        gnomon::gpu::FrameSettings {
+            shadows: gnomon::gpu::Technique::ShadowMap(gnomon::gpu::ShadowMapSettings::default()),
+            occlusion: Some(frame_technique.clone()),
+            path,
+        }
+    } else {
+        gnomon::gpu::FrameSettings::of(&frame_technique).with_path(path)
+    };
     let frame = match gnomon::gpu::render_frame_with(&gpu, scene, &camera, size, &frame_settings, 1)
     {
         Ok(f) => f,
@@ -768,9 +797,14 @@ fn render_gpu(
         gnomon::gpu::VisibilityOutput::Visibility
     };
     let written = if let Some(o) = &occlusion {
+        // SSDO's value is light already.
+        let light = frame_technique.writes_sky_light();
         let grey: Vec<u8> = o
             .iter()
-            .map(|v| ((1.0 - v.clamp(0.0, 1.0)) * 255.0).round() as u8)
+            .map(|v| {
+                let v = v.clamp(0.0, 1.0);
+                ((if light { v } else { 1.0 - v }) * 255.0).round() as u8
+            })
             .collect();
         gnomon::image_io::write_png(output, size.0, size.1, 1, &grey)
     } else if debug_view == gnomon::gpu::VisibilityOutput::Visibility {

@@ -105,6 +105,10 @@ pub enum TechniqueName {
     Gtao,
     /// Ambient occlusion baked per vertex by ray casting (`--ao-samples` rays, `--radius`).
     BakedAo,
+    /// Screen-space directional occlusion of a sky with one bounce of the sun
+    /// (`--ao-samples` directions, `--ssdo-steps`, `--radius`, `--ao-blur`, `--no-bounce`),
+    /// measured against the ray-traced sky light, beside SSAO times the sky.
+    Ssdo,
 }
 
 /// `--volume-mode`.

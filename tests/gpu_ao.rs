@@ -7,6 +7,7 @@ mod support;
 
 use gnomon::ao::{AoArgs, AoKind, QualityArg, ao_reference, measure_ao};
 use gnomon::builtin::MainLight;
+use gnomon::geometry::reference::Quantity;
 use gnomon::geometry::scene::{Instance, Material, Scene};
 use gnomon::gpu::{FrameSettings, ShadingPath, Technique, render_frame_with};
 use gnomon::shadowmath::{Camera, Projection};
@@ -20,6 +21,10 @@ fn builtin(light: MainLight, size: (u32, u32)) -> (Scene, Camera) {
         *aspect = size.0 as f32 / size.1 as f32;
     }
     (scene, camera)
+}
+
+fn ao_quantity() -> Quantity {
+    Quantity::Ao { max_distance: 1.0 }
 }
 
 fn kinds() -> Vec<AoKind> {
@@ -46,10 +51,10 @@ fn kinds() -> Vec<AoKind> {
 fn every_ao_technique_is_near_the_ray_traced_ao_of_the_builtin_scene() {
     let gpu = gpu!();
     let (scene, camera) = builtin(MainLight::Sun, SIZE);
-    let reference = ao_reference(&scene, &camera, SIZE, 1.0, 256).unwrap();
+    let reference = ao_reference(&scene, &camera, SIZE, ao_quantity(), 256).unwrap();
     let mut mae = Vec::new();
     for kind in kinds() {
-        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind.technique(), &reference).unwrap();
+        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
         eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
         mae.push((kind.name(), m.metrics.mae, m.metrics.rmse));
     }
@@ -77,11 +82,11 @@ fn an_open_plane_does_not_occlude_itself() {
         caster: true,
         receiver: true,
     }];
-    let reference = ao_reference(&scene, &camera, SIZE, 1.0, 16).unwrap();
+    let reference = ao_reference(&scene, &camera, SIZE, ao_quantity(), 16).unwrap();
     // Its reference is 0 everywhere: the slab's top sees the whole sky.
     assert!(reference.value.iter().all(|&v| v == 0.0));
     for kind in kinds().into_iter().take(5) {
-        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind.technique(), &reference).unwrap();
+        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
         eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
         // SSAO's tangent-plane test gives exactly 0; GTAO's 16 slice angles per 4×4 tile
         // integrate the plane's visibility to within 0.02 (measured: mean 0.004, p99 0.037).
@@ -254,4 +259,108 @@ fn misplaced_and_bad_ao_settings_are_errors() {
         let e = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &bad).unwrap_err();
         assert!(e.to_string().contains(what), "{what}: {e}");
     }
+}
+
+fn open_plane() -> (Scene, Camera) {
+    let (mut scene, camera) = builtin(MainLight::Sun, SIZE);
+    scene.meshes = vec![gnomon::geometry::procedural::slab(40.0, 16, 0.5).unwrap()];
+    scene.instances = vec![Instance {
+        mesh: 0,
+        transform: glam::Affine3A::IDENTITY,
+        material: Material::default(),
+        caster: true,
+        receiver: true,
+    }];
+    (scene, camera)
+}
+
+#[test]
+fn ssdo_on_an_open_plane_sees_the_whole_sky() {
+    let gpu = gpu!();
+    let (scene, camera) = open_plane();
+    let args = AoArgs {
+        no_bounce: true,
+        ..AoArgs::default()
+    };
+    let kind = AoKind::ssdo(&args);
+    let reference = ao_reference(&scene, &camera, SIZE, kind.quantity(), 16).unwrap();
+    let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
+    eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+    // The open irradiance of the default sky for a plane facing up.
+    let open = gnomon::shadowmath::Sky::default().irradiance(glam::Vec3::Y);
+    assert!((m.mean.1 - f64::from(open)).abs() < 1e-3, "{}", m.mean.1);
+    // Against the exact value (the 16-spp reference is noisier than SSDO after its blur).
+    let errors: Vec<f32> = m
+        .value
+        .iter()
+        .zip(&reference.receiver)
+        .filter(|(_, r)| **r)
+        .map(|(v, _)| (v - open).abs())
+        .collect();
+    let mae = errors.iter().sum::<f32>() / errors.len() as f32;
+    let worst = errors.iter().copied().fold(0.0, f32::max);
+    eprintln!("against the exact {open:.4}: MAE {mae:.4}, worst {worst:.4}");
+    assert!(mae < 0.01 && worst < 0.05, "MAE {mae}, worst {worst}");
+}
+
+#[test]
+fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
+    let gpu = gpu!();
+    let (scene, _) = builtin(MainLight::Sun, SIZE);
+    let mut camera = scene.view(Some("overview")).unwrap().camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    }
+    let ssdo = AoKind::ssdo(&AoArgs::default());
+    let AoKind::Ssdo(settings) = ssdo else {
+        panic!("AoKind::ssdo gives SSDO")
+    };
+    let baseline = AoKind::ssdo_baseline(&settings);
+    let reference = ao_reference(&scene, &camera, SIZE, ssdo.quantity(), 256).unwrap();
+    let m = measure_ao(&gpu, &scene, &camera, SIZE, &ssdo, &reference).unwrap();
+    let b = measure_ao(&gpu, &scene, &camera, SIZE, &baseline, &reference).unwrap();
+    eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
+    eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
+    // Measured at 160×120 (see BENCHMARKS.md for 320×240 and the grazing view, where SSDO
+    // loses on MAE): SSDO is nearer in MAE, RMSE and p99.
+    assert!(
+        m.metrics.mae < b.metrics.mae,
+        "MAE {} vs {}",
+        m.metrics.mae,
+        b.metrics.mae
+    );
+    assert!(
+        m.metrics.rmse < b.metrics.rmse,
+        "RMSE {} vs {}",
+        m.metrics.rmse,
+        b.metrics.rmse
+    );
+    assert!(m.metrics.mae < 0.01, "MAE {}", m.metrics.mae);
+    // The bounce adds light where the sun's bounce reaches: without it SSDO is darker.
+    let dark = AoKind::ssdo(&AoArgs {
+        no_bounce: true,
+        ..AoArgs::default()
+    });
+    let d = measure_ao(&gpu, &scene, &camera, SIZE, &dark, &reference).unwrap();
+    let brighter = m
+        .value
+        .iter()
+        .zip(&d.value)
+        .filter(|(a, b)| **a > **b + 0.01)
+        .count();
+    let darker = m
+        .value
+        .iter()
+        .zip(&d.value)
+        .filter(|(a, b)| **a + 1e-4 < **b)
+        .count();
+    assert!(
+        brighter > 50 && darker == 0,
+        "{brighter} brighter, {darker} darker"
+    );
+    // Deterministic, and it needs the frame's shadow visibility.
+    let again = measure_ao(&gpu, &scene, &camera, SIZE, &ssdo, &reference).unwrap();
+    assert_eq!(again.value, m.value);
+    let alone = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &ssdo.technique());
+    assert!(alone.unwrap_err().to_string().contains("visibility"));
 }

@@ -32,8 +32,9 @@ pub enum Quantity {
     },
     /// Directional occlusion of a sky (the quantity SSDO estimates): the cosine-weighted
     /// mean of the sky's radiance over the directions that no surface blocks within
-    /// `max_distance`, `(1/π) ∫ L_sky(ω) V(ω) cos θ dω`, from `spp` rays. An open surface
-    /// gets [`Sky::irradiance`] of its normal.
+    /// `max_distance`, `(1/π) ∫ L_sky(ω) V(ω) cos θ dω`, from `spp` rays: the open sky's
+    /// exact [`Sky::irradiance`] of the normal, less each blocked ray's sky radiance (so an
+    /// open surface gets the irradiance exactly, with no noise).
     Sky {
         /// Occluders further than this do not count.
         max_distance: f32,
@@ -257,13 +258,18 @@ impl Context<'_> {
         let samples = strata(self.options.spp, rng);
         let p = hit.position + n * self.eps;
         let (t, b) = basis(n);
+        // The open sky's exact irradiance, corrected by each blocked ray: the blocked ray
+        // takes its sky radiance away and brings its bounce. Unbiased (the sky's radiance
+        // over cosine-weighted rays averages to the irradiance), and exact where nothing
+        // is blocked, so open surfaces carry no noise.
+        let open = sky.irradiance(n);
         let values: Vec<f32> = samples
             .iter()
             .map(|&s| {
                 let d = cosine_direction(s, n, t, b);
                 match self.bvh.closest_hit(p, d, 0.0, max_distance) {
-                    None => sky.radiance(d),
-                    Some(_) if !bounce => 0.0,
+                    None => open,
+                    Some(_) if !bounce => open - sky.radiance(d),
                     Some(q) => {
                         let nq = if q.normal.dot(d) > 0.0 {
                             -q.normal
@@ -271,7 +277,7 @@ impl Context<'_> {
                             q.normal
                         };
                         let albedo = self.scene.instances[q.instance as usize].material.albedo;
-                        luminance(albedo) * self.direct(q.position, nq)
+                        open - sky.radiance(d) + luminance(albedo) * self.direct(q.position, nq)
                     }
                 }
             })

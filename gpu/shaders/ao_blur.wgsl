@@ -2,8 +2,9 @@
 // by default, the noise tile's size, so that the tile's pattern averages out) whose taps are
 // weighted down where the tap leaves the centre's tangent plane or its normal differs, so
 // that the blur
-// does not cross silhouettes or creases. The result is clamped to [0, 1] here, after the
-// average: GTAO's per-pixel estimates may fall outside it.
+// does not cross silhouettes or creases. The result is clamped here, after the average, to
+// [0, 1] for occlusion (GTAO's per-pixel estimates may fall outside it) and to the sky's
+// brightest radiance for SSDO's light.
 
 @group(0) @binding(3) var raw: texture_2d<f32>;
 
@@ -16,7 +17,7 @@ fn fs_blur(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     }
     let side = i32(ao.params2.y);
     if (side <= 1) {
-        return vec4<f32>(clamp(textureLoad(raw, pixel, 0).r, 0.0, 1.0), 0.0, 0.0, 1.0);
+        return vec4<f32>(clamp(textureLoad(raw, pixel, 0).r, 0.0, ao.params2.w), 0.0, 0.0, 1.0);
     }
     let p = view_position(frag.xy, z);
     let n = textureLoad(normals, pixel, 0).xyz;
@@ -51,5 +52,5 @@ fn fs_blur(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if (weights > 0.0) {
         a = sum / weights;
     }
-    return vec4<f32>(clamp(a, 0.0, 1.0), 0.0, 0.0, 1.0);
+    return vec4<f32>(clamp(a, 0.0, ao.params2.w), 0.0, 0.0, 1.0);
 }

@@ -6,13 +6,26 @@ struct AoFrame {
     view_from_world: mat4x4<f32>,
     clip_from_view: mat4x4<f32>,
     view_from_clip: mat4x4<f32>,
-    // x: radius (world units); y: bias (world units); z: samples (SSAO) or slices (GTAO);
+    // x: radius (world units); y: bias (world units); z: samples (SSAO), slices (GTAO) or
+    // directions (SSDO);
     // w: steps per side (GTAO).
     params: vec4<f32>,
     // x: the falloff's width as a fraction of the radius (GTAO); y: the blur's side,
-    // pixels (0 or 1: none); z: the blur's depth tolerance, relative; w: unused.
+    // pixels (0 or 1: none); z: the blur's depth tolerance, relative; w: the largest value
+    // the blur keeps (1 for occlusion; the sky's largest radiance, at least 1, for SSDO).
     params2: vec4<f32>,
-    // The SSAO kernel: points of the unit hemisphere around +z (tangent space).
+    // SSDO: x the zenith's, y the horizon's, z the ground's radiance; w 1 for the bounce.
+    sky: vec4<f32>,
+    // SSDO: xyz the sky's up direction in view space; w the steps per direction.
+    sky_up: vec4<f32>,
+    // SSDO: the main light in view space: w = 0, xyz the unit direction toward a
+    // directional light; w = 1, xyz the position of a point or spot light.
+    light: vec4<f32>,
+    // SSDO: a spot light's cone, xyz its unit axis in view space, w the cosine of its half
+    // angle (-2: none).
+    cone: vec4<f32>,
+    // The SSAO kernel: points of the unit hemisphere around +z (tangent space); for SSDO,
+    // stratified points of the unit square (xy) that map to cosine-weighted directions.
     kernel: array<vec4<f32>, 64>,
     // The 4×4 rotation tile: xy a unit vector; z a value in [0, 1) for GTAO's slices; w a
     // value in [0, 1) for its steps.

@@ -1,7 +1,8 @@
 // The lecture's shading model, shared by the forward shading pass and the deferred lighting
 // pass (gnomon-gpu prepends this file to both), so that the two give the same picture:
 // ambient only in shadow; ambient + diffuse + specular (Blinn-Phong) where the main light is
-// visible. The ambient term is scaled by the sky's visibility, 1 - ambient occlusion.
+// visible. The ambient term is scaled by the sky's visibility, 1 - ambient occlusion, or by
+// the sky light that SSDO estimates.
 
 struct Shading {
     clip_from_world: mat4x4<f32>,
@@ -16,14 +17,15 @@ struct Shading {
     light: vec4<f32>,
     // A spot light's cone: xyz its unit axis, w the cosine of its half angle (-2: none).
     cone: vec4<f32>,
-    // x: 1 to read ambient occlusion from the occlusion target, 0 for none; yzw: the
+    // x: 0 for an open sky; 1 to scale the ambient term by 1 - the occlusion target's
+    // value (ambient occlusion); 2 to scale it by the value (SSDO's sky light); yzw: the
     // background colour (linear RGB).
     options: vec4<f32>,
 };
 
 // The colour of a surface point `world` with unit normal `n` (facing the eye), albedo,
-// specular reflectance and exponent, the main light's visibility `lit` and the sky's
-// occlusion `ao` (0 = open sky).
+// specular reflectance and exponent, the main light's visibility `lit` and the ambient
+// technique's value `ao`: the sky's occlusion (0 = open sky), or with options.x = 2 its light.
 fn shade(
     world: vec3<f32>,
     n: vec3<f32>,
@@ -49,6 +51,9 @@ fn shade(
         lit = 0.0;
     }
     let direct = shading.light.rgb * (albedo * n_dot_l + vec3<f32>(specular));
-    let sky = 1.0 - clamp(ao, 0.0, 1.0) * shading.options.x;
+    var sky = 1.0 - clamp(ao, 0.0, 1.0) * shading.options.x;
+    if (shading.options.x > 1.5) {
+        sky = max(ao, 0.0);
+    }
     return albedo * shading.light.w * sky + clamp(lit, 0.0, 1.0) * direct;
 }

@@ -8,7 +8,7 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::passes::deferred::{DeferredLightingPass, GBuffer, GBufferPass};
-use crate::passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass};
+use crate::passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass};
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::scene::{GpuScene, main_light};
 use crate::techniques::shadow_map::frame_light;
@@ -42,8 +42,9 @@ pub struct Frame {
     pub colour: Vec<u8>,
     /// The main light's visibility per pixel (1 = lit; 0 for background).
     pub visibility: Vec<f32>,
-    /// The sky's occlusion per pixel (0 = open sky), where the frame had an
-    /// ambient-occlusion technique.
+    /// The ambient technique's value per pixel, where the frame had one: the sky's
+    /// occlusion (0 = open sky), or for SSDO ([`Technique::writes_sky_light`]) the sky's
+    /// light with the bounce.
     pub occlusion: Option<Vec<f32>>,
     /// Per-pass times, in order.
     pub passes: Vec<PassTime>,
@@ -182,6 +183,20 @@ impl FrameSettings {
     }
 }
 
+/// The light a frame of `scene` shades with: the main light, or an area main light's proxy
+/// spot light (see [`crate::techniques::area_light_proxy`]).
+pub(crate) fn shading_light(
+    scene: &Scene,
+    camera: &Camera,
+) -> Result<gnomon_shadowmath::Light, GpuError> {
+    match scene.lights.first() {
+        Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
+            Ok(crate::techniques::area_light_proxy(scene, camera)?.spot)
+        }
+        _ => main_light(scene),
+    }
+}
+
 /// Renders `scene` through `camera` with `technique` (see [`FrameSettings::of`]) and shades
 /// it forward, `frames` times after one untimed warm-up frame (at least once), and returns
 /// the last frame with each pass's median time.
@@ -239,13 +254,7 @@ pub fn render_frame_with(
     let deferred = settings.path == ShadingPath::Deferred;
     let caps = gpu.capabilities();
     check_frame_size(caps, size)?;
-    // An area main light shades as its proxy spot light (see `area_light_proxy`).
-    let light = match scene.lights.first() {
-        Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
-            crate::techniques::area_light_proxy(scene, camera)?.spot
-        }
-        _ => main_light(scene)?,
-    };
+    let light = shading_light(scene, camera)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
         eye: camera.eye,
@@ -261,6 +270,15 @@ pub fn render_frame_with(
         light: Vec3::ONE,
         ambient: scene.ambient,
         background: Vec3::new(0.05, 0.06, 0.08),
+        ambient_input: if settings
+            .occlusion
+            .as_ref()
+            .is_some_and(Technique::writes_sky_light)
+        {
+            AmbientInput::SkyLight
+        } else {
+            AmbientInput::Occlusion
+        },
     };
     type Rendered = (
         wgpu::Texture,
@@ -334,9 +352,11 @@ pub fn render_frame_with(
                 scene: &gpu_scene,
                 visibility: &vis_view,
                 gbuffer,
+                lit: None,
             };
             let ao_targets = ao_view.as_ref().map(|v| FrameTargets {
                 visibility: v,
+                lit: Some(&vis_view),
                 ..targets
             });
             // Which code records each pass.

@@ -57,12 +57,12 @@ pub use frame::{Frame, FrameSettings, PassTime, ShadingPath, render_frame, rende
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
     BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
-    VertexAoPass,
+    SsdoLight, VertexAoPass,
 };
 pub use passes::deferred::{DeferredLightingPass, GBuffer, GBufferPass};
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
-pub use passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
+pub use passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use passes::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, DiskKernel, Filter, FrameLight, KernelRadius,
     LookupBias, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS, SHADOW_FORMAT,
@@ -83,6 +83,7 @@ pub use techniques::{
     render_stencil_visibility, render_visibility,
 };
 pub use techniques::{
-    BakedAoSettings, GtaoQuality, GtaoSettings, SsaoSettings, bake_scene_vertex_ao,
+    BakedAoSettings, GtaoQuality, GtaoSettings, MAX_SSDO_STEPS, SsaoSettings, SsdoSettings,
+    bake_scene_vertex_ao,
 };
 pub use wgpu;

@@ -30,7 +30,7 @@ fn every_shader_validates() {
             "shading.wgsl" | "deferred.wgsl" => {
                 format!("{prelude}\n{}\n{body}", read("lighting.wgsl"))
             }
-            "ssao.wgsl" | "gtao.wgsl" | "ao_blur.wgsl" => format!(
+            "ssao.wgsl" | "gtao.wgsl" | "ssdo.wgsl" | "ao_blur.wgsl" => format!(
                 "{}\n{}\n{body}",
                 gnomon_gpu::FULLSCREEN_WGSL,
                 read("ao_common.wgsl")

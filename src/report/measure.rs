@@ -9,7 +9,7 @@ use crate::technique::{
     measure_stencil,
 };
 use gnomon_geometry::compare::{HardMetrics, compare_hard};
-use gnomon_geometry::reference::ReferenceImage;
+use gnomon_geometry::reference::{Quantity, ReferenceImage};
 use gnomon_geometry::scene::Scene;
 use gnomon_geometry::{MeshReport, ReportOptions};
 use gnomon_gpu::GpuContext;
@@ -405,16 +405,34 @@ enum Against {
     Hard,
     Soft,
     Ao,
+    /// The default sky's light within the AO radius.
+    Sky,
+    /// The same with one bounce of the main light.
+    SkyBounce,
 }
 
 impl Against {
     fn of(method: &Method) -> Self {
-        if method.is_soft() {
-            Self::Soft
-        } else if method.is_ao() {
-            Self::Ao
-        } else {
-            Self::Hard
+        match method {
+            Method::Soft(_) => Self::Soft,
+            Method::Ao(kind) => match kind.quantity() {
+                Quantity::Sky { .. } => Self::Sky,
+                Quantity::SkyBounce { .. } => Self::SkyBounce,
+                _ => Self::Ao,
+            },
+            _ => Self::Hard,
+        }
+    }
+
+    /// The ray-traced quantity of an ambient reference.
+    fn ambient_quantity(self) -> Option<Quantity> {
+        let max_distance = super::AO_RADIUS;
+        let sky = gnomon_shadowmath::Sky::default();
+        match self {
+            Self::Ao => Some(Quantity::Ao { max_distance }),
+            Self::Sky => Some(Quantity::Sky { max_distance, sky }),
+            Self::SkyBounce => Some(Quantity::SkyBounce { max_distance, sky }),
+            Self::Hard | Self::Soft => None,
         }
     }
 }
@@ -454,15 +472,18 @@ fn measure_visibility(
         )
     };
     Ok(match method {
-        Method::Ao(_) => {
-            let technique = method.technique(scene, camera)?;
-            let m = crate::ao::measure_ao(gpu, scene, camera, size, &technique, reference)?;
-            // "Too light": at least 0.1 less occlusion than the reference.
-            let too_light = crate::soft::false_lit_percent(
-                &sky_visibility(&reference.value),
-                &sky_visibility(&m.value),
-                &reference.receiver,
-            );
+        Method::Ao(kind) => {
+            let m = crate::ao::measure_ao(gpu, scene, camera, size, kind, reference)?;
+            // "Too light": at least 0.1 less occlusion (or more light) than the reference.
+            let too_light = if kind.is_light() {
+                crate::soft::false_lit_percent(&reference.value, &m.value, &reference.receiver)
+            } else {
+                crate::soft::false_lit_percent(
+                    &sky_visibility(&reference.value),
+                    &sky_visibility(&m.value),
+                    &reference.receiver,
+                )
+            };
             Seen {
                 soft: Some(SoftNumbers {
                     receiver_pixels: m.metrics.pixels,
@@ -474,8 +495,8 @@ fn measure_visibility(
                 metrics: None,
                 value: m.value,
                 notes: Some(format!(
-                    "mean AO {:.3} (reference {:.3})",
-                    m.mean.0, m.mean.1
+                    "mean {} {:.3} (reference {:.3})",
+                    m.quantity, m.mean.0, m.mean.1
                 )),
             }
         }
@@ -604,12 +625,17 @@ impl References<'_> {
                         "soft",
                     )
                 }
-                Against::Ao => {
+                Against::Ao | Against::Sky | Against::SkyBounce => {
                     let spp = self.ao_spp;
+                    let quantity = against.ambient_quantity().ok_or("an ambient reference")?;
                     (
-                        crate::ao::ao_reference(scene, camera, self.size, super::AO_RADIUS, spp)?,
+                        crate::ao::ao_reference(scene, camera, self.size, quantity, spp)?,
                         spp,
-                        "ao",
+                        match against {
+                            Against::Sky => "sky",
+                            Against::SkyBounce => "sky-bounce",
+                            _ => "ao",
+                        },
                     )
                 }
                 Against::Hard => (hard_reference(scene, camera, self.size)?, 1, "hard"),
@@ -903,7 +929,7 @@ fn measure_parts(
         error: format!("{stem}-error.png"),
         reference: reference_file,
     };
-    if spec.method.is_ao() {
+    if spec.method.shows_occlusion() {
         write_grey(dir, &images.visibility, size, &sky_visibility(&seen.value))?;
     } else {
         write_grey(dir, &images.visibility, size, &seen.value)?;

@@ -95,7 +95,7 @@ impl Group {
                 "An area light gives penumbrae whose width grows with the distance from caster to receiver. Sampling the light is right and slow; filtering one map is fast and right only where its assumptions hold. Measured against the area light's ray-traced visibility: mean and 99th-percentile absolute error, and the share of pixels at least 0.1 too light."
             }
             Self::AmbientOcclusion => {
-                "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky. Pictures show the sky's visibility, 1 − AO, against the ray-traced AO within the same radius (1 m); the frames are deferred, with a shadow map for the sun and the AO on the ambient term. Deferred shading writes a G-buffer once and shades each pixel once."
+                "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky. Pictures show the sky's visibility, 1 − AO, against the ray-traced AO within the same radius (1 m); SSDO's and its baseline's show the sky's light with the sun's bounce, against the ray-traced one; the frames are deferred, with a shadow map for the sun and the AO on the ambient term. Deferred shading writes a G-buffer once and shades each pixel once."
             }
         }
     }
@@ -111,7 +111,7 @@ impl Group {
                 "smoothies",
                 "backprojection",
             ],
-            Self::AmbientOcclusion => &["baked AO per texel", "SSDO"],
+            Self::AmbientOcclusion => &["baked AO per texel"],
             Self::Volumes => &["GPU-compute silhouettes", "stencil overdraw heat map"],
             _ => &[],
         }
@@ -193,6 +193,12 @@ impl Method {
         matches!(self, Self::Ao(_))
     }
 
+    /// Whether its value is the sky's occlusion, shown as `1 - value` (AO rows but SSDO's).
+    #[must_use]
+    pub fn shows_occlusion(&self) -> bool {
+        matches!(self, Self::Ao(kind) if !kind.is_light())
+    }
+
     /// Whether it is measured against the soft (area-light) reference.
     #[must_use]
     pub fn is_soft(&self) -> bool {
@@ -217,6 +223,7 @@ impl Method {
             Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
             Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
             Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,
+            Self::Ao(AoKind::Ssdo(_) | AoKind::SsaoTimesSky(_)) => TechniqueName::Ssdo,
             Self::Deferred(_) => TechniqueName::ShadowMap,
         }
     }
@@ -544,6 +551,16 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
             "baked per-vertex AO",
             "Precomputed by ray casting (256 rays per vertex) and stored in the vertices: free to draw, slow to bake, static, and only as fine as the mesh (a ground of four vertices sees no contact shadow).",
             AoKind::baked(&args),
+        ),
+        (
+            "SSDO",
+            "Screen-space directional occlusion (Ritschel et al. 2009): sixteen cosine-weighted directions, four steps each; the open ones bring the sky's light from their direction, the blocked ones the sun's light bounced off the blocker, read from the lit G-buffer. Measured against the ray-traced sky light with one bounce.",
+            AoKind::ssdo(&args),
+        ),
+        (
+            "SSAO 16 × sky",
+            "The baseline SSDO must beat: SSAO-16's visibility times the open sky's irradiance for the normal, with no direction and no bounce. Against the same sky light with one bounce.",
+            AoKind::ssdo_baseline(&AoKind::ssdo_settings(&args)),
         ),
     ]
 }

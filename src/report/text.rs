@@ -200,7 +200,7 @@ pub fn markdown(report: &Report) -> String {
         ),
         (
             Group::AmbientOcclusion,
-            "Ambient occlusion against the ray-traced AO (the sky's visibility, 1 − AO)",
+            "Ambient occlusion against the ray-traced AO (the sky's visibility, 1 − AO); SSDO and its baseline against the ray-traced sky light with one bounce",
         ),
     ] {
         let _ = writeln!(

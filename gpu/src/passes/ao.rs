@@ -1,14 +1,17 @@
 //! Ambient occlusion as reusable passes: screen-space AO from a [`GBuffer`] (SSAO or GTAO,
 //! then a bilateral blur: [`ScreenAoPass`]), and baked per-vertex AO drawn as it is stored
 //! ([`VertexAoPass`]). Each writes the occlusion of the sky (0 = open, 1 = fully occluded),
-//! the quantity of the ray-traced reference, into a single-channel float target.
+//! the quantity of the ray-traced reference, into a single-channel float target. SSDO, a
+//! [`ScreenAoPass`] too, writes the sky's light and the main light's bounce instead.
 
+use crate::context::GpuError;
 use crate::passes::deferred::GBuffer;
+use crate::passes::shadow_map::FrameLight;
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::scene::{clearing_pass, depth_state, fullscreen_pipeline, one_group_layout};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};
-use gnomon_shadowmath::Camera;
+use gnomon_shadowmath::{Camera, Sky};
 use wgpu::util::DeviceExt;
 
 /// The most SSAO kernel points.
@@ -26,6 +29,24 @@ pub enum ScreenAoKind {
     Ssao,
     /// Horizon-based ground-truth AO.
     Gtao,
+    /// Screen-space directional occlusion of a sky, with one bounce of the main light: it
+    /// writes light (the sky's and the bounce's), not occlusion.
+    Ssdo,
+}
+
+/// What SSDO lights with: the sky, and the main light for the bounce.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SsdoLight {
+    /// The sky.
+    pub sky: Sky,
+    /// Whether blocked directions bring the main light's bounce from their blocker.
+    pub bounce: bool,
+    /// Steps along each direction.
+    pub steps: u32,
+    /// The main light, world space.
+    pub light: FrameLight,
+    /// A spot light's cone: its unit axis and the cosine of its half angle.
+    pub cone: Option<(Vec3, f32)>,
 }
 
 /// The per-frame values of a [`ScreenAoPass`].
@@ -51,6 +72,10 @@ pub struct ScreenAoFrame {
     pub blur: u32,
     /// The blur's depth tolerance, relative to the view depth.
     pub blur_depth_tolerance: f32,
+    /// SSDO's lights (ignored by the other kinds); its kernel then holds stratified points
+    /// of the unit square `[0, 1)²` (z = 0), which the shader shifts per pixel and maps to
+    /// cosine-weighted directions.
+    pub ssdo: Option<SsdoLight>,
 }
 
 #[repr(C)]
@@ -61,11 +86,15 @@ struct AoUniform {
     view_from_clip: [[f32; 4]; 4],
     params: [f32; 4],
     params2: [f32; 4],
+    sky: [f32; 4],
+    sky_up: [f32; 4],
+    light: [f32; 4],
+    cone: [f32; 4],
     kernel: [[f32; 4]; 64],
     noise: [[f32; 4]; 16],
 }
 
-const _: () = assert!(std::mem::size_of::<AoUniform>() == 1504);
+const _: () = assert!(std::mem::size_of::<AoUniform>() == 1568);
 
 impl AoUniform {
     fn new(kind: ScreenAoKind, frame: &ScreenAoFrame) -> Self {
@@ -89,11 +118,48 @@ impl AoUniform {
             ];
         }
         let count = match kind {
-            ScreenAoKind::Ssao => frame.kernel.len().min(MAX_SSAO_SAMPLES as usize) as f32,
+            ScreenAoKind::Ssao | ScreenAoKind::Ssdo => {
+                frame.kernel.len().min(MAX_SSAO_SAMPLES as usize) as f32
+            }
             ScreenAoKind::Gtao => frame.slices as f32,
         };
+        let view_from_world = frame.camera.view_from_world();
+        let (mut sky, mut sky_up, mut light, mut cone) =
+            ([0.0; 4], [0.0; 4], [0.0; 4], [0.0, 0.0, 0.0, -2.0]);
+        let mut largest = 1.0f32;
+        if let Some(s) = &frame.ssdo {
+            sky = [
+                s.sky.zenith,
+                s.sky.horizon,
+                s.sky.ground,
+                f32::from(u8::from(s.bounce)),
+            ];
+            sky_up = view_from_world
+                .transform_vector3(s.sky.up)
+                .normalize_or_zero()
+                .extend(s.steps as f32)
+                .to_array();
+            light = match s.light {
+                FrameLight::Directional(toward) => view_from_world
+                    .transform_vector3(toward)
+                    .normalize_or_zero()
+                    .extend(0.0),
+                FrameLight::Point(p) | FrameLight::Spot(p) => {
+                    view_from_world.transform_point3(p).extend(1.0)
+                }
+            }
+            .to_array();
+            if let Some((axis, cos)) = s.cone {
+                cone = view_from_world
+                    .transform_vector3(axis)
+                    .normalize_or_zero()
+                    .extend(cos)
+                    .to_array();
+            }
+            largest = largest.max(s.sky.max_radiance());
+        }
         Self {
-            view_from_world: frame.camera.view_from_world().to_cols_array_2d(),
+            view_from_world: view_from_world.to_cols_array_2d(),
             clip_from_view: clip_from_view.to_cols_array_2d(),
             view_from_clip: clip_from_view.inverse().to_cols_array_2d(),
             params: [frame.radius, frame.bias, count, frame.steps as f32],
@@ -101,8 +167,12 @@ impl AoUniform {
                 frame.falloff,
                 frame.blur.min(MAX_AO_BLUR) as f32,
                 frame.blur_depth_tolerance,
-                0.0,
+                largest,
             ],
+            sky,
+            sky_up,
+            light,
+            cone,
             kernel,
             noise,
         }
@@ -128,6 +198,7 @@ impl ScreenAoPass {
         let (body, entry) = match kind {
             ScreenAoKind::Ssao => (include_str!("../../shaders/ssao.wgsl"), "fs_ssao"),
             ScreenAoKind::Gtao => (include_str!("../../shaders/gtao.wgsl"), "fs_gtao"),
+            ScreenAoKind::Ssdo => (include_str!("../../shaders/ssdo.wgsl"), "fs_ssdo"),
         };
         let module = |label: &str, body: &str| {
             crate::scene::fullscreen_shader(device, label, &format!("{AO_COMMON_WGSL}\n{body}"))
@@ -144,9 +215,15 @@ impl ScreenAoPass {
             texture_entry(1, float, d2),
             texture_entry(2, float, d2),
         ];
+        // SSDO also reads the albedo and the main light's visibility.
+        let mut estimate_entries = common.to_vec();
+        if kind == ScreenAoKind::Ssdo {
+            estimate_entries.push(texture_entry(3, float, d2));
+            estimate_entries.push(texture_entry(4, float, d2));
+        }
         let estimate_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon ao layout"),
-            entries: &common,
+            entries: &estimate_entries,
         });
         let mut with_raw = common.to_vec();
         with_raw.push(texture_entry(3, float, d2));
@@ -191,7 +268,7 @@ impl ScreenAoPass {
         device: &wgpu::Device,
         layout: &wgpu::BindGroupLayout,
         gbuffer: &GBuffer,
-        raw: Option<&wgpu::TextureView>,
+        extra: &[(u32, &wgpu::TextureView)],
     ) -> wgpu::BindGroup {
         let mut entries = vec![
             wgpu::BindGroupEntry {
@@ -207,10 +284,10 @@ impl ScreenAoPass {
                 resource: wgpu::BindingResource::TextureView(&gbuffer.normal_view),
             },
         ];
-        if let Some(raw) = raw {
+        for &(binding, view) in extra {
             entries.push(wgpu::BindGroupEntry {
-                binding: 3,
-                resource: wgpu::BindingResource::TextureView(raw),
+                binding,
+                resource: wgpu::BindingResource::TextureView(view),
             });
         }
         device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -221,7 +298,13 @@ impl ScreenAoPass {
     }
 
     /// Records the estimate of `gbuffer` into `raw` (a view of the pass's format and the
-    /// G-buffer's size, with `TEXTURE_BINDING` for the blur).
+    /// G-buffer's size, with `TEXTURE_BINDING` for the blur). SSDO also reads `lit`, the
+    /// main light's visibility of the same size (1 = lit).
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for SSDO without `lit` or without its
+    /// [`ScreenAoFrame::ssdo`].
+    #[allow(clippy::too_many_arguments)]
     pub fn record_estimate(
         &self,
         device: &wgpu::Device,
@@ -229,18 +312,31 @@ impl ScreenAoPass {
         encoder: &mut wgpu::CommandEncoder,
         frame: &ScreenAoFrame,
         gbuffer: &GBuffer,
+        lit: Option<&wgpu::TextureView>,
         raw: &wgpu::TextureView,
-    ) {
+    ) -> Result<(), GpuError> {
+        let extra = match (self.kind, lit, &frame.ssdo) {
+            (ScreenAoKind::Ssdo, Some(lit), Some(_)) => {
+                vec![(3, &gbuffer.material_view), (4, lit)]
+            }
+            (ScreenAoKind::Ssdo, _, _) => {
+                return Err(GpuError::InvalidArgument(
+                    "SSDO needs the main light's visibility and its sky".into(),
+                ));
+            }
+            _ => Vec::new(),
+        };
         queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&AoUniform::new(self.kind, frame)),
         );
-        let group = self.bind(device, &self.estimate_layout, gbuffer, None);
+        let group = self.bind(device, &self.estimate_layout, gbuffer, &extra);
         let mut pass = clearing_pass(encoder, "gnomon ao pass", raw, wgpu::Color::BLACK, None);
         pass.set_pipeline(&self.estimate);
         pass.set_bind_group(0, &group, &[]);
         pass.draw(0..3, 0..1);
+        Ok(())
     }
 
     /// Records the blur of `raw` into `out` (another view of the same format and size),
@@ -253,7 +349,7 @@ impl ScreenAoPass {
         raw: &wgpu::TextureView,
         out: &wgpu::TextureView,
     ) {
-        let group = self.bind(device, &self.blur_layout, gbuffer, Some(raw));
+        let group = self.bind(device, &self.blur_layout, gbuffer, &[(3, raw)]);
         let mut pass = clearing_pass(encoder, "gnomon ao blur", out, wgpu::Color::BLACK, None);
         pass.set_pipeline(&self.blur);
         pass.set_bind_group(0, &group, &[]);

@@ -32,6 +32,18 @@ pub struct ShadingFrame {
     pub ambient: f32,
     /// The background colour, linear RGB.
     pub background: Vec3,
+    /// What the occlusion target given to the pass holds, where one is given.
+    pub ambient_input: AmbientInput,
+}
+
+/// What an ambient technique's target holds, and so how the ambient term uses it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AmbientInput {
+    /// The sky's occlusion (0 = open): the ambient term is scaled by `1 - occlusion`.
+    #[default]
+    Occlusion,
+    /// The sky's light with its bounce (SSDO): the ambient term is scaled by it.
+    SkyLight,
 }
 
 /// The WGSL of the shading model (`gpu/shaders/lighting.wgsl`): the `Shading` uniform and
@@ -54,7 +66,7 @@ pub(crate) struct ShadingUniform {
 const _: () = assert!(std::mem::size_of::<ShadingUniform>() == 208);
 
 impl ShadingUniform {
-    /// The uniform of `frame`, with ambient occlusion read when `occlusion`.
+    /// The uniform of `frame`, with the ambient technique's target read when `occlusion`.
     pub(crate) fn new(frame: &ShadingFrame, occlusion: bool) -> Self {
         let b = frame.background;
         Self {
@@ -67,7 +79,16 @@ impl ShadingUniform {
             cone: frame.cone.map_or([0.0, 0.0, 0.0, -2.0], |(axis, cos)| {
                 axis.normalize_or_zero().extend(cos).to_array()
             }),
-            options: [f32::from(u8::from(occlusion)), b.x, b.y, b.z],
+            options: [
+                match (occlusion, frame.ambient_input) {
+                    (false, _) => 0.0,
+                    (true, AmbientInput::Occlusion) => 1.0,
+                    (true, AmbientInput::SkyLight) => 2.0,
+                },
+                b.x,
+                b.y,
+                b.z,
+            ],
         }
     }
 }

@@ -5,21 +5,25 @@
 //! - [`SsaoSettings`]: Crytek-style SSAO from a G-buffer;
 //! - [`GtaoSettings`]: ground-truth AO (horizon search) from a G-buffer;
 //! - [`BakedAoSettings`]: per-vertex AO precomputed by ray casting when the technique is
-//!   prepared, then drawn "at no extra cost".
+//!   prepared, then drawn "at no extra cost";
+//! - [`SsdoSettings`]: screen-space directional occlusion with a bounce, which writes light
+//!   (the reference's `SkyBounce`), not occlusion.
 
 use crate::context::GpuError;
 use crate::passes::ao::{
     BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
-    VertexAoPass,
+    SsdoLight, VertexAoPass,
 };
 use crate::passes::deferred::{GBuffer, GBufferPass};
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::techniques::{FrameTargets, FrameTechnique, Prepare};
-use glam::{Mat4, Vec2};
+use glam::{Mat4, Vec2, Vec3};
 use gnomon_geometry::Mesh;
 use gnomon_geometry::bvh::SceneBvh;
 use gnomon_shadowmath::kernels::GTAO_QUALITY;
+use gnomon_shadowmath::kernels::stratified_square;
 use gnomon_shadowmath::kernels::{rotation_noise_tile, ssao_hemisphere};
+use gnomon_shadowmath::{Light, Sky};
 
 /// Crytek-style SSAO (see [`crate::ScreenAoPass`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,6 +112,48 @@ impl Default for GtaoSettings {
     }
 }
 
+/// Screen-space directional occlusion with one bounce (see [`crate::ScreenAoPass`] and
+/// `gpu/shaders/ssdo.wgsl`): it writes the light of `sky` that reaches each pixel plus the
+/// main light's bounce from nearby lit surfaces, the ray-traced reference's `SkyBounce`
+/// quantity (`Sky` with `bounce` off). It needs the frame's shadow visibility.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SsdoSettings {
+    /// Cosine-weighted directions, 1..=[`MAX_SSAO_SAMPLES`].
+    pub directions: u32,
+    /// Steps along each direction, 1..=16 (1 is the paper's single point).
+    pub steps: u32,
+    /// The radius, world units.
+    pub radius: f32,
+    /// The depth bias, world units (as [`SsaoSettings::bias`]).
+    pub bias: f32,
+    /// The bilateral blur's side, pixels (as [`SsaoSettings::blur`]).
+    pub blur: u32,
+    /// Whether blocked directions bring the main light's bounce.
+    pub bounce: bool,
+    /// The sky.
+    pub sky: Sky,
+    /// The seed of the directions and of the rotation tile.
+    pub seed: u64,
+}
+
+impl Default for SsdoSettings {
+    fn default() -> Self {
+        Self {
+            directions: 16,
+            steps: 4,
+            radius: 1.0,
+            bias: 0.02,
+            blur: 4,
+            bounce: true,
+            sky: Sky::default(),
+            seed: 7,
+        }
+    }
+}
+
+/// The most steps along one SSDO direction.
+pub const MAX_SSDO_STEPS: u32 = 16;
+
 /// Per-vertex AO, baked by ray casting against the whole scene when prepared.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BakedAoSettings {
@@ -183,6 +229,7 @@ impl ScreenAo {
             names: match kind {
                 ScreenAoKind::Ssao => ["ao g-buffer", "ssao", "ao blur"],
                 ScreenAoKind::Gtao => ["ao g-buffer", "gtao", "ao blur"],
+                ScreenAoKind::Ssdo => ["ao g-buffer", "ssdo", "ao blur"],
             },
             frame,
         })
@@ -212,6 +259,7 @@ impl ScreenAo {
             noise: noise_tile(s.seed),
             blur: s.blur,
             blur_depth_tolerance: 0.05,
+            ssdo: None,
         };
         Self::new(at, ScreenAoKind::Ssao, frame)
     }
@@ -241,8 +289,69 @@ impl ScreenAo {
             noise: noise_tile(0),
             blur: s.blur,
             blur_depth_tolerance: 0.05,
+            ssdo: None,
         };
         Self::new(at, ScreenAoKind::Gtao, frame)
+    }
+
+    pub(crate) fn ssdo(at: &Prepare<'_>, s: &SsdoSettings) -> Result<Self, GpuError> {
+        if s.directions == 0 || s.directions > MAX_SSAO_SAMPLES {
+            return Err(GpuError::InvalidArgument(format!(
+                "SSDO takes 1 to {MAX_SSAO_SAMPLES} directions, not {}",
+                s.directions
+            )));
+        }
+        if s.steps == 0 || s.steps > MAX_SSDO_STEPS {
+            return Err(GpuError::InvalidArgument(format!(
+                "SSDO takes 1 to {MAX_SSDO_STEPS} steps per direction, not {}",
+                s.steps
+            )));
+        }
+        if !(s.bias.is_finite() && s.bias >= 0.0) {
+            return Err(GpuError::InvalidArgument(format!(
+                "the SSDO bias must be finite and not negative, not {}",
+                s.bias
+            )));
+        }
+        s.sky
+            .validate()
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        let light = crate::frame::shading_light(at.scene, at.camera)?;
+        // Stratified points of the unit square, which the shader shifts per pixel and maps
+        // to cosine-weighted directions (as `cosine_hemisphere` does).
+        let side = f64::from(s.directions).sqrt().ceil() as u32;
+        let kernel: Vec<Vec3> = stratified_square(side, s.seed)
+            .into_iter()
+            .take(s.directions as usize)
+            .map(|p| ((p + Vec2::ONE) * 0.5).extend(0.0))
+            .collect();
+        let frame = ScreenAoFrame {
+            camera: *at.camera,
+            radius: s.radius,
+            bias: s.bias,
+            kernel,
+            slices: 0,
+            steps: 0,
+            falloff: 0.0,
+            noise: noise_tile(s.seed),
+            blur: s.blur,
+            blur_depth_tolerance: 0.05,
+            ssdo: Some(SsdoLight {
+                sky: s.sky,
+                bounce: s.bounce,
+                steps: s.steps,
+                light: crate::techniques::shadow_map::frame_light(&light),
+                cone: match light {
+                    Light::Spot {
+                        direction,
+                        half_angle_radians,
+                        ..
+                    } => Some((direction, half_angle_radians.cos())),
+                    _ => None,
+                },
+            }),
+        };
+        Self::new(at, ScreenAoKind::Ssdo, frame)
     }
 }
 
@@ -279,8 +388,9 @@ impl FrameTechnique for ScreenAo {
                 encoder,
                 &self.frame,
                 gbuffer,
+                targets.lit,
                 &self.raw,
-            ),
+            )?,
             _ => self.pass.record_blur(
                 targets.device,
                 encoder,

@@ -17,7 +17,10 @@ pub(crate) mod soft;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
 
-pub use ao::{BakedAoSettings, GtaoQuality, GtaoSettings, SsaoSettings, bake_scene_vertex_ao};
+pub use ao::{
+    BakedAoSettings, GtaoQuality, GtaoSettings, MAX_SSDO_STEPS, SsaoSettings, SsdoSettings,
+    bake_scene_vertex_ao,
+};
 pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;
 pub use shadow_map::{
@@ -76,13 +79,27 @@ pub enum Technique {
     Gtao(GtaoSettings),
     /// Ambient occlusion baked per vertex by ray casting (see [`BakedAoSettings`]).
     BakedVertexAo(BakedAoSettings),
+    /// Screen-space directional occlusion of a sky with one bounce (see [`SsdoSettings`]):
+    /// an ambient technique that writes light, not occlusion.
+    Ssdo(SsdoSettings),
 }
 
 impl Technique {
-    /// Whether it writes the sky's occlusion rather than the main light's visibility.
+    /// Whether it is an ambient technique, writing the sky's occlusion (or, for SSDO, its
+    /// light) rather than the main light's visibility.
     #[must_use]
     pub fn is_occlusion(&self) -> bool {
-        matches!(self, Self::Ssao(_) | Self::Gtao(_) | Self::BakedVertexAo(_))
+        matches!(
+            self,
+            Self::Ssao(_) | Self::Gtao(_) | Self::BakedVertexAo(_) | Self::Ssdo(_)
+        )
+    }
+
+    /// Whether it is an ambient technique that writes the sky's light (SSDO) instead of
+    /// its occlusion.
+    #[must_use]
+    pub fn writes_sky_light(&self) -> bool {
+        matches!(self, Self::Ssdo(_))
     }
 
     /// An occlusion technique's radius, world units: the reference's maximum distance.
@@ -92,6 +109,7 @@ impl Technique {
             Self::Ssao(s) => Some(s.radius),
             Self::Gtao(s) => Some(s.radius),
             Self::BakedVertexAo(s) => Some(s.radius),
+            Self::Ssdo(s) => Some(s.radius),
             _ => None,
         }
     }
@@ -154,6 +172,9 @@ pub struct FrameTargets<'a> {
     /// The frame's G-buffer, already recorded this frame, where the frame is deferred:
     /// screen-space AO reads it instead of drawing its own.
     pub gbuffer: Option<&'a GBuffer>,
+    /// For an ambient technique: the main light's visibility that the frame's shadow
+    /// technique wrote this frame (SSDO's bounce reads it); `None` outside a frame.
+    pub lit: Option<&'a wgpu::TextureView>,
 }
 
 /// One technique, prepared: its passes, recorded in order each frame.
@@ -219,6 +240,7 @@ pub fn prepare(
         Technique::Ssao(settings) => Box::new(ao::ScreenAo::ssao(at, settings)?),
         Technique::Gtao(settings) => Box::new(ao::ScreenAo::gtao(at, settings)?),
         Technique::BakedVertexAo(settings) => Box::new(ao::BakedVertexAo::prepare(at, settings)?),
+        Technique::Ssdo(settings) => Box::new(ao::ScreenAo::ssdo(at, settings)?),
     })
 }
 
@@ -257,6 +279,7 @@ pub(crate) fn run_visibility<T: FrameTechnique>(
             scene: &gpu_scene,
             visibility: &view,
             gbuffer: None,
+            lit: None,
         };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("gnomon visibility frame"),
