@@ -372,6 +372,17 @@ fn main() -> ExitCode {
                     "--size {size:?} is not WxH with positive integers"
                 ));
             };
+            // A G-buffer channel is a debug view of any technique's frame.
+            let gbuffer_channel = match shadow_map.debug.as_str() {
+                "gbuffer-depth" => Some(gnomon::gpu::GBufferChannel::Depth),
+                "gbuffer-normal" => Some(gnomon::gpu::GBufferChannel::Normal),
+                "gbuffer-albedo" => Some(gnomon::gpu::GBufferChannel::Albedo),
+                _ => None,
+            };
+            let mut shadow_map = shadow_map;
+            if gbuffer_channel.is_some() {
+                shadow_map.debug = "visibility".into();
+            }
             let settings = match gnomon::technique::shadow_map_settings(&shadow_map) {
                 Ok(s) => s,
                 Err(e) => return usage(&e),
@@ -427,6 +438,9 @@ fn main() -> ExitCode {
                 }
                 _ => None,
             };
+            if let Some(channel) = gbuffer_channel {
+                return gbuffer_view(&scene, view.as_deref(), size, channel, &output);
+            }
             render_gpu(
                 &scene,
                 view.as_deref(),
@@ -538,6 +552,46 @@ fn volume(
         return failure(&format!("{}: {e}", output.display()));
     }
     println!("wrote {}", output.display());
+    ExitCode::SUCCESS
+}
+
+/// `gnomon render --debug gbuffer-*`: one channel of the scene's G-buffer as a PNG.
+fn gbuffer_view(
+    scene: &gnomon_geometry::scene::Scene,
+    view: Option<&str>,
+    size: (u32, u32),
+    channel: gnomon::gpu::GBufferChannel,
+    output: &Path,
+) -> ExitCode {
+    let Some(v) = scene.view(view) else {
+        return failure(&format!("no view {:?}", view.unwrap_or("")));
+    };
+    let mut camera = v.camera;
+    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    let gpu = match gnomon::gpu::GpuContext::new_headless() {
+        Ok(g) => g,
+        Err(e) => return failure(&e.to_string()),
+    };
+    let rgba = match gnomon::gpu::render_gbuffer_channel(&gpu, scene, &camera, size, channel) {
+        Ok(p) => p,
+        Err(e) => return failure(&e.to_string()),
+    };
+    let rgb: Vec<u8> = rgba
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
+        && let Err(e) = std::fs::create_dir_all(dir)
+    {
+        return failure(&format!("{}: {e}", dir.display()));
+    }
+    if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb) {
+        return failure(&e);
+    }
+    println!("adapter: {}", gpu.describe());
+    println!("G-buffer {channel:?} channel; wrote {}", output.display());
     ExitCode::SUCCESS
 }
 

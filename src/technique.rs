@@ -52,7 +52,9 @@ pub struct ShadowMapArgs {
     #[arg(long, default_value = "")]
     pub cascade_warps: String,
     /// What to draw: visibility, or a debug view: cascade (one colour per cascade) or
-    /// texels (shadow-map texels per screen pixel, blue < 1 < red).
+    /// texels (shadow-map texels per screen pixel, blue < 1 < red); for any technique,
+    /// gbuffer-depth, gbuffer-normal or gbuffer-albedo (a channel of the deferred frame's
+    /// G-buffer).
     #[arg(long, default_value = "visibility")]
     pub debug: String,
     /// The lookup's filter: nearest (hard), hardware (the 2x2 comparison), box=N (N x N
@@ -373,7 +375,8 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
         "texels" => VisibilityOutput::TexelsPerPixel,
         d => {
             return Err(format!(
-                "--debug {d:?} is not one of visibility, cascade, texels"
+                "--debug {d:?} is not one of visibility, cascade, texels, gbuffer-depth, \
+                 gbuffer-normal, gbuffer-albedo"
             ));
         }
     };

@@ -396,6 +396,37 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("pixels per cascade"), "{out}");
+    // A G-buffer channel, and SSDO beside its baseline.
+    let normals = dir.join("normals.png");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--debug",
+        "gbuffer-normal",
+        "--size",
+        "96x72",
+        "-o",
+        normals.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("G-buffer Normal channel") && normals.exists(),
+        "{out}"
+    );
+    let ssdo = dir.join("ssdo.png");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--technique",
+        "ssdo",
+        "--size",
+        "96x72",
+        "-o",
+        ssdo.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("SSDO 16×4: MAE") && out.contains("baseline SSAO-16 × sky: MAE"),
+        "{out}"
+    );
     let (code, out, err) = gnomon(&[
         "render",
         "--light",

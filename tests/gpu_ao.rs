@@ -364,3 +364,51 @@ fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
     let alone = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &ssdo.technique());
     assert!(alone.unwrap_err().to_string().contains("visibility"));
 }
+
+#[test]
+fn the_gbuffer_debug_views_show_depth_normals_and_albedo() {
+    use gnomon::gpu::{GBufferChannel, render_gbuffer_channel};
+    let gpu = gpu!();
+    let (scene, camera) = open_plane();
+    let at = |img: &[u8], x: u32, y: u32| {
+        let i = 4 * (y * SIZE.0 + x) as usize;
+        [img[i], img[i + 1], img[i + 2]]
+    };
+    let (w, h) = SIZE;
+    let normal =
+        render_gbuffer_channel(&gpu, &scene, &camera, SIZE, GBufferChannel::Normal).unwrap();
+    // The plane faces up: n / 2 + 1/2 = (0.5, 1, 0.5).
+    for y in [h / 2, h - 2] {
+        let [r, g, b] = at(&normal, w / 2, y);
+        assert!(
+            r.abs_diff(128) <= 1 && g >= 254 && b.abs_diff(128) <= 1,
+            "{r} {g} {b}"
+        );
+    }
+    let albedo =
+        render_gbuffer_channel(&gpu, &scene, &camera, SIZE, GBufferChannel::Albedo).unwrap();
+    let linear = scene.instances[0].material.albedo;
+    let srgb = |c: f32| {
+        let c = if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        };
+        (c * 255.0).round() as u8
+    };
+    let [r, g, b] = at(&albedo, w / 2, h - 2);
+    assert!(
+        r.abs_diff(srgb(linear.x)) <= 1
+            && g.abs_diff(srgb(linear.y)) <= 1
+            && b.abs_diff(srgb(linear.z)) <= 1,
+        "{r} {g} {b} against {linear}"
+    );
+    let depth = render_gbuffer_channel(&gpu, &scene, &camera, SIZE, GBufferChannel::Depth).unwrap();
+    // White near, darker far, the sky black: down the middle column, below the horizon, the
+    // grey only grows.
+    let column: Vec<u8> = (0..h).map(|y| at(&depth, w / 2, y)[0]).collect();
+    let seen: Vec<u8> = column.iter().copied().filter(|&g| g > 0).collect();
+    assert!(seen.len() > (h / 3) as usize, "{column:?}");
+    assert!(seen.windows(2).all(|p| p[1] >= p[0]), "{column:?}");
+    assert!(seen.last().unwrap() > &250 && seen[0] < 64, "{column:?}");
+}

@@ -108,15 +108,22 @@ fn fs_ssdo(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let steps = max(u32(ao.sky_up.w), 1u);
     let bounce = ao.sky.w > 0.5;
     let jitter = fract(cell.z + 2.0 * cell.w);
+    let size = vec2<f32>(textureDimensions(depth));
     var sum = 0.0;
     for (var i = 0u; i < count; i = i + 1u) {
         let k = cosine_direction(fract(ao.kernel[i].xy + cell.zw));
         let w = t * k.x + b * k.y + n * k.z;
         var blocked = 0.0;
         var from_sender = 0.0;
+        // Clip coordinates are linear along the ray: project its start and direction once.
+        let clip_p = ao.clip_from_view * vec4<f32>(p, 1.0);
+        let clip_w = ao.clip_from_view * vec4<f32>(w, 0.0);
         for (var j = 0u; j < steps; j = j + 1u) {
-            let q = p + w * (radius * (f32(j) + jitter) / f32(steps));
-            let sp = vec2<i32>(floor(pixel_of(q)));
+            let d = radius * (f32(j) + jitter) / f32(steps);
+            let q = p + w * d;
+            let c = clip_p + clip_w * d;
+            let ndc = c.xy / c.w;
+            let sp = vec2<i32>(floor(vec2<f32>((ndc.x + 1.0) * 0.5, (1.0 - ndc.y) * 0.5) * size));
             if (!on_screen(sp)) {
                 break;
             }

@@ -7,7 +7,10 @@
 //! the rasteriser's time; on a hardware GPU it includes a submission round trip).
 
 use crate::context::{GpuContext, GpuError};
-use crate::passes::deferred::{DeferredLightingPass, GBuffer, GBufferPass};
+use crate::passes::deferred::{
+    DeferredLightingPass, GBUFFER_DEBUG_FORMAT, GBuffer, GBufferChannel, GBufferDebugPass,
+    GBufferPass,
+};
 use crate::passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass};
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::scene::{GpuScene, main_light};
@@ -479,4 +482,76 @@ pub fn render_frame_with(
         occlusion,
         passes,
     })
+}
+
+/// Draws `scene` through `camera` into a G-buffer and returns one channel of it as a
+/// picture (see [`GBufferChannel`]), RGBA8 row-major from the top-left: what
+/// `gnomon render --debug gbuffer-depth|gbuffer-normal|gbuffer-albedo` writes. View depth
+/// is shown over the range of depths a coarse grid of rays finds.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for an empty size or scene; [`GpuError::Unsupported`]
+/// without a G-buffer format; any validation error.
+pub fn render_gbuffer_channel(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    channel: GBufferChannel,
+) -> Result<Vec<u8>, GpuError> {
+    let caps = gpu.capabilities();
+    check_frame_size(caps, size)?;
+    // The range of the visible depths, from a 32×24 grid of rays cast on the CPU.
+    let bvh = gnomon_geometry::bvh::SceneBvh::new(scene)
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    let forward = camera.forward.normalize();
+    let (mut nearest, mut far) = (f32::INFINITY, 0.0f32);
+    for k in 0..32 * 24 {
+        let (x, y) = ((k % 32) as f32 + 0.5, (k / 32) as f32 + 0.5);
+        let (origin, dir) = gnomon_geometry::reference::primary_ray(camera, 32, 24, x, y);
+        if let Some(hit) = bvh.closest_hit(origin, dir, 0.0, f32::INFINITY) {
+            let d = forward.dot(hit.position - camera.eye);
+            nearest = nearest.min(d);
+            far = far.max(d);
+        }
+    }
+    if !nearest.is_finite() {
+        (nearest, far) = (0.0, 1.0);
+    }
+    let out = gpu.scoped(|device| -> Result<wgpu::Texture, GpuError> {
+        let queue = gpu.queue();
+        let gpu_scene = GpuScene::upload(device, caps, scene)?;
+        let gbuffer = GBuffer::new(device, caps, size)?;
+        let out = render_target(
+            device,
+            "gnomon g-buffer debug",
+            size,
+            GBUFFER_DEBUG_FORMAT,
+            wgpu::TextureUsages::COPY_SRC,
+        );
+        let view = out.create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon g-buffer debug"),
+        });
+        GBufferPass::new(device, caps)?.record(
+            queue,
+            &mut encoder,
+            &gpu_scene,
+            camera.clip_from_world(),
+            &gbuffer,
+        );
+        GBufferDebugPass::new(device).record(
+            device,
+            queue,
+            &mut encoder,
+            &gbuffer,
+            channel,
+            camera.clip_from_view(),
+            (nearest, far.max(nearest + 1e-3)),
+            &view,
+        );
+        queue.submit([encoder.finish()]);
+        Ok(out)
+    })??;
+    gpu.read_texture(&out)
 }

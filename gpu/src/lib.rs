@@ -53,13 +53,19 @@ pub mod techniques;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
 pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
-pub use frame::{Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with};
+pub use frame::{
+    Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with,
+    render_gbuffer_channel,
+};
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
     BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
     SsdoLight, VertexAoPass,
 };
-pub use passes::deferred::{DeferredLightingPass, GBuffer, GBufferPass};
+pub use passes::deferred::{
+    DeferredLightingPass, GBUFFER_DEBUG_FORMAT, GBuffer, GBufferChannel, GBufferDebugPass,
+    GBufferPass,
+};
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};

@@ -558,6 +558,14 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
             AoKind::ssdo(&args),
         ),
         (
+            "SSDO 16×1",
+            "The paper's own sampling: one point per direction, at a jittered distance within the radius.",
+            AoKind::ssdo(&AoArgs {
+                ssdo_steps: 1,
+                ..args.clone()
+            }),
+        ),
+        (
             "SSAO 16 × sky",
             "The baseline SSDO must beat: SSAO-16's visibility times the open sky's irradiance for the normal, with no direction and no bounce. Against the same sky light with one bounce.",
             AoKind::ssdo_baseline(&AoKind::ssdo_settings(&args)),

@@ -306,3 +306,122 @@ impl DeferredLightingPass {
         pass.draw(0..3, 0..1);
     }
 }
+
+/// A channel of a [`GBuffer`], for [`GBufferDebugPass`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GBufferChannel {
+    /// View depth as grey, white near and black far.
+    Depth,
+    /// The world normal as `n / 2 + 1/2`.
+    Normal,
+    /// The albedo, sRGB-encoded.
+    Albedo,
+}
+
+/// The format [`GBufferDebugPass`] writes.
+pub const GBUFFER_DEBUG_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Draws one channel of a [`GBuffer`] as a picture (`gpu/shaders/gbuffer_debug.wgsl`).
+#[derive(Debug)]
+pub struct GBufferDebugPass {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    uniform: wgpu::Buffer,
+}
+
+impl GBufferDebugPass {
+    /// Creates the pass's pipeline and buffer.
+    #[must_use]
+    pub fn new(device: &wgpu::Device) -> Self {
+        let shader = crate::scene::fullscreen_shader(
+            device,
+            "gnomon gbuffer_debug.wgsl",
+            include_str!("../../shaders/gbuffer_debug.wgsl"),
+        );
+        let float = wgpu::TextureSampleType::Float { filterable: false };
+        let d2 = wgpu::TextureViewDimension::D2;
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon g-buffer debug layout"),
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
+                texture_entry(1, float, d2),
+                texture_entry(2, float, d2),
+                texture_entry(3, float, d2),
+            ],
+        });
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon g-buffer debug uniform"),
+            size: 80,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let pipeline = crate::scene::fullscreen_pipeline(
+            device,
+            "gnomon g-buffer debug pipeline",
+            &one_group_layout(device, "gnomon g-buffer debug", &layout),
+            &shader,
+            "fs_debug",
+            GBUFFER_DEBUG_FORMAT,
+        );
+        Self {
+            pipeline,
+            layout,
+            uniform,
+        }
+    }
+
+    /// Records `channel` of `gbuffer` (drawn through `clip_from_view`, view depths shown
+    /// over `depth_range`) into `out`, a [`GBUFFER_DEBUG_FORMAT`] view of its size.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        gbuffer: &GBuffer,
+        channel: GBufferChannel,
+        clip_from_view: Mat4,
+        depth_range: (f32, f32),
+        out: &wgpu::TextureView,
+    ) {
+        let mut data = clip_from_view.inverse().to_cols_array().to_vec();
+        data.extend([
+            match channel {
+                GBufferChannel::Depth => 0.0,
+                GBufferChannel::Normal => 1.0,
+                GBufferChannel::Albedo => 2.0,
+            },
+            depth_range.0,
+            depth_range.1,
+            0.0,
+        ]);
+        queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&data));
+        let view = |binding, view| wgpu::BindGroupEntry {
+            binding,
+            resource: wgpu::BindingResource::TextureView(view),
+        };
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon g-buffer debug bind group"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.uniform.as_entire_binding(),
+                },
+                view(1, &gbuffer.depth_view),
+                view(2, &gbuffer.normal_view),
+                view(3, &gbuffer.material_view),
+            ],
+        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon g-buffer debug pass",
+            out,
+            wgpu::Color::BLACK,
+            None,
+        );
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
