@@ -15,6 +15,8 @@ use std::fmt;
 pub struct Mesh {
     positions: Vec<Vec3>,
     triangles: Vec<[u32; 3]>,
+    /// Texture coordinates per triangle corner, where the mesh has them.
+    uvs: Option<Vec<[glam::Vec2; 3]>>,
 }
 
 /// Why a mesh was rejected.
@@ -48,6 +50,12 @@ pub enum MeshError {
         /// The triangle count given.
         count: usize,
     },
+    /// Texture coordinates that do not match the triangles: another count, or a
+    /// non-finite value.
+    BadUvs {
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 impl fmt::Display for MeshError {
@@ -77,6 +85,7 @@ impl fmt::Display for MeshError {
                 "{count} triangles need more than u32::MAX indices ({} triangles at most)",
                 MAX_TRIANGLES
             ),
+            Self::BadUvs { problem } => write!(f, "bad texture coordinates: {problem}"),
         }
     }
 }
@@ -157,7 +166,39 @@ impl Mesh {
         Ok(Self {
             positions,
             triangles,
+            uvs: None,
         })
+    }
+
+    /// The same mesh with texture coordinates for each triangle's corners (parallel to
+    /// [`triangles`](Self::triangles); a seam gives one vertex two UVs). Operations that
+    /// make a new mesh (welding, repairs) do not carry them.
+    ///
+    /// # Errors
+    /// [`MeshError::BadUvs`] for another count than the triangles', or a non-finite value.
+    pub fn with_uvs(mut self, uvs: Vec<[glam::Vec2; 3]>) -> Result<Self, MeshError> {
+        if uvs.len() != self.triangles.len() {
+            return Err(MeshError::BadUvs {
+                problem: format!(
+                    "{} triangles of texture coordinates for {} triangles",
+                    uvs.len(),
+                    self.triangles.len()
+                ),
+            });
+        }
+        if let Some(f) = uvs.iter().position(|t| t.iter().any(|uv| !uv.is_finite())) {
+            return Err(MeshError::BadUvs {
+                problem: format!("face {f} has a non-finite texture coordinate"),
+            });
+        }
+        self.uvs = Some(uvs);
+        Ok(self)
+    }
+
+    /// The texture coordinates of each triangle's corners, where the mesh has them.
+    #[must_use]
+    pub fn uvs(&self) -> Option<&[[glam::Vec2; 3]]> {
+        self.uvs.as_deref()
     }
 
     /// The vertex positions.

@@ -13,8 +13,10 @@
 //! - n-gons are triangulated with [`crate::triangulate_polygon`] (fan when convex, constrained
 //!   Delaunay otherwise); a polygon that cannot be triangulated exactly (self-intersecting,
 //!   pinched, collinear) is fanned and reported in [`ObjImport::warnings`];
-//! - points (`p`), lines (`l`), normals, texture coordinates and materials are ignored; a
-//!   missing `mtllib` file is not an error;
+//! - points (`p`), lines (`l`), normals and materials are ignored; a missing `mtllib` file
+//!   is not an error;
+//! - texture coordinates are kept per triangle corner ([`Mesh::uvs`]) when every face has
+//!   them (a seam gives one vertex two UVs), and dropped otherwise;
 //! - faces with fewer than three corners, index 0, indices out of range, and non-finite
 //!   coordinates are errors.
 
@@ -168,6 +170,10 @@ struct Scan {
     corners: Vec<u32>,
     /// Per face: its line and the end of its corners in `corners`.
     faces: Vec<(usize, usize)>,
+    /// Each `vt` line's (u, v), `None` where it is not two finite numbers.
+    uv_values: Vec<Option<glam::Vec2>>,
+    /// Per corner (parallel to `corners`): its texture index, if it has one.
+    corner_uvs: Vec<Option<u32>>,
 }
 
 /// Resolves one OBJ index (1-based, or negative relative to the count so far).
@@ -199,7 +205,10 @@ fn resolve(token: &str, count: usize, what: &str) -> Result<usize, String> {
 
 /// Checks every `v` and `f` line, with line numbers.
 fn scan(bytes: &[u8]) -> Result<Scan, ObjError> {
-    let (mut texcoords, mut normals) = (0usize, 0usize);
+    let mut normals = 0usize;
+    // Each `vt`'s (u, v), `None` where it does not parse to two finite numbers.
+    let mut uv_values: Vec<Option<glam::Vec2>> = Vec::new();
+    let mut corner_uvs: Vec<Option<u32>> = Vec::new();
     let mut positions: Vec<Vec3> = Vec::new();
     let mut corners_out: Vec<u32> = Vec::new();
     let mut faces = Vec::new();
@@ -235,7 +244,16 @@ fn scan(bytes: &[u8]) -> Result<Scan, ObjError> {
                 crate::mesh::check_counts(positions.len() + 1, 0).map_err(ObjError::Mesh)?;
                 positions.push(Vec3::from(xyz));
             }
-            Some("vt") => texcoords += 1,
+            Some("vt") => {
+                let mut n = tokens.map(str::parse::<f32>);
+                uv_values.push(match (n.next(), n.next()) {
+                    (Some(Ok(u)), Some(Ok(v))) if u.is_finite() && v.is_finite() => {
+                        Some(glam::Vec2::new(u, v))
+                    }
+                    (Some(Ok(u)), None) if u.is_finite() => Some(glam::Vec2::new(u, 0.0)),
+                    _ => None,
+                });
+            }
             Some("vn") => normals += 1,
             Some("f") => {
                 let corners: Vec<&str> = tokens.collect();
@@ -252,9 +270,11 @@ fn scan(bytes: &[u8]) -> Result<Scan, ObjError> {
                         return Err(bad(format!("corner `{c}` has more than three parts")));
                     }
                     let v = resolve(parts[0], positions.len(), "position").map_err(bad)?;
-                    if let Some(t) = parts.get(1).filter(|t| !t.is_empty()) {
-                        resolve(t, texcoords, "texture").map_err(bad)?;
-                    }
+                    let uv = match parts.get(1).filter(|t| !t.is_empty()) {
+                        Some(t) => Some(resolve(t, uv_values.len(), "texture").map_err(bad)? as u32),
+                        None => None,
+                    };
+                    corner_uvs.push(uv);
                     if let Some(n) = parts.get(2).filter(|n| !n.is_empty()) {
                         resolve(n, normals, "normal").map_err(bad)?;
                     }
@@ -269,6 +289,8 @@ fn scan(bytes: &[u8]) -> Result<Scan, ObjError> {
         positions,
         corners: corners_out,
         faces,
+        uv_values,
+        corner_uvs,
     })
 }
 
@@ -308,6 +330,8 @@ pub fn parse_obj(bytes: &[u8], options: ObjOptions) -> Result<ObjImport, ObjErro
     // own copy of the positions. Map every corner back to the file's index, and check that
     // tobj read the same coordinates there.
     let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(scanned.corners.len() / 3);
+    // Per triangle corner, while every face so far has texture coordinates.
+    let mut uvs: Option<Vec<[glam::Vec2; 3]>> = Some(Vec::with_capacity(triangles.capacity()));
     let mut warnings = Vec::new();
     let mut polygons = 0;
     let mut face = 0usize;
@@ -347,6 +371,12 @@ pub fn parse_obj(bytes: &[u8], options: ObjOptions) -> Result<ObjImport, ObjErro
                     return Err(disagree("coordinates"));
                 }
             }
+            // From the line scan: tobj fills in coordinates for corners that have none.
+            let face_uv: Option<Vec<glam::Vec2>> = scanned.corner_uvs[corner_start..corner_end]
+                .iter()
+                .map(|t| t.and_then(|t| scanned.uv_values[t as usize]))
+                .collect();
+            let before = triangles.len();
             if arity == 3 {
                 triangles.push([global[0], global[1], global[2]]);
             } else {
@@ -369,6 +399,18 @@ pub fn parse_obj(bytes: &[u8], options: ObjOptions) -> Result<ObjImport, ObjErro
                             .extend((1..arity - 1).map(|k| [global[0], global[k], global[k + 1]]));
                     }
                 }
+            }
+            // The new triangles' corners are the face's corners: find each one's UV.
+            match (&mut uvs, &face_uv) {
+                (Some(out), Some(face_uv)) => {
+                    for t in &triangles[before..] {
+                        out.push(t.map(|g| {
+                            let k = global.iter().position(|&c| c == g).unwrap_or(0);
+                            face_uv[k]
+                        }));
+                    }
+                }
+                _ => uvs = None,
             }
             local_start += arity;
             corner_start = corner_end;
@@ -393,11 +435,25 @@ pub fn parse_obj(bytes: &[u8], options: ObjOptions) -> Result<ObjImport, ObjErro
         dropped_faces: 0,
         warnings,
     };
+    let mut uvs = uvs.filter(|u| !u.is_empty());
     if let Some(w) = options.weld {
         let welded = weld(&import.mesh, w).map_err(ObjError::Weld)?;
         import.mesh = welded.mesh;
         import.welded_vertices = welded.merged_vertices;
         import.dropped_faces = welded.dropped_faces.len();
+        // Welding keeps the other faces in order.
+        if let Some(u) = &mut uvs {
+            let dropped: std::collections::HashSet<u32> =
+                welded.dropped_faces.iter().map(|f| f.0).collect();
+            let mut k = 0u32;
+            u.retain(|_| {
+                k += 1;
+                !dropped.contains(&(k - 1))
+            });
+        }
+    }
+    if let Some(u) = uvs {
+        import.mesh = import.mesh.with_uvs(u).map_err(ObjError::Mesh)?;
     }
     Ok(import)
 }
@@ -432,6 +488,26 @@ mod tests {
     }
 
     const TRI: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+    #[test]
+    fn texture_coordinates_follow_every_corner_or_none() {
+        let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+                    f 1/1 2/2 3/3 4/4\n";
+        let import = parse(quad).unwrap();
+        let uvs = import.mesh.uvs().expect("every face has texture coordinates");
+        assert_eq!(uvs.len(), import.mesh.triangles().len());
+        for (t, uv) in import.mesh.triangles().iter().zip(uvs) {
+            for (&v, &u) in t.iter().zip(uv) {
+                // Here each vertex's UV is its xy.
+                assert_eq!(u, import.mesh.positions()[v as usize].truncate());
+            }
+        }
+        // One face without them: none at all.
+        let mixed = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n\
+                     f 1/1 2/2 3/3\nf 2 4 3\n";
+        assert_eq!(parse(mixed).unwrap().mesh.uvs(), None);
+        assert_eq!(parse(&format!("{TRI}f 1 2 3\n")).unwrap().mesh.uvs(), None);
+    }
 
     fn line_of(e: &ObjError) -> Option<usize> {
         match e {

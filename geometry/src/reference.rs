@@ -522,3 +522,133 @@ pub fn bake_vertex_ao(
     let out: Vec<f32> = (0..mesh.vertex_count()).map(one).collect();
     out
 }
+
+/// Ambient occlusion baked into a texture (see [`bake_texture_ao`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AoTexture {
+    /// Width and height, texels.
+    pub size: u32,
+    /// The occlusion per texel (0 = open sky), row-major from the top: texel `(x, y)`
+    /// covers `u ∈ [x, x + 1) / size`, `v ∈ (1 - (y + 1) / size, 1 - y / size]` (OBJ's v
+    /// points up).
+    pub texels: Vec<f32>,
+    /// Whether a triangle covers the texel's centre (the others are filled from their
+    /// covered neighbours, so that filtering at a seam does not fetch black).
+    pub covered: Vec<bool>,
+}
+
+/// Per-texel ambient occlusion of a mesh with texture coordinates (the lecture's
+/// precomputed AO "stored in a texture"), baked by ray casting in texture space: every
+/// texel centre that a triangle covers in UV space is mapped to its surface point, where
+/// `rays` cosine-weighted rays up to `max_distance` are cast against `bvh` along the
+/// interpolated vertex normal. Uncovered texels within `dilate` texels of covered ones get
+/// their mean. UVs are taken modulo 1. `progress` is called with texels finished. Returns
+/// `None` for a mesh without UVs or a zero size.
+#[must_use]
+#[allow(clippy::too_many_arguments)]
+pub fn bake_texture_ao(
+    mesh: &crate::Mesh,
+    bvh: &SceneBvh,
+    size: u32,
+    rays: u32,
+    max_distance: f32,
+    seed: u64,
+    dilate: u32,
+    progress: &(dyn Fn(u32) + Sync),
+) -> Option<AoTexture> {
+    let uvs = mesh.uvs()?;
+    if size == 0 {
+        return None;
+    }
+    let mut normals = vec![Vec3::ZERO; mesh.vertex_count()];
+    for t in mesh.triangles() {
+        let [a, b, c] = t.map(|i| mesh.positions()[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    // Rasterise the triangles in UV space: each covered texel centre's point and normal.
+    let n = size as usize;
+    let mut samples: Vec<Option<(Vec3, Vec3)>> = vec![None; n * n];
+    for (t, uv) in mesh.triangles().iter().zip(uvs) {
+        // Wrap the whole triangle by its first corner, so a triangle across u = 1 stays whole.
+        let shift = uv[0] - Vec2::new(uv[0].x.rem_euclid(1.0), uv[0].y.rem_euclid(1.0));
+        let [p0, p1, p2] = uv.map(|c| {
+            let c = c - shift;
+            Vec2::new(c.x, 1.0 - c.y) * size as f32
+        });
+        let area = (p1 - p0).perp_dot(p2 - p0);
+        if area.abs() < 1e-12 {
+            continue;
+        }
+        let lo = p0.min(p1).min(p2).floor().max(Vec2::ZERO);
+        let hi = p0.max(p1).max(p2).ceil().min(Vec2::splat(size as f32));
+        for y in lo.y as usize..hi.y as usize {
+            for x in lo.x as usize..hi.x as usize {
+                let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let w0 = (p1 - c).perp_dot(p2 - c) / area;
+                let w1 = (p2 - c).perp_dot(p0 - c) / area;
+                let w2 = 1.0 - w0 - w1;
+                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                    continue;
+                }
+                let [a, b, d] = t.map(|i| i as usize);
+                let pos = mesh.positions()[a] * w0 + mesh.positions()[b] * w1 + mesh.positions()[d] * w2;
+                let nrm = normals[a].normalize_or_zero() * w0
+                    + normals[b].normalize_or_zero() * w1
+                    + normals[d].normalize_or_zero() * w2;
+                if nrm.length_squared() > 0.0 {
+                    samples[y * n + x] = Some((pos, nrm));
+                }
+            }
+        }
+    }
+    let one = |k: usize| {
+        let ao = samples[k].map(|(p, nrm)| {
+            ambient_occlusion(bvh, p, nrm, max_distance, rays, seed ^ k as u64).0
+        });
+        if k % 4096 == 4095 {
+            progress(4096);
+        }
+        ao
+    };
+    #[cfg(feature = "parallel")]
+    let baked: Vec<Option<f32>> = {
+        use rayon::prelude::*;
+        (0..n * n).into_par_iter().map(one).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let baked: Vec<Option<f32>> = (0..n * n).map(one).collect();
+    let covered: Vec<bool> = baked.iter().map(Option::is_some).collect();
+    let mut texels: Vec<Option<f32>> = baked;
+    for _ in 0..dilate {
+        let before = texels.clone();
+        for y in 0..n {
+            for x in 0..n {
+                if before[y * n + x].is_some() {
+                    continue;
+                }
+                let (mut sum, mut count) = (0.0, 0);
+                for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)] {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if nx < 0 || ny < 0 || nx >= n as i64 || ny >= n as i64 {
+                        continue;
+                    }
+                    if let Some(v) = before[ny as usize * n + nx as usize] {
+                        sum += v;
+                        count += 1;
+                    }
+                }
+                if count > 0 {
+                    texels[y * n + x] = Some(sum / count as f32);
+                }
+            }
+        }
+    }
+    Some(AoTexture {
+        size,
+        texels: texels.into_iter().map(|v| v.unwrap_or(0.0)).collect(),
+        covered,
+    })
+}

@@ -343,3 +343,91 @@ fn the_sky_quantities_agree_with_ao_and_with_each_other() {
     .unwrap_err();
     assert!(err.to_string().contains("bounce"));
 }
+
+#[test]
+fn texture_ao_is_zero_on_an_open_quad_and_dilates_past_its_edge() {
+    use gnomon_geometry::reference::bake_texture_ao;
+    let quad = |uv_right: f32| {
+        Mesh::new(
+            vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, -1.0),
+                Vec3::new(0.0, 0.0, -1.0),
+            ],
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .unwrap()
+        .with_uvs(vec![
+            [Vec2::ZERO, Vec2::new(uv_right, 0.0), Vec2::new(uv_right, 1.0)],
+            [Vec2::ZERO, Vec2::new(uv_right, 1.0), Vec2::new(0.0, 1.0)],
+        ])
+        .unwrap()
+    };
+    let full = quad(1.0);
+    let bvh = SceneBvh::from_triangles(&tris(&full)).unwrap();
+    let t = bake_texture_ao(&full, &bvh, 16, 64, 1.0, 1, 0, &|_| {}).unwrap();
+    assert!(t.covered.iter().all(|c| *c), "every texel centre is inside");
+    assert!(t.texels.iter().all(|a| *a == 0.0));
+    // The left half only, dilated by one texel.
+    let half = quad(0.5);
+    let t = bake_texture_ao(&half, &bvh, 16, 16, 1.0, 1, 1, &|_| {}).unwrap();
+    for y in 0..16 {
+        for x in 0..16 {
+            assert_eq!(t.covered[y * 16 + x], x < 8, "texel ({x}, {y})");
+        }
+    }
+    // Without UVs there is nothing to bake into.
+    let bare = Mesh::new(full.positions().to_vec(), full.triangles().to_vec()).unwrap();
+    assert!(bake_texture_ao(&bare, &bvh, 16, 16, 1.0, 1, 1, &|_| {}).is_none());
+    // The wrong number of UV triangles, or a NaN, is refused with a reason.
+    let err = bare.clone().with_uvs(vec![[Vec2::ZERO; 3]]).unwrap_err();
+    assert!(err.to_string().contains("1 triangles of texture coordinates for 2"), "{err}");
+    let err = bare.with_uvs(vec![[Vec2::NAN; 3]; 2]).unwrap_err();
+    assert!(err.to_string().contains("face 0"), "{err}");
+}
+
+#[test]
+fn texture_ao_in_a_corner_matches_the_point_ao() {
+    use gnomon_geometry::reference::bake_texture_ao;
+    // A floor quad (UV = xz) against a wall at x = 0: AO falls off away from the wall.
+    let floor = Mesh::new(
+        vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, -2.0),
+            Vec3::new(0.0, 0.0, -2.0),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap()
+    .with_uvs(vec![
+        [Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0)],
+        [Vec2::ZERO, Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)],
+    ])
+    .unwrap();
+    let mut t = tris(&floor);
+    let (a, b, c, d) = (
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(0.0, 0.0, -3.0),
+        Vec3::new(0.0, 3.0, -3.0),
+        Vec3::new(0.0, 3.0, 1.0),
+    );
+    t.extend([[a, b, c], [a, c, d]]);
+    let bvh = SceneBvh::from_triangles(&t).unwrap();
+    let size = 8;
+    let tex = bake_texture_ao(&floor, &bvh, size, 1024, 1.0, 1, 0, &|_| {}).unwrap();
+    let row = 4; // v = 1 - 4.5 / 8, z = -2 v
+    let mut last = 2.0;
+    for x in 0..size {
+        let ao = tex.texels[(row * size + x) as usize];
+        let u = (x as f32 + 0.5) / size as f32;
+        let v = 1.0 - (row as f32 + 0.5) / size as f32;
+        let p = Vec3::new(2.0 * u, 0.0, -2.0 * v);
+        let (expected, err) = ambient_occlusion(&bvh, p, Vec3::Y, 1.0, 4096, 9);
+        assert!((ao - expected).abs() < 0.05 + 4.0 * err, "texel {x}: {ao} vs {expected}");
+        assert!(ao <= last + 0.03, "AO falls away from the wall");
+        last = ao;
+    }
+    assert!(tex.texels[(row * size) as usize] > 0.2);
+}
