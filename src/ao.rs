@@ -9,8 +9,8 @@ use gnomon_geometry::compare::{SoftMetrics, compare_soft};
 use gnomon_geometry::reference::{Quantity, ReferenceImage};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
-    BakedAoSettings, FrameSettings, GpuContext, GtaoQuality, GtaoSettings, ShadingPath,
-    ShadowMapSettings, SsaoSettings, SsdoSettings, Technique,
+    BakedAoSettings, BakedTextureAoSettings, FrameSettings, GpuContext, GtaoQuality, GtaoSettings,
+    ShadingPath, ShadowMapSettings, SsaoSettings, SsdoSettings, Technique,
 };
 use gnomon_shadowmath::{Camera, Sky};
 use std::time::Instant;
@@ -54,6 +54,9 @@ pub struct AoArgs {
     /// SSAO, GTAO and SSDO: the bilateral blur's side, pixels (0 to 8; 0 or 1: none).
     #[arg(long, default_value_t = 4)]
     pub ao_blur: u32,
+    /// Baked texture AO: each texture's side, texels.
+    #[arg(long, default_value_t = 512)]
+    pub ao_texture: u32,
     /// SSDO: steps along each direction (1 to 16; 1 is the paper's one point).
     #[arg(long, default_value_t = 4)]
     pub ssdo_steps: u32,
@@ -70,6 +73,7 @@ impl Default for AoArgs {
             ao_samples: None,
             quality: QualityArg::High,
             ao_blur: 4,
+            ao_texture: 512,
             ssdo_steps: 4,
             no_bounce: false,
         }
@@ -85,6 +89,8 @@ pub enum AoKind {
     Gtao(GtaoSettings),
     /// Baked per vertex.
     Baked(BakedAoSettings),
+    /// Baked per texel for meshes with texture coordinates, per vertex for the others.
+    BakedTexture(BakedTextureAoSettings),
     /// Screen-space directional occlusion of the default sky, with the main light's
     /// bounce unless it is turned off; its value is light, not occlusion.
     Ssdo(SsdoSettings),
@@ -104,6 +110,20 @@ impl AoKind {
             bias: 0.02 * args.radius,
             blur: args.ao_blur,
             ..SsaoSettings::default()
+        })
+    }
+
+    /// Baked per-texel AO with `args` (`--ao-samples` rays per texel, 64 by default;
+    /// meshes without texture coordinates get 256 rays per vertex).
+    #[must_use]
+    pub fn baked_texture(args: &AoArgs) -> Self {
+        Self::BakedTexture(BakedTextureAoSettings {
+            resolution: args.ao_texture,
+            rays: args.ao_samples.unwrap_or(64),
+            vertex: BakedAoSettings {
+                radius: args.radius,
+                ..BakedAoSettings::default()
+            },
         })
     }
 
@@ -169,6 +189,7 @@ impl AoKind {
             Self::Ssao(s) => Technique::Ssao(s),
             Self::Gtao(s) => Technique::Gtao(s),
             Self::Baked(s) => Technique::BakedVertexAo(s),
+            Self::BakedTexture(s) => Technique::BakedTextureAo(s),
             Self::Ssdo(s) => Technique::Ssdo(s),
             Self::SsaoTimesSky(s) => Technique::Ssao(s),
         }
@@ -227,6 +248,7 @@ impl AoKind {
             Self::Ssao(s) => s.radius,
             Self::Gtao(s) => s.radius,
             Self::Baked(s) => s.radius,
+            Self::BakedTexture(s) => s.vertex.radius,
             Self::Ssdo(s) => s.radius,
             Self::SsaoTimesSky(s) => s.radius,
         }
@@ -239,6 +261,9 @@ impl AoKind {
             Self::Ssao(s) => format!("SSAO-{}", s.samples),
             Self::Gtao(s) => format!("GTAO {}", s.quality.name()),
             Self::Baked(s) => format!("baked per-vertex ({} rays)", s.rays),
+            Self::BakedTexture(s) => {
+                format!("baked per-texel ({}², {} rays)", s.resolution, s.rays)
+            }
             Self::Ssdo(s) if s.bounce => format!("SSDO {}×{}", s.directions, s.steps),
             Self::Ssdo(s) => format!("SSDO {}×{}, no bounce", s.directions, s.steps),
             Self::SsaoTimesSky(s) => format!("SSAO-{} × sky", s.samples),

@@ -19,7 +19,10 @@ use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
 pub fn meshes() -> Vec<(&'static str, Mesh)> {
     let ok = |r: Result<Mesh, procedural::ParameterError>| r.expect("fixed parameters are valid");
     vec![
-        ("ground", ok(procedural::slab(100.0, 64, 0.5))),
+        (
+            "ground",
+            ground_with_uvs(ok(procedural::slab(100.0, 64, 0.5))),
+        ),
         (
             "torus knot",
             ok(procedural::torus_knot(2, 3, 1.0, 0.25, 256, 24)),
@@ -28,6 +31,36 @@ pub fn meshes() -> Vec<(&'static str, Mesh)> {
         ("box", ok(procedural::cuboid(Vec3::splat(0.5), 2))),
         ("post", ok(procedural::cylinder(0.05, 0.05, 2.0, 16))),
     ]
+}
+
+/// Texture coordinates for the ground (the per-texel AO bake's): its top is mapped by x and
+/// z, piecewise linearly, so that the central 20 m × 20 m (where the objects stand) take
+/// 80% of the texture's side and the other 180 m the rest; its sides and bottom, never seen,
+/// all take one texel at a corner, where the top is open.
+fn ground_with_uvs(mesh: Mesh) -> Mesh {
+    let warp = |t: f32| {
+        let a = t.abs();
+        let w = if a <= 10.0 {
+            0.4 * a / 10.0
+        } else {
+            0.4 + 0.1 * (a - 10.0) / 90.0
+        };
+        0.5 + w.copysign(t)
+    };
+    let uvs = mesh
+        .triangles()
+        .iter()
+        .map(|t| {
+            let p = t.map(|i| mesh.positions()[i as usize]);
+            if p.iter().all(|q| q.y.abs() < 1e-6) {
+                p.map(|q| glam::Vec2::new(warp(q.x), warp(-q.z)))
+            } else {
+                [glam::Vec2::splat(0.001); 3]
+            }
+        })
+        .collect();
+    mesh.with_uvs(uvs)
+        .expect("one UV triangle per triangle, all finite")
 }
 
 /// Which main light the built-in scene gets.

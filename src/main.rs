@@ -684,11 +684,13 @@ fn render_gpu(
         TechniqueName::Ssao
         | TechniqueName::Gtao
         | TechniqueName::BakedAo
+        | TechniqueName::BakedTextureAo
         | TechniqueName::Ssdo => {
             let kind = match technique {
                 TechniqueName::Ssao => gnomon::ao::AoKind::ssao(ao),
                 TechniqueName::Gtao => gnomon::ao::AoKind::gtao(ao),
                 TechniqueName::Ssdo => gnomon::ao::AoKind::ssdo(ao),
+                TechniqueName::BakedTextureAo => gnomon::ao::AoKind::baked_texture(ao),
                 _ => gnomon::ao::AoKind::baked(ao),
             };
             let t = kind.technique();
@@ -721,6 +723,18 @@ fn render_gpu(
                             Some(format!(
                                 "the bake took {:.3} s on the CPU",
                                 started.elapsed().as_secs_f64()
+                            ))
+                        }
+                        gnomon::ao::AoKind::BakedTexture(settings) => {
+                            let started = std::time::Instant::now();
+                            let (textured, _, _) =
+                                gnomon::gpu::bake_scene_texture_ao(scene, &settings)
+                                    .map_err(gnomon::technique::RowError::from)?;
+                            Some(format!(
+                                "the bake took {:.3} s on the CPU ({} instance(s) with a {}² texture, the others per vertex)",
+                                started.elapsed().as_secs_f64(),
+                                textured.len(),
+                                settings.resolution
                             ))
                         }
                         _ => None,

@@ -107,6 +107,10 @@ pub enum TechniqueName {
     Gtao,
     /// Ambient occlusion baked per vertex by ray casting (`--ao-samples` rays, `--radius`).
     BakedAo,
+    /// Ambient occlusion baked per texel into a texture by ray casting, for meshes with
+    /// texture coordinates (`--ao-texture` side, `--ao-samples` rays per texel, `--radius`);
+    /// per vertex for the others.
+    BakedTextureAo,
     /// Screen-space directional occlusion of a sky with one bounce of the sun
     /// (`--ao-samples` directions, `--ssdo-steps`, `--radius`, `--ao-blur`, `--no-bounce`),
     /// measured against the ray-traced sky light, beside SSAO times the sky.

@@ -44,6 +44,7 @@ fn kinds() -> Vec<AoKind> {
         AoKind::gtao(&quality(QualityArg::Low)),
         AoKind::gtao(&quality(QualityArg::High)),
         AoKind::baked(&args),
+        AoKind::baked_texture(&args),
     ]
 }
 
@@ -67,6 +68,13 @@ fn every_ao_technique_is_near_the_ray_traced_ao_of_the_builtin_scene() {
     // smaller where the occlusion is (SSAO's MAE is close on this open scene).
     let get = |n: &str| mae.iter().find(|m| m.0 == n).unwrap();
     assert!(get("GTAO high").1 < get("GTAO low").1, "{mae:?}");
+    // The ground's AO in a texture resolves its contact shadows, which its vertices, metres
+    // apart, cannot (the other meshes keep their per-vertex bake): measured 0.0092 against
+    // 0.0150 here on both backends, 0.0024 against 0.0095 in the overview view at 320×240.
+    assert!(
+        get("baked per-texel (512², 64 rays)").1 < 0.75 * get("baked per-vertex (256 rays)").1,
+        "{mae:?}"
+    );
     assert!(get("GTAO high").2 < get("SSAO-16").2, "{mae:?}");
 }
 
@@ -411,4 +419,62 @@ fn the_gbuffer_debug_views_show_depth_normals_and_albedo() {
     assert!(seen.len() > (h / 3) as usize, "{column:?}");
     assert!(seen.windows(2).all(|p| p[1] >= p[0]), "{column:?}");
     assert!(seen.last().unwrap() > &250 && seen[0] < 64, "{column:?}");
+}
+
+#[test]
+fn ao_on_the_shared_models() {
+    if support::model("spot.obj").is_none() {
+        return;
+    }
+    let gpu = gpu!();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/models-ao.toml");
+    let scene = gnomon::scene_file::load_scene(&path).unwrap();
+    let mut camera = scene.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    }
+    // The cows carry texture coordinates, so the per-texel bake has textures to fill.
+    assert_eq!(
+        scene.meshes.iter().filter(|m| m.uvs().is_some()).count(),
+        1,
+        "spot, and only spot, has texture coordinates"
+    );
+    let reference = ao_reference(&scene, &camera, SIZE, ao_quantity(), 256).unwrap();
+    let mut mae = Vec::new();
+    for kind in kinds() {
+        let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
+        eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+        mae.push((kind.name(), m.metrics.mae));
+    }
+    let get = |n: &str| mae.iter().find(|m| m.0 == n).unwrap().1;
+    // Measured at 320×240: SSAO 0.09–0.10 (it misses the creases under the bodies: mean AO
+    // 0.03 against 0.12), GTAO low 0.059, high 0.045, baked per vertex 0.019, per texel
+    // 0.020.
+    for (name, m) in &mae {
+        assert!(*m < 0.13, "{name}: MAE {m}");
+    }
+    assert!(get("GTAO high") < 0.7 * get("SSAO-16"), "{mae:?}");
+    assert!(get("GTAO high") < get("GTAO low"), "{mae:?}");
+    for baked in [
+        "baked per-vertex (256 rays)",
+        "baked per-texel (512², 64 rays)",
+    ] {
+        assert!(get(baked) < 0.5 * get("GTAO high"), "{mae:?}");
+    }
+    let ssdo = AoKind::ssdo(&AoArgs::default());
+    let AoKind::Ssdo(settings) = ssdo else {
+        panic!("AoKind::ssdo gives SSDO")
+    };
+    let baseline = AoKind::ssdo_baseline(&settings);
+    let sky = ao_reference(&scene, &camera, SIZE, ssdo.quantity(), 256).unwrap();
+    let m = measure_ao(&gpu, &scene, &camera, SIZE, &ssdo, &sky).unwrap();
+    let b = measure_ao(&gpu, &scene, &camera, SIZE, &baseline, &sky).unwrap();
+    eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
+    eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
+    assert!(
+        m.metrics.mae < 0.6 * b.metrics.mae,
+        "SSDO {} vs {}",
+        m.metrics.mae,
+        b.metrics.mae
+    );
 }

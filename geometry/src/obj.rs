@@ -271,7 +271,9 @@ fn scan(bytes: &[u8]) -> Result<Scan, ObjError> {
                     }
                     let v = resolve(parts[0], positions.len(), "position").map_err(bad)?;
                     let uv = match parts.get(1).filter(|t| !t.is_empty()) {
-                        Some(t) => Some(resolve(t, uv_values.len(), "texture").map_err(bad)? as u32),
+                        Some(t) => {
+                            Some(resolve(t, uv_values.len(), "texture").map_err(bad)? as u32)
+                        }
                         None => None,
                     };
                     corner_uvs.push(uv);
@@ -494,7 +496,10 @@ mod tests {
         let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
                     f 1/1 2/2 3/3 4/4\n";
         let import = parse(quad).unwrap();
-        let uvs = import.mesh.uvs().expect("every face has texture coordinates");
+        let uvs = import
+            .mesh
+            .uvs()
+            .expect("every face has texture coordinates");
         assert_eq!(uvs.len(), import.mesh.triangles().len());
         for (t, uv) in import.mesh.triangles().iter().zip(uvs) {
             for (&v, &u) in t.iter().zip(uv) {

@@ -594,7 +594,8 @@ pub fn bake_texture_ao(
                     continue;
                 }
                 let [a, b, d] = t.map(|i| i as usize);
-                let pos = mesh.positions()[a] * w0 + mesh.positions()[b] * w1 + mesh.positions()[d] * w2;
+                let pos =
+                    mesh.positions()[a] * w0 + mesh.positions()[b] * w1 + mesh.positions()[d] * w2;
                 let nrm = normals[a].normalize_or_zero() * w0
                     + normals[b].normalize_or_zero() * w1
                     + normals[d].normalize_or_zero() * w2;
@@ -605,9 +606,8 @@ pub fn bake_texture_ao(
         }
     }
     let one = |k: usize| {
-        let ao = samples[k].map(|(p, nrm)| {
-            ambient_occlusion(bvh, p, nrm, max_distance, rays, seed ^ k as u64).0
-        });
+        let ao = samples[k]
+            .map(|(p, nrm)| ambient_occlusion(bvh, p, nrm, max_distance, rays, seed ^ k as u64).0);
         if k % 4096 == 4095 {
             progress(4096);
         }
@@ -630,7 +630,16 @@ pub fn bake_texture_ao(
                     continue;
                 }
                 let (mut sum, mut count) = (0.0, 0);
-                for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)] {
+                for (dx, dy) in [
+                    (-1i64, 0i64),
+                    (1, 0),
+                    (0, -1),
+                    (0, 1),
+                    (-1, -1),
+                    (1, 1),
+                    (-1, 1),
+                    (1, -1),
+                ] {
                     let (nx, ny) = (x as i64 + dx, y as i64 + dy);
                     if nx < 0 || ny < 0 || nx >= n as i64 || ny >= n as i64 {
                         continue;

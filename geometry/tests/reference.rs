@@ -359,7 +359,11 @@ fn texture_ao_is_zero_on_an_open_quad_and_dilates_past_its_edge() {
         )
         .unwrap()
         .with_uvs(vec![
-            [Vec2::ZERO, Vec2::new(uv_right, 0.0), Vec2::new(uv_right, 1.0)],
+            [
+                Vec2::ZERO,
+                Vec2::new(uv_right, 0.0),
+                Vec2::new(uv_right, 1.0),
+            ],
             [Vec2::ZERO, Vec2::new(uv_right, 1.0), Vec2::new(0.0, 1.0)],
         ])
         .unwrap()
@@ -382,7 +386,11 @@ fn texture_ao_is_zero_on_an_open_quad_and_dilates_past_its_edge() {
     assert!(bake_texture_ao(&bare, &bvh, 16, 16, 1.0, 1, 1, &|_| {}).is_none());
     // The wrong number of UV triangles, or a NaN, is refused with a reason.
     let err = bare.clone().with_uvs(vec![[Vec2::ZERO; 3]]).unwrap_err();
-    assert!(err.to_string().contains("1 triangles of texture coordinates for 2"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("1 triangles of texture coordinates for 2"),
+        "{err}"
+    );
     let err = bare.with_uvs(vec![[Vec2::NAN; 3]; 2]).unwrap_err();
     assert!(err.to_string().contains("face 0"), "{err}");
 }
@@ -425,7 +433,10 @@ fn texture_ao_in_a_corner_matches_the_point_ao() {
         let v = 1.0 - (row as f32 + 0.5) / size as f32;
         let p = Vec3::new(2.0 * u, 0.0, -2.0 * v);
         let (expected, err) = ambient_occlusion(&bvh, p, Vec3::Y, 1.0, 4096, 9);
-        assert!((ao - expected).abs() < 0.05 + 4.0 * err, "texel {x}: {ao} vs {expected}");
+        assert!(
+            (ao - expected).abs() < 0.05 + 4.0 * err,
+            "texel {x}: {ao} vs {expected}"
+        );
         assert!(ao <= last + 0.03, "AO falls away from the wall");
         last = ao;
     }

@@ -59,8 +59,8 @@ pub use frame::{
 };
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
-    BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
-    SsdoLight, VertexAoPass,
+    BAKED_AO_TEXTURE_FORMAT, BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame,
+    ScreenAoKind, ScreenAoPass, SsdoLight, TextureAoPass, TexturedAo, TexturedVertex, VertexAoPass,
 };
 pub use passes::deferred::{
     DeferredLightingPass, GBUFFER_DEBUG_FORMAT, GBuffer, GBufferChannel, GBufferDebugPass,
@@ -89,7 +89,8 @@ pub use techniques::{
     render_stencil_visibility, render_visibility,
 };
 pub use techniques::{
-    BakedAoSettings, GtaoQuality, GtaoSettings, MAX_SSDO_STEPS, SsaoSettings, SsdoSettings,
+    BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,
+    MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
 };
 pub use wgpu;

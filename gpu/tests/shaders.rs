@@ -22,7 +22,8 @@ fn every_shader_validates() {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         // The preludes each file is built with (see gpu/src/passes).
         let source = match name.as_str() {
-            "scene_vertex.wgsl" | "fullscreen.wgsl" | "vertex_ao.wgsl" | "ao_common.wgsl" => body,
+            "scene_vertex.wgsl" | "fullscreen.wgsl" | "vertex_ao.wgsl" | "texture_ao.wgsl"
+            | "ao_common.wgsl" => body,
             // `shade` reads the uniform its users declare.
             "lighting.wgsl" => {
                 format!("{body}\n@group(0) @binding(0) var<uniform> shading: Shading;")

@@ -111,7 +111,7 @@ impl Group {
                 "smoothies",
                 "backprojection",
             ],
-            Self::AmbientOcclusion => &["baked AO per texel"],
+            Self::AmbientOcclusion => &[],
             Self::Volumes => &["GPU-compute silhouettes", "stencil overdraw heat map"],
             _ => &[],
         }
@@ -223,6 +223,7 @@ impl Method {
             Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
             Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
             Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,
+            Self::Ao(AoKind::BakedTexture(_)) => TechniqueName::BakedTextureAo,
             Self::Ao(AoKind::Ssdo(_) | AoKind::SsaoTimesSky(_)) => TechniqueName::Ssdo,
             Self::Deferred(_) => TechniqueName::ShadowMap,
         }
@@ -551,6 +552,11 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
             "baked per-vertex AO",
             "Precomputed by ray casting (256 rays per vertex) and stored in the vertices: free to draw, slow to bake, static, and only as fine as the mesh (a ground of four vertices sees no contact shadow).",
             AoKind::baked(&args),
+        ),
+        (
+            "baked per-texel AO",
+            "The lecture's \"stored in a texture\": the ground's AO baked into a 512² texture (64 rays per texel, its central 20 m on 80% of the side), so contact shadows are as fine as the texels, not the vertices; the other meshes have no texture coordinates and keep their per-vertex bake.",
+            AoKind::baked_texture(&args),
         ),
         (
             "SSDO",

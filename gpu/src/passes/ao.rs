@@ -487,11 +487,7 @@ impl VertexAoPass {
         out: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
-        queue.write_buffer(
-            &self.uniform,
-            0,
-            bytemuck::cast_slice(&clip_from_world.to_cols_array()),
-        );
+        self.write_uniform(queue, clip_from_world);
         let mut pass = clearing_pass(
             encoder,
             "gnomon baked ao pass",
@@ -499,6 +495,12 @@ impl VertexAoPass {
             wgpu::Color::BLACK,
             Some(depth),
         );
+        self.draw(&mut pass);
+    }
+
+    /// Draws the triangles into an open pass (after [`record`](Self::record)'s or
+    /// [`write_uniform`](Self::write_uniform)'s uniform write).
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         if self.index_count == 0 {
             return;
         }
@@ -507,5 +509,244 @@ impl VertexAoPass {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.index_count, 0, 0..1);
+    }
+
+    /// Writes `clip_from_world` for [`draw`](Self::draw).
+    pub fn write_uniform(&self, queue: &wgpu::Queue, clip_from_world: Mat4) {
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::cast_slice(&clip_from_world.to_cols_array()),
+        );
+    }
+}
+
+/// One vertex of a textured bake: world position and texture coordinates.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
+pub struct TexturedVertex {
+    /// World position.
+    pub position: [f32; 3],
+    /// Texture coordinates (OBJ's: v up).
+    pub uv: [f32; 2],
+}
+
+/// One instance with a baked AO texture: its triangles (three [`TexturedVertex`] each) and
+/// the texture's texels, row-major from the top (0 = open sky).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TexturedAo {
+    /// The triangles' corners, three per triangle.
+    pub vertices: Vec<TexturedVertex>,
+    /// The texture's side, texels.
+    pub size: u32,
+    /// Its occlusion per texel.
+    pub texels: Vec<f32>,
+}
+
+/// The texture format [`TextureAoPass`] stores baked AO in: 8-bit, filterable on every
+/// backend.
+pub const BAKED_AO_TEXTURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+
+/// Draws instances with baked AO textures (sampled bilinearly) and, in the same pass, the
+/// rest of the scene with baked per-vertex AO ([`VertexAoPass`]).
+#[derive(Debug)]
+pub struct TextureAoPass {
+    pipeline: wgpu::RenderPipeline,
+    uniform: wgpu::Buffer,
+    instances: Vec<(wgpu::BindGroup, wgpu::Buffer, u32)>,
+    vertex_ao: VertexAoPass,
+}
+
+impl TextureAoPass {
+    /// The pass over `textured` instances and the per-vertex rest (`vertices`, `indices`
+    /// as [`VertexAoPass::new`] takes them), writing `format`.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a texture whose texel count is not its side
+    /// squared, or a side of 0.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        textured: &[TexturedAo],
+        vertices: &[BakedVertex],
+        indices: &[u32],
+    ) -> Result<Self, GpuError> {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon texture_ao.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/texture_ao.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon texture ao layout"),
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::VERTEX),
+                texture_entry(
+                    1,
+                    wgpu::TextureSampleType::Float { filterable: true },
+                    wgpu::TextureViewDimension::D2,
+                ),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon texture ao uniform"),
+            size: 64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("gnomon texture ao sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..wgpu::SamplerDescriptor::default()
+        });
+        let mut instances = Vec::new();
+        for (k, t) in textured.iter().enumerate() {
+            if t.size == 0 || t.texels.len() != (t.size as usize).pow(2) {
+                return Err(GpuError::InvalidArgument(format!(
+                    "baked AO texture {k}: {} texels for a side of {}",
+                    t.texels.len(),
+                    t.size
+                )));
+            }
+            let bytes: Vec<u8> = t
+                .texels
+                .iter()
+                .map(|a| (a.clamp(0.0, 1.0) * 255.0).round() as u8)
+                .collect();
+            let texture = device.create_texture_with_data(
+                queue,
+                &wgpu::TextureDescriptor {
+                    label: Some("gnomon baked ao texture"),
+                    size: wgpu::Extent3d {
+                        width: t.size,
+                        height: t.size,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: BAKED_AO_TEXTURE_FORMAT,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                &bytes,
+            );
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("gnomon texture ao bind group"),
+                layout: &layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: uniform.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&sampler),
+                    },
+                ],
+            });
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("gnomon texture ao vertices"),
+                contents: if t.vertices.is_empty() {
+                    &[0; 20]
+                } else {
+                    bytemuck::cast_slice(&t.vertices)
+                },
+                usage: wgpu::BufferUsages::VERTEX,
+            });
+            instances.push((group, buffer, t.vertices.len() as u32));
+        }
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gnomon texture ao pipeline"),
+            layout: Some(&one_group_layout(
+                device,
+                "gnomon texture ao pipeline layout",
+                &layout,
+            )),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_textured"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: 20,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2],
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(depth_state(
+                CAMERA_DEPTH_FORMAT,
+                true,
+                wgpu::CompareFunction::Less,
+            )),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_textured"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Ok(Self {
+            pipeline,
+            uniform,
+            instances,
+            vertex_ao: VertexAoPass::new(device, format, vertices, indices),
+        })
+    }
+
+    /// Records every instance through `clip_from_world` into `out` (cleared to 0) with
+    /// `depth` (a [`CAMERA_DEPTH_FORMAT`] view of the same size, cleared to 1).
+    pub fn record(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        clip_from_world: Mat4,
+        out: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) {
+        queue.write_buffer(
+            &self.uniform,
+            0,
+            bytemuck::cast_slice(&clip_from_world.to_cols_array()),
+        );
+        self.vertex_ao.write_uniform(queue, clip_from_world);
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon texture ao pass",
+            out,
+            wgpu::Color::BLACK,
+            Some(depth),
+        );
+        pass.set_pipeline(&self.pipeline);
+        for (group, buffer, count) in &self.instances {
+            if *count == 0 {
+                continue;
+            }
+            pass.set_bind_group(0, group, &[]);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+        self.vertex_ao.draw(&mut pass);
     }
 }

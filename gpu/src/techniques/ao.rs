@@ -12,7 +12,7 @@
 use crate::context::GpuError;
 use crate::passes::ao::{
     BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
-    SsdoLight, VertexAoPass,
+    SsdoLight, TextureAoPass, TexturedAo, TexturedVertex, VertexAoPass,
 };
 use crate::passes::deferred::{GBuffer, GBufferPass};
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
@@ -153,6 +153,32 @@ impl Default for SsdoSettings {
 
 /// The most steps along one SSDO direction.
 pub const MAX_SSDO_STEPS: u32 = 16;
+
+/// The largest side of a baked AO texture, texels.
+pub const MAX_AO_TEXTURE: u32 = 4096;
+
+/// Per-texel AO, baked by ray casting in texture space against the whole scene when
+/// prepared, for the meshes with texture coordinates; per vertex for the others.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BakedTextureAoSettings {
+    /// Each texture's side, texels (1..=[`MAX_AO_TEXTURE`]).
+    pub resolution: u32,
+    /// Cosine-weighted rays per texel.
+    pub rays: u32,
+    /// The radius, the seed, and the per-vertex bake of meshes without texture
+    /// coordinates.
+    pub vertex: BakedAoSettings,
+}
+
+impl Default for BakedTextureAoSettings {
+    fn default() -> Self {
+        Self {
+            resolution: 512,
+            rays: 64,
+            vertex: BakedAoSettings::default(),
+        }
+    }
+}
 
 /// Per-vertex AO, baked by ray casting against the whole scene when prepared.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -425,44 +451,153 @@ pub fn bake_scene_vertex_ao(
     }
     let bvh = SceneBvh::new(scene).map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
     let (mut vertices, mut indices) = (Vec::new(), Vec::new());
-    for (k, instance) in scene.instances.iter().enumerate() {
-        let mesh = &scene.meshes[instance.mesh];
-        let mirrored = instance.transform.matrix3.determinant() < 0.0;
-        let positions: Vec<glam::Vec3> = mesh
-            .positions()
-            .iter()
-            .map(|&p| instance.transform.transform_point3(p))
-            .collect();
-        // A mirroring transform turns the winding: turn it back, so that normals face out.
-        let triangles: Vec<[u32; 3]> = mesh
-            .triangles()
-            .iter()
-            .map(|&[a, b, c]| if mirrored { [a, c, b] } else { [a, b, c] })
-            .collect();
-        let world = Mesh::new(positions, triangles)
-            .map_err(|e| GpuError::InvalidArgument(format!("instance {k}: {e}")))?;
-        let ao = gnomon_geometry::reference::bake_vertex_ao(
-            &world,
-            &bvh,
-            settings.rays,
-            settings.radius,
-            settings.seed ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
-            &|_| {},
-        );
-        let base = vertices.len() as u32;
-        vertices.extend(
-            world
-                .positions()
-                .iter()
-                .zip(&ao)
-                .map(|(p, &a)| BakedVertex {
-                    position: p.to_array(),
-                    occlusion: a,
-                }),
-        );
-        indices.extend(world.triangles().iter().flatten().map(|&i| base + i));
+    for k in 0..scene.instances.len() {
+        let world = world_mesh(scene, k)?;
+        append_vertex_ao(&world, &bvh, settings, k, &mut vertices, &mut indices);
     }
     Ok((vertices, indices))
+}
+
+/// What [`bake_scene_texture_ao`] gives: the textured instances, and the per-vertex rest
+/// (vertices and absolute triangle indices, as [`bake_scene_vertex_ao`] gives them).
+pub type TextureBake = (Vec<TexturedAo>, Vec<BakedVertex>, Vec<u32>);
+
+/// Instance `k` of `scene` in world space, with its texture coordinates. A mirroring
+/// transform turns the winding: it is turned back, so that normals face out.
+fn world_mesh(scene: &gnomon_geometry::scene::Scene, k: usize) -> Result<Mesh, GpuError> {
+    let instance = &scene.instances[k];
+    let mesh = &scene.meshes[instance.mesh];
+    let mirrored = instance.transform.matrix3.determinant() < 0.0;
+    let positions: Vec<glam::Vec3> = mesh
+        .positions()
+        .iter()
+        .map(|&p| instance.transform.transform_point3(p))
+        .collect();
+    let triangles: Vec<[u32; 3]> = mesh
+        .triangles()
+        .iter()
+        .map(|&[a, b, c]| if mirrored { [a, c, b] } else { [a, b, c] })
+        .collect();
+    let bad =
+        |e: gnomon_geometry::MeshError| GpuError::InvalidArgument(format!("instance {k}: {e}"));
+    let world = Mesh::new(positions, triangles).map_err(bad)?;
+    match mesh.uvs() {
+        Some(uvs) => world
+            .with_uvs(
+                uvs.iter()
+                    .map(|&[a, b, c]| if mirrored { [a, c, b] } else { [a, b, c] })
+                    .collect(),
+            )
+            .map_err(bad),
+        None => Ok(world),
+    }
+}
+
+/// Bakes per-vertex AO of `world` (instance `k`) and appends its vertices and triangles.
+fn append_vertex_ao(
+    world: &Mesh,
+    bvh: &SceneBvh,
+    settings: &BakedAoSettings,
+    k: usize,
+    vertices: &mut Vec<BakedVertex>,
+    indices: &mut Vec<u32>,
+) {
+    let ao = gnomon_geometry::reference::bake_vertex_ao(
+        world,
+        bvh,
+        settings.rays,
+        settings.radius,
+        settings.seed ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+        &|_| {},
+    );
+    let base = vertices.len() as u32;
+    vertices.extend(
+        world
+            .positions()
+            .iter()
+            .zip(&ao)
+            .map(|(p, &a)| BakedVertex {
+                position: p.to_array(),
+                occlusion: a,
+            }),
+    );
+    indices.extend(world.triangles().iter().flatten().map(|&i| base + i));
+}
+
+/// Bakes AO for every instance of `scene` in world space against the whole scene: into a
+/// texture of `settings.resolution`² for each instance whose mesh has texture coordinates,
+/// per vertex (with `settings.vertex`) for the others.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for an invalid scene or settings.
+pub fn bake_scene_texture_ao(
+    scene: &gnomon_geometry::scene::Scene,
+    settings: &BakedTextureAoSettings,
+) -> Result<TextureBake, GpuError> {
+    check_radius(settings.vertex.radius)?;
+    if settings.rays == 0 || settings.vertex.rays == 0 {
+        return Err(GpuError::InvalidArgument("AO baking needs rays".into()));
+    }
+    if settings.resolution == 0 || settings.resolution > MAX_AO_TEXTURE {
+        return Err(GpuError::InvalidArgument(format!(
+            "the AO texture's side must be 1 to {MAX_AO_TEXTURE} texels, not {}",
+            settings.resolution
+        )));
+    }
+    let bvh = SceneBvh::new(scene).map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    let (mut textured, mut vertices, mut indices) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..scene.instances.len() {
+        let world = world_mesh(scene, k)?;
+        let Some(uvs) = world.uvs() else {
+            append_vertex_ao(
+                &world,
+                &bvh,
+                &settings.vertex,
+                k,
+                &mut vertices,
+                &mut indices,
+            );
+            continue;
+        };
+        let Some(texture) = gnomon_geometry::reference::bake_texture_ao(
+            &world,
+            &bvh,
+            settings.resolution,
+            settings.rays,
+            settings.vertex.radius,
+            settings.vertex.seed ^ (k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+            2,
+            &|_| {},
+        ) else {
+            append_vertex_ao(
+                &world,
+                &bvh,
+                &settings.vertex,
+                k,
+                &mut vertices,
+                &mut indices,
+            );
+            continue;
+        };
+        let positions = world.positions();
+        let corners = world
+            .triangles()
+            .iter()
+            .zip(uvs)
+            .flat_map(|(t, uv)| {
+                (0..3).map(move |c| TexturedVertex {
+                    position: positions[t[c] as usize].to_array(),
+                    uv: uv[c].to_array(),
+                })
+            })
+            .collect();
+        textured.push(TexturedAo {
+            vertices: corners,
+            size: texture.size,
+            texels: texture.texels,
+        });
+    }
+    Ok((textured, vertices, indices))
 }
 
 impl BakedVertexAo {
@@ -509,6 +644,86 @@ impl FrameTechnique for BakedVertexAo {
             targets.visibility,
             &self.depth,
         );
+        Ok(())
+    }
+}
+
+/// Baked per-texel AO, prepared: the bake is done; its textures are uploaded, and the pass
+/// made, on the first record (which has the queue).
+pub(crate) struct BakedTextureAo {
+    bake: Option<TextureBake>,
+    pass: Option<TextureAoPass>,
+    format: wgpu::TextureFormat,
+    depth: wgpu::TextureView,
+    clip_from_world: Mat4,
+}
+
+impl BakedTextureAo {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        settings: &BakedTextureAoSettings,
+    ) -> Result<Self, GpuError> {
+        if settings.resolution > at.capabilities.max_texture_side {
+            return Err(GpuError::Unsupported {
+                technique: "baked texture AO".into(),
+                needs: format!(
+                    "textures of {} texels a side (the adapter's largest is {})",
+                    settings.resolution, at.capabilities.max_texture_side
+                ),
+            });
+        }
+        let bake = bake_scene_texture_ao(at.scene, settings)?;
+        let vertices = &bake.1;
+        if vertices.len() > at.capabilities.max_index_value as usize + 1 {
+            return Err(GpuError::Unsupported {
+                technique: "baked texture AO".into(),
+                needs: format!(
+                    "index values up to {} (the adapter's largest is {})",
+                    vertices.len() - 1,
+                    at.capabilities.max_index_value
+                ),
+            });
+        }
+        Ok(Self {
+            bake: Some(bake),
+            pass: None,
+            format: at.capabilities.visibility_format,
+            depth: at.attachment("gnomon baked texture ao depth", CAMERA_DEPTH_FORMAT),
+            clip_from_world: at.camera.clip_from_world(),
+        })
+    }
+}
+
+impl FrameTechnique for BakedTextureAo {
+    fn passes(&self) -> &[&'static str] {
+        &["baked ao"]
+    }
+
+    fn record(
+        &mut self,
+        _pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        if let Some((textured, vertices, indices)) = self.bake.take() {
+            self.pass = Some(TextureAoPass::new(
+                targets.device,
+                targets.queue,
+                self.format,
+                &textured,
+                &vertices,
+                &indices,
+            )?);
+        }
+        if let Some(pass) = &self.pass {
+            pass.record(
+                targets.queue,
+                encoder,
+                self.clip_from_world,
+                targets.visibility,
+                &self.depth,
+            );
+        }
         Ok(())
     }
 }

@@ -18,7 +18,8 @@ pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
 
 pub use ao::{
-    BakedAoSettings, GtaoQuality, GtaoSettings, MAX_SSDO_STEPS, SsaoSettings, SsdoSettings,
+    BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,
+    MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
 };
 pub use planar::render_planar_visibility;
@@ -79,6 +80,9 @@ pub enum Technique {
     Gtao(GtaoSettings),
     /// Ambient occlusion baked per vertex by ray casting (see [`BakedAoSettings`]).
     BakedVertexAo(BakedAoSettings),
+    /// Ambient occlusion baked per texel into a texture for meshes with texture
+    /// coordinates, per vertex for the others (see [`BakedTextureAoSettings`]).
+    BakedTextureAo(BakedTextureAoSettings),
     /// Screen-space directional occlusion of a sky with one bounce (see [`SsdoSettings`]):
     /// an ambient technique that writes light, not occlusion.
     Ssdo(SsdoSettings),
@@ -91,7 +95,11 @@ impl Technique {
     pub fn is_occlusion(&self) -> bool {
         matches!(
             self,
-            Self::Ssao(_) | Self::Gtao(_) | Self::BakedVertexAo(_) | Self::Ssdo(_)
+            Self::Ssao(_)
+                | Self::Gtao(_)
+                | Self::BakedVertexAo(_)
+                | Self::BakedTextureAo(_)
+                | Self::Ssdo(_)
         )
     }
 
@@ -110,6 +118,7 @@ impl Technique {
             Self::Gtao(s) => Some(s.radius),
             Self::BakedVertexAo(s) => Some(s.radius),
             Self::Ssdo(s) => Some(s.radius),
+            Self::BakedTextureAo(s) => Some(s.vertex.radius),
             _ => None,
         }
     }
@@ -241,6 +250,7 @@ pub fn prepare(
         Technique::Gtao(settings) => Box::new(ao::ScreenAo::gtao(at, settings)?),
         Technique::BakedVertexAo(settings) => Box::new(ao::BakedVertexAo::prepare(at, settings)?),
         Technique::Ssdo(settings) => Box::new(ao::ScreenAo::ssdo(at, settings)?),
+        Technique::BakedTextureAo(settings) => Box::new(ao::BakedTextureAo::prepare(at, settings)?),
     })
 }
 
