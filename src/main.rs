@@ -127,6 +127,9 @@ enum Command {
         /// Shade deferred: a G-buffer, then one full-screen lighting pass (any technique).
         #[arg(long)]
         deferred: bool,
+        /// Time this many frames (after an untimed one) and print each pass's median time.
+        #[arg(long, default_value_t = 1)]
+        frames: u32,
         /// The built-in scene's main light: sun, point (a cube map), spot (one
         /// perspective map) or area (a disk, for pcf, pcss and accumulation). Ignored with
         /// --scene.
@@ -362,6 +365,7 @@ fn main() -> ExitCode {
             soft,
             ao,
             deferred,
+            frames,
             light,
             size,
             output,
@@ -450,7 +454,7 @@ fn main() -> ExitCode {
                 &volume_settings,
                 soft_kind.as_ref(),
                 &ao,
-                deferred,
+                (deferred, frames),
                 &output,
                 visibility.as_deref(),
             )
@@ -605,7 +609,7 @@ fn render_gpu(
     volume_settings: &gnomon::gpu::StencilVolumeSettings,
     soft: Option<&gnomon::soft::SoftKind>,
     ao: &gnomon::ao::AoArgs,
-    deferred: bool,
+    (deferred, frames): (bool, u32),
     output: &Path,
     visibility: Option<&Path>,
 ) -> ExitCode {
@@ -843,7 +847,7 @@ fn render_gpu(
     } else {
         gnomon::gpu::FrameSettings::of(&frame_technique).with_path(path)
     };
-    let frame = match gnomon::gpu::render_frame_with(&gpu, scene, &camera, size, &frame_settings, 1)
+    let frame = match gnomon::gpu::render_frame_with(&gpu, scene, &camera, size, &frame_settings, frames)
     {
         Ok(f) => f,
         Err(e) => return failure(&e.to_string()),
@@ -901,6 +905,20 @@ fn render_gpu(
         }
     }
     println!("adapter: {}", gpu.describe());
+    let passes: Vec<String> = frame
+        .passes
+        .iter()
+        .map(|p| format!("{} {:.1}", p.name, p.seconds * 1e3))
+        .collect();
+    println!(
+        "frame: {:.1} ms at {}x{} (median of {}; {}), ms: {}",
+        frame.total_seconds() * 1e3,
+        size.0,
+        size.1,
+        frames.max(1),
+        if deferred { "deferred" } else { "forward" },
+        passes.join(", ")
+    );
     match debug_view {
         gnomon::gpu::VisibilityOutput::Visibility => println!("{line}"),
         gnomon::gpu::VisibilityOutput::CascadeIndex => {
