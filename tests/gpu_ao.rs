@@ -329,8 +329,8 @@ fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
     let b = measure_ao(&gpu, &scene, &camera, SIZE, &baseline, &reference).unwrap();
     eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
     eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
-    // Measured at 160×120 (see BENCHMARKS.md for 320×240 and the grazing view, where SSDO
-    // loses on MAE): SSDO is nearer in MAE, RMSE and p99.
+    // Measured at 160×120 on both backends: MAE 0.0024–0.0027 against 0.0043, RMSE 0.015
+    // against 0.028 (BENCHMARKS.md has 320×240 and the other views).
     assert!(
         m.metrics.mae < b.metrics.mae,
         "MAE {} vs {}",
