@@ -430,6 +430,9 @@ fn main() -> ExitCode {
                 gnomon::technique::TechniqueName::ContactHardening => {
                     Some(gnomon::soft::SoftKind::ContactHardening(soft.light_size))
                 }
+                gnomon::technique::TechniqueName::Backprojection => {
+                    Some(gnomon::soft::SoftKind::Backprojection { grid: soft.grid })
+                }
                 gnomon::technique::TechniqueName::Evsm => Some(gnomon::soft::SoftKind::Evsm {
                     blur: soft.vsm_blur,
                     bleed: soft.bleed,
@@ -637,7 +640,8 @@ fn render_gpu(
         | TechniqueName::Accumulation
         | TechniqueName::Vsm
         | TechniqueName::Evsm
-        | TechniqueName::ContactHardening => {
+        | TechniqueName::ContactHardening
+        | TechniqueName::Backprojection => {
             let Some(kind) = soft else {
                 return failure("no soft-shadow settings");
             };
@@ -847,11 +851,11 @@ fn render_gpu(
     } else {
         gnomon::gpu::FrameSettings::of(&frame_technique).with_path(path)
     };
-    let frame = match gnomon::gpu::render_frame_with(&gpu, scene, &camera, size, &frame_settings, frames)
-    {
-        Ok(f) => f,
-        Err(e) => return failure(&e.to_string()),
-    };
+    let frame =
+        match gnomon::gpu::render_frame_with(&gpu, scene, &camera, size, &frame_settings, frames) {
+            Ok(f) => f,
+            Err(e) => return failure(&e.to_string()),
+        };
     // An AO technique's picture is the sky's visibility, 1 - occlusion, in grey: what was
     // measured (in the shaded frame the sun's light hides most of it).
     let occlusion = frame.occlusion.clone();

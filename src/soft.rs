@@ -31,6 +31,9 @@ pub struct SoftArgs {
     /// Accumulation: samples over the light, rounded up to a square.
     #[arg(long, default_value_t = 16)]
     pub samples: u32,
+    /// Backprojection: cells per side of its search region (1 to 16).
+    #[arg(long, default_value_t = 16)]
+    pub grid: u32,
     /// Accumulation: how each sample's hard shadow is rendered.
     #[arg(long, value_enum, default_value = "shadow-map")]
     pub sample_technique: SampleArg,
@@ -47,6 +50,7 @@ impl Default for SoftArgs {
         Self {
             light_size: None,
             samples: 16,
+            grid: 16,
             sample_technique: SampleArg::ShadowMap,
             vsm_blur: 2,
             bleed: 0.2,
@@ -79,6 +83,11 @@ pub enum SoftKind {
         /// Light-bleeding reduction.
         bleed: f32,
     },
+    /// Soft shadow mapping by backprojection with this grid (cells per side of its search).
+    Backprojection {
+        /// Cells per side.
+        grid: u32,
+    },
     /// Accumulation with these samples.
     Accumulation {
         /// Samples (rounded up to a square).
@@ -94,6 +103,11 @@ pub const PCSS_TAPS: (u32, u32) = (32, 32);
 
 /// PCSS's largest search and filter radius, texels.
 pub const PCSS_MAX_RADIUS_TEXELS: f32 = 32.0;
+
+/// Backprojection's largest search radius, texels: its cells grow with the search (a
+/// grid of 16 cells per side covers 1024 texels in cells of 64), so it can reach as far as
+/// penumbrae do, where PCSS's taps cannot.
+pub const BACKPROJECTION_MAX_RADIUS_TEXELS: f32 = 512.0;
 
 /// The GPU technique for `kind` on `scene` (whose main light is an area light) through
 /// `camera`: its shadow map is 2048² with the automatic bias (`base` overrides the map's
@@ -135,6 +149,31 @@ pub fn technique(
                     max_radius_texels: PCSS_MAX_RADIUS_TEXELS,
                 }
             };
+            Technique::ShadowMap(ShadowMapSettings {
+                filter,
+                ..base.clone()
+            })
+        }
+        SoftKind::Backprojection { grid } => {
+            let proxy = area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
+            let area = proxy.area;
+            // A disk (or a sphere, seen along the light's normal) as the square of its area.
+            let half_extents = match area.shape {
+                gnomon_shadowmath::AreaShape::Rectangle { half_extents } => half_extents,
+                gnomon_shadowmath::AreaShape::Disk { radius }
+                | gnomon_shadowmath::AreaShape::Sphere { radius } => {
+                    glam::Vec2::splat(0.5 * radius * std::f32::consts::PI.sqrt())
+                }
+            };
+            let filter = Filter::Backprojection {
+                light_normal: area.normal,
+                light_tangent: area.tangent,
+                half_extents,
+                nearest_blocker: proxy.nearest_caster,
+                grid: *grid,
+                max_radius_texels: BACKPROJECTION_MAX_RADIUS_TEXELS,
+            };
+            filter.validate()?;
             Technique::ShadowMap(ShadowMapSettings {
                 filter,
                 ..base.clone()

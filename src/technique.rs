@@ -100,6 +100,9 @@ pub enum TechniqueName {
     /// PCSS's blocker search alone, its taps reused for contact hardening (after Filament's
     /// DPCF; `--light-size`).
     ContactHardening,
+    /// Soft shadow mapping by backprojection (Guennebaud et al. 2006): the map's texels near
+    /// the lookup as micro-occluders projected onto the area light (`--grid`).
+    Backprojection,
     /// Ambient occlusion by Crytek-style SSAO (`--ao-samples`, `--radius`, `--ao-blur`),
     /// measured against the ray-traced AO of the same radius.
     Ssao,

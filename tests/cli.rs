@@ -412,6 +412,31 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
         out.contains("G-buffer Normal channel") && normals.exists(),
         "{out}"
     );
+    let bp = dir.join("bp.png");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--light",
+        "area",
+        "--technique",
+        "backprojection",
+        "--size",
+        "96x72",
+        "-o",
+        bp.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("soft: MAE"), "{out}");
+    let (code, _, err) = gnomon(&[
+        "render",
+        "--light",
+        "area",
+        "--technique",
+        "backprojection",
+        "--grid",
+        "0",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("backprojection grid 0"), "{err}");
     let ssdo = dir.join("ssdo.png");
     let (code, out, err) = gnomon(&[
         "render",

@@ -542,3 +542,124 @@ fn a_world_sized_pcf_kernel_keeps_its_size_across_cascades_and_a_texel_sized_one
     let far = |v: &[usize]| v[2] + v[3];
     assert!(far(&t) as f64 > 1.5 * far(&w) as f64, "{t:?} {w:?}");
 }
+
+/// A ball 6 m up over a ground, under a disk light 15 m away at a slant: the light's plane
+/// is tilted against the map's texel grid, as the built-in scene's area light is.
+fn high_ball(size: (u32, u32)) -> (Scene, Camera) {
+    let ground = procedural::slab(10.0, 8, 0.5).unwrap();
+    let ball = procedural::icosphere(4, 0.75).unwrap();
+    let camera = Camera::look_at(
+        Vec3::new(0.0, 7.0, 9.0),
+        Vec3::new(-2.0, 0.0, -2.0),
+        Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 40f32.to_radians(),
+            aspect: size.0 as f32 / size.1 as f32,
+            near: 0.1,
+            far: None,
+        },
+    )
+    .unwrap();
+    let toward = Vec3::new(0.45, 1.0, 0.35).normalize();
+    let light = AreaLight::new(
+        toward * 15.0,
+        -toward,
+        Vec3::X,
+        AreaShape::Disk { radius: 1.5 },
+    )
+    .unwrap();
+    let scene = Scene {
+        meshes: vec![ground, ball],
+        instances: vec![
+            caster_at(0, Vec3::ZERO),
+            caster_at(1, Vec3::new(0.0, 6.0, 0.0)),
+        ],
+        views: vec![View {
+            name: "slant".into(),
+            camera,
+        }],
+        lights: vec![SceneLight::Area(light)],
+        ambient: 0.15,
+    };
+    (scene, camera)
+}
+
+#[test]
+fn backprojection_beats_pcss_under_a_slanted_light_and_its_error_falls_with_the_map() {
+    let gpu = gpu!();
+    let size = (160, 120);
+    let (scene, camera) = high_ball(size);
+    let reference = soft_reference(&scene, &camera, size, 1024).unwrap();
+    let bp = SoftKind::Backprojection { grid: 16 };
+    let (_, bp_mae) = render(&gpu, &scene, &camera, size, &bp, &reference);
+    let (_, pcss_mae) = render(
+        &gpu,
+        &scene,
+        &camera,
+        size,
+        &SoftKind::Pcss(None),
+        &reference,
+    );
+    eprintln!("high ball: backprojection MAE {bp_mae:.4}, PCSS {pcss_mae:.4}");
+    // Measured at 256×192: 0.0047 against 0.0114. Before the projected micro-occluders
+    // were clipped exactly (their bounding rectangles instead), backprojection read 0.0216:
+    // a quad turned on the tilted light's plane has a bounding box up to twice its area.
+    assert!(
+        bp_mae < 0.7 * pcss_mae,
+        "backprojection {bp_mae}, PCSS {pcss_mae}"
+    );
+    assert!(bp_mae < 0.008, "backprojection {bp_mae}");
+    // On the built-in scene its error falls as the map's resolution grows.
+    let (scene, camera) = builtin_area(SIZE);
+    let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
+    let mae: Vec<f64> = [512, 1024, 2048]
+        .iter()
+        .map(|&r| render_with(&gpu, &scene, &camera, SIZE, &bp, &reference, r).1)
+        .collect();
+    eprintln!("backprojection MAE at 512², 1024², 2048²: {mae:?}");
+    // Measured 0.0121, 0.0099, 0.0107: it falls from 512² to 1024², then levels off (the
+    // grid's cells grow in texels with the map, so their world size stays, and so does the
+    // error of sampling each at one texel).
+    assert!(mae[1] < 0.9 * mae[0] && mae[2] < 0.95 * mae[0], "{mae:?}");
+    // A flat plate under a square light: every micro-occluder lies at one depth, so the
+    // projections tile the plate's shadow of the light without gaps or overlaps, and only
+    // the cells' sampling is left (measured 0.0004, PCSS 0.0008).
+    let (mut plate, camera) = plate_scene(1.5, size);
+    plate.lights = vec![SceneLight::Area(
+        AreaLight::new(
+            Vec3::new(0.0, 10.0, 0.0),
+            Vec3::NEG_Y,
+            Vec3::X,
+            AreaShape::Rectangle {
+                half_extents: glam::Vec2::splat(1.0),
+            },
+        )
+        .unwrap(),
+    )];
+    let reference = soft_reference(&plate, &camera, size, 1024).unwrap();
+    let (_, flat) = render(&gpu, &plate, &camera, size, &bp, &reference);
+    let (_, flat_pcss) = render(
+        &gpu,
+        &plate,
+        &camera,
+        size,
+        &SoftKind::Pcss(None),
+        &reference,
+    );
+    eprintln!("plate under a square light: backprojection MAE {flat:.4}, PCSS {flat_pcss:.4}");
+    assert!(
+        flat < 0.002 && flat < flat_pcss,
+        "{flat} against PCSS {flat_pcss}"
+    );
+    // Bad grids are refused by name.
+    for grid in [0, 17] {
+        let e = technique(
+            &SoftKind::Backprojection { grid },
+            &scene,
+            &camera,
+            &gnomon::gpu::ShadowMapSettings::default(),
+        )
+        .unwrap_err();
+        assert!(e.contains("backprojection grid"), "{e}");
+    }
+}

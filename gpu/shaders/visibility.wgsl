@@ -25,6 +25,7 @@ const FILTER_DISK: u32 = 3u; // filter.y disk taps of radius kernel.z (world uni
 const FILTER_PCSS: u32 = 4u; // blocker search, penumbra, disk PCF (see the Frame fields)
 const FILTER_TENT: u32 = 5u; // Castano's kernel.y x kernel.y tent from bilinear 2x2 taps
 const FILTER_CONTACT: u32 = 6u; // PCSS's blocker search alone, its taps reused (see pcss)
+const FILTER_BACKPROJECTION: u32 = 7u; // micro-occluders projected onto the light
 
 const MAX_TAPS: u32 = 64u;
 
@@ -58,6 +59,8 @@ struct Frame {
     // light's size, world units).
     kernel: vec4<f32>,
     // PCSS: x: search taps; y: the nearest a blocker can be to the light, world units.
+    // Backprojection: y as PCSS; zw: the light rectangle's half extents, world units (its
+    // unit normal is taps[0].xyz, its unit tangent taps[1].xyz; kernel.y is the grid side).
     kernel2: vec4<f32>,
     // The inverse of layer 0's matrix: PCSS turns blocker depths into distances with it.
     light_world_from_clip: mat4x4<f32>,
@@ -77,6 +80,8 @@ var<private> pixel: vec2<f32>;
 // lookup compare against the receiver's plane there (receiver-plane depth bias), not
 // against the lookup's own depth, or a wide kernel shadows its own sloped surface.
 var<private> tap_gradient: vec2<f32>;
+// The receiver's unit normal (backprojection keeps only micro-occluders above its plane).
+var<private> receiver_normal: vec3<f32>;
 
 // VertexIn, world_position and world_normal: scene_vertex.wgsl, prepended.
 
@@ -216,6 +221,7 @@ fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient
         reference = q.z + dot(gradient, centre - uv) - frame.bias.x;
     }
     tap_gradient = select(vec2<f32>(0.0), gradient, has_gradient);
+    receiver_normal = n;
     return filtered(i, uv, reference, world, l, m);
 }
 
@@ -325,6 +331,134 @@ fn pcss(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -
     return disk_pcf(uv, layer, reference, u32(frame.kernel.y), radius);
 }
 
+// The world point of the map's depth `z` at `uv` (layer 0, a spot light's map).
+fn map_world(uv: vec2<f32>, z: f32) -> vec3<f32> {
+    let w = frame.light_world_from_clip * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, z, 1.0);
+    return w.xyz / w.w;
+}
+
+// The area of the convex quad `q` (in order) inside the rectangle [-half, half]²: the quad
+// clipped against each side in turn (Sutherland-Hodgman), then the shoelace formula. A
+// micro-occluder projected onto a tilted light is a rotated quad; its bounding rectangle
+// would count up to twice its area.
+fn clipped_area(q: array<vec2<f32>, 4>, half: vec2<f32>) -> f32 {
+    var poly: array<vec2<f32>, 12>;
+    for (var i = 0u; i < 4u; i = i + 1u) {
+        poly[i] = q[i];
+    }
+    var n = 4u;
+    for (var side = 0u; side < 4u; side = side + 1u) {
+        let axis = side / 2u;
+        let sign = select(1.0, -1.0, (side & 1u) == 1u);
+        var out: array<vec2<f32>, 12>;
+        var m = 0u;
+        for (var i = 0u; i < n; i = i + 1u) {
+            let a = poly[i];
+            let b = poly[(i + 1u) % n];
+            let da = sign * a[axis] - half[axis];
+            let db = sign * b[axis] - half[axis];
+            if (da <= 0.0 && m < 12u) {
+                out[m] = a;
+                m = m + 1u;
+            }
+            if ((da <= 0.0) != (db <= 0.0) && m < 12u) {
+                out[m] = a + (b - a) * (da / (da - db));
+                m = m + 1u;
+            }
+        }
+        poly = out;
+        n = m;
+        if (n < 3u) {
+            return 0.0;
+        }
+    }
+    var twice = 0.0;
+    for (var i = 0u; i < n; i = i + 1u) {
+        let a = poly[i];
+        let b = poly[(i + 1u) % n];
+        twice = twice + a.x * b.y - a.y * b.x;
+    }
+    return 0.5 * abs(twice);
+}
+
+// Soft shadow mapping by backprojection (Guennebaud et al. 2006, flat variant) at `world`,
+// whose map position is (uv, reference) and texel size t_r (world units).
+fn backprojection(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -> f32 {
+    let res = frame.bias.z;
+    let largest = frame.kernel.z;
+    let c = frame.toward_light.xyz;
+    let n_l = frame.taps[0].xyz;
+    let e1 = frame.taps[1].xyz;
+    let e2 = cross(n_l, e1);
+    let half = frame.kernel2.zw;
+    let d_r = distance(world, c);
+    let nearest = max(frame.kernel2.y, 1e-4);
+    if (!(t_r > 0.0)) {
+        return compare_at(uv, layer, reference);
+    }
+    // The search region, as PCSS's: the cone from the receiver to the light (its
+    // rectangle's diagonal) at the nearest blocker distance, in texels.
+    let size = 2.0 * length(half);
+    let search = max(min(0.5 * size * max(d_r - nearest, 0.0) / (nearest * t_r), largest), 0.5);
+    // Cells of a whole number of texels, aligned to the map's texel grid, so that
+    // neighbouring receivers see the same micro-occluders (cells placed around each
+    // receiver would change which texels they read from pixel to pixel, in blotches).
+    let grid = max(u32(frame.kernel.y), 1u);
+    let cell = max(ceil(2.0 * search / f32(grid)), 1.0);
+    let here = uv * res;
+    let first = floor((here - vec2<f32>(search)) / cell);
+    let count = vec2<u32>(floor((here + vec2<f32>(search)) / cell) - first) + vec2<u32>(1u);
+    let dims = vec2<i32>(textureDimensions(shadow_depths).xy);
+    // The receiver's distance to the light's plane, along its normal.
+    let to_plane = dot(c - world, n_l);
+    var hidden = 0.0;
+    for (var j = 0u; j < min(count.y, grid + 1u); j = j + 1u) {
+        for (var i = 0u; i < min(count.x, grid + 1u); i = i + 1u) {
+            // The cell's corner and centre, texels.
+            let o = (first + vec2<f32>(f32(i), f32(j))) * cell;
+            let centre = o + vec2<f32>(0.5 * cell);
+            let texel = vec2<i32>(floor(centre));
+            // Past the map's edge nothing is known: no micro-occluder (clamping would
+            // count the edge texel again and again).
+            if (any(texel < vec2<i32>(0)) || any(texel >= dims)) {
+                continue;
+            }
+            let z = textureLoad(shadow_depths, texel, layer, 0).r;
+            let offset = centre / res - uv;
+            if (!(z < tap_reference(offset, reference))) {
+                continue;
+            }
+            // Only what rises above the receiver's tangent plane occludes: the plane's depth
+            // is extrapolated linearly in the map's uv, which a perspective map makes wrong
+            // far from the lookup, and the receiver's own surface would shadow it.
+            if (dot(map_world(centre / res, z) - world, receiver_normal) < cell * t_r) {
+                continue;
+            }
+            // The micro-occluder: the cell's square at depth z, its corners projected from
+            // the receiver onto the light's plane, in the light's frame.
+            var quad: array<vec2<f32>, 4>;
+            var ok = true;
+            for (var k = 0u; k < 4u; k = k + 1u) {
+                // Around the cell: (0, 0), (1, 0), (1, 1), (0, 1).
+                let corner = (o + cell * vec2<f32>(f32(((k + 1u) >> 1u) & 1u), f32(k >> 1u))) / res;
+                let v = map_world(corner, z) - world;
+                let along = dot(v, n_l);
+                if (abs(along) < 1e-6 || to_plane / along < 1.0) {
+                    ok = false;
+                    break;
+                }
+                let q = world + v * (to_plane / along) - c;
+                quad[k] = vec2<f32>(dot(q, e1), dot(q, e2));
+            }
+            if (!ok) {
+                continue;
+            }
+            hidden = hidden + clipped_area(quad, half);
+        }
+    }
+    return 1.0 - clamp(hidden / (4.0 * half.x * half.y), 0.0, 1.0);
+}
+
 // The area of the tent of radius `radius` centred at `f` that lies below `x`.
 fn tent_cdf(x: f32, f: f32, radius: f32) -> f32 {
     let u = clamp((x - f) / radius, -1.0, 1.0);
@@ -399,6 +533,9 @@ fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32
     }
     if (mode == FILTER_PCSS || mode == FILTER_CONTACT) {
         return pcss(uv, layer, reference, world, texel_size_world(m, world, l));
+    }
+    if (mode == FILTER_BACKPROJECTION) {
+        return backprojection(uv, layer, reference, world, texel_size_world(m, world, l));
     }
     // Nearest, or the hardware 2x2 (the pass binds a linear comparison sampler for it).
     return compare_at(uv, layer, reference);

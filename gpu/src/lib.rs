@@ -71,9 +71,9 @@ pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
 pub use passes::shadow_map::{
     CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, DiskKernel, Filter, FrameLight, KernelRadius,
-    LookupBias, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS, SHADOW_FORMAT,
-    ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass,
-    render_target,
+    LookupBias, MAX_BACKPROJECTION_GRID, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS,
+    SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
+    VisibilityPass, render_target,
 };
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, StencilVolumePass, VolumeDraw};
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};

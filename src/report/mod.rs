@@ -105,12 +105,7 @@ impl Group {
     #[must_use]
     pub fn not_yet(self) -> &'static [&'static str] {
         match self {
-            Self::SoftShadows => &[
-                "moment shadow maps",
-                "penumbra wedges",
-                "smoothies",
-                "backprojection",
-            ],
+            Self::SoftShadows => &["moment shadow maps", "penumbra wedges", "smoothies"],
             Self::AmbientOcclusion => &[],
             Self::Volumes => &["GPU-compute silhouettes", "stencil overdraw heat map"],
             _ => &[],
@@ -220,6 +215,7 @@ impl Method {
             Self::Soft(SoftKind::Vsm { .. }) => TechniqueName::Vsm,
             Self::Soft(SoftKind::Evsm { .. }) => TechniqueName::Evsm,
             Self::Soft(SoftKind::ContactHardening(_)) => TechniqueName::ContactHardening,
+            Self::Soft(SoftKind::Backprojection { .. }) => TechniqueName::Backprojection,
             Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
             Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
             Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,
@@ -667,6 +663,11 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             "contact hardening (search taps reused)",
             "PCSS's blocker search alone, after Filament's DPCF: of the search disk's taps, ordered by radius, those inside the penumbra radius give the PCF, so shadows harden towards contacts at half PCSS's taps.",
             SoftKind::ContactHardening(None),
+        ),
+        (
+            "backprojection",
+            "Soft shadow mapping by backprojection (Guennebaud et al. 2006): every cell of the map's texels in front of the receiver is a micro-occluder, projected back onto the light; the covered share of the light is hidden. Flat search (16×16 cells of whole texels), no min/max hierarchy; each projection is clipped to the light exactly, overlaps are summed and clamped.",
+            SoftKind::Backprojection { grid: 16 },
         ),
     ]
 }

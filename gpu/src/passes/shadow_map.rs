@@ -421,14 +421,42 @@ pub enum Filter {
         /// The search reaches no further than this, texels.
         max_radius_texels: f32,
     },
+    /// Soft shadow mapping by backprojection (Guennebaud, Barthe and Paulin 2006, its
+    /// flat, single-level variant): the region of the map through which the receiver can
+    /// see the light is cut into `grid × grid` cells; each cell whose depth (at its centre
+    /// texel) is in front of the receiver is a micro-occluder, a square at that depth,
+    /// projected from the receiver onto the light's plane; the light's rectangle covered by
+    /// the projections' bounding rectangles, summed and clamped to 1, is what is hidden. The
+    /// light's centre is the map's position (the proxy spot light of an area light).
+    Backprojection {
+        /// The light's unit normal.
+        light_normal: glam::Vec3,
+        /// Its unit tangent (the rectangle's first axis), perpendicular to the normal.
+        light_tangent: glam::Vec3,
+        /// The rectangle's half extents along the tangent and the bitangent, world units
+        /// (a disk is taken as the square of its area).
+        half_extents: glam::Vec2,
+        /// The nearest a blocker can be to the light, world units: it bounds the search.
+        nearest_blocker: f32,
+        /// Cells per side of the search region, 1 to [`MAX_BACKPROJECTION_GRID`].
+        grid: u32,
+        /// The search reaches no further than this, texels.
+        max_radius_texels: f32,
+    },
 }
+
+/// The most cells per side of a [`Filter::Backprojection`] search.
+pub const MAX_BACKPROJECTION_GRID: u32 = 16;
 
 impl Filter {
     /// Whether it searches for blockers (PCSS and its contact-hardening variant), which
     /// needs a light with a position.
     #[must_use]
     pub fn searches_blockers(&self) -> bool {
-        matches!(self, Self::Pcss { .. } | Self::ContactHardening { .. })
+        matches!(
+            self,
+            Self::Pcss { .. } | Self::ContactHardening { .. } | Self::Backprojection { .. }
+        )
     }
 
     /// `Ok` for settings the pass can run.
@@ -501,6 +529,39 @@ impl Filter {
                 )?;
                 positive(max_radius_texels, "contact-hardening largest radius")?;
                 taps_ok(taps, "contact-hardening taps")
+            }
+            Self::Backprojection {
+                light_normal,
+                light_tangent,
+                half_extents,
+                nearest_blocker,
+                grid,
+                max_radius_texels,
+            } => {
+                let unit = |v: glam::Vec3| v.is_finite() && (v.length() - 1.0).abs() < 1e-3;
+                if !(unit(light_normal) && unit(light_tangent)) {
+                    return Err(
+                        "backprojection: the light's normal and tangent must be unit vectors"
+                            .into(),
+                    );
+                }
+                if light_normal.dot(light_tangent).abs() > 1e-3 {
+                    return Err(
+                        "backprojection: the light's tangent must be perpendicular to its normal"
+                            .into(),
+                    );
+                }
+                positive(half_extents.x, "backprojection light half width")?;
+                positive(half_extents.y, "backprojection light half height")?;
+                positive(nearest_blocker, "backprojection nearest blocker distance")?;
+                positive(max_radius_texels, "backprojection largest radius")?;
+                if (1..=MAX_BACKPROJECTION_GRID).contains(&grid) {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "backprojection grid {grid} is not between 1 and {MAX_BACKPROJECTION_GRID}"
+                    ))
+                }
             }
         }
     }
@@ -683,6 +744,16 @@ impl FrameUniform {
                 [6.0, taps as f32, max_radius_texels, light_size],
                 [taps as f32, nearest_blocker, 0.0, 0.0],
             ),
+            Filter::Backprojection {
+                grid,
+                nearest_blocker,
+                half_extents,
+                max_radius_texels,
+                ..
+            } => (
+                [7.0, grid as f32, max_radius_texels, 0.0],
+                [0.0, nearest_blocker, half_extents.x, half_extents.y],
+            ),
         };
         let mut taps = [[0.0; 4]; (MAX_DISK_TAPS / 2) as usize];
         for (k, t) in frame
@@ -694,6 +765,16 @@ impl FrameUniform {
         {
             taps[k / 2][2 * (k % 2)] = t.x;
             taps[k / 2][2 * (k % 2) + 1] = t.y;
+        }
+        // Backprojection has no taps: its light's frame takes their place.
+        if let Filter::Backprojection {
+            light_normal,
+            light_tangent,
+            ..
+        } = frame.filter
+        {
+            taps[0] = light_normal.extend(0.0).to_array();
+            taps[1] = light_tangent.extend(0.0).to_array();
         }
         let count = frame.cascade_count.clamp(1, MAX_CASCADES as u32);
         let mut splits = [0.0; 8];
