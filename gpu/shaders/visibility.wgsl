@@ -342,6 +342,17 @@ fn map_world(uv: vec2<f32>, z: f32) -> vec3<f32> {
 // micro-occluder projected onto a tilted light is a rotated quad; its bounding rectangle
 // would count up to twice its area.
 fn clipped_area(q: array<vec2<f32>, 4>, half: vec2<f32>) -> f32 {
+    // Wholly outside, or wholly inside (the shoelace formula alone): most micro-occluders.
+    let lo = min(min(q[0], q[1]), min(q[2], q[3]));
+    let hi = max(max(q[0], q[1]), max(q[2], q[3]));
+    if (any(lo >= half) || any(hi <= -half)) {
+        return 0.0;
+    }
+    if (all(lo >= -half) && all(hi <= half)) {
+        let twice = (q[0].x * q[1].y - q[0].y * q[1].x) + (q[1].x * q[2].y - q[1].y * q[2].x)
+            + (q[2].x * q[3].y - q[2].y * q[3].x) + (q[3].x * q[0].y - q[3].y * q[0].x);
+        return 0.5 * abs(twice);
+    }
     var poly: array<vec2<f32>, 12>;
     for (var i = 0u; i < 4u; i = i + 1u) {
         poly[i] = q[i];

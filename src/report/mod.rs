@@ -665,9 +665,9 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             SoftKind::ContactHardening(None),
         ),
         (
-            "backprojection",
-            "Soft shadow mapping by backprojection (Guennebaud et al. 2006): every cell of the map's texels in front of the receiver is a micro-occluder, projected back onto the light; the covered share of the light is hidden. Flat search (16×16 cells of whole texels), no min/max hierarchy; each projection is clipped to the light exactly, overlaps are summed and clamped.",
-            SoftKind::Backprojection { grid: 16 },
+            "backprojection 8×8",
+            "Soft shadow mapping by backprojection (Guennebaud et al. 2006): every cell of the map's texels in front of the receiver is a micro-occluder, projected back onto the light; the covered share of the light is hidden. Flat search (8×8 cells of whole texels; `--grid 16` halves the error at four times the cost), no min/max hierarchy, so every pixel searches; each projection is clipped to the light exactly, overlaps are summed and clamped.",
+            SoftKind::Backprojection { grid: 8 },
         ),
     ]
 }
