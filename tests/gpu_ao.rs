@@ -165,6 +165,22 @@ fn forward_and_deferred_shading_agree_for_every_kind_of_technique() {
             None,
         ),
         (
+            "stencil volumes, z-fail",
+            Technique::StencilVolume(gnomon::gpu::StencilVolumeSettings {
+                mode: gnomon::gpu::VolumeMode::ZFail,
+                ..gnomon::gpu::StencilVolumeSettings::default()
+            }),
+            None,
+        ),
+        (
+            "stencil volumes, finite",
+            Technique::StencilVolume(gnomon::gpu::StencilVolumeSettings {
+                extrusion: gnomon::gpu::ExtrusionMode::Finite { distance: 40.0 },
+                ..gnomon::gpu::StencilVolumeSettings::default()
+            }),
+            None,
+        ),
+        (
             "shadow map + SSAO",
             Technique::ShadowMap(gnomon::gpu::ShadowMapSettings::default()),
             Some(AoKind::ssao(&AoArgs::default()).technique()),
@@ -179,16 +195,104 @@ fn forward_and_deferred_shading_agree_for_every_kind_of_technique() {
         let deferred = forward.clone().with_path(ShadingPath::Deferred);
         let f = render_frame_with(&gpu, &scene, &camera, SIZE, &forward, 1).unwrap();
         let d = render_frame_with(&gpu, &scene, &camera, SIZE, &deferred, 1).unwrap();
-        assert_eq!(f.visibility, d.visibility, "{name}: the same visibility");
+        let names: Vec<&str> = d.passes.iter().map(|p| p.name).collect();
+        if name.starts_with("stencil") {
+            // The deferred volumes are tested against the G-buffer's depth (reprojected to
+            // the volumes' infinite far plane, and in another depth format), not a depth
+            // pre-pass of their own: the same count up to pixels where a volume's side
+            // grazes a surface.
+            assert!(names.contains(&"volume depth from g-buffer"), "{names:?}");
+            assert!(!names.contains(&"volume depth pre-pass"), "{names:?}");
+            let differ = f
+                .visibility
+                .iter()
+                .zip(&d.visibility)
+                .filter(|(a, b)| a != b)
+                .count();
+            eprintln!("{name}: {differ} pixels of other visibility");
+            assert!(
+                differ as f64 <= 1e-3 * f.visibility.len() as f64,
+                "{name}: {differ} pixels differ"
+            );
+        } else {
+            assert_eq!(f.visibility, d.visibility, "{name}: the same visibility");
+        }
         let share = agreeing(&f.colour, &d.colour, 1);
         eprintln!(
-            "{name}: {:.3}% of pixels within 1/255; passes {:?}",
+            "{name}: {:.3}% of pixels within 1/255; passes {names:?}",
             100.0 * share,
-            d.passes.iter().map(|p| p.name).collect::<Vec<_>>()
         );
         assert!(share >= 0.999, "{name}: only {share} within 1/255");
-        assert_eq!(d.passes.first().map(|p| p.name), Some("g-buffer"));
-        assert_eq!(d.passes.last().map(|p| p.name), Some("lighting"));
+        assert_eq!(names.first(), Some(&"g-buffer"));
+        assert_eq!(names.last(), Some(&"lighting"));
+    }
+}
+
+/// Deferred stencil volumes count against the G-buffer's depth with every extrusion the
+/// adapter has and both counting modes, as the forward ones do against their own pre-pass;
+/// a shadowed pixel count well away from zero shows they counted at all.
+#[test]
+fn deferred_stencil_volumes_use_the_gbuffer_depth_with_every_extrusion() {
+    let gpu = gpu!();
+    let (scene, camera) = builtin(MainLight::Sun, SIZE);
+    let mut extrusions = vec![
+        gnomon::gpu::ExtrusionMode::InfiniteFar,
+        gnomon::gpu::ExtrusionMode::Finite { distance: 40.0 },
+    ];
+    if gpu.capabilities().unclipped_depth {
+        extrusions.push(gnomon::gpu::ExtrusionMode::UnclippedDepth);
+    }
+    let open = render_frame_with(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &FrameSettings::of(&Technique::None).with_path(ShadingPath::Deferred),
+        1,
+    )
+    .unwrap();
+    for extrusion in extrusions {
+        for mode in [
+            gnomon::gpu::VolumeMode::ZPass,
+            gnomon::gpu::VolumeMode::ZFail,
+        ] {
+            let forward = FrameSettings::of(&Technique::StencilVolume(
+                gnomon::gpu::StencilVolumeSettings {
+                    mode,
+                    extrusion,
+                    ..gnomon::gpu::StencilVolumeSettings::default()
+                },
+            ));
+            let deferred = forward.clone().with_path(ShadingPath::Deferred);
+            let reference = render_frame_with(&gpu, &scene, &camera, SIZE, &forward, 1).unwrap();
+            let d = render_frame_with(&gpu, &scene, &camera, SIZE, &deferred, 1).unwrap();
+            // Pixels the volumes darkened (the unshadowed frame shows them lit).
+            let shadowed = open
+                .colour
+                .chunks_exact(4)
+                .zip(d.colour.chunks_exact(4))
+                .filter(|(a, b)| a != b)
+                .count();
+            let differ = reference
+                .visibility
+                .iter()
+                .zip(&d.visibility)
+                .filter(|(a, b)| a != b)
+                .count();
+            eprintln!("{extrusion:?} {mode:?}: {differ} pixels differ; {shadowed} shadowed");
+            assert!(shadowed > 100, "{shadowed} shadowed pixels");
+            assert!(
+                d.passes
+                    .iter()
+                    .any(|p| p.name == "volume depth from g-buffer"),
+                "{:?}",
+                d.passes
+            );
+            assert!(
+                differ as f64 <= 1e-3 * reference.visibility.len() as f64,
+                "{extrusion:?} {mode:?}: {differ} pixels differ"
+            );
+        }
     }
 }
 

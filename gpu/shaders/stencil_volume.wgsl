@@ -5,7 +5,9 @@
 // - the volume pass draws homogeneous volume vertices (w = 0 at infinity) into the stencil
 //   only, with two-sided increment/decrement wrap;
 // - the shadow pass is one full-screen triangle that writes 0 where the stencil count is
-//   not 0.
+//   not 0;
+// - in a deferred frame, the pre-pass is a full-screen triangle instead: the G-buffer's
+//   depth, carried to the volumes' clip space, and the facing term from its normals.
 
 struct Frame {
     // The camera used by the pre-pass and the volumes (infinite far plane when the volumes
@@ -14,9 +16,15 @@ struct Frame {
     // xyz: unit direction toward a directional light (w = 0), or the light's position
     // (w = 1 spot, w = 2 point).
     light: vec4<f32>,
+    // The G-buffer's clip space to world space, and to the volumes' clip space.
+    world_from_gbuffer: mat4x4<f32>,
+    volume_from_gbuffer: mat4x4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
+// Depth is bound as an unfilterable float texture: GL cannot `textureLoad` a depth texture.
+@group(1) @binding(0) var gbuffer_depth: texture_2d<f32>;
+@group(1) @binding(1) var gbuffer_normal: texture_2d<f32>;
 
 // VertexIn, world_position and world_normal: scene_vertex.wgsl, prepended.
 
@@ -43,6 +51,14 @@ fn toward_light(p: vec3<f32>) -> vec3<f32> {
     return normalize(frame.light.xyz - p);
 }
 
+// 1 where the unit normal `n` (facing the eye) faces the light from `p`, else 0.
+fn facing(p: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
+    if (dot(n, toward_light(p)) > 0.0) {
+        return vec4<f32>(1.0, 0.0, 0.0, 1.0);
+    }
+    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+}
+
 // The facing term, seen from whichever side the camera sees (open meshes show their back).
 @fragment
 fn fs_scene(in: SceneOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
@@ -50,10 +66,30 @@ fn fs_scene(in: SceneOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (!front) {
         n = -n;
     }
-    if (dot(n, toward_light(in.world)) > 0.0) {
-        return vec4<f32>(1.0, 0.0, 0.0, 1.0);
+    return facing(in.world, n);
+}
+
+struct FromGBuffer {
+    @location(0) facing: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+// The deferred pre-pass: background pixels (depth 1) keep the cleared depth and a 0.
+@fragment
+fn fs_from_gbuffer(@builtin(position) p: vec4<f32>) -> FromGBuffer {
+    let pixel = vec2<i32>(p.xy);
+    let z = textureLoad(gbuffer_depth, pixel, 0).r;
+    if (z >= 1.0) {
+        discard;
     }
-    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    let size = vec2<f32>(textureDimensions(gbuffer_depth));
+    let ndc = vec4<f32>(p.x / size.x * 2.0 - 1.0, 1.0 - p.y / size.y * 2.0, z, 1.0);
+    let w = frame.world_from_gbuffer * ndc;
+    let c = frame.volume_from_gbuffer * ndc;
+    var out: FromGBuffer;
+    out.facing = facing(w.xyz / w.w, normalize(textureLoad(gbuffer_normal, pixel, 0).xyz));
+    out.depth = clamp(c.z / c.w, 0.0, 1.0);
+    return out;
 }
 
 @vertex

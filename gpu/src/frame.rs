@@ -298,6 +298,7 @@ pub fn render_frame_with(
                 scene,
                 camera,
                 size,
+                deferred,
             };
             let mut prepared = prepare(&settings.shadows, &at)?;
             let mut occluder = match &settings.occlusion {

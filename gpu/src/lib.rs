@@ -10,7 +10,7 @@
 //! | [`ShadowDepthPass`] + [`VisibilityPass`] | shadow maps: every bias, focusing, warps, cascades in a [`ShadowMapArray`], spot and point (cube) lights, debug views; PCF, PCSS and contact hardening ([`Filter`]) |
 //! | [`VsmPass`] | variance and exponential variance shadow maps: moments, blur, mip chain, Chebyshev visibility |
 //! | [`AccumulatePass`] | weighted sums of images: soft shadows by accumulating hard samples of an area light |
-//! | [`StencilVolumePass`] | stencil shadow volumes: depth pre-pass, two-sided z-pass and z-fail, stencil test |
+//! | [`StencilVolumePass`] | stencil shadow volumes: depth pre-pass (or the G-buffer's depth, deferred), two-sided z-pass and z-fail, stencil test |
 //! | [`PlanarPass`] | flat shadows on a receiver plane, through the stencil |
 //! | [`ProjectedTexturePass`] | projected-texture shadows on chosen receivers |
 //! | [`ShadingPass`] | the lecture's shading (ambient in shadow, Blinn-Phong when lit) from any technique's visibility, forward |

@@ -425,8 +425,9 @@ pub enum Filter {
     /// flat, single-level variant): the region of the map through which the receiver can
     /// see the light is cut into `grid × grid` cells; each cell whose depth (at its centre
     /// texel) is in front of the receiver is a micro-occluder, a square at that depth,
-    /// projected from the receiver onto the light's plane; the light's rectangle covered by
-    /// the projections' bounding rectangles, summed and clamped to 1, is what is hidden. The
+    /// projected from the receiver onto the light's plane and clipped to the light's
+    /// rectangle exactly (a projected square is a general quad on a tilted light); the
+    /// clipped areas, summed and clamped to the light's area, are what is hidden. The
     /// light's centre is the map's position (the proxy spot light of an area light).
     Backprojection {
         /// The light's unit normal.

@@ -3,12 +3,19 @@
 //! volumes counted in the stencil with two-sided increment/decrement wrap in one pipeline,
 //! and a full-screen pass that writes 0 where the count is not 0.
 //!
+//! In a deferred frame the pre-pass need not draw the scene again:
+//! [`record_from_gbuffer`](StencilVolumePass::record_from_gbuffer) is one full-screen pass
+//! that carries the G-buffer's depth into the depth-stencil target (reprojected when the
+//! volumes' camera has another far plane) and takes the facing term from the G-buffer's
+//! normals, so the volumes are tested against the G-buffer's depth.
+//!
 //! The volumes come from the caller as homogeneous vertices (`w = 0` at infinity) and
 //! index ranges, as gnomon-geometry's `ShadowVolume` lays them out; the pass does not care
 //! whether they were extruded on the CPU or the GPU.
 
 use crate::capabilities::Capabilities;
-use crate::passes::shadow_map::{FrameLight, uniform_entry};
+use crate::passes::deferred::GBuffer;
+use crate::passes::shadow_map::{FrameLight, texture_entry, uniform_entry};
 use crate::scene::{GpuScene, one_group_layout, scene_pipeline, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
@@ -53,9 +60,11 @@ pub const CAP_DEPTH_BIAS: (i32, f32) = (16, 2.0);
 struct VolumeUniform {
     clip_from_world: [[f32; 4]; 4],
     light: [f32; 4],
+    world_from_gbuffer: [[f32; 4]; 4],
+    volume_from_gbuffer: [[f32; 4]; 4],
 }
 
-const _: () = assert!(std::mem::size_of::<VolumeUniform>() == 80);
+const _: () = assert!(std::mem::size_of::<VolumeUniform>() == 208);
 
 /// The stencil shadow-volume pass.
 #[derive(Debug)]
@@ -65,6 +74,8 @@ pub struct StencilVolumePass {
     z_fail_sides: wgpu::RenderPipeline,
     z_fail_caps: wgpu::RenderPipeline,
     shadow: wgpu::RenderPipeline,
+    from_gbuffer: wgpu::RenderPipeline,
+    gbuffer_layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
@@ -149,6 +160,58 @@ impl StencilVolumePass {
             }),
             None,
         );
+        let gbuffer_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon stencil volume g-buffer layout"),
+            entries: &[
+                texture_entry(
+                    0,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D2,
+                ),
+                texture_entry(
+                    1,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D2,
+                ),
+            ],
+        });
+        let from_gbuffer = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gnomon stencil volume depth from the g-buffer"),
+            layout: Some(
+                &device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("gnomon stencil volume g-buffer pipeline layout"),
+                    bind_group_layouts: &[Some(&layout), Some(&gbuffer_layout)],
+                    immediate_size: 0,
+                }),
+            ),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_fullscreen"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: ds_format,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_from_gbuffer"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: visibility_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let keep = wgpu::StencilOperation::Keep;
         let face = |depth_fail_op, pass_op| wgpu::StencilFaceState {
             compare: wgpu::CompareFunction::Always,
@@ -251,22 +314,90 @@ impl StencilVolumePass {
             z_fail_sides,
             z_fail_caps,
             shadow,
+            from_gbuffer,
+            gbuffer_layout,
             uniform,
             bind_group,
         }
     }
 
-    /// Writes the frame: the camera matrix of the pre-pass and the volumes, and the light
-    /// (for the facing term). Call before recording the frame's passes.
-    pub fn write_frame(&self, queue: &wgpu::Queue, clip_from_world: Mat4, light: FrameLight) {
+    /// Writes the frame: the camera matrix of the pre-pass and the volumes, the light (for
+    /// the facing term), and the matrix a G-buffer was drawn with
+    /// (`gbuffer_clip_from_world`; used by [`record_from_gbuffer`](Self::record_from_gbuffer)
+    /// only). Call before recording the frame's passes.
+    pub fn write_frame(
+        &self,
+        queue: &wgpu::Queue,
+        clip_from_world: Mat4,
+        light: FrameLight,
+        gbuffer_clip_from_world: Mat4,
+    ) {
+        // The G-buffer's clip space to the volumes' one, composed in f64: the two differ
+        // in their depth row only (or not at all), and the composition should keep that.
+        let world_from_gbuffer = gbuffer_clip_from_world.as_dmat4().inverse();
+        let volume_from_gbuffer = clip_from_world.as_dmat4() * world_from_gbuffer;
         queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&VolumeUniform {
                 clip_from_world: clip_from_world.to_cols_array_2d(),
                 light: light.to_uniform(),
+                world_from_gbuffer: world_from_gbuffer.as_mat4().to_cols_array_2d(),
+                volume_from_gbuffer: volume_from_gbuffer.as_mat4().to_cols_array_2d(),
             }),
         );
+    }
+
+    /// The deferred pre-pass: the depth of `gbuffer` (drawn through the matrix given to
+    /// [`write_frame`](Self::write_frame)), reprojected to the volumes' camera, into
+    /// `depth_stencil` (cleared: depth 1, stencil 0), and the facing term from its normals
+    /// into `visibility` (cleared to 0). No scene geometry is drawn.
+    pub fn record_from_gbuffer(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        gbuffer: &GBuffer,
+        visibility: &wgpu::TextureView,
+        depth_stencil: &wgpu::TextureView,
+    ) {
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon stencil volume g-buffer bind group"),
+            layout: &self.gbuffer_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&gbuffer.depth_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&gbuffer.normal_view),
+                },
+            ],
+        });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon stencil volume depth from the g-buffer"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: visibility,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(depth_stencil_attachment(
+                depth_stencil,
+                wgpu::LoadOp::Clear(1.0),
+                wgpu::LoadOp::Clear(0),
+            )),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.from_gbuffer);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_bind_group(1, &bind_group, &[]);
+        pass.draw(0..3, 0..1);
     }
 
     /// The depth pre-pass: `scene` into `depth_stencil` (cleared: depth 1, stencil 0) and

@@ -138,6 +138,10 @@ pub struct Prepare<'a> {
     pub camera: &'a Camera,
     /// The frame's size, pixels.
     pub size: (u32, u32),
+    /// The frame is deferred: [`FrameTargets::gbuffer`] will hold its G-buffer, which a
+    /// technique may read instead of drawing the scene again (stencil volumes test against
+    /// its depth).
+    pub deferred: bool,
 }
 
 impl Prepare<'_> {
@@ -272,6 +276,7 @@ pub(crate) fn run_visibility<T: FrameTechnique>(
             scene,
             camera,
             size,
+            deferred: false,
         };
         let mut technique = make(&at)?;
         let gpu_scene = GpuScene::upload(device, caps, scene)?;

@@ -162,6 +162,8 @@ pub(crate) struct Accumulation {
     capabilities: crate::Capabilities,
     camera: Camera,
     size: (u32, u32),
+    /// The frame is deferred (its stencil-volume samples read the G-buffer's depth).
+    deferred: bool,
     pass: AccumulatePass,
     sums: [wgpu::Texture; 2],
     sample_target: wgpu::Texture,
@@ -265,6 +267,7 @@ impl Accumulation {
             capabilities: at.capabilities.clone(),
             camera: *at.camera,
             size: at.size,
+            deferred: at.deferred,
             pass: AccumulatePass::new(device, format),
             sums: [
                 target("gnomon accumulation sum a"),
@@ -341,6 +344,7 @@ impl FrameTechnique for Accumulation {
                         scene,
                         camera: &self.camera,
                         size: self.size,
+                        deferred: self.deferred,
                     };
                     let mut sample = prepare(&technique, &at)?;
                     for p in 0..sample.passes().len() {

@@ -1,7 +1,9 @@
 //! Stencil shadow volumes (lecture, "Shadow volumes" to "CC Shadow volumes") as a
 //! technique: each caster instance prepared once in world space with gnomon-geometry's
 //! [`Caster`], its silhouette and volume built on the CPU each frame, and the volumes
-//! counted by [`StencilVolumePass`].
+//! counted by [`StencilVolumePass`]. In a deferred frame the volumes are tested against
+//! the G-buffer's depth ([`StencilVolumePass::record_from_gbuffer`]) instead of a depth
+//! pre-pass of their own.
 //!
 //! A caster that gnomon-geometry cannot turn into a volume under the chosen
 //! [`OpenMeshPolicy`] (for example an open mesh under `Reject`) makes the technique
@@ -89,6 +91,10 @@ pub(crate) struct StencilVolumes {
     extrusion: Extrusion,
     casters: Vec<WorldCaster>,
     clip_from_world: Mat4,
+    /// The camera's own matrix, which a deferred frame's G-buffer is drawn with.
+    gbuffer_clip_from_world: Mat4,
+    /// Deferred: the depth and facing term come from the frame's G-buffer.
+    from_gbuffer: bool,
     frame_light: FrameLight,
     /// The pixels the volumes are counted in; `None` when no receiver is in view.
     scissor: Option<[u32; 4]>,
@@ -289,6 +295,8 @@ impl StencilVolumes {
             extrusion,
             casters,
             clip_from_world: volume_camera.clip_from_world(),
+            gbuffer_clip_from_world: at.camera.clip_from_world(),
+            from_gbuffer: at.deferred,
             scissor,
             frame_light: frame_light(&light),
             depth_stencil: at.attachment(
@@ -361,12 +369,21 @@ impl StencilVolumes {
 
 impl FrameTechnique for StencilVolumes {
     fn passes(&self) -> &[&'static str] {
-        &[
-            "volume silhouettes (cpu)",
-            "volume depth pre-pass",
-            "stencil volumes",
-            "volume shadow",
-        ]
+        if self.from_gbuffer {
+            &[
+                "volume silhouettes (cpu)",
+                "volume depth from g-buffer",
+                "stencil volumes",
+                "volume shadow",
+            ]
+        } else {
+            &[
+                "volume silhouettes (cpu)",
+                "volume depth pre-pass",
+                "stencil volumes",
+                "volume shadow",
+            ]
+        }
     }
 
     fn record(
@@ -377,17 +394,37 @@ impl FrameTechnique for StencilVolumes {
     ) -> Result<(), GpuError> {
         match pass {
             0 => {
-                self.pass
-                    .write_frame(targets.queue, self.clip_from_world, self.frame_light);
+                self.pass.write_frame(
+                    targets.queue,
+                    self.clip_from_world,
+                    self.frame_light,
+                    self.gbuffer_clip_from_world,
+                );
                 self.build_volumes(targets.queue)
             }
             1 => {
-                self.pass.record_prepass(
-                    encoder,
-                    targets.scene,
-                    targets.visibility,
-                    &self.depth_stencil,
-                );
+                match (self.from_gbuffer, targets.gbuffer) {
+                    (false, _) => self.pass.record_prepass(
+                        encoder,
+                        targets.scene,
+                        targets.visibility,
+                        &self.depth_stencil,
+                    ),
+                    (true, Some(g)) => self.pass.record_from_gbuffer(
+                        targets.device,
+                        encoder,
+                        g,
+                        targets.visibility,
+                        &self.depth_stencil,
+                    ),
+                    (true, None) => {
+                        return Err(GpuError::InvalidArgument(
+                            "stencil volumes prepared for a deferred frame were given no \
+                             G-buffer"
+                                .into(),
+                        ));
+                    }
+                }
                 Ok(())
             }
             2 => {
