@@ -10,6 +10,28 @@ fn p50(rows: &[gnomon::aliasing::Row], name: &str) -> f32 {
         .p50
 }
 
+fn row<'a>(rows: &'a [gnomon::aliasing::Row], name: &str) -> &'a gnomon::aliasing::Row {
+    rows.iter()
+        .find(|r| r.name == name)
+        .unwrap_or_else(|| panic!("no row {name}"))
+}
+
+/// `value` within 3% of `expected` (the table is computed on the CPU and deterministic; the
+/// margin covers floating-point differences between machines and the table's own
+/// 512×384, step-2 sampling against this test's 256×192, step 4).
+fn near(what: &str, value: f32, expected: f32) {
+    assert!(
+        (value / expected - 1.0).abs() <= 0.03,
+        "{what}: {value:.3}, BENCHMARKS.md says {expected}"
+    );
+}
+
+/// The claims of BENCHMARKS.md's aliasing section ("Shadow-map aliasing: focusing, warps,
+/// cascades"), as ratios of median aliasing factors. Measured here: behind the camera
+/// focused 0.998× uniform, stable 2.315× focused, PSM 2.32×, TSM 2.87×, LiSPSM 7.24×,
+/// 4 cascades 9.86×, cascades + LiSPSM 18.8× below focused; duelling frusta: PSM falls back
+/// (equal to focused, with the note), LiSPSM 5.37×, TSM 2.60×, cascades + LiSPSM 1.007×
+/// plain cascades.
 #[test]
 fn warps_and_cascades_reduce_aliasing() {
     let setup = Setup {
@@ -17,26 +39,60 @@ fn warps_and_cascades_reduce_aliasing() {
         size: (256, 192),
         step: 4,
     };
-    for (label, dir) in lights() {
-        let r = rows(setup, dir);
-        let uniform = p50(&r, "uniform, unfocused");
-        let focused = p50(&r, "focused");
-        assert!(
-            focused <= uniform * 1.001,
-            "{label}: focused {focused} > uniform {uniform}"
-        );
-        assert!(p50(&r, "LiSPSM") < focused * 0.5, "{label}");
-        assert!(p50(&r, "TSM") < focused * 0.6, "{label}");
-        assert!(p50(&r, "4 cascades (λ = 0.75)") < focused * 0.2, "{label}");
-        assert!(
-            p50(&r, "4 cascades + LiSPSM") <= p50(&r, "4 cascades (λ = 0.75)") * 1.05,
-            "{label}"
-        );
-        // Every row measured the whole ground.
-        for row in &r {
-            let s = row.stats.expect("measured");
-            assert!(s.samples > 1000, "{}: {} samples", row.name, s.samples);
-        }
+    let [(behind_label, behind), (duel_label, duel)] = lights();
+    assert!(behind_label.contains("behind") && duel_label.contains("duelling"));
+    let r = rows(setup, behind);
+    let uniform = p50(&r, "uniform, unfocused");
+    let focused = p50(&r, "focused");
+    assert!(
+        focused <= uniform * 1.001,
+        "focused {focused} > uniform {uniform}"
+    );
+    near(
+        "stable over tight",
+        p50(&r, "focused, stable") / focused,
+        2.3,
+    );
+    near("PSM's cut", focused / p50(&r, "PSM"), 2.3);
+    near("TSM's cut", focused / p50(&r, "TSM"), 2.9);
+    near("LiSPSM's cut", focused / p50(&r, "LiSPSM"), 7.2);
+    near(
+        "4 cascades' cut",
+        focused / p50(&r, "4 cascades (λ = 0.75)"),
+        10.0,
+    );
+    near(
+        "4 cascades + LiSPSM's cut",
+        focused / p50(&r, "4 cascades + LiSPSM"),
+        19.0,
+    );
+    assert!(row(&r, "PSM").note.is_empty(), "{}", row(&r, "PSM").note);
+    // Every row measured the whole ground.
+    for row in &r {
+        let s = row.stats.expect("measured");
+        assert!(s.samples > 1000, "{}: {} samples", row.name, s.samples);
+    }
+
+    let d = rows(setup, duel);
+    let focused = p50(&d, "focused");
+    // PSM falls back to the focused uniform map, and the diagnostics say why.
+    assert_eq!(p50(&d, "PSM"), focused);
+    let psm = row(&d, "PSM");
+    assert!(
+        psm.note.contains("inside the post-perspective body"),
+        "{}",
+        psm.note
+    );
+    near("LiSPSM's cut, duelling", focused / p50(&d, "LiSPSM"), 5.4);
+    near("TSM's cut, duelling", focused / p50(&d, "TSM"), 2.6);
+    near(
+        "cascades + LiSPSM against cascades, duelling",
+        p50(&d, "4 cascades + LiSPSM") / p50(&d, "4 cascades (λ = 0.75)"),
+        1.0,
+    );
+    for row in &d {
+        let s = row.stats.expect("measured");
+        assert!(s.samples > 1000, "{}: {} samples", row.name, s.samples);
     }
 }
 

@@ -97,16 +97,58 @@ fn shading_is_ambient_in_shadow_and_blinn_phong_when_lit() {
         shadowed > 300,
         "only {shadowed} pixels at the ambient level"
     );
-    // Blinn-Phong on a lit ground pixel: the lower middle of the view sees the ground.
-    let light = -gnomon::builtin::sun_direction();
-    let i = ((SIZE.1 - 10) * SIZE.0 + SIZE.0 / 2) as usize;
-    let want = 0.7 * 0.15 + 0.7 * light.y.max(0.0);
-    let got = f32::from(none.colour[4 * i]) / 255.0;
-    // The specular term (0.1 at most, exponent 32) is tiny this far from the mirror angle.
+    // Blinn-Phong, specular included, evaluated on the CPU at every pixel whose centre ray
+    // hits the scene, against the unshadowed frame.
+    let bvh = gnomon::geometry::bvh::SceneBvh::new(&s).unwrap();
+    let l = -gnomon::builtin::sun_direction();
+    let (mut checked, mut off, mut worst) = (0usize, 0usize, 0i32);
+    for y in 0..SIZE.1 {
+        for x in 0..SIZE.0 {
+            let (origin, dir) = gnomon::geometry::reference::primary_ray(
+                &camera,
+                SIZE.0,
+                SIZE.1,
+                x as f32 + 0.5,
+                y as f32 + 0.5,
+            );
+            let Some(hit) = bvh.closest_hit(origin, dir, 0.0, f32::INFINITY) else {
+                continue;
+            };
+            let m = s.instances[hit.instance as usize].material;
+            let v = (camera.eye - hit.position).normalize();
+            let n = if hit.normal.dot(v) < 0.0 {
+                -hit.normal
+            } else {
+                hit.normal
+            };
+            let n_dot_l = n.dot(l).max(0.0);
+            let h = (l + v).normalize();
+            let specular = if n_dot_l > 0.0 {
+                m.specular * n.dot(h).max(0.0).powf(m.shininess)
+            } else {
+                0.0
+            };
+            let want = m.albedo * s.ambient + m.albedo * n_dot_l + glam::Vec3::splat(specular);
+            let i = (y * SIZE.0 + x) as usize;
+            checked += 1;
+            let mut pixel_off = false;
+            for (c, w) in want.to_array().into_iter().enumerate() {
+                let d =
+                    (i32::from(none.colour[4 * i + c]) - (srgb(w) * 255.0).round() as i32).abs();
+                pixel_off |= d > 2;
+                worst = worst.max(d);
+            }
+            off += usize::from(pixel_off);
+        }
+    }
+    println!("Blinn-Phong: {off} of {checked} pixels more than 2/255 off (worst {worst}/255)");
+    assert!(checked > 20_000, "{checked} pixels hit the scene");
+    // Pixels on an edge are shaded by whichever triangle the rasteriser covers them with,
+    // which need not be the one the centre ray hits (measured: 3 of 26 921 pixels, on
+    // both backends).
     assert!(
-        (got - srgb(want)).abs() < 0.03,
-        "ground pixel {got} vs {}",
-        srgb(want)
+        off as f64 <= 0.001 * checked as f64,
+        "{off} of {checked} pixels off"
     );
 }
 

@@ -473,7 +473,10 @@ fn debug_views_show_cascades_and_texel_density() {
         bottom(&cascaded)
     );
     assert!(bottom(&single) > 0.0);
-    assert!(bottom(&cascaded) > 1.5 * bottom(&single));
+    // Measured 8.08 against 0.62 (13.0×) on both backends; the margin is 10%, for the
+    // rasterisers' derivatives.
+    let ratio = bottom(&cascaded) / bottom(&single);
+    assert!((ratio / 13.0 - 1.0).abs() < 0.1, "{ratio}× the texels");
 }
 
 /// The visibility of a spot or point main light against the reference, over `mask`.

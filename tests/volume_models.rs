@@ -129,7 +129,10 @@ fn bunny_holes_are_capped_then_volumes_close() {
 
 #[test]
 fn teapot_and_suzanne_outcomes() {
-    for file in ["teapot.obj", "suzanne.obj"] {
+    // Under Reject, each is refused with its measured defects (teapot: 1036 boundary
+    // edges; suzanne: 42, one edge with three faces and one inconsistently wound edge, the
+    // "2 directed edges used twice" of the shared models' README).
+    for (file, defects) in [("teapot.obj", (1036, 0, 0)), ("suzanne.obj", (42, 1, 1))] {
         let Some(mesh) = load(file) else { return };
         for policy in [OpenMeshPolicy::DoomBoundary, OpenMeshPolicy::CapHoles] {
             let caster = Caster::new(&mesh, policy).unwrap();
@@ -147,12 +150,20 @@ fn teapot_and_suzanne_outcomes() {
                 );
             }
         }
-        let rejected = Caster::new(&mesh, OpenMeshPolicy::Reject);
-        println!(
-            "{file}, Reject: {}",
-            rejected
-                .as_ref()
-                .map_or_else(|e| e.to_string(), |_| "accepted".into())
-        );
+        match Caster::new(&mesh, OpenMeshPolicy::Reject) {
+            Err(CasterError::Rejected(r)) => {
+                println!("{file}, Reject: refused ({r})");
+                assert_eq!(
+                    (
+                        r.boundary_edges.count,
+                        r.non_manifold_edges.count,
+                        r.inconsistently_wound_edges.count
+                    ),
+                    defects,
+                    "{file}"
+                );
+            }
+            other => panic!("{file} under Reject: {:?}", other.map(|_| "accepted")),
+        }
     }
 }

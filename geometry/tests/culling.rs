@@ -214,5 +214,5 @@ fn scissor_of_a_small_light_is_small_and_behind_is_full() {
         radius: 1.0,
     };
     // Entirely behind the eye: the conservative answer is the full target.
-    assert!(light_scissor(&m, behind, 400, 400).is_some());
+    assert_eq!(light_scissor(&m, behind, 400, 400), Some([0, 0, 400, 400]));
 }

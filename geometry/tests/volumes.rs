@@ -489,10 +489,9 @@ fn directional_volumes_have_one_apex_and_no_far_cap() {
 }
 
 #[test]
-fn coincident_edges_give_identical_side_triangles() {
-    // Two cubes sharing a face plane have no shared vertices; a single mesh made of two
-    // boxes stacked and welded shares the middle square's edges. The side triangles of an
-    // edge depend only on its two vertex ids.
+fn an_edges_side_triangles_depend_only_on_its_vertex_ids() {
+    // The diagonal of an edge's side quad joins the lower id's near copy to the higher
+    // id's far copy, whichever way the edge runs.
     let cube = procedural::cuboid(Vec3::ONE, 1).unwrap();
     let caster = Caster::new(&cube, OpenMeshPolicy::Reject).unwrap();
     let mut s = Silhouette::new();
@@ -502,14 +501,74 @@ fn coincident_edges_give_identical_side_triangles() {
     let mut v = ShadowVolume::new();
     caster.extrude(&s, Extrusion::Infinite, &mut v).unwrap();
     let n = cube.vertex_count() as u32;
+    assert_eq!(s.edges().len(), 4, "the top square's rim");
     for (e, quad) in s.edges().iter().zip(v.z_pass_indices().chunks_exact(6)) {
         let (a, b) = (e.from.0, e.to.0);
         let (lo, hi) = (a.min(b), a.max(b));
-        // The diagonal joins the lower id's near copy to the higher id's far copy.
         assert!(quad.contains(&lo) && quad.contains(&(hi + n)));
         let diagonal_uses = quad.iter().filter(|&&i| i == lo || i == hi + n).count();
         assert_eq!(diagonal_uses, 4);
     }
+}
+
+#[test]
+fn coincident_edges_of_two_cubes_give_the_same_side_quad_facing_opposite_ways() {
+    // Two unit cubes that touch along one edge (x = y = 1, z in [-1, 1]): under a light
+    // above and to the left, that edge is on both silhouettes, once each way. The two side
+    // quads must have the same four homogeneous corners, bit for bit, and face opposite
+    // ways, so that where the volumes meet their counts cancel instead of leaving a crack.
+    let a = procedural::cuboid(Vec3::ONE, 1).unwrap();
+    let b = a.map_positions(|p| p + Vec3::new(2.0, 2.0, 0.0)).unwrap();
+    let light = Vec3::new(-6.0, 8.0, 0.4);
+    let quad_on_shared_edge = |mesh: &Mesh| {
+        let caster = Caster::new(mesh, OpenMeshPolicy::Reject).unwrap();
+        let mut s = Silhouette::new();
+        caster
+            .silhouette(VolumeLight::Point(light), &mut s)
+            .unwrap();
+        let mut v = ShadowVolume::new();
+        caster.extrude(&s, Extrusion::Infinite, &mut v).unwrap();
+        let p = caster.positions();
+        let on_edge = |q: Vec3| q.x == 1.0 && q.y == 1.0;
+        let k = s
+            .edges()
+            .iter()
+            .position(|e| on_edge(p[e.from.0 as usize]) && on_edge(p[e.to.0 as usize]))
+            .expect("the shared edge is on the silhouette");
+        let quad: Vec<Vec4> = v.z_pass_indices()[6 * k..6 * k + 6]
+            .iter()
+            .map(|&i| v.vertices[i as usize])
+            .collect();
+        quad
+    };
+    let (qa, qb) = (quad_on_shared_edge(&a), quad_on_shared_edge(&b));
+    let corners = |q: &[Vec4]| {
+        let mut c: Vec<[u32; 4]> = q.iter().map(|v| v.to_array().map(f32::to_bits)).collect();
+        c.sort_unstable();
+        c.dedup();
+        c
+    };
+    assert_eq!(corners(&qa), corners(&qb));
+    assert_eq!(corners(&qa).len(), 4);
+    // Facing: a far corner (w = 0) stands for its direction; put it 10 units out.
+    let facing = |q: &[Vec4]| {
+        let near = q.iter().find(|v| v.w == 1.0).unwrap().truncate();
+        let at = |v: Vec4| {
+            if v.w == 0.0 {
+                near + 10.0 * v.truncate()
+            } else {
+                v.truncate()
+            }
+        };
+        q.chunks_exact(3)
+            .map(|t| (at(t[1]) - at(t[0])).cross(at(t[2]) - at(t[0])))
+            .sum::<Vec3>()
+    };
+    let (fa, fb) = (facing(&qa), facing(&qb));
+    assert!(
+        fa.normalize().dot(fb.normalize()) < -0.999,
+        "{fa} and {fb} face the same way"
+    );
 }
 
 #[test]
