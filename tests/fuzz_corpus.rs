@@ -30,45 +30,83 @@ fn structured<T: for<'a> Arbitrary<'a>>(bytes: &[u8]) -> Option<T> {
     T::arbitrary_take_rest(Unstructured::new(bytes)).ok()
 }
 
+/// The inputs of one target that reached each of `stages` (in the harness's order: an input
+/// that reached a later stage passed the earlier ones), printed, and each held to at least
+/// `MIN_REACHING`, so that the replay cannot quietly stop covering a stage.
+fn count(target: &str, reached: &[harness::Stage], stages: &[harness::Stage]) {
+    for &stage in stages {
+        let n = reached.iter().filter(|&&r| r >= stage).count();
+        println!("{target}: {n} of {} inputs reach {stage:?}", reached.len());
+        assert!(
+            n >= MIN_REACHING,
+            "{target}: only {n} corpus inputs reach {stage:?}"
+        );
+    }
+}
+
+/// The fewest corpus inputs that must reach every stage (issue 20).
+const MIN_REACHING: usize = 20;
+
 #[test]
 fn obj_import_corpus() {
+    let mut reached = Vec::new();
     for (path, bytes) in files("obj_import") {
         eprintln!("{}", path.display());
-        harness::obj_import(&bytes);
+        reached.push(harness::obj_import(&bytes));
     }
+    count("obj_import", &reached, &[harness::Stage::ObjImported]);
 }
 
 #[test]
 fn scene_toml_corpus() {
-    for (_, bytes) in files("scene_toml") {
-        harness::scene_toml(&bytes);
-    }
+    let reached: Vec<_> = files("scene_toml")
+        .iter()
+        .map(|(_, bytes)| harness::scene_toml(bytes))
+        .collect();
+    count("scene_toml", &reached, &[harness::Stage::SceneParsed]);
 }
 
 #[test]
 fn mesh_pipeline_corpus() {
-    for (_, bytes) in files("mesh_pipeline") {
-        if let Some(input) = structured::<harness::MeshInput>(&bytes) {
-            harness::mesh_pipeline(&input);
-        }
-    }
+    let reached: Vec<_> = files("mesh_pipeline")
+        .iter()
+        .map(|(_, bytes)| {
+            structured::<harness::MeshInput>(bytes)
+                .map_or(harness::Stage::None, |input| harness::mesh_pipeline(&input))
+        })
+        .collect();
+    count(
+        "mesh_pipeline",
+        &reached,
+        &[
+            harness::Stage::MeshBuilt,
+            harness::Stage::CasterBuilt,
+            harness::Stage::SilhouettesCompared,
+            harness::Stage::VolumeChecked,
+        ],
+    );
 }
 
 #[test]
 fn caps_corpus() {
-    for (_, bytes) in files("caps") {
-        if let Some(input) = structured::<harness::LoopInput>(&bytes) {
-            harness::caps(&input);
-        }
-    }
+    let reached: Vec<_> = files("caps")
+        .iter()
+        .map(|(_, bytes)| {
+            structured::<harness::LoopInput>(bytes)
+                .map_or(harness::Stage::None, |input| harness::caps(&input))
+        })
+        .collect();
+    count("caps", &reached, &[harness::Stage::CapTriangulated]);
 }
 
 #[test]
 fn shadowmath_corpus() {
+    let mut reached = Vec::new();
     for (path, bytes) in files("shadowmath") {
         if let Some(input) = structured::<harness::MathInput>(&bytes) {
             eprintln!("{}: {input:?}", path.display());
-            harness::shadowmath(&input);
+            reached.push(harness::shadowmath(&input));
         }
     }
+    count("shadowmath", &reached, &[harness::Stage::MapFitted]);
 }

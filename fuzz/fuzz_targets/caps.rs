@@ -1,2 +1,4 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::LoopInput| gnomon_fuzz::caps(&input));
+libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::LoopInput| {
+    let _ = gnomon_fuzz::caps(&input);
+});

@@ -1,2 +1,4 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::MeshInput| gnomon_fuzz::mesh_pipeline(&input));
+libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::MeshInput| {
+    let _ = gnomon_fuzz::mesh_pipeline(&input);
+});

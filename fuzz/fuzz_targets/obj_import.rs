@@ -1,2 +1,4 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| gnomon_fuzz::obj_import(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let _ = gnomon_fuzz::obj_import(data);
+});

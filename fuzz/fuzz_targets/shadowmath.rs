@@ -1,2 +1,4 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::MathInput| gnomon_fuzz::shadowmath(&input));
+libfuzzer_sys::fuzz_target!(|input: gnomon_fuzz::MathInput| {
+    let _ = gnomon_fuzz::shadowmath(&input);
+});

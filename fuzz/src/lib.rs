@@ -2,7 +2,8 @@
 //! gnomon, and panics only when gnomon breaks a promise: a panic inside gnomon, a volume
 //! that is not closed for a closed caster, implementations that disagree, or a non-finite
 //! result where the docs promise a finite one. `tests/fuzz_corpus.rs` in the root package
-//! includes this file and replays the committed corpus through the same functions.
+//! includes this file and replays the committed corpus through the same functions; each
+//! function returns the deepest [`Stage`] its input reached, which the replay counts.
 
 use arbitrary::Arbitrary;
 use glam::{Vec3, Vec4};
@@ -15,15 +16,42 @@ use gnomon::geometry::{
 };
 use std::collections::HashMap;
 
+/// How far an input went: each harness returns the deepest stage it reached (the stages
+/// of one harness are in order; `None` means it stopped before its first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Stage {
+    /// Stopped at the input's own limits or decoding, before any gnomon code ran.
+    None,
+    /// `obj_import`: an OBJ file parsed into a mesh.
+    ObjImported,
+    /// `mesh_pipeline`: `Mesh::new` accepted the triangles.
+    MeshBuilt,
+    /// `mesh_pipeline`: `Caster::new` accepted the mesh under the input's policy.
+    CasterBuilt,
+    /// `mesh_pipeline`: the four silhouette extractors ran and agreed on the edges.
+    SilhouettesCompared,
+    /// `mesh_pipeline`: the volume was extruded and checked closed and finite.
+    VolumeChecked,
+    /// `caps`: a loop triangulated, and the triangulation checked.
+    CapTriangulated,
+    /// `scene_toml`: a scene file parsed and validated.
+    SceneParsed,
+    /// `shadowmath`: a directional map fitted and checked finite.
+    MapFitted,
+}
+
 /// Bytes as an OBJ file: import must return a mesh or an error, never panic, and a mesh it
 /// returns must have valid indices (checked by `Mesh::new` again).
-pub fn obj_import(data: &[u8]) {
+pub fn obj_import(data: &[u8]) -> Stage {
+    let mut stage = Stage::None;
     for weld in [None, Some(WeldOptions::exact())] {
         if let Ok(import) = parse_obj(data, ObjOptions { weld }) {
             let (p, t) = import.mesh.into_parts();
             Mesh::new(p, t).expect("an imported mesh is valid");
+            stage = Stage::ObjImported;
         }
     }
+    stage
 }
 
 /// A small mesh on an integer grid (so that shared vertices, closed shapes and exact
@@ -52,9 +80,9 @@ fn vertex(v: [i8; 3]) -> Vec3 {
 
 /// Report, repair, silhouettes (all implementations, compared) and the volume, checked for
 /// closedness.
-pub fn mesh_pipeline(input: &MeshInput) {
+pub fn mesh_pipeline(input: &MeshInput) -> Stage {
     if input.vertices.is_empty() || input.vertices.len() > 64 || input.triangles.len() > 128 {
-        return;
+        return Stage::None;
     }
     let n = input.vertices.len();
     let positions: Vec<Vec3> = input.vertices.iter().map(|&v| vertex(v)).collect();
@@ -64,7 +92,7 @@ pub fn mesh_pipeline(input: &MeshInput) {
         .map(|t| t.map(|i| u32::from(i) % n as u32))
         .collect();
     let Ok(mut mesh) = Mesh::new(positions, tris) else {
-        return;
+        return Stage::None;
     };
     let _ = MeshReport::new(&mesh, ReportOptions::default()).to_string();
     let _ = orient(&mut mesh);
@@ -74,7 +102,7 @@ pub fn mesh_pipeline(input: &MeshInput) {
         _ => OpenMeshPolicy::CapHoles,
     };
     let Ok(caster) = Caster::new(&mesh, policy) else {
-        return;
+        return Stage::MeshBuilt;
     };
     let l = Vec3::new(
         f32::from(input.light[0]),
@@ -115,10 +143,13 @@ pub fn mesh_pipeline(input: &MeshInput) {
         incremental.is_ok(),
         "incremental vs linear outcome"
     );
-    let Ok(edges) = linear else { return };
+    let Ok(edges) = linear else {
+        return Stage::CasterBuilt;
+    };
     assert_eq!(Ok(&edges), naive.as_ref(), "naive edges");
     assert_eq!(Ok(&edges), hier.as_ref(), "hierarchical edges");
     assert_eq!(Ok(&edges), incremental.as_ref(), "incremental edges");
+    // Compared; from here on a failure is the volume's.
     let mut v = ShadowVolume::new();
     caster
         .extrude(&s, Extrusion::Infinite, &mut v)
@@ -138,6 +169,7 @@ pub fn mesh_pipeline(input: &MeshInput) {
         v.vertices.iter().all(|p| p.is_finite()),
         "non-finite volume vertex"
     );
+    Stage::VolumeChecked
 }
 
 /// A boundary loop for the cap triangulation.
@@ -150,9 +182,9 @@ pub struct LoopInput {
 }
 
 /// Caps a loop: a triangulation or an error, and a triangulation indexes the loop.
-pub fn caps(input: &LoopInput) {
+pub fn caps(input: &LoopInput) -> Stage {
     if input.corners.len() > 256 {
-        return;
+        return Stage::None;
     }
     let scale = 2f32.powi(i32::from(input.exponent) % 100);
     let corners: Vec<Vec3> = input
@@ -170,7 +202,9 @@ pub fn caps(input: &LoopInput) {
             corners.len().saturating_sub(2),
             "a simple polygon has n - 2 triangles"
         );
+        return Stage::CapTriangulated;
     }
+    Stage::None
 }
 
 /// Arbitrary floats for the shadow-map math.
@@ -185,7 +219,8 @@ pub struct MathInput {
 }
 
 /// Focusing, warps, cascades and bias: an error, or finite output.
-pub fn shadowmath(input: &MathInput) {
+pub fn shadowmath(input: &MathInput) -> Stage {
+    let mut stage = Stage::None;
     use gnomon::shadowmath::*;
     let f = &input.floats;
     let v3 = |i: usize| Vec3::new(f[i], f[i + 1], f[i + 2]);
@@ -196,7 +231,7 @@ pub fn shadowmath(input: &MathInput) {
         far: None,
     };
     let Ok(camera) = Camera::look_at(v3(0), v3(3), Vec3::Y, projection) else {
-        return;
+        return Stage::None;
     };
     let scene = Aabb::new(v3(9), v3(12));
     let fit = [Fit::Scene, Fit::Tight, Fit::Stable][usize::from(input.choice % 3)];
@@ -221,6 +256,7 @@ pub fn shadowmath(input: &MathInput) {
                 "non-finite map for finite input"
             );
         }
+        stage = Stage::MapFitted;
     }
     let _ = fit_cascades(
         &camera,
@@ -248,6 +284,7 @@ pub fn shadowmath(input: &MathInput) {
         Vec4::new(f[0], f[1], f[2], f[3]),
         Vec4::new(f[4], f[5], f[6], f[7]),
     );
+    stage
 }
 
 fn m4(f: &[f32; 17]) -> glam::Mat4 {
@@ -255,7 +292,7 @@ fn m4(f: &[f32; 17]) -> glam::Mat4 {
 }
 
 /// Text as a scene file: a scene or an error message naming the problem, never a panic.
-pub fn scene_toml(data: &[u8]) {
+pub fn scene_toml(data: &[u8]) -> Stage {
     if let Ok(text) = std::str::from_utf8(data) {
         // Only procedural meshes (OBJ paths would touch the file system), and only small
         // integers, so that no generator is asked for millions of triangles.
@@ -263,11 +300,15 @@ pub fn scene_toml(data: &[u8]) {
             .split(|c: char| !c.is_ascii_digit())
             .any(|run| run.len() > 2 && run.parse::<u64>().is_ok_and(|n| n > 64));
         if text.contains("obj") || big_integer || text.len() > 8192 {
-            return;
+            return Stage::None;
         }
         match gnomon::scene_file::parse_scene(text, std::path::Path::new(".")) {
-            Ok(scene) => scene.validate().expect("a parsed scene validates"),
+            Ok(scene) => {
+                scene.validate().expect("a parsed scene validates");
+                return Stage::SceneParsed;
+            }
             Err(e) => assert!(!e.is_empty(), "empty error message"),
         }
     }
+    Stage::None
 }
