@@ -383,8 +383,12 @@ fn main() -> ExitCode {
                 "gbuffer-albedo" => Some(gnomon::gpu::GBufferChannel::Albedo),
                 _ => None,
             };
+            let overdraw = shadow_map.debug == "overdraw";
+            if overdraw && technique != gnomon::technique::TechniqueName::StencilVolume {
+                return usage("--debug overdraw is a view of --technique stencil-volume");
+            }
             let mut shadow_map = shadow_map;
-            if gbuffer_channel.is_some() {
+            if gbuffer_channel.is_some() || overdraw {
                 shadow_map.debug = "visibility".into();
             }
             let settings = match gnomon::technique::shadow_map_settings(&shadow_map) {
@@ -447,6 +451,9 @@ fn main() -> ExitCode {
             };
             if let Some(channel) = gbuffer_channel {
                 return gbuffer_view(&scene, view.as_deref(), size, channel, &output);
+            }
+            if overdraw {
+                return overdraw_view(&scene, view.as_deref(), size, &volume_settings, &output);
             }
             render_gpu(
                 &scene,
@@ -599,6 +606,62 @@ fn gbuffer_view(
     }
     println!("adapter: {}", gpu.describe());
     println!("G-buffer {channel:?} channel; wrote {}", output.display());
+    ExitCode::SUCCESS
+}
+
+/// `gnomon render --technique stencil-volume --debug overdraw`: the volumes' fragments per
+/// pixel as a heat map (black 0, through red and yellow, to white at the frame's largest
+/// count), and the counts.
+fn overdraw_view(
+    scene: &gnomon_geometry::scene::Scene,
+    view: Option<&str>,
+    size: (u32, u32),
+    settings: &gnomon::gpu::StencilVolumeSettings,
+    output: &Path,
+) -> ExitCode {
+    let Some(v) = scene.view(view) else {
+        return failure(&format!("no view {:?}", view.unwrap_or("")));
+    };
+    let mut camera = v.camera;
+    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    let gpu = match gnomon::gpu::GpuContext::new_headless() {
+        Ok(g) => g,
+        Err(e) => return failure(&e.to_string()),
+    };
+    let (count, stats) =
+        match gnomon::gpu::render_stencil_overdraw(&gpu, scene, &camera, size, settings) {
+            Ok(c) => c,
+            Err(e) => return failure(&e.to_string()),
+        };
+    let total: f64 = count.iter().map(|&c| f64::from(c)).sum();
+    let max = count.iter().copied().fold(0.0f32, f32::max);
+    let touched = count.iter().filter(|&&c| c > 0.0).count();
+    let zeros = vec![0.0; count.len()];
+    let mask = vec![true; count.len()];
+    let rgb = gnomon::image_io::heat_map(&count, &zeros, &mask, max.max(1.0));
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
+        && let Err(e) = std::fs::create_dir_all(dir)
+    {
+        return failure(&format!("{}: {e}", dir.display()));
+    }
+    if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb) {
+        return failure(&e);
+    }
+    println!("adapter: {}", gpu.describe());
+    println!(
+        "stencil overdraw: {total:.0} volume fragments ({:.2} per pixel of the frame), {touched} \
+         pixels touched ({:.2} each), at most {max:.0}; {} casters ({} culled, {} z-fail), {} \
+         volume triangles; wrote {}",
+        total / count.len() as f64,
+        total / touched.max(1) as f64,
+        stats.casters,
+        stats.culled,
+        stats.z_fail,
+        stats.triangles,
+        output.display()
+    );
     ExitCode::SUCCESS
 }
 

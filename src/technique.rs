@@ -52,9 +52,10 @@ pub struct ShadowMapArgs {
     #[arg(long, default_value = "")]
     pub cascade_warps: String,
     /// What to draw: visibility, or a debug view: cascade (one colour per cascade) or
-    /// texels (shadow-map texels per screen pixel, blue < 1 < red); for any technique,
-    /// gbuffer-depth, gbuffer-normal or gbuffer-albedo (a channel of the deferred frame's
-    /// G-buffer).
+    /// texels (shadow-map texels per screen pixel, blue < 1 < red); for stencil-volume,
+    /// overdraw (the volumes' fragments per pixel as a heat map, with the counts); for any
+    /// technique, gbuffer-depth, gbuffer-normal or gbuffer-albedo (a channel of the
+    /// deferred frame's G-buffer).
     #[arg(long, default_value = "visibility")]
     pub debug: String,
     /// The lookup's filter: nearest (hard), hardware (the 2x2 comparison), box=N (N x N
@@ -382,8 +383,8 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
         "texels" => VisibilityOutput::TexelsPerPixel,
         d => {
             return Err(format!(
-                "--debug {d:?} is not one of visibility, cascade, texels, gbuffer-depth, \
-                 gbuffer-normal, gbuffer-albedo"
+                "--debug {d:?} is not one of visibility, cascade, texels, overdraw, \
+                 gbuffer-depth, gbuffer-normal, gbuffer-albedo"
             ));
         }
     };

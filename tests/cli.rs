@@ -396,6 +396,27 @@ fn render_writes_the_shadow_map_picture_and_its_error() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("pixels per cascade"), "{out}");
+    // The stencil overdraw heat map, with its counts; other techniques have none.
+    let overdraw = dir.join("overdraw.png");
+    let (code, out, err) = gnomon(&[
+        "render",
+        "--technique",
+        "stencil-volume",
+        "--debug",
+        "overdraw",
+        "--size",
+        "96x72",
+        "-o",
+        overdraw.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("stencil overdraw: ") && out.contains("volume fragments") && overdraw.exists(),
+        "{out}"
+    );
+    let (code, _, err) = gnomon(&["render", "--debug", "overdraw", "--size", "96x72"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("stencil-volume"), "{err}");
     // A G-buffer channel, and SSDO beside its baseline.
     let normals = dir.join("normals.png");
     let (code, out, err) = gnomon(&[

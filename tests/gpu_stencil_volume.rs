@@ -11,7 +11,7 @@ use gnomon::geometry::scene::Scene;
 use gnomon::shadowmath::{Camera, Projection};
 use gnomon_gpu::{
     ExtrusionMode, GpuContext, GpuError, StencilVolumeSettings, VolumeMode, VolumeStats,
-    render_stencil_visibility,
+    render_stencil_overdraw, render_stencil_visibility,
 };
 
 const SIZE: (u32, u32) = (256, 192);
@@ -216,6 +216,154 @@ fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
     assert_eq!(plain, culled, "CC culling changed the picture");
     let reference = hard_reference(&s, &camera);
     assert_matches("CC", &metrics(&reference, &culled));
+}
+
+/// A unit cube (half extent 1) under a point light 2 above its top, seen from 3 above the
+/// light on the same axis, over a ground that only receives. The volume's sides run from
+/// the top rim (the silhouette) out along the light's rays; from the eye they fill the ring
+/// between the rim's square and the square of the rim's directions at infinity, once each.
+/// z-fail adds the near cap (the top face: the rim's square) and the far cap (the dark
+/// faces at infinity: the outer square), so it counts 2 everywhere inside the outer square.
+fn overdraw_scene() -> (Scene, Camera, glam::Vec3) {
+    use gnomon::geometry::procedural;
+    use gnomon::geometry::scene::{Instance, Material, SceneLight};
+    let light = glam::Vec3::new(0.0, 3.0, 0.0);
+    let camera = Camera::look_at(
+        glam::Vec3::new(0.0, 6.0, 0.0),
+        glam::Vec3::ZERO,
+        glam::Vec3::Z,
+        Projection::Perspective {
+            fov_y_radians: 100f32.to_radians(),
+            aspect: SIZE.0 as f32 / SIZE.1 as f32,
+            near: 0.1,
+            far: None,
+        },
+    )
+    .unwrap();
+    let place = |mesh, at: glam::Vec3, caster| Instance {
+        mesh,
+        transform: glam::Affine3A::from_translation(at),
+        material: Material::default(),
+        caster,
+        receiver: true,
+    };
+    let scene = Scene {
+        meshes: vec![
+            procedural::cuboid(glam::Vec3::ONE, 1).unwrap(),
+            procedural::slab(60.0, 4, 0.5).unwrap(),
+        ],
+        instances: vec![
+            place(0, glam::Vec3::ZERO, true),
+            place(1, glam::Vec3::new(0.0, -1.5, 0.0), false),
+        ],
+        views: vec![gnomon::geometry::scene::View {
+            name: "above".into(),
+            camera,
+        }],
+        lights: vec![SceneLight::Hard(
+            gnomon::shadowmath::Light::point(light).unwrap(),
+        )],
+        ambient: 0.15,
+    };
+    (scene, camera, light)
+}
+
+/// Pixel centres inside the convex polygon of `corners` (homogeneous world points, w = 0
+/// for directions) as `camera` projects them.
+fn inside_projection(camera: &Camera, corners: &[glam::Vec4]) -> Vec<bool> {
+    let m = camera.clip_from_world();
+    let screen: Vec<glam::Vec2> = corners
+        .iter()
+        .map(|&c| {
+            let clip = m * c;
+            let ndc = clip.truncate().truncate() / clip.w;
+            glam::Vec2::new(
+                (ndc.x + 1.0) * 0.5 * SIZE.0 as f32,
+                (1.0 - ndc.y) * 0.5 * SIZE.1 as f32,
+            )
+        })
+        .collect();
+    let n = screen.len();
+    (0..SIZE.0 * SIZE.1)
+        .map(|i| {
+            let p = glam::Vec2::new((i % SIZE.0) as f32 + 0.5, (i / SIZE.0) as f32 + 0.5);
+            let sides: Vec<f32> = (0..n)
+                .map(|k| (screen[(k + 1) % n] - screen[k]).perp_dot(p - screen[k]))
+                .collect();
+            sides.iter().all(|&s| s > 0.0) || sides.iter().all(|&s| s < 0.0)
+        })
+        .collect()
+}
+
+#[test]
+fn overdraw_counts_each_volume_fragment_once() {
+    let gpu = gpu!();
+    let (scene, camera, light) = overdraw_scene();
+    // The top rim, counter-clockwise seen from above, and its directions from the light.
+    let rim = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .map(|(x, z)| glam::Vec3::new(x, 1.0, z));
+    let inner = inside_projection(&camera, &rim.map(|p| p.extend(1.0)));
+    let outer = inside_projection(&camera, &rim.map(|p| (p - light).extend(0.0)));
+    for (mode, name) in [(VolumeMode::ZPass, "z-pass"), (VolumeMode::ZFail, "z-fail")] {
+        let settings = StencilVolumeSettings {
+            mode,
+            ..StencilVolumeSettings::default()
+        };
+        let (count, stats) =
+            render_stencil_overdraw(&gpu, &scene, &camera, SIZE, &settings).unwrap();
+        assert_eq!(stats.silhouette_edges, 4, "{name}: {stats:?}");
+        let want = |i: usize| match mode {
+            VolumeMode::ZFail => 2.0 * f32::from(u8::from(outer[i])),
+            _ => f32::from(u8::from(outer[i] && !inner[i])),
+        };
+        let off = (0..count.len()).filter(|&i| count[i] != want(i)).count();
+        let covered = (0..count.len()).filter(|&i| want(i) > 0.0).count();
+        let total: f32 = count.iter().sum();
+        eprintln!("{name}: {total} fragments, {covered} pixels expected covered, {off} off");
+        assert!(covered > 5000, "{covered}");
+        // Pixel centres within rounding of a projected edge may go either way.
+        assert!(
+            off * 1000 <= covered,
+            "{name}: {off} of {covered} pixels off"
+        );
+    }
+}
+
+#[test]
+fn cc_culling_lowers_the_overdraw() {
+    let gpu = gpu!();
+    let s = scene(MainLight::Sun);
+    let camera = Camera::look_at(
+        glam::Vec3::new(6.0, 7.0, 2.0),
+        glam::Vec3::new(2.5, 0.5, 2.0),
+        glam::Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 30f32.to_radians(),
+            aspect: 4.0 / 3.0,
+            near: 0.1,
+            far: Some(200.0),
+        },
+    )
+    .unwrap();
+    let total = |cc_culling| {
+        let settings = StencilVolumeSettings {
+            cc_culling,
+            ..StencilVolumeSettings::default()
+        };
+        let (count, stats) = render_stencil_overdraw(&gpu, &s, &camera, SIZE, &settings).unwrap();
+        assert!(count.iter().all(|&c| c >= 0.0 && c.fract() == 0.0));
+        (count.iter().sum::<f32>(), stats)
+    };
+    let (plain, ps) = total(false);
+    let (culled, cs) = total(true);
+    eprintln!(
+        "overdraw: {plain} fragments without CC ({} casters), {culled} with ({} culled): {:.3}×",
+        ps.casters,
+        cs.culled,
+        culled / plain
+    );
+    assert!(cs.culled >= 1);
+    assert!(plain > 0.0 && culled < plain, "{culled} against {plain}");
 }
 
 #[test]

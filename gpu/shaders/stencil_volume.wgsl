@@ -99,6 +99,12 @@ fn vs_volume(@location(0) p: vec4<f32>) -> @invariant @builtin(position) vec4<f3
 
 // vs_fullscreen: fullscreen.wgsl, prepended.
 
+// The overdraw counter: each volume fragment adds 1 (additive blending).
+@fragment
+fn fs_overdraw() -> @location(0) vec4<f32> {
+    return vec4<f32>(1.0, 0.0, 0.0, 1.0);
+}
+
 @fragment
 fn fs_shadow() -> @location(0) vec4<f32> {
     return vec4<f32>(0.0, 0.0, 0.0, 1.0);

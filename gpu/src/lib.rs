@@ -75,7 +75,7 @@ pub use passes::shadow_map::{
     SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
     VisibilityPass, render_target,
 };
-pub use passes::stencil_volume::{CAP_DEPTH_BIAS, StencilVolumePass, VolumeDraw};
+pub use passes::stencil_volume::{CAP_DEPTH_BIAS, OVERDRAW_FORMAT, StencilVolumePass, VolumeDraw};
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 pub use scene::{
     FULLSCREEN_WGSL, GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex,
@@ -86,7 +86,7 @@ pub use techniques::{
     ShadowMapSettings, StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats,
     VsmSettings, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
     render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
-    render_stencil_visibility, render_visibility,
+    render_stencil_overdraw, render_stencil_visibility, render_visibility,
 };
 pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,

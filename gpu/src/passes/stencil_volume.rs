@@ -75,10 +75,15 @@ pub struct StencilVolumePass {
     z_fail_caps: wgpu::RenderPipeline,
     shadow: wgpu::RenderPipeline,
     from_gbuffer: wgpu::RenderPipeline,
+    overdraw: wgpu::RenderPipeline,
     gbuffer_layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
+
+/// The format of [`StencilVolumePass::record_overdraw`]'s counts: blendable everywhere
+/// (WebGPU core), and exact for counts up to 2048.
+pub const OVERDRAW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 
 /// The homogeneous volume vertex: one `vec4<f32>` at location 0.
 const VOLUME_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
@@ -264,6 +269,45 @@ impl StencilVolumePass {
                 cache: None,
             })
         };
+        // The overdraw counter: the same triangles, clipped the same way, each fragment
+        // adding 1 (every rasterised volume fragment runs a stencil operation, whether it
+        // passes the depth test or not).
+        let overdraw = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gnomon stencil volume overdraw"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_volume"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[Some(VOLUME_LAYOUT)],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                unclipped_depth,
+                ..wgpu::PrimitiveState::default()
+            },
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_overdraw"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: OVERDRAW_FORMAT,
+                    blend: Some(wgpu::BlendState {
+                        color: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::One,
+                            dst_factor: wgpu::BlendFactor::One,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                        alpha: wgpu::BlendComponent::REPLACE,
+                    }),
+                    write_mask: wgpu::ColorWrites::RED,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let z_pass = volume("gnomon z-pass volumes", z_pass_stencil, (0, 0.0));
         let z_fail_sides = volume("gnomon z-fail volume sides", z_fail_stencil, (0, 0.0));
         let z_fail_caps = volume("gnomon z-fail volume caps", z_fail_stencil, CAP_DEPTH_BIAS);
@@ -315,6 +359,7 @@ impl StencilVolumePass {
             z_fail_caps,
             shadow,
             from_gbuffer,
+            overdraw,
             gbuffer_layout,
             uniform,
             bind_group,
@@ -495,6 +540,58 @@ impl StencilVolumePass {
             for r in ranges {
                 pass.draw_indexed(r, 0, 0..1);
             }
+        }
+    }
+
+    /// The overdraw of [`record_volumes`](Self::record_volumes) with the same arguments:
+    /// `target` ([`OVERDRAW_FORMAT`]) is cleared to 0, then every volume fragment that pass
+    /// would rasterise (z-pass sides; z-fail sides and caps) adds 1 to its pixel, inside
+    /// `scissor`. The lecture's "Overdraw": the fill that stencil volumes cost.
+    pub fn record_overdraw(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        vertices: &wgpu::Buffer,
+        indices: &wgpu::Buffer,
+        draws: &[VolumeDraw],
+        scissor: Option<[u32; 4]>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gnomon stencil volume overdraw"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let ranges: Vec<Range<u32>> = draws
+            .iter()
+            .flat_map(|d| {
+                let caps = if d.z_fail { d.caps.clone() } else { 0..0 };
+                [d.sides.clone(), caps]
+            })
+            .filter(|r| !r.is_empty())
+            .collect();
+        if ranges.is_empty() {
+            return;
+        }
+        if let Some([x0, y0, x1, y1]) = scissor {
+            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+        }
+        pass.set_pipeline(&self.overdraw);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        for r in ranges {
+            pass.draw_indexed(r, 0, 0..1);
         }
     }
 

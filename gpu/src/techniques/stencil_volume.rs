@@ -479,3 +479,67 @@ pub fn render_stencil_visibility(
     })?;
     Ok((value, technique.stats))
 }
+
+/// The stencil overdraw of `scene`'s volumes through `camera` (the lecture's "Overdraw"):
+/// per pixel, how many volume fragments the stencil pass rasterises there (row-major from
+/// the top-left; counts are exact up to 2048), and what the volumes were. The frame is the
+/// one [`render_stencil_visibility`] draws with the same settings, CC culling and scissor
+/// included.
+///
+/// # Errors
+/// As [`render_stencil_visibility`].
+pub fn render_stencil_overdraw(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    settings: &StencilVolumeSettings,
+) -> Result<(Vec<f32>, VolumeStats), GpuError> {
+    let caps = gpu.capabilities();
+    super::check_frame_size(caps, size)?;
+    let (target, stats) = gpu.scoped(|device| -> Result<_, GpuError> {
+        let at = Prepare {
+            device,
+            capabilities: caps,
+            scene,
+            camera,
+            size,
+            deferred: false,
+        };
+        let mut volumes = StencilVolumes::prepare(&at, settings)?;
+        volumes.build_volumes(gpu.queue())?;
+        volumes.pass.write_frame(
+            gpu.queue(),
+            volumes.clip_from_world,
+            volumes.frame_light,
+            volumes.gbuffer_clip_from_world,
+        );
+        let target = crate::passes::shadow_map::render_target(
+            device,
+            "gnomon stencil overdraw",
+            size,
+            crate::passes::stencil_volume::OVERDRAW_FORMAT,
+            wgpu::TextureUsages::COPY_SRC,
+        );
+        let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon stencil overdraw"),
+        });
+        let draws: &[VolumeDraw] = if volumes.scissor.is_some() {
+            &volumes.draws
+        } else {
+            &[]
+        };
+        volumes.pass.record_overdraw(
+            &mut encoder,
+            &view,
+            &volumes.vertices,
+            &volumes.indices,
+            draws,
+            volumes.scissor,
+        );
+        gpu.queue().submit([encoder.finish()]);
+        Ok((target, volumes.stats))
+    })??;
+    Ok((gpu.read_f32_texture(&target)?, stats))
+}
