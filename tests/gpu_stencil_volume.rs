@@ -295,6 +295,65 @@ fn inside_projection(camera: &Camera, corners: &[glam::Vec4]) -> Vec<bool> {
         .collect()
 }
 
+/// The shared models from `tests/scenes/volume-models.toml` (bunny with its holes capped,
+/// spot, rocker arm, teapot), under z-fail and auto: every hole capped, and Doom's rule for
+/// the teapot's open patches.
+#[test]
+fn volumes_of_the_shared_models_match_the_reference() {
+    let gpu = gpu!();
+    for file in [
+        "stanford-bunny.obj",
+        "spot.obj",
+        "rocker-arm.obj",
+        "teapot.obj",
+    ] {
+        if support::model(file).is_none() {
+            return;
+        }
+    }
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/volume-models.toml");
+    let s = gnomon::scene_file::load_scene(&path).unwrap();
+    let mut camera = s.view(None).unwrap().camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    }
+    use gnomon::geometry::silhouette::OpenMeshPolicy;
+    // Doom's rule is for the teapot: the scene without the bunny, whose open base Doom's
+    // rule would shade as an open shell (the other casters are closed either way).
+    let mut doom_scene = s.clone();
+    doom_scene.instances.remove(1);
+    for (policy, scene, casters) in [
+        (OpenMeshPolicy::CapHoles, &s, 4),
+        (OpenMeshPolicy::DoomBoundary, &doom_scene, 3),
+    ] {
+        let reference = hard_reference(scene, &camera);
+        for mode in [VolumeMode::ZFail, VolumeMode::Auto] {
+            let settings = StencilVolumeSettings {
+                mode,
+                policy,
+                ..StencilVolumeSettings::default()
+            };
+            let (value, stats) =
+                render_stencil_visibility(&gpu, scene, &camera, SIZE, &settings).unwrap();
+            let m = metrics(&reference, &value);
+            eprintln!("{policy:?} {mode:?}: {m:?}; {stats:?}");
+            assert_eq!(stats.casters, casters);
+            assert!(
+                m.mismatch_fraction() <= 1e-3,
+                "{policy:?} {mode:?}: {:.4}% mismatched",
+                100.0 * m.mismatch_fraction()
+            );
+            // Measured: one pixel away from the edges, of 32 446.
+            assert!(
+                m.away_mismatched <= 2,
+                "{policy:?} {mode:?}: {} pixels away from edges",
+                m.away_mismatched
+            );
+        }
+    }
+}
+
 #[test]
 fn overdraw_counts_each_volume_fragment_once() {
     let gpu = gpu!();
