@@ -569,6 +569,32 @@ fn volume(
     ExitCode::SUCCESS
 }
 
+/// The camera of `view` (the default one when `None`) at the aspect of `size`, and a GPU
+/// context: what `gnomon render` draws with.
+fn camera_and_gpu(
+    scene: &gnomon_geometry::scene::Scene,
+    view: Option<&str>,
+    size: (u32, u32),
+) -> Result<(gnomon_shadowmath::Camera, gnomon::gpu::GpuContext), String> {
+    let v = scene
+        .view(view)
+        .ok_or_else(|| format!("no view {:?}", view.unwrap_or("")))?;
+    let mut camera = v.camera;
+    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    let gpu = gnomon::gpu::GpuContext::new_headless().map_err(|e| e.to_string())?;
+    Ok((camera, gpu))
+}
+
+/// Writes an RGB picture of `size` as a PNG at `output`, making its folder.
+fn write_rgb(output: &Path, size: (u32, u32), rgb: &[u8]) -> Result<(), String> {
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    gnomon::image_io::write_png(output, size.0, size.1, 3, rgb)
+}
+
 /// `gnomon render --debug gbuffer-*`: one channel of the scene's G-buffer as a PNG.
 fn gbuffer_view(
     scene: &gnomon_geometry::scene::Scene,
@@ -577,16 +603,9 @@ fn gbuffer_view(
     channel: gnomon::gpu::GBufferChannel,
     output: &Path,
 ) -> ExitCode {
-    let Some(v) = scene.view(view) else {
-        return failure(&format!("no view {:?}", view.unwrap_or("")));
-    };
-    let mut camera = v.camera;
-    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = size.0 as f32 / size.1 as f32;
-    }
-    let gpu = match gnomon::gpu::GpuContext::new_headless() {
-        Ok(g) => g,
-        Err(e) => return failure(&e.to_string()),
+    let (camera, gpu) = match camera_and_gpu(scene, view, size) {
+        Ok(c) => c,
+        Err(e) => return failure(&e),
     };
     let rgba = match gnomon::gpu::render_gbuffer_channel(&gpu, scene, &camera, size, channel) {
         Ok(p) => p,
@@ -596,12 +615,7 @@ fn gbuffer_view(
         .chunks_exact(4)
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect();
-    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
-        && let Err(e) = std::fs::create_dir_all(dir)
-    {
-        return failure(&format!("{}: {e}", dir.display()));
-    }
-    if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb) {
+    if let Err(e) = write_rgb(output, size, &rgb) {
         return failure(&e);
     }
     println!("adapter: {}", gpu.describe());
@@ -619,16 +633,9 @@ fn overdraw_view(
     settings: &gnomon::gpu::StencilVolumeSettings,
     output: &Path,
 ) -> ExitCode {
-    let Some(v) = scene.view(view) else {
-        return failure(&format!("no view {:?}", view.unwrap_or("")));
-    };
-    let mut camera = v.camera;
-    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = size.0 as f32 / size.1 as f32;
-    }
-    let gpu = match gnomon::gpu::GpuContext::new_headless() {
-        Ok(g) => g,
-        Err(e) => return failure(&e.to_string()),
+    let (camera, gpu) = match camera_and_gpu(scene, view, size) {
+        Ok(c) => c,
+        Err(e) => return failure(&e),
     };
     let (count, stats) =
         match gnomon::gpu::render_stencil_overdraw(&gpu, scene, &camera, size, settings) {
@@ -641,12 +648,7 @@ fn overdraw_view(
     let zeros = vec![0.0; count.len()];
     let mask = vec![true; count.len()];
     let rgb = gnomon::image_io::heat_map(&count, &zeros, &mask, max.max(1.0));
-    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
-        && let Err(e) = std::fs::create_dir_all(dir)
-    {
-        return failure(&format!("{}: {e}", dir.display()));
-    }
-    if let Err(e) = gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb) {
+    if let Err(e) = write_rgb(output, size, &rgb) {
         return failure(&e);
     }
     println!("adapter: {}", gpu.describe());
@@ -679,16 +681,9 @@ fn render_gpu(
     output: &Path,
     visibility: Option<&Path>,
 ) -> ExitCode {
-    let Some(v) = scene.view(view) else {
-        return failure(&format!("no view {:?}", view.unwrap_or("")));
-    };
-    let mut camera = v.camera;
-    if let gnomon_shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = size.0 as f32 / size.1 as f32;
-    }
-    let gpu = match gnomon::gpu::GpuContext::new_headless() {
-        Ok(g) => g,
-        Err(e) => return failure(&e.to_string()),
+    let (camera, gpu) = match camera_and_gpu(scene, view, size) {
+        Ok(c) => c,
+        Err(e) => return failure(&e),
     };
     let ground = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
     // The reference of these pixels, for every technique but none.

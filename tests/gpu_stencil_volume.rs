@@ -180,12 +180,9 @@ fn with_the_eye_in_shadow_z_pass_is_wrong_and_z_fail_and_auto_are_right() {
     );
 }
 
-#[test]
-fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
-    let gpu = gpu!();
-    let s = scene(MainLight::Sun);
-    // Close on the box stack: most casters' shadows fall outside this view.
-    let camera = Camera::look_at(
+/// Close on the built-in box stack: most casters' shadows fall outside this view.
+fn close_view() -> Camera {
+    Camera::look_at(
         glam::Vec3::new(6.0, 7.0, 2.0),
         glam::Vec3::new(2.5, 0.5, 2.0),
         glam::Vec3::Y,
@@ -196,7 +193,14 @@ fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
             far: Some(200.0),
         },
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
+    let gpu = gpu!();
+    let s = scene(MainLight::Sun);
+    let camera = close_view();
     let render = |cc_culling| {
         let settings = StencilVolumeSettings {
             cc_culling,
@@ -392,18 +396,7 @@ fn overdraw_counts_each_volume_fragment_once() {
 fn cc_culling_lowers_the_overdraw() {
     let gpu = gpu!();
     let s = scene(MainLight::Sun);
-    let camera = Camera::look_at(
-        glam::Vec3::new(6.0, 7.0, 2.0),
-        glam::Vec3::new(2.5, 0.5, 2.0),
-        glam::Vec3::Y,
-        Projection::Perspective {
-            fov_y_radians: 30f32.to_radians(),
-            aspect: 4.0 / 3.0,
-            near: 0.1,
-            far: Some(200.0),
-        },
-    )
-    .unwrap();
+    let camera = close_view();
     let total = |cc_culling| {
         let settings = StencilVolumeSettings {
             cc_culling,

@@ -671,3 +671,17 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn cap_failures_say_why() {
+    assert!(
+        CapFailure::Open.to_string().contains("does not close"),
+        "{}",
+        CapFailure::Open
+    );
+    let s = CapFailure::NotPlanar {
+        deviation_relative: 0.25,
+    }
+    .to_string();
+    assert!(s.contains("0.250") && s.contains("plane"), "{s}");
+}

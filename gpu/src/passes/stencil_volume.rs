@@ -419,28 +419,13 @@ impl StencilVolumePass {
                 },
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon stencil volume depth from the g-buffer"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: visibility,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(depth_stencil_attachment(
-                depth_stencil,
-                wgpu::LoadOp::Clear(1.0),
-                wgpu::LoadOp::Clear(0),
-            )),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = self.begin_prepass(
+            encoder,
+            "gnomon stencil volume depth from the g-buffer",
+            visibility,
+            depth_stencil,
+        );
         pass.set_pipeline(&self.from_gbuffer);
-        pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_bind_group(1, &bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
@@ -454,8 +439,27 @@ impl StencilVolumePass {
         visibility: &wgpu::TextureView,
         depth_stencil: &wgpu::TextureView,
     ) {
+        let mut pass = self.begin_prepass(
+            encoder,
+            "gnomon stencil volume pre-pass",
+            visibility,
+            depth_stencil,
+        );
+        pass.set_pipeline(&self.prepass);
+        scene.draw_all(&mut pass);
+    }
+
+    /// A pre-pass's render pass: `visibility` cleared to 0, `depth_stencil` to depth 1 and
+    /// stencil 0, the frame's bind group set.
+    fn begin_prepass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        visibility: &wgpu::TextureView,
+        depth_stencil: &wgpu::TextureView,
+    ) -> wgpu::RenderPass<'e> {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon stencil volume pre-pass"),
+            label: Some(label),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: visibility,
                 depth_slice: None,
@@ -474,9 +478,8 @@ impl StencilVolumePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.prepass);
         pass.set_bind_group(0, &self.bind_group, &[]);
-        scene.draw_all(&mut pass);
+        pass
     }
 
     /// The volumes of one light: the stencil of `depth_stencil` (whose depth the pre-pass
