@@ -216,3 +216,53 @@ fn scissor_of_a_small_light_is_small_and_behind_is_full() {
     // Entirely behind the eye: the conservative answer is the full target.
     assert_eq!(light_scissor(&m, behind, 400, 400), Some([0, 0, 400, 400]));
 }
+
+#[test]
+fn needs_z_fail_is_tight_around_the_near_clip_prism() {
+    // The eye at the origin looking down +x, near 0.1: the near rectangle is centred on
+    // (0.1, 0, 0), 0.11 across at fov 1 rad. With the light straight behind the eye, the
+    // near-clip volume is that rectangle swept back along -x to the light.
+    let cam = camera_at(Vec3::ZERO, Vec3::X);
+    let sun = VolumeLight::Directional {
+        toward_light: Vec3::NEG_X,
+    };
+    let cube = |centre: Vec3, half: f32| Aabb::new(centre - half, centre + half);
+    // Between the eye and the near plane, behind the eye, and far back toward the light.
+    assert!(needs_z_fail(
+        &cube(Vec3::new(0.05, 0.0, 0.0), 0.02),
+        sun,
+        &cam
+    ));
+    assert!(needs_z_fail(
+        &cube(Vec3::new(-2.0, 0.0, 0.0), 0.02),
+        sun,
+        &cam
+    ));
+    assert!(needs_z_fail(
+        &cube(Vec3::new(-40.0, 0.0, 0.0), 0.05),
+        sun,
+        &cam
+    ));
+    // Beside the prism, and past the near plane (away from the light).
+    for side in [Vec3::Y, Vec3::NEG_Y, Vec3::Z * 0.5, Vec3::NEG_Z * 0.5] {
+        let centre = Vec3::new(-2.0, 0.0, 0.0) + side;
+        assert!(!needs_z_fail(&cube(centre, 0.02), sun, &cam), "{centre}");
+    }
+    assert!(!needs_z_fail(
+        &cube(Vec3::new(2.0, 0.0, 0.0), 0.02),
+        sun,
+        &cam
+    ));
+}
+
+#[test]
+fn a_light_wholly_off_screen_has_no_scissor() {
+    let cam = camera_at(Vec3::new(0.0, -10.0, 0.0), Vec3::ZERO);
+    let m = cam.clip_from_world();
+    // In front of the eye, but far to the side of the view.
+    let aside = Sphere {
+        centre: Vec3::new(30.0, 0.0, 0.0),
+        radius: 1.0,
+    };
+    assert_eq!(light_scissor(&m, aside, 400, 400), None);
+}

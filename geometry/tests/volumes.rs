@@ -685,3 +685,109 @@ fn cap_failures_say_why() {
     .to_string();
     assert!(s.contains("0.250") && s.contains("plane"), "{s}");
 }
+
+/// A closed mesh with inexact coordinates (scaled and moved by values f32 cannot hold), so
+/// that the facing filter's plane coefficients carry rounding error of their own.
+fn inexact_sphere(offset: Vec3) -> Mesh {
+    procedural::icosphere(2, 1.37)
+        .unwrap()
+        .map_positions(|p| p * 1.013 + offset)
+        .unwrap()
+}
+
+/// Lights a few ulps off a face's plane, far out along it: the float filter must see that
+/// it cannot decide and leave those faces to the exact predicate.
+fn lights_on_face_planes(mesh: &Mesh, faces: usize) -> Vec<(usize, VolumeLight)> {
+    let mut out = Vec::new();
+    for (f, t) in mesh.triangles().iter().enumerate().take(faces) {
+        let [a, b, c] = t.map(|i| mesh.positions()[i as usize].as_dvec3());
+        let n = (b - a).cross(c - a).normalize();
+        let along = (b - a).normalize();
+        let centroid = (a + b + c) / 3.0;
+        for k in [-3.0, -1.0, 0.0, 1.0, 3.0] {
+            let p = centroid + along * 12.0 + n * k * 2e-6;
+            out.push((f, VolumeLight::Point(p.as_vec3())));
+        }
+    }
+    out
+}
+
+#[test]
+fn lights_a_few_ulps_off_a_face_plane_classify_exactly() {
+    for offset in [Vec3::new(0.1, 0.3, 0.7), Vec3::new(300.3, -70.1, 41.9)] {
+        let mesh = inexact_sphere(offset);
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let mut s = Silhouette::new();
+        let (mut checked, mut unsure_sides) = (0, 0);
+        for (f, light) in lights_on_face_planes(&mesh, 80) {
+            if caster.silhouette(light, &mut s).is_err() {
+                continue;
+            }
+            checked += 1;
+            let [a, b, c] = mesh.triangles()[f].map(|i| mesh.positions()[i as usize]);
+            unsure_sides += usize::from(plane_side(a, b, c, light).abs() < 1e-3);
+            for (g, t) in mesh.triangles().iter().enumerate() {
+                let [a, b, c] = t.map(|i| mesh.positions()[i as usize]);
+                assert_eq!(
+                    s.facing().faces_light(gnomon_geometry::FaceId(g as u32)),
+                    faces_light(a, b, c, light),
+                    "offset {offset}, face {g}, light {light:?}"
+                );
+            }
+        }
+        assert!(checked >= 350, "{checked} lights checked");
+        assert!(unsure_sides > 0, "no light came near a plane");
+    }
+}
+
+#[test]
+fn incremental_follows_a_light_creeping_across_face_planes_far_from_the_origin() {
+    // Far from the origin, a plane's d term dominates the facing sums: the slack bound must
+    // count it as the filter does.
+    let mesh = inexact_sphere(Vec3::new(300.3, -70.1, 41.9));
+    let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+    let tree = SilhouetteHierarchy::new(&caster);
+    let mut inc = IncrementalSilhouette::new(&tree);
+    let mut s = Silhouette::new();
+    for (f, t) in mesh.triangles().iter().enumerate().take(12) {
+        let [a, b, c] = t.map(|i| mesh.positions()[i as usize].as_dvec3());
+        let n = (b - a).cross(c - a).normalize();
+        let start = (a + b + c) / 3.0 + (b - a).normalize() * 12.0;
+        // Across the plane in steps of about a thousandth of a unit.
+        for k in -20..=20 {
+            let light = VolumeLight::Point((start + n * (f64::from(k) * 1e-3)).as_vec3());
+            let expected = caster.silhouette(light, &mut s).map(|()| s.sorted_edges());
+            let got = inc
+                .update(&tree, &caster, light)
+                .map(|()| inc.sorted_edges());
+            assert_eq!(got, expected, "face {f}, step {k}, light {light:?}");
+        }
+    }
+}
+
+#[test]
+fn a_light_in_a_face_plane_is_on_the_surface_only_inside_the_face() {
+    let cube = procedural::cuboid(Vec3::ONE, 1).unwrap();
+    let caster = Caster::new(&cube, OpenMeshPolicy::Reject).unwrap();
+    let mut s = Silhouette::new();
+    // In the top face's plane (y = 1), beside the cube on every side and past every corner
+    // (each triangle's edge and vertex regions): not on a surface.
+    let mut beside = Vec::new();
+    for (x, z) in [(1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 0.4), (0.4, 1.0)] {
+        for (sx, sz) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+            beside.push(Vec3::new(1.5 * sx * x, 1.0, 1.5 * sz * z));
+            beside.push(Vec3::new(3.0 * sx * x, 1.0, 3.0 * sz * z));
+        }
+    }
+    for p in beside {
+        assert!(
+            caster.silhouette(VolumeLight::Point(p), &mut s).is_ok(),
+            "{p} is off the cube"
+        );
+    }
+    // On the top face itself: an error.
+    assert!(matches!(
+        caster.silhouette(VolumeLight::Point(Vec3::new(0.2, 1.0, 0.3)), &mut s),
+        Err(VolumeError::LightOnSurface { .. })
+    ));
+}
