@@ -326,9 +326,7 @@ impl GpuContext {
         buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Map(e.to_string()))?;
+        wait_for_submissions(&self.device).map_err(|e| GpuError::Map(e.to_string()))?;
         rx.recv()
             .map_err(|e| GpuError::Map(e.to_string()))?
             .map_err(|e| GpuError::Map(e.to_string()))?;
@@ -346,10 +344,7 @@ impl GpuContext {
     /// # Errors
     /// [`GpuError::DeviceLost`] when the wait fails.
     pub fn wait_idle(&self) -> Result<(), GpuError> {
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map(|_| ())
-            .map_err(|e| GpuError::DeviceLost(e.to_string()))
+        wait_for_submissions(&self.device).map_err(|e| GpuError::DeviceLost(e.to_string()))
     }
 
     /// Errors raised outside any scope since the last call, and device loss.
@@ -442,5 +437,26 @@ impl GpuContext {
         }
         self.check_health()?;
         Ok(out)
+    }
+}
+
+/// The longest gnomon waits for the GPU's submitted work before it calls the device lost.
+pub const MAX_GPU_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
+
+/// Blocks until every submission on `device` has finished. wgpu's GL backend bounds one
+/// wait to `i32::MAX` nanoseconds (`glClientWaitSync` through glow), about 2.1 s, even when
+/// asked to wait indefinitely; a software rasteriser can take longer than that for one
+/// submission (a backprojection frame on llvmpipe), so a timed-out wait is retried until
+/// [`MAX_GPU_WAIT`] has passed.
+///
+/// # Errors
+/// The poll's error, or its timeout after [`MAX_GPU_WAIT`].
+pub(crate) fn wait_for_submissions(device: &wgpu::Device) -> Result<(), wgpu::PollError> {
+    let started = std::time::Instant::now();
+    loop {
+        match device.poll(wgpu::PollType::wait_indefinitely()) {
+            Err(wgpu::PollError::Timeout) if started.elapsed() < MAX_GPU_WAIT => {}
+            other => return other.map(|_| ()),
+        }
     }
 }

@@ -361,8 +361,7 @@ impl FrameTechnique for Accumulation {
                 self.pass.record(&mut sub, &step, to);
                 queue.submit([sub.finish()]);
                 if k % 8 == 7 {
-                    device
-                        .poll(wgpu::PollType::wait_indefinitely())
+                    crate::context::wait_for_submissions(device)
                         .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
                 }
             }
