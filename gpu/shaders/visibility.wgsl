@@ -29,6 +29,15 @@ const FILTER_BACKPROJECTION: u32 = 7u; // micro-occluders projected onto the lig
 
 const MAX_TAPS: u32 = 64u;
 
+// The pipeline's specialisation (VisibilityPass builds one pipeline per combination): the
+// light kind, bias mode, filter and output, as pipeline-overridable constants, so that the
+// driver compiles only the code the lookup takes. The uniform keeps the same values as
+// numbers beside them (toward_light.w, bias.w, kernel.x, cascade.z).
+override LIGHT_KIND: u32 = 0u;
+override BIAS_MODE: u32 = 0u;
+override FILTER: u32 = 0u;
+override OUTPUT: u32 = 0u;
+
 // Outputs (cascade.z).
 const OUT_VISIBILITY: u32 = 0u;
 const OUT_CASCADE: u32 = 1u;
@@ -83,7 +92,8 @@ var<private> tap_gradient: vec2<f32>;
 // The receiver's unit normal (backprojection keeps only micro-occluders above its plane).
 var<private> receiver_normal: vec3<f32>;
 
-// VertexIn, world_position and world_normal: scene_vertex.wgsl, prepended.
+// VertexIn, world_position and world_normal: scene_vertex.wgsl, prepended; the gnomon_*
+// lookup functions: shadow_lookup.wgsl, prepended.
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -101,7 +111,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
 }
 
 fn light_kind() -> u32 {
-    return u32(frame.toward_light.w);
+    return LIGHT_KIND;
 }
 
 // The unit direction from `p` toward the light.
@@ -112,121 +122,44 @@ fn toward(p: vec3<f32>) -> vec3<f32> {
     return normalize(frame.toward_light.xyz - p);
 }
 
-// The cube face (layer) of the direction `r` from a point light: the major axis, as cube
-// sampling chooses it, in the order +X, -X, +Y, -Y, +Z, -Z.
-fn cube_face(r: vec3<f32>) -> u32 {
-    let a = abs(r);
-    if (a.x >= a.y && a.x >= a.z) {
-        return select(1u, 0u, r.x > 0.0);
-    }
-    if (a.y >= a.z) {
-        return select(3u, 2u, r.y > 0.0);
-    }
-    return select(5u, 4u, r.z > 0.0);
+// The lookup's bias from the frame (gnomon_gpu::WgslBias's fields, as the uniform packs them).
+fn frame_bias() -> GnomonBias {
+    return GnomonBias(frame.bias.x, frame.bias.y, frame.bias2.w, BIAS_MODE, frame.bias2.x,
+                      frame.bias2.y, frame.bias2.z, 0.0);
 }
 
-fn split(i: u32) -> f32 {
-    return frame.splits[i / 4u][i % 4u];
-}
-
-fn map_uv(m: mat4x4<f32>, p: vec3<f32>) -> vec2<f32> {
-    let c = m * vec4<f32>(p, 1.0);
-    return vec2<f32>(c.x, -c.y) / (2.0 * c.w);
-}
-
-// The world size of one texel of map `m` at `p`, across the light, as the side of the
-// square texel with the same half diagonal: texels of focused and warped maps are not
-// square, and the lookup can land up to half the longer diagonal from the texel centre.
-// The map's uv Jacobian on the plane perpendicular to the light comes from finite
-// differences along two directions there; its inverse takes the texel's diagonals
-// (1/res)(1, +-1) back to world lengths.
-fn texel_size_world(m: mat4x4<f32>, p: vec3<f32>, l: vec3<f32>) -> f32 {
-    var helper = vec3<f32>(0.0, 1.0, 0.0);
-    if (abs(l.y) > 0.9) {
-        helper = vec3<f32>(1.0, 0.0, 0.0);
-    }
-    let a = normalize(cross(l, helper));
-    let b = cross(l, a);
-    let h = max(1e-3, 1e-4 * length(p));
-    let uv = map_uv(m, p);
-    let ja = (map_uv(m, p + a * h) - uv) / h;
-    let jb = (map_uv(m, p + b * h) - uv) / h;
-    let det = ja.x * jb.y - jb.x * ja.y;
-    let scale = max(dot(ja, ja), dot(jb, jb));
-    if (!(abs(det) > 1e-12 * scale) || !(scale > 0.0)) {
-        // Edge-on to the light: no meaningful texel size.
-        return 0.0;
-    }
-    let d1 = length(vec2<f32>(jb.y - jb.x, ja.x - ja.y)) / abs(det);
-    let d2 = length(vec2<f32>(jb.y + jb.x, -ja.x - ja.y)) / abs(det);
-    return min(max(d1, d2) / (1.41421356 * frame.bias.z), 1e12);
-}
-
-// The map's (uv, depth) of `p` in cascade `i`, and its w.
-fn map_point(i: u32, p: vec3<f32>) -> vec4<f32> {
-    let c = frame.light_clip_from_world[i] * vec4<f32>(p, 1.0);
-    let ndc = c.xyz / c.w;
-    return vec4<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, ndc.z, c.w);
-}
-
-// Visibility of `world` (normal `n`, cos_theta = n . l) in cascade `i`. `gradient` is the
-// receiver's depth gradient in uv (receiver-plane mode), `has_gradient` whether it exists.
-fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, gradient: vec2<f32>,
-          has_gradient: bool) -> f32 {
+// Visibility of `world` (normal `n`, cos_theta = n . l) in cascade `i`. `plane` is the
+// receiver's depth gradient in uv (gnomon_receiver_plane), z 0 where it has none.
+fn lookup(cascade: u32, world: vec3<f32>, n: vec3<f32>, cos_theta: f32, plane: vec3<f32>) -> f32 {
     let l = toward(world);
     var i = cascade;
     if (light_kind() == LIGHT_POINT) {
-        i = cube_face(world - frame.toward_light.xyz);
+        i = gnomon_cube_face(world - frame.toward_light.xyz);
     }
     let m = frame.light_clip_from_world[i];
-    if ((m * vec4<f32>(world, 1.0)).w <= 0.0) {
+    if (gnomon_map_point(m, world).w <= 0.0) {
         return 1.0;
     }
-    let sin_theta = sqrt(max(0.0, 1.0 - cos_theta * cos_theta));
-    var offset = 0.0;
-    var texel_depth = 0.0;
-    if (frame.bias.y > 0.0 || frame.bias2.w > 0.0) {
-        let t = texel_size_world(m, world, l);
-        offset = frame.bias.y * t * sin_theta;
-        // The map's depth change over one texel's width along the light, for the
-        // texel-depth term: covers a nearer surface sharing the texel (concave corners).
-        let h = max(1e-3, 1e-4 * length(world));
-        let dz = abs(map_point(i, world - l * h).z - map_point(i, world).z) / h;
-        texel_depth = frame.bias2.w * t * dz;
-    }
-    let p = world + n * offset;
+    let res = frame.bias.z;
+    let bias = frame_bias();
+    let offsets = gnomon_bias_offsets(m, res, world, n, l, cos_theta, bias);
+    let p = world + n * offsets.x;
     if (light_kind() == LIGHT_POINT) {
         // The offset point may cross into the neighbouring face: look it up there.
-        i = cube_face(p - frame.toward_light.xyz);
+        i = gnomon_cube_face(p - frame.toward_light.xyz);
     }
-    let q = map_point(i, p);
-    if (q.w <= 0.0) {
+    let q = gnomon_map_point(frame.light_clip_from_world[i], p);
+    if (!gnomon_map_covers(q)) {
         return 1.0;
     }
-    let uv = q.xy;
-    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || q.z < 0.0 || q.z > 1.0) {
-        return 1.0;
-    }
-    let mode = u32(frame.bias.w);
-    var reference = q.z - frame.bias.x - texel_depth;
-    if (mode == BIAS_SLOPE) {
-        let c = min(cos_theta, 1.0);
-        let tan_theta = sqrt(max(0.0, 1.0 - c * c)) / c;
-        reference = q.z - min(frame.bias2.x * tan_theta + frame.bias.x, frame.bias2.y);
-    } else if (mode == BIAS_RELATIVE) {
-        reference = q.z * (1.0 - frame.bias2.z);
-    } else if (mode == BIAS_RECEIVER_PLANE && has_gradient) {
-        let res = frame.bias.z;
-        let centre = (floor(uv * res) + 0.5) / res;
-        reference = q.z + dot(gradient, centre - uv) - frame.bias.x;
-    }
-    tap_gradient = select(vec2<f32>(0.0), gradient, has_gradient);
+    let reference = gnomon_reference_depth(q, res, cos_theta, bias, offsets.y, plane);
+    tap_gradient = select(vec2<f32>(0.0), plane.xy, plane.z > 0.5);
     receiver_normal = n;
-    return filtered(i, uv, reference, world, l, m);
+    return filtered(i, q.xy, reference, world, l, m);
 }
 
 fn compare_at(uv: vec2<f32>, layer: i32, reference: f32) -> f32 {
-    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, layer, reference);
+    return gnomon_compare_layer(shadow_map, shadow_sampler, uv, layer, reference);
 }
 
 // A filter tap `offset` (uv) away from the lookup at (uv, reference), compared against
@@ -315,7 +248,7 @@ fn pcss(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -
     let d_b = sum / blockers;
     let penumbra = select(0.0, (d_r - d_b) / d_b * size, d_r > d_b && d_b > 0.0);
     let radius = clamp(0.5 * penumbra / t_r, 0.5, largest);
-    if (u32(frame.kernel.x) == FILTER_CONTACT) {
+    if (FILTER == FILTER_CONTACT) {
         // Contact hardening from the search taps alone (after Filament's DPCF; this reuse is
         // gnomon's): a Vogel disk's taps are ordered by radius, tap k at sqrt((k + 1/2) / n)
         // of the search radius, so the first m = n (radius / search)^2 of them are the taps
@@ -518,7 +451,7 @@ fn tent_pcf(uv: vec2<f32>, layer: i32, reference: f32, n: u32) -> f32 {
 fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32>,
             m: mat4x4<f32>) -> f32 {
     let layer = i32(i);
-    let mode = u32(frame.kernel.x);
+    let mode = FILTER;
     let res = frame.bias.z;
     if (mode == FILTER_BOX) {
         let h = i32(frame.kernel.y) / 2;
@@ -534,7 +467,7 @@ fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32
     if (mode == FILTER_DISK) {
         var radius = frame.kernel.z;
         if (frame.kernel.w > 0.5) {
-            let t = texel_size_world(m, world, l);
+            let t = gnomon_texel_size_world(m, frame.bias.z, world, l);
             radius = select(1.0, radius / t, t > 0.0);
         }
         return disk_pcf(uv, layer, reference, u32(frame.kernel.y), radius);
@@ -543,10 +476,10 @@ fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32
         return tent_pcf(uv, layer, reference, u32(frame.kernel.y));
     }
     if (mode == FILTER_PCSS || mode == FILTER_CONTACT) {
-        return pcss(uv, layer, reference, world, texel_size_world(m, world, l));
+        return pcss(uv, layer, reference, world, gnomon_texel_size_world(m, frame.bias.z, world, l));
     }
     if (mode == FILTER_BACKPROJECTION) {
-        return backprojection(uv, layer, reference, world, texel_size_world(m, world, l));
+        return backprojection(uv, layer, reference, world, gnomon_texel_size_world(m, frame.bias.z, world, l));
     }
     // Nearest, or the hardware 2x2 (the pass binds a linear comparison sampler for it).
     return compare_at(uv, layer, reference);
@@ -558,37 +491,21 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     // The cascade and its blend weight (shadowmath::cascade_blend).
     let count = u32(frame.cascade.x);
     let depth = dot(frame.view_depth.xyz, in.world) + frame.view_depth.w;
-    var i = 0u;
-    for (var k = 1u; k < count; k = k + 1u) {
-        if (depth >= split(k)) {
-            i = k;
-        }
-    }
+    let cascade = gnomon_cascade(depth, frame.splits, count, frame.cascade.y);
+    var i = u32(cascade.x);
+    var blend = cascade.y;
     if (light_kind() == LIGHT_POINT) {
-        i = cube_face(in.world - frame.toward_light.xyz);
-    }
-    var blend = 0.0;
-    if (i + 1u < count && frame.cascade.y > 0.0) {
-        let start = split(i);
-        let end = split(i + 1u);
-        let band_start = end - (end - start) * min(frame.cascade.y, 1.0);
-        if (depth >= band_start) {
-            blend = clamp((depth - band_start) / (end - band_start), 0.0, 1.0);
-        }
+        i = gnomon_cube_face(in.world - frame.toward_light.xyz);
+        blend = 0.0;
     }
 
     // Derivatives in uniform control flow: the receiver plane in the map, and the map's
     // texels per screen pixel.
-    let q = map_point(i, in.world);
+    let q = gnomon_map_point(frame.light_clip_from_world[i], in.world);
     let dx = dpdx(q.xyz);
     let dy = dpdy(q.xyz);
-    let det = dx.x * dy.y - dx.y * dy.x;
-    let has_gradient = abs(det) > 1.2e-7 * (dot(dx.xy, dx.xy) + dot(dy.xy, dy.xy));
-    var gradient = vec2<f32>(0.0);
-    if (has_gradient) {
-        gradient = vec2<f32>(dx.z * dy.y - dy.z * dx.y, dx.x * dy.z - dy.x * dx.z) / det;
-    }
-    let output = u32(frame.cascade.z);
+    let plane = gnomon_receiver_plane(dx, dy);
+    let output = OUTPUT;
     if (output == OUT_CASCADE) {
         return vec4<f32>(f32(i + 1u) + blend * 0.5, 0.0, 0.0, 1.0);
     }
@@ -606,11 +523,11 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (cos_theta <= 0.0) {
         return vec4<f32>(0.0, 0.0, 0.0, 1.0);
     }
-    var lit = lookup(i, in.world, n, cos_theta, gradient, has_gradient);
+    var lit = lookup(i, in.world, n, cos_theta, plane);
     if (blend > 0.0) {
         // The next cascade's own gradient is not known here; its receiver-plane mode falls
         // back to the plain comparison inside the band.
-        let next = lookup(i + 1u, in.world, n, cos_theta, vec2<f32>(0.0), false);
+        let next = lookup(i + 1u, in.world, n, cos_theta, vec3<f32>(0.0));
         lit = mix(lit, next, blend);
     }
     return vec4<f32>(lit, 0.0, 0.0, 1.0);

@@ -47,9 +47,11 @@
 mod capabilities;
 mod context;
 mod frame;
+pub mod host;
 mod passes;
 mod scene;
 pub mod techniques;
+pub mod wgsl;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
 pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
@@ -57,6 +59,7 @@ pub use frame::{
     Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with,
     render_gbuffer_channel,
 };
+pub use host::{HostVertexLayout, InstanceTransform, SCENE_CASTER_LAYOUT, ShadowCasters};
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
     BAKED_AO_TEXTURE_FORMAT, BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame,

@@ -152,6 +152,39 @@ pub(crate) fn scene_pipeline(
     depth_stencil: Option<wgpu::DepthStencilState>,
     cull_mode: Option<wgpu::Face>,
 ) -> wgpu::RenderPipeline {
+    specialised_scene_pipeline(
+        device,
+        label,
+        layout,
+        shader,
+        vertex,
+        fragment,
+        depth_stencil,
+        cull_mode,
+        &SCENE_LAYOUTS,
+        &[],
+    )
+}
+
+/// [`scene_pipeline`] over the vertex buffers `buffers`, with values for the shader's
+/// pipeline-overridable constants (both stages).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn specialised_scene_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    vertex: &str,
+    fragment: Option<(&str, wgpu::TextureFormat)>,
+    depth_stencil: Option<wgpu::DepthStencilState>,
+    cull_mode: Option<wgpu::Face>,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
+    let options = wgpu::PipelineCompilationOptions {
+        constants,
+        ..wgpu::PipelineCompilationOptions::default()
+    };
     let targets = fragment.map(|(_, format)| {
         [Some(wgpu::ColorTargetState {
             format,
@@ -165,8 +198,8 @@ pub(crate) fn scene_pipeline(
         vertex: wgpu::VertexState {
             module: shader,
             entry_point: Some(vertex),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            buffers: &SCENE_LAYOUTS,
+            compilation_options: options.clone(),
+            buffers,
         },
         primitive: wgpu::PrimitiveState {
             cull_mode,
@@ -179,7 +212,7 @@ pub(crate) fn scene_pipeline(
             .map(|((entry, _), targets)| wgpu::FragmentState {
                 module: shader,
                 entry_point: Some(entry),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                compilation_options: options.clone(),
                 targets,
             }),
         multiview_mask: None,

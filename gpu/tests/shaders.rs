@@ -1,7 +1,7 @@
 //! Every WGSL file under gpu/shaders parses and validates with naga, on the CPU, as the
 //! crate builds it: `scene_vertex.wgsl` and `fullscreen.wgsl` prepended to the others, the
 //! shading model to the forward and deferred passes, and the AO prelude to the screen-space
-//! AO passes.
+//! AO passes, and the shadow lookup library to the visibility pass.
 
 #[test]
 fn every_shader_validates() {
@@ -23,7 +23,9 @@ fn every_shader_validates() {
         // The preludes each file is built with (see gpu/src/passes).
         let source = match name.as_str() {
             "scene_vertex.wgsl" | "fullscreen.wgsl" | "vertex_ao.wgsl" | "texture_ao.wgsl"
-            | "ao_common.wgsl" => body,
+            | "ao_common.wgsl" | "shadow_lookup.wgsl" => body,
+            // The lookup library (gnomon_gpu::wgsl) before the visibility pass.
+            "visibility.wgsl" => format!("{prelude}\n{}\n{body}", gnomon_gpu::wgsl::SHADOW_LOOKUP),
             // `shade` reads the uniform its users declare.
             "lighting.wgsl" => {
                 format!("{body}\n@group(0) @binding(0) var<uniform> shading: Shading;")

@@ -5,8 +5,10 @@
 
 use crate::capabilities::Capabilities;
 use crate::context::GpuError;
+use crate::host::{HostVertexLayout, SCENE_CASTER_LAYOUT, ShadowCasters};
 use crate::scene::{
-    GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
+    GpuScene, clearing_pass, depth_state, one_group_layout, scene_shader,
+    specialised_scene_pipeline,
 };
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
@@ -105,6 +107,8 @@ pub struct ShadowDepthPass {
     /// Bytes between the per-layer matrices in `uniform` (the device's uniform offset
     /// alignment).
     stride: u64,
+    /// The casters' vertex layout the pipeline reads.
+    vertex_layout: HostVertexLayout,
 }
 
 #[repr(C)]
@@ -116,14 +120,49 @@ struct LightUniform {
 const _: () = assert!(std::mem::size_of::<LightUniform>() == 64);
 
 impl ShadowDepthPass {
-    /// Creates the pass's pipeline and buffers.
+    /// Creates the pass's pipeline and buffers, for [`GpuScene`]'s casters.
     #[must_use]
     pub fn new(device: &wgpu::Device, options: DepthPassOptions) -> Self {
-        let shader = scene_shader(
-            device,
-            "gnomon shadow_depth.wgsl",
-            include_str!("../../shaders/shadow_depth.wgsl"),
-        );
+        Self::build(device, options, SCENE_CASTER_LAYOUT)
+    }
+
+    /// Creates the pass for a host's own vertex buffers, described by `layout` (the vertex
+    /// contract of [`crate::host`]); record it with a [`ShadowCasters`] of that layout.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a layout that breaks the contract or the device's
+    /// limits, naming the field.
+    pub fn for_layout(
+        device: &wgpu::Device,
+        options: DepthPassOptions,
+        layout: HostVertexLayout,
+    ) -> Result<Self, GpuError> {
+        layout.validate(&device.limits())?;
+        Ok(Self::build(device, options, layout))
+    }
+
+    /// The vertex layout the pass was made for.
+    #[must_use]
+    pub fn vertex_layout(&self) -> HostVertexLayout {
+        self.vertex_layout
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        options: DepthPassOptions,
+        vertex_layout: HostVertexLayout,
+    ) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon shadow_depth.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(
+                format!(
+                    "{}\n{}",
+                    vertex_layout.wgsl(),
+                    include_str!("../../shaders/shadow_depth.wgsl")
+                )
+                .into(),
+            ),
+        });
         let mut entry = uniform_entry(0, wgpu::ShaderStages::VERTEX);
         if let wgpu::BindingType::Buffer {
             has_dynamic_offset,
@@ -171,7 +210,27 @@ impl ShadowDepthPass {
             slope_scale: options.depth_bias_slope,
             clamp: 0.0,
         };
-        let pipeline = scene_pipeline(
+        let (vertex, instance) = vertex_layout.attributes();
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: vertex_layout.array_stride,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &vertex,
+            }),
+            vertex_layout
+                .instance_transform
+                .map(|t| wgpu::VertexBufferLayout {
+                    array_stride: t.array_stride,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &instance,
+                }),
+        ];
+        let buffers = if buffers[1].is_some() {
+            &buffers[..]
+        } else {
+            &buffers[..1]
+        };
+        let pipeline = specialised_scene_pipeline(
             device,
             "gnomon shadow depth pipeline",
             &pipeline_layout,
@@ -180,29 +239,41 @@ impl ShadowDepthPass {
             None,
             Some(depth),
             cull_mode,
+            buffers,
+            &[],
         );
         Self {
             pipeline,
             uniform,
             bind_group,
             stride,
+            vertex_layout,
         }
     }
 
-    /// Records one depth pass per layer: `scene`'s casters seen through each matrix into its
-    /// target (a 2-D [`SHADOW_FORMAT`] view, for example one layer of an array), cleared to
-    /// 1 first. The matrices are written to the pass's buffer at once, so record it once
-    /// per submission.
+    /// Records one depth pass per layer: the casters (a [`GpuScene`], or a host's
+    /// [`ShadowCasters`]) seen through each matrix into its target (a 2-D
+    /// [`SHADOW_FORMAT`] view, for example one layer of an array), cleared to 1 first. The
+    /// matrices are written to the pass's buffer at once, so record it once per submission.
     ///
     /// # Errors
-    /// [`GpuError::InvalidArgument`] for more than [`MAX_LAYERS`] layers.
-    pub fn record(
+    /// [`GpuError::InvalidArgument`] for more than [`MAX_LAYERS`] layers, or casters whose
+    /// vertex layout is not the one the pass was made for.
+    pub fn record<C: ShadowCasters + ?Sized>(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
-        scene: &GpuScene,
+        scene: &C,
         layers: &[(Mat4, &wgpu::TextureView)],
     ) -> Result<(), GpuError> {
+        if scene.vertex_layout() != self.vertex_layout {
+            return Err(GpuError::InvalidArgument(format!(
+                "the casters' vertex layout {:?} is not the layout this shadow depth pass \
+                 was made for, {:?}",
+                scene.vertex_layout(),
+                self.vertex_layout
+            )));
+        }
         if layers.len() > MAX_LAYERS {
             return Err(GpuError::InvalidArgument(format!(
                 "{} shadow-map layers; at most {MAX_LAYERS}",
@@ -223,10 +294,10 @@ impl ShadowDepthPass {
         Ok(())
     }
 
-    fn record_layer(
+    fn record_layer<C: ShadowCasters + ?Sized>(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        scene: &GpuScene,
+        scene: &C,
         offset: u32,
         target: &wgpu::TextureView,
     ) {
@@ -683,32 +754,24 @@ struct FrameUniform {
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560 + 32 + 64 + 512);
 
 impl FrameUniform {
+    /// The pipeline-overridable constants of visibility.wgsl, from the numbers the uniform
+    /// carries: light kind, bias mode, filter, output.
+    fn specialisation(&self) -> [u32; 4] {
+        [
+            self.toward_light[3],
+            self.bias[3],
+            self.filter[0],
+            self.cascade[2],
+        ]
+        .map(|v| v as u32)
+    }
+
     fn new(frame: &VisibilityFrame) -> Self {
-        // bias: constant, normal offset texels, resolution, mode; bias2: slope, max, epsilon.
-        let (constant, offset, mode, bias2) = match frame.bias {
-            LookupBias::None => (0.0, 0.0, 0.0, [0.0; 4]),
-            LookupBias::Constant(c) => (c, 0.0, 0.0, [0.0; 4]),
-            LookupBias::SlopeScaled {
-                constant,
-                slope,
-                max,
-            } => (constant, 0.0, 1.0, [slope, max, 0.0, 0.0]),
-            LookupBias::Relative(e) => (0.0, 0.0, 2.0, [0.0, 0.0, e, 0.0]),
-            LookupBias::NormalOffset(t) => (0.0, t, 0.0, [0.0; 4]),
-            LookupBias::ReceiverPlane(c) => (c, 0.0, 3.0, [0.0; 4]),
-            LookupBias::Automatic => {
-                // bias::automatic with a unit texel at grazing incidence: the shader
-                // supplies the texel size and sin θ per fragment.
-                // corner_world for a unit texel is the margin in texel widths.
-                let b = gnomon_shadowmath::bias::automatic(1.0, 0.0, 0.0, f32::INFINITY);
-                (
-                    b.constant_depth,
-                    b.normal_offset_world,
-                    0.0,
-                    [0.0, 0.0, 0.0, b.corner_world],
-                )
-            }
-        };
+        // bias: constant, normal offset texels, resolution, mode; bias2: slope, max,
+        // epsilon, texel depth (the lookup library's GnomonBias, packed).
+        let b = crate::wgsl::WgslBias::new(frame.bias);
+        let (constant, offset, mode) = (b.constant, b.normal_offset_texels, b.mode as f32);
+        let bias2 = [b.slope, b.max, b.epsilon, b.texel_depth];
         let output = match frame.output {
             VisibilityOutput::Visibility => 0.0,
             VisibilityOutput::CascadeIndex => 1.0,
@@ -801,7 +864,14 @@ impl FrameUniform {
 /// it was made for (see [`crate::VISIBILITY_FORMATS`]).
 #[derive(Debug)]
 pub struct VisibilityPass {
-    pipeline: wgpu::RenderPipeline,
+    shader: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    visibility_format: wgpu::TextureFormat,
+    /// One pipeline per specialisation (light kind, bias mode, filter, output), made on
+    /// first use: the shader's branches on them are pipeline-overridable constants, so the
+    /// driver compiles only the lookup a frame takes (5× faster on llvmpipe than one
+    /// pipeline branching on uniforms).
+    pipelines: std::sync::Mutex<std::collections::HashMap<[u32; 4], wgpu::RenderPipeline>>,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     sampler: wgpu::Sampler,
@@ -815,7 +885,11 @@ impl VisibilityPass {
         let shader = scene_shader(
             device,
             "gnomon visibility.wgsl",
-            include_str!("../../shaders/visibility.wgsl"),
+            &format!(
+                "{}\n{}",
+                crate::wgsl::SHADOW_LOOKUP,
+                include_str!("../../shaders/visibility.wgsl")
+            ),
         );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon visibility layout"),
@@ -864,27 +938,56 @@ impl VisibilityPass {
         });
         let pipeline_layout =
             one_group_layout(device, "gnomon visibility pipeline layout", &layout);
-        let pipeline = scene_pipeline(
-            device,
-            "gnomon visibility pipeline",
-            &pipeline_layout,
-            &shader,
-            "vs_main",
-            Some(("fs_main", visibility_format)),
-            Some(depth_state(
-                CAMERA_DEPTH_FORMAT,
-                true,
-                wgpu::CompareFunction::Less,
-            )),
-            None,
-        );
-        Self {
-            pipeline,
+        let pass = Self {
+            shader,
+            pipeline_layout,
+            visibility_format,
+            pipelines: std::sync::Mutex::default(),
             layout,
             uniform,
             sampler,
             linear_sampler,
-        }
+        };
+        // The plain hard-shadow lookup is made at once, so that a shader error shows here.
+        // (All zeros: a directional light, the plain bias, nearest, visibility.)
+        pass.pipeline(device, &FrameUniform::zeroed());
+        pass
+    }
+
+    /// The pipeline specialised for `uniform`'s light kind, bias mode, filter and output.
+    fn pipeline(&self, device: &wgpu::Device, uniform: &FrameUniform) -> wgpu::RenderPipeline {
+        let key = uniform.specialisation();
+        let mut cache = self
+            .pipelines
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        cache
+            .entry(key)
+            .or_insert_with(|| {
+                let constants = [
+                    ("LIGHT_KIND", f64::from(key[0])),
+                    ("BIAS_MODE", f64::from(key[1])),
+                    ("FILTER", f64::from(key[2])),
+                    ("OUTPUT", f64::from(key[3])),
+                ];
+                specialised_scene_pipeline(
+                    device,
+                    "gnomon visibility pipeline",
+                    &self.pipeline_layout,
+                    &self.shader,
+                    "vs_main",
+                    Some(("fs_main", self.visibility_format)),
+                    Some(depth_state(
+                        CAMERA_DEPTH_FORMAT,
+                        true,
+                        wgpu::CompareFunction::Less,
+                    )),
+                    None,
+                    &crate::scene::SCENE_LAYOUTS,
+                    &constants,
+                )
+            })
+            .clone()
     }
 
     /// Records the camera pass: `scene` into `visibility` (a view of the pass's format,
@@ -904,11 +1007,9 @@ impl VisibilityPass {
         visibility: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
-        queue.write_buffer(
-            &self.uniform,
-            0,
-            bytemuck::bytes_of(&FrameUniform::new(frame)),
-        );
+        let uniform = FrameUniform::new(frame);
+        let pipeline = self.pipeline(device, &uniform);
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("gnomon visibility bind group"),
             layout: &self.layout,
@@ -944,7 +1045,7 @@ impl VisibilityPass {
             wgpu::Color::BLACK,
             Some(depth),
         );
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind_group, &[]);
         scene.draw_all(&mut pass);
     }

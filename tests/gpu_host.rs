@@ -1,0 +1,125 @@
+//! A host renderer's own geometry and shaders with gnomon's passes (issue 17, part 6): the
+//! `host_renderer` example, run as a test, and the vertex contract's refusals.
+
+mod support;
+
+#[path = "../examples/host_renderer.rs"]
+#[allow(dead_code)]
+mod host_renderer;
+
+use gnomon::gpu::{
+    DepthPassOptions, GpuError, GpuScene, HostVertexLayout, InstanceTransform, SHADOW_FORMAT,
+    ShadowDepthPass,
+};
+
+fn out_dir(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("gnomon-host-{name}-{}", std::process::id()))
+}
+
+#[test]
+fn a_host_vertex_format_and_the_wgsl_lookup_match_the_reference_and_gnomons_own_renderer() {
+    if support::skip_requested() {
+        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1");
+        return;
+    }
+    let m = host_renderer::run(&out_dir("right")).expect("the example runs");
+    eprintln!("{m:?}");
+    assert!(m.receivers > 10_000, "{m:?}");
+    // The same lookup on the same geometry: no pixel apart (measured: 0 on llvmpipe's GL
+    // and lavapipe), and the reference error gnomon's own renderer has (0.197%).
+    assert!(m.within_tolerance(), "{m:?}");
+    assert!(m.apart <= m.receivers / 1000, "{m:?}");
+    assert!((m.host_mismatch - m.gnomon_mismatch).abs() < 1e-3, "{m:?}");
+}
+
+#[test]
+fn a_wrong_vertex_layout_is_caught_by_the_measurement() {
+    if support::skip_requested() {
+        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1");
+        return;
+    }
+    // The position read from byte 0, where the host keeps its normal: the casters shrink
+    // to unit vectors about the origin and their shadows go.
+    let wrong = HostVertexLayout {
+        position_offset: 0,
+        ..host_renderer::HOST_LAYOUT
+    };
+    let m = host_renderer::run_with(&out_dir("wrong"), wrong).expect("the example runs");
+    eprintln!("{m:?}");
+    // Measured: 2.1% against the reference (tolerance 0.5%), 572 pixels apart from
+    // gnomon's own renderer (tolerance 0.1%, 27 pixels).
+    assert!(!m.within_tolerance(), "{m:?}");
+    assert!(m.host_mismatch > 0.01, "{m:?}");
+    assert!(m.apart > m.receivers / 100, "{m:?}");
+}
+
+#[test]
+fn a_pass_refuses_casters_of_another_layout_and_bad_layouts() {
+    let gpu = gpu!();
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let uploaded = GpuScene::upload(gpu.device(), gpu.capabilities(), &scene).unwrap();
+    let pass = ShadowDepthPass::for_layout(
+        gpu.device(),
+        DepthPassOptions::default(),
+        HostVertexLayout::world_positions(16, 0),
+    )
+    .unwrap();
+    let map = gpu
+        .device()
+        .create_texture(&gnomon::gpu::wgpu::TextureDescriptor {
+            label: Some("test map"),
+            size: gnomon::gpu::wgpu::Extent3d {
+                width: 64,
+                height: 64,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: gnomon::gpu::wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: gnomon::gpu::wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+    let view = map.create_view(&Default::default());
+    let mut encoder = gpu.device().create_command_encoder(&Default::default());
+    let err = pass
+        .record(
+            gpu.queue(),
+            &mut encoder,
+            &uploaded,
+            &[(glam::Mat4::IDENTITY, &view)],
+        )
+        .unwrap_err();
+    assert!(
+        matches!(&err, GpuError::InvalidArgument(m) if m.contains("vertex layout")),
+        "{err}"
+    );
+    // A matrix that does not fit its instance row is named before any pipeline is made.
+    let err = ShadowDepthPass::for_layout(
+        gpu.device(),
+        DepthPassOptions::default(),
+        HostVertexLayout {
+            instance_transform: Some(InstanceTransform {
+                array_stride: 64,
+                offset: 16,
+            }),
+            ..HostVertexLayout::world_positions(12, 0)
+        },
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("instance transform"), "{err}");
+    // gnomon's own layout draws its scene, without a validation error.
+    let own = ShadowDepthPass::new(gpu.device(), DepthPassOptions::default());
+    gpu.scoped(|_| {
+        own.record(
+            gpu.queue(),
+            &mut encoder,
+            &uploaded,
+            &[(glam::Mat4::IDENTITY, &view)],
+        )
+    })
+    .unwrap()
+    .unwrap();
+    gpu.queue().submit([encoder.finish()]);
+    gpu.wait_idle().unwrap();
+}
