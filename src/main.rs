@@ -637,31 +637,17 @@ fn overdraw_view(
         Ok(c) => c,
         Err(e) => return failure(&e),
     };
-    let (count, stats) =
-        match gnomon::gpu::render_stencil_overdraw(&gpu, scene, &camera, size, settings) {
-            Ok(c) => c,
-            Err(e) => return failure(&e.to_string()),
-        };
-    let total: f64 = count.iter().map(|&c| f64::from(c)).sum();
-    let max = count.iter().copied().fold(0.0f32, f32::max);
-    let touched = count.iter().filter(|&&c| c > 0.0).count();
-    let zeros = vec![0.0; count.len()];
-    let mask = vec![true; count.len()];
-    let rgb = gnomon::image_io::heat_map(&count, &zeros, &mask, max.max(1.0));
-    if let Err(e) = write_rgb(output, size, &rgb) {
+    let picture = match gnomon::technique::overdraw(&gpu, scene, &camera, size, settings) {
+        Ok(p) => p,
+        Err(e) => return failure(&e.to_string()),
+    };
+    if let Err(e) = write_rgb(output, size, &picture.rgb) {
         return failure(&e);
     }
     println!("adapter: {}", gpu.describe());
     println!(
-        "stencil overdraw: {total:.0} volume fragments ({:.2} per pixel of the frame), {touched} \
-         pixels touched ({:.2} each), at most {max:.0}; {} casters ({} culled, {} z-fail), {} \
-         volume triangles; wrote {}",
-        total / count.len() as f64,
-        total / touched.max(1) as f64,
-        stats.casters,
-        stats.culled,
-        stats.z_fail,
-        stats.triangles,
+        "stencil overdraw: {}; wrote {}",
+        picture.summary(),
         output.display()
     );
     ExitCode::SUCCESS
@@ -1190,5 +1176,34 @@ fn showcase(options: &gnomon::report::measure::Options) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `gnomon` alone runs the showcase with [`gnomon::report::measure::Options::default`];
+    /// `gnomon showcase` with no flags must mean the same (tests/report.rs runs the
+    /// showcase, and .ci/run runs `cargo run --release` itself).
+    #[test]
+    fn no_command_is_the_showcase_with_its_defaults() {
+        assert!(Cli::try_parse_from(["gnomon"]).unwrap().command.is_none());
+        let Some(Command::Showcase {
+            size,
+            scene,
+            techniques,
+            out,
+            quick,
+        }) = Cli::try_parse_from(["gnomon", "showcase"]).unwrap().command
+        else {
+            panic!("gnomon showcase is not the showcase");
+        };
+        let defaults = gnomon::report::measure::Options::default();
+        assert_eq!(parse_size(&size), Some(defaults.size));
+        assert_eq!(scene, defaults.scene);
+        assert_eq!(techniques, defaults.techniques);
+        assert_eq!(out, defaults.out);
+        assert!(!quick);
     }
 }

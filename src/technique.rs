@@ -753,6 +753,74 @@ pub fn measure_stencil(
     ))
 }
 
+/// The stencil volumes' overdraw as a picture: the volume fragments per pixel, counted on
+/// the GPU, as a heat map (black 0, through red and yellow, to white at the frame's largest
+/// count), with its numbers.
+#[derive(Debug, Clone)]
+pub struct Overdraw {
+    /// RGB, 3 bytes a pixel.
+    pub rgb: Vec<u8>,
+    /// Volume fragments in all.
+    pub fragments: f64,
+    /// Pixels with at least one fragment.
+    pub touched: usize,
+    /// The largest count of one pixel.
+    pub max: f32,
+    /// Pixels in the frame.
+    pub pixels: usize,
+    /// What was drawn.
+    pub stats: VolumeStats,
+}
+
+impl Overdraw {
+    /// One line of the counts.
+    #[must_use]
+    pub fn summary(&self) -> String {
+        format!(
+            "{:.0} volume fragments ({:.2} per pixel of the frame), {} pixels touched ({:.2} \
+             each), at most {:.0}; {} casters ({} culled, {} z-fail), {} volume triangles",
+            self.fragments,
+            self.fragments / self.pixels.max(1) as f64,
+            self.touched,
+            self.fragments / self.touched.max(1) as f64,
+            self.max,
+            self.stats.casters,
+            self.stats.culled,
+            self.stats.z_fail,
+            self.stats.triangles
+        )
+    }
+}
+
+/// Renders the stencil volumes' overdraw ([`gnomon_gpu::render_stencil_overdraw`]) and
+/// colours it.
+///
+/// # Errors
+/// GPU errors, and capabilities the adapter lacks.
+pub fn overdraw(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    settings: &StencilVolumeSettings,
+) -> Result<Overdraw, RowError> {
+    let (count, stats) = gnomon_gpu::render_stencil_overdraw(gpu, scene, camera, size, settings)?;
+    let fragments: f64 = count.iter().map(|&c| f64::from(c)).sum();
+    let max = count.iter().copied().fold(0.0f32, f32::max);
+    let touched = count.iter().filter(|&&c| c > 0.0).count();
+    let zeros = vec![0.0; count.len()];
+    let mask = vec![true; count.len()];
+    let rgb = crate::image_io::heat_map(&count, &zeros, &mask, max.max(1.0));
+    Ok(Overdraw {
+        rgb,
+        fragments,
+        touched,
+        max,
+        pixels: count.len(),
+        stats,
+    })
+}
+
 /// One report line for stencil volumes: the metrics, then what was drawn.
 #[must_use]
 pub fn volume_line(name: &str, m: &Measured, stats: &VolumeStats) -> String {

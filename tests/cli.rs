@@ -1,6 +1,6 @@
 //! The `gnomon` command, run as a process.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 mod support;
@@ -30,58 +30,6 @@ fn temp_file(name: &str, contents: &[u8]) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, contents).unwrap();
     p
-}
-
-#[test]
-fn the_default_run_reports_the_builtin_meshes_and_every_gpu_row() {
-    let (code, out, err) = gnomon(&[]);
-    assert_eq!(code, 0, "{out}\n{err}");
-    assert!(
-        out.contains("torus knot") && out.contains("closed true"),
-        "{out}"
-    );
-    assert!(
-        !out.contains("XDG_RUNTIME_DIR") && !err.contains("XDG_RUNTIME_DIR"),
-        "window-system probing noise: {err}"
-    );
-    if support::skip_requested() {
-        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1: its GPU rows");
-        return;
-    }
-    // The GPU part ran: an adapter with its backend, and rows with numbers, not a skip.
-    let adapter = out
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("adapter: "))
-        .unwrap_or_else(|| panic!("no adapter line: {out}"));
-    assert!(adapter.contains(", "), "adapter and backend: {adapter}");
-    if let Ok(backend) = std::env::var("WGPU_BACKEND") {
-        assert!(adapter.ends_with(&backend.to_lowercase()), "{adapter}");
-    }
-    for row in [
-        "automatic bias:",
-        "512²: 4 cascades:",
-        "point light, cube map:",
-        "planar (flat) shadows:",
-        "projected texture:",
-    ] {
-        let line = out
-            .lines()
-            .find(|l| l.trim_start().starts_with(row))
-            .unwrap_or_else(|| panic!("no {row:?} row: {out}"));
-        assert!(line.contains("% mismatched"), "{line}");
-        assert!(
-            line.contains("ms, ×") && line.contains(" none"),
-            "frame time and ratio: {line}"
-        );
-    }
-    assert!(
-        !out.contains("skipped"),
-        "rows skipped on this adapter: {out}"
-    );
-    assert!(
-        out.contains("wrote out/index.html") && Path::new("out/report.json").is_file(),
-        "the report: {out}"
-    );
 }
 
 #[test]

@@ -61,6 +61,41 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
     let markdown = text(&dir, "report.md");
     let rows = report["rows"].as_array().expect("rows");
 
+    // What the main job prints first: the built-in meshes' topology and the adapter, with
+    // its backend. (`gnomon` with no command is this command with its defaults at full
+    // size, which .ci/run runs and checks on GL; here it runs quick, on the tests' adapter.)
+    assert!(
+        stdout.contains("torus knot") && stdout.contains("closed true"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("XDG_RUNTIME_DIR"), "window-system noise");
+    let adapter = stdout
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("adapter: "))
+        .unwrap_or_else(|| panic!("no adapter line: {stdout}"));
+    assert!(adapter.contains(", "), "adapter and backend: {adapter}");
+    if let Ok(backend) = std::env::var("WGPU_BACKEND") {
+        assert!(adapter.ends_with(&backend.to_lowercase()), "{adapter}");
+    }
+    assert!(!stdout.contains("skipped"), "rows skipped: {stdout}");
+    // The volumes' overdraw heat maps, without and with CC culling, with their counts.
+    let panels = report["panels"].as_array().expect("panels");
+    for file in ["overdraw-auto.png", "overdraw-cc.png"] {
+        let panel = panels
+            .iter()
+            .find(|p| p["image"] == file)
+            .unwrap_or_else(|| panic!("no {file} panel"));
+        assert_eq!(panel["group"], "volumes", "{panel}");
+        assert!(
+            panel["text"].as_str().unwrap().contains("volume fragments"),
+            "{panel}"
+        );
+        assert!(
+            page.contains(&format!("src=\"{file}\"")),
+            "{file} on the page"
+        );
+    }
+
     // The row table of the code, in order, is the report's.
     let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
     let mut camera = scene.views[0].camera;
@@ -273,9 +308,21 @@ fn the_page_opens_in_headless_chromium_without_a_console_error() {
         return;
     }
     let browser = chromium();
-    let dir = temp_dir("browser");
-    showcase(&dir, &[]);
-    let shot = dir.join("screenshot.png");
+    // The page the main job wrote (.ci/run names it), or a quick one of our own.
+    let dir = match std::env::var_os("GNOMON_REPORT_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => {
+            let dir = temp_dir("browser");
+            showcase(&dir, &[]);
+            dir
+        }
+    };
+    assert!(
+        dir.join("index.html").is_file(),
+        "no page in {}",
+        dir.display()
+    );
+    let shot = temp_dir("browser-shot").join("screenshot.png");
     let (width, height) = (1280, 1800);
     let out = Command::new(&browser)
         .args([

@@ -768,8 +768,71 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
             file_scene.is_none(),
         )?;
     }
+    if options
+        .techniques
+        .as_ref()
+        .is_none_or(|t| t.contains(&TechniqueName::StencilVolume))
+    {
+        report
+            .panels
+            .extend(overdraw_panels(gpu, &base_scene, &base_camera, options)?);
+    }
     report.references = references.lines;
     Ok(report)
+}
+
+/// The volumes group's panels: the stencil overdraw heat map (volume fragments per pixel,
+/// counted on the GPU) without and with CC culling, as `gnomon render --technique
+/// stencil-volume --debug overdraw [--cc]` writes it.
+fn overdraw_panels(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    options: &Options,
+) -> Result<Vec<Panel>, String> {
+    let mut panels = Vec::new();
+    for (cc_culling, file, title) in [
+        (
+            false,
+            "overdraw-auto.png",
+            "Stencil overdraw, volumes auto (black 0, white the most)",
+        ),
+        (
+            true,
+            "overdraw-cc.png",
+            "Stencil overdraw, volumes auto + CC culling",
+        ),
+    ] {
+        let settings = gnomon_gpu::StencilVolumeSettings {
+            cc_culling,
+            ..gnomon_gpu::StencilVolumeSettings::default()
+        };
+        match crate::technique::overdraw(gpu, scene, camera, options.size, &settings) {
+            Ok(picture) => {
+                write_png(
+                    &options.out.join(file),
+                    options.size.0,
+                    options.size.1,
+                    3,
+                    &picture.rgb,
+                )?;
+                panels.push(Panel {
+                    group: Group::Volumes,
+                    title: title.into(),
+                    text: Some(picture.summary()),
+                    image: Some(file.into()),
+                });
+            }
+            Err(crate::technique::RowError::Unsupported(e)) => panels.push(Panel {
+                group: Group::Volumes,
+                title: title.into(),
+                text: Some(format!("not rendered: {e}")),
+                image: None,
+            }),
+            Err(crate::technique::RowError::Failed(e)) => return Err(e),
+        }
+    }
+    Ok(panels)
 }
 
 /// The aliasing group's panels: the aliasing table, and the texel-density and cascade

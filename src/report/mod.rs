@@ -107,7 +107,7 @@ impl Group {
         match self {
             Self::SoftShadows => &["moment shadow maps", "penumbra wedges", "smoothies"],
             Self::AmbientOcclusion => &[],
-            Self::Volumes => &["GPU-compute silhouettes", "stencil overdraw heat map"],
+            Self::Volumes => &["GPU-compute silhouettes"],
             _ => &[],
         }
     }
