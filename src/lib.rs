@@ -24,6 +24,7 @@ pub mod ao;
 pub mod bake;
 pub mod builtin;
 pub mod check;
+pub mod gltf_scene;
 pub mod image_io;
 pub mod memory;
 pub mod reference;

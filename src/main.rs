@@ -322,8 +322,13 @@ fn main() -> ExitCode {
                 Err(e) => return usage(&e),
             };
             let scene = match scene {
-                Some(path) => match gnomon::scene_file::load_scene(&path) {
-                    Ok(s) => s,
+                Some(path) => match gnomon::scene_file::load_scene_with_warnings(&path) {
+                    Ok((s, warnings)) => {
+                        for w in warnings {
+                            eprintln!("gnomon: {}: warning: {w}", path.display());
+                        }
+                        s
+                    }
                     Err(e) => return failure(&e),
                 },
                 None => gnomon::builtin::scene(light),
@@ -400,8 +405,13 @@ fn main() -> ExitCode {
                 Err(e) => return usage(&e),
             };
             let scene = match scene {
-                Some(path) => match gnomon::scene_file::load_scene(&path) {
-                    Ok(s) => s,
+                Some(path) => match gnomon::scene_file::load_scene_with_warnings(&path) {
+                    Ok((s, warnings)) => {
+                        for w in warnings {
+                            eprintln!("gnomon: {}: warning: {w}", path.display());
+                        }
+                        s
+                    }
                     Err(e) => return failure(&e),
                 },
                 None => gnomon::builtin::scene(match light.as_str() {

@@ -188,16 +188,36 @@ enum AreaShapeEntry {
     Sphere { radius: f32 },
 }
 
-/// Loads a scene file.
+/// Loads a scene file: TOML, or glTF 2.0 (`.gltf`, `.glb`: see [`crate::gltf_scene`]),
+/// with what of a glTF file was not used, one warning a line (the commands print them).
 ///
 /// # Errors
 /// A message that starts with the file's path and names the key or item and the problem:
 /// TOML syntax (with line and column), unknown or missing keys, a missing or broken OBJ, bad
-/// generator parameters, a non-finite transform, a degenerate light or camera.
-pub fn load_scene(path: &Path) -> Result<Scene, String> {
+/// generator parameters, a non-finite transform, a degenerate light or camera; for glTF,
+/// as [`crate::gltf_scene::load_gltf`].
+pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), String> {
+    let gltf = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    if gltf {
+        let import = crate::gltf_scene::load_gltf(path)?;
+        return Ok((import.scene, import.warnings));
+    }
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     parse_scene(&text, path.parent().unwrap_or(Path::new(".")))
+        .map(|s| (s, Vec::new()))
         .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// [`load_scene_with_warnings`] for callers that have shown the warnings already or want
+/// none: a TOML file has none; a glTF file's are dropped.
+///
+/// # Errors
+/// As [`load_scene_with_warnings`].
+pub fn load_scene(path: &Path) -> Result<Scene, String> {
+    load_scene_with_warnings(path).map(|(s, _)| s)
 }
 
 /// Parses scene text; OBJ paths are relative to `base`.

@@ -58,6 +58,15 @@ fn obj_import_corpus() {
 }
 
 #[test]
+fn gltf_scene_corpus() {
+    let reached: Vec<_> = files("gltf_scene")
+        .iter()
+        .map(|(_, bytes)| harness::gltf_scene(bytes))
+        .collect();
+    count("gltf_scene", &reached, &[harness::Stage::GltfParsed]);
+}
+
+#[test]
 fn scene_toml_corpus() {
     let reached: Vec<_> = files("scene_toml")
         .iter()

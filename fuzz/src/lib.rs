@@ -38,6 +38,8 @@ pub enum Stage {
     SceneParsed,
     /// `shadowmath`: a directional map fitted and checked finite.
     MapFitted,
+    /// `gltf_scene`: a glTF or GLB file read into a scene that validates.
+    GltfParsed,
 }
 
 /// Bytes as an OBJ file: import must return a mesh or an error, never panic, and a mesh it
@@ -311,4 +313,23 @@ pub fn scene_toml(data: &[u8]) -> Stage {
         }
     }
     Stage::None
+}
+
+/// Bytes as a glTF or GLB file (no external buffers): a scene or a named error, never a
+/// panic; a scene it returns validates.
+pub fn gltf_scene(data: &[u8]) -> Stage {
+    if data.len() > 1 << 16 {
+        return Stage::None;
+    }
+    match gnomon::gltf_scene::parse_gltf(data, None) {
+        Ok(import) => {
+            import.scene.validate().expect("a glTF scene validates");
+            assert!(!import.scene.views.is_empty() && !import.scene.lights.is_empty());
+            Stage::GltfParsed
+        }
+        Err(e) => {
+            assert!(!e.is_empty(), "empty error message");
+            Stage::None
+        }
+    }
 }

@@ -673,9 +673,12 @@ impl References<'_> {
 pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String> {
     let out = options.out.as_path();
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let file_scene = match &options.scene {
-        Some(path) => Some(crate::scene_file::load_scene(path)?),
-        None => None,
+    let (file_scene, warnings) = match &options.scene {
+        Some(path) => {
+            let (scene, warnings) = crate::scene_file::load_scene_with_warnings(path)?;
+            (Some(scene), warnings)
+        }
+        None => (None, Vec::new()),
     };
     let meshes = if file_scene.is_none() {
         crate::builtin::meshes()
@@ -703,7 +706,11 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         cache: HashMap::new(),
         lines: Vec::new(),
     };
-    let notes = Vec::new();
+    // What of a glTF scene was not used: on the page, in the JSON and on the terminal.
+    let notes = warnings
+        .iter()
+        .map(|w| format!("scene file warning: {w}"))
+        .collect();
     let mut report = Report {
         generator: format!("gnomon {}", env!("CARGO_PKG_VERSION")),
         date: now(),

@@ -1,0 +1,641 @@
+//! glTF 2.0 scenes (`.gltf` with its buffers, or `.glb`), read with the `gltf` crate, and
+//! written back for round trips.
+//!
+//! What is read:
+//! - the default scene's node tree (or the first scene's), transforms composed;
+//! - every triangle primitive of every mesh node, as a mesh of its own with the node's world
+//!   transform, casting and receiving shadows;
+//! - each primitive's base-colour factor, as the albedo;
+//! - `KHR_lights_punctual` lights: directional, point and spot (the outer cone angle);
+//! - perspective and orthographic cameras, as views named after the camera (or its node).
+//!
+//! What is not, listed as warnings, never silently: skins, morph targets, animations,
+//! textures (the base-colour factor is used), non-triangle primitives, light colour,
+//! intensity and range (gnomon measures visibility), and extensions it does not know. A
+//! file with no camera gets a view framing the scene, and one with no light a sun from
+//! above, each with a warning.
+//!
+//! A bad file gets an error naming what and where: a buffer shorter than it says, an
+//! accessor outside its view, a wrong type for positions or indices, an index past the
+//! vertices, a NaN or infinite position, a singular node transform.
+//!
+//! Accessor bytes are read here, after every range is checked, not through the `gltf`
+//! crate's reader (which asserts on the types and ranges it is given).
+
+use base64::Engine;
+use glam::{Affine3A, Mat4, Vec3};
+use gnomon_geometry::Mesh;
+use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
+use gnomon_shadowmath::{Camera, Light, Projection};
+use std::path::Path;
+
+/// The most node visits the scene walk makes before it gives up.
+pub const MAX_NODE_VISITS: usize = 100_000;
+
+/// A scene read from glTF, and what of the file it could not use.
+#[derive(Debug, Clone)]
+pub struct GltfImport {
+    /// The scene.
+    pub scene: Scene,
+    /// The parts of the file that were not used, one line each.
+    pub warnings: Vec<String>,
+}
+
+/// Reads a `.gltf` (buffers as files beside it or as `data:` URIs) or a `.glb` file.
+///
+/// # Errors
+/// A message starting with the file's path, naming the item and the problem.
+pub fn load_gltf(path: &Path) -> Result<GltfImport, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    parse_gltf(&bytes, Some(path.parent().unwrap_or(Path::new("."))))
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads glTF or GLB bytes; external buffers are files relative to `base` (refused when
+/// `base` is `None`).
+///
+/// # Errors
+/// As [`load_gltf`], without the file name.
+pub fn parse_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("glTF: {e}"))?;
+    let document = &gltf.document;
+    let mut warnings = Vec::new();
+    let buffers = load_buffers(document, gltf.blob.as_deref(), base)?;
+
+    for e in document.extensions_used() {
+        if e != "KHR_lights_punctual" {
+            warnings.push(format!("extension {e} is not used"));
+        }
+    }
+    if document.animations().len() > 0 {
+        warnings.push(format!(
+            "{} animations are not played (the scene is read at rest)",
+            document.animations().len()
+        ));
+    }
+    if document.skins().len() > 0 {
+        warnings.push(format!(
+            "{} skins are not applied (meshes are drawn in their bind pose)",
+            document.skins().len()
+        ));
+    }
+    if document.textures().len() > 0 {
+        warnings.push(format!(
+            "{} textures are not used (materials use their base-colour factor)",
+            document.textures().len()
+        ));
+    }
+
+    let root = document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+        .ok_or("glTF: the file has no scene")?;
+    let mut scene = Scene {
+        meshes: Vec::new(),
+        instances: Vec::new(),
+        views: Vec::new(),
+        lights: Vec::new(),
+        ambient: 0.15,
+    };
+    // Each (mesh, primitive) once, however many nodes draw it.
+    let mut primitive_mesh: std::collections::HashMap<(usize, usize), Option<usize>> =
+        std::collections::HashMap::new();
+    let mut light_warned = false;
+    // Depth first, in the file's order (so the first light is the main light, the first
+    // camera the default view): a stack with the nodes pushed last-first.
+    let mut stack: Vec<(gltf::Node, Mat4, usize)> =
+        root.nodes().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    stack.reverse();
+    let mut visits = 0usize;
+    while let Some((node, parent, depth)) = stack.pop() {
+        // A node may be the child of several (the spec forbids it; files do it): bound the
+        // walk, which would otherwise grow as the product of the fan-outs.
+        visits += 1;
+        if visits > MAX_NODE_VISITS {
+            return Err(format!(
+                "the node tree reaches more than {MAX_NODE_VISITS} nodes (is a node the child \
+                 of several?)"
+            ));
+        }
+        if depth > 64 {
+            return Err(format!(
+                "node {}: the node tree is more than 64 levels deep",
+                node.index()
+            ));
+        }
+        let what = format!("node {}{}", node.index(), name(node.name()));
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        let world = parent * local;
+        if !world.is_finite() {
+            return Err(format!("{what}: its transform is not finite"));
+        }
+        let children: Vec<_> = node.children().collect();
+        for child in children.into_iter().rev() {
+            stack.push((child, world, depth + 1));
+        }
+        if node.skin().is_some() {
+            warnings.push(format!("{what}: its skin is not applied"));
+        }
+        if let Some(mesh) = node.mesh() {
+            let transform = Affine3A::from_mat4(world);
+            let det = transform.matrix3.determinant().abs();
+            if det.is_nan() || det <= 1e-12 {
+                return Err(format!("{what}: its transform is singular"));
+            }
+            for primitive in mesh.primitives() {
+                let key = (mesh.index(), primitive.index());
+                let index = match primitive_mesh.get(&key) {
+                    Some(&i) => i,
+                    None => {
+                        let i =
+                            read_primitive(&mesh, &primitive, &buffers, &mut warnings)?.map(|m| {
+                                scene.meshes.push(m);
+                                scene.meshes.len() - 1
+                            });
+                        primitive_mesh.insert(key, i);
+                        i
+                    }
+                };
+                let Some(index) = index else { continue };
+                let pbr = primitive.material().pbr_metallic_roughness();
+                let [r, g, b, _] = pbr.base_color_factor();
+                let albedo = Vec3::new(r, g, b);
+                if !(albedo.is_finite() && albedo.min_element() >= 0.0) {
+                    return Err(format!("{what}: a base colour that is not in [0, 1]"));
+                }
+                scene.instances.push(Instance {
+                    mesh: index,
+                    transform,
+                    material: Material {
+                        albedo: albedo.min(Vec3::ONE),
+                        ..Material::default()
+                    },
+                    caster: true,
+                    receiver: true,
+                });
+            }
+        }
+        if let Some(light) = node.light() {
+            let position = world.transform_point3(Vec3::ZERO);
+            let direction = world.transform_vector3(Vec3::NEG_Z);
+            let made = match light.kind() {
+                gltf::khr_lights_punctual::Kind::Directional => Light::directional(direction),
+                gltf::khr_lights_punctual::Kind::Point => Light::point(position),
+                gltf::khr_lights_punctual::Kind::Spot {
+                    outer_cone_angle, ..
+                } => Light::spot(position, direction, outer_cone_angle),
+            };
+            let light_what = format!("{what}: light {}{}", light.index(), name(light.name()));
+            scene.lights.push(SceneLight::Hard(
+                made.map_err(|e| format!("{light_what}: {e}"))?,
+            ));
+            if !light_warned {
+                warnings.push(
+                    "light colour, intensity and range are not used (gnomon measures visibility)"
+                        .into(),
+                );
+                light_warned = true;
+            }
+        }
+        if let Some(camera) = node.camera() {
+            let eye = world.transform_point3(Vec3::ZERO);
+            let forward = world.transform_vector3(Vec3::NEG_Z);
+            let up = world.transform_vector3(Vec3::Y);
+            let label = camera
+                .name()
+                .or(node.name())
+                .map_or_else(|| format!("camera {}", camera.index()), str::to_string);
+            let projection = match camera.projection() {
+                gltf::camera::Projection::Perspective(p) => Projection::Perspective {
+                    fov_y_radians: p.yfov(),
+                    aspect: p.aspect_ratio().unwrap_or(4.0 / 3.0),
+                    near: p.znear(),
+                    far: p.zfar(),
+                },
+                gltf::camera::Projection::Orthographic(o) => Projection::Orthographic {
+                    half_width: o.xmag(),
+                    half_height: o.ymag(),
+                    near: o.znear(),
+                    far: o.zfar(),
+                },
+            };
+            let camera = Camera::look_at(eye, eye + forward, up, projection)
+                .map_err(|e| format!("{what}: camera {label:?}: {e}"))?;
+            scene.views.push(View {
+                name: label,
+                camera,
+            });
+        }
+    }
+    if scene.instances.is_empty() {
+        return Err("glTF: the scene draws no triangle mesh".into());
+    }
+    if scene.lights.is_empty() {
+        scene.lights.push(SceneLight::Hard(
+            Light::directional(Vec3::new(-0.4, -1.0, -0.3)).expect("a unit direction"),
+        ));
+        warnings.push("no KHR_lights_punctual light: a sun from above, (-0.4, -1, -0.3)".into());
+    }
+    if scene.views.is_empty() {
+        scene.views.push(framing_view(&scene)?);
+        warnings.push("no camera: a view framing the scene, named \"default\"".into());
+    }
+    scene.validate().map_err(|e| e.to_string())?;
+    Ok(GltfImport { scene, warnings })
+}
+
+fn name(n: Option<&str>) -> String {
+    n.map_or_else(String::new, |n| format!(" ({n:?})"))
+}
+
+/// Every buffer's bytes: the GLB's binary chunk, `data:` URIs, or files beside the glTF.
+fn load_buffers(
+    document: &gltf::Document,
+    blob: Option<&[u8]>,
+    base: Option<&Path>,
+) -> Result<Vec<Vec<u8>>, String> {
+    let mut out = Vec::new();
+    for buffer in document.buffers() {
+        let what = format!("buffer {}{}", buffer.index(), name(buffer.name()));
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob
+                .ok_or_else(|| format!("{what}: the GLB has no binary chunk"))?
+                .to_vec(),
+            gltf::buffer::Source::Uri(uri) => {
+                if let Some(rest) = uri.strip_prefix("data:") {
+                    let (_, payload) = rest
+                        .split_once(";base64,")
+                        .ok_or_else(|| format!("{what}: a data URI that is not base64"))?;
+                    base64::engine::general_purpose::STANDARD
+                        .decode(payload)
+                        .map_err(|e| format!("{what}: its base64: {e}"))?
+                } else {
+                    let base = base.ok_or_else(|| {
+                        format!("{what}: an external file {uri:?}, and no folder to find it in")
+                    })?;
+                    if uri.contains("://") {
+                        return Err(format!("{what}: {uri:?} is not a local file"));
+                    }
+                    let path = base.join(uri);
+                    std::fs::read(&path).map_err(|e| format!("{what}: {}: {e}", path.display()))?
+                }
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(format!(
+                "{what}: {} bytes, shorter than its byteLength {}",
+                data.len(),
+                buffer.length()
+            ));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// The bytes of `accessor`'s elements, checked: its view inside its buffer, every element
+/// inside its view. Returns (bytes of the view from the accessor's offset, stride, count).
+fn accessor_bytes<'b>(
+    accessor: &gltf::Accessor,
+    buffers: &'b [Vec<u8>],
+    what: &str,
+) -> Result<(&'b [u8], usize, usize), String> {
+    if accessor.sparse().is_some() {
+        return Err(format!("{what}: sparse accessors are not supported"));
+    }
+    let view = accessor
+        .view()
+        .ok_or_else(|| format!("{what}: an accessor with no buffer view"))?;
+    let buffer = &buffers[view.buffer().index()];
+    let view_end = view
+        .offset()
+        .checked_add(view.length())
+        .filter(|&e| e <= view.buffer().length() && e <= buffer.len())
+        .ok_or_else(|| {
+            format!(
+                "{what}: buffer view {} (offset {}, {} bytes) runs past its buffer's {} bytes",
+                view.index(),
+                view.offset(),
+                view.length(),
+                view.buffer().length()
+            )
+        })?;
+    let size = accessor.size();
+    let stride = view.stride().unwrap_or(size);
+    if stride < size {
+        return Err(format!(
+            "{what}: stride {stride} is less than the element's {size} bytes"
+        ));
+    }
+    let count = accessor.count();
+    if count == 0 {
+        return Err(format!("{what}: an accessor of no elements"));
+    }
+    let end = (count - 1)
+        .checked_mul(stride)
+        .and_then(|x| x.checked_add(accessor.offset()))
+        .and_then(|x| x.checked_add(size))
+        .filter(|&e| e <= view.length())
+        .ok_or_else(|| {
+            format!(
+                "{what}: accessor {} ({count} elements of {size} bytes, stride {stride}, offset \
+                 {}) runs past its view's {} bytes",
+                accessor.index(),
+                accessor.offset(),
+                view.length()
+            )
+        })?;
+    let start = view.offset() + accessor.offset();
+    debug_assert!(view.offset() + end <= view_end);
+    Ok((&buffer[start..view.offset() + end], stride, count))
+}
+
+/// One triangle primitive as a mesh; `None` (with a warning) for other modes.
+fn read_primitive(
+    mesh: &gltf::Mesh,
+    primitive: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    warnings: &mut Vec<String>,
+) -> Result<Option<Mesh>, String> {
+    let what = format!(
+        "mesh {}{} primitive {}",
+        mesh.index(),
+        name(mesh.name()),
+        primitive.index()
+    );
+    if primitive.mode() != gltf::mesh::Mode::Triangles {
+        warnings.push(format!(
+            "{what}: {:?} primitives are not drawn (triangles only)",
+            primitive.mode()
+        ));
+        return Ok(None);
+    }
+    if primitive.morph_targets().len() > 0 {
+        warnings.push(format!(
+            "{what}: {} morph targets are not applied",
+            primitive.morph_targets().len()
+        ));
+    }
+    let positions = primitive
+        .get(&gltf::Semantic::Positions)
+        .ok_or_else(|| format!("{what}: no POSITION attribute"))?;
+    if positions.data_type() != gltf::accessor::DataType::F32
+        || positions.dimensions() != gltf::accessor::Dimensions::Vec3
+        || positions.normalized()
+    {
+        return Err(format!(
+            "{what}: POSITION is {:?} {:?}, not float VEC3",
+            positions.data_type(),
+            positions.dimensions()
+        ));
+    }
+    let (bytes, stride, count) = accessor_bytes(&positions, buffers, &format!("{what} POSITION"))?;
+    let f =
+        |at: usize| f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+    let mut points = Vec::with_capacity(count);
+    for i in 0..count {
+        let p = Vec3::new(f(i * stride), f(i * stride + 4), f(i * stride + 8));
+        if !p.is_finite() {
+            return Err(format!("{what}: POSITION {i} is {p} (not finite)"));
+        }
+        points.push(p);
+    }
+    let indices: Vec<u32> = match primitive.indices() {
+        None => (0..count as u32).collect(),
+        Some(a) => {
+            if a.dimensions() != gltf::accessor::Dimensions::Scalar {
+                return Err(format!(
+                    "{what}: indices are {:?}, not SCALAR",
+                    a.dimensions()
+                ));
+            }
+            let width = match a.data_type() {
+                gltf::accessor::DataType::U8 => 1,
+                gltf::accessor::DataType::U16 => 2,
+                gltf::accessor::DataType::U32 => 4,
+                other => return Err(format!("{what}: indices of type {other:?}")),
+            };
+            let (bytes, stride, n) = accessor_bytes(&a, buffers, &format!("{what} indices"))?;
+            (0..n)
+                .map(|i| {
+                    let at = i * stride;
+                    match width {
+                        1 => u32::from(bytes[at]),
+                        2 => u32::from(u16::from_le_bytes([bytes[at], bytes[at + 1]])),
+                        _ => u32::from_le_bytes([
+                            bytes[at],
+                            bytes[at + 1],
+                            bytes[at + 2],
+                            bytes[at + 3],
+                        ]),
+                    }
+                })
+                .collect()
+        }
+    };
+    if !indices.len().is_multiple_of(3) {
+        return Err(format!(
+            "{what}: {} indices, not a whole number of triangles",
+            indices.len()
+        ));
+    }
+    if let Some((i, v)) = indices
+        .iter()
+        .enumerate()
+        .find(|&(_, &v)| v as usize >= points.len())
+    {
+        return Err(format!(
+            "{what}: index {i} is {v}, past the {} vertices",
+            points.len()
+        ));
+    }
+    let triangles = indices
+        .chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2]])
+        .collect();
+    Mesh::new(points, triangles)
+        .map(Some)
+        .map_err(|e| format!("{what}: {e}"))
+}
+
+/// A view from above and in front of the scene's box, looking at its centre.
+fn framing_view(scene: &Scene) -> Result<View, String> {
+    let points = scene.instances.iter().flat_map(|i| {
+        scene.meshes[i.mesh]
+            .positions()
+            .iter()
+            .map(move |&p| i.transform.transform_point3(p))
+    });
+    let bounds = gnomon_shadowmath::Aabb::from_points(points).ok_or("glTF: no vertices")?;
+    let centre = bounds.center();
+    let reach = bounds.diagonal_length().max(1e-3);
+    let eye = centre + Vec3::new(0.0, 0.5, 1.0).normalize() * reach * 1.2;
+    let camera = Camera::look_at(
+        eye,
+        centre,
+        Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 50f32.to_radians(),
+            aspect: 4.0 / 3.0,
+            near: reach * 1e-3,
+            far: None,
+        },
+    )
+    .map_err(|e| format!("the default view: {e}"))?;
+    Ok(View {
+        name: "default".into(),
+        camera,
+    })
+}
+
+/// Writes `scene` as one self-contained `.gltf` (JSON, the buffer as a `data:` URI): each
+/// mesh once, each instance a node with its matrix and a material of its albedo, the hard
+/// lights as `KHR_lights_punctual` nodes, the views as perspective cameras. Returns the
+/// file's text and what could not be written: area lights, and the caster and receiver
+/// flags of instances that are not both (orthographic views are written as such).
+#[must_use]
+pub fn write_gltf(scene: &Scene) -> (String, Vec<String>) {
+    use serde_json::{Value, json};
+    let mut warnings = Vec::new();
+    let mut bin: Vec<u8> = Vec::new();
+    let (mut views, mut accessors, mut meshes) = (Vec::new(), Vec::new(), Vec::new());
+    for (m, mesh) in scene.meshes.iter().enumerate() {
+        let (lo, hi) = mesh.positions().iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        let offset = bin.len();
+        for p in mesh.positions() {
+            for c in p.to_array() {
+                bin.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": bin.len() - offset, "target": 34962}));
+        accessors.push(json!({"bufferView": views.len() - 1, "componentType": 5126, "count": mesh.positions().len(), "type": "VEC3", "min": lo.to_array(), "max": hi.to_array()}));
+        let offset = bin.len();
+        for t in mesh.triangles() {
+            for i in t {
+                bin.extend_from_slice(&i.to_le_bytes());
+            }
+        }
+        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": bin.len() - offset, "target": 34963}));
+        accessors.push(json!({"bufferView": views.len() - 1, "componentType": 5125, "count": 3 * mesh.triangles().len(), "type": "SCALAR"}));
+        meshes.push(json!({"name": format!("mesh {m}"), "primitives": [{"attributes": {"POSITION": 2 * m}, "indices": 2 * m + 1, "material": 0}]}));
+    }
+    let mut nodes = Vec::new();
+    let mut materials = Vec::new();
+    let mut gltf_meshes: Vec<Value> = Vec::new();
+    for (k, instance) in scene.instances.iter().enumerate() {
+        if !(instance.caster && instance.receiver) {
+            warnings.push(format!(
+                "instance {k}: glTF has no caster or receiver flag; it reads back as both"
+            ));
+        }
+        // One glTF mesh per instance, so that each has its own material.
+        let mut mesh = meshes[instance.mesh].clone();
+        mesh["primitives"][0]["material"] = json!(materials.len());
+        let a = instance.material.albedo;
+        materials.push(json!({"pbrMetallicRoughness": {"baseColorFactor": [a.x, a.y, a.z, 1.0]}}));
+        gltf_meshes.push(mesh);
+        nodes.push(json!({"name": format!("instance {k}"), "mesh": gltf_meshes.len() - 1, "matrix": Mat4::from(instance.transform).to_cols_array()}));
+    }
+    // A node whose -Z is `direction` (and whose origin is `position`).
+    let pointing = |position: Vec3, direction: Vec3| {
+        let z = -direction.normalize();
+        let helper = if z.y.abs() > 0.9 { Vec3::X } else { Vec3::Y };
+        let x = helper.cross(z).normalize();
+        let y = z.cross(x);
+        Mat4::from_cols(
+            x.extend(0.0),
+            y.extend(0.0),
+            z.extend(0.0),
+            position.extend(1.0),
+        )
+        .to_cols_array()
+    };
+    let mut lights = Vec::new();
+    for (k, light) in scene.lights.iter().enumerate() {
+        let (value, matrix) = match *light {
+            SceneLight::Hard(Light::Directional { direction }) => (
+                json!({"type": "directional"}),
+                pointing(Vec3::ZERO, direction),
+            ),
+            SceneLight::Hard(Light::Point { position }) => {
+                (json!({"type": "point"}), pointing(position, Vec3::NEG_Z))
+            }
+            SceneLight::Hard(Light::Spot {
+                position,
+                direction,
+                half_angle_radians,
+            }) => (
+                json!({"type": "spot", "spot": {"innerConeAngle": 0.0, "outerConeAngle": half_angle_radians}}),
+                pointing(position, direction),
+            ),
+            SceneLight::Area(_) => {
+                warnings.push(format!("light {k}: area lights have no glTF form"));
+                continue;
+            }
+        };
+        lights.push(value);
+        nodes.push(json!({"name": format!("light {k}"), "matrix": matrix, "extensions": {"KHR_lights_punctual": {"light": lights.len() - 1}}}));
+    }
+    let mut cameras = Vec::new();
+    for view in &scene.views {
+        let c = &view.camera;
+        let right = c.forward.cross(c.up).normalize();
+        let up = right.cross(c.forward);
+        let matrix = Mat4::from_cols(
+            right.extend(0.0),
+            up.extend(0.0),
+            (-c.forward).extend(0.0),
+            c.eye.extend(1.0),
+        );
+        let camera = match c.projection {
+            Projection::Perspective {
+                fov_y_radians,
+                aspect,
+                near,
+                far,
+            } => {
+                let mut p = json!({"yfov": fov_y_radians, "aspectRatio": aspect, "znear": near});
+                if let Some(f) = far {
+                    p["zfar"] = json!(f);
+                }
+                json!({"name": view.name, "type": "perspective", "perspective": p})
+            }
+            Projection::Orthographic {
+                half_width,
+                half_height,
+                near,
+                far,
+            } => {
+                json!({"name": view.name, "type": "orthographic", "orthographic": {"xmag": half_width, "ymag": half_height, "znear": near, "zfar": far}})
+            }
+        };
+        cameras.push(camera);
+        nodes.push(json!({"name": view.name, "camera": cameras.len() - 1, "matrix": matrix.to_cols_array()}));
+    }
+    let data = base64::engine::general_purpose::STANDARD.encode(&bin);
+    let mut root = json!({
+        "asset": {"version": "2.0", "generator": concat!("gnomon ", env!("CARGO_PKG_VERSION"))},
+        "scene": 0,
+        "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
+        "nodes": nodes,
+        "meshes": gltf_meshes,
+        "materials": materials,
+        "accessors": accessors,
+        "bufferViews": views,
+        "buffers": [{"byteLength": bin.len(), "uri": format!("data:application/octet-stream;base64,{data}")}],
+    });
+    if !cameras.is_empty() {
+        root["cameras"] = json!(cameras);
+    }
+    if !lights.is_empty() {
+        root["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+        root["extensions"] = json!({"KHR_lights_punctual": {"lights": lights}});
+    }
+    (
+        serde_json::to_string_pretty(&root).expect("JSON values serialise"),
+        warnings,
+    )
+}
