@@ -1,4 +1,4 @@
-//! Embedding gnomon's shadow map in your own wgpu renderer.
+//! Embedding gnomon's shadow map and stencil shadow volumes in your own wgpu renderer.
 //!
 //! The "host" here owns everything: its wgpu instance, adapter and device, its vertex format
 //! (normal, a packed colour, then a `vec4` world-space position at byte 16 of 32, unlike
@@ -9,9 +9,15 @@
 //! - the WGSL lookup (`gnomon_gpu::wgsl::SHADOW_LOOKUP`), pasted before the host's fragment
 //!   shader, which calls `gnomon_shadow_visibility` with its own bindings.
 //!
-//! It then measures its picture against gnomon's CPU ray-traced reference, and against
-//! gnomon's own renderer given the same light matrix, and exits non-zero if either is off
-//! by more than the stated tolerance. CI runs it on GL and on Vulkan.
+//! Then stencil shadow volumes ([`run_volumes`]): the casters' volumes from the pure crates
+//! (silhouette and extrusion on the CPU), drawn by gnomon's [`StencilVolumePass`] into the
+//! host's own depth-stencil target, its depth pre-pass reading the host's vertex buffer
+//! (`with_host_prepass`, `record_host_prepass`).
+//!
+//! Each picture is measured against gnomon's CPU ray-traced reference, and against
+//! gnomon's own renderer (given the same light matrix), and the example exits non-zero if
+//! either is off by more than the stated tolerance. CI runs it on GL and on Vulkan (as
+//! tests/gpu_host.rs too).
 //!
 //! ```sh
 //! cargo run --release --example host_renderer
@@ -21,10 +27,14 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use gnomon::geometry::compare::compare_hard;
 use gnomon::geometry::scene::{Scene, SceneLight};
+use gnomon::geometry::silhouette::{
+    Caster, Extrusion, OpenMeshPolicy, ShadowVolume, Silhouette, VolumeLight,
+};
 use gnomon::gpu::wgpu;
 use gnomon::gpu::{
-    DepthPassOptions, HostVertexLayout, LookupBias, SHADOW_FORMAT, ShadowCasters, ShadowDepthPass,
-    ShadowMapSettings, wgsl,
+    Capabilities, DepthPassOptions, FrameLight, HostVertexLayout, LookupBias, SHADOW_FORMAT,
+    ShadowCasters, ShadowDepthPass, ShadowMapSettings, StencilVolumePass, StencilVolumeSettings,
+    VolumeDraw, VolumeMode, wgsl,
 };
 use gnomon::shadowmath::{Aabb, Camera, FocusOptions, Light, Projection, fit_directional};
 use std::process::ExitCode;
@@ -127,37 +137,52 @@ fn fs(in: Out, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
 ";
 
 fn main() -> ExitCode {
-    match run(std::path::Path::new("out")) {
+    let out = std::path::Path::new("out");
+    let mut ok = true;
+    for (what, result) in [
+        ("shadow map", run(out)),
+        ("stencil volumes", run_volumes(out)),
+    ] {
+        println!("{what}:");
+        ok &= report(result);
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+/// Prints one measurement; whether it is within the tolerances.
+fn report(result: Result<Measured, String>) -> bool {
+    match result {
         Ok(r) => {
-            println!("host device: {}", r.host_adapter);
-            println!("gnomon's renderer: {}", r.gnomon_adapter);
+            println!("  host device: {}", r.host_adapter);
+            println!("  gnomon's renderer: {}", r.gnomon_adapter);
             println!(
-                "host renderer vs reference: {:.3}% of {} receiver pixels differ (tolerance {:.1}%)",
+                "  host renderer vs reference: {:.3}% of {} receiver pixels differ (tolerance {:.1}%)",
                 100.0 * r.host_mismatch,
                 r.receivers,
                 100.0 * REFERENCE_TOLERANCE
             );
             println!(
-                "gnomon's own vs reference: {:.3}%",
+                "  gnomon's own vs reference: {:.3}%",
                 100.0 * r.gnomon_mismatch
             );
             println!(
-                "host vs gnomon's own: {} pixels, {:.3}% (tolerance {:.1}%)",
+                "  host vs gnomon's own: {} pixels, {:.3}% (tolerance {:.1}%)",
                 r.apart,
                 100.0 * r.apart as f64 / r.receivers.max(1) as f64,
                 100.0 * GNOMON_TOLERANCE
             );
-            println!("wrote out/host-renderer.png");
-            if r.within_tolerance() {
-                ExitCode::SUCCESS
-            } else {
+            if !r.within_tolerance() {
                 eprintln!("host_renderer: outside the tolerance");
-                ExitCode::FAILURE
             }
+            r.within_tolerance()
         }
         Err(e) => {
             eprintln!("host_renderer: {e}");
-            ExitCode::FAILURE
+            false
         }
     }
 }
@@ -222,7 +247,14 @@ fn host_vertices(scene: &Scene) -> (Vec<HostVertex>, u32) {
 }
 
 /// The host's own device: the first adapter wgpu offers (as `WGPU_BACKEND` allows).
-fn host_device() -> Result<(wgpu::Device, wgpu::Queue, String), String> {
+struct Host {
+    adapter: wgpu::Adapter,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    name: String,
+}
+
+fn host_device() -> Result<Host, String> {
     let instance =
         wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
@@ -237,7 +269,36 @@ fn host_device() -> Result<(wgpu::Device, wgpu::Queue, String), String> {
         ..Default::default()
     }))
     .map_err(|e| e.to_string())?;
-    Ok((device, queue, format!("{}, {:?}", info.name, info.backend)))
+    Ok(Host {
+        adapter,
+        device,
+        queue,
+        name: format!("{}, {:?}", info.name, info.backend),
+    })
+}
+
+/// A 2-D texture of the host's.
+fn host_texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
 }
 
 /// Renders the built-in scene as the host, measures it, and writes OUT/host-renderer.png.
@@ -285,7 +346,12 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
         .light_clip_from_world;
 
     // 2. The host's device, buffers and targets.
-    let (device, queue, host_adapter) = host_device()?;
+    let Host {
+        device,
+        queue,
+        name: host_adapter,
+        ..
+    } = host_device()?;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("host vertices"),
         size: std::mem::size_of_val(vertices.as_slice()) as u64,
@@ -298,36 +364,23 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
         casters,
         layout,
     };
-    let texture = |label, size: (u32, u32), format, usage| {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage,
-            view_formats: &[],
-        })
-    };
-    let shadow = texture(
+    let shadow = host_texture(
+        &device,
         "host shadow map",
         (RESOLUTION, RESOLUTION),
         SHADOW_FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
     );
     let shadow_view = shadow.create_view(&wgpu::TextureViewDescriptor::default());
-    let colour = texture(
+    let colour = host_texture(
+        &device,
         "host colour",
         SIZE,
         wgpu::TextureFormat::Rgba8Unorm,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
-    let depth = texture(
+    let depth = host_texture(
+        &device,
         "host depth",
         SIZE,
         wgpu::TextureFormat::Depth32Float,
@@ -483,6 +536,176 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
         host_mismatch: host_metrics.mismatch_fraction(),
         gnomon_mismatch: own_metrics.mismatch_fraction(),
         apart: differ,
+    })
+}
+
+/// Stencil shadow volumes drawn by the host: the casters' volumes from the pure crates
+/// (`Caster::silhouette` and `extrude`, z-fail with caps at infinity), gnomon's
+/// [`StencilVolumePass`] over the host's own depth-stencil target, with its depth pre-pass
+/// reading the host's vertex buffer. Measured against the reference, and against gnomon's
+/// own stencil volumes (z-fail) of the same scene; writes OUT/host-volumes.png.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_volumes(out: &std::path::Path) -> Result<Measured, String> {
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let mut camera: Camera = scene.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    }
+    let Some(SceneLight::Hard(Light::Directional { direction })) = scene.lights.first().copied()
+    else {
+        return Err("the built-in scene's main light is not the sun".into());
+    };
+    let toward_light = -direction.normalize();
+    let (vertices, _) = host_vertices(&scene);
+    let host = host_device()?;
+    let (device, queue) = (&host.device, &host.queue);
+    let capabilities = Capabilities::new(&host.adapter, device).map_err(|e| e.to_string())?;
+
+    // 1. The volumes, on the CPU: each caster in world space, z-fail, extruded to infinity.
+    let (mut points, mut indices, mut draws) = (Vec::new(), Vec::<u32>::new(), Vec::new());
+    let (mut silhouette, mut volume) = (Silhouette::new(), ShadowVolume::new());
+    let light = VolumeLight::Directional { toward_light };
+    for instance in scene.instances.iter().filter(|i| i.caster) {
+        let mesh = &scene.meshes[instance.mesh];
+        let world: Vec<Vec3> = mesh
+            .positions()
+            .iter()
+            .map(|&p| instance.transform.transform_point3(p))
+            .collect();
+        let world = gnomon::geometry::Mesh::new(world, mesh.triangles().to_vec())
+            .map_err(|e| e.to_string())?;
+        let caster = Caster::new(&world, OpenMeshPolicy::default()).map_err(|e| e.to_string())?;
+        caster
+            .silhouette(light, &mut silhouette)
+            .map_err(|e| e.to_string())?;
+        caster
+            .extrude(&silhouette, Extrusion::Infinite, &mut volume)
+            .map_err(|e| e.to_string())?;
+        let base = points.len() as u32;
+        let first = indices.len() as u32;
+        points.extend(volume.vertices.iter().map(|v| v.to_array()));
+        indices.extend(volume.indices.iter().map(|&i| base + i));
+        let at = |k: usize| first + k as u32;
+        draws.push(VolumeDraw {
+            z_fail: true,
+            sides: at(volume.sides.start)..at(volume.sides.end),
+            caps: at(volume.near_cap.start)..at(volume.far_cap.end.max(volume.near_cap.end)),
+        });
+    }
+    let buffer = |label, bytes: &[u8], usage| {
+        let b = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: bytes.len() as u64,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&b, 0, bytes);
+        b
+    };
+    let volume_vertices = buffer(
+        "host volume vertices",
+        bytemuck::cast_slice(&points),
+        wgpu::BufferUsages::VERTEX,
+    );
+    let volume_indices = buffer(
+        "host volume indices",
+        bytemuck::cast_slice(&indices),
+        wgpu::BufferUsages::INDEX,
+    );
+    let scene_vertices = buffer(
+        "host vertices",
+        bytemuck::cast_slice(&vertices),
+        wgpu::BufferUsages::VERTEX,
+    );
+    let meshes = HostMeshes {
+        buffer: scene_vertices,
+        casters: vertices.len() as u32,
+        layout: HOST_LAYOUT,
+    };
+
+    // 2. gnomon's stencil pass, on the host's targets. Volumes at infinity need an
+    // infinite far plane.
+    let mut infinite = camera;
+    if let Projection::Perspective { far, .. } = &mut infinite.projection {
+        *far = None;
+    }
+    let visibility = host_texture(
+        device,
+        "host volume visibility",
+        SIZE,
+        wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+    );
+    let depth_stencil = host_texture(
+        device,
+        "host depth-stencil",
+        SIZE,
+        capabilities.depth_stencil_format,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
+    let visibility_view = visibility.create_view(&wgpu::TextureViewDescriptor::default());
+    let ds_view = depth_stencil.create_view(&wgpu::TextureViewDescriptor::default());
+    let pass = StencilVolumePass::new(
+        device,
+        &capabilities,
+        wgpu::TextureFormat::Rgba8Unorm,
+        false,
+    )
+    .with_host_prepass(device, HOST_LAYOUT)
+    .map_err(|e| e.to_string())?;
+    let clip = infinite.clip_from_world();
+    pass.write_frame(queue, clip, FrameLight::Directional(toward_light), clip);
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("host volumes"),
+    });
+    pass.record_host_prepass(&mut encoder, &meshes, &visibility_view, &ds_view)
+        .map_err(|e| e.to_string())?;
+    pass.record_volumes(
+        &mut encoder,
+        &ds_view,
+        &volume_vertices,
+        &volume_indices,
+        &draws,
+        None,
+    );
+    pass.record_shadow(&mut encoder, &visibility_view, &ds_view, None);
+    let host_value = read_red(device, queue, encoder, &visibility)?;
+
+    // 3. Measured as the shadow map is.
+    let reference = gnomon::technique::hard_reference(&scene, &camera, SIZE)?;
+    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+    let host_metrics = compare_hard(&reference.value, &host_value, &reference.receiver, w, h, 2);
+    let gpu = gnomon::gpu::GpuContext::new_headless().map_err(|e| e.to_string())?;
+    let settings = StencilVolumeSettings {
+        mode: VolumeMode::ZFail,
+        ..StencilVolumeSettings::default()
+    };
+    let (own, _) = gnomon::gpu::render_stencil_visibility(&gpu, &scene, &camera, SIZE, &settings)
+        .map_err(|e| e.to_string())?;
+    let own_metrics = compare_hard(&reference.value, &own, &reference.receiver, w, h, 2);
+    let apart = (0..w * h)
+        .filter(|&i| reference.receiver[i] && (host_value[i] >= 0.5) != (own[i] >= 0.5))
+        .count();
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    gnomon::image_io::write_png(
+        &out.join("host-volumes.png"),
+        SIZE.0,
+        SIZE.1,
+        1,
+        &host_value
+            .iter()
+            .map(|&v| (v * 255.0) as u8)
+            .collect::<Vec<u8>>(),
+    )?;
+    Ok(Measured {
+        host_adapter: host.name.clone(),
+        gnomon_adapter: gpu.describe(),
+        receivers: reference.receiver.iter().filter(|&&r| r).count(),
+        host_mismatch: host_metrics.mismatch_fraction(),
+        gnomon_mismatch: own_metrics.mismatch_fraction(),
+        apart,
     })
 }
 

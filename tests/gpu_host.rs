@@ -123,3 +123,64 @@ fn a_pass_refuses_casters_of_another_layout_and_bad_layouts() {
     gpu.queue().submit([encoder.finish()]);
     gpu.wait_idle().unwrap();
 }
+
+#[test]
+fn stencil_volumes_over_a_host_depth_stencil_target_and_vertex_format_match_gnomons_own() {
+    if support::skip_requested() {
+        support::skipped(&support::test_name(), "GNOMON_SKIP_GPU=1");
+        return;
+    }
+    let m = host_renderer::run_volumes(&out_dir("volumes")).expect("the example runs");
+    eprintln!("{m:?}");
+    // Measured: 0.104% against the reference, as gnomon's own z-fail volumes, and no pixel
+    // apart, on llvmpipe's GL and lavapipe.
+    assert!(m.within_tolerance(), "{m:?}");
+    assert!(m.apart <= m.receivers / 1000, "{m:?}");
+    assert!((m.host_mismatch - m.gnomon_mismatch).abs() < 1e-3, "{m:?}");
+}
+
+#[test]
+fn the_host_pre_pass_refuses_what_it_was_not_made_for() {
+    let gpu = gpu!();
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let uploaded = GpuScene::upload(gpu.device(), gpu.capabilities(), &scene).unwrap();
+    let size = gnomon::gpu::wgpu::Extent3d {
+        width: 32,
+        height: 24,
+        depth_or_array_layers: 1,
+    };
+    let target = |format| {
+        gpu.device()
+            .create_texture(&gnomon::gpu::wgpu::TextureDescriptor {
+                label: Some("test target"),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: gnomon::gpu::wgpu::TextureDimension::D2,
+                format,
+                usage: gnomon::gpu::wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default())
+    };
+    let visibility = target(gnomon::gpu::wgpu::TextureFormat::Rgba8Unorm);
+    let ds = target(gpu.capabilities().depth_stencil_format);
+    let plain = gnomon::gpu::StencilVolumePass::new(
+        gpu.device(),
+        gpu.capabilities(),
+        gnomon::gpu::wgpu::TextureFormat::Rgba8Unorm,
+        false,
+    );
+    let mut encoder = gpu.device().create_command_encoder(&Default::default());
+    let err = plain
+        .record_host_prepass(&mut encoder, &uploaded, &visibility, &ds)
+        .unwrap_err();
+    assert!(err.to_string().contains("no host pre-pass"), "{err}");
+    let host = plain
+        .with_host_prepass(gpu.device(), host_renderer::HOST_LAYOUT)
+        .unwrap();
+    let err = host
+        .record_host_prepass(&mut encoder, &uploaded, &visibility, &ds)
+        .unwrap_err();
+    assert!(err.to_string().contains("vertex layout"), "{err}");
+}

@@ -9,19 +9,7 @@
 // - in a deferred frame, the pre-pass is a full-screen triangle instead: the G-buffer's
 //   depth, carried to the volumes' clip space, and the facing term from its normals.
 
-struct Frame {
-    // The camera used by the pre-pass and the volumes (infinite far plane when the volumes
-    // are extruded to infinity without depth clamping).
-    clip_from_world: mat4x4<f32>,
-    // xyz: unit direction toward a directional light (w = 0), or the light's position
-    // (w = 1 spot, w = 2 point).
-    light: vec4<f32>,
-    // The G-buffer's clip space to world space, and to the volumes' clip space.
-    world_from_gbuffer: mat4x4<f32>,
-    volume_from_gbuffer: mat4x4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> frame: Frame;
+// Frame, frame, toward_light and facing: stencil_frame.wgsl, prepended.
 // Depth is bound as an unfilterable float texture: GL cannot `textureLoad` a depth texture.
 @group(1) @binding(0) var gbuffer_depth: texture_2d<f32>;
 @group(1) @binding(1) var gbuffer_normal: texture_2d<f32>;
@@ -42,21 +30,6 @@ fn vs_scene(v: VertexIn) -> SceneOut {
     out.world = p;
     out.normal = world_normal(v);
     return out;
-}
-
-fn toward_light(p: vec3<f32>) -> vec3<f32> {
-    if (frame.light.w == 0.0) {
-        return frame.light.xyz;
-    }
-    return normalize(frame.light.xyz - p);
-}
-
-// 1 where the unit normal `n` (facing the eye) faces the light from `p`, else 0.
-fn facing(p: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
-    if (dot(n, toward_light(p)) > 0.0) {
-        return vec4<f32>(1.0, 0.0, 0.0, 1.0);
-    }
-    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
 }
 
 // The facing term, seen from whichever side the camera sees (open meshes show their back).

@@ -131,6 +131,28 @@ impl HostVertexLayout {
         out
     }
 
+    /// The vertex buffer layouts of a pipeline for this layout, over `attributes`' two
+    /// lists: slot 0, and slot 1 with an instance transform.
+    pub(crate) fn buffers<'a>(
+        &self,
+        vertex: &'a [wgpu::VertexAttribute],
+        instance: &'a [wgpu::VertexAttribute],
+    ) -> Vec<Option<wgpu::VertexBufferLayout<'a>>> {
+        let mut out = vec![Some(wgpu::VertexBufferLayout {
+            array_stride: self.array_stride,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: vertex,
+        })];
+        if let Some(t) = self.instance_transform {
+            out.push(Some(wgpu::VertexBufferLayout {
+                array_stride: t.array_stride,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: instance,
+            }));
+        }
+        out
+    }
+
     /// The attributes of slot 0 and, with an instance transform, slot 1.
     pub(crate) fn attributes(&self) -> (Vec<wgpu::VertexAttribute>, Vec<wgpu::VertexAttribute>) {
         let vertex = vec![wgpu::VertexAttribute {
@@ -159,6 +181,14 @@ pub trait ShadowCasters {
     /// Sets the vertex (and index) buffers and records the casters' draws. The pass's
     /// pipeline and bind group 0 are set already.
     fn draw_casters(&self, pass: &mut wgpu::RenderPass<'_>);
+
+    /// Records everything the camera sees, receivers too, in the same layout: the stencil
+    /// volumes' depth pre-pass draws this
+    /// ([`StencilVolumePass::record_host_prepass`](crate::StencilVolumePass::record_host_prepass)).
+    /// By default, the casters alone.
+    fn draw_scene(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw_casters(pass);
+    }
 }
 
 /// [`GpuScene`]'s own layout: [`crate::Vertex`] (position at 0 of 24 bytes) and
@@ -180,6 +210,10 @@ impl ShadowCasters for GpuScene {
 
     fn draw_casters(&self, pass: &mut wgpu::RenderPass<'_>) {
         GpuScene::draw_casters(self, pass);
+    }
+
+    fn draw_scene(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw_all(pass);
     }
 }
 

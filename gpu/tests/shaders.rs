@@ -23,7 +23,11 @@ fn every_shader_validates() {
         // The preludes each file is built with (see gpu/src/passes).
         let source = match name.as_str() {
             "scene_vertex.wgsl" | "fullscreen.wgsl" | "vertex_ao.wgsl" | "texture_ao.wgsl"
-            | "ao_common.wgsl" | "shadow_lookup.wgsl" => body,
+            | "ao_common.wgsl" | "shadow_lookup.wgsl" | "stencil_frame.wgsl" => body,
+            // The shared frame before the stencil passes.
+            "stencil_volume.wgsl" | "stencil_host_prepass.wgsl" => {
+                format!("{prelude}\n{}\n{body}", read("stencil_frame.wgsl"))
+            }
             // The lookup library (gnomon_gpu::wgsl) before the visibility pass.
             "visibility.wgsl" => format!("{prelude}\n{}\n{body}", gnomon_gpu::wgsl::SHADOW_LOOKUP),
             // `shade` reads the uniform its users declare.

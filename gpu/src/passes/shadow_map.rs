@@ -211,25 +211,7 @@ impl ShadowDepthPass {
             clamp: 0.0,
         };
         let (vertex, instance) = vertex_layout.attributes();
-        let buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: vertex_layout.array_stride,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &vertex,
-            }),
-            vertex_layout
-                .instance_transform
-                .map(|t| wgpu::VertexBufferLayout {
-                    array_stride: t.array_stride,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &instance,
-                }),
-        ];
-        let buffers = if buffers[1].is_some() {
-            &buffers[..]
-        } else {
-            &buffers[..1]
-        };
+        let buffers = vertex_layout.buffers(&vertex, &instance);
         let pipeline = specialised_scene_pipeline(
             device,
             "gnomon shadow depth pipeline",
@@ -239,7 +221,7 @@ impl ShadowDepthPass {
             None,
             Some(depth),
             cull_mode,
-            buffers,
+            &buffers,
             &[],
         );
         Self {

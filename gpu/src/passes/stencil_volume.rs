@@ -14,9 +14,13 @@
 //! whether they were extruded on the CPU or the GPU.
 
 use crate::capabilities::Capabilities;
+use crate::context::GpuError;
+use crate::host::{HostVertexLayout, ShadowCasters};
 use crate::passes::deferred::GBuffer;
 use crate::passes::shadow_map::{FrameLight, texture_entry, uniform_entry};
-use crate::scene::{GpuScene, one_group_layout, scene_pipeline, scene_shader};
+use crate::scene::{
+    GpuScene, one_group_layout, scene_pipeline, scene_shader, specialised_scene_pipeline,
+};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use std::ops::Range;
@@ -79,11 +83,21 @@ pub struct StencilVolumePass {
     gbuffer_layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    /// The pre-pass over a host's vertex buffers, with the layout it reads
+    /// ([`Self::with_host_prepass`]).
+    host_prepass: Option<(HostVertexLayout, wgpu::RenderPipeline)>,
+    /// What the pre-passes need again for a host pipeline.
+    pipeline_layout: wgpu::PipelineLayout,
+    visibility_format: wgpu::TextureFormat,
+    depth_stencil_format: wgpu::TextureFormat,
 }
 
 /// The format of [`StencilVolumePass::record_overdraw`]'s counts: blendable everywhere
 /// (WebGPU core), and exact for counts up to 2048.
 pub const OVERDRAW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// The frame uniform and facing term the stencil shaders share.
+const STENCIL_FRAME_WGSL: &str = include_str!("../../shaders/stencil_frame.wgsl");
 
 /// The homogeneous volume vertex: one `vec4<f32>` at location 0.
 const VOLUME_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
@@ -127,7 +141,10 @@ impl StencilVolumePass {
         let shader = scene_shader(
             device,
             "gnomon stencil_volume.wgsl",
-            include_str!("../../shaders/stencil_volume.wgsl"),
+            &format!(
+                "{STENCIL_FRAME_WGSL}\n{}",
+                include_str!("../../shaders/stencil_volume.wgsl")
+            ),
         );
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gnomon stencil volume layout"),
@@ -363,7 +380,98 @@ impl StencilVolumePass {
             gbuffer_layout,
             uniform,
             bind_group,
+            host_prepass: None,
+            pipeline_layout,
+            visibility_format,
+            depth_stencil_format: ds_format,
         }
+    }
+
+    /// Adds a depth pre-pass over a host's own vertex buffers, described by `layout` (the
+    /// vertex contract of [`crate::host`]), for [`Self::record_host_prepass`]. Its facing
+    /// term takes each face's normal from screen derivatives of the world position (the
+    /// flat normal gnomon's own upload has), since a host's normals are not read.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a layout that breaks the contract.
+    pub fn with_host_prepass(
+        mut self,
+        device: &wgpu::Device,
+        layout: HostVertexLayout,
+    ) -> Result<Self, GpuError> {
+        layout.validate(&device.limits())?;
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon stencil_host_prepass.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(
+                format!(
+                    "{}\n{STENCIL_FRAME_WGSL}\n{}",
+                    layout.wgsl(),
+                    include_str!("../../shaders/stencil_host_prepass.wgsl")
+                )
+                .into(),
+            ),
+        });
+        let (vertex, instance) = layout.attributes();
+        let buffers = layout.buffers(&vertex, &instance);
+        let pipeline = specialised_scene_pipeline(
+            device,
+            "gnomon stencil volume host pre-pass",
+            &self.pipeline_layout,
+            &shader,
+            "vs_host",
+            Some(("fs_host", self.visibility_format)),
+            Some(wgpu::DepthStencilState {
+                format: self.depth_stencil_format,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            None,
+            &buffers,
+            &[],
+        );
+        self.host_prepass = Some((layout, pipeline));
+        Ok(self)
+    }
+
+    /// [`Self::record_prepass`] over a host's geometry: everything its
+    /// [`ShadowCasters::draw_scene`] draws, through the pipeline of
+    /// [`Self::with_host_prepass`].
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] when the pass has no host pre-pass, or one for another
+    /// vertex layout.
+    pub fn record_host_prepass<C: ShadowCasters + ?Sized>(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &C,
+        visibility: &wgpu::TextureView,
+        depth_stencil: &wgpu::TextureView,
+    ) -> Result<(), GpuError> {
+        let pipeline = match &self.host_prepass {
+            Some((layout, pipeline)) if *layout == scene.vertex_layout() => pipeline,
+            Some((layout, _)) => {
+                return Err(GpuError::InvalidArgument(format!(
+                    "the scene's vertex layout {:?} is not the host pre-pass's {layout:?}",
+                    scene.vertex_layout()
+                )));
+            }
+            None => {
+                return Err(GpuError::InvalidArgument(
+                    "this stencil volume pass has no host pre-pass (with_host_prepass)".into(),
+                ));
+            }
+        };
+        let mut pass = self.begin_prepass(
+            encoder,
+            "gnomon stencil volume host pre-pass",
+            visibility,
+            depth_stencil,
+        );
+        pass.set_pipeline(pipeline);
+        scene.draw_scene(&mut pass);
+        Ok(())
     }
 
     /// Writes the frame: the camera matrix of the pre-pass and the volumes, the light (for
