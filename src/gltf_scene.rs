@@ -57,6 +57,38 @@ pub fn load_gltf(path: &Path) -> Result<GltfImport, String> {
 /// # Errors
 /// As [`load_gltf`], without the file name.
 pub fn parse_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
+    // The gltf crate subtracts the 12-byte header from the GLB's declared length without a
+    // check (an overflow panic in debug builds, found by the gltf_scene fuzz target).
+    if let Some(declared) = bytes
+        .strip_prefix(b"glTF")
+        .and_then(|rest| rest.get(4..8))
+        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .filter(|&d| d < 12)
+    {
+        return Err(format!(
+            "GLB: the header's length {declared} is shorter than the header's own 12 bytes"
+        ));
+    }
+    // And its validation indexes the accessors with a primitive's POSITION index before it
+    // checks that index (a panic, found by the fuzzer too): check it first, on the
+    // unvalidated document, then validate.
+    let unchecked =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| format!("glTF: {e}"))?;
+    let json = unchecked.document.as_json();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for (semantic, accessor) in &primitive.attributes {
+                if accessor.value() >= json.accessors.len() {
+                    return Err(format!(
+                        "glTF: mesh {m} primitive {p}: attribute {semantic:?} names accessor \
+                         {}, and the file has {}",
+                        accessor.value(),
+                        json.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("glTF: {e}"))?;
     let document = &gltf.document;
     let mut warnings = Vec::new();

@@ -364,6 +364,20 @@ fn bad_files_get_named_errors() {
         e.contains("buffer view 0") || e.contains("bufferView"),
         "{e}"
     );
+    // A GLB whose header says it is shorter than the header (the gltf crate subtracted
+    // without a check: a panic the fuzzer found, fuzz/corpus/gltf_scene/crash-45d1b4ad...).
+    let mut short = glb(&hand_written().0, &hand_written().1);
+    short[8..12].copy_from_slice(&0u32.to_le_bytes());
+    let e = parse_gltf(&short, None).unwrap_err();
+    assert!(e.contains("GLB") && e.contains("length 0"), "{e}");
+    // A POSITION accessor index past the accessors (the gltf crate's validation indexed
+    // it unchecked: the fuzzer's second panic, fuzz/corpus/gltf_scene/crash-8260fdad...).
+    let e =
+        broken(|root, _| root["meshes"][1]["primitives"][0]["attributes"]["POSITION"] = json!(9));
+    assert!(
+        e.contains("mesh 1 primitive 0") && e.contains("accessor 9"),
+        "{e}"
+    );
     // Not glTF at all.
     let e = parse_gltf(b"not a glTF file", None).unwrap_err();
     assert!(e.starts_with("glTF:"), "{e}");

@@ -200,3 +200,77 @@ fn gnomon_cascade(depth: f32, splits: array<vec4<f32>, 2>, count: u32, band: f32
     }
     return vec2<f32>(f32(i), blend);
 }
+
+// The receiver plane's depth `offset` (uv) away from a lookup at depth `reference`, whose
+// depth gradient in uv is `gradient` (gnomon_receiver_plane's xy; 0 where it has none),
+// less a margin for the gradient's error (it comes from screen-space derivatives): a
+// quarter of the plane's own change there. Filter taps away from the lookup compare
+// against this, or a wide kernel shadows its own sloped surface.
+fn gnomon_tap_reference(reference: f32, gradient: vec2<f32>, offset: vec2<f32>) -> f32 {
+    return reference + dot(gradient, offset) - 0.25 * length(gradient) * length(offset);
+}
+
+// Box PCF: the mean of side x side nearest comparisons (side odd, rounded down to odd)
+// around uv in one layer of a depth-map array, each against the receiver plane there.
+fn gnomon_pcf_box_layer(map: texture_depth_2d_array, s: sampler_comparison, uv: vec2<f32>,
+                        layer: i32, reference: f32, resolution: f32, side: i32,
+                        gradient: vec2<f32>) -> f32 {
+    let h = side / 2;
+    var sum = 0.0;
+    for (var y = -h; y <= h; y = y + 1) {
+        for (var x = -h; x <= h; x = x + 1) {
+            let offset = vec2<f32>(f32(x), f32(y)) / resolution;
+            sum = sum + gnomon_compare_layer(map, s, uv + offset, layer,
+                                             gnomon_tap_reference(reference, gradient, offset));
+        }
+    }
+    let n = f32(2 * h + 1);
+    return sum / (n * n);
+}
+
+// The area of the tent of radius `radius` centred at `f` that lies below `x`.
+fn gnomon_tent_cdf(x: f32, f: f32, radius: f32) -> f32 {
+    let u = clamp((x - f) / radius, -1.0, 1.0);
+    if (u <= 0.0) {
+        return (1.0 + u) * (1.0 + u) * 0.5;
+    }
+    return 1.0 - (1.0 - u) * (1.0 - u) * 0.5;
+}
+
+// The tent's weight on texel `k` (centred at k) for a lookup at `f`.
+fn gnomon_tent_cover(k: i32, f: f32, radius: f32) -> f32 {
+    return gnomon_tent_cdf(f32(k) + 0.5, f, radius) - gnomon_tent_cdf(f32(k) - 0.5, f, radius);
+}
+
+// Castano (2013): an n x n tent (n = 3, 5, 7) from ((n + 1) / 2)^2 taps of a LINEAR
+// comparison sampler, each reading two texels per axis at the offset that gives them the
+// tent's weights (gnomon_shadowmath::kernels::tent_taps, the same construction), in one
+// layer of a depth-map array, each tap against the receiver plane there.
+fn gnomon_pcf_tent_layer(map: texture_depth_2d_array, s: sampler_comparison, uv: vec2<f32>,
+                         layer: i32, reference: f32, resolution: f32, n: u32,
+                         gradient: vec2<f32>) -> f32 {
+    let p = uv * resolution - 0.5;
+    let base = floor(p);
+    let f = p - base;
+    let h = i32(max(n, 1u) - 1u) / 2;
+    let radius = f32(h) + 0.5;
+    var sum = 0.0;
+    var total = 0.0;
+    for (var j = -h; j <= h + 1; j = j + 2) {
+        let wy0 = gnomon_tent_cover(j, f.y, radius);
+        let wy1 = gnomon_tent_cover(j + 1, f.y, radius);
+        let wy = wy0 + wy1;
+        let oy = f32(j) + select(0.0, wy1 / wy, wy > 0.0);
+        for (var i = -h; i <= h + 1; i = i + 2) {
+            let wx0 = gnomon_tent_cover(i, f.x, radius);
+            let wx1 = gnomon_tent_cover(i + 1, f.x, radius);
+            let wx = wx0 + wx1;
+            let ox = f32(i) + select(0.0, wx1 / wx, wx > 0.0);
+            let offset = (base + 0.5 + vec2<f32>(ox, oy)) / resolution - uv;
+            let r = gnomon_tap_reference(reference, gradient, offset);
+            sum = sum + wx * wy * gnomon_compare_layer(map, s, uv + offset, layer, r);
+            total = total + wx * wy;
+        }
+    }
+    return sum / max(total, 1e-6);
+}

@@ -168,10 +168,9 @@ fn compare_tap(uv: vec2<f32>, offset: vec2<f32>, layer: i32, reference: f32) -> 
     return compare_at(uv + offset, layer, tap_reference(offset, reference));
 }
 
-// The receiver plane's depth `offset` (uv) away, less a margin for the gradient's error
-// (it comes from screen-space derivatives): a quarter of the plane's own change there.
+// The receiver plane's depth `offset` (uv) away (gnomon_tap_reference).
 fn tap_reference(offset: vec2<f32>, reference: f32) -> f32 {
-    return reference + dot(tap_gradient, offset) - 0.25 * length(tap_gradient) * length(offset);
+    return gnomon_tap_reference(reference, tap_gradient, offset);
 }
 
 fn tap(k: u32) -> vec2<f32> {
@@ -403,50 +402,6 @@ fn backprojection(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t
     return 1.0 - clamp(hidden / (4.0 * half.x * half.y), 0.0, 1.0);
 }
 
-// The area of the tent of radius `radius` centred at `f` that lies below `x`.
-fn tent_cdf(x: f32, f: f32, radius: f32) -> f32 {
-    let u = clamp((x - f) / radius, -1.0, 1.0);
-    if (u <= 0.0) {
-        return (1.0 + u) * (1.0 + u) * 0.5;
-    }
-    return 1.0 - (1.0 - u) * (1.0 - u) * 0.5;
-}
-
-// The tent's weight on texel `k` (centred at k) for a lookup at `f`.
-fn tent_cover(k: i32, f: f32, radius: f32) -> f32 {
-    return tent_cdf(f32(k) + 0.5, f, radius) - tent_cdf(f32(k) - 0.5, f, radius);
-}
-
-// Castano (2013): an n x n tent (n = 3, 5, 7) from ((n + 1) / 2)^2 taps of the linear
-// comparison sampler, each reading two texels per axis at the offset that gives them the
-// tent's weights (shadowmath::tent_taps, the same construction).
-fn tent_pcf(uv: vec2<f32>, layer: i32, reference: f32, n: u32) -> f32 {
-    let res = frame.bias.z;
-    let p = uv * res - 0.5;
-    let base = floor(p);
-    let f = p - base;
-    let h = i32(n - 1u) / 2;
-    let radius = f32(h) + 0.5;
-    var sum = 0.0;
-    var total = 0.0;
-    for (var j = -h; j <= h + 1; j = j + 2) {
-        let wy0 = tent_cover(j, f.y, radius);
-        let wy1 = tent_cover(j + 1, f.y, radius);
-        let wy = wy0 + wy1;
-        let oy = f32(j) + select(0.0, wy1 / wy, wy > 0.0);
-        for (var i = -h; i <= h + 1; i = i + 2) {
-            let wx0 = tent_cover(i, f.x, radius);
-            let wx1 = tent_cover(i + 1, f.x, radius);
-            let wx = wx0 + wx1;
-            let ox = f32(i) + select(0.0, wx1 / wx, wx > 0.0);
-            let t = (base + 0.5 + vec2<f32>(ox, oy)) / res;
-            sum = sum + wx * wy * compare_tap(uv, t - uv, layer, reference);
-            total = total + wx * wy;
-        }
-    }
-    return sum / max(total, 1e-6);
-}
-
 // The filtered visibility of map `i` at (uv, reference), for `world` lit from `l`.
 fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32>,
             m: mat4x4<f32>) -> f32 {
@@ -454,15 +409,8 @@ fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32
     let mode = FILTER;
     let res = frame.bias.z;
     if (mode == FILTER_BOX) {
-        let h = i32(frame.kernel.y) / 2;
-        var sum = 0.0;
-        for (var y = -h; y <= h; y = y + 1) {
-            for (var x = -h; x <= h; x = x + 1) {
-                sum = sum + compare_tap(uv, vec2<f32>(f32(x), f32(y)) / res, layer, reference);
-            }
-        }
-        let side = f32(2 * h + 1);
-        return sum / (side * side);
+        return gnomon_pcf_box_layer(shadow_map, shadow_sampler, uv, layer, reference, res,
+                                    i32(frame.kernel.y), tap_gradient);
     }
     if (mode == FILTER_DISK) {
         var radius = frame.kernel.z;
@@ -473,7 +421,8 @@ fn filtered(i: u32, uv: vec2<f32>, reference: f32, world: vec3<f32>, l: vec3<f32
         return disk_pcf(uv, layer, reference, u32(frame.kernel.y), radius);
     }
     if (mode == FILTER_TENT) {
-        return tent_pcf(uv, layer, reference, u32(frame.kernel.y));
+        return gnomon_pcf_tent_layer(shadow_map, shadow_sampler, uv, layer, reference, res,
+                                     u32(frame.kernel.y), tap_gradient);
     }
     if (mode == FILTER_PCSS || mode == FILTER_CONTACT) {
         return pcss(uv, layer, reference, world, gnomon_texel_size_world(m, frame.bias.z, world, l));

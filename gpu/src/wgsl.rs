@@ -16,8 +16,15 @@
 //! | `gnomon_receiver_plane(dpdx, dpdy)` | the receiver plane's depth gradient in uv |
 //! | `gnomon_reference_depth(q, res, cos, bias, texel_depth, plane)` | the biased depth to compare |
 //! | `gnomon_compare` / `gnomon_compare_layer` | one comparison (the hardware 2×2 with a linear comparison sampler) |
+//! | `gnomon_tap_reference(reference, gradient, offset)` | a filter tap's depth on the receiver plane |
+//! | `gnomon_pcf_box_layer(map, s, uv, layer, reference, res, side, gradient)` | box PCF |
+//! | `gnomon_pcf_tent_layer(map, s, uv, layer, reference, res, n, gradient)` | Castaño's n×n tent from bilinear taps (a linear comparison sampler) |
 //! | `gnomon_cascade(depth, splits, count, band)` | the cascade index and blend weight |
 //! | `gnomon_shadow_visibility(map, s, m, res, p, n, l, bias)` | the whole lookup of one directional or spot map |
+//!
+//! The filters take a `texture_depth_2d_array` and a layer (a host with one map binds a
+//! one-layer array); PCSS, the disk kernels and backprojection are not in the library yet:
+//! they read the visibility pass's uniform.
 //!
 //! The bias is a `GnomonBias` struct; [`WgslBias`] is its Rust twin, made from a
 //! [`LookupBias`] and written into the host's own uniform buffer.
@@ -134,6 +141,9 @@ mod tests {
             "fn gnomon_compare(",
             "fn gnomon_compare_layer(",
             "fn gnomon_cascade(",
+            "fn gnomon_tap_reference(",
+            "fn gnomon_pcf_box_layer(",
+            "fn gnomon_pcf_tent_layer(",
             "fn gnomon_shadow_visibility(",
         ] {
             assert!(SHADOW_LOOKUP.contains(f), "{f}");
