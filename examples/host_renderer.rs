@@ -301,6 +301,20 @@ fn host_texture(
     })
 }
 
+/// The built-in scene, its first view at [`SIZE`]'s aspect, and the sun's direction.
+fn builtin_view() -> Result<(Scene, Camera, Vec3), String> {
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let mut camera: Camera = scene.views[0].camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    }
+    let Some(SceneLight::Hard(Light::Directional { direction })) = scene.lights.first().copied()
+    else {
+        return Err("the built-in scene's main light is not the sun".into());
+    };
+    Ok((scene, camera, direction))
+}
+
 /// Renders the built-in scene as the host, measures it, and writes OUT/host-renderer.png.
 ///
 /// # Errors
@@ -315,15 +329,7 @@ pub fn run(out: &std::path::Path) -> Result<Measured, String> {
 /// # Errors
 /// As [`run`].
 pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measured, String> {
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-    let mut camera: Camera = scene.views[0].camera;
-    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
-    }
-    let Some(SceneLight::Hard(Light::Directional { direction })) = scene.lights.first().copied()
-    else {
-        return Err("the built-in scene's main light is not the sun".into());
-    };
+    let (scene, camera, direction) = builtin_view()?;
 
     // 1. The light's matrix: gnomon's tight fit of the view range, pure math.
     let (vertices, casters) = host_vertices(&scene);
@@ -548,15 +554,7 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
 /// # Errors
 /// As [`run`].
 pub fn run_volumes(out: &std::path::Path) -> Result<Measured, String> {
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-    let mut camera: Camera = scene.views[0].camera;
-    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
-    }
-    let Some(SceneLight::Hard(Light::Directional { direction })) = scene.lights.first().copied()
-    else {
-        return Err("the built-in scene's main light is not the sun".into());
-    };
+    let (scene, camera, direction) = builtin_view()?;
     let toward_light = -direction.normalize();
     let (vertices, _) = host_vertices(&scene);
     let host = host_device()?;
