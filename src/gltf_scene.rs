@@ -161,6 +161,12 @@ pub fn parse_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, Strin
         if !world.is_finite() {
             return Err(format!("{what}: its transform is not finite"));
         }
+        if (world.row(3) - glam::Vec4::W).abs().max_element() > 1e-6 {
+            return Err(format!(
+                "{what}: its transform is not affine (last row {})",
+                world.row(3)
+            ));
+        }
         let children: Vec<_> = node.children().collect();
         for child in children.into_iter().rev() {
             stack.push((child, world, depth + 1));
@@ -192,14 +198,20 @@ pub fn parse_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, Strin
                 let pbr = primitive.material().pbr_metallic_roughness();
                 let [r, g, b, _] = pbr.base_color_factor();
                 let albedo = Vec3::new(r, g, b);
-                if !(albedo.is_finite() && albedo.min_element() >= 0.0) {
-                    return Err(format!("{what}: a base colour that is not in [0, 1]"));
+                if !(albedo.is_finite()
+                    && albedo.min_element() >= 0.0
+                    && albedo.max_element() <= 1.0)
+                {
+                    return Err(format!(
+                        "{what}: base colour {albedo} of mesh {} is not in [0, 1]",
+                        mesh.index()
+                    ));
                 }
                 scene.instances.push(Instance {
                     mesh: index,
                     transform,
                     material: Material {
-                        albedo: albedo.min(Vec3::ONE),
+                        albedo,
                         ..Material::default()
                     },
                     caster: true,

@@ -378,6 +378,16 @@ fn bad_files_get_named_errors() {
         e.contains("mesh 1 primitive 0") && e.contains("accessor 9"),
         "{e}"
     );
+    // A base colour above 1, and a matrix that is not affine.
+    let e = broken(|root, _| {
+        root["materials"][1]["pbrMetallicRoughness"]["baseColorFactor"] =
+            json!([2.0, 0.3, 0.2, 1.0]);
+    });
+    assert!(e.contains("node 1") && e.contains("not in [0, 1]"), "{e}");
+    let e = broken(|root, _| {
+        root["nodes"][1] = json!({"mesh": 1, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.5, 0,0,0,1]});
+    });
+    assert!(e.contains("node 1") && e.contains("not affine"), "{e}");
     // Not glTF at all.
     let e = parse_gltf(b"not a glTF file", None).unwrap_err();
     assert!(e.starts_with("glTF:"), "{e}");

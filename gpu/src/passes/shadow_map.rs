@@ -851,8 +851,8 @@ pub struct VisibilityPass {
     visibility_format: wgpu::TextureFormat,
     /// One pipeline per specialisation (light kind, bias mode, filter, output), made on
     /// first use: the shader's branches on them are pipeline-overridable constants, so the
-    /// driver compiles only the lookup a frame takes (5× faster on llvmpipe than one
-    /// pipeline branching on uniforms).
+    /// driver compiles only the lookup a frame takes (the hard lookup 7.4× faster on
+    /// llvmpipe GL than one pipeline branching on uniforms, BENCHMARKS.md).
     pipelines: std::sync::Mutex<std::collections::HashMap<[u32; 4], wgpu::RenderPipeline>>,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
