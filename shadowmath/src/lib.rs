@@ -43,6 +43,7 @@ mod lookup;
 mod planar;
 mod polyhedron;
 pub mod rng;
+pub mod sdsm;
 pub mod sky;
 
 pub use aabb::Aabb;

@@ -1,0 +1,143 @@
+//! Sample distribution shadow maps (Lauritzen, Salvi and Lefohn 2011), the pure half: cascade
+//! splits from the depth range the camera actually sees, and tight per-cascade maps from the
+//! light-space bounds of the samples each cascade holds. A renderer reduces its depth
+//! buffer to those numbers (on the GPU) and passes them here.
+//!
+//! ```
+//! use gnomon_shadowmath::{Aabb, SplitScheme, sdsm};
+//! use glam::Vec3;
+//!
+//! // The visible samples span view depths 2.5 to 40: the splits cover only that.
+//! let splits = sdsm::splits_from_depth_range(0.1, (2.5, 40.0), 4, &SplitScheme::Logarithmic)?;
+//! assert_eq!((splits[0], splits[4]), (2.5, 40.0));
+//! // One cascade's samples, seen from the light: a map that holds them, with the scene's
+//! // casters in front.
+//! let view = sdsm::light_view(Vec3::new(-0.4, -1.0, -0.3), Vec3::NEG_Z)?;
+//! let scene = Aabb::new(Vec3::splat(-10.0), Vec3::splat(10.0));
+//! let m = sdsm::fit_light_bounds(view, Vec3::new(-3.0, -2.0, -15.0), Vec3::new(4.0, 1.0, -5.0), &scene)?;
+//! assert!(m.is_finite());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use crate::cascade::{SplitError, SplitScheme, split_distances};
+use crate::{Aabb, FocusError};
+use glam::camera::rh::proj::directx;
+use glam::camera::rh::view::look_to_mat4;
+use glam::{Mat4, Vec3};
+
+/// The split distances (view depth, `count + 1` of them) for the visible samples' depth
+/// range `(min, max)`: `scheme` applied to that range instead of the camera's near and
+/// far planes. `min` is raised to the camera's `near`; a range of one depth is widened by
+/// a thousandth of it, so that every cascade has a positive length.
+///
+/// # Errors
+/// [`SplitError::BadRange`] for a non-finite or non-positive range, or one whose far end is
+/// before `near`; as [`split_distances`] for the count and scheme.
+pub fn splits_from_depth_range(
+    near: f32,
+    (min, max): (f32, f32),
+    count: usize,
+    scheme: &SplitScheme,
+) -> Result<Vec<f32>, SplitError> {
+    if !(near.is_finite() && near > 0.0 && min.is_finite() && max.is_finite() && max >= near)
+        || min > max
+    {
+        return Err(SplitError::BadRange {
+            near: min,
+            far: max,
+        });
+    }
+    let lo = min.max(near);
+    let hi = if max > lo { max } else { lo + lo * 1e-3 };
+    split_distances(lo, hi, count, scheme)
+}
+
+/// The light view SDSM reduces in: right-handed, looking along `direction` (where the light
+/// travels), its up the camera's `forward` projected across the light (or a fixed
+/// perpendicular when they are nearly parallel), anchored at the origin. Light-space bounds
+/// for [`fit_light_bounds`] are the samples' coordinates in this view.
+///
+/// # Errors
+/// [`FocusError::BadLight`] for a zero or non-finite direction.
+pub fn light_view(direction: Vec3, forward: Vec3) -> Result<Mat4, FocusError> {
+    let dir = direction
+        .try_normalize()
+        .filter(|d| d.is_finite())
+        .ok_or(FocusError::BadLight)?;
+    let p = forward - dir * forward.dot(dir);
+    let up = match p.try_normalize() {
+        Some(u) if forward.normalize_or_zero().dot(dir).abs() < 0.9997 => u,
+        _ => {
+            let fallback = if dir.y.abs() < 0.9 { Vec3::Y } else { Vec3::X };
+            (fallback - dir * fallback.dot(dir)).normalize()
+        }
+    };
+    Ok(look_to_mat4(Vec3::ZERO, dir, up))
+}
+
+/// An orthographic light map (WebGPU depth) holding the light-view box `[lo, hi]` (the
+/// bounds of one cascade's samples in [`light_view`]'s coordinates, z negative in front),
+/// with its near plane pulled toward the light to the nearest corner of `scene`, where the
+/// casters can be. Each side is padded by 1e-4 of the extent (at least 1e-5 of the
+/// coordinates' magnitude), so bound points stay inside after rounding.
+///
+/// # Errors
+/// [`FocusError::NothingVisible`] for an empty or non-finite box, or a non-finite result.
+pub fn fit_light_bounds(view: Mat4, lo: Vec3, hi: Vec3, scene: &Aabb) -> Result<Mat4, FocusError> {
+    if !(lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()) {
+        return Err(FocusError::NothingVisible);
+    }
+    let mut near = -hi.z;
+    for p in scene.corners() {
+        near = near.min(-view.transform_point3(p).z);
+    }
+    let far = -lo.z;
+    // The pad is at least 1e-5 of the coordinates' magnitude too, so that a box of one
+    // sample (zero extent) still gets a window many ulps wide.
+    let extent = (hi - lo).max_element().max(far - near);
+    let magnitude = lo
+        .abs()
+        .max(hi.abs())
+        .max_element()
+        .max(near.abs())
+        .max(far.abs());
+    let pad = (1e-4 * extent).max(1e-5 * magnitude).max(1e-6);
+    let (l, r, b, t) = (lo.x - pad, hi.x + pad, lo.y - pad, hi.y + pad);
+    let (n, f) = (near - pad, far + pad);
+    let m = directx::orthographic(l, r, b, t, n, f) * view;
+    if m.is_finite() {
+        Ok(m)
+    } else {
+        Err(FocusError::NothingVisible)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_single_depth_is_widened_and_bad_ranges_are_named() {
+        let s = splits_from_depth_range(0.1, (5.0, 5.0), 2, &SplitScheme::Uniform).unwrap();
+        assert_eq!(s.len(), 3);
+        assert!(s[2] > s[0]);
+        // Samples nearer than the near plane start at the near plane.
+        let s = splits_from_depth_range(0.5, (0.01, 9.0), 3, &SplitScheme::Uniform).unwrap();
+        assert_eq!(s[0], 0.5);
+        for bad in [
+            (f32::NAN, 1.0),
+            (2.0, 1.0),
+            (0.0, 0.05),
+            (1.0, f32::INFINITY),
+        ] {
+            let e = splits_from_depth_range(0.1, bad, 2, &SplitScheme::Uniform).unwrap_err();
+            assert!(matches!(e, SplitError::BadRange { .. }), "{bad:?}: {e}");
+        }
+        assert!(light_view(Vec3::ZERO, Vec3::NEG_Z).is_err());
+        let v = light_view(Vec3::NEG_Y, Vec3::NEG_Y).unwrap();
+        assert!(v.is_finite());
+        assert!(
+            fit_light_bounds(v, Vec3::ONE, Vec3::ZERO, &Aabb::new(Vec3::ZERO, Vec3::ONE)).is_err()
+        );
+    }
+}
