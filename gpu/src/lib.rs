@@ -69,6 +69,7 @@ pub use passes::deferred::{
     DeferredLightingPass, GBUFFER_DEBUG_FORMAT, GBuffer, GBufferChannel, GBufferDebugPass,
     GBufferPass,
 };
+pub use passes::depth_reduce::{DepthRange, DepthReducePass, render_depth_range};
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
