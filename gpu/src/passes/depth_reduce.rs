@@ -110,7 +110,7 @@ impl DepthReducePass {
         copy: bool,
     ) -> Result<(DepthRange, Option<Vec<f32>>), GpuError> {
         let pixels = u64::from(size.0) * u64::from(size.1);
-        let (range, depths, read_range, read_depths) = gpu.scoped(|device| {
+        let (read_range, read_depths) = gpu.scoped(|device| {
             let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
             let range = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("gnomon depth range"),
@@ -182,7 +182,8 @@ impl DepthReducePass {
             encoder.copy_buffer_to_buffer(&range, 0, &read_range, 0, None);
             encoder.copy_buffer_to_buffer(&depths, 0, &read_depths, 0, None);
             gpu.queue().submit([encoder.finish()]);
-            (range, depths, read_range, read_depths)
+            // wgpu keeps the storage buffers alive until the submitted work is done.
+            (read_range, read_depths)
         })?;
         let bytes = gpu.read_buffer(&read_range)?;
         let r: RangeBuffer =
@@ -199,7 +200,6 @@ impl DepthReducePass {
         } else {
             None
         };
-        drop((range, depths));
         Ok((
             DepthRange {
                 min: f32::from_bits(r.min_bits),
