@@ -511,9 +511,6 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
 
     // 5. Measured: against the ray-traced reference, and against gnomon's own renderer
     // with the same matrix and bias.
-    let reference = gnomon::technique::hard_reference(&scene, &camera, SIZE)?;
-    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
-    let host_metrics = compare_hard(&reference.value, &host, &reference.receiver, w, h, 2);
     let gpu = gnomon::gpu::GpuContext::new_headless().map_err(|e| e.to_string())?;
     let settings = ShadowMapSettings {
         focus,
@@ -523,26 +520,13 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
     };
     let own = gnomon::gpu::render_shadow_map_visibility(&gpu, &scene, &camera, SIZE, &settings)
         .map_err(|e| e.to_string())?;
-    let own_metrics = compare_hard(&reference.value, &own.value, &reference.receiver, w, h, 2);
-    let differ = (0..w * h)
-        .filter(|&i| reference.receiver[i] && (host[i] >= 0.5) != (own.value[i] >= 0.5))
-        .count();
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    gnomon::image_io::write_png(
-        &out.join("host-renderer.png"),
-        SIZE.0,
-        SIZE.1,
-        1,
-        &host.iter().map(|&v| (v * 255.0) as u8).collect::<Vec<u8>>(),
-    )?;
-    Ok(Measured {
-        host_adapter,
-        gnomon_adapter: gpu.describe(),
-        receivers: reference.receiver.iter().filter(|&&r| r).count(),
-        host_mismatch: host_metrics.mismatch_fraction(),
-        gnomon_mismatch: own_metrics.mismatch_fraction(),
-        apart: differ,
-    })
+    let compared = Compared {
+        scene: &scene,
+        camera: &camera,
+        host: &host,
+        own: &own.value,
+    };
+    compared.measure(host_adapter, &gpu, &out.join("host-renderer.png"))
 }
 
 /// Stencil shadow volumes drawn by the host: the casters' volumes from the pure crates
@@ -672,9 +656,6 @@ pub fn run_volumes(out: &std::path::Path) -> Result<Measured, String> {
     let host_value = read_red(device, queue, encoder, &visibility)?;
 
     // 3. Measured as the shadow map is.
-    let reference = gnomon::technique::hard_reference(&scene, &camera, SIZE)?;
-    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
-    let host_metrics = compare_hard(&reference.value, &host_value, &reference.receiver, w, h, 2);
     let gpu = gnomon::gpu::GpuContext::new_headless().map_err(|e| e.to_string())?;
     let settings = StencilVolumeSettings {
         mode: VolumeMode::ZFail,
@@ -682,29 +663,52 @@ pub fn run_volumes(out: &std::path::Path) -> Result<Measured, String> {
     };
     let (own, _) = gnomon::gpu::render_stencil_visibility(&gpu, &scene, &camera, SIZE, &settings)
         .map_err(|e| e.to_string())?;
-    let own_metrics = compare_hard(&reference.value, &own, &reference.receiver, w, h, 2);
-    let apart = (0..w * h)
-        .filter(|&i| reference.receiver[i] && (host_value[i] >= 0.5) != (own[i] >= 0.5))
-        .count();
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    gnomon::image_io::write_png(
-        &out.join("host-volumes.png"),
-        SIZE.0,
-        SIZE.1,
-        1,
-        &host_value
-            .iter()
-            .map(|&v| (v * 255.0) as u8)
-            .collect::<Vec<u8>>(),
-    )?;
-    Ok(Measured {
-        host_adapter: host.name.clone(),
-        gnomon_adapter: gpu.describe(),
-        receivers: reference.receiver.iter().filter(|&&r| r).count(),
-        host_mismatch: host_metrics.mismatch_fraction(),
-        gnomon_mismatch: own_metrics.mismatch_fraction(),
-        apart,
-    })
+    let compared = Compared {
+        scene: &scene,
+        camera: &camera,
+        host: &host_value,
+        own: &own,
+    };
+    compared.measure(host.name.clone(), &gpu, &out.join("host-volumes.png"))
+}
+
+/// The host's visibility and gnomon's own, of the same view.
+struct Compared<'a> {
+    scene: &'a Scene,
+    camera: &'a Camera,
+    host: &'a [f32],
+    own: &'a [f32],
+}
+
+impl Compared<'_> {
+    /// Both against the ray-traced reference, and against each other on the receivers;
+    /// writes the host's picture to `png`.
+    fn measure(
+        &self,
+        host_adapter: String,
+        gpu: &gnomon::gpu::GpuContext,
+        png: &std::path::Path,
+    ) -> Result<Measured, String> {
+        let reference = gnomon::technique::hard_reference(self.scene, self.camera, SIZE)?;
+        let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+        let compare = |v: &[f32]| compare_hard(&reference.value, v, &reference.receiver, w, h, 2);
+        let apart = (0..w * h)
+            .filter(|&i| reference.receiver[i] && (self.host[i] >= 0.5) != (self.own[i] >= 0.5))
+            .count();
+        if let Some(dir) = png.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        let grey: Vec<u8> = self.host.iter().map(|&v| (v * 255.0) as u8).collect();
+        gnomon::image_io::write_png(png, SIZE.0, SIZE.1, 1, &grey)?;
+        Ok(Measured {
+            host_adapter,
+            gnomon_adapter: gpu.describe(),
+            receivers: reference.receiver.iter().filter(|&&r| r).count(),
+            host_mismatch: compare(self.host).mismatch_fraction(),
+            gnomon_mismatch: compare(self.own).mismatch_fraction(),
+            apart,
+        })
+    }
 }
 
 /// Submits `encoder` with a copy of `texture`'s red channel, and reads it back as [0, 1].

@@ -153,6 +153,19 @@ impl HostVertexLayout {
         out
     }
 
+    /// A shader module of this layout's [`wgsl`](Self::wgsl) followed by `body`.
+    pub(crate) fn shader(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        body: &str,
+    ) -> wgpu::ShaderModule {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Wgsl(format!("{}\n{body}", self.wgsl()).into()),
+        })
+    }
+
     /// The attributes of slot 0 and, with an instance transform, slot 1.
     pub(crate) fn attributes(&self) -> (Vec<wgpu::VertexAttribute>, Vec<wgpu::VertexAttribute>) {
         let vertex = vec![wgpu::VertexAttribute {

@@ -152,17 +152,11 @@ impl ShadowDepthPass {
         options: DepthPassOptions,
         vertex_layout: HostVertexLayout,
     ) -> Self {
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon shadow_depth.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                format!(
-                    "{}\n{}",
-                    vertex_layout.wgsl(),
-                    include_str!("../../shaders/shadow_depth.wgsl")
-                )
-                .into(),
-            ),
-        });
+        let shader = vertex_layout.shader(
+            device,
+            "gnomon shadow_depth.wgsl",
+            include_str!("../../shaders/shadow_depth.wgsl"),
+        );
         let mut entry = uniform_entry(0, wgpu::ShaderStages::VERTEX);
         if let wgpu::BindingType::Buffer {
             has_dynamic_offset,

@@ -400,17 +400,14 @@ impl StencilVolumePass {
         layout: HostVertexLayout,
     ) -> Result<Self, GpuError> {
         layout.validate(&device.limits())?;
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon stencil_host_prepass.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                format!(
-                    "{}\n{STENCIL_FRAME_WGSL}\n{}",
-                    layout.wgsl(),
-                    include_str!("../../shaders/stencil_host_prepass.wgsl")
-                )
-                .into(),
+        let shader = layout.shader(
+            device,
+            "gnomon stencil_host_prepass.wgsl",
+            &format!(
+                "{STENCIL_FRAME_WGSL}\n{}",
+                include_str!("../../shaders/stencil_host_prepass.wgsl")
             ),
-        });
+        );
         let (vertex, instance) = layout.attributes();
         let buffers = layout.buffers(&vertex, &instance);
         let pipeline = specialised_scene_pipeline(
