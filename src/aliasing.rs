@@ -3,12 +3,15 @@
 //! Scene: a 200 m ground plane, a camera 1.8 m above one edge looking at the horizon across
 //! it (near 0.1, far 200), and a directional light at 30° elevation, (a) from behind the
 //! camera and (b) facing it (the "duelling frusta" case). For each way of fitting the map
-//! (uniform, focused, PSM, LiSPSM, TSM, 4 cascades, 4 cascades + LiSPSM) it measures the
+//! (uniform, focused, PSM, LiSPSM, TSM, 4 cascades, 4 cascades + LiSPSM, face partitions
+//! with and without LiSPSM, SDSM cascades from the seen samples) it measures the
 //! aliasing factor of Lloyd et al. (screen pixels per shadow-map texel, worst direction)
 //! over the ground pixels and reports percentiles.
 
 use glam::Vec3;
-use gnomon_shadowmath::aliasing::{AliasingStats, aliasing_over_plane};
+use gnomon_shadowmath::aliasing::{AliasingStats, aliasing_over_plane, pixel_on_plane};
+use gnomon_shadowmath::partition::fit_face_partition;
+use gnomon_shadowmath::sdsm;
 use gnomon_shadowmath::{
     Aabb, Camera, Fit, FocusOptions, Projection, SplitScheme, Warp, fit_cascades, fit_directional,
 };
@@ -164,6 +167,100 @@ pub fn rows(setup: Setup, direction: Vec3) -> Vec<Row> {
             },
         }
     };
+    // `equal_texels`: each part's resolution scaled so that the parts together have the
+    // texels of 4 maps (the cascades' budget).
+    let faces = |name: &'static str, warp: Warp, equal_texels: bool| {
+        let options = FocusOptions {
+            fit: Fit::Tight,
+            warp,
+            resolution: setup.resolution,
+        };
+        match fit_face_partition(&cam, (0.1, 200.0), direction, &scene, options) {
+            Ok(parts) => {
+                let n = parts.parts.len();
+                let resolution = if equal_texels {
+                    (f64::from(setup.resolution) * (4.0 / n as f64).sqrt()).floor() as u32
+                } else {
+                    setup.resolution
+                };
+                let texels = n as f64 * f64::from(resolution).powi(2) / 1e6;
+                let mut notes = vec![format!("{n} parts of {resolution}², {texels:.1} M texels")];
+                notes.extend(parts.parts.iter().enumerate().filter_map(|(i, part)| {
+                    part.map
+                        .diagnostics
+                        .degenerated
+                        .map(|d| format!("part {i}: {d}"))
+                }));
+                if let Some(why) = parts.single {
+                    notes.push(why.to_string());
+                }
+                let stats = aliasing_over_plane(
+                    &world_from_clip,
+                    setup.size,
+                    setup.step,
+                    plane,
+                    resolution,
+                    receiver,
+                    |p| parts.map_for(p).map(|m| m.light_clip_from_world),
+                );
+                Row {
+                    name,
+                    stats,
+                    note: notes.join("; "),
+                }
+            }
+            Err(e) => Row {
+                name,
+                stats: None,
+                note: e.to_string(),
+            },
+        }
+    };
+    // SDSM: every pixel's receiver point is a depth-buffer sample, as the GPU reduces them.
+    let sdsm_row = |name: &'static str| {
+        let mut samples = Vec::new();
+        for y in 0..setup.size.1 {
+            for x in 0..setup.size.0 {
+                let centre = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                if let Some(p) = pixel_on_plane(&world_from_clip, setup.size, centre, plane)
+                    && receiver(p)
+                {
+                    samples.push(p);
+                }
+            }
+        }
+        match sdsm::fit_to_samples(
+            &cam,
+            0.1,
+            &samples,
+            4,
+            &SplitScheme::Logarithmic,
+            direction,
+            &scene,
+        ) {
+            Ok(c) => Row {
+                name,
+                stats: measure(&|p| {
+                    sdsm::cascade_for_depth(&c.splits, (p - eye).dot(forward))
+                        .and_then(|i| c.maps[i].as_ref())
+                        .map(|m| m.light_clip_from_world)
+                }),
+                note: format!(
+                    "splits {}",
+                    c.splits
+                        .iter()
+                        .map(|s| format!("{s:.1}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            },
+            Err(e) => Row {
+                name,
+                stats: None,
+                note: e.to_string(),
+            },
+        }
+    };
     vec![
         single("uniform, unfocused", Fit::Scene, Warp::None),
         single("focused", Fit::Tight, Warp::None),
@@ -184,6 +281,22 @@ pub fn rows(setup: Setup, direction: Vec3) -> Vec<Row> {
                 near_override: None,
             },
         ),
+        faces("face partition", Warp::None, false),
+        faces(
+            "face partition + LiSPSM",
+            Warp::Lispsm {
+                near_override: None,
+            },
+            false,
+        ),
+        faces(
+            "face partition + LiSPSM, 4 maps' texels",
+            Warp::Lispsm {
+                near_override: None,
+            },
+            true,
+        ),
+        sdsm_row("SDSM, 4 cascades"),
     ]
 }
 

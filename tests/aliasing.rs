@@ -122,3 +122,59 @@ fn the_command_prints_both_tables() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+fn stats(
+    rows: &[gnomon::aliasing::Row],
+    name: &str,
+) -> gnomon::shadowmath::aliasing::AliasingStats {
+    row(rows, name)
+        .stats
+        .unwrap_or_else(|| panic!("{name} measured nothing"))
+}
+
+/// Issue 19's acceptance, as BENCHMARKS.md's partitioning rows state it: with the light
+/// facing the camera, face partitioning + LiSPSM has a lower median and p95 than LiSPSM
+/// (2.6× lower median), and at the same total texels lower than 4 cascades + LiSPSM; SDSM
+/// cascades beat the fixed practical splits in both, for both lights.
+#[test]
+fn partitions_beat_their_baselines() {
+    let setup = Setup {
+        resolution: 2048,
+        size: (256, 192),
+        step: 4,
+    };
+    let [(_, behind), (_, duel)] = lights();
+    let d = rows(setup, duel);
+    let faces = stats(&d, "face partition + LiSPSM");
+    let lispsm = stats(&d, "LiSPSM");
+    assert!(
+        faces.p50 < lispsm.p50 && faces.p95 < lispsm.p95,
+        "{faces:?} against {lispsm:?}"
+    );
+    near(
+        "face partition's cut of LiSPSM, duelling",
+        lispsm.p50 / faces.p50,
+        2.6,
+    );
+    let equal = stats(&d, "face partition + LiSPSM, 4 maps' texels");
+    let cascades = stats(&d, "4 cascades + LiSPSM");
+    assert!(
+        equal.p50 < cascades.p50 && equal.p95 < cascades.p95,
+        "{equal:?} against {cascades:?}"
+    );
+    assert!(
+        row(&d, "face partition + LiSPSM").note.contains("3 parts"),
+        "{}",
+        row(&d, "face partition + LiSPSM").note
+    );
+    for r in [rows(setup, behind), d] {
+        let sdsm = stats(&r, "SDSM, 4 cascades");
+        let fixed = stats(&r, "4 cascades (λ = 0.75)");
+        assert!(
+            sdsm.p50 < fixed.p50 && sdsm.p95 < fixed.p95,
+            "{sdsm:?} against {fixed:?}"
+        );
+        // Every ground pixel lies in its cascade's map (the bounds come from them).
+        assert_eq!(sdsm.not_covered, 0);
+    }
+}

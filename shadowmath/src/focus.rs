@@ -27,6 +27,8 @@ pub enum FocusError {
     /// The scene bounds are not finite, or the camera, slice and scene are so large or so
     /// small that the map's matrix overflows `f32`.
     NonFinite,
+    /// The warp has no form for this fit (for example PSM per face of a partition).
+    UnsupportedWarp(&'static str),
 }
 
 impl fmt::Display for FocusError {
@@ -40,6 +42,7 @@ impl fmt::Display for FocusError {
                 f,
                 "scene bounds not finite, or camera, slice and scene too large or small for f32"
             ),
+            Self::UnsupportedWarp(why) => write!(f, "unsupported warp: {why}"),
         }
     }
 }
@@ -139,7 +142,7 @@ impl Default for FocusOptions {
 
 /// Up vectors for light views: `preferred` projected onto the plane perpendicular to `dir`,
 /// or a fixed perpendicular when they are (nearly) parallel (|cos| > 0.9997, as Filament).
-fn perpendicular_up(dir: Vec3, preferred: Vec3) -> Vec3 {
+pub(crate) fn perpendicular_up(dir: Vec3, preferred: Vec3) -> Vec3 {
     let p = preferred - dir * preferred.dot(dir);
     if preferred.normalize_or_zero().dot(dir).abs() < 0.9997
         && let Some(u) = p.try_normalize()
@@ -153,7 +156,7 @@ fn perpendicular_up(dir: Vec3, preferred: Vec3) -> Vec3 {
 /// An orthographic map of the points, in the light view `view` (right-handed, looking along
 /// the light): x/y bounds from `receivers`, depth from the receivers and the casters in
 /// `casters` (their corners toward the light).
-fn ortho_fit(view: Mat4, receivers: &[Vec3], casters: &[Vec3]) -> Mat4 {
+pub(crate) fn ortho_fit(view: Mat4, receivers: &[Vec3], casters: &[Vec3]) -> Mat4 {
     let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
     for &p in receivers {
         let v = view.transform_point3(p);
@@ -276,8 +279,11 @@ fn fit_directional_unchecked(
     let result = match options.warp {
         Warp::None => Ok(uniform),
         Warp::Lispsm { near_override } => lispsm(
-            camera,
-            &frustum,
+            LispsmAxis {
+                eye: camera.eye,
+                forward: frustum.forward,
+                near: frustum.near,
+            },
             view,
             &body,
             &casters,
@@ -336,7 +342,7 @@ fn body_toward_light(body: &[Vec3], dir: Vec3, scene: &Aabb) -> Vec<Vec3> {
 /// triangles the way an ordinary light camera does (front/back culling in the depth pass
 /// means the same thing for every warp). A projective map's Jacobian determinant is
 /// `det(M) / w^4`, so the sign of `det(M)` is its orientation everywhere.
-fn keep_orientation(m: Mat4, reference: Mat4) -> Mat4 {
+pub(crate) fn keep_orientation(m: Mat4, reference: Mat4) -> Mat4 {
     if (m.determinant() > 0.0) == (reference.determinant() > 0.0) {
         m
     } else {
@@ -361,12 +367,23 @@ fn extruded(view: Mat4, body: &[Vec3], casters: &[Vec3]) -> Vec<Vec3> {
     out
 }
 
+/// The view LiSPSM warps along: the eye, the unit direction whose depths set Wimmer's
+/// `z_n` and `z_f` (the camera's forward, or a face's direction when partitioning), and
+/// the nearest depth allowed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LispsmAxis {
+    pub eye: Vec3,
+    pub forward: Vec3,
+    pub near: f32,
+}
+
 /// LiSPSM (Wimmer et al. 2004). In the light view (map y = view direction projected), a
 /// perspective along +y with its centre `n` before the body's near side: points
-/// `(x, y, z)` go to `(x/y', (a y' + b)/y', z/y')` with `y' = y - y_c`.
-fn lispsm(
-    camera: &Camera,
-    frustum: &Frustum,
+/// `(x, y, z)` go to `(x/y', (a y' + b)/y', z/y')` with `y' = y - y_c`. The view's up
+/// must be `axis.forward` projected across the light, and `diagnostics.gamma_radians` the
+/// angle between `axis.forward` and the light.
+pub(crate) fn lispsm(
+    axis: LispsmAxis,
     view: Mat4,
     body: &[Vec3],
     casters: &[Vec3],
@@ -383,12 +400,12 @@ fn lispsm(
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| {
             (a.min(p.y), b.max(p.y))
         });
-    let depth = |p: Vec3| (p - camera.eye).dot(frustum.forward);
+    let depth = |p: Vec3| (p - axis.eye).dot(axis.forward);
     let z_n = body
         .iter()
         .map(|&p| depth(p))
         .fold(f32::INFINITY, f32::min)
-        .max(frustum.near);
+        .max(axis.near);
     let z_f = body.iter().map(|&p| depth(p)).fold(z_n, f32::max);
     let n = near_override.unwrap_or((z_n + (z_n * z_f).sqrt()) / sin_gamma);
     if !(n.is_finite() && n > 0.0) {
@@ -400,7 +417,7 @@ fn lispsm(
         return Err("LiSPSM near distance is so large the warp is uniform");
     }
     let f = n + d;
-    let eye = view.transform_point3(camera.eye);
+    let eye = view.transform_point3(axis.eye);
     let centre = Vec3::new(eye.x, y_min - n, eye.z);
     let translate = Mat4::from_translation(-centre);
     let (a, b) = ((f + n) / (f - n), -2.0 * f * n / (f - n));
@@ -801,6 +818,7 @@ mod tests {
             (FocusError::NothingVisible, "scene"),
             (FocusError::ZeroResolution, "resolution"),
             (FocusError::NonFinite, "finite"),
+            (FocusError::UnsupportedWarp("PSM per face"), "PSM per face"),
             (
                 FocusError::Frustum(FrustumError::BadSlice {
                     near: 2.0,

@@ -40,6 +40,7 @@ mod frustum;
 pub mod kernels;
 mod light;
 mod lookup;
+pub mod partition;
 mod planar;
 mod polyhedron;
 pub mod rng;

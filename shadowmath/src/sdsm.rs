@@ -19,8 +19,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use crate::cascade::{SplitError, SplitScheme, split_distances};
-use crate::{Aabb, FocusError};
+use crate::cascade::{CascadeError, Cascades, SplitError, SplitScheme, split_distances};
+use crate::{Aabb, Camera, FocusDiagnostics, FocusError, FocusedMap};
 use glam::camera::rh::proj::directx;
 use glam::camera::rh::view::look_to_mat4;
 use glam::{Mat4, Vec3};
@@ -110,6 +110,113 @@ pub fn fit_light_bounds(view: Mat4, lo: Vec3, hi: Vec3, scene: &Aabb) -> Result<
     } else {
         Err(FocusError::NothingVisible)
     }
+}
+
+/// The cascade SDSM gives view depth `depth`: the slice of `splits` holding it, with depths
+/// before the first split in the first cascade and from the last split on in the last (the
+/// splits come from the samples' own range, so its ends belong to it). `None` for fewer
+/// than two splits or a depth that is not finite.
+#[must_use]
+pub fn cascade_for_depth(splits: &[f32], depth: f32) -> Option<usize> {
+    let count = splits.len().checked_sub(1).filter(|&c| c > 0)?;
+    depth
+        .is_finite()
+        .then(|| splits[1..count].partition_point(|&s| s <= depth))
+}
+
+/// The light-view bounds `(lo, hi)` of the samples each cascade holds: `samples` are world
+/// points the camera sees (read back, or the CPU's own), assigned by their view depth
+/// along `camera`'s forward to the slice of `splits` that holds it (depths before the
+/// first split go to the first cascade, beyond the last to the last). `None` for a
+/// cascade that holds no sample. This is the reduction a renderer runs on the GPU.
+#[must_use]
+pub fn cascade_bounds(
+    camera: &Camera,
+    view: Mat4,
+    splits: &[f32],
+    samples: &[Vec3],
+) -> Vec<Option<(Vec3, Vec3)>> {
+    let count = splits.len().saturating_sub(1);
+    let mut bounds: Vec<Option<(Vec3, Vec3)>> = vec![None; count];
+    if count == 0 {
+        return bounds;
+    }
+    let forward = camera.forward.normalize();
+    for &p in samples {
+        let depth = (p - camera.eye).dot(forward);
+        if !depth.is_finite() {
+            continue;
+        }
+        let Some(i) = cascade_for_depth(splits, depth) else {
+            continue;
+        };
+        let q = view.transform_point3(p);
+        bounds[i] = Some(match bounds[i] {
+            Some((lo, hi)) => (lo.min(q), hi.max(q)),
+            None => (q, q),
+        });
+    }
+    bounds
+}
+
+/// SDSM cascades from samples the camera sees: splits from the samples' view-depth range
+/// ([`splits_from_depth_range`]), then one map per cascade fitted to the light-view bounds
+/// of that cascade's samples ([`cascade_bounds`], [`fit_light_bounds`]), in
+/// [`light_view`]. A cascade with no samples gets no map.
+///
+/// # Errors
+/// [`CascadeError::Focus`] with [`FocusError::NothingVisible`] when no sample has a
+/// finite depth, or [`FocusError::BadLight`]; [`CascadeError::Split`] for a bad count or
+/// scheme.
+pub fn fit_to_samples(
+    camera: &Camera,
+    near: f32,
+    samples: &[Vec3],
+    count: usize,
+    scheme: &SplitScheme,
+    direction: Vec3,
+    scene: &Aabb,
+) -> Result<Cascades, CascadeError> {
+    let forward = camera.forward.normalize();
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for &p in samples {
+        let d = (p - camera.eye).dot(forward);
+        if d.is_finite() {
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+    }
+    if lo > hi {
+        return Err(CascadeError::Focus(FocusError::NothingVisible));
+    }
+    let splits =
+        splits_from_depth_range(near, (lo, hi), count, scheme).map_err(CascadeError::Split)?;
+    let view = light_view(direction, forward).map_err(CascadeError::Focus)?;
+    let bounds = cascade_bounds(camera, view, &splits, samples);
+    Ok(fit_to_bounds(view, splits, &bounds, scene))
+}
+
+/// The cascades for `splits` from per-cascade light-view bounds (reduced on the GPU, or by
+/// [`cascade_bounds`]): [`fit_light_bounds`] for each cascade with bounds, no map for one
+/// without or for bounds it rejects (empty or not finite).
+#[must_use]
+pub fn fit_to_bounds(
+    view: Mat4,
+    splits: Vec<f32>,
+    bounds: &[Option<(Vec3, Vec3)>],
+    scene: &Aabb,
+) -> Cascades {
+    let maps = bounds
+        .iter()
+        .map(|b| {
+            b.and_then(|(lo, hi)| fit_light_bounds(view, lo, hi, scene).ok())
+                .map(|m| FocusedMap {
+                    light_clip_from_world: m,
+                    diagnostics: FocusDiagnostics::default(),
+                })
+        })
+        .collect();
+    Cascades { splits, maps }
 }
 
 #[cfg(test)]

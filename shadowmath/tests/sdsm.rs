@@ -94,3 +94,59 @@ fn one_sample_far_from_the_origin_gets_a_finite_map() {
     let m = fit_light_bounds(view, v, v, &scene).unwrap();
     assert!(matches!(sample_position(m, p), MapSample::Covered { .. }));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    /// SDSM cascades from samples: the splits span exactly the samples' depths, and the map
+    /// of the cascade each sample falls in holds it.
+    #[test]
+    fn every_sample_is_held_by_its_cascade_map(
+        direction in vec3(),
+        yaw in -3.1f32..3.1,
+        samples in prop::collection::vec((-1.0f32..1.0, -1.0f32..1.0, 0.5f32..80.0), 1..120),
+        count in 1usize..=6,
+        k in 0u8..3,
+        lambda in 0.0f32..=1.0,
+    ) {
+        prop_assume!(direction.length() > 0.1);
+        let forward = Vec3::new(yaw.sin(), -0.2, -yaw.cos());
+        let eye = Vec3::new(1.0, 2.0, 3.0);
+        let camera = gnomon_shadowmath::Camera::look_at(
+            eye,
+            eye + forward,
+            Vec3::Y,
+            gnomon_shadowmath::Projection::Perspective {
+                fov_y_radians: 1.0,
+                aspect: 1.5,
+                near: 0.1,
+                far: Some(100.0),
+            },
+        )
+        .unwrap();
+        let f = camera.forward.normalize();
+        let right = f.cross(Vec3::Y).normalize();
+        let up = right.cross(f);
+        let points: Vec<Vec3> = samples
+            .iter()
+            .map(|&(x, y, d)| eye + f * d + right * (x * d * 0.8) + up * (y * d * 0.5))
+            .collect();
+        let scene = Aabb::from_points(points.iter().copied()).unwrap();
+        let c = gnomon_shadowmath::sdsm::fit_to_samples(
+            &camera, 0.1, &points, count, &scheme(k, lambda), direction, &scene,
+        )
+        .unwrap();
+        prop_assert_eq!(c.splits.len(), count + 1);
+        let depths: Vec<f32> = points.iter().map(|&p| (p - eye).dot(f)).collect();
+        let lo = depths.iter().copied().fold(f32::INFINITY, f32::min);
+        prop_assert_eq!(c.splits[0], lo.max(0.1));
+        for (&p, &d) in points.iter().zip(&depths) {
+            let i = gnomon_shadowmath::sdsm::cascade_for_depth(&c.splits, d).unwrap();
+            let map = c.maps[i].as_ref().expect("a cascade with a sample has a map");
+            prop_assert!(
+                matches!(sample_position(map.light_clip_from_world, p), MapSample::Covered { .. }),
+                "cascade {} does not hold {:?}", i, p
+            );
+        }
+    }
+}
