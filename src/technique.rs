@@ -8,7 +8,7 @@ use gnomon_geometry::scene::Scene;
 use gnomon_geometry::silhouette::OpenMeshPolicy;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, DiskKernel, ExtrusionMode, Filter, GpuContext,
-    KernelRadius, LookupBias, MAX_CASCADES, ShadowMapSettings, StencilVolumeSettings,
+    KernelRadius, LookupBias, MAX_CASCADES, Partition, ShadowMapSettings, StencilVolumeSettings,
     VisibilityImage, VisibilityOutput, VolumeMode, VolumeStats,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
@@ -65,6 +65,12 @@ pub struct ShadowMapArgs {
     /// `--technique pcf` defaults to box=9.
     #[arg(long)]
     pub kernel: Option<String>,
+    /// How a directional light's maps share the view: none (one map, or --cascades),
+    /// faces (Lloyd et al.'s face partition, each part warped by --warp) or sdsm (sample
+    /// distribution: --cascades maps, 4 if --cascades is 1, split by --splits over the
+    /// depth range the GPU reduces each frame, each fitted to its pixels' light-space box).
+    #[arg(long, default_value = "none")]
+    pub partition: String,
 }
 
 impl Default for ShadowMapArgs {
@@ -331,25 +337,43 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
     if !(16..=16384).contains(&resolution) {
         return Err(format!("--resolution {resolution} is outside 16..=16384"));
     }
+    let scheme = match args.splits.as_str() {
+        "uniform" => SplitScheme::Uniform,
+        "log" | "logarithmic" => SplitScheme::Logarithmic,
+        other => match numbers(other, "practical", 1).flatten() {
+            Some(v) if v[0] <= 1.0 => SplitScheme::Practical { lambda: v[0] },
+            _ => {
+                return Err(format!(
+                    "--splits {other:?} is not uniform, log or practical=λ (0..1)"
+                ));
+            }
+        },
+    };
+    let partition = match args.partition.as_str() {
+        "none" => Partition::None,
+        "faces" => Partition::Faces,
+        "sdsm" => Partition::Sdsm {
+            count: if args.cascades <= 1 {
+                4
+            } else {
+                args.cascades.min(MAX_CASCADES)
+            },
+            scheme: scheme.clone(),
+        },
+        other => {
+            return Err(format!(
+                "--partition {other:?} is not one of none, faces, sdsm"
+            ));
+        }
+    };
     let cascades = match args.cascades {
         0 => return Err("--cascades must be at least 1".into()),
+        _ if partition != Partition::None => None,
         1 => None,
         n if n > MAX_CASCADES => {
             return Err(format!("--cascades {n}: at most {MAX_CASCADES}"));
         }
         count => {
-            let scheme = match args.splits.as_str() {
-                "uniform" => SplitScheme::Uniform,
-                "log" | "logarithmic" => SplitScheme::Logarithmic,
-                other => match numbers(other, "practical", 1).flatten() {
-                    Some(v) if v[0] <= 1.0 => SplitScheme::Practical { lambda: v[0] },
-                    _ => {
-                        return Err(format!(
-                            "--splits {other:?} is not uniform, log or practical=λ (0..1)"
-                        ));
-                    }
-                },
-            };
             if !(0.0..=1.0).contains(&args.blend) {
                 return Err(format!("--blend {} is outside 0..1", args.blend));
             }
@@ -407,6 +431,7 @@ pub fn shadow_map_settings(args: &ShadowMapArgs) -> Result<ShadowMapSettings, St
         bias,
         map_override: None,
         cascades,
+        partition,
         output,
     })
 }

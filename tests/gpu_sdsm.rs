@@ -65,3 +65,166 @@ fn the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths() {
         assert_eq!(splits.len(), 5);
     }
 }
+
+/// The light-space bounds reduction: each cascade's box is the CPU's box of the same
+/// pixels, carried back through the camera the same way, within float rounding (the GPU
+/// may fuse multiply-adds), 1e-4 of the scene's size.
+#[test]
+fn the_gpu_cascade_boxes_are_the_cpu_boxes_of_the_same_pixels() {
+    let gpu = gpu!();
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let sun = gnomon::builtin::sun_direction();
+    for view in &scene.views {
+        let mut camera = view.camera;
+        if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+            *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+        }
+        let (range, _) = render_depth_range(&gpu, &scene, &camera, SIZE, false).unwrap();
+        let splits = sdsm::splits_from_depth_range(
+            0.1,
+            range.view_depths(&camera),
+            4,
+            &SplitScheme::Logarithmic,
+        )
+        .unwrap();
+        let light_view = sdsm::light_view(sun, camera.forward).unwrap();
+        let r = gnomon::gpu::render_sdsm_bounds(&gpu, &scene, &camera, SIZE, light_view, &splits)
+            .unwrap();
+        let world_from_clip = camera.clip_from_world().inverse();
+        let points: Vec<glam::Vec3> = r
+            .depths
+            .iter()
+            .enumerate()
+            .filter(|(_, z)| **z < 1.0)
+            .map(|(i, &z)| {
+                let (x, y) = ((i as u32 % SIZE.0) as f32, (i as u32 / SIZE.0) as f32);
+                let ndc = glam::Vec3::new(
+                    (x + 0.5) / SIZE.0 as f32 * 2.0 - 1.0,
+                    1.0 - (y + 0.5) / SIZE.1 as f32 * 2.0,
+                    z,
+                );
+                world_from_clip.project_point3(ndc)
+            })
+            .collect();
+        let cpu = sdsm::cascade_bounds(&camera, light_view, &splits, &points);
+        assert_eq!(cpu.len(), 4);
+        let mut used = 0;
+        for (k, (g, c)) in r.bounds.iter().zip(&cpu).enumerate() {
+            match (g, c) {
+                (Some((glo, ghi)), Some((clo, chi))) => {
+                    used += 1;
+                    let err = (*glo - *clo).abs().max((*ghi - *chi).abs()).max_element();
+                    assert!(err <= 1e-4 * 30.0, "{} cascade {k}: {err}", view.name);
+                }
+                (None, None) => {}
+                _ => panic!("{} cascade {k}: GPU {g:?}, CPU {c:?}", view.name),
+            }
+        }
+        assert!(used >= 2, "{}: {used} cascades hold pixels", view.name);
+    }
+}
+
+/// Edge-band mismatch (the aliasing table of the default run) of `settings` on `view`.
+fn band(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &gnomon::geometry::scene::Scene,
+    view: &str,
+    settings: &gnomon::gpu::ShadowMapSettings,
+) -> (f64, Vec<Option<gnomon::shadowmath::FocusedMap>>) {
+    let size = (256, 192);
+    let mut camera = scene.view(Some(view)).unwrap().camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    let reference = gnomon::technique::hard_reference(scene, &camera, size).unwrap();
+    let image =
+        gnomon::gpu::render_shadow_map_visibility(gpu, scene, &camera, size, settings).unwrap();
+    let m = gnomon::geometry::compare::compare_hard(
+        &reference.value,
+        &image.value,
+        &reference.receiver,
+        size.0 as usize,
+        size.1 as usize,
+        2,
+    );
+    (m.band_fraction(), image.maps)
+}
+
+fn settings(partition: &str, warp: &str, cascades: usize) -> gnomon::gpu::ShadowMapSettings {
+    let args = gnomon::technique::ShadowMapArgs {
+        resolution: 512,
+        warp: warp.into(),
+        cascades,
+        partition: partition.into(),
+        ..Default::default()
+    };
+    gnomon::technique::shadow_map_settings(&args).unwrap()
+}
+
+/// Issue 19's acceptance on the GPU: SDSM cascades (the same practical splits, over the
+/// range the GPU reduced) beat the fixed practical splits in edge-band mismatch on all
+/// three built-in views, at 512² per map. Measured on lavapipe: grazing 0.87% against
+/// 0.94%, overview 0.91% against 1.83%, light-facing 0.53% against 0.80%.
+#[test]
+fn sdsm_cascades_beat_fixed_splits_in_the_edge_band() {
+    let gpu = gpu!();
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    for view in ["grazing", "overview", "light-facing"] {
+        let (fixed, _) = band(&gpu, &scene, view, &settings("none", "none", 4));
+        let (seen, maps) = band(&gpu, &scene, view, &settings("sdsm", "none", 4));
+        eprintln!(
+            "{view}: SDSM {:.3}% against fixed {:.3}%",
+            100.0 * seen,
+            100.0 * fixed
+        );
+        assert_eq!(maps.len(), 4);
+        assert!(maps.iter().filter(|m| m.is_some()).count() >= 2, "{view}");
+        assert!(
+            seen < fixed,
+            "{view}: SDSM {seen} against fixed splits {fixed}"
+        );
+    }
+}
+
+/// Face partitioning on the GPU: with a low sun shining toward the light-facing view (the
+/// duelling frusta), face partition + LiSPSM has less edge-band mismatch than LiSPSM alone;
+/// with the built-in sun (57° high, outside that view's frustum) it is the single map,
+/// pixel for pixel.
+#[test]
+fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
+    let gpu = gpu!();
+    let mut scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let (one, _) = band(&gpu, &scene, "light-facing", &settings("none", "lispsm", 1));
+    let (parts, maps) = band(
+        &gpu,
+        &scene,
+        "light-facing",
+        &settings("faces", "lispsm", 1),
+    );
+    assert_eq!(maps.len(), 1, "the high sun is across the view: one map");
+    assert_eq!(parts, one);
+
+    let sun = gnomon::builtin::sun_direction();
+    let flat = glam::Vec3::new(sun.x, 0.0, sun.z).normalize();
+    // 20° above the horizon, travelling the same way: toward the light-facing camera.
+    let low =
+        (flat * 20f32.to_radians().cos() - glam::Vec3::Y * 20f32.to_radians().sin()).normalize();
+    scene.lights[0] = gnomon::geometry::scene::SceneLight::Hard(
+        gnomon::shadowmath::Light::directional(low).unwrap(),
+    );
+    let (one, _) = band(&gpu, &scene, "light-facing", &settings("none", "lispsm", 1));
+    let (parts, maps) = band(
+        &gpu,
+        &scene,
+        "light-facing",
+        &settings("faces", "lispsm", 1),
+    );
+    eprintln!(
+        "low sun, light-facing: faces + LiSPSM {:.3}% ({} maps) against LiSPSM {:.3}%",
+        100.0 * parts,
+        maps.len(),
+        100.0 * one
+    );
+    assert!(maps.len() >= 2, "{} maps", maps.len());
+    assert!(parts < one, "faces + LiSPSM {parts} against LiSPSM {one}");
+}

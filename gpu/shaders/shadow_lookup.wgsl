@@ -201,6 +201,29 @@ fn gnomon_cascade(depth: f32, splits: array<vec4<f32>, 2>, count: u32, band: f32
     return vec2<f32>(f32(i), blend);
 }
 
+// The part of a face partition (gnomon-shadowmath's FacePartition::part_for) holding
+// `world`: part k's wedge is where dot(wedges[2k], (world, 1)) >= 0 and
+// dot(wedges[2k + 1], (world, 1)) < 0; outside every wedge, the part the point is least
+// far outside of; the first on the light's line through the eye.
+fn gnomon_wedge(world: vec3<f32>, wedges: array<vec4<f32>, 8>, count: u32) -> u32 {
+    let p = vec4<f32>(world, 1.0);
+    var best = 0u;
+    var best_score = -3.4e38;
+    for (var k = 0u; k < count; k = k + 1u) {
+        let a = dot(wedges[2u * k], p);
+        let b = dot(wedges[2u * k + 1u], p);
+        if (a >= 0.0 && b < 0.0) {
+            return k;
+        }
+        let score = min(a, -b);
+        if (score > best_score) {
+            best_score = score;
+            best = k;
+        }
+    }
+    return best;
+}
+
 // The receiver plane's depth `offset` (uv) away from a lookup at depth `reference`, whose
 // depth gradient in uv is `gradient` (gnomon_receiver_plane's xy; 0 where it has none),
 // less a margin for the gradient's error (it comes from screen-space derivatives): a

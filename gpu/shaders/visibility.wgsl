@@ -58,7 +58,8 @@ struct Frame {
     // texels (the depth change over that many texel widths along the light).
     bias2: vec4<f32>,
     // x: cascade count (1 for a single map); y: blend band (fraction of each cascade);
-    // z: output; w unused.
+    // z: output; w: how a map is chosen: 0 by view depth (cascades), 1 by wedge (a face
+    // partition's parts, whose planes are `wedges`).
     cascade: vec4<f32>,
     // The count + 1 split distances (view depth), in order.
     splits: array<vec4<f32>, 2>,
@@ -75,6 +76,8 @@ struct Frame {
     light_world_from_clip: mat4x4<f32>,
     // Unit-disk taps, two per vec4.
     taps: array<vec4<f32>, 32>,
+    // A face partition's wedges, two planes per part (gnomon_wedge).
+    wedges: array<vec4<f32>, 8>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -443,6 +446,10 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let cascade = gnomon_cascade(depth, frame.splits, count, frame.cascade.y);
     var i = u32(cascade.x);
     var blend = cascade.y;
+    if (frame.cascade.w == 1.0) {
+        i = gnomon_wedge(in.world, frame.wedges, count);
+        blend = 0.0;
+    }
     if (light_kind() == LIGHT_POINT) {
         i = gnomon_cube_face(in.world - frame.toward_light.xyz);
         blend = 0.0;

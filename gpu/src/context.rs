@@ -322,20 +322,7 @@ impl GpuContext {
     /// # Errors
     /// [`GpuError::Map`] when mapping fails.
     pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
-        let (tx, rx) = std::sync::mpsc::channel();
-        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        wait_for_submissions(&self.device).map_err(|e| GpuError::Map(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| GpuError::Map(e.to_string()))?
-            .map_err(|e| GpuError::Map(e.to_string()))?;
-        let bytes = buffer
-            .get_mapped_range(..)
-            .map_err(|e| GpuError::Map(e.to_string()))?
-            .to_vec();
-        buffer.unmap();
-        Ok(bytes)
+        read_buffer_on(&self.device, buffer)
     }
 
     /// Blocks until every submitted command has finished (what per-pass CPU wall-clock
@@ -451,6 +438,27 @@ pub const MAX_GPU_WAIT: std::time::Duration = std::time::Duration::from_secs(600
 ///
 /// # Errors
 /// The poll's error, or its timeout after [`MAX_GPU_WAIT`].
+/// Maps a `MAP_READ` buffer of `device` and copies it out, after the work submitted so far.
+pub(crate) fn read_buffer_on(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+) -> Result<Vec<u8>, GpuError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    wait_for_submissions(device).map_err(|e| GpuError::Map(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| GpuError::Map(e.to_string()))?
+        .map_err(|e| GpuError::Map(e.to_string()))?;
+    let bytes = buffer
+        .get_mapped_range(..)
+        .map_err(|e| GpuError::Map(e.to_string()))?
+        .to_vec();
+    buffer.unmap();
+    Ok(bytes)
+}
+
 pub(crate) fn wait_for_submissions(device: &wgpu::Device) -> Result<(), wgpu::PollError> {
     let started = std::time::Instant::now();
     loop {

@@ -69,7 +69,10 @@ pub use passes::deferred::{
     DeferredLightingPass, GBUFFER_DEBUG_FORMAT, GBuffer, GBufferChannel, GBufferDebugPass,
     GBufferPass,
 };
-pub use passes::depth_reduce::{DepthRange, DepthReducePass, render_depth_range};
+pub use passes::depth_reduce::{
+    DepthRange, DepthReducePass, SdsmBoundsPass, SdsmReduction, render_depth_range,
+    render_sdsm_bounds,
+};
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
@@ -86,7 +89,7 @@ pub use scene::{
 };
 pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
-    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Prepare, SampleTechnique,
+    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition, Prepare, SampleTechnique,
     ShadowMapSettings, StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats,
     VsmSettings, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
     render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,

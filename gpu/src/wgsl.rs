@@ -141,6 +141,7 @@ mod tests {
             "fn gnomon_compare(",
             "fn gnomon_compare_layer(",
             "fn gnomon_cascade(",
+            "fn gnomon_wedge(",
             "fn gnomon_tap_reference(",
             "fn gnomon_pcf_box_layer(",
             "fn gnomon_pcf_tent_layer(",

@@ -3,7 +3,7 @@
 //! `gnomon_shadowmath::sdsm` turns that range into cascade splits.
 
 use crate::capabilities::Capabilities;
-use crate::context::{GpuContext, GpuError};
+use crate::context::{GpuContext, GpuError, read_buffer_on};
 use bytemuck::{Pod, Zeroable};
 
 /// The reduction's result.
@@ -109,87 +109,92 @@ impl DepthReducePass {
         size: (u32, u32),
         copy: bool,
     ) -> Result<(DepthRange, Option<Vec<f32>>), GpuError> {
+        gpu.scoped(|device| self.reduce_on(device, gpu.queue(), depth, size, copy))?
+    }
+
+    /// [`reduce`](Self::reduce) on a device and queue of the caller's (inside a frame): it
+    /// submits its own commands and waits for the result.
+    ///
+    /// # Errors
+    /// Mapping errors; validation errors go to the caller's error scope.
+    pub fn reduce_on(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        depth: &wgpu::TextureView,
+        size: (u32, u32),
+        copy: bool,
+    ) -> Result<(DepthRange, Option<Vec<f32>>), GpuError> {
         let pixels = u64::from(size.0) * u64::from(size.1);
-        let (read_range, read_depths) = gpu.scoped(|device| {
-            let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
-            let range = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("gnomon depth range"),
-                size: std::mem::size_of::<RangeBuffer>() as u64,
-                usage: storage | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            gpu.queue().write_buffer(
-                &range,
-                0,
-                bytemuck::bytes_of(&RangeBuffer {
-                    min_bits: u32::MAX,
-                    max_bits: 0,
-                    count: 0,
-                    copy: u32::from(copy),
-                }),
-            );
-            // At least one element: a zero-size binding is invalid.
-            let depth_bytes = 4 * if copy { pixels.max(1) } else { 1 };
-            let depths = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("gnomon depth copy"),
-                size: depth_bytes,
-                usage: storage,
-                mapped_at_creation: false,
-            });
-            let readback = |label, size| {
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                })
-            };
-            let read_range = readback(
-                "gnomon depth range readback",
-                std::mem::size_of::<RangeBuffer>() as u64,
-            );
-            let read_depths = readback("gnomon depth copy readback", depth_bytes);
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("gnomon depth reduce bind group"),
-                layout: &self.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(depth),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: range.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: depths.as_entire_binding(),
-                    },
-                ],
-            });
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let range = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon depth range"),
+            size: std::mem::size_of::<RangeBuffer>() as u64,
+            usage: storage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(
+            &range,
+            0,
+            bytemuck::bytes_of(&RangeBuffer {
+                min_bits: u32::MAX,
+                max_bits: 0,
+                count: 0,
+                copy: u32::from(copy),
+            }),
+        );
+        // At least one element: a zero-size binding is invalid.
+        let depth_bytes = 4 * if copy { pixels.max(1) } else { 1 };
+        let depths = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gnomon depth copy"),
+            size: depth_bytes,
+            usage: storage,
+            mapped_at_creation: false,
+        });
+        let read_range = readback(
+            device,
+            "gnomon depth range readback",
+            std::mem::size_of::<RangeBuffer>() as u64,
+        );
+        let read_depths = readback(device, "gnomon depth copy readback", depth_bytes);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon depth reduce bind group"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(depth),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: range.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: depths.as_entire_binding(),
+                },
+            ],
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon depth reduce"),
+        });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("gnomon depth reduce"),
+                timestamp_writes: None,
             });
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("gnomon depth reduce"),
-                    timestamp_writes: None,
-                });
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(size.0.div_ceil(8), size.1.div_ceil(8), 1);
-            }
-            encoder.copy_buffer_to_buffer(&range, 0, &read_range, 0, None);
-            encoder.copy_buffer_to_buffer(&depths, 0, &read_depths, 0, None);
-            gpu.queue().submit([encoder.finish()]);
-            // wgpu keeps the storage buffers alive until the submitted work is done.
-            (read_range, read_depths)
-        })?;
-        let bytes = gpu.read_buffer(&read_range)?;
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups(size.0.div_ceil(8), size.1.div_ceil(8), 1);
+        }
+        encoder.copy_buffer_to_buffer(&range, 0, &read_range, 0, None);
+        encoder.copy_buffer_to_buffer(&depths, 0, &read_depths, 0, None);
+        queue.submit([encoder.finish()]);
+        let bytes = read_buffer_on(device, &read_range)?;
         let r: RangeBuffer =
             bytemuck::pod_read_unaligned(&bytes[..std::mem::size_of::<RangeBuffer>()]);
         let copied = if copy {
-            let bytes = gpu.read_buffer(&read_depths)?;
+            let bytes = read_buffer_on(device, &read_depths)?;
             Some(
                 bytes
                     .chunks_exact(4)
@@ -209,6 +214,15 @@ impl DepthReducePass {
             copied,
         ))
     }
+}
+
+fn readback(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    })
 }
 
 impl DepthRange {
@@ -240,9 +254,20 @@ pub fn render_depth_range(
     copy: bool,
 ) -> Result<(DepthRange, Option<Vec<f32>>), GpuError> {
     let caps = gpu.capabilities();
-    crate::techniques::check_frame_size(caps, size)?;
     let pass = gpu.scoped(|device| DepthReducePass::new(device, caps))??;
-    let gbuffer = gpu.scoped(|device| -> Result<_, GpuError> {
+    let gbuffer = camera_depth(gpu, scene, camera, size)?;
+    pass.reduce(gpu, &gbuffer.depth_view, size, copy)
+}
+
+fn camera_depth(
+    gpu: &GpuContext,
+    scene: &gnomon_geometry::scene::Scene,
+    camera: &gnomon_shadowmath::Camera,
+    size: (u32, u32),
+) -> Result<crate::passes::deferred::GBuffer, GpuError> {
+    let caps = gpu.capabilities();
+    crate::techniques::check_frame_size(caps, size)?;
+    gpu.scoped(|device| -> Result<_, GpuError> {
         let gpu_scene = crate::scene::GpuScene::upload(device, caps, scene)?;
         let gbuffer = crate::passes::deferred::GBuffer::new(device, caps, size)?;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -257,6 +282,263 @@ pub fn render_depth_range(
         );
         gpu.queue().submit([encoder.finish()]);
         Ok(gbuffer)
+    })?
+}
+
+/// What [`render_sdsm_bounds`] reduced: the depths it read, and each cascade's light-view
+/// box.
+#[derive(Debug, Clone)]
+pub struct SdsmReduction {
+    /// Every pixel's depth, row by row from the top-left, as the reductions loaded it.
+    pub depths: Vec<f32>,
+    /// Each cascade's box in the light view; `None` for a cascade with no pixel.
+    pub bounds: Vec<Option<(glam::Vec3, glam::Vec3)>>,
+}
+
+/// Draws `scene`'s G-buffer depth through `camera` at `size` and reduces it to each
+/// cascade's box in `light_view` ([`SdsmBoundsPass`]), returning the depths read too.
+///
+/// # Errors
+/// [`GpuError::Unsupported`] without compute; scene, size, split-count and validation
+/// errors.
+pub fn render_sdsm_bounds(
+    gpu: &GpuContext,
+    scene: &gnomon_geometry::scene::Scene,
+    camera: &gnomon_shadowmath::Camera,
+    size: (u32, u32),
+    light_view: glam::Mat4,
+    splits: &[f32],
+) -> Result<SdsmReduction, GpuError> {
+    let caps = gpu.capabilities();
+    let (range, bounds) = gpu.scoped(|device| -> Result<_, GpuError> {
+        Ok((
+            DepthReducePass::new(device, caps)?,
+            SdsmBoundsPass::new(device, caps)?,
+        ))
     })??;
-    pass.reduce(gpu, &gbuffer.depth_view, size, copy)
+    let gbuffer = camera_depth(gpu, scene, camera, size)?;
+    let (_, depths) = range.reduce(gpu, &gbuffer.depth_view, size, true)?;
+    let boxes = gpu.scoped(|device| {
+        bounds.reduce_on(
+            device,
+            gpu.queue(),
+            &gbuffer.depth_view,
+            size,
+            camera,
+            light_view,
+            splits,
+        )
+    })??;
+    Ok(SdsmReduction {
+        depths: depths.unwrap_or_default(),
+        bounds: boxes,
+    })
+}
+
+/// The float behind an order-preserving key of `sdsm_bounds.wgsl`.
+fn from_key(key: u32) -> f32 {
+    if key & 0x8000_0000 != 0 {
+        f32::from_bits(key & 0x7fff_ffff)
+    } else {
+        f32::from_bits(!key)
+    }
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct BoundsParams {
+    world_from_clip: [[f32; 4]; 4],
+    light_view: [[f32; 4]; 4],
+    view_depth: [f32; 4],
+    splits: [f32; 8],
+    info: [u32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<BoundsParams>() == 192);
+
+/// SDSM's second reduction (`gpu/shaders/sdsm_bounds.wgsl`): every pixel of a camera depth
+/// buffer that holds geometry, carried back to the world, assigned to the cascade of its
+/// view depth and reduced to that cascade's box in a light view, by atomic min and max.
+/// `gnomon_shadowmath::sdsm::fit_to_bounds` fits the maps to the boxes.
+#[derive(Debug)]
+pub struct SdsmBoundsPass {
+    pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
+}
+
+impl SdsmBoundsPass {
+    /// Creates the pipeline.
+    ///
+    /// # Errors
+    /// [`GpuError::Unsupported`] where the adapter has no compute shaders or storage
+    /// buffers.
+    pub fn new(device: &wgpu::Device, capabilities: &Capabilities) -> Result<Self, GpuError> {
+        if !capabilities.compute || capabilities.storage_buffers_per_stage < 1 {
+            return Err(GpuError::Unsupported {
+                technique: "the GPU light-space bounds reduction".into(),
+                needs: "compute shaders with a storage buffer (downlevel COMPUTE_SHADERS)".into(),
+            });
+        }
+        let source = format!(
+            "{}\n{}",
+            crate::wgsl::SHADOW_LOOKUP,
+            include_str!("../../shaders/sdsm_bounds.wgsl")
+        );
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gnomon sdsm_bounds.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty,
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("gnomon sdsm bounds layout"),
+            entries: &[
+                entry(
+                    0,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+                entry(
+                    1,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                entry(
+                    2,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: false },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("gnomon sdsm bounds pipeline layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("gnomon sdsm bounds"),
+            layout: Some(&pipeline_layout),
+            module: &shader,
+            entry_point: Some("reduce_bounds"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            cache: None,
+        });
+        Ok(Self { pipeline, layout })
+    }
+
+    /// Reduces `depth` (of `size`, seen through `camera`) to each cascade's box in
+    /// `light_view` (`splits`: 2 to [`crate::MAX_CASCADES`] + 1 view depths, as
+    /// `gnomon_shadowmath::sdsm::cascade_bounds` takes them), submitting its own commands
+    /// and waiting for the result. `None` for a cascade that holds no pixel.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a bad split count; mapping errors; validation
+    /// errors go to the caller's error scope.
+    pub fn reduce_on(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        depth: &wgpu::TextureView,
+        size: (u32, u32),
+        camera: &gnomon_shadowmath::Camera,
+        light_view: glam::Mat4,
+        splits: &[f32],
+    ) -> Result<Vec<Option<(glam::Vec3, glam::Vec3)>>, GpuError> {
+        use wgpu::util::DeviceExt;
+        let count = splits.len().saturating_sub(1);
+        if !(1..=crate::MAX_CASCADES).contains(&count) {
+            return Err(GpuError::InvalidArgument(format!(
+                "{} SDSM splits; 2 to {} are supported",
+                splits.len(),
+                crate::MAX_CASCADES + 1
+            )));
+        }
+        let forward = camera.forward.normalize();
+        let mut split_array = [0.0f32; 8];
+        split_array[..splits.len()].copy_from_slice(splits);
+        let params = BoundsParams {
+            world_from_clip: camera.clip_from_world().inverse().to_cols_array_2d(),
+            light_view: light_view.to_cols_array_2d(),
+            view_depth: forward.extend(-forward.dot(camera.eye)).to_array(),
+            splits: split_array,
+            info: [count as u32, 0, 0, 0],
+        };
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("gnomon sdsm bounds params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let mut init = [0u32; 24];
+        for c in 0..4 {
+            init[6 * c..6 * c + 3].fill(u32::MAX);
+        }
+        let keys = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("gnomon sdsm bounds keys"),
+            contents: bytemuck::cast_slice(&init),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        });
+        let read = readback(device, "gnomon sdsm bounds readback", 24 * 4);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("gnomon sdsm bounds bind group"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(depth),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: keys.as_entire_binding(),
+                },
+            ],
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon sdsm bounds"),
+        });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("gnomon sdsm bounds"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups(size.0.div_ceil(8), size.1.div_ceil(8), 1);
+        }
+        encoder.copy_buffer_to_buffer(&keys, 0, &read, 0, None);
+        queue.submit([encoder.finish()]);
+        let bytes = read_buffer_on(device, &read)?;
+        let keys: Vec<u32> = bytes
+            .chunks_exact(4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        Ok((0..count)
+            .map(|c| {
+                let k = &keys[6 * c..6 * c + 6];
+                // An untouched cascade keeps its initial keys (min above max).
+                (k[0] != u32::MAX).then(|| {
+                    (
+                        glam::Vec3::new(from_key(k[0]), from_key(k[1]), from_key(k[2])),
+                        glam::Vec3::new(from_key(k[3]), from_key(k[4]), from_key(k[5])),
+                    )
+                })
+            })
+            .collect())
+    }
 }

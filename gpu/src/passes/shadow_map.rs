@@ -675,6 +675,10 @@ pub struct VisibilityFrame {
     pub output: VisibilityOutput,
     /// How the comparisons are filtered.
     pub filter: Filter,
+    /// For a face partition (`gnomon_shadowmath::partition`): each part's two wedge
+    /// planes, and the map of a point is the part whose wedge holds it, not the cascade of
+    /// its depth. `None`: maps are chosen by view depth.
+    pub wedges: Option<[[Vec4; 2]; MAX_CASCADES]>,
 }
 
 impl VisibilityFrame {
@@ -701,6 +705,7 @@ impl VisibilityFrame {
             map_resolution,
             output: VisibilityOutput::Visibility,
             filter: Filter::Nearest,
+            wedges: None,
         }
     }
 }
@@ -725,9 +730,11 @@ struct FrameUniform {
     light_world_from_clip: [[f32; 4]; 4],
     // Unit-disk taps, two per vec4.
     taps: [[f32; 4]; (MAX_DISK_TAPS / 2) as usize],
+    // A face partition's wedge planes, two per part.
+    wedges: [[f32; 4]; 2 * MAX_CASCADES],
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560 + 32 + 64 + 512);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560 + 32 + 64 + 512 + 128);
 
 impl FrameUniform {
     /// The pipeline-overridable constants of visibility.wgsl, from the numbers the uniform
@@ -825,13 +832,26 @@ impl FrameUniform {
             toward_light: frame.light.to_uniform(),
             bias: [constant, offset, frame.map_resolution as f32, mode],
             bias2,
-            cascade: [count as f32, frame.blend_band.clamp(0.0, 1.0), output, 0.0],
+            cascade: [
+                count as f32,
+                frame.blend_band.clamp(0.0, 1.0),
+                output,
+                if frame.wedges.is_some() { 1.0 } else { 0.0 },
+            ],
             splits,
             light_clip_from_world: frame.light_clip_from_world.map(|m| m.to_cols_array_2d()),
             filter,
             filter2,
             light_world_from_clip: frame.light_clip_from_world[0].inverse().to_cols_array_2d(),
             taps,
+            wedges: frame.wedges.map_or([[0.0; 4]; 2 * MAX_CASCADES], |w| {
+                let mut out = [[0.0; 4]; 2 * MAX_CASCADES];
+                for (k, pair) in w.iter().enumerate() {
+                    out[2 * k] = pair[0].to_array();
+                    out[2 * k + 1] = pair[1].to_array();
+                }
+                out
+            }),
         }
     }
 }

@@ -25,7 +25,7 @@ pub use ao::{
 pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;
 pub use shadow_map::{
-    CascadeSettings, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
+    CascadeSettings, Partition, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
 };
 pub use soft::{
     AccumulationSettings, AreaProxy, MAX_ACCUMULATION_SAMPLES, SampleTechnique, area_light_proxy,

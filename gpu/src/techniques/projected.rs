@@ -75,7 +75,7 @@ pub(crate) fn projected_light_matrix(
         },
         ..ShadowMapSettings::default()
     };
-    let (maps, _) = fit_for_camera(scene, camera, &light, &settings)?;
+    let maps = fit_for_camera(scene, camera, &light, &settings)?.maps;
     maps.into_iter()
         .flatten()
         .next()

@@ -11,6 +11,7 @@ use crate::passes::shadow_map::{
 };
 use crate::scene::main_light;
 use gnomon_geometry::scene::Scene;
+use gnomon_shadowmath::partition::fit_face_partition;
 use gnomon_shadowmath::{
     Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, SplitScheme, cube_face_matrices,
     fit_cascades, fit_directional, point_light_range, spot_light_matrix,
@@ -32,6 +33,31 @@ pub struct CascadeSettings {
     pub warps: Vec<gnomon_shadowmath::Warp>,
 }
 
+/// How a directional light's maps share out the view, beyond one map or
+/// [`ShadowMapSettings::cascades`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Partition {
+    /// One map, or the cascades of [`ShadowMapSettings::cascades`].
+    #[default]
+    None,
+    /// Face partitioning (Lloyd et al. 2006, `gnomon_shadowmath::partition`): one map per
+    /// side face of the view slice as the light sees it, each warped with the settings'
+    /// `focus.warp` (none or LiSPSM) along its own direction; a pixel takes the map of the
+    /// wedge that holds it. Up to four maps of `focus.resolution`.
+    Faces,
+    /// Sample distribution shadow maps (Lauritzen et al. 2011): each frame, the camera's
+    /// depth is reduced on the GPU to the range it sees, `count` cascades are split over
+    /// that range by `scheme`, and each cascade's map is fitted to the light-view box of
+    /// its pixels, reduced on the GPU too (`gnomon_shadowmath::sdsm`). Two small
+    /// read-backs sit between the reductions and the fit. Needs compute shaders.
+    Sdsm {
+        /// 1 to [`MAX_CASCADES`].
+        count: usize,
+        /// How the seen range is cut.
+        scheme: SplitScheme,
+    },
+}
+
 /// The shadow-map technique's settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShadowMapSettings {
@@ -51,6 +77,9 @@ pub struct ShadowMapSettings {
     pub output: VisibilityOutput,
     /// How the comparisons are filtered: hard (nearest), PCF or PCSS.
     pub filter: Filter,
+    /// Face partitioning or SDSM instead of one map or fixed cascades (directional lights;
+    /// not combined with `cascades`).
+    pub partition: Partition,
 }
 
 impl Default for ShadowMapSettings {
@@ -63,6 +92,7 @@ impl Default for ShadowMapSettings {
             cascades: None,
             output: VisibilityOutput::Visibility,
             filter: Filter::Nearest,
+            partition: Partition::None,
         }
     }
 }
@@ -123,7 +153,7 @@ pub fn render_shadow_map_visibility(
 }
 
 /// The shadow-map technique, prepared: the fitted maps, the depth pass into them and the
-/// camera's visibility pass.
+/// camera's visibility pass; for SDSM, the reductions that fit the maps each frame.
 pub(crate) struct ShadowMapTechnique {
     maps: Vec<Option<FocusedMap>>,
     splits: Vec<f32>,
@@ -132,6 +162,115 @@ pub(crate) struct ShadowMapTechnique {
     visibility_pass: VisibilityPass,
     array: ShadowMapArray,
     camera_depth: wgpu::TextureView,
+    sdsm: Option<SdsmStage>,
+}
+
+/// SDSM's per-frame fit: the camera's depth (the frame's G-buffer where it is deferred,
+/// else its own), the two reductions, and what the fit needs.
+struct SdsmStage {
+    gbuffer: crate::passes::deferred::GBuffer,
+    gbuffer_pass: crate::passes::deferred::GBufferPass,
+    range: crate::passes::depth_reduce::DepthReducePass,
+    bounds: crate::passes::depth_reduce::SdsmBoundsPass,
+    camera: Camera,
+    size: (u32, u32),
+    near: f32,
+    count: usize,
+    scheme: SplitScheme,
+    direction: glam::Vec3,
+    scene_bounds: Aabb,
+    light: Light,
+    settings: ShadowMapSettings,
+}
+
+impl SdsmStage {
+    /// The margin, as a fraction of each cascade's extent, added to each side of the
+    /// reduced boxes: the pixels' world points come back through a 32-bit depth buffer,
+    /// while the visibility pass looks up the rasteriser's interpolated positions.
+    const MARGIN: f32 = 2e-3;
+
+    /// Reduces this frame's depth and fits the cascades: the splits over the seen range,
+    /// the maps over each cascade's box. A frame that sees nothing keeps no map (all lit).
+    fn fit(
+        &self,
+        targets: &FrameTargets<'_>,
+    ) -> Result<(gnomon_shadowmath::Cascades, crate::DepthRange), GpuError> {
+        let depth = match targets.gbuffer {
+            Some(g) => &g.depth_view,
+            None => {
+                let mut encoder =
+                    targets
+                        .device
+                        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                            label: Some("gnomon sdsm camera depth"),
+                        });
+                self.gbuffer_pass.record(
+                    targets.queue,
+                    &mut encoder,
+                    targets.scene,
+                    self.camera.clip_from_world(),
+                    &self.gbuffer,
+                );
+                targets.queue.submit([encoder.finish()]);
+                &self.gbuffer.depth_view
+            }
+        };
+        let (range, _) =
+            self.range
+                .reduce_on(targets.device, targets.queue, depth, self.size, false)?;
+        if range.pixels == 0 {
+            return Ok((
+                gnomon_shadowmath::Cascades {
+                    splits: split_distances_or_near(self.near, self.count, &self.scheme)?,
+                    maps: vec![None; self.count],
+                },
+                range,
+            ));
+        }
+        let bad = |e: String| GpuError::InvalidArgument(e);
+        let splits = gnomon_shadowmath::sdsm::splits_from_depth_range(
+            self.near,
+            range.view_depths(&self.camera),
+            self.count,
+            &self.scheme,
+        )
+        .map_err(|e| bad(e.to_string()))?;
+        let view = gnomon_shadowmath::sdsm::light_view(self.direction, self.camera.forward)
+            .map_err(|e| bad(e.to_string()))?;
+        let boxes = self.bounds.reduce_on(
+            targets.device,
+            targets.queue,
+            depth,
+            self.size,
+            &self.camera,
+            view,
+            &splits,
+        )?;
+        let padded: Vec<Option<(glam::Vec3, glam::Vec3)>> = boxes
+            .iter()
+            .map(|b| {
+                b.map(|(lo, hi)| {
+                    let pad = (hi - lo).max_element() * Self::MARGIN;
+                    (lo - glam::Vec3::splat(pad), hi + glam::Vec3::splat(pad))
+                })
+            })
+            .collect();
+        Ok((
+            gnomon_shadowmath::sdsm::fit_to_bounds(view, splits, &padded, &self.scene_bounds),
+            range,
+        ))
+    }
+}
+
+/// Splits from the near plane for a frame that sees nothing (their values do not matter:
+/// no map is drawn).
+fn split_distances_or_near(
+    near: f32,
+    count: usize,
+    scheme: &SplitScheme,
+) -> Result<Vec<f32>, GpuError> {
+    gnomon_shadowmath::split_distances(near, near * 2.0, count, scheme)
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))
 }
 
 impl ShadowMapTechnique {
@@ -162,9 +301,44 @@ impl ShadowMapTechnique {
                     .into(),
             ));
         }
-        let (maps, splits) = fit_for_camera(at.scene, at.camera, &light, settings)?;
-        let frame = visibility_frame(at.camera, &light, &maps, &splits, settings);
+        let fitted = fit_for_camera(at.scene, at.camera, &light, settings)?;
+        let frame = visibility_frame(at.camera, &light, &fitted, settings);
         let device = at.device;
+        let sdsm = match (&settings.partition, light) {
+            (Partition::Sdsm { count, scheme }, Light::Directional { direction }) => {
+                let bounds = scene_bounds(at.scene)
+                    .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+                Some(SdsmStage {
+                    gbuffer: crate::passes::deferred::GBuffer::new(
+                        device,
+                        at.capabilities,
+                        at.size,
+                    )?,
+                    gbuffer_pass: crate::passes::deferred::GBufferPass::new(
+                        device,
+                        at.capabilities,
+                    )?,
+                    range: crate::passes::depth_reduce::DepthReducePass::new(
+                        device,
+                        at.capabilities,
+                    )?,
+                    bounds: crate::passes::depth_reduce::SdsmBoundsPass::new(
+                        device,
+                        at.capabilities,
+                    )?,
+                    camera: *at.camera,
+                    size: at.size,
+                    near: view_range(at.camera, &bounds).0,
+                    count: *count,
+                    scheme: scheme.clone(),
+                    direction,
+                    scene_bounds: bounds,
+                    light,
+                    settings: settings.clone(),
+                })
+            }
+            _ => None,
+        };
         Ok(Self {
             depth_pass: ShadowDepthPass::new(device, depth_options(&light, settings)),
             visibility_pass: VisibilityPass::new(device, at.capabilities.visibility_format),
@@ -172,12 +346,13 @@ impl ShadowMapTechnique {
                 device,
                 at.capabilities,
                 settings.focus.resolution,
-                maps.len() as u32,
+                fitted.maps.len() as u32,
             ),
             camera_depth: at.attachment("gnomon camera depth", CAMERA_DEPTH_FORMAT),
-            maps,
-            splits,
+            maps: fitted.maps,
+            splits: fitted.splits,
             frame,
+            sdsm,
         })
     }
 }
@@ -202,25 +377,34 @@ impl ShadowMapTechnique {
         camera: &Camera,
         settings: &ShadowMapSettings,
     ) -> Result<(), GpuError> {
+        if self.sdsm.is_some() {
+            return Err(GpuError::InvalidArgument(
+                "SDSM fits its maps each frame; relighting it is not supported".into(),
+            ));
+        }
         let light = main_light(scene)?;
-        let (maps, splits) = fit_for_camera(scene, camera, &light, settings)?;
-        if maps.len() != self.maps.len() {
+        let fitted = fit_for_camera(scene, camera, &light, settings)?;
+        if fitted.maps.len() != self.maps.len() {
             return Err(GpuError::InvalidArgument(format!(
                 "relighting {} maps with a light that needs {}",
                 self.maps.len(),
-                maps.len()
+                fitted.maps.len()
             )));
         }
-        self.frame = visibility_frame(camera, &light, &maps, &splits, settings);
-        self.maps = maps;
-        self.splits = splits;
+        self.frame = visibility_frame(camera, &light, &fitted, settings);
+        self.maps = fitted.maps;
+        self.splits = fitted.splits;
         Ok(())
     }
 }
 
 impl FrameTechnique for ShadowMapTechnique {
     fn passes(&self) -> &[&'static str] {
-        &["shadow depth", "visibility"]
+        if self.sdsm.is_some() {
+            &["sdsm reduce", "shadow depth", "visibility"]
+        } else {
+            &["shadow depth", "visibility"]
+        }
     }
 
     fn record(
@@ -229,6 +413,24 @@ impl FrameTechnique for ShadowMapTechnique {
         targets: &FrameTargets<'_>,
         encoder: &mut wgpu::CommandEncoder,
     ) -> Result<(), GpuError> {
+        let pass = if let Some(stage) = &self.sdsm {
+            if pass == 0 {
+                let (cascades, _) = stage.fit(targets)?;
+                let fitted = Fitted {
+                    maps: cascades.maps,
+                    splits: cascades.splits,
+                    wedges: None,
+                };
+                self.frame =
+                    visibility_frame(&stage.camera, &stage.light, &fitted, &stage.settings);
+                self.maps = fitted.maps;
+                self.splits = fitted.splits;
+                return Ok(());
+            }
+            pass - 1
+        } else {
+            pass
+        };
         if pass == 0 {
             let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = self.frame.light_clip_from_world
                 [..self.maps.len()]
@@ -295,14 +497,33 @@ pub(crate) fn frame_light(light: &Light) -> FrameLight {
     }
 }
 
-/// The maps (one per cascade, one for a spot light, six cube faces for a point light) and
-/// the splits for `camera`.
+/// What a fit gives the frame: the maps, their splits, and a face partition's wedges.
+#[derive(Debug, Clone)]
+pub(crate) struct Fitted {
+    pub maps: Vec<Option<FocusedMap>>,
+    pub splits: Vec<f32>,
+    pub wedges: Option<[[glam::Vec4; 2]; MAX_CASCADES]>,
+}
+
+impl From<(Vec<Option<FocusedMap>>, Vec<f32>)> for Fitted {
+    fn from((maps, splits): (Vec<Option<FocusedMap>>, Vec<f32>)) -> Self {
+        Self {
+            maps,
+            splits,
+            wedges: None,
+        }
+    }
+}
+
+/// The maps (one per cascade or part, one for a spot light, six cube faces for a point
+/// light) and the splits for `camera`. SDSM's maps are `None` until a frame's reduction
+/// fits them.
 pub(crate) fn fit_for_camera(
     scene: &Scene,
     camera: &Camera,
     light: &Light,
     settings: &ShadowMapSettings,
-) -> Result<(Vec<Option<FocusedMap>>, Vec<f32>), GpuError> {
+) -> Result<Fitted, GpuError> {
     let bounds = scene_bounds(scene)
         .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
     let (near, far) = view_range(camera, &bounds);
@@ -317,6 +538,7 @@ pub(crate) fn fit_for_camera(
             fit_maps(camera, (near, far), direction, &bounds, settings)
         }
         _ if settings.cascades.is_some() => Err(only_directional("cascades")),
+        _ if settings.partition != Partition::None => Err(only_directional("partitions")),
         _ if settings.focus.warp != gnomon_shadowmath::Warp::None => Err(only_directional("warps")),
         Light::Spot { .. } => {
             let m = match settings.map_override {
@@ -325,7 +547,7 @@ pub(crate) fn fit_for_camera(
                     GpuError::InvalidArgument("the spot light points away from the scene".into())
                 })?,
             };
-            Ok((vec![Some(map(m))], vec![near, far]))
+            Ok((vec![Some(map(m))], vec![near, far]).into())
         }
         Light::Point { position } => {
             let (n, f) = point_light_range(position, &bounds).ok_or_else(|| {
@@ -333,9 +555,10 @@ pub(crate) fn fit_for_camera(
             })?;
             let faces = cube_face_matrices(position, n, f);
             Ok((
-                faces.iter().map(|&m| Some(map(m))).collect(),
+                faces.iter().map(|&m| Some(map(m))).collect::<Vec<_>>(),
                 vec![near, far],
-            ))
+            )
+                .into())
         }
     }
 }
@@ -344,10 +567,10 @@ pub(crate) fn fit_for_camera(
 pub(crate) fn visibility_frame(
     camera: &Camera,
     light: &Light,
-    maps: &[Option<FocusedMap>],
-    splits: &[f32],
+    fitted: &Fitted,
     settings: &ShadowMapSettings,
 ) -> VisibilityFrame {
+    let (maps, splits) = (&fitted.maps, &fitted.splits);
     let mut frame = VisibilityFrame::single(
         camera,
         glam::Mat4::ZERO,
@@ -370,6 +593,7 @@ pub(crate) fn visibility_frame(
     frame.blend_band = settings.cascades.as_ref().map_or(0.0, |c| c.blend_band);
     frame.output = settings.output;
     frame.filter = settings.filter;
+    frame.wedges = fitted.wedges;
     frame
 }
 
@@ -396,20 +620,59 @@ fn fit_maps(
     direction: glam::Vec3,
     bounds: &Aabb,
     settings: &ShadowMapSettings,
-) -> Result<(Vec<Option<FocusedMap>>, Vec<f32>), GpuError> {
+) -> Result<Fitted, GpuError> {
     let bad = |e: String| GpuError::InvalidArgument(e);
     if let Some(m) = settings.map_override {
         let map = FocusedMap {
             light_clip_from_world: m,
             diagnostics: gnomon_shadowmath::FocusDiagnostics::default(),
         };
-        return Ok((vec![Some(map)], vec![near, far]));
+        return Ok((vec![Some(map)], vec![near, far]).into());
+    }
+    if settings.partition != Partition::None && settings.cascades.is_some() {
+        return Err(bad(
+            "a partition (faces or SDSM) replaces cascades; ask for one of them".into(),
+        ));
+    }
+    match &settings.partition {
+        Partition::None => {}
+        Partition::Faces => {
+            let parts = fit_face_partition(camera, (near, far), direction, bounds, settings.focus)
+                .map_err(|e| bad(e.to_string()))?;
+            let mut wedges = [[glam::Vec4::ZERO; 2]; MAX_CASCADES];
+            for (w, part) in wedges.iter_mut().zip(&parts.parts) {
+                *w = part.planes;
+            }
+            return Ok(Fitted {
+                maps: parts.parts.iter().map(|p| Some(p.map)).collect(),
+                splits: vec![near, far],
+                wedges: Some(wedges),
+            });
+        }
+        Partition::Sdsm { count, scheme } => {
+            if !(1..=MAX_CASCADES).contains(count) {
+                return Err(bad(format!(
+                    "{count} SDSM cascades; 1 to {MAX_CASCADES} are supported"
+                )));
+            }
+            if settings.focus.warp != gnomon_shadowmath::Warp::None {
+                return Err(bad(
+                    "SDSM fits orthographic maps to the seen samples; warps apply to one map, \
+                     cascades and face partitions"
+                        .into(),
+                ));
+            }
+            // The splits are checked now; the frame's reduction replaces them.
+            let splits = gnomon_shadowmath::split_distances(near, far, *count, scheme)
+                .map_err(|e| bad(e.to_string()))?;
+            return Ok((vec![None; *count], splits).into());
+        }
     }
     match &settings.cascades {
         None => {
             let map = fit_directional(camera, (near, far), direction, bounds, settings.focus)
                 .map_err(|e| bad(e.to_string()))?;
-            Ok((vec![Some(map)], vec![near, far]))
+            Ok((vec![Some(map)], vec![near, far]).into())
         }
         Some(c) => {
             if !(1..=MAX_CASCADES).contains(&c.count) {
@@ -458,7 +721,7 @@ fn fit_maps(
                     Err(e) => return Err(bad(e.to_string())),
                 };
             }
-            Ok((cascades.maps, cascades.splits))
+            Ok((cascades.maps, cascades.splits).into())
         }
     }
 }
