@@ -447,6 +447,7 @@ impl SdsmBoundsPass {
     /// # Errors
     /// [`GpuError::InvalidArgument`] for a bad split count; mapping errors; validation
     /// errors go to the caller's error scope.
+    #[allow(clippy::too_many_arguments)]
     pub fn reduce_on(
         &self,
         device: &wgpu::Device,
