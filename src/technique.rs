@@ -533,7 +533,8 @@ pub fn parse_kernel(text: &str) -> Result<Filter, String> {
 
 /// The default run's shadow-map rows: the lecture's bias pictures and bias methods on a
 /// focused 2048² map, then the aliasing remedies on 512² maps (where their differences
-/// show at 256×192): unfocused, focused, LiSPSM, 4 cascades, 4 cascades + LiSPSM.
+/// show at 256×192): unfocused, focused, LiSPSM, 4 cascades, 4 cascades + LiSPSM, face
+/// partition + LiSPSM, SDSM's 4 cascades.
 ///
 /// The slope-scaled row's slope is derived from the focused map
 /// ([`LookupBias::slope_scaled_for_map`]), fitted by a tiny render first; the row is left
@@ -584,12 +585,14 @@ pub fn default_rows(
             a.cull = "front".into();
         }),
     ));
-    for (name, fit, warp, cascades) in [
-        ("512²: unfocused", "scene", "none", 1),
-        ("512²: focused", "tight", "none", 1),
-        ("512²: LiSPSM", "tight", "lispsm", 1),
-        ("512²: 4 cascades", "tight", "none", 4),
-        ("512²: 4 cascades + LiSPSM", "tight", "lispsm", 4),
+    for (name, fit, warp, cascades, partition) in [
+        ("512²: unfocused", "scene", "none", 1, "none"),
+        ("512²: focused", "tight", "none", 1, "none"),
+        ("512²: LiSPSM", "tight", "lispsm", 1, "none"),
+        ("512²: 4 cascades", "tight", "none", 4, "none"),
+        ("512²: 4 cascades + LiSPSM", "tight", "lispsm", 4, "none"),
+        ("512²: face partition + LiSPSM", "tight", "lispsm", 1, "faces"),
+        ("512²: SDSM, 4 cascades", "tight", "none", 4, "sdsm"),
     ] {
         rows.push((
             name.into(),
@@ -598,6 +601,7 @@ pub fn default_rows(
                 a.fit = fit.into();
                 a.warp = warp.into();
                 a.cascades = cascades;
+                a.partition = partition.into();
             }),
         ));
     }

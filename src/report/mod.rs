@@ -86,7 +86,7 @@ impl Group {
                 "Render depth from the light, compare at every pixel: any geometry, cost independent of the scene, but a stored depth per texel shadows its own surface unless biased, and too much bias detaches shadows from contacts."
             }
             Self::AliasingFixes => {
-                "More texels do not fix a grazing ground: focus the map on what is visible, warp it (LiSPSM) so near texels are small, or cascade several maps along the view."
+                "More texels do not fix a grazing ground: focus the map on what is visible, warp it (LiSPSM) so near texels are small, cascade several maps along the view, partition it by the view's faces, or fit the cascades to the depths the frame sees (SDSM)."
             }
             Self::Volumes => {
                 "Extrude the silhouette away from the light and count entries and exits in the stencil buffer: pixel-exact shadows, at the price of silhouettes, closed meshes and fill rate."
@@ -311,6 +311,14 @@ const SHADOW_MAP_CAPTIONS: &[(&str, &str)] = &[
     (
         "512²: 4 cascades + LiSPSM",
         "Cascades with each map warped as well.",
+    ),
+    (
+        "512²: face partition + LiSPSM",
+        "Lloyd et al.'s face partitioning: one warped map per side of the view as the light sees it. It pays when the light looks along the view or against it; here the sun is across the view and the partition keeps the single LiSPSM map.",
+    ),
+    (
+        "512²: SDSM, 4 cascades",
+        "Sample distribution shadow maps: the GPU reduces this frame's depth to the range it sees and each cascade's pixels to their box from the light, and four maps are fitted to those boxes.",
     ),
 ];
 
