@@ -591,7 +591,13 @@ pub fn default_rows(
         ("512²: LiSPSM", "tight", "lispsm", 1, "none"),
         ("512²: 4 cascades", "tight", "none", 4, "none"),
         ("512²: 4 cascades + LiSPSM", "tight", "lispsm", 4, "none"),
-        ("512²: face partition + LiSPSM", "tight", "lispsm", 1, "faces"),
+        (
+            "512²: face partition + LiSPSM",
+            "tight",
+            "lispsm",
+            1,
+            "faces",
+        ),
         ("512²: SDSM, 4 cascades", "tight", "none", 4, "sdsm"),
     ] {
         rows.push((

@@ -187,7 +187,9 @@ fn sdsm_cascades_beat_fixed_splits_in_the_edge_band() {
 }
 
 /// Face partitioning on the GPU: with a low sun shining toward the light-facing view (the
-/// duelling frusta), face partition + LiSPSM has less edge-band mismatch than LiSPSM alone;
+/// duelling frusta), face partition + LiSPSM has less edge-band mismatch than LiSPSM alone
+/// and than 4 cascades + LiSPSM at the same texels (measured on lavapipe: 1.69% against
+/// 5.61% and 3.41%; SDSM 2.12%);
 /// with the built-in sun (57° high, outside that view's frustum) it is the single map,
 /// pixel for pixel.
 #[test]
@@ -219,12 +221,22 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
         "light-facing",
         &settings("faces", "lispsm", 1),
     );
+    let (cascades, _) = band(&gpu, &scene, "light-facing", &settings("none", "lispsm", 4));
+    let (sdsm, _) = band(&gpu, &scene, "light-facing", &settings("sdsm", "none", 4));
     eprintln!(
-        "low sun, light-facing: faces + LiSPSM {:.3}% ({} maps) against LiSPSM {:.3}%",
+        "low sun, light-facing: faces + LiSPSM {:.3}% ({} maps) against LiSPSM {:.3}%, \
+         4 cascades + LiSPSM {:.3}%, SDSM {:.3}%",
         100.0 * parts,
         maps.len(),
-        100.0 * one
+        100.0 * one,
+        100.0 * cascades,
+        100.0 * sdsm
     );
     assert!(maps.len() >= 2, "{} maps", maps.len());
     assert!(parts < one, "faces + LiSPSM {parts} against LiSPSM {one}");
+    // Four parts of 512² against four cascades of 512²: the same texels.
+    assert!(
+        parts < cascades,
+        "faces + LiSPSM {parts} against 4 cascades + LiSPSM {cascades}"
+    );
 }

@@ -58,9 +58,9 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 
 /// How far past a half turn (radians) the widest wedge between the side edges' images may
 /// open before [`fit_face_partition`] keeps one map: the light that far outside the far
-/// face's image. Without this gate, a property test over 2000 random ground views found
-/// partitions up to 19% worse in median aliasing, all with the light more than 50 degrees
-/// off the view axis; with it, none (`shadowmath/tests/partition.rs`).
+/// face's image. Without this gate, a property test over 400 random ground views found 37
+/// partitions worse in median aliasing, by up to 26%, all with the light more than 50
+/// degrees off the view axis; with it, none in 4000 (`shadowmath/tests/partition.rs`).
 pub const WIDEST_WEDGE_SLACK: f32 = 0.5;
 
 /// One part of a face partition: its map and the wedge of space it serves.
