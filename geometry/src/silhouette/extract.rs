@@ -261,7 +261,12 @@ impl Caster {
         out.len = len;
     }
 
-    fn collect_rest(&self, words: &[u64], storage: &mut [DirectedEdge], len: &mut usize) {
+    pub(crate) fn collect_rest(
+        &self,
+        words: &[u64],
+        storage: &mut [DirectedEdge],
+        len: &mut usize,
+    ) {
         if self.formulation == CapFormulation::DarkFaces {
             for (&f, &[a, b]) in self.boundary_faces.iter().zip(&self.boundary_vertices) {
                 // Doom's rule: the fake neighbour faces the light.

@@ -32,6 +32,7 @@
 
 mod caster;
 mod culling;
+mod external;
 mod extract;
 mod facing;
 mod hierarchy;
@@ -45,6 +46,7 @@ pub use caster::{
     MAX_CASTER_VERTICES, OpenMeshPolicy, UncappedLoop, check_caster_counts,
 };
 pub use culling::{Sphere, light_scissor, near_rectangle, needs_z_fail, shadow_can_reach};
+pub use external::FilterArrays;
 pub use extract::{DirectedEdge, NaiveSilhouette, Silhouette, VolumeError};
 pub use facing::Facing;
 pub use hierarchy::{HierarchicalSilhouette, SilhouetteHierarchy};
