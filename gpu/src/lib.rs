@@ -82,6 +82,7 @@ pub use passes::shadow_map::{
     SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
     VisibilityPass, render_target,
 };
+pub use passes::silhouette::{GpuCaster, GpuSilhouettePass, GpuSilhouetteStats};
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, OVERDRAW_FORMAT, StencilVolumePass, VolumeDraw};
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 pub use scene::{

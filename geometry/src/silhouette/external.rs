@@ -125,7 +125,7 @@ impl Caster {
             return Err(VolumeError::SilhouetteMismatch);
         }
         if let Some(&last) = front.last()
-            && faces % 32 != 0
+            && !faces.is_multiple_of(32)
             && last >> (faces % 32) != 0
         {
             return Err(VolumeError::SilhouetteMismatch);
@@ -188,7 +188,10 @@ mod tests {
                 for f in 0..faces {
                     unsure[f / 32] |= 1 << (f % 32);
                 }
-                assert_eq!(caster.decide_unsure(light, &mut front, &unsure).unwrap(), faces);
+                assert_eq!(
+                    caster.decide_unsure(light, &mut front, &unsure).unwrap(),
+                    faces
+                );
                 let bit = |f: usize| front[f / 32] >> (f % 32) & 1 == 1;
                 let mut pairs = Vec::new();
                 for f in (0..faces).filter(|&f| bit(f)) {

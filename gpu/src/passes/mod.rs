@@ -10,5 +10,6 @@ pub(crate) mod planar;
 pub(crate) mod projected;
 pub(crate) mod shading;
 pub(crate) mod shadow_map;
+pub(crate) mod silhouette;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
