@@ -193,7 +193,7 @@ impl GpuSilhouettePass {
         let faces = a.triangles.len();
         let words = faces.div_ceil(32);
         let capacity = caster.max_silhouette_edges().max(1);
-        let limit = u64::from(device.limits().max_storage_buffer_binding_size);
+        let limit = device.limits().max_storage_buffer_binding_size;
         let largest = (16 * faces).max(8 + 8 * capacity) as u64;
         if largest > limit || faces > u32::MAX as usize / 3 {
             return Err(GpuError::Unsupported {
