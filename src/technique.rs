@@ -8,8 +8,8 @@ use gnomon_geometry::scene::Scene;
 use gnomon_geometry::silhouette::OpenMeshPolicy;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, DiskKernel, ExtrusionMode, Filter, GpuContext,
-    KernelRadius, LookupBias, MAX_CASCADES, Partition, ShadowMapSettings, StencilVolumeSettings,
-    VisibilityImage, VisibilityOutput, VolumeMode, VolumeStats,
+    KernelRadius, LookupBias, MAX_CASCADES, Partition, ShadowMapSettings, SilhouetteSource,
+    StencilVolumeSettings, VisibilityImage, VisibilityOutput, VolumeMode, VolumeStats,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
@@ -178,6 +178,19 @@ pub struct VolumeArgs {
     /// What an open or non-manifold caster becomes.
     #[arg(long, value_enum, default_value = "cap")]
     pub policy: PolicyArg,
+    /// Where the silhouettes are extracted: cpu, or gpu (compute: the same edges; the CPU
+    /// where the adapter has no compute, and the pass name says so).
+    #[arg(long, value_enum, default_value = "cpu")]
+    pub silhouettes: SilhouettesArg,
+}
+
+/// `--silhouettes`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SilhouettesArg {
+    /// gnomon-geometry's linear path.
+    Cpu,
+    /// The compute passes of `GpuSilhouettePass`.
+    Gpu,
 }
 
 impl Default for VolumeArgs {
@@ -188,6 +201,7 @@ impl Default for VolumeArgs {
             extrude_distance: 500.0,
             cc: false,
             policy: PolicyArg::Cap,
+            silhouettes: SilhouettesArg::Cpu,
         }
     }
 }
@@ -221,10 +235,15 @@ pub fn volume_settings(args: &VolumeArgs) -> Result<StencilVolumeSettings, Strin
             PolicyArg::Reject => OpenMeshPolicy::Reject,
         },
         cc_culling: args.cc,
+        silhouettes: match args.silhouettes {
+            SilhouettesArg::Cpu => SilhouetteSource::Cpu,
+            SilhouettesArg::Gpu => SilhouetteSource::Gpu,
+        },
     })
 }
 
-/// The default run's stencil-volume rows: z-pass, z-fail, auto and auto + CC.
+/// The default run's stencil-volume rows: z-pass, z-fail, auto, auto + CC, and auto with
+/// GPU silhouettes.
 #[must_use]
 pub fn volume_rows() -> Vec<(&'static str, StencilVolumeSettings)> {
     let with = |mode, cc_culling| StencilVolumeSettings {
@@ -237,6 +256,13 @@ pub fn volume_rows() -> Vec<(&'static str, StencilVolumeSettings)> {
         ("volumes z-fail", with(VolumeMode::ZFail, false)),
         ("volumes auto", with(VolumeMode::Auto, false)),
         ("volumes auto + CC", with(VolumeMode::Auto, true)),
+        (
+            "volumes auto, GPU silhouettes",
+            StencilVolumeSettings {
+                silhouettes: SilhouetteSource::Gpu,
+                ..with(VolumeMode::Auto, false)
+            },
+        ),
     ]
 }
 

@@ -137,3 +137,48 @@ fn gpu_silhouettes_equal_the_cpu_on_the_shared_models() {
         assert!(compared >= 40, "{file}: {compared}");
     }
 }
+
+/// The stencil technique with GPU silhouettes draws the CPU silhouettes' picture, pixel for
+/// pixel, for the built-in scene's sun and point light, z-pass and z-fail, and says the GPU
+/// ran.
+#[test]
+fn stencil_volumes_from_gpu_silhouettes_are_the_cpu_picture() {
+    use gnomon::builtin::{MainLight, scene};
+    use gnomon::gpu::{
+        SilhouetteSource, StencilVolumeSettings, VolumeMode, render_stencil_visibility,
+    };
+    let gpu = gpu!();
+    for light in [MainLight::Sun, MainLight::Point] {
+        let s = scene(light);
+        for view in ["grazing", "overview"] {
+            let camera = s.view(Some(view)).unwrap().camera;
+            for mode in [VolumeMode::ZPass, VolumeMode::ZFail] {
+                let settings = |silhouettes| StencilVolumeSettings {
+                    mode,
+                    silhouettes,
+                    ..StencilVolumeSettings::default()
+                };
+                let (cpu, cpu_stats) = render_stencil_visibility(
+                    &gpu,
+                    &s,
+                    &camera,
+                    (160, 120),
+                    &settings(SilhouetteSource::Cpu),
+                )
+                .unwrap();
+                let (on_gpu, gpu_stats) = render_stencil_visibility(
+                    &gpu,
+                    &s,
+                    &camera,
+                    (160, 120),
+                    &settings(SilhouetteSource::Gpu),
+                )
+                .unwrap();
+                assert!(gpu_stats.gpu_silhouettes && !cpu_stats.gpu_silhouettes);
+                assert_eq!(gpu_stats.silhouette_edges, cpu_stats.silhouette_edges);
+                assert!(gpu_stats.silhouette_edges > 0);
+                assert_eq!(on_gpu, cpu, "{light:?} {view} {mode:?}");
+            }
+        }
+    }
+}

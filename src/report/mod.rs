@@ -107,7 +107,7 @@ impl Group {
         match self {
             Self::SoftShadows => &["moment shadow maps", "penumbra wedges", "smoothies"],
             Self::AmbientOcclusion => &[],
-            Self::Volumes => &["GPU-compute silhouettes"],
+            Self::Volumes => &[],
             _ => &[],
         }
     }
@@ -339,6 +339,10 @@ const VOLUME_CAPTIONS: &[(&str, &str)] = &[
     (
         "volumes auto + CC",
         "CC shadow volumes: casters whose shadow cannot reach a visible receiver are not drawn at all.",
+    ),
+    (
+        "volumes auto, GPU silhouettes",
+        "The silhouettes found by compute shaders: each face's facing in f32 with an error bound, the faces it cannot decide sent to the CPU's exact predicate, then the edges between lit and dark faces; exactly the CPU's edges, so the same picture.",
     ),
 ];
 

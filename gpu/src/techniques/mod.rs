@@ -32,8 +32,8 @@ pub use soft::{
     binary_standard_error,
 };
 pub use stencil_volume::{
-    ExtrusionMode, StencilVolumeSettings, VolumeMode, VolumeStats, render_stencil_overdraw,
-    render_stencil_visibility,
+    ExtrusionMode, SilhouetteSource, StencilVolumeSettings, VolumeMode, VolumeStats,
+    render_stencil_overdraw, render_stencil_visibility,
 };
 pub use vsm::{MAX_VSM_BLUR, MomentWarp, VsmSettings, evsm_exponents};
 

@@ -14,6 +14,7 @@
 use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
 use crate::context::{GpuContext, GpuError};
 use crate::passes::shadow_map::FrameLight;
+use crate::passes::silhouette::GpuSilhouettePass;
 use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
 use crate::scene::main_light;
 use crate::techniques::shadow_map::{frame_light, scene_bounds, view_range};
@@ -48,6 +49,19 @@ pub enum ExtrusionMode {
     },
 }
 
+/// Where the silhouettes are extracted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SilhouetteSource {
+    /// gnomon-geometry's linear path on the CPU. The default.
+    #[default]
+    Cpu,
+    /// [`crate::GpuSilhouettePass`]: facing and pair edges in compute, the same edges as
+    /// the CPU's. The volume is still extruded on the CPU from the read-back edges. An
+    /// adapter without compute falls back to the CPU ([`VolumeStats::gpu_silhouettes`]
+    /// says which ran).
+    Gpu,
+}
+
 /// The stencil-volume technique's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StencilVolumeSettings {
@@ -61,6 +75,8 @@ pub struct StencilVolumeSettings {
     /// CC shadow volumes (Lloyd et al. 2004): casters whose shadow cannot reach a receiver
     /// in view are not drawn.
     pub cc_culling: bool,
+    /// Where the silhouettes are extracted.
+    pub silhouettes: SilhouetteSource,
 }
 
 /// What the last frame's volumes were.
@@ -76,6 +92,11 @@ pub struct VolumeStats {
     pub silhouette_edges: usize,
     /// Volume triangles drawn (sides, and caps for z-fail).
     pub triangles: usize,
+    /// Whether the silhouettes were extracted on the GPU (asked, and the adapter has
+    /// compute).
+    pub gpu_silhouettes: bool,
+    /// GPU extraction: the faces its filter left to the CPU's exact predicate.
+    pub unsure_faces: usize,
 }
 
 /// One caster instance, in world space.
@@ -83,6 +104,8 @@ struct WorldCaster {
     caster: Caster,
     z_fail: bool,
     culled: bool,
+    /// Its arrays on the GPU, for GPU silhouettes.
+    gpu: Option<crate::passes::silhouette::GpuCaster>,
 }
 
 pub(crate) struct StencilVolumes {
@@ -108,6 +131,8 @@ pub(crate) struct StencilVolumes {
     index_data: Vec<u32>,
     max_index_value: u32,
     pub(crate) stats: VolumeStats,
+    gpu_silhouettes: Option<GpuSilhouettePass>,
+    asked_gpu: bool,
 }
 
 /// `mesh` carried to world space by `transform`, with its winding kept outward under a
@@ -229,6 +254,7 @@ impl StencilVolumes {
                 caster,
                 z_fail,
                 culled: false,
+                gpu: None,
             });
         }
         if settings.cc_culling {
@@ -289,6 +315,23 @@ impl StencilVolumes {
             ..VolumeStats::default()
         };
         let pass = StencilVolumePass::new(device, caps, caps.visibility_format, unclipped);
+        // GPU silhouettes where asked and possible; the CPU otherwise (the stats and the
+        // pass name say which).
+        let gpu_silhouettes = match settings.silhouettes {
+            SilhouetteSource::Cpu => None,
+            SilhouetteSource::Gpu => match GpuSilhouettePass::new(device, caps) {
+                Ok(p) => Some(p),
+                Err(GpuError::Unsupported { .. }) => None,
+                Err(e) => return Err(e),
+            },
+        };
+        if let Some(p) = &gpu_silhouettes {
+            for c in casters.iter_mut().filter(|c| !c.culled) {
+                c.gpu = Some(p.upload(device, &c.caster)?);
+            }
+        }
+        let mut stats = stats;
+        stats.gpu_silhouettes = gpu_silhouettes.is_some();
         Ok(Self {
             pass,
             light: volume_light,
@@ -312,22 +355,43 @@ impl StencilVolumes {
             index_data: Vec::with_capacity(index_cap),
             max_index_value: caps.max_index_value,
             stats,
+            gpu_silhouettes,
+            asked_gpu: settings.silhouettes == SilhouetteSource::Gpu,
         })
     }
 
     /// The CPU step: every drawn caster's silhouette and volume, into the buffers.
-    fn build_volumes(&mut self, queue: &wgpu::Queue) -> Result<(), GpuError> {
+    fn build_volumes(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<(), GpuError> {
         self.vertex_data.clear();
         self.index_data.clear();
         self.draws.clear();
-        let (mut edges, mut z_fail) = (0, 0);
+        let (mut edges, mut z_fail, mut unsure) = (0, 0, 0);
         for c in self.casters.iter().filter(|c| !c.culled) {
             let bad = |e: gnomon_geometry::silhouette::VolumeError| {
                 GpuError::InvalidArgument(format!("shadow volume: {e}"))
             };
-            c.caster
-                .silhouette(self.light, &mut self.silhouette)
-                .map_err(bad)?;
+            match (&self.gpu_silhouettes, &c.gpu) {
+                (Some(pass), Some(uploaded)) => {
+                    unsure += pass
+                        .extract(
+                            device,
+                            queue,
+                            uploaded,
+                            &c.caster,
+                            self.light,
+                            &mut self.silhouette,
+                        )?
+                        .unsure_faces;
+                }
+                _ => c
+                    .caster
+                    .silhouette(self.light, &mut self.silhouette)
+                    .map_err(bad)?,
+            }
             c.caster
                 .extrude(&self.silhouette, self.extrusion, &mut self.volume)
                 .map_err(bad)?;
@@ -357,6 +421,7 @@ impl StencilVolumes {
         }
         self.stats.silhouette_edges = edges;
         self.stats.z_fail = z_fail;
+        self.stats.unsure_faces = unsure;
         self.stats.triangles = self
             .draws
             .iter()
@@ -369,21 +434,51 @@ impl StencilVolumes {
 
 impl FrameTechnique for StencilVolumes {
     fn passes(&self) -> &[&'static str] {
-        if self.from_gbuffer {
-            &[
-                "volume silhouettes (cpu)",
-                "volume depth from g-buffer",
-                "stencil volumes",
-                "volume shadow",
-            ]
-        } else {
-            &[
+        let source = match (self.gpu_silhouettes.is_some(), self.asked_gpu) {
+            (true, _) => 1,
+            (false, true) => 2,
+            (false, false) => 0,
+        };
+        // The silhouette step, then the depth, the volumes and the shadow.
+        const PASSES: [[&str; 4]; 6] = [
+            [
                 "volume silhouettes (cpu)",
                 "volume depth pre-pass",
                 "stencil volumes",
                 "volume shadow",
-            ]
-        }
+            ],
+            [
+                "volume silhouettes (gpu)",
+                "volume depth pre-pass",
+                "stencil volumes",
+                "volume shadow",
+            ],
+            [
+                "volume silhouettes (cpu: no compute for gpu)",
+                "volume depth pre-pass",
+                "stencil volumes",
+                "volume shadow",
+            ],
+            [
+                "volume silhouettes (cpu)",
+                "volume depth from g-buffer",
+                "stencil volumes",
+                "volume shadow",
+            ],
+            [
+                "volume silhouettes (gpu)",
+                "volume depth from g-buffer",
+                "stencil volumes",
+                "volume shadow",
+            ],
+            [
+                "volume silhouettes (cpu: no compute for gpu)",
+                "volume depth from g-buffer",
+                "stencil volumes",
+                "volume shadow",
+            ],
+        ];
+        &PASSES[source + if self.from_gbuffer { 3 } else { 0 }]
     }
 
     fn record(
@@ -400,7 +495,7 @@ impl FrameTechnique for StencilVolumes {
                     self.frame_light,
                     self.gbuffer_clip_from_world,
                 );
-                self.build_volumes(targets.queue)
+                self.build_volumes(targets.device, targets.queue)
             }
             1 => {
                 match (self.from_gbuffer, targets.gbuffer) {
@@ -507,7 +602,7 @@ pub fn render_stencil_overdraw(
             deferred: false,
         };
         let mut volumes = StencilVolumes::prepare(&at, settings)?;
-        volumes.build_volumes(gpu.queue())?;
+        volumes.build_volumes(gpu.device(), gpu.queue())?;
         volumes.pass.write_frame(
             gpu.queue(),
             volumes.clip_from_world,
