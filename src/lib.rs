@@ -22,6 +22,7 @@
 pub mod aliasing;
 pub mod ao;
 pub mod bake;
+pub mod bench;
 pub mod builtin;
 pub mod check;
 pub mod gltf_scene;
