@@ -1,7 +1,8 @@
 //! Every WGSL file under gpu/shaders parses and validates with naga, on the CPU, as the
 //! crate builds it: `scene_vertex.wgsl` and `fullscreen.wgsl` prepended to the others, the
 //! shading model to the forward and deferred passes, and the AO prelude to the screen-space
-//! AO passes, and the shadow lookup library to the visibility pass.
+//! AO passes, and the shadow lookup library to the visibility pass and SDSM's bounds
+//! reduction.
 
 #[test]
 fn every_shader_validates() {
@@ -30,6 +31,10 @@ fn every_shader_validates() {
             }
             // The lookup library (gnomon_gpu::wgsl) before the visibility pass.
             "visibility.wgsl" => format!("{prelude}\n{}\n{body}", gnomon_gpu::wgsl::SHADOW_LOOKUP),
+            // And alone before SDSM's bounds reduction (its cascade selection).
+            "sdsm_bounds.wgsl" => format!("{}\n{body}", gnomon_gpu::wgsl::SHADOW_LOOKUP),
+            // The compute passes that stand alone.
+            "depth_reduce.wgsl" | "silhouette_classify.wgsl" | "silhouette_edges.wgsl" => body,
             // `shade` reads the uniform its users declare.
             "lighting.wgsl" => {
                 format!("{body}\n@group(0) @binding(0) var<uniform> shading: Shading;")
