@@ -23,6 +23,10 @@ use std::fmt::Write;
 use std::hint::black_box;
 use std::time::Instant;
 
+/// The largest mesh the naive hash-map loop is checked and timed on: above it one call
+/// takes most of a second, and 16 lights times six paths would take minutes.
+pub const NAIVE_MAX_TRIANGLES: usize = 400_000;
+
 /// The light paths each mesh is timed along.
 pub const PATHS: [&str; 3] = ["random", "orbit", "drift"];
 
@@ -51,7 +55,7 @@ pub struct Row {
     /// `random`, `orbit` or `drift`.
     pub path: &'static str,
     /// Nanoseconds per triangle, by method (see [`METHODS`]); a method that was not run
-    /// (naive above 1.5 M triangles) is absent.
+    /// (naive above [`NAIVE_MAX_TRIANGLES`]) is absent.
     pub ns_per_triangle: Vec<(String, f64)>,
     /// Silhouette edges (with multiplicity), mean over the path's lights.
     pub edges: f64,
@@ -252,10 +256,23 @@ pub fn disagreements(a: &[DirectedEdge], b: &[DirectedEdge]) -> usize {
 }
 
 /// The median seconds per call of `f` over the path's lights: each light is run enough
-/// times for about `budget` seconds in all, at least three.
+/// times for about `budget` seconds in all, at least three. A method whose one call takes
+/// longer than the budget (naive on large meshes) is timed once on each of the first two
+/// lights instead.
 fn time_per_call(lights: usize, budget: f64, mut f: impl FnMut(usize)) -> f64 {
-    // One warm-up pass.
-    for k in 0..lights {
+    // Warm-up, and a first estimate from the first light.
+    let t = Instant::now();
+    f(0);
+    let first = t.elapsed().as_secs_f64();
+    if first > budget {
+        let n = lights.min(2);
+        let t = Instant::now();
+        for k in 0..n {
+            f(k);
+        }
+        return t.elapsed().as_secs_f64() / n as f64;
+    }
+    for k in 1..lights {
         f(k);
     }
     let once = {
@@ -325,7 +342,7 @@ pub fn bench_mesh(name: &str, mesh: &Mesh, budget: f64) -> Result<Vec<Row>, Benc
     let caster = Caster::new(mesh, OpenMeshPolicy::CapHoles)
         .map_err(|e| BenchError::Caster(name.into(), e.to_string()))?;
     let tris = caster.face_count();
-    let naive = (tris <= 1_500_000).then(|| NaiveSilhouette::new(&caster));
+    let naive = (tris <= NAIVE_MAX_TRIANGLES).then(|| NaiveSilhouette::new(&caster));
     let tree = SilhouetteHierarchy::new(&caster);
     // The engine loop sees the caster's own triangles (caps included), as the exact paths do.
     let capped = Mesh::new(caster.positions().to_vec(), caster.triangles().to_vec())
