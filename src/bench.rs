@@ -649,34 +649,47 @@ pub fn svg_plot(rows: &[Row], title: &str, methods: &[&str], ratio_to: Option<&s
         "#d62728", "#7f7f7f", "#1f77b4", "#17becf", "#2ca02c", "#9467bd", "#8c564b", "#000000",
         "#ff7f0e",
     ];
+    // One line per method and mesh family (the name before its first '-': knot, ico; a
+    // user's meshes are one family each), dashed from the second family on.
+    let family = |r: &Row| r.mesh.split('-').next().unwrap_or(&r.mesh).to_string();
+    let mut families: Vec<String> = rows.iter().map(|r| family(r)).collect();
+    families.dedup();
+    families.sort();
+    families.dedup();
+    let multi: Vec<&String> = families
+        .iter()
+        .filter(|f| rows.iter().filter(|r| &family(r) == *f).count() > 1)
+        .collect();
     for (i, m) in methods.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
-        let points: Vec<String> = rows
-            .iter()
-            .filter_map(|r| {
-                let v = value(r, m)?;
-                (v > 0.0).then(|| {
-                    format!(
-                        "{:.1},{:.1}",
-                        px((r.triangles as f64).log10()),
-                        py(v.log10())
-                    )
-                })
-            })
-            .collect();
-        if points.is_empty() {
-            continue;
+        let point = |r: &Row| {
+            let v = value(r, m)?;
+            (v > 0.0).then(|| (px((r.triangles as f64).log10()), py(v.log10())))
+        };
+        for (k, f) in multi.iter().enumerate() {
+            let points: Vec<String> = rows
+                .iter()
+                .filter(|r| &family(r) == *f)
+                .filter_map(|r| point(r))
+                .map(|(x, y)| format!("{x:.1},{y:.1}"))
+                .collect();
+            if points.len() > 1 {
+                let dash = if k == 0 {
+                    ""
+                } else {
+                    " stroke-dasharray=\"6 4\""
+                };
+                let _ = writeln!(
+                    out,
+                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash}/>",
+                    points.join(" ")
+                );
+            }
         }
-        let _ = writeln!(
-            out,
-            "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"/>",
-            points.join(" ")
-        );
-        for p in &points {
-            let (x, y) = p.split_once(',').expect("formatted above");
+        for (x, y) in rows.iter().filter_map(|r| point(r)) {
             let _ = writeln!(
                 out,
-                "<circle cx=\"{x}\" cy=\"{y}\" r=\"3\" fill=\"{colour}\"/>"
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{colour}\"/>"
             );
         }
         let ly = top + 18.0 * i as f64 + 10.0;
@@ -688,6 +701,19 @@ pub fn svg_plot(rows: &[Row], title: &str, methods: &[&str], ratio_to: Option<&s
             w - right + 42.0,
             ly + 4.0,
             escape(m)
+        );
+    }
+    if multi.len() > 1 {
+        let ly = top + 18.0 * methods.len() as f64 + 24.0;
+        let names: Vec<&str> = multi.iter().map(|f| f.as_str()).collect();
+        let _ = writeln!(
+            out,
+            "<text x=\"{}\" y=\"{ly}\">solid: {}</text><text x=\"{}\" y=\"{}\">dashed: {}</text>",
+            w - right + 12.0,
+            escape(names[0]),
+            w - right + 12.0,
+            ly + 16.0,
+            escape(&names[1..].join(", "))
         );
     }
     out.push_str("</svg>\n");
@@ -733,7 +759,7 @@ mod tests {
         let rows: Vec<Row> = [1000usize, 10_000, 100_000]
             .iter()
             .map(|&t| Row {
-                mesh: format!("m{t}"),
+                mesh: format!("m-{t}"),
                 triangles: t,
                 light: "point",
                 path: "random",
@@ -745,6 +771,7 @@ mod tests {
             .collect();
         let svg = svg_plot(&rows, "t", &["linear", "probe"], None);
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        // One family of three sizes: a line per method.
         assert_eq!(svg.matches("<polyline").count(), 2);
         let ratio = svg_plot(&rows, "t", &["linear"], Some("probe"));
         assert!(ratio.contains("time ÷ probe"));
