@@ -296,17 +296,7 @@ fn fit_directional_unchecked(
         }
         Warp::Tsm { focus } => tsm(&frustum, uniform, &body, focus, &mut diagnostics),
     };
-    let m = match result {
-        Ok(m) if m.is_finite() => keep_orientation(m, uniform),
-        Ok(_) => {
-            diagnostics.degenerated = Some("the warp produced a non-finite matrix");
-            uniform
-        }
-        Err(reason) => {
-            diagnostics.degenerated = Some(reason);
-            uniform
-        }
-    };
+    let m = warped_or_uniform(result, uniform, &mut diagnostics);
     Ok(FocusedMap {
         light_clip_from_world: m,
         diagnostics,
@@ -338,11 +328,31 @@ fn body_toward_light(body: &[Vec3], dir: Vec3, scene: &Aabb) -> Vec<Vec3> {
     out
 }
 
+/// The warped map, oriented as `uniform`, or `uniform` itself when the warp failed or is
+/// not finite, with the reason in `diagnostics.degenerated`.
+pub(crate) fn warped_or_uniform(
+    warped: Result<Mat4, &'static str>,
+    uniform: Mat4,
+    diagnostics: &mut FocusDiagnostics,
+) -> Mat4 {
+    match warped {
+        Ok(m) if m.is_finite() => keep_orientation(m, uniform),
+        Ok(_) => {
+            diagnostics.degenerated = Some("the warp produced a non-finite matrix");
+            uniform
+        }
+        Err(reason) => {
+            diagnostics.degenerated = Some(reason);
+            uniform
+        }
+    }
+}
+
 /// Mirrors the map's x axis when a warp flipped its handedness, so that every map winds
 /// triangles the way an ordinary light camera does (front/back culling in the depth pass
 /// means the same thing for every warp). A projective map's Jacobian determinant is
 /// `det(M) / w^4`, so the sign of `det(M)` is its orientation everywhere.
-pub(crate) fn keep_orientation(m: Mat4, reference: Mat4) -> Mat4 {
+fn keep_orientation(m: Mat4, reference: Mat4) -> Mat4 {
     if (m.determinant() > 0.0) == (reference.determinant() > 0.0) {
         m
     } else {

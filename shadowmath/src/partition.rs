@@ -47,7 +47,7 @@
 //! ```
 
 use crate::aliasing::aliasing_factor;
-use crate::focus::{LispsmAxis, keep_orientation, lispsm, ortho_fit, perpendicular_up};
+use crate::focus::{LispsmAxis, lispsm, ortho_fit, perpendicular_up, warped_or_uniform};
 use crate::frustum::Frustum;
 use crate::{
     Aabb, Camera, ConvexPolyhedron, FocusDiagnostics, FocusError, FocusOptions, FocusedMap,
@@ -421,17 +421,8 @@ fn fit_part(
                 forward: direction,
                 near: frustum.near,
             };
-            match lispsm(axis, view, body, casters, near_override, &mut diagnostics) {
-                Ok(m) if m.is_finite() => keep_orientation(m, uniform),
-                Ok(_) => {
-                    diagnostics.degenerated = Some("the warp produced a non-finite matrix");
-                    uniform
-                }
-                Err(reason) => {
-                    diagnostics.degenerated = Some(reason);
-                    uniform
-                }
-            }
+            let warped = lispsm(axis, view, body, casters, near_override, &mut diagnostics);
+            warped_or_uniform(warped, uniform, &mut diagnostics)
         }
         _ => uniform,
     };

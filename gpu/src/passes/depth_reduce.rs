@@ -157,39 +157,16 @@ impl DepthReducePass {
             std::mem::size_of::<RangeBuffer>() as u64,
         );
         let read_depths = readback(device, "gnomon depth copy readback", depth_bytes);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("gnomon depth reduce bind group"),
-            layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: range.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: depths.as_entire_binding(),
-                },
-            ],
-        });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("gnomon depth reduce"),
-        });
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("gnomon depth reduce"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups(size.0.div_ceil(8), size.1.div_ceil(8), 1);
-        }
-        encoder.copy_buffer_to_buffer(&range, 0, &read_range, 0, None);
-        encoder.copy_buffer_to_buffer(&depths, 0, &read_depths, 0, None);
-        queue.submit([encoder.finish()]);
+        per_pixel(
+            device,
+            queue,
+            (&self.pipeline, &self.layout),
+            "gnomon depth reduce",
+            depth,
+            [&range, &depths],
+            size,
+            &[(&range, &read_range), (&depths, &read_depths)],
+        );
         let bytes = read_buffer_on(device, &read_range)?;
         let r: RangeBuffer =
             bytemuck::pod_read_unaligned(&bytes[..std::mem::size_of::<RangeBuffer>()]);
@@ -214,6 +191,55 @@ impl DepthReducePass {
             copied,
         ))
     }
+}
+
+/// One dispatch of `pipeline` over the pixels of `depth` (8 × 8 workgroups), with the
+/// depth at binding 0 and `buffers` at bindings 1 and 2, then each `(from, to)` copy, all
+/// submitted.
+#[allow(clippy::too_many_arguments)]
+fn per_pixel(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    (pipeline, layout): (&wgpu::ComputePipeline, &wgpu::BindGroupLayout),
+    label: &str,
+    depth: &wgpu::TextureView,
+    buffers: [&wgpu::Buffer; 2],
+    size: (u32, u32),
+    copies: &[(&wgpu::Buffer, &wgpu::Buffer)],
+) {
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(depth),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: buffers[0].as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: buffers[1].as_entire_binding(),
+            },
+        ],
+    });
+    let mut encoder =
+        device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+    {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(label),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups(size.0.div_ceil(8), size.1.div_ceil(8), 1);
+    }
+    for (from, to) in copies {
+        encoder.copy_buffer_to_buffer(from, 0, to, 0, None);
+    }
+    queue.submit([encoder.finish()]);
 }
 
 fn readback(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
@@ -492,38 +518,16 @@ impl SdsmBoundsPass {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         });
         let read = readback(device, "gnomon sdsm bounds readback", 24 * 4);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("gnomon sdsm bounds bind group"),
-            layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: keys.as_entire_binding(),
-                },
-            ],
-        });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("gnomon sdsm bounds"),
-        });
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("gnomon sdsm bounds"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups(size.0.div_ceil(8), size.1.div_ceil(8), 1);
-        }
-        encoder.copy_buffer_to_buffer(&keys, 0, &read, 0, None);
-        queue.submit([encoder.finish()]);
+        per_pixel(
+            device,
+            queue,
+            (&self.pipeline, &self.layout),
+            "gnomon sdsm bounds",
+            depth,
+            [&uniform, &keys],
+            size,
+            &[(&keys, &read)],
+        );
         let bytes = read_buffer_on(device, &read)?;
         let keys: Vec<u32> = bytes
             .chunks_exact(4)
