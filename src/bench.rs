@@ -649,9 +649,12 @@ pub fn svg_plot(rows: &[Row], title: &str, methods: &[&str], ratio_to: Option<&s
         "#d62728", "#7f7f7f", "#1f77b4", "#17becf", "#2ca02c", "#9467bd", "#8c564b", "#000000",
         "#ff7f0e",
     ];
-    // One line per method and mesh family (the name before its first '-': knot, ico; a
-    // user's meshes are one family each), dashed from the second family on.
-    let family = |r: &Row| r.mesh.split('-').next().unwrap_or(&r.mesh).to_string();
+    // One line per method and mesh family (the procedural suite's `knot-…` and `ico-…`;
+    // every other mesh, a user's, in one family), dashed from the second family on.
+    let family = |r: &Row| match r.mesh.split_once('-') {
+        Some((f @ ("knot" | "ico"), _)) => f.to_string(),
+        _ => "meshes".to_string(),
+    };
     let mut families: Vec<String> = rows.iter().map(|r| family(r)).collect();
     families.dedup();
     families.sort();
@@ -759,7 +762,7 @@ mod tests {
         let rows: Vec<Row> = [1000usize, 10_000, 100_000]
             .iter()
             .map(|&t| Row {
-                mesh: format!("m-{t}"),
+                mesh: format!("mesh{t}"),
                 triangles: t,
                 light: "point",
                 path: "random",

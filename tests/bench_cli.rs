@@ -65,8 +65,9 @@ fn bench_silhouettes_writes_json_and_plots_for_a_users_mesh() {
         "silhouettes-directional-vs-probe.svg",
     ] {
         let svg = std::fs::read_to_string(out.join(plot)).unwrap();
+        // One mesh: a point per method (a line needs two sizes).
         assert!(
-            svg.starts_with("<svg") && svg.contains("<polyline"),
+            svg.starts_with("<svg") && svg.contains("<circle"),
             "{plot}"
         );
     }

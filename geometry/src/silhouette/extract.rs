@@ -366,7 +366,7 @@ impl Caster {
             lanes.iter().fold(tail, |a, &x| a.wrapping_add(x))
         }
         let p = &self.planes;
-        let planes = [&p.nx, &p.ny, &p.nz, &p.d, &p.sigma]
+        let planes = [&p.nx, &p.ny, &p.nz, &p.d, &p.bound]
             .iter()
             .fold(0u32, |a, xs| a.wrapping_add(sum_f32(xs)));
         u64::from(planes) | (u64::from(sum_u32(&self.twins)) << 32)

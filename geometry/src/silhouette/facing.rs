@@ -98,6 +98,12 @@ pub(crate) struct FacePlanes {
     pub d: Vec<f32>,
     /// Per face, the error of the `f64` plane construction per unit of `|x|₁ + |w|`.
     pub sigma: Vec<f32>,
+    /// Per face, the whole filter bound per unit of `|x|₁ + |w|`: `FILTER_RELATIVE` times
+    /// `|nx| + |ny| + |nz| + |d|`, plus `sigma`, rounded up. Since every term `|nᵢ lᵢ|` is at
+    /// most `|nᵢ|` times `|x|₁ + |w|`, `bound · (|x|₁ + |w|)` is at least the per-light
+    /// bound `FILTER_RELATIVE · Σ|nᵢ lᵢ| + sigma · (|x|₁ + |w|)`, so the classification
+    /// needs one product per face instead of four absolute products.
+    pub bound: Vec<f32>,
 }
 
 impl FacePlanes {
@@ -109,6 +115,7 @@ impl FacePlanes {
             nz: Vec::with_capacity(n),
             d: Vec::with_capacity(n),
             sigma: Vec::with_capacity(n),
+            bound: Vec::with_capacity(n),
         };
         for t in triangles {
             let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
@@ -132,9 +139,16 @@ impl FacePlanes {
             planes.d.push(d as f32);
             // Round up to f32, and add the worst rounding of n and d into f32's subnormal
             // range (2^-150 each, per unit of |x|₁ + |w|).
-            planes
-                .sigma
-                .push((sigma * (1.0 + 1e-6)) as f32 + f32::MIN_POSITIVE);
+            let sigma32 = (sigma * (1.0 + 1e-6)) as f32 + f32::MIN_POSITIVE;
+            planes.sigma.push(sigma32);
+            // In f64 from the stored f32 values, then rounded up past the f32 rounding of
+            // this value and of its product with the light's norm (1e-6 ≫ 2 × 2^-24).
+            let stored = [n.x as f32, n.y as f32, n.z as f32, d as f32]
+                .map(|v| f64::from(v.abs()))
+                .iter()
+                .sum::<f64>();
+            let bound = f64::from(FILTER_RELATIVE) * stored + f64::from(sigma32);
+            planes.bound.push((bound * (1.0 + 1e-6)) as f32);
         }
         planes
     }
@@ -193,14 +207,12 @@ impl FacePlanes {
         let ny = &self.ny[base..end];
         let nz = &self.nz[base..end];
         let d = &self.d[base..end];
-        let sg = &self.sigma[base..end];
+        let bk = &self.bound[base..end];
         // Phase 1, vectorisable: one byte per face, bit 0 = front, bit 1 = unsure.
         let mut flags = [0u8; 64];
         for j in 0..count {
             let s = nx[j] * lx + ny[j] * ly + nz[j] * lz - d[j] * lw;
-            let mag =
-                (nx[j] * lx).abs() + (ny[j] * ly).abs() + (nz[j] * lz).abs() + (d[j] * lw).abs();
-            let bound = FILTER_RELATIVE * mag + sg[j] * lambda + FILTER_ABSOLUTE;
+            let bound = bk[j] * lambda + FILTER_ABSOLUTE;
             let is_front = s > bound;
             let is_back = s < -bound;
             flags[j] = u8::from(is_front) | (u8::from(!(is_front || is_back)) << 1);
