@@ -66,10 +66,7 @@ fn bench_silhouettes_writes_json_and_plots_for_a_users_mesh() {
     ] {
         let svg = std::fs::read_to_string(out.join(plot)).unwrap();
         // One mesh: a point per method (a line needs two sizes).
-        assert!(
-            svg.starts_with("<svg") && svg.contains("<circle"),
-            "{plot}"
-        );
+        assert!(svg.starts_with("<svg") && svg.contains("<circle"), "{plot}");
     }
     let _ = std::fs::remove_dir_all(&out);
 
