@@ -2,6 +2,7 @@
 //! one compute dispatch, to the least and greatest depth of the pixels that hold geometry.
 //! `gnomon_shadowmath::sdsm` turns that range into cascade splits.
 
+use super::{compute_buffer, compute_depth, compute_pipeline};
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError, read_buffer_on};
 use bytemuck::{Pod, Zeroable};
@@ -48,52 +49,18 @@ impl DepthReducePass {
                     .into(),
             });
         }
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon depth_reduce.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                include_str!("../../shaders/depth_reduce.wgsl").into(),
-            ),
-        });
-        let storage = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: false },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("gnomon depth reduce layout"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                storage(1),
-                storage(2),
+        let storage = wgpu::BufferBindingType::Storage { read_only: false };
+        let (pipeline, layout) = compute_pipeline(
+            device,
+            "gnomon depth reduce",
+            include_str!("../../shaders/depth_reduce.wgsl"),
+            "reduce",
+            &[
+                compute_depth(0),
+                compute_buffer(1, storage),
+                compute_buffer(2, storage),
             ],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gnomon depth reduce pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("gnomon depth reduce"),
-            layout: Some(&pipeline_layout),
-            module: &shader,
-            entry_point: Some("reduce"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            cache: None,
-        });
+        );
         Ok(Self { pipeline, layout })
     }
 
@@ -410,58 +377,17 @@ impl SdsmBoundsPass {
             crate::wgsl::SHADOW_LOOKUP,
             include_str!("../../shaders/sdsm_bounds.wgsl")
         );
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("gnomon sdsm_bounds.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty,
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("gnomon sdsm bounds layout"),
-            entries: &[
-                entry(
-                    0,
-                    wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                ),
-                entry(
-                    1,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                ),
-                entry(
-                    2,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: false },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                ),
+        let (pipeline, layout) = compute_pipeline(
+            device,
+            "gnomon sdsm bounds",
+            &source,
+            "reduce_bounds",
+            &[
+                compute_depth(0),
+                compute_buffer(1, wgpu::BufferBindingType::Uniform),
+                compute_buffer(2, wgpu::BufferBindingType::Storage { read_only: false }),
             ],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gnomon sdsm bounds pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("gnomon sdsm bounds"),
-            layout: Some(&pipeline_layout),
-            module: &shader,
-            entry_point: Some("reduce_bounds"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            cache: None,
-        });
+        );
         Ok(Self { pipeline, layout })
     }
 

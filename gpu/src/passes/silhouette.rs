@@ -14,6 +14,7 @@
 //! The facing bits are then exactly the CPU's, and so are the edges, as a multiset
 //! (`tests/gpu_silhouettes.rs`). The volume is extruded from them on the CPU.
 
+use super::{compute_buffer, compute_pipeline};
 use crate::capabilities::Capabilities;
 use crate::context::{GpuError, read_buffer_on};
 use bytemuck::{Pod, Zeroable};
@@ -78,32 +79,6 @@ pub struct GpuSilhouetteStats {
     pub gpu_edges: usize,
 }
 
-fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 /// Workgroups of 64 for `items`, as `(x, y)` within the per-dimension limit of 65 535.
 fn groups(items: u32) -> (u32, u32) {
     let g = items.div_ceil(64).max(1);
@@ -124,55 +99,32 @@ impl GpuSilhouettePass {
                 needs: "compute shaders with four storage buffers per stage".into(),
             });
         }
-        let pipeline =
-            |label: &str, source: &str, entry: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
-                let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(label),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
-                });
-                let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                    label: Some(label),
-                    entries,
-                });
-                let pipeline_layout =
-                    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                        label: Some(label),
-                        bind_group_layouts: &[Some(&layout)],
-                        immediate_size: 0,
-                    });
-                let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&pipeline_layout),
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    cache: None,
-                });
-                (pipeline, layout)
-            };
-        let (classify, classify_layout) = pipeline(
+        let uniform = compute_buffer(0, wgpu::BufferBindingType::Uniform);
+        let read = |binding| {
+            compute_buffer(
+                binding,
+                wgpu::BufferBindingType::Storage { read_only: true },
+            )
+        };
+        let write = |binding| {
+            compute_buffer(
+                binding,
+                wgpu::BufferBindingType::Storage { read_only: false },
+            )
+        };
+        let (classify, classify_layout) = compute_pipeline(
+            device,
             "gnomon silhouette_classify.wgsl",
             include_str!("../../shaders/silhouette_classify.wgsl"),
             "classify",
-            &[
-                uniform_entry(0),
-                storage_entry(1, true),
-                storage_entry(2, true),
-                storage_entry(3, false),
-                storage_entry(4, false),
-            ],
+            &[uniform, read(1), read(2), write(3), write(4)],
         );
-        let (edges, edges_layout) = pipeline(
+        let (edges, edges_layout) = compute_pipeline(
+            device,
             "gnomon silhouette_edges.wgsl",
             include_str!("../../shaders/silhouette_edges.wgsl"),
             "edges",
-            &[
-                uniform_entry(0),
-                storage_entry(1, true),
-                storage_entry(2, true),
-                storage_entry(3, true),
-                storage_entry(4, false),
-            ],
+            &[uniform, read(1), read(2), read(3), write(4)],
         );
         Ok(Self {
             classify,
