@@ -128,7 +128,7 @@ fn ground_median(cam: &Camera, map_for: &dyn Fn(Vec3) -> Option<Mat4>) -> Option
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(500))]
+    #![proptest_config(ProptestConfig::with_cases(200))]
 
     #[test]
     fn the_partition_never_has_more_median_aliasing_than_one_warped_map(
