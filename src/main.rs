@@ -483,6 +483,14 @@ fn main() -> ExitCode {
                     blur: soft.vsm_blur,
                     bleed: soft.bleed,
                 }),
+                gnomon::technique::TechniqueName::PenumbraWedges => {
+                    Some(gnomon::soft::SoftKind::PenumbraWedges(
+                        gnomon::gpu::PenumbraWedgeSettings {
+                            volumes: volume_settings,
+                            ..gnomon::gpu::PenumbraWedgeSettings::default()
+                        },
+                    ))
+                }
                 gnomon::technique::TechniqueName::Accumulation => {
                     Some(gnomon::soft::SoftKind::Accumulation {
                         samples: soft.samples,
@@ -765,7 +773,8 @@ fn render_gpu(
         | TechniqueName::Vsm
         | TechniqueName::Evsm
         | TechniqueName::ContactHardening
-        | TechniqueName::Backprojection => {
+        | TechniqueName::Backprojection
+        | TechniqueName::PenumbraWedges => {
             let Some(kind) = soft else {
                 return failure("no soft-shadow settings");
             };

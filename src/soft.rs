@@ -88,6 +88,8 @@ pub enum SoftKind {
         /// Cells per side.
         grid: u32,
     },
+    /// Penumbra wedges with these settings.
+    PenumbraWedges(gnomon_gpu::PenumbraWedgeSettings),
     /// Accumulation with these samples.
     Accumulation {
         /// Samples (rounded up to a square).
@@ -178,6 +180,15 @@ pub fn technique(
                 filter,
                 ..base.clone()
             })
+        }
+        SoftKind::PenumbraWedges(settings) => {
+            if !matches!(
+                scene.lights.first(),
+                Some(gnomon_geometry::scene::SceneLight::Area(_))
+            ) {
+                return Err("penumbra wedges need an area main light (--light area)".into());
+            }
+            Technique::PenumbraWedges(*settings)
         }
         SoftKind::Vsm { blur, bleed } | SoftKind::Evsm { blur, bleed } => {
             let defaults = VsmSettings::default();

@@ -110,6 +110,10 @@ pub enum TechniqueName {
     /// Soft shadow mapping by backprojection (Guennebaud et al. 2006): the map's texels near
     /// the lookup as micro-occluders projected onto the area light (`--grid`).
     Backprojection,
+    /// Penumbra wedges (Assarsson & Akenine-Möller 2003): the hard stencil volume of the
+    /// area light's centre, and per silhouette edge the share of the light it adds (the
+    /// volume options apply).
+    PenumbraWedges,
     /// Ambient occlusion by Crytek-style SSAO (`--ao-samples`, `--radius`, `--ao-blur`),
     /// measured against the ray-traced AO of the same radius.
     Ssao,

@@ -10,6 +10,7 @@
 //! | [`ShadowDepthPass`] + [`VisibilityPass`] | shadow maps: every bias, focusing, warps, cascades in a [`ShadowMapArray`], spot and point (cube) lights, debug views; PCF, PCSS and contact hardening ([`Filter`]) |
 //! | [`VsmPass`] | variance and exponential variance shadow maps: moments, blur, mip chain, Chebyshev visibility |
 //! | [`AccumulatePass`] | weighted sums of images: soft shadows by accumulating hard samples of an area light |
+//! | [`PenumbraWedgePass`] | penumbra wedges: per-edge light coverage terms, combined with a hard volume's visibility |
 //! | [`StencilVolumePass`] | stencil shadow volumes: depth pre-pass (or the G-buffer's depth, deferred), two-sided z-pass and z-fail, stencil test |
 //! | [`PlanarPass`] | flat shadows on a receiver plane, through the stencil |
 //! | [`ProjectedTexturePass`] | projected-texture shadows on chosen receivers |
@@ -85,16 +86,19 @@ pub use passes::shadow_map::{
 pub use passes::silhouette::{GpuCaster, GpuSilhouettePass, GpuSilhouetteStats};
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, OVERDRAW_FORMAT, StencilVolumePass, VolumeDraw};
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
+pub use passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, wedge_triangles};
 pub use scene::{
     FULLSCREEN_WGSL, GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex,
 };
 pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
-    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition, Prepare, SampleTechnique,
+    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition, PenumbraWedgeSettings, Prepare,
+    SampleTechnique,
     ShadowMapSettings, SilhouetteSource, StencilVolumeSettings, Technique, VisibilityImage,
     VolumeMode, VolumeStats, VsmSettings, area_light_proxy, binary_standard_error, evsm_exponents,
     prepare, render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
-    render_stencil_overdraw, render_stencil_visibility, render_visibility,
+    render_stencil_overdraw, render_stencil_visibility, render_visibility, render_wedge_visibility,
+    WedgeStats,
 };
 pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,

@@ -46,6 +46,7 @@ mod polyhedron;
 pub mod rng;
 pub mod sdsm;
 pub mod sky;
+pub mod wedge;
 
 pub use aabb::Aabb;
 pub use camera::{Camera, CameraError, Projection};

@@ -216,6 +216,7 @@ impl Method {
             Self::Soft(SoftKind::Evsm { .. }) => TechniqueName::Evsm,
             Self::Soft(SoftKind::ContactHardening(_)) => TechniqueName::ContactHardening,
             Self::Soft(SoftKind::Backprojection { .. }) => TechniqueName::Backprojection,
+            Self::Soft(SoftKind::PenumbraWedges(_)) => TechniqueName::PenumbraWedges,
             Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
             Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
             Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,

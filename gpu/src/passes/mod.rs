@@ -13,6 +13,7 @@ pub(crate) mod shadow_map;
 pub(crate) mod silhouette;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
+pub(crate) mod wedges;
 
 /// A compute pipeline of one WGSL source and entry point, with one bind-group layout of
 /// `entries`, every object labelled `label`.

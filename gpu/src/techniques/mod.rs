@@ -16,6 +16,7 @@ pub(crate) mod shadow_map;
 pub(crate) mod soft;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
+pub(crate) mod wedges;
 
 pub use ao::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,
@@ -36,6 +37,7 @@ pub use stencil_volume::{
     render_stencil_overdraw, render_stencil_visibility,
 };
 pub use vsm::{MAX_VSM_BLUR, MomentWarp, VsmSettings, evsm_exponents};
+pub use wedges::{PenumbraWedgeSettings, WedgeStats, render_wedge_visibility};
 
 use crate::capabilities::Capabilities;
 use crate::context::{GpuContext, GpuError};
@@ -72,6 +74,10 @@ pub enum Technique {
     /// Soft shadows of an area main light by accumulating hard shadows over samples of it
     /// (see [`AccumulationSettings`] and [`area_light_proxy`]).
     Accumulation(AccumulationSettings),
+    /// Soft shadows of an area main light by penumbra wedges: the hard shadow volume of its
+    /// centre, and per silhouette edge the light's share it adds (see
+    /// [`PenumbraWedgeSettings`] and [`crate::PenumbraWedgePass`]).
+    PenumbraWedges(PenumbraWedgeSettings),
     /// Variance shadow maps: pre-filtered moments, blurred and mip-mapped (see
     /// [`VsmSettings`] and [`crate::VsmPass`]).
     Vsm(VsmSettings),
@@ -251,6 +257,9 @@ pub fn prepare(
         }
         Technique::Accumulation(settings) => Box::new(soft::Accumulation::prepare(at, settings)?),
         Technique::Vsm(settings) => Box::new(vsm::Vsm::prepare(at, settings)?),
+        Technique::PenumbraWedges(settings) => {
+            Box::new(wedges::PenumbraWedges::prepare(at, settings)?)
+        }
         Technique::Ssao(settings) => Box::new(ao::ScreenAo::ssao(at, settings)?),
         Technique::Gtao(settings) => Box::new(ao::ScreenAo::gtao(at, settings)?),
         Technique::BakedVertexAo(settings) => Box::new(ao::BakedVertexAo::prepare(at, settings)?),

@@ -133,6 +133,10 @@ pub(crate) struct StencilVolumes {
     pub(crate) stats: VolumeStats,
     gpu_silhouettes: Option<GpuSilhouettePass>,
     asked_gpu: bool,
+    /// Keep every drawn caster's silhouette edges in [`Self::edges`] (penumbra wedges).
+    pub(crate) keep_edges: bool,
+    /// The last frame's silhouette edges in world space, `(from, to)`, where kept.
+    pub(crate) edges: Vec<(glam::Vec3, glam::Vec3)>,
 }
 
 /// `mesh` carried to world space by `transform`, with its winding kept outward under a
@@ -357,6 +361,8 @@ impl StencilVolumes {
             stats,
             gpu_silhouettes,
             asked_gpu: settings.silhouettes == SilhouetteSource::Gpu,
+            keep_edges: false,
+            edges: Vec::new(),
         })
     }
 
@@ -369,6 +375,7 @@ impl StencilVolumes {
         self.vertex_data.clear();
         self.index_data.clear();
         self.draws.clear();
+        self.edges.clear();
         let (mut edges, mut z_fail, mut unsure) = (0, 0, 0);
         for c in self.casters.iter().filter(|c| !c.culled) {
             let bad = |e: gnomon_geometry::silhouette::VolumeError| {
@@ -396,6 +403,15 @@ impl StencilVolumes {
                 .extrude(&self.silhouette, self.extrusion, &mut self.volume)
                 .map_err(bad)?;
             edges += self.silhouette.edges().len();
+            if self.keep_edges {
+                let at = c.caster.positions();
+                self.edges.extend(
+                    self.silhouette
+                        .edges()
+                        .iter()
+                        .map(|e| (at[e.from.index()], at[e.to.index()])),
+                );
+            }
             z_fail += usize::from(c.z_fail);
             let base = self.vertex_data.len() as u32;
             let first = self.index_data.len() as u32;

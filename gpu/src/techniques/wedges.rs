@@ -1,0 +1,312 @@
+//! Penumbra wedges (lecture, "Soft shadow volumes"; Assarsson & Akenine-Möller 2003) as a
+//! technique for an area main light:
+//!
+//! 1. a G-buffer (the frame's own in a deferred frame);
+//! 2. stencil shadow volumes from the light's centre, as a point light, tested against the
+//!    G-buffer's depth: the hard shadow, "combined with the hard shadow volume" as the
+//!    lecture says;
+//! 3. per silhouette edge of those volumes (CPU or GPU silhouettes), the screen hull of its
+//!    wedge, drawn with the per-pixel coverage term of `gnomon_shadowmath::wedge`;
+//! 4. a full-screen pass that combines the hard answer with the terms.
+//!
+//! The known cases, and the choices made for each:
+//! - **Overlapping occluders**: the terms of several silhouette loops add (the method's
+//!   approximation), and the sum is clamped; where two loops both hide part of the light,
+//!   the picture is too dark.
+//! - **An edge that points at the light**: its projection shrinks to a point, its wedge
+//!   to a sliver, and its term to 0, which is its true share: nothing to special-case.
+//! - **Edges at or below the receiver's level**: clipped away (they cannot hide the
+//!   light), so a loop that passes beside the receiver is no longer closed and its terms are
+//!   approximate: on a caster's own surface next to its silhouette.
+//! - **Receivers facing away from the light's centre**: the hard answer is 0 there (on a
+//!   closed caster, the centre is hidden behind the caster itself), and only the terms add
+//!   light.
+//! - **Disk lights** are their equal-area regular polygon of
+//!   [`PenumbraWedgeSettings::disk_sides`] sides; **sphere lights** the disk of their radius
+//!   facing each receiver.
+
+use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
+use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
+use crate::context::{GpuContext, GpuError};
+use crate::passes::deferred::{GBuffer, GBufferPass};
+use crate::passes::shadow_map::render_target;
+use crate::passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, wedge_triangles};
+use crate::techniques::shadow_map::scene_bounds;
+use glam::{Mat4, Vec3};
+use gnomon_geometry::scene::{Scene, SceneLight};
+use gnomon_shadowmath::{Aabb, Light};
+use gnomon_shadowmath::wedge::{DEFAULT_DISK_SIDES, WedgeLight};
+
+/// Penumbra wedges: the settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PenumbraWedgeSettings {
+    /// The hard shadow volumes from the light's centre (their counting, extrusion, open
+    /// mesh policy, culling and silhouette source).
+    pub volumes: StencilVolumeSettings,
+    /// A disk or sphere light's polygon sides (3 to
+    /// [`gnomon_shadowmath::wedge::MAX_DISK_SIDES`]).
+    pub disk_sides: u32,
+}
+
+impl Default for PenumbraWedgeSettings {
+    fn default() -> Self {
+        Self {
+            volumes: StencilVolumeSettings::default(),
+            disk_sides: DEFAULT_DISK_SIDES,
+        }
+    }
+}
+
+/// What the last frame's wedges were.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct WedgeStats {
+    /// Silhouette edges (one wedge each).
+    pub edges: usize,
+    /// Screen triangles drawn for them.
+    pub triangles: usize,
+    /// Wedges drawn over the whole screen, because a bound point was behind the eye.
+    pub whole_screen: usize,
+}
+
+pub(crate) struct PenumbraWedges {
+    volumes: StencilVolumes,
+    pass: PenumbraWedgePass,
+    gbuffer_pass: Option<(GBufferPass, GBuffer)>,
+    light: WedgeLight,
+    corners: Vec<Vec3>,
+    bounds: Aabb,
+    clip_from_world: Mat4,
+    hard: wgpu::TextureView,
+    terms: wgpu::TextureView,
+    vertices: Option<wgpu::Buffer>,
+    vertex_data: Vec<WedgeVertex>,
+    names: Vec<&'static str>,
+    pub(crate) stats: WedgeStats,
+}
+
+impl PenumbraWedges {
+    pub(crate) fn prepare(
+        at: &Prepare<'_>,
+        settings: &PenumbraWedgeSettings,
+    ) -> Result<Self, GpuError> {
+        let bad = |m: String| GpuError::InvalidArgument(m);
+        at.scene.validate().map_err(|e| bad(e.to_string()))?;
+        let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
+            return Err(bad(
+                "penumbra wedges need an area main light (the hard shadow volume is cast \
+                 from its centre)"
+                    .into(),
+            ));
+        };
+        let light = WedgeLight::new(&area, settings.disk_sides).map_err(|e| bad(e.to_string()))?;
+        let bounds =
+            scene_bounds(at.scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
+        // Every receiver lies within the scene's box (a little larger, for rounding), so
+        // wedges end there.
+        let pad = 1e-3 * (bounds.max - bounds.min).length() + 1e-6;
+        let bounds = Aabb {
+            min: bounds.min - Vec3::splat(pad),
+            max: bounds.max + Vec3::splat(pad),
+        };
+        let mut proxy = at.scene.clone();
+        proxy.lights[0] = SceneLight::Hard(
+            Light::point(area.centre).map_err(|e| bad(format!("the light's centre: {e}")))?,
+        );
+        let mut volumes = StencilVolumes::prepare(
+            &Prepare {
+                scene: &proxy,
+                deferred: true,
+                ..*at
+            },
+            &settings.volumes,
+        )?;
+        volumes.keep_edges = true;
+        let gbuffer_pass = if at.deferred {
+            None
+        } else {
+            Some((
+                GBufferPass::new(at.device, at.capabilities)?,
+                GBuffer::new(at.device, at.capabilities, at.size)?,
+            ))
+        };
+        let target = |label, format| {
+            render_target(
+                at.device,
+                label,
+                at.size,
+                format,
+                wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let mut names = Vec::new();
+        if gbuffer_pass.is_some() {
+            names.push("wedge g-buffer");
+        }
+        names.extend_from_slice(volumes.passes());
+        names.extend(["penumbra wedges", "wedge combine"]);
+        Ok(Self {
+            corners: light.corners(),
+            pass: PenumbraWedgePass::new(at.device, at.capabilities.visibility_format),
+            light,
+            bounds,
+            volumes,
+            gbuffer_pass,
+            clip_from_world: at.camera.clip_from_world(),
+            hard: target("gnomon wedge hard shadow", at.capabilities.visibility_format),
+            terms: target("gnomon wedge terms", WEDGE_TERMS_FORMAT),
+            vertices: None,
+            vertex_data: Vec::new(),
+            names,
+            stats: WedgeStats::default(),
+        })
+    }
+
+    /// The CPU step: every silhouette edge's screen hull, into the vertex buffer.
+    fn build_wedges(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
+        self.vertex_data.clear();
+        let mut stats = WedgeStats {
+            edges: self.volumes.edges.len(),
+            ..WedgeStats::default()
+        };
+        for &edge in &self.volumes.edges {
+            let (n, whole) = wedge_triangles(
+                self.clip_from_world,
+                &self.light,
+                &self.corners,
+                &self.bounds,
+                edge,
+                &mut self.vertex_data,
+            );
+            stats.triangles += n;
+            stats.whole_screen += usize::from(whole);
+        }
+        self.stats = stats;
+        let bytes = std::mem::size_of_val(self.vertex_data.as_slice()) as u64;
+        if bytes == 0 {
+            return;
+        }
+        if self.vertices.as_ref().is_none_or(|b| b.size() < bytes) {
+            self.vertices = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gnomon wedge vertices"),
+                size: bytes.next_power_of_two(),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(b) = &self.vertices {
+            queue.write_buffer(b, 0, bytemuck::cast_slice(&self.vertex_data));
+        }
+    }
+}
+
+impl FrameTechnique for PenumbraWedges {
+    fn passes(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        let own = usize::from(self.gbuffer_pass.is_some());
+        if own == 1 && pass == 0 {
+            let (p, g) = self.gbuffer_pass.as_ref().expect("checked");
+            p.record(
+                targets.queue,
+                encoder,
+                targets.scene,
+                self.clip_from_world,
+                g,
+            );
+            return Ok(());
+        }
+        let volume_passes = self.volumes.passes().len();
+        let k = pass - own;
+        if k == volume_passes {
+            self.build_wedges(targets.device, targets.queue);
+        }
+        let gbuffer = match (&self.gbuffer_pass, targets.gbuffer) {
+            (Some((_, g)), _) => g,
+            (None, Some(g)) => g,
+            (None, None) => {
+                return Err(GpuError::InvalidArgument(
+                    "penumbra wedges prepared for a deferred frame were given no G-buffer"
+                        .into(),
+                ));
+            }
+        };
+        if k < volume_passes {
+            let inner = FrameTargets {
+                visibility: &self.hard,
+                gbuffer: Some(gbuffer),
+                ..*targets
+            };
+            return self.volumes.record(k, &inner, encoder);
+        }
+        if k == volume_passes {
+            self.pass
+                .write_frame(targets.queue, &self.light, self.clip_from_world)?;
+            let count = self.vertex_data.len() as u32;
+            match &self.vertices {
+                Some(v) if count > 0 => self.pass.record_wedges(
+                    targets.device,
+                    encoder,
+                    gbuffer,
+                    &self.terms,
+                    v,
+                    count,
+                ),
+                _ => {
+                    // No wedges: the terms are cleared to 0 all the same.
+                    let empty = targets.device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("gnomon wedge vertices (none)"),
+                        size: 48,
+                        usage: wgpu::BufferUsages::VERTEX,
+                        mapped_at_creation: false,
+                    });
+                    self.pass.record_wedges(
+                        targets.device,
+                        encoder,
+                        gbuffer,
+                        &self.terms,
+                        &empty,
+                        0,
+                    );
+                }
+            }
+            return Ok(());
+        }
+        self.pass.record_combine(
+            targets.device,
+            encoder,
+            gbuffer,
+            &self.hard,
+            &self.terms,
+            targets.visibility,
+        );
+        Ok(())
+    }
+}
+
+/// Renders penumbra-wedge visibility (1 = lit) of `scene`'s area main light through
+/// `camera`, and what the wedges were.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for a main light that is not an area light, bad disk
+/// sides, or what the hard volumes refuse ([`crate::render_stencil_visibility`]);
+/// validation errors.
+pub fn render_wedge_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &gnomon_shadowmath::Camera,
+    size: (u32, u32),
+    settings: &PenumbraWedgeSettings,
+) -> Result<(Vec<f32>, WedgeStats), GpuError> {
+    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
+        PenumbraWedges::prepare(at, settings)
+    })?;
+    Ok((value, technique.stats))
+}
