@@ -483,14 +483,12 @@ fn main() -> ExitCode {
                     blur: soft.vsm_blur,
                     bleed: soft.bleed,
                 }),
-                gnomon::technique::TechniqueName::PenumbraWedges => {
-                    Some(gnomon::soft::SoftKind::PenumbraWedges(
-                        gnomon::gpu::PenumbraWedgeSettings {
-                            volumes: volume_settings,
-                            ..gnomon::gpu::PenumbraWedgeSettings::default()
-                        },
-                    ))
-                }
+                gnomon::technique::TechniqueName::PenumbraWedges => Some(
+                    gnomon::soft::SoftKind::PenumbraWedges(gnomon::gpu::PenumbraWedgeSettings {
+                        volumes: volume_settings,
+                        ..gnomon::gpu::PenumbraWedgeSettings::default()
+                    }),
+                ),
                 gnomon::technique::TechniqueName::Accumulation => {
                     Some(gnomon::soft::SoftKind::Accumulation {
                         samples: soft.samples,

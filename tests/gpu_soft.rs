@@ -1,6 +1,7 @@
 //! Soft shadows on the GPU against the area light's ray-traced visibility: accumulation
 //! converges as samples are added, stencil and shadow-map samples agree, fixed-width PCF
-//! ignores the blocker's distance, and PCSS's penumbra grows with it as the formula says.
+//! ignores the blocker's distance, PCSS's penumbra grows with it as the formula says, and penumbra
+//! wedges are exact for one convex occluder and shrink to the hard volume with the light.
 
 mod support;
 
@@ -662,4 +663,119 @@ fn backprojection_beats_pcss_under_a_slanted_light_and_its_error_falls_with_the_
         .unwrap_err();
         assert!(e.contains("backprojection grid"), "{e}");
     }
+}
+
+/// `scene` with its area light's shape replaced.
+fn with_shape(scene: &Scene, shape: AreaShape) -> Scene {
+    let mut s = scene.clone();
+    let SceneLight::Area(a) = s.lights[0] else {
+        panic!("an area light");
+    };
+    s.lights[0] = SceneLight::Area(AreaLight::new(a.centre, a.normal, a.tangent, shape).unwrap());
+    s
+}
+
+#[test]
+fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_grow_with_height() {
+    use gnomon::gpu::{PenumbraWedgeSettings, Technique};
+    let gpu = gpu!();
+    let wedges = SoftKind::PenumbraWedges(PenumbraWedgeSettings::default());
+    let (scene, camera) = builtin_area(SIZE);
+    let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
+    let (forward, w_mae) = render(&gpu, &scene, &camera, SIZE, &wedges, &reference);
+    let (_, pcss_mae) = render(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &SoftKind::Pcss(None),
+        &reference,
+    );
+    eprintln!("built-in scene: penumbra wedges MAE {w_mae:.4}, PCSS {pcss_mae:.4}");
+    // Measured at 128×96, the same on lavapipe and GL: 0.0026 against 0.0090 (0.29×).
+    assert!(w_mae < 0.4 * pcss_mae, "wedges {w_mae}, PCSS {pcss_mae}");
+    assert!(w_mae < 0.0035, "wedges {w_mae}");
+    // A deferred frame reads its own G-buffer and gives the same picture.
+    let technique = Technique::PenumbraWedges(PenumbraWedgeSettings::default());
+    let deferred = gnomon::gpu::render_frame_with(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &gnomon::gpu::FrameSettings {
+            path: gnomon::gpu::ShadingPath::Deferred,
+            ..gnomon::gpu::FrameSettings::of(&technique)
+        },
+        1,
+    )
+    .unwrap();
+    let names: Vec<&str> = deferred.passes.iter().map(|p| p.name).collect();
+    assert!(
+        !names.contains(&"wedge g-buffer") && names.contains(&"penumbra wedges"),
+        "{names:?}"
+    );
+    let off = forward
+        .iter()
+        .zip(&deferred.visibility)
+        .filter(|(a, b)| (**a - **b).abs() > 1e-3)
+        .count();
+    assert_eq!(off, 0, "deferred and forward wedges differ in {off} pixels");
+
+    // As the light shrinks to a point, the wedges vanish and the hard volume of its centre
+    // is left: a 1e-4 m disk against stencil volumes from a point light there.
+    let tiny = with_shape(&scene, AreaShape::Disk { radius: 1e-4 });
+    let (soft, stats) = gnomon::gpu::render_wedge_visibility(
+        &gpu,
+        &tiny,
+        &camera,
+        SIZE,
+        &PenumbraWedgeSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        stats.edges > 100 && stats.triangles >= stats.edges / 2,
+        "{stats:?}"
+    );
+    let mut point = tiny.clone();
+    let SceneLight::Area(a) = tiny.lights[0] else {
+        unreachable!()
+    };
+    point.lights[0] = SceneLight::Hard(gnomon::shadowmath::Light::point(a.centre).unwrap());
+    let (hard, _) = gnomon::gpu::render_stencil_visibility(
+        &gpu,
+        &point,
+        &camera,
+        SIZE,
+        &gnomon::gpu::StencilVolumeSettings::default(),
+    )
+    .unwrap();
+    let differ = soft
+        .iter()
+        .zip(&hard)
+        .filter(|(s, h)| (**s - **h).abs() > 1e-3)
+        .count();
+    assert_eq!(differ, 0, "{differ} pixels differ from the hard volume");
+
+    // The plate at two heights: the penumbra widens with the blocker's distance, and a
+    // single convex occluder is the method's exact case.
+    let mut widths = Vec::new();
+    for height in [0.75, 3.0] {
+        let (plate, camera) = plate_scene(height, SIZE);
+        let reference = soft_reference(&plate, &camera, SIZE, 1024).unwrap();
+        let (v, mae) = render(&gpu, &plate, &camera, SIZE, &wedges, &reference);
+        let penumbra = penumbra_pixels(&v, &reference);
+        let truth = penumbra_pixels(&reference.value, &reference);
+        eprintln!(
+            "plate at {height} m: wedges MAE {mae:.4}, penumbra {penumbra} px (reference {truth})"
+        );
+        // Measured 0.0000 and 0.0001, with 38 and 456 penumbra pixels against the
+        // reference's 38 and 461.
+        assert!(mae < 0.0005, "plate at {height}: MAE {mae}");
+        assert!(
+            penumbra.abs_diff(truth) * 20 <= truth,
+            "{penumbra} against {truth}"
+        );
+        widths.push(penumbra);
+    }
+    assert!(widths[1] > 2 * widths[0], "{widths:?}");
 }

@@ -195,6 +195,18 @@ fn horizon(f: LightFrame, r: Receiver) -> vec3<f32> {
     return vec3<f32>(dot(f.t, r.n), dot(f.b, r.n), dot(wedges.centre.xyz - r.p, r.n));
 }
 
+// 1 where the horizon's line cuts the light's reach, else 0 where the whole light is
+// above it and -1 where it is all below.
+fn horizon_cut(h: vec3<f32>) -> i32 {
+    if (h.z * h.z >= wedges.reach.x * dot(h.xy, h.xy)) {
+        if (h.z >= 0.0) {
+            return 0;
+        }
+        return -1;
+    }
+    return 1;
+}
+
 fn project(f: LightFrame, p: vec3<f32>, x: vec3<f32>) -> vec2<f32> {
     let h = dot(x - p, f.up);
     let y = p + (x - p) * (f.height / h) - wedges.centre.xyz;
@@ -249,14 +261,20 @@ fn edge_term(f: LightFrame, r: Receiver, e0: vec3<f32>, e1: vec3<f32>) -> f32 {
         b = s;
         sign = 1.0;
     }
-    // The light above the horizon, inside the sector, beyond the edge.
+    // The light above the horizon, inside the sector, beyond the edge (the horizon only
+    // where it cuts the light).
     let ab = b - a;
+    let h = horizon(f, r);
+    let cut = horizon_cut(h);
+    if (cut < 0) {
+        return 0.0;
+    }
     var hp: array<vec3<f32>, 4>;
-    hp[0] = horizon(f, r);
-    hp[1] = vec3<f32>(perp(a), 0.0);
-    hp[2] = vec3<f32>(-perp(b), 0.0);
-    hp[3] = vec3<f32>(-perp(ab), dot(perp(ab), a));
-    return sign * clipped_area(hp, 4u) * wedges.tangent.w;
+    hp[0] = vec3<f32>(perp(a), 0.0);
+    hp[1] = vec3<f32>(-perp(b), 0.0);
+    hp[2] = vec3<f32>(-perp(ab), dot(perp(ab), a));
+    hp[3] = h;
+    return sign * clipped_area(hp, 3u + u32(cut)) * wedges.tangent.w;
 }
 
 struct WedgeIn {
@@ -311,9 +329,15 @@ fn fs_combine(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if (!f.ok) {
         return vec4<f32>(0.0, 0.0, 0.0, 1.0);
     }
-    var hp: array<vec3<f32>, 4>;
-    hp[0] = horizon(f, r);
-    let lit = textureLoad(hard, pixel, 0).r * clipped_area(hp, 1u) * wedges.tangent.w;
+    let h = horizon(f, r);
+    let cut = horizon_cut(h);
+    var share = f32(cut + 1);
+    if (cut == 1) {
+        var hp: array<vec3<f32>, 4>;
+        hp[0] = h;
+        share = clipped_area(hp, 1u) * wedges.tangent.w;
+    }
+    let lit = textureLoad(hard, pixel, 0).r * share;
     let v = clamp(lit + textureLoad(terms, pixel, 0).r, 0.0, 1.0);
     return vec4<f32>(v, 0.0, 0.0, 1.0);
 }

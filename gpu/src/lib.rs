@@ -93,12 +93,11 @@ pub use scene::{
 pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
     MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition, PenumbraWedgeSettings, Prepare,
-    SampleTechnique,
-    ShadowMapSettings, SilhouetteSource, StencilVolumeSettings, Technique, VisibilityImage,
-    VolumeMode, VolumeStats, VsmSettings, area_light_proxy, binary_standard_error, evsm_exponents,
-    prepare, render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
-    render_stencil_overdraw, render_stencil_visibility, render_visibility, render_wedge_visibility,
-    WedgeStats,
+    SampleTechnique, ShadowMapSettings, SilhouetteSource, StencilVolumeSettings, Technique,
+    VisibilityImage, VolumeMode, VolumeStats, VsmSettings, WedgeStats, area_light_proxy,
+    binary_standard_error, evsm_exponents, prepare, render_planar_visibility,
+    render_projected_visibility, render_shadow_map_visibility, render_stencil_overdraw,
+    render_stencil_visibility, render_visibility, render_wedge_visibility,
 };
 pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,

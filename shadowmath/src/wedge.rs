@@ -26,8 +26,12 @@
 //!   emits from its whole surface, so its projected brightness is not uniform: this is an
 //!   approximation).
 //! - Edge points at or behind the receiver's level (toward the light) or beyond the
-//!   light's plane cannot hide the light and are clipped away before projection. A loop
-//!   clipped this way is no longer closed, and its terms are approximate.
+//!   light's plane cannot hide the light and are clipped away before projection. The
+//!   segment that would close a loop clipped at the receiver's level projects
+//!   `1 / NEAR_CLIP` times farther out than the loop's other points, beyond the light,
+//!   where its term is 0, so the sum stays exact (tested with occluders that straddle the
+//!   level of a receiver under a tilted light); it is not, where an occluder passes within
+//!   about `NEAR_CLIP` of the light's height of the receiver.
 //! - The silhouette is the one from the light's centre (the method's other
 //!   approximation).
 //!
@@ -175,10 +179,7 @@ impl WedgeLight {
     #[must_use]
     pub fn corners(&self) -> Vec<Vec3> {
         let b = self.normal.cross(self.tangent);
-        let reach = self
-            .polygon
-            .iter()
-            .fold(Vec2::ZERO, |m, c| m.max(c.abs()));
+        let reach = self.polygon.iter().fold(Vec2::ZERO, |m, c| m.max(c.abs()));
         let mut out = Vec::with_capacity(8);
         let layers: &[f32] = if self.sphere { &[-1.0, 1.0] } else { &[0.0] };
         let r = reach.max_element();
@@ -381,10 +382,7 @@ pub fn wedge_bound(
         .fold(0.0_f32, f32::max);
     // A lower bound of the edge's distance to the light box.
     let nearest = if light.sphere {
-        let r = light
-            .polygon
-            .iter()
-            .fold(0.0_f32, |m, c| m.max(c.length()));
+        let r = light.polygon.iter().fold(0.0_f32, |m, c| m.max(c.length()));
         segment_distance(light.centre, e0, e1) - r * 3f32.sqrt()
     } else {
         let (h0, h1) = (
@@ -408,6 +406,45 @@ pub fn wedge_bound(
         }
     }
     Some(out)
+}
+
+/// Points whose convex hull is the part of the hull of `points` where
+/// `normal · x + offset >= 0`: the points on that side, and where every segment from one on
+/// that side to one off it crosses the plane (every edge of the clipped hull is one of
+/// those segments or lies on the plane).
+#[must_use]
+pub fn clip_hull(points: &[Vec3], normal: Vec3, offset: f32) -> Vec<Vec3> {
+    let side = |p: Vec3| normal.dot(p) + offset;
+    let inside: Vec<Vec3> = points.iter().copied().filter(|&p| side(p) >= 0.0).collect();
+    if inside.len() == points.len() {
+        return inside;
+    }
+    let mut out = inside.clone();
+    for &a in &inside {
+        for &b in points.iter().filter(|&&b| side(b) < 0.0) {
+            let (da, db) = (side(a), side(b));
+            out.push(a + (b - a) * (da / (da - db)));
+        }
+    }
+    out
+}
+
+/// [`clip_hull`] by each face of `bounds` in turn, while the points stay fewer than
+/// `max_points` (a bound left unclipped by a face is still a bound).
+#[must_use]
+pub fn clip_hull_to_box(points: &[Vec3], bounds: &Aabb, max_points: usize) -> Vec<Vec3> {
+    let mut out = points.to_vec();
+    for k in 0..3 {
+        let axis = Vec3::AXES[k];
+        for (normal, offset) in [(axis, -bounds.min[k]), (-axis, bounds.max[k])] {
+            let next = clip_hull(&out, normal, offset);
+            if next.len() > max_points {
+                continue;
+            }
+            out = next;
+        }
+    }
+    out
 }
 
 /// The distance from `p` to the segment `a`–`b`.
@@ -473,12 +510,21 @@ mod tests {
 
     #[test]
     fn the_disk_polygon_has_the_disks_area_and_bad_sides_are_refused() {
-        let disk = AreaLight::new(Vec3::ZERO, Vec3::Y, Vec3::X, AreaShape::Disk { radius: 2.0 })
-            .unwrap();
+        let disk = AreaLight::new(
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::X,
+            AreaShape::Disk { radius: 2.0 },
+        )
+        .unwrap();
         for sides in [3, 8, 24, MAX_DISK_SIDES] {
             let w = WedgeLight::new(&disk, sides).unwrap();
             assert_eq!(w.polygon.len(), sides as usize);
-            assert!((w.area - 4.0 * std::f32::consts::PI).abs() < 1e-4, "{}", w.area);
+            assert!(
+                (w.area - 4.0 * std::f32::consts::PI).abs() < 1e-4,
+                "{}",
+                w.area
+            );
         }
         for sides in [0, 2, MAX_DISK_SIDES + 1] {
             let e = WedgeLight::new(&disk, sides).unwrap_err();
@@ -516,15 +562,44 @@ mod tests {
         let frame = light.frame(Vec3::ZERO).unwrap();
         let p = Vec3::ZERO;
         // Wholly below the receiver, wholly above the light: nothing.
-        assert!(clip_edge(&frame, p, Vec3::new(0.0, -1.0, 0.0), Vec3::new(1.0, -2.0, 0.0)).is_none());
-        assert!(clip_edge(&frame, p, Vec3::new(0.0, 11.0, 0.0), Vec3::new(1.0, 12.0, 0.0)).is_none());
+        assert!(
+            clip_edge(
+                &frame,
+                p,
+                Vec3::new(0.0, -1.0, 0.0),
+                Vec3::new(1.0, -2.0, 0.0)
+            )
+            .is_none()
+        );
+        assert!(
+            clip_edge(
+                &frame,
+                p,
+                Vec3::new(0.0, 11.0, 0.0),
+                Vec3::new(1.0, 12.0, 0.0)
+            )
+            .is_none()
+        );
         // Crossing the receiver's level: cut at the near clip.
-        let (a, b) = clip_edge(&frame, p, Vec3::new(0.0, -1.0, 0.0), Vec3::new(0.0, 5.0, 0.0))
-            .unwrap();
-        assert!((a.y - NEAR_CLIP * 10.0).abs() < 1e-6 && b.y == 5.0, "{a} {b}");
+        let (a, b) = clip_edge(
+            &frame,
+            p,
+            Vec3::new(0.0, -1.0, 0.0),
+            Vec3::new(0.0, 5.0, 0.0),
+        )
+        .unwrap();
+        assert!(
+            (a.y - NEAR_CLIP * 10.0).abs() < 1e-6 && b.y == 5.0,
+            "{a} {b}"
+        );
         // Crossing the light's plane: cut there.
-        let (_, b) = clip_edge(&frame, p, Vec3::new(0.0, 5.0, 0.0), Vec3::new(0.0, 15.0, 0.0))
-            .unwrap();
+        let (_, b) = clip_edge(
+            &frame,
+            p,
+            Vec3::new(0.0, 5.0, 0.0),
+            Vec3::new(0.0, 15.0, 0.0),
+        )
+        .unwrap();
         assert!((b.y - 10.0).abs() < 1e-5, "{b}");
     }
 

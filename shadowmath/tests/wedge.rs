@@ -5,8 +5,8 @@
 
 use glam::{Vec2, Vec3};
 use gnomon_shadowmath::wedge::{
-    DEFAULT_DISK_SIDES, WedgeLight, clip_half_plane, convex_hull, edge_term, polygon_area,
-    project, wedge_bound, wedge_visibility,
+    DEFAULT_DISK_SIDES, LightFrame, NEAR_CLIP, WedgeLight, clip_half_plane, clip_hull_to_box,
+    convex_hull, edge_term, polygon_area, project, wedge_bound, wedge_visibility,
 };
 use gnomon_shadowmath::{Aabb, AreaLight, AreaShape};
 use proptest::prelude::*;
@@ -36,6 +36,27 @@ fn occluder(x: f32, z: f32, y: f32, radius: f32, corners: usize, spin: f32) -> V
         .collect()
 }
 
+/// The occluder's part between the receiver's level and the light's plane (the only part
+/// that can hide the light), clipped in 3-D and projected onto the light's plane.
+fn projected(frame: &LightFrame, p: Vec3, occ: &[Vec3]) -> Vec<Vec2> {
+    let mut poly = occ.to_vec();
+    for (sign, bound) in [(1.0, NEAR_CLIP * frame.height), (-1.0, frame.height)] {
+        let side = |x: Vec3| sign * ((x - p).dot(frame.up) - bound);
+        let mut out = Vec::new();
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            if side(a) >= 0.0 {
+                out.push(a);
+            }
+            if (side(a) >= 0.0) != (side(b) >= 0.0) {
+                out.push(a + (b - a) * (side(a) / (side(a) - side(b))));
+            }
+        }
+        poly = out;
+    }
+    poly.iter().map(|&x| project(frame, p, x)).collect()
+}
+
 /// The exact visible share: the light above the horizon, less its part inside the
 /// occluder's projection.
 fn exact(light: &WedgeLight, p: Vec3, n: Vec3, occ: &[Vec3]) -> f32 {
@@ -43,7 +64,10 @@ fn exact(light: &WedgeLight, p: Vec3, n: Vec3, occ: &[Vec3]) -> f32 {
         return 0.0;
     };
     let visible = light.visible_polygon(&frame, p, n);
-    let mut q: Vec<Vec2> = occ.iter().map(|&x| project(&frame, p, x)).collect();
+    let mut q = projected(&frame, p, occ);
+    if q.len() < 3 {
+        return polygon_area(&visible) / light.area;
+    }
     if polygon_area(&q) < 0.0 {
         q.reverse();
     }
@@ -63,7 +87,10 @@ fn centre_hidden(light: &WedgeLight, p: Vec3, occ: &[Vec3]) -> bool {
     let Some(frame) = light.frame(p) else {
         return true;
     };
-    let q: Vec<Vec2> = occ.iter().map(|&x| project(&frame, p, x)).collect();
+    let q = projected(&frame, p, occ);
+    if q.len() < 3 {
+        return false;
+    }
     let signs: Vec<f32> = (0..q.len())
         .map(|i| (q[(i + 1) % q.len()] - q[i]).perp_dot(-q[i]))
         .collect();
@@ -116,7 +143,7 @@ proptest! {
         let e1 = Vec3::new(b[0], 5.0 + b[1], b[2]);
         let p = Vec3::new(px, 0.0, pz);
         // The scene's box holds the edge and the receiver.
-        let scene = Aabb::from_points([e0, e1, p, Vec3::new(-9.0, -1.0, -9.0), Vec3::new(9.0, 9.0, 9.0)]).unwrap();
+        let scene = Aabb::from_points([e0, e1, p, Vec3::new(-8.5, -0.1, -8.5), Vec3::new(8.5, 9.0, 8.5)]).unwrap();
         let Some(frame) = light.frame(p) else { return Ok(()); };
         let visible = light.visible_polygon(&frame, p, Vec3::Y);
         let term = edge_term(&light, &frame, p, &visible, e0, e1);
@@ -125,6 +152,8 @@ proptest! {
             let up = frame.up;
             let (u, v) = (frame.tangent, frame.bitangent);
             let Some(bound) = wedge_bound(&light, e0, e1, &light.corners(), &scene) else { return Ok(()); };
+            // Clipped to the scene's box, which holds p, it still holds p.
+            let bound = clip_hull_to_box(&bound, &scene, 200);
             // The bound is a 3-D hull; p lies in it, so the hull of every 2-D view of
             // the bound holds p's view. Check three views.
             for axis in [up, Vec3::X, Vec3::Z] {

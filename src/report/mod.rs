@@ -589,7 +589,8 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
 }
 
 /// The soft-shadow rows: accumulation at 4, 16 and 64 samples (and 16 with exact stencil
-/// samples), PCF (the hardware 2×2, 9×9 and 17×17 boxes, a rotated Vogel disk) and PCSS.
+/// samples), PCF (the hardware 2×2, 9×9 and 17×17 boxes, a rotated Vogel disk), VSM, EVSM,
+/// PCSS, contact hardening, backprojection and penumbra wedges.
 #[must_use]
 pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
     let accumulate = |samples, sample| SoftKind::Accumulation { samples, sample };
@@ -681,6 +682,11 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             "backprojection 8×8",
             "Soft shadow mapping by backprojection (Guennebaud et al. 2006): every cell of the map's texels in front of the receiver is a micro-occluder, projected back onto the light; the covered share of the light is hidden. Flat search (8×8 cells of whole texels; `--grid 16` halves the error at four times the cost), no min/max hierarchy, so every pixel searches; each projection is clipped to the light exactly, overlaps are summed and clamped.",
             SoftKind::Backprojection { grid: 8 },
+        ),
+        (
+            "penumbra wedges",
+            "Soft shadow volumes (Assarsson & Akenine-Möller 2003): the hard stencil volume of the light's centre, then a wedge per silhouette edge, whose pixels add the share of the light the edge uncovers or hides (the light above the horizon, inside the edge's sector from the centre, beyond its projection), computed exactly. Exact for one convex occluder; where occluders overlap their shares add (the method's approximation), and silhouettes are the centre's.",
+            SoftKind::PenumbraWedges(gnomon_gpu::PenumbraWedgeSettings::default()),
         ),
     ]
 }

@@ -15,7 +15,9 @@ use crate::scene::scene_shader;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};
 use gnomon_shadowmath::Aabb;
-use gnomon_shadowmath::wedge::{WedgeLight, clip_half_plane, convex_hull, wedge_bound};
+use gnomon_shadowmath::wedge::{
+    WedgeLight, clip_half_plane, clip_hull_to_box, convex_hull, wedge_bound,
+};
 
 /// The wedge terms' target format: blendable on every adapter wgpu runs on.
 pub const WEDGE_TERMS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
@@ -57,7 +59,7 @@ const WEDGE_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout
 /// Appends to `out` the triangles that cover, on screen, the part of the wedge of the
 /// silhouette edge `from → to` of `light` inside `bounds` (the scene's box), through
 /// `clip_from_world`: the convex hull of the projected [`wedge_bound`] (`corners`:
-/// [`WedgeLight::corners`]) in front of the eye, clipped to the screen. Where the edge is
+/// [`WedgeLight::corners`]) inside the box and in front of the eye, clipped to the screen. Where the edge is
 /// too close to the light for a bound, the hull is the whole screen. Returns
 /// the triangles appended, and whether the hull is the whole screen for that reason.
 pub fn wedge_triangles(
@@ -68,7 +70,11 @@ pub fn wedge_triangles(
     (from, to): (Vec3, Vec3),
     out: &mut Vec<WedgeVertex>,
 ) -> (usize, bool) {
-    let bound = wedge_bound(light, from, to, corners, bounds).unwrap_or_default();
+    // The bound's part inside the scene's box (clipping stops adding faces past 160
+    // points: the bound stays a bound).
+    let bound = wedge_bound(light, from, to, corners, bounds)
+        .map(|b| clip_hull_to_box(&b, bounds, 160))
+        .unwrap_or_default();
     let mut whole = bound.is_empty();
     // The hull's part in front of the eye: the points in front, and where every segment
     // from one in front to one behind crosses the plane `w = NEAR_W` (a clipped convex

@@ -16,8 +16,9 @@
 //! - **An edge that points at the light**: its projection shrinks to a point, its wedge
 //!   to a sliver, and its term to 0, which is its true share: nothing to special-case.
 //! - **Edges at or below the receiver's level**: clipped away (they cannot hide the
-//!   light), so a loop that passes beside the receiver is no longer closed and its terms are
-//!   approximate: on a caster's own surface next to its silhouette.
+//!   light). The segment that would close the clipped loop lies far beyond the light, where
+//!   its term is 0, so the sum stays exact, except for receivers within a thousandth of the
+//!   light's height of the occluder: a caster's own surface next to its silhouette.
 //! - **Receivers facing away from the light's centre**: the hard answer is 0 there (on a
 //!   closed caster, the centre is hidden behind the caster itself), and only the terms add
 //!   light.
@@ -34,8 +35,8 @@ use crate::passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, 
 use crate::techniques::shadow_map::scene_bounds;
 use glam::{Mat4, Vec3};
 use gnomon_geometry::scene::{Scene, SceneLight};
-use gnomon_shadowmath::{Aabb, Light};
 use gnomon_shadowmath::wedge::{DEFAULT_DISK_SIDES, WedgeLight};
+use gnomon_shadowmath::{Aabb, Light};
 
 /// Penumbra wedges: the settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,7 +154,10 @@ impl PenumbraWedges {
             volumes,
             gbuffer_pass,
             clip_from_world: at.camera.clip_from_world(),
-            hard: target("gnomon wedge hard shadow", at.capabilities.visibility_format),
+            hard: target(
+                "gnomon wedge hard shadow",
+                at.capabilities.visibility_format,
+            ),
             terms: target("gnomon wedge terms", WEDGE_TERMS_FORMAT),
             vertices: None,
             vertex_data: Vec::new(),
@@ -233,8 +237,7 @@ impl FrameTechnique for PenumbraWedges {
             (None, Some(g)) => g,
             (None, None) => {
                 return Err(GpuError::InvalidArgument(
-                    "penumbra wedges prepared for a deferred frame were given no G-buffer"
-                        .into(),
+                    "penumbra wedges prepared for a deferred frame were given no G-buffer".into(),
                 ));
             }
         };
@@ -251,14 +254,10 @@ impl FrameTechnique for PenumbraWedges {
                 .write_frame(targets.queue, &self.light, self.clip_from_world)?;
             let count = self.vertex_data.len() as u32;
             match &self.vertices {
-                Some(v) if count > 0 => self.pass.record_wedges(
-                    targets.device,
-                    encoder,
-                    gbuffer,
-                    &self.terms,
-                    v,
-                    count,
-                ),
+                Some(v) if count > 0 => {
+                    self.pass
+                        .record_wedges(targets.device, encoder, gbuffer, &self.terms, v, count)
+                }
                 _ => {
                     // No wedges: the terms are cleared to 0 all the same.
                     let empty = targets.device.create_buffer(&wgpu::BufferDescriptor {
