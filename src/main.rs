@@ -489,6 +489,9 @@ fn main() -> ExitCode {
                         ..gnomon::gpu::PenumbraWedgeSettings::default()
                     }),
                 ),
+                gnomon::technique::TechniqueName::Smoothies => Some(
+                    gnomon::soft::SoftKind::Smoothies(gnomon::gpu::SmoothieSettings::default()),
+                ),
                 gnomon::technique::TechniqueName::Accumulation => {
                     Some(gnomon::soft::SoftKind::Accumulation {
                         samples: soft.samples,
@@ -772,7 +775,8 @@ fn render_gpu(
         | TechniqueName::Evsm
         | TechniqueName::ContactHardening
         | TechniqueName::Backprojection
-        | TechniqueName::PenumbraWedges => {
+        | TechniqueName::PenumbraWedges
+        | TechniqueName::Smoothies => {
             let Some(kind) = soft else {
                 return failure("no soft-shadow settings");
             };

@@ -90,6 +90,8 @@ pub enum SoftKind {
     },
     /// Penumbra wedges with these settings.
     PenumbraWedges(gnomon_gpu::PenumbraWedgeSettings),
+    /// Smoothies with these settings.
+    Smoothies(gnomon_gpu::SmoothieSettings),
     /// Accumulation with these samples.
     Accumulation {
         /// Samples (rounded up to a square).
@@ -189,6 +191,10 @@ pub fn technique(
                 return Err("penumbra wedges need an area main light (--light area)".into());
             }
             Technique::PenumbraWedges(*settings)
+        }
+        SoftKind::Smoothies(settings) => {
+            area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
+            Technique::Smoothies(*settings)
         }
         SoftKind::Vsm { blur, bleed } | SoftKind::Evsm { blur, bleed } => {
             let defaults = VsmSettings::default();

@@ -114,6 +114,9 @@ pub enum TechniqueName {
     /// area light's centre, and per silhouette edge the share of the light it adds (the
     /// volume options apply).
     PenumbraWedges,
+    /// Smoothies (Chan & Durand 2003): the area light's centre's hard shadow map, softened
+    /// outward by quads on the silhouette edges, scaled by the blocker-receiver ratio.
+    Smoothies,
     /// Ambient occlusion by Crytek-style SSAO (`--ao-samples`, `--radius`, `--ao-blur`),
     /// measured against the ray-traced AO of the same radius.
     Ssao,

@@ -779,3 +779,55 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
     }
     assert!(widths[1] > 2 * widths[0], "{widths:?}");
 }
+
+#[test]
+fn smoothies_penumbrae_grow_with_the_blockers_height_and_their_inner_half_is_missing() {
+    let gpu = gpu!();
+    let smoothies = SoftKind::Smoothies(gnomon::gpu::SmoothieSettings::default());
+    let mut widths = Vec::new();
+    for height in [0.75, 3.0] {
+        let (plate, camera) = plate_scene(height, SIZE);
+        let reference = soft_reference(&plate, &camera, SIZE, 1024).unwrap();
+        let (v, mae) = render(&gpu, &plate, &camera, SIZE, &smoothies, &reference);
+        let penumbra = penumbra_pixels(&v, &reference);
+        let truth = penumbra_pixels(&reference.value, &reference);
+        // The inner half of the true penumbra (0.02 < reference < 0.5) lies in the hard
+        // shadow of the light's centre, which smoothies keep black; the outer half
+        // (0.5 <= reference < 0.98) is where they ramp, from 0 instead of 0.5.
+        let half = |lo: f32, hi: f32| {
+            let px: Vec<usize> = (0..v.len())
+                .filter(|&i| {
+                    reference.receiver[i] && reference.value[i] > lo && reference.value[i] < hi
+                })
+                .collect();
+            let error = px
+                .iter()
+                .map(|&i| f64::from((v[i] - reference.value[i]).abs()))
+                .sum::<f64>()
+                / px.len().max(1) as f64;
+            let black = px.iter().filter(|&&i| v[i] < 0.05).count();
+            (px.len(), error, black)
+        };
+        let (inner, inner_error, inner_black) = half(0.02, 0.5);
+        let (outer, outer_error, _) = half(0.5, 0.98);
+        eprintln!(
+            "plate at {height} m: smoothies MAE {mae:.4}, penumbra {penumbra} px (reference \
+             {truth}); inner penumbra {inner} px, error {inner_error:.3}, {inner_black} black; \
+             outer {outer} px, error {outer_error:.3}"
+        );
+        // Measured (lavapipe and GL): MAE 0.0016 and 0.0160; inner errors 0.24 and 0.26 with
+        // every inner pixel black; outer errors 0.17 and 0.20.
+        assert!(
+            inner > 0 && inner_black == inner,
+            "{inner_black} of {inner}"
+        );
+        assert!((0.2..0.4).contains(&inner_error), "{inner_error}");
+        assert!(
+            outer_error < inner_error,
+            "{outer_error} against {inner_error}"
+        );
+        widths.push(penumbra);
+    }
+    // Penumbra pixels: measured 67 and 492 (the reference's 38 and 461).
+    assert!(widths[1] > 5 * widths[0], "{widths:?}");
+}

@@ -11,6 +11,7 @@
 //! | [`VsmPass`] | variance and exponential variance shadow maps: moments, blur, mip chain, Chebyshev visibility |
 //! | [`AccumulatePass`] | weighted sums of images: soft shadows by accumulating hard samples of an area light |
 //! | [`PenumbraWedgePass`] | penumbra wedges: per-edge light coverage terms, combined with a hard volume's visibility |
+//! | [`SmoothiePass`] | smoothies: quads on the silhouette edges drawn from the light, and the lookup that softens a depth map's shadow with them |
 //! | [`StencilVolumePass`] | stencil shadow volumes: depth pre-pass (or the G-buffer's depth, deferred), two-sided z-pass and z-fail, stencil test |
 //! | [`PlanarPass`] | flat shadows on a receiver plane, through the stencil |
 //! | [`ProjectedTexturePass`] | projected-texture shadows on chosen receivers |
@@ -84,6 +85,7 @@ pub use passes::shadow_map::{
     VisibilityPass, render_target,
 };
 pub use passes::silhouette::{GpuCaster, GpuSilhouettePass, GpuSilhouetteStats};
+pub use passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, OVERDRAW_FORMAT, StencilVolumePass, VolumeDraw};
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 pub use passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, wedge_triangles};
@@ -103,5 +105,8 @@ pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,
     MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
+};
+pub use techniques::{
+    MAX_SMOOTHIE_WIDTH, SmoothieSettings, SmoothieStats, render_smoothie_visibility,
 };
 pub use wgpu;

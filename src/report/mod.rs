@@ -105,7 +105,7 @@ impl Group {
     #[must_use]
     pub fn not_yet(self) -> &'static [&'static str] {
         match self {
-            Self::SoftShadows => &["moment shadow maps", "penumbra wedges", "smoothies"],
+            Self::SoftShadows => &["moment shadow maps"],
             Self::AmbientOcclusion => &[],
             Self::Volumes => &[],
             _ => &[],
@@ -217,6 +217,7 @@ impl Method {
             Self::Soft(SoftKind::ContactHardening(_)) => TechniqueName::ContactHardening,
             Self::Soft(SoftKind::Backprojection { .. }) => TechniqueName::Backprojection,
             Self::Soft(SoftKind::PenumbraWedges(_)) => TechniqueName::PenumbraWedges,
+            Self::Soft(SoftKind::Smoothies(_)) => TechniqueName::Smoothies,
             Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
             Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
             Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,
@@ -590,7 +591,7 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
 
 /// The soft-shadow rows: accumulation at 4, 16 and 64 samples (and 16 with exact stencil
 /// samples), PCF (the hardware 2×2, 9×9 and 17×17 boxes, a rotated Vogel disk), VSM, EVSM,
-/// PCSS, contact hardening, backprojection and penumbra wedges.
+/// PCSS, contact hardening, backprojection, penumbra wedges and smoothies.
 #[must_use]
 pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
     let accumulate = |samples, sample| SoftKind::Accumulation { samples, sample };
@@ -687,6 +688,11 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
             "penumbra wedges",
             "Soft shadow volumes (Assarsson & Akenine-Möller 2003): the hard stencil volume of the light's centre, then a wedge per silhouette edge, whose pixels add the share of the light the edge uncovers or hides (the light above the horizon, inside the edge's sector from the centre, beyond its projection), computed exactly. Exact for one convex occluder; where occluders overlap their shares add (the method's approximation), and silhouettes are the centre's.",
             SoftKind::PenumbraWedges(gnomon_gpu::PenumbraWedgeSettings::default()),
+        ),
+        (
+            "smoothies",
+            "Fake soft shadows (Chan & Durand 2003): the hard 1024² map of the light's centre, then a quad on every silhouette edge drawn from the light, whose alpha ramps outward; at a receiver behind it the ramp is rescaled by the penumbra's width there, so shadows stay hard at contact and soften with distance. Outer penumbra only: the umbra is the centre's hard shadow, too large by the inner half of every penumbra.",
+            SoftKind::Smoothies(gnomon_gpu::SmoothieSettings::default()),
         ),
     ]
 }

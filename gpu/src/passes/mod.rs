@@ -11,6 +11,7 @@ pub(crate) mod projected;
 pub(crate) mod shading;
 pub(crate) mod shadow_map;
 pub(crate) mod silhouette;
+pub(crate) mod smoothies;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
 pub(crate) mod wedges;

@@ -13,6 +13,7 @@ mod none;
 mod planar;
 mod projected;
 pub(crate) mod shadow_map;
+pub(crate) mod smoothies;
 pub(crate) mod soft;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
@@ -27,6 +28,9 @@ pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;
 pub use shadow_map::{
     CascadeSettings, Partition, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
+};
+pub use smoothies::{
+    MAX_SMOOTHIE_WIDTH, SmoothieSettings, SmoothieStats, render_smoothie_visibility,
 };
 pub use soft::{
     AccumulationSettings, AreaProxy, MAX_ACCUMULATION_SAMPLES, SampleTechnique, area_light_proxy,
@@ -78,6 +82,10 @@ pub enum Technique {
     /// centre, and per silhouette edge the light's share it adds (see
     /// [`PenumbraWedgeSettings`] and [`crate::PenumbraWedgePass`]).
     PenumbraWedges(PenumbraWedgeSettings),
+    /// Fake soft shadows of an area main light by smoothies: the hard shadow map of its
+    /// centre, softened outward by quads on the silhouette edges (see [`SmoothieSettings`]
+    /// and [`crate::SmoothiePass`]).
+    Smoothies(SmoothieSettings),
     /// Variance shadow maps: pre-filtered moments, blurred and mip-mapped (see
     /// [`VsmSettings`] and [`crate::VsmPass`]).
     Vsm(VsmSettings),
@@ -260,6 +268,7 @@ pub fn prepare(
         Technique::PenumbraWedges(settings) => {
             Box::new(wedges::PenumbraWedges::prepare(at, settings)?)
         }
+        Technique::Smoothies(settings) => Box::new(smoothies::Smoothies::prepare(at, settings)?),
         Technique::Ssao(settings) => Box::new(ao::ScreenAo::ssao(at, settings)?),
         Technique::Gtao(settings) => Box::new(ao::ScreenAo::gtao(at, settings)?),
         Technique::BakedVertexAo(settings) => Box::new(ao::BakedVertexAo::prepare(at, settings)?),

@@ -141,7 +141,7 @@ pub(crate) struct StencilVolumes {
 
 /// `mesh` carried to world space by `transform`, with its winding kept outward under a
 /// mirroring transform.
-fn world_mesh(mesh: &Mesh, transform: glam::Affine3A) -> Result<Mesh, String> {
+pub(crate) fn world_mesh(mesh: &Mesh, transform: glam::Affine3A) -> Result<Mesh, String> {
     let mut m = mesh
         .map_positions(|p| transform.transform_point3(p))
         .map_err(|e| e.to_string())?;

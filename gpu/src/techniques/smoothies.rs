@@ -1,0 +1,334 @@
+//! Smoothies (Chan & Durand 2003) as a technique for an area main light: fake soft
+//! shadows from the light's centre.
+//!
+//! 1. a G-buffer (the frame's own in a deferred frame);
+//! 2. the light's depth map, a perspective map from its centre aimed as
+//!    [`super::area_light_proxy`]'s spot light;
+//! 3. the silhouette edges of every caster as the centre sees them (gnomon-geometry's
+//!    linear extractor), each with a smoothie: a quad sticking out of the edge on its outer
+//!    side in the light's image, storing the edge's distance from the light and an alpha
+//!    ramp, the nearest one kept per texel;
+//! 4. a full-screen lookup: 0 in the map's hard shadow; under a smoothie in front of the
+//!    receiver, its alpha over the outer half of the penumbra's width at the receiver,
+//!    `size (r - b) / (2 b)` for blocker distance `b` and receiver distance `r`; else 1.
+//!
+//! What it gets wrong, by design:
+//! - **Outer penumbra only.** The umbra is the hard shadow of the centre, so the inner
+//!   half of every true penumbra (0 < visibility < 0.5 inside that shadow) stays black, and
+//!   the outer half ramps from 0 instead of 0.5.
+//! - **The nearest smoothie wins** where smoothies overlap, and the smoothies are as wide
+//!   as the widest penumbra in the scene (an auto width from the nearest caster and the
+//!   farthest receiver), so one narrow enough for the nearest blocker is not chosen.
+//! - **Corners**: each quad runs its own width past both ends of its edge, so the
+//!   smoothies of a convex corner overlap in a square, not a rounded corner.
+
+use super::shadow_map::scene_bounds;
+use super::stencil_volume::world_mesh;
+use super::{FrameTargets, FrameTechnique, Prepare, area_light_proxy, run_visibility};
+use crate::context::{GpuContext, GpuError};
+use crate::passes::deferred::{GBuffer, GBufferPass, gbuffer_format};
+use crate::passes::shadow_map::render_target;
+use crate::passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
+use glam::{Mat4, Vec3};
+use gnomon_geometry::scene::Scene;
+use gnomon_geometry::silhouette::{Caster, OpenMeshPolicy, Silhouette, VolumeLight};
+use gnomon_shadowmath::{Camera, Light, spot_light_matrix};
+
+/// The widest smoothie, in the light's NDC (an eighth of the map's side).
+pub const MAX_SMOOTHIE_WIDTH: f32 = 0.25;
+
+/// Smoothies: the settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmoothieSettings {
+    /// The light's depth map and smoothie buffer, texels per side.
+    pub resolution: u32,
+    /// What a caster that is not closed becomes for its silhouette.
+    pub policy: OpenMeshPolicy,
+}
+
+impl Default for SmoothieSettings {
+    fn default() -> Self {
+        Self {
+            resolution: 1024,
+            policy: OpenMeshPolicy::default(),
+        }
+    }
+}
+
+/// What the last frame's smoothies were.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SmoothieStats {
+    /// Silhouette edges, over every caster.
+    pub edges: usize,
+    /// Smoothies drawn (edges behind the light or seen end-on have none).
+    pub smoothies: usize,
+    /// Their width, in the light's NDC.
+    pub width: f32,
+}
+
+pub(crate) struct Smoothies {
+    pass: SmoothiePass,
+    gbuffer_pass: GBufferPass,
+    /// Its own uniform: the light's matrix, written in the same submission as the
+    /// camera's.
+    light_pass: GBufferPass,
+    own_gbuffer: Option<GBuffer>,
+    light_map: GBuffer,
+    buffer: wgpu::TextureView,
+    buffer_depth: wgpu::TextureView,
+    casters: Vec<Caster>,
+    silhouette: Silhouette,
+    light: VolumeLight,
+    centre: Vec3,
+    light_size: f32,
+    half_angle: f32,
+    resolution: u32,
+    light_from_world: Mat4,
+    clip_from_world: Mat4,
+    width: f32,
+    vertices: Option<wgpu::Buffer>,
+    vertex_data: Vec<SmoothieVertex>,
+    names: &'static [&'static str],
+    pub(crate) stats: SmoothieStats,
+}
+
+impl Smoothies {
+    pub(crate) fn prepare(at: &Prepare<'_>, settings: &SmoothieSettings) -> Result<Self, GpuError> {
+        let bad = |m: String| GpuError::InvalidArgument(m);
+        at.capabilities
+            .check_texture_side("smoothie buffers", settings.resolution)?;
+        if settings.resolution < 16 {
+            return Err(bad(format!(
+                "smoothies: a {}² buffer is too small (at least 16²)",
+                settings.resolution
+            )));
+        }
+        let proxy = area_light_proxy(at.scene, at.camera)?;
+        let Light::Spot {
+            half_angle_radians, ..
+        } = proxy.spot
+        else {
+            return Err(bad("the area light's proxy is not a spot light".into()));
+        };
+        let bounds =
+            scene_bounds(at.scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
+        let light_from_world = spot_light_matrix(&proxy.spot, &bounds)
+            .ok_or_else(|| bad("the scene lies behind the area light".into()))?;
+        let centre = proxy.area.centre;
+        let light_size = proxy.area.size_world();
+        // As wide as the outer half of the widest penumbra: the nearest caster over the
+        // farthest receiver, in the light's NDC.
+        let farthest = bounds
+            .corners()
+            .iter()
+            .map(|c| c.distance(centre))
+            .fold(0.0_f32, f32::max);
+        let nearest = proxy.nearest_caster.min(farthest);
+        let widest = 0.5 * light_size * (farthest - nearest)
+            / (nearest * farthest)
+            / half_angle_radians.tan();
+        let width = widest.clamp(1e-4, MAX_SMOOTHIE_WIDTH);
+        let mut casters = Vec::new();
+        for (i, inst) in at.scene.instances.iter().enumerate() {
+            let mesh = &at.scene.meshes[inst.mesh];
+            if !inst.caster || mesh.is_empty() {
+                continue;
+            }
+            let world =
+                world_mesh(mesh, inst.transform).map_err(|e| bad(format!("instance {i}: {e}")))?;
+            casters.push(Caster::new(&world, settings.policy).map_err(|e| {
+                bad(format!(
+                    "instance {i} (mesh {}) has no silhouette for smoothies under {:?}: {e}",
+                    inst.mesh, settings.policy
+                ))
+            })?);
+        }
+        let light = VolumeLight::from(
+            Light::point(centre).map_err(|e| bad(format!("the light's centre: {e}")))?,
+        );
+        let device = at.device;
+        let side = (settings.resolution, settings.resolution);
+        let format = gbuffer_format(at.capabilities)?;
+        let buffer = render_target(
+            device,
+            "gnomon smoothie buffer",
+            side,
+            format,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        let buffer_depth = render_target(
+            device,
+            "gnomon smoothie depth",
+            side,
+            crate::passes::shadow_map::CAMERA_DEPTH_FORMAT,
+            wgpu::TextureUsages::empty(),
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        const FORWARD: &[&str] = &[
+            "smoothie g-buffer",
+            "smoothie light depth",
+            "smoothies (cpu silhouettes)",
+            "smoothie lookup",
+        ];
+        let names = if at.deferred { &FORWARD[1..] } else { FORWARD };
+        Ok(Self {
+            pass: SmoothiePass::new(device, format, at.capabilities.visibility_format),
+            gbuffer_pass: GBufferPass::new(device, at.capabilities)?,
+            light_pass: GBufferPass::new(device, at.capabilities)?,
+            own_gbuffer: if at.deferred {
+                None
+            } else {
+                Some(GBuffer::new(device, at.capabilities, at.size)?)
+            },
+            light_map: GBuffer::new(device, at.capabilities, side)?,
+            buffer,
+            buffer_depth,
+            casters,
+            silhouette: Silhouette::new(),
+            light,
+            centre,
+            light_size,
+            half_angle: half_angle_radians,
+            resolution: settings.resolution,
+            light_from_world,
+            clip_from_world: at.camera.clip_from_world(),
+            width,
+            vertices: None,
+            vertex_data: Vec::new(),
+            names,
+            stats: SmoothieStats::default(),
+        })
+    }
+
+    /// The CPU step: every caster's silhouette and its smoothies, into the vertex buffer.
+    fn build(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), GpuError> {
+        self.vertex_data.clear();
+        let mut stats = SmoothieStats {
+            width: self.width,
+            ..SmoothieStats::default()
+        };
+        for c in &self.casters {
+            c.silhouette(self.light, &mut self.silhouette)
+                .map_err(|e| GpuError::InvalidArgument(format!("smoothies: {e}")))?;
+            let at = c.positions();
+            for e in self.silhouette.edges() {
+                stats.edges += 1;
+                stats.smoothies += usize::from(smoothie_quads(
+                    self.light_from_world,
+                    self.centre,
+                    self.width,
+                    (at[e.from.index()], at[e.to.index()]),
+                    &mut self.vertex_data,
+                ));
+            }
+        }
+        self.stats = stats;
+        let bytes = std::mem::size_of_val(self.vertex_data.as_slice()) as u64;
+        if bytes > 0 {
+            if self.vertices.as_ref().is_none_or(|b| b.size() < bytes) {
+                self.vertices = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("gnomon smoothie vertices"),
+                    size: bytes.next_power_of_two(),
+                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }));
+            }
+            if let Some(b) = &self.vertices {
+                queue.write_buffer(b, 0, bytemuck::cast_slice(&self.vertex_data));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl FrameTechnique for Smoothies {
+    fn passes(&self) -> &[&'static str] {
+        self.names
+    }
+
+    fn record(
+        &mut self,
+        pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        // The forward passes: g-buffer, light depth, smoothies, lookup.
+        let step = pass + usize::from(self.own_gbuffer.is_none());
+        if step == 2 {
+            self.build(targets.device, targets.queue)?;
+        }
+        let gbuffer = match (&self.own_gbuffer, targets.gbuffer) {
+            (Some(g), _) | (None, Some(g)) => g,
+            (None, None) => {
+                return Err(GpuError::InvalidArgument(
+                    "smoothies prepared for a deferred frame were given no G-buffer".into(),
+                ));
+            }
+        };
+        match step {
+            0 => self.gbuffer_pass.record(
+                targets.queue,
+                encoder,
+                targets.scene,
+                self.clip_from_world,
+                gbuffer,
+            ),
+            1 => self.light_pass.record(
+                targets.queue,
+                encoder,
+                targets.scene,
+                self.light_from_world,
+                &self.light_map,
+            ),
+            2 => {
+                self.pass.write_frame(
+                    targets.queue,
+                    self.light_from_world,
+                    self.centre,
+                    self.light_size,
+                    self.width,
+                    self.half_angle,
+                    self.resolution,
+                    self.clip_from_world,
+                );
+                self.pass.record_smoothies(
+                    encoder,
+                    &self.buffer,
+                    &self.buffer_depth,
+                    self.vertices.as_ref(),
+                    self.vertex_data.len() as u32,
+                );
+            }
+            _ => self.pass.record_lookup(
+                targets.device,
+                encoder,
+                gbuffer,
+                &self.light_map.depth_view,
+                &self.buffer,
+                targets.visibility,
+            ),
+        }
+        Ok(())
+    }
+}
+
+/// Renders smoothie visibility (1 = lit) of `scene`'s area main light through `camera`, and
+/// what the smoothies were.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for a main light that is not an area light, a caster the
+/// policy rejects (named by instance) or a buffer under 16²; [`GpuError::Unsupported`] for
+/// a resolution past the adapter's textures or no G-buffer format; validation errors.
+pub fn render_smoothie_visibility(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    settings: &SmoothieSettings,
+) -> Result<(Vec<f32>, SmoothieStats), GpuError> {
+    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
+        Smoothies::prepare(at, settings)
+    })?;
+    Ok((value, technique.stats))
+}
