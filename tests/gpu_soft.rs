@@ -815,13 +815,13 @@ fn smoothies_penumbrae_grow_with_the_blockers_height_and_their_inner_half_is_mis
              {truth}); inner penumbra {inner} px, error {inner_error:.3}, {inner_black} black; \
              outer {outer} px, error {outer_error:.3}"
         );
-        // Measured (lavapipe and GL): MAE 0.0016 and 0.0160; inner errors 0.24 and 0.26 with
-        // every inner pixel black; outer errors 0.17 and 0.20.
+        // Measured (lavapipe and GL): MAE 0.0016 and 0.0160; inner errors 0.331 and 0.389
+        // with every inner pixel black (36 and 88 of them); outer errors 0.09 and 0.24.
         assert!(
             inner > 0 && inner_black == inner,
             "{inner_black} of {inner}"
         );
-        assert!((0.2..0.4).contains(&inner_error), "{inner_error}");
+        assert!((0.3..0.42).contains(&inner_error), "{inner_error}");
         assert!(
             outer_error < inner_error,
             "{outer_error} against {inner_error}"
