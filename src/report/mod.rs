@@ -729,13 +729,13 @@ mod tests {
     fn groups_are_in_the_lecture_order_and_name_what_is_missing() {
         assert_eq!(Group::ALL[0], Group::Baseline);
         assert_eq!(*Group::ALL.last().unwrap(), Group::AmbientOcclusion);
-        assert!(Group::SoftShadows.not_yet().contains(&"penumbra wedges"));
-        assert!(
-            !Group::SoftShadows
-                .not_yet()
-                .iter()
-                .any(|t| t.contains("PCSS"))
-        );
+        assert!(Group::SoftShadows.not_yet().contains(&"moment shadow maps"));
+        for built in ["PCSS", "penumbra wedges", "smoothies"] {
+            assert!(
+                !Group::SoftShadows.not_yet().iter().any(|t| t.contains(built)),
+                "{built}"
+            );
+        }
         assert!(Group::ShadowMaps.not_yet().is_empty());
         for g in Group::ALL {
             assert!(!g.title().is_empty() && !g.summary().is_empty());
