@@ -85,6 +85,13 @@ struct Frame {
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
 // The same map as raw depths (PCSS's blocker search reads them).
 @group(0) @binding(3) var shadow_depths: texture_2d_array<f32>;
+// Backprojection's min/max hierarchy (passes/depth_hierarchy.rs): each texel of level k
+// the least (min) and greatest (max) depth of HIERARCHY_BLOCK[k]² map texels. Bound where
+// kernel2.x is 1; 1 × 1 stand-ins otherwise. Depths are stored as their bits.
+@group(0) @binding(4) var hierarchy_min0: texture_2d_array<u32>;
+@group(0) @binding(5) var hierarchy_max0: texture_2d_array<u32>;
+@group(0) @binding(6) var hierarchy_min1: texture_2d_array<u32>;
+@group(0) @binding(7) var hierarchy_max1: texture_2d_array<u32>;
 
 // The fragment's pixel, for the per-pixel rotation of disk kernels.
 var<private> pixel: vec2<f32>;
@@ -327,6 +334,36 @@ fn clipped_area(q: array<vec2<f32>, 4>, half: vec2<f32>) -> f32 {
     return 0.5 * abs(twice);
 }
 
+// The least and greatest depth of the map's texels in [lo, hi] (texels; clamped to the
+// map) of `layer`, from the hierarchy level whose texels cover it in at most 9 × 9 reads
+// (the finer level's texels are 16 map texels, the coarser's 128).
+fn hierarchy_range(lo: vec2<f32>, hi: vec2<f32>, layer: i32) -> vec2<f32> {
+    let side = max(hi.x - lo.x, hi.y - lo.y);
+    var out = vec2<f32>(1.0, 0.0);
+    if (side <= 8.0 * 16.0) {
+        let dims = vec2<i32>(textureDimensions(hierarchy_min0).xy);
+        let a = clamp(vec2<i32>(floor(lo / 16.0)), vec2<i32>(0), dims - vec2<i32>(1));
+        let b = clamp(vec2<i32>(floor(hi / 16.0)), vec2<i32>(0), dims - vec2<i32>(1));
+        for (var j = a.y; j <= b.y; j = j + 1) {
+            for (var i = a.x; i <= b.x; i = i + 1) {
+                out.x = min(out.x, bitcast<f32>(textureLoad(hierarchy_min0, vec2<i32>(i, j), layer, 0).r));
+                out.y = max(out.y, bitcast<f32>(textureLoad(hierarchy_max0, vec2<i32>(i, j), layer, 0).r));
+            }
+        }
+    } else {
+        let dims = vec2<i32>(textureDimensions(hierarchy_min1).xy);
+        let a = clamp(vec2<i32>(floor(lo / 128.0)), vec2<i32>(0), dims - vec2<i32>(1));
+        let b = clamp(vec2<i32>(floor(hi / 128.0)), vec2<i32>(0), dims - vec2<i32>(1));
+        for (var j = a.y; j <= b.y; j = j + 1) {
+            for (var i = a.x; i <= b.x; i = i + 1) {
+                out.x = min(out.x, bitcast<f32>(textureLoad(hierarchy_min1, vec2<i32>(i, j), layer, 0).r));
+                out.y = max(out.y, bitcast<f32>(textureLoad(hierarchy_max1, vec2<i32>(i, j), layer, 0).r));
+            }
+        }
+    }
+    return out;
+}
+
 // Soft shadow mapping by backprojection (Guennebaud et al. 2006, flat variant) at `world`,
 // whose map position is (uv, reference) and texel size t_r (world units).
 fn backprojection(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t_r: f32) -> f32 {
@@ -345,13 +382,49 @@ fn backprojection(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t
     // The search region, as PCSS's: the cone from the receiver to the light (its
     // rectangle's diagonal) at the nearest blocker distance, in texels.
     let size = 2.0 * length(half);
-    let search = max(min(0.5 * size * max(d_r - nearest, 0.0) / (nearest * t_r), largest), 0.5);
+    var search = max(min(0.5 * size * max(d_r - nearest, 0.0) / (nearest * t_r), largest), 0.5);
+    let here_texels = uv * res;
+    if (frame.kernel2.x > 0.5) {
+        // The kernel from the min/max hierarchy (Guennebaud et al.): the least and greatest
+        // depth over the search region, from the level whose texels cover it in at most
+        // 9 × 9 reads.
+        let range = hierarchy_range(here_texels - vec2<f32>(search), here_texels + vec2<f32>(search), layer);
+        // The receiver's plane is the reference; its least depth over the region is at a
+        // corner (it is linear in uv).
+        var lowest = reference;
+        for (var k = 0u; k < 4u; k = k + 1u) {
+            let corner = vec2<f32>(f32(k & 1u) * 2.0 - 1.0, f32(k >> 1u) * 2.0 - 1.0) * (search / res);
+            lowest = min(lowest, tap_reference(corner, reference));
+        }
+        if (range.x >= lowest) {
+            // Nothing in the region lies in front of the receiver: lit.
+            return 1.0;
+        }
+        let inside = all(here_texels - vec2<f32>(search) >= vec2<f32>(0.0))
+            && all(here_texels + vec2<f32>(search) < vec2<f32>(res));
+        if (inside && range.y < lowest) {
+            // Everything in the region lies in front of the receiver: its micro-occluders
+            // tile the region, which holds the light's cone at every blocker depth.
+            return 0.0;
+        }
+        // No blocker is nearer the light than the region's least depth: the light's cone
+        // is narrower there, and so is the search (each texel's depth as a distance from
+        // the light, the least over the region's corners).
+        var blocker = d_r;
+        for (var k = 0u; k < 4u; k = k + 1u) {
+            let corner = here_texels / res
+                + vec2<f32>(f32(k & 1u) * 2.0 - 1.0, f32(k >> 1u) * 2.0 - 1.0) * (search / res);
+            blocker = min(blocker, distance(map_world(corner, range.x), c));
+        }
+        blocker = max(blocker, nearest);
+        search = max(min(search, 0.5 * size * max(d_r - blocker, 0.0) / (blocker * t_r)), 0.5);
+    }
     // Cells of a whole number of texels, aligned to the map's texel grid, so that
     // neighbouring receivers see the same micro-occluders (cells placed around each
     // receiver would change which texels they read from pixel to pixel, in blotches).
     let grid = max(u32(frame.kernel.y), 1u);
     let cell = max(ceil(2.0 * search / f32(grid)), 1.0);
-    let here = uv * res;
+    let here = here_texels;
     let first = floor((here - vec2<f32>(search)) / cell);
     let count = vec2<u32>(floor((here + vec2<f32>(search)) / cell) - first) + vec2<u32>(1u);
     let dims = vec2<i32>(textureDimensions(shadow_depths).xy);

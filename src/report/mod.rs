@@ -732,7 +732,10 @@ mod tests {
         assert!(Group::SoftShadows.not_yet().contains(&"moment shadow maps"));
         for built in ["PCSS", "penumbra wedges", "smoothies"] {
             assert!(
-                !Group::SoftShadows.not_yet().iter().any(|t| t.contains(built)),
+                !Group::SoftShadows
+                    .not_yet()
+                    .iter()
+                    .any(|t| t.contains(built)),
                 "{built}"
             );
         }

@@ -5,6 +5,7 @@
 pub(crate) mod accumulate;
 pub(crate) mod ao;
 pub(crate) mod deferred;
+pub(crate) mod depth_hierarchy;
 pub(crate) mod depth_reduce;
 pub(crate) mod planar;
 pub(crate) mod projected;

@@ -6,6 +6,7 @@
 use crate::capabilities::Capabilities;
 use crate::context::GpuError;
 use crate::host::{HostVertexLayout, SCENE_CASTER_LAYOUT, ShadowCasters};
+use crate::passes::depth_hierarchy::{DepthHierarchy, DepthHierarchyPass};
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_shader,
     specialised_scene_pipeline,
@@ -872,12 +873,20 @@ pub struct VisibilityPass {
     uniform: wgpu::Buffer,
     sampler: wgpu::Sampler,
     linear_sampler: wgpu::Sampler,
+    /// Backprojection's min/max hierarchy: its pass, and the last map size's levels.
+    hierarchy_pass: DepthHierarchyPass,
+    hierarchy: std::sync::Mutex<Option<std::sync::Arc<DepthHierarchy>>>,
+    /// A 1 × 1 stand-in, bound where no hierarchy is read.
+    no_hierarchy: DepthHierarchy,
+    capabilities: Capabilities,
 }
 
 impl VisibilityPass {
-    /// Creates the pass's pipeline, sampler and buffers, writing `visibility_format`.
+    /// Creates the pass's pipeline, sampler and buffers, writing the adapter's visibility
+    /// format.
     #[must_use]
-    pub fn new(device: &wgpu::Device, visibility_format: wgpu::TextureFormat) -> Self {
+    pub fn new(device: &wgpu::Device, capabilities: &Capabilities) -> Self {
+        let visibility_format = capabilities.visibility_format;
         let shader = scene_shader(
             device,
             "gnomon visibility.wgsl",
@@ -906,6 +915,28 @@ impl VisibilityPass {
                 texture_entry(
                     3,
                     wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D2Array,
+                ),
+                // Backprojection's min/max hierarchy: two levels, min and max apart, as the
+                // depths' bits.
+                texture_entry(
+                    4,
+                    wgpu::TextureSampleType::Uint,
+                    wgpu::TextureViewDimension::D2Array,
+                ),
+                texture_entry(
+                    5,
+                    wgpu::TextureSampleType::Uint,
+                    wgpu::TextureViewDimension::D2Array,
+                ),
+                texture_entry(
+                    6,
+                    wgpu::TextureSampleType::Uint,
+                    wgpu::TextureViewDimension::D2Array,
+                ),
+                texture_entry(
+                    7,
+                    wgpu::TextureSampleType::Uint,
                     wgpu::TextureViewDimension::D2Array,
                 ),
             ],
@@ -943,6 +974,10 @@ impl VisibilityPass {
             uniform,
             sampler,
             linear_sampler,
+            hierarchy_pass: DepthHierarchyPass::new(device),
+            hierarchy: std::sync::Mutex::default(),
+            no_hierarchy: DepthHierarchy::new(device, capabilities, 0, 1),
+            capabilities: capabilities.clone(),
         };
         // The plain hard-shadow lookup is made at once, so that a shader error shows here.
         // (All zeros: a directional light, the plain bias, nearest, visibility.)
@@ -1003,7 +1038,40 @@ impl VisibilityPass {
         visibility: &wgpu::TextureView,
         depth: &wgpu::TextureView,
     ) {
-        let uniform = FrameUniform::new(frame);
+        let mut uniform = FrameUniform::new(frame);
+        // Backprojection searches its kernel in the map's min/max hierarchy, built here
+        // before the pass.
+        let hierarchy = match &frame.filter {
+            Filter::Backprojection { .. } => {
+                let layers = match frame.light {
+                    FrameLight::Point(_) => 6,
+                    _ => frame.cascade_count.max(1),
+                };
+                let mut cached = self
+                    .hierarchy
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                let fits = cached
+                    .as_ref()
+                    .is_some_and(|h| h.resolution == frame.map_resolution && h.layers == layers);
+                if !fits {
+                    *cached = Some(std::sync::Arc::new(DepthHierarchy::new(
+                        device,
+                        &self.capabilities,
+                        frame.map_resolution,
+                        layers,
+                    )));
+                }
+                let h = cached.clone().expect("made above");
+                self.hierarchy_pass.record(device, encoder, shadow_map, &h);
+                uniform.filter2[0] = 1.0;
+                Some(h)
+            }
+            _ => None,
+        };
+        let levels = hierarchy
+            .as_deref()
+            .map_or(&self.no_hierarchy.levels, |h| &h.levels);
         let pipeline = self.pipeline(device, &uniform);
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -1031,6 +1099,22 @@ impl VisibilityPass {
                 wgpu::BindGroupEntry {
                     binding: 3,
                     resource: wgpu::BindingResource::TextureView(shadow_map),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(&levels[0].min),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::TextureView(&levels[0].max),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::TextureView(&levels[1].min),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: wgpu::BindingResource::TextureView(&levels[1].max),
                 },
             ],
         });

@@ -341,7 +341,7 @@ impl ShadowMapTechnique {
         };
         Ok(Self {
             depth_pass: ShadowDepthPass::new(device, depth_options(&light, settings)),
-            visibility_pass: VisibilityPass::new(device, at.capabilities.visibility_format),
+            visibility_pass: VisibilityPass::new(device, at.capabilities),
             array: ShadowMapArray::new(
                 device,
                 at.capabilities,
