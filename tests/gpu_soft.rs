@@ -602,16 +602,17 @@ fn backprojection_beats_pcss_under_a_slanted_light_and_its_error_falls_with_the_
         &reference,
     );
     eprintln!("high ball: backprojection MAE {bp_mae:.4}, PCSS {pcss_mae:.4}");
-    // Measured at 160×120: 0.0038 against 0.0114 (0.0047 before the min/max hierarchy
-    // narrowed each pixel's kernel to its nearest blocker). Before the projected
-    // micro-occluders were clipped exactly (their bounding rectangles instead),
-    // backprojection read 0.0216: a quad turned on the tilted light's plane has a bounding
-    // box up to twice its area.
+    // Measured at 160×120: 0.0025 against 0.0114. It was 0.0047 with the flat search,
+    // 0.0038 once the min/max hierarchy narrowed each kernel to its nearest blocker, and
+    // 0.0025 once joined micro-occluders shared their corners (no gaps) and added signed
+    // areas (folds cancel). Before the projected micro-occluders were clipped exactly
+    // (their bounding rectangles instead), backprojection read 0.0216: a quad turned on the
+    // tilted light's plane has a bounding box up to twice its area.
     assert!(
-        bp_mae < 0.5 * pcss_mae,
+        bp_mae < 0.3 * pcss_mae,
         "backprojection {bp_mae}, PCSS {pcss_mae}"
     );
-    assert!(bp_mae < 0.005, "backprojection {bp_mae}");
+    assert!(bp_mae < 0.0033, "backprojection {bp_mae}");
     // On the built-in scene its error falls as the map's resolution grows.
     let (scene, camera) = builtin_area(SIZE);
     let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
@@ -620,11 +621,11 @@ fn backprojection_beats_pcss_under_a_slanted_light_and_its_error_falls_with_the_
         .map(|&r| render_with(&gpu, &scene, &camera, SIZE, &bp, &reference, r).1)
         .collect();
     eprintln!("backprojection MAE at 512², 1024², 2048²: {mae:?}");
-    // Measured 0.0112, 0.0100, 0.0098 on both backends: it falls at every step. (With the
+    // Measured 0.0098, 0.0086, 0.0079 on both backends: it falls at every step. (With the
     // flat search, 0.0121, 0.0099, 0.0107: a finer map searched the same world area with
     // the same cells. The hierarchy's nearest blocker narrows the kernel, so a finer map's
     // cells are smaller in the world.)
-    assert!(mae[1] < 0.95 * mae[0] && mae[2] < mae[1], "{mae:?}");
+    assert!(mae[1] < 0.92 * mae[0] && mae[2] < 0.95 * mae[1], "{mae:?}");
     // A flat plate under a square light: every micro-occluder lies at one depth, so the
     // projections tile the plate's shadow of the light without gaps or overlaps, and only
     // the cells' sampling is left (measured 0.0004, PCSS 0.0008).

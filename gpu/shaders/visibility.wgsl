@@ -279,8 +279,9 @@ fn map_world(uv: vec2<f32>, z: f32) -> vec3<f32> {
     return w.xyz / w.w;
 }
 
-// The area of the convex quad `q` (in order) inside the rectangle [-half, half]²: the quad
-// clipped against each side in turn (Sutherland-Hodgman), then the shoelace formula. A
+// The signed area (counter-clockwise positive) of the quad `q` (in order) inside the
+// rectangle [-half, half]²: the quad clipped against each side in turn (Sutherland-Hodgman,
+// which keeps the turn, and a bow tie's signed area), then the shoelace formula. A
 // micro-occluder projected onto a tilted light is a rotated quad; its bounding rectangle
 // would count up to twice its area.
 fn clipped_area(q: array<vec2<f32>, 4>, half: vec2<f32>) -> f32 {
@@ -293,7 +294,7 @@ fn clipped_area(q: array<vec2<f32>, 4>, half: vec2<f32>) -> f32 {
     if (all(lo >= -half) && all(hi <= half)) {
         let twice = (q[0].x * q[1].y - q[0].y * q[1].x) + (q[1].x * q[2].y - q[1].y * q[2].x)
             + (q[2].x * q[3].y - q[2].y * q[3].x) + (q[3].x * q[0].y - q[3].y * q[0].x);
-        return 0.5 * abs(twice);
+        return 0.5 * twice;
     }
     var poly: array<vec2<f32>, 12>;
     for (var i = 0u; i < 4u; i = i + 1u) {
@@ -331,7 +332,7 @@ fn clipped_area(q: array<vec2<f32>, 4>, half: vec2<f32>) -> f32 {
         let b = poly[(i + 1u) % n];
         twice = twice + a.x * b.y - a.y * b.x;
     }
-    return 0.5 * abs(twice);
+    return 0.5 * twice;
 }
 
 // The least and greatest depth of the map's texels in [lo, hi] (texels; clamped to the
@@ -362,6 +363,35 @@ fn hierarchy_range(lo: vec2<f32>, hi: vec2<f32>, layer: i32) -> vec2<f32> {
         }
     }
     return out;
+}
+
+// The micro-occluder of cell `ij` of a backprojection search whose cells are `cell` texels
+// from `first` (in cells): its centre's world position and depth, or a depth of -1 where it
+// hides nothing from `world` (past the map's edge, behind the receiver's plane, or not
+// above its tangent plane).
+fn micro_cell(first: vec2<f32>, cell: f32, ij: vec2<i32>, layer: i32, uv: vec2<f32>,
+              reference: f32, world: vec3<f32>, t_r: f32) -> vec4<f32> {
+    let res = frame.bias.z;
+    let centre = (first + vec2<f32>(ij)) * cell + vec2<f32>(0.5 * cell);
+    let texel = vec2<i32>(floor(centre));
+    let dims = vec2<i32>(textureDimensions(shadow_depths).xy);
+    // Past the map's edge nothing is known: no micro-occluder (clamping would count the
+    // edge texel again and again).
+    if (any(texel < vec2<i32>(0)) || any(texel >= dims)) {
+        return vec4<f32>(0.0, 0.0, 0.0, -1.0);
+    }
+    let z = textureLoad(shadow_depths, texel, layer, 0).r;
+    if (!(z < tap_reference(centre / res - uv, reference))) {
+        return vec4<f32>(0.0, 0.0, 0.0, -1.0);
+    }
+    // Only what rises above the receiver's tangent plane occludes: the plane's depth is
+    // extrapolated linearly in the map's uv, which a perspective map makes wrong far from
+    // the lookup, and the receiver's own surface would shadow it.
+    let p = map_world(centre / res, z);
+    if (dot(p - world, receiver_normal) < cell * t_r) {
+        return vec4<f32>(0.0, 0.0, 0.0, -1.0);
+    }
+    return vec4<f32>(p, z);
 }
 
 // Soft shadow mapping by backprojection (Guennebaud et al. 2006, flat variant) at `world`,
@@ -431,36 +461,50 @@ fn backprojection(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t
     // The receiver's distance to the light's plane, along its normal.
     let to_plane = dot(c - world, n_l);
     var hidden = 0.0;
+    // Neighbouring micro-occluders within this of each other (world units) are one
+    // surface: they share their corners, so their projections meet without gaps.
+    let joined2 = (4.0 * cell * t_r) * (4.0 * cell * t_r);
     for (var j = 0u; j < min(count.y, grid + 1u); j = j + 1u) {
         for (var i = 0u; i < min(count.x, grid + 1u); i = i + 1u) {
-            // The cell's corner and centre, texels.
+            let ij = vec2<i32>(i32(i), i32(j));
+            let own = micro_cell(first, cell, ij, layer, uv, reference, world, t_r);
+            if (own.w < 0.0) {
+                continue;
+            }
+            // Its eight neighbours, row by row from (i - 1, j - 1).
+            var near: array<vec4<f32>, 9>;
+            for (var k = 0; k < 9; k = k + 1) {
+                if (k == 4) {
+                    near[k] = own;
+                } else {
+                    near[k] = micro_cell(first, cell, ij + vec2<i32>(k % 3 - 1, k / 3 - 1), layer,
+                                         uv, reference, world, t_r);
+                }
+            }
             let o = (first + vec2<f32>(f32(i), f32(j))) * cell;
-            let centre = o + vec2<f32>(0.5 * cell);
-            let texel = vec2<i32>(floor(centre));
-            // Past the map's edge nothing is known: no micro-occluder (clamping would
-            // count the edge texel again and again).
-            if (any(texel < vec2<i32>(0)) || any(texel >= dims)) {
-                continue;
-            }
-            let z = textureLoad(shadow_depths, texel, layer, 0).r;
-            let offset = centre / res - uv;
-            if (!(z < tap_reference(offset, reference))) {
-                continue;
-            }
-            // Only what rises above the receiver's tangent plane occludes: the plane's depth
-            // is extrapolated linearly in the map's uv, which a perspective map makes wrong
-            // far from the lookup, and the receiver's own surface would shadow it.
-            if (dot(map_world(centre / res, z) - world, receiver_normal) < cell * t_r) {
-                continue;
-            }
-            // The micro-occluder: the cell's square at depth z, its corners projected from
-            // the receiver onto the light's plane, in the light's frame.
+            // The micro-occluder: the cell's square, each corner at the mean depth of the
+            // joined micro-occluders around it (its own alone where none is: Guennebaud's
+            // gaps between neighbours at different depths are closed, and true
+            // discontinuities stay open), projected from the receiver onto the light's
+            // plane, in the light's frame.
             var quad: array<vec2<f32>, 4>;
             var ok = true;
             for (var k = 0u; k < 4u; k = k + 1u) {
                 // Around the cell: (0, 0), (1, 0), (1, 1), (0, 1).
-                let corner = (o + cell * vec2<f32>(f32(((k + 1u) >> 1u) & 1u), f32(k >> 1u))) / res;
-                let v = map_world(corner, z) - world;
+                let d = vec2<i32>(i32(((k + 1u) >> 1u) & 1u), i32(k >> 1u));
+                var sum = own.w;
+                var n = 1.0;
+                for (var m = 0; m < 4; m = m + 1) {
+                    let at = (d.y + m / 2) * 3 + d.x + m % 2;
+                    let other = near[at];
+                    let apart = other.xyz - own.xyz;
+                    if (at != 4 && other.w >= 0.0 && dot(apart, apart) < joined2) {
+                        sum = sum + other.w;
+                        n = n + 1.0;
+                    }
+                }
+                let corner = (o + cell * vec2<f32>(d)) / res;
+                let v = map_world(corner, sum / n) - world;
                 let along = dot(v, n_l);
                 if (abs(along) < 1e-6 || to_plane / along < 1.0) {
                     ok = false;
@@ -472,9 +516,12 @@ fn backprojection(uv: vec2<f32>, layer: i32, reference: f32, world: vec3<f32>, t
             if (!ok) {
                 continue;
             }
+            // Signed: where the joined surface folds over itself as the receiver sees it,
+            // the folded quads turn the other way and take their overlap back out.
             hidden = hidden + clipped_area(quad, half);
         }
     }
+    hidden = abs(hidden);
     return 1.0 - clamp(hidden / (4.0 * half.x * half.y), 0.0, 1.0);
 }
 
