@@ -681,7 +681,7 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
         ),
         (
             "backprojection 8×8",
-            "Soft shadow mapping by backprojection (Guennebaud et al. 2006): every cell of the map's texels in front of the receiver is a micro-occluder, projected back onto the light; the covered share of the light is hidden. Flat search (8×8 cells of whole texels; `--grid 16` halves the error at four times the cost), no min/max hierarchy, so every pixel searches; each projection is clipped to the light exactly, overlaps are summed and clamped.",
+            "Soft shadow mapping by backprojection (Guennebaud et al. 2006): every cell of the map's texels in front of the receiver is a micro-occluder, projected back onto the light; the covered share of the light is hidden. The kernel is found in a min/max hierarchy of the map (lit or dark with no cells read where it can tell, else narrowed to the nearest blocker); joined micro-occluders share their corners (no gaps) and add signed areas (folds cancel); 8×8 cells, each clipped to the light exactly. Overlaps between separate occluders are summed and clamped.",
             SoftKind::Backprojection { grid: 8 },
         ),
         (
