@@ -782,6 +782,29 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
         widths.push(penumbra);
     }
     assert!(widths[1] > 2 * widths[0], "{widths:?}");
+    // Bad input is refused by name: a hard main light, and a disk polygon of 2 sides.
+    let sun = gnomon::builtin::scene(MainLight::Sun);
+    let e = gnomon::gpu::render_wedge_visibility(
+        &gpu,
+        &sun,
+        &camera,
+        SIZE,
+        &PenumbraWedgeSettings::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("area main light"), "{e}");
+    let e = gnomon::gpu::render_wedge_visibility(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &PenumbraWedgeSettings {
+            disk_sides: 2,
+            ..PenumbraWedgeSettings::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("not 2"), "{e}");
 }
 
 #[test]
@@ -834,4 +857,47 @@ fn smoothies_penumbrae_grow_with_the_blockers_height_and_their_inner_half_is_mis
     }
     // Penumbra pixels: measured 67 and 492 (the reference's 38 and 461).
     assert!(widths[1] > 5 * widths[0], "{widths:?}");
+    // A deferred frame reads its own G-buffer and gives the same picture.
+    let (scene, camera) = builtin_area(SIZE);
+    let technique = gnomon::gpu::Technique::Smoothies(gnomon::gpu::SmoothieSettings::default());
+    let forward = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &technique).unwrap();
+    let deferred = gnomon::gpu::render_frame_with(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &gnomon::gpu::FrameSettings {
+            path: gnomon::gpu::ShadingPath::Deferred,
+            ..gnomon::gpu::FrameSettings::of(&technique)
+        },
+        1,
+    )
+    .unwrap();
+    let names: Vec<&str> = deferred.passes.iter().map(|p| p.name).collect();
+    assert!(
+        !names.contains(&"smoothie g-buffer") && names.contains(&"smoothie lookup"),
+        "{names:?}"
+    );
+    let off = forward
+        .iter()
+        .zip(&deferred.visibility)
+        .filter(|(a, b)| (**a - **b).abs() > 1e-3)
+        .count();
+    assert_eq!(
+        off, 0,
+        "deferred and forward smoothies differ in {off} pixels"
+    );
+    // Bad settings are refused by name.
+    let e = gnomon::gpu::render_smoothie_visibility(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &gnomon::gpu::SmoothieSettings {
+            resolution: 8,
+            ..gnomon::gpu::SmoothieSettings::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("too small"), "{e}");
 }
