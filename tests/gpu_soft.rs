@@ -700,30 +700,14 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
     assert!(w_mae < 0.4 * pcss_mae, "wedges {w_mae}, PCSS {pcss_mae}");
     assert!(w_mae < 0.0035, "wedges {w_mae}");
     // A deferred frame reads its own G-buffer and gives the same picture.
-    let technique = Technique::PenumbraWedges(PenumbraWedgeSettings::default());
-    let deferred = gnomon::gpu::render_frame_with(
+    deferred_matches_forward(
         &gpu,
         &scene,
         &camera,
-        SIZE,
-        &gnomon::gpu::FrameSettings {
-            path: gnomon::gpu::ShadingPath::Deferred,
-            ..gnomon::gpu::FrameSettings::of(&technique)
-        },
-        1,
-    )
-    .unwrap();
-    let names: Vec<&str> = deferred.passes.iter().map(|p| p.name).collect();
-    assert!(
-        !names.contains(&"wedge g-buffer") && names.contains(&"penumbra wedges"),
-        "{names:?}"
+        &Technique::PenumbraWedges(PenumbraWedgeSettings::default()),
+        Some(&forward),
+        ("wedge g-buffer", "penumbra wedges"),
     );
-    let off = forward
-        .iter()
-        .zip(&deferred.visibility)
-        .filter(|(a, b)| (**a - **b).abs() > 1e-3)
-        .count();
-    assert_eq!(off, 0, "deferred and forward wedges differ in {off} pixels");
 
     // As the light shrinks to a point, the wedges vanish and the hard volume of its centre
     // is left: a 1e-4 m disk against stencil volumes from a point light there.
@@ -859,33 +843,13 @@ fn smoothies_penumbrae_grow_with_the_blockers_height_and_their_inner_half_is_mis
     assert!(widths[1] > 5 * widths[0], "{widths:?}");
     // A deferred frame reads its own G-buffer and gives the same picture.
     let (scene, camera) = builtin_area(SIZE);
-    let technique = gnomon::gpu::Technique::Smoothies(gnomon::gpu::SmoothieSettings::default());
-    let forward = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &technique).unwrap();
-    let deferred = gnomon::gpu::render_frame_with(
+    deferred_matches_forward(
         &gpu,
         &scene,
         &camera,
-        SIZE,
-        &gnomon::gpu::FrameSettings {
-            path: gnomon::gpu::ShadingPath::Deferred,
-            ..gnomon::gpu::FrameSettings::of(&technique)
-        },
-        1,
-    )
-    .unwrap();
-    let names: Vec<&str> = deferred.passes.iter().map(|p| p.name).collect();
-    assert!(
-        !names.contains(&"smoothie g-buffer") && names.contains(&"smoothie lookup"),
-        "{names:?}"
-    );
-    let off = forward
-        .iter()
-        .zip(&deferred.visibility)
-        .filter(|(a, b)| (**a - **b).abs() > 1e-3)
-        .count();
-    assert_eq!(
-        off, 0,
-        "deferred and forward smoothies differ in {off} pixels"
+        &gnomon::gpu::Technique::Smoothies(gnomon::gpu::SmoothieSettings::default()),
+        None,
+        ("smoothie g-buffer", "smoothie lookup"),
     );
     // Bad settings are refused by name.
     let e = gnomon::gpu::render_smoothie_visibility(
@@ -900,4 +864,47 @@ fn smoothies_penumbrae_grow_with_the_blockers_height_and_their_inner_half_is_mis
     )
     .unwrap_err();
     assert!(e.to_string().contains("too small"), "{e}");
+}
+
+/// A deferred frame of `technique` takes the frame's G-buffer (no pass named `own`, a pass
+/// named `shared`) and gives the forward visibility (`forward`, or rendered here) within
+/// 1e-3 on every pixel.
+fn deferred_matches_forward(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    technique: &gnomon::gpu::Technique,
+    forward: Option<&[f32]>,
+    (own, shared): (&str, &str),
+) {
+    let forward = forward.map_or_else(
+        || gnomon::gpu::render_visibility(gpu, scene, camera, SIZE, technique).unwrap(),
+        <[f32]>::to_vec,
+    );
+    let deferred = gnomon::gpu::render_frame_with(
+        gpu,
+        scene,
+        camera,
+        SIZE,
+        &gnomon::gpu::FrameSettings {
+            path: gnomon::gpu::ShadingPath::Deferred,
+            ..gnomon::gpu::FrameSettings::of(technique)
+        },
+        1,
+    )
+    .unwrap();
+    let names: Vec<&str> = deferred.passes.iter().map(|p| p.name).collect();
+    assert!(
+        !names.contains(&own) && names.contains(&shared),
+        "{names:?}"
+    );
+    let off = forward
+        .iter()
+        .zip(&deferred.visibility)
+        .filter(|(a, b)| (**a - **b).abs() > 1e-3)
+        .count();
+    assert_eq!(
+        off, 0,
+        "deferred and forward {technique:?} differ in {off} pixels"
+    );
 }

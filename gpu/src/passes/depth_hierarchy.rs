@@ -7,6 +7,7 @@
 //! passes, so that no texture is read and written in one pass on any backend.
 
 use crate::capabilities::Capabilities;
+use crate::passes::render_pipeline;
 use crate::passes::shadow_map::texture_entry;
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -113,8 +114,6 @@ pub struct DepthHierarchyPass {
     module: wgpu::ShaderModule,
     depth_layout: wgpu::BindGroupLayout,
     level_layout: wgpu::BindGroupLayout,
-    depth_pipeline_layout: wgpu::PipelineLayout,
-    level_pipeline_layout: wgpu::PipelineLayout,
     /// Per (level, layer).
     pipelines: Mutex<HashMap<(usize, u32), wgpu::RenderPipeline>>,
 }
@@ -139,16 +138,7 @@ impl DepthHierarchyPass {
             label: Some("gnomon depth hierarchy from a level"),
             entries: &[texture_entry(1, bits, array), texture_entry(2, bits, array)],
         });
-        let layout = |label, group| {
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[Some(group)],
-                immediate_size: 0,
-            })
-        };
         Self {
-            depth_pipeline_layout: layout("gnomon depth hierarchy from the map", &depth_layout),
-            level_pipeline_layout: layout("gnomon depth hierarchy from a level", &level_layout),
             module,
             depth_layout,
             level_layout,
@@ -175,39 +165,21 @@ impl DepthHierarchyPass {
                     blend: None,
                     write_mask: wgpu::ColorWrites::ALL,
                 });
-                let options = wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..wgpu::PipelineCompilationOptions::default()
+                let (groups, fragment) = if level == 0 {
+                    (&self.depth_layout, "fs_from_depth")
+                } else {
+                    (&self.level_layout, "fs_from_level")
                 };
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("gnomon depth hierarchy"),
-                    layout: Some(if level == 0 {
-                        &self.depth_pipeline_layout
-                    } else {
-                        &self.level_pipeline_layout
-                    }),
-                    vertex: wgpu::VertexState {
-                        module: &self.module,
-                        entry_point: Some("vs_fullscreen"),
-                        compilation_options: wgpu::PipelineCompilationOptions::default(),
-                        buffers: &[],
-                    },
-                    primitive: wgpu::PrimitiveState::default(),
-                    depth_stencil: None,
-                    multisample: wgpu::MultisampleState::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &self.module,
-                        entry_point: Some(if level == 0 {
-                            "fs_from_depth"
-                        } else {
-                            "fs_from_level"
-                        }),
-                        compilation_options: options,
-                        targets: &[target.clone(), target],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+                render_pipeline(
+                    device,
+                    "gnomon depth hierarchy",
+                    &self.module,
+                    &[Some(groups)],
+                    ("vs_fullscreen", &[]),
+                    (fragment, &constants),
+                    &[target.clone(), target],
+                    None,
+                )
             })
             .clone()
     }

@@ -80,3 +80,48 @@ pub(crate) fn compute_depth(binding: u32) -> wgpu::BindGroupLayoutEntry {
         count: None,
     }
 }
+
+/// A render pipeline of `module`'s `vertex` and `fragment` entry points (the fragment
+/// stage specialised by `constants`) over bind-group layouts `groups`, reading `buffers`,
+/// writing `targets` with an optional depth state: triangles, no culling, one sample.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn render_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    groups: &[Option<&wgpu::BindGroupLayout>],
+    (vertex, buffers): (&str, &[Option<wgpu::VertexBufferLayout<'_>>]),
+    (fragment, constants): (&str, &[(&str, f64)]),
+    targets: &[Option<wgpu::ColorTargetState>],
+    depth: Option<wgpu::DepthStencilState>,
+) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: groups,
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vertex),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers,
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: depth,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fragment),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants,
+                ..wgpu::PipelineCompilationOptions::default()
+            },
+            targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}

@@ -10,8 +10,9 @@
 //! | smoothie depth | [`CAMERA_DEPTH_FORMAT`] | the smoothies' depth in the light's clip space |
 
 use crate::passes::deferred::GBuffer;
+use crate::passes::render_pipeline;
 use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
-use crate::scene::scene_shader;
+use crate::scene::{clearing_pass, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};
 
@@ -154,47 +155,30 @@ impl SmoothiePass {
         });
         let pipeline = |label: &str,
                         groups: &[Option<&wgpu::BindGroupLayout>],
-                        vertex: &str,
-                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+                        vertex,
                         fragment: &str,
                         format: wgpu::TextureFormat,
                         depth: Option<wgpu::DepthStencilState>| {
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: groups,
-                immediate_size: 0,
+            let target = Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
             });
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some(vertex),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: depth,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(fragment),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            render_pipeline(
+                device,
+                label,
+                &shader,
+                groups,
+                vertex,
+                (fragment, &[]),
+                &[target],
+                depth,
+            )
         };
         let smoothies = pipeline(
             "gnomon smoothies",
             &[Some(&uniform_layout)],
-            "vs_smoothie",
-            &[Some(SMOOTHIE_LAYOUT)],
+            ("vs_smoothie", &[Some(SMOOTHIE_LAYOUT)]),
             "fs_smoothie",
             buffer_format,
             Some(wgpu::DepthStencilState {
@@ -208,8 +192,7 @@ impl SmoothiePass {
         let lookup = pipeline(
             "gnomon smoothie lookup",
             &[Some(&uniform_layout), Some(&lookup_layout)],
-            "vs_fullscreen",
-            &[],
+            ("vs_fullscreen", &[]),
             "fs_lookup",
             visibility_format,
             None,
@@ -258,29 +241,13 @@ impl SmoothiePass {
         vertices: Option<&wgpu::Buffer>,
         count: u32,
     ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon smoothies"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: buffer,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon smoothies",
+            buffer,
+            wgpu::Color::TRANSPARENT,
+            Some(depth),
+        );
         let Some(vertices) = vertices.filter(|_| count > 0) else {
             return;
         };
@@ -315,22 +282,13 @@ impl SmoothiePass {
                 view(3, buffer),
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon smoothie lookup"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: visibility,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon smoothie lookup",
+            visibility,
+            wgpu::Color::TRANSPARENT,
+            None,
+        );
         pass.set_pipeline(&self.lookup);
         pass.set_bind_group(0, &self.uniform_group, &[]);
         pass.set_bind_group(1, &inputs, &[]);

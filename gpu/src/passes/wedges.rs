@@ -10,8 +10,9 @@
 
 use crate::context::GpuError;
 use crate::passes::deferred::GBuffer;
+use crate::passes::render_pipeline;
 use crate::passes::shadow_map::{texture_entry, uniform_entry};
-use crate::scene::scene_shader;
+use crate::scene::{clearing_pass, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};
 use gnomon_shadowmath::Aabb;
@@ -59,9 +60,10 @@ const WEDGE_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout
 /// Appends to `out` the triangles that cover, on screen, the part of the wedge of the
 /// silhouette edge `from → to` of `light` inside `bounds` (the scene's box), through
 /// `clip_from_world`: the convex hull of the projected [`wedge_bound`] (`corners`:
-/// [`WedgeLight::corners`]) inside the box and in front of the eye, clipped to the screen. Where the edge is
-/// too close to the light for a bound, the hull is the whole screen. Returns
-/// the triangles appended, and whether the hull is the whole screen for that reason.
+/// [`WedgeLight::corners`]) inside the box and in front of the eye, clipped to the screen.
+/// Where the edge is too close to the light for a bound, the hull is the whole screen.
+/// Returns the triangles appended, and whether the hull is the whole screen for that
+/// reason.
 pub fn wedge_triangles(
     clip_from_world: Mat4,
     light: &WedgeLight,
@@ -180,42 +182,24 @@ impl PenumbraWedgePass {
         });
         let pipeline = |label: &str,
                         groups: &[Option<&wgpu::BindGroupLayout>],
-                        vertex: &str,
-                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+                        vertex,
                         fragment: &str,
                         target: wgpu::ColorTargetState| {
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: groups,
-                immediate_size: 0,
-            });
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some(vertex),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(fragment),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(target)],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            render_pipeline(
+                device,
+                label,
+                &shader,
+                groups,
+                vertex,
+                (fragment, &[]),
+                &[Some(target)],
+                None,
+            )
         };
         let wedge = pipeline(
             "gnomon penumbra wedges",
             &[Some(&layout)],
-            "vs_wedge",
-            &[Some(WEDGE_LAYOUT)],
+            ("vs_wedge", &[Some(WEDGE_LAYOUT)]),
             "fs_wedge",
             wgpu::ColorTargetState {
                 format: WEDGE_TERMS_FORMAT,
@@ -233,8 +217,7 @@ impl PenumbraWedgePass {
         let combine = pipeline(
             "gnomon wedge combine",
             &[Some(&layout), Some(&combine_layout)],
-            "vs_fullscreen",
-            &[],
+            ("vs_fullscreen", &[]),
             "fs_combine",
             wgpu::ColorTargetState {
                 format: visibility_format,
@@ -330,22 +313,13 @@ impl PenumbraWedgePass {
         count: u32,
     ) {
         let group = self.bind_group(device, gbuffer);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon penumbra wedges"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: terms,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon penumbra wedges",
+            terms,
+            wgpu::Color::TRANSPARENT,
+            None,
+        );
         if count == 0 {
             return;
         }
@@ -382,22 +356,13 @@ impl PenumbraWedgePass {
                 },
             ],
         });
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon wedge combine"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: visibility,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = clearing_pass(
+            encoder,
+            "gnomon wedge combine",
+            visibility,
+            wgpu::Color::TRANSPARENT,
+            None,
+        );
         pass.set_pipeline(&self.combine);
         pass.set_bind_group(0, &group, &[]);
         pass.set_bind_group(1, &inputs, &[]);

@@ -277,6 +277,32 @@ pub fn prepare(
     })
 }
 
+/// Writes `data` into `slot`'s vertex buffer, first replacing it by one twice as large
+/// (rounded to a power of two) where it is missing or too small; nothing for no data.
+pub(crate) fn upload_vertices<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    slot: &mut Option<wgpu::Buffer>,
+    label: &str,
+    data: &[T],
+) {
+    let bytes = std::mem::size_of_val(data) as u64;
+    if bytes == 0 {
+        return;
+    }
+    if slot.as_ref().is_none_or(|b| b.size() < bytes) {
+        *slot = Some(device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: bytes.next_power_of_two(),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        }));
+    }
+    if let Some(b) = slot {
+        queue.write_buffer(b, 0, bytemuck::cast_slice(data));
+    }
+}
+
 /// Prepares a technique with `make`, records every pass into one submission, and returns
 /// the visibility (row-major from the top-left) with the prepared technique.
 pub(crate) fn run_visibility<T: FrameTechnique>(

@@ -24,7 +24,9 @@
 
 use super::shadow_map::scene_bounds;
 use super::stencil_volume::world_mesh;
-use super::{FrameTargets, FrameTechnique, Prepare, area_light_proxy, run_visibility};
+use super::{
+    FrameTargets, FrameTechnique, Prepare, area_light_proxy, run_visibility, upload_vertices,
+};
 use crate::context::{GpuContext, GpuError};
 use crate::passes::deferred::{GBuffer, GBufferPass, gbuffer_format};
 use crate::passes::shadow_map::render_target;
@@ -224,20 +226,13 @@ impl Smoothies {
             }
         }
         self.stats = stats;
-        let bytes = std::mem::size_of_val(self.vertex_data.as_slice()) as u64;
-        if bytes > 0 {
-            if self.vertices.as_ref().is_none_or(|b| b.size() < bytes) {
-                self.vertices = Some(device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("gnomon smoothie vertices"),
-                    size: bytes.next_power_of_two(),
-                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                }));
-            }
-            if let Some(b) = &self.vertices {
-                queue.write_buffer(b, 0, bytemuck::cast_slice(&self.vertex_data));
-            }
-        }
+        upload_vertices(
+            device,
+            queue,
+            &mut self.vertices,
+            "gnomon smoothie vertices",
+            &self.vertex_data,
+        );
         Ok(())
     }
 }

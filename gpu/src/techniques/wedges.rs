@@ -27,7 +27,7 @@
 //!   facing each receiver.
 
 use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
-use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
+use super::{FrameTargets, FrameTechnique, Prepare, run_visibility, upload_vertices};
 use crate::context::{GpuContext, GpuError};
 use crate::passes::deferred::{GBuffer, GBufferPass};
 use crate::passes::shadow_map::render_target;
@@ -186,21 +186,13 @@ impl PenumbraWedges {
             stats.whole_screen += usize::from(whole);
         }
         self.stats = stats;
-        let bytes = std::mem::size_of_val(self.vertex_data.as_slice()) as u64;
-        if bytes == 0 {
-            return;
-        }
-        if self.vertices.as_ref().is_none_or(|b| b.size() < bytes) {
-            self.vertices = Some(device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("gnomon wedge vertices"),
-                size: bytes.next_power_of_two(),
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }));
-        }
-        if let Some(b) = &self.vertices {
-            queue.write_buffer(b, 0, bytemuck::cast_slice(&self.vertex_data));
-        }
+        upload_vertices(
+            device,
+            queue,
+            &mut self.vertices,
+            "gnomon wedge vertices",
+            &self.vertex_data,
+        );
     }
 }
 
