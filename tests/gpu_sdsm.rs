@@ -240,3 +240,41 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
         "faces + LiSPSM {parts} against 4 cascades + LiSPSM {cascades}"
     );
 }
+
+/// In a deferred frame SDSM reduces the frame's own G-buffer depth (it allocates none of
+/// its own) and fits the same cascades: the visibility equals the forward frame's.
+#[test]
+fn sdsm_in_a_deferred_frame_reads_the_frames_g_buffer_and_matches_forward() {
+    let gpu = gpu!();
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let mut camera = scene.view(Some("overview")).unwrap().camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    }
+    let technique = gnomon::gpu::Technique::ShadowMap(settings("sdsm", "none", 4));
+    let frame = |path| {
+        gnomon::gpu::render_frame_with(
+            &gpu,
+            &scene,
+            &camera,
+            SIZE,
+            &gnomon::gpu::FrameSettings {
+                path,
+                ..gnomon::gpu::FrameSettings::of(&technique)
+            },
+            1,
+        )
+        .unwrap()
+    };
+    let forward = frame(gnomon::gpu::ShadingPath::Forward);
+    let deferred = frame(gnomon::gpu::ShadingPath::Deferred);
+    let lit = forward.visibility.iter().filter(|&&v| v > 0.5).count();
+    assert!(lit > 1000, "{lit} lit pixels");
+    let off = forward
+        .visibility
+        .iter()
+        .zip(&deferred.visibility)
+        .filter(|(a, b)| (**a - **b).abs() > 1e-3)
+        .count();
+    assert_eq!(off, 0, "deferred SDSM differs from forward in {off} pixels");
+}

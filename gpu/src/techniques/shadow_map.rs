@@ -168,8 +168,11 @@ pub(crate) struct ShadowMapTechnique {
 /// SDSM's per-frame fit: the camera's depth (the frame's G-buffer where it is deferred,
 /// else its own), the two reductions, and what the fit needs.
 struct SdsmStage {
-    gbuffer: crate::passes::deferred::GBuffer,
-    gbuffer_pass: crate::passes::deferred::GBufferPass,
+    /// Its own G-buffer and pass for the camera's depth, in a forward frame only.
+    own_depth: Option<(
+        crate::passes::deferred::GBuffer,
+        crate::passes::deferred::GBufferPass,
+    )>,
     range: crate::passes::depth_reduce::DepthReducePass,
     bounds: crate::passes::depth_reduce::SdsmBoundsPass,
     camera: Camera,
@@ -191,41 +194,40 @@ impl SdsmStage {
 
     /// Reduces this frame's depth and fits the cascades: the splits over the seen range,
     /// the maps over each cascade's box. A frame that sees nothing keeps no map (all lit).
-    fn fit(
-        &self,
-        targets: &FrameTargets<'_>,
-    ) -> Result<(gnomon_shadowmath::Cascades, crate::DepthRange), GpuError> {
-        let depth = match targets.gbuffer {
-            Some(g) => &g.depth_view,
-            None => {
+    fn fit(&self, targets: &FrameTargets<'_>) -> Result<gnomon_shadowmath::Cascades, GpuError> {
+        let depth = match (&self.own_depth, targets.gbuffer) {
+            (None, Some(g)) => &g.depth_view,
+            (Some((gbuffer, pass)), _) => {
                 let mut encoder =
                     targets
                         .device
                         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                             label: Some("gnomon sdsm camera depth"),
                         });
-                self.gbuffer_pass.record(
+                pass.record(
                     targets.queue,
                     &mut encoder,
                     targets.scene,
                     self.camera.clip_from_world(),
-                    &self.gbuffer,
+                    gbuffer,
                 );
                 targets.queue.submit([encoder.finish()]);
-                &self.gbuffer.depth_view
+                &gbuffer.depth_view
+            }
+            (None, None) => {
+                return Err(GpuError::InvalidArgument(
+                    "SDSM prepared for a deferred frame was given no G-buffer".into(),
+                ));
             }
         };
         let (range, _) =
             self.range
                 .reduce_on(targets.device, targets.queue, depth, self.size, false)?;
         if range.pixels == 0 {
-            return Ok((
-                gnomon_shadowmath::Cascades {
-                    splits: split_distances_or_near(self.near, self.count, &self.scheme)?,
-                    maps: vec![None; self.count],
-                },
-                range,
-            ));
+            return Ok(gnomon_shadowmath::Cascades {
+                splits: split_distances_or_near(self.near, self.count, &self.scheme)?,
+                maps: vec![None; self.count],
+            });
         }
         let bad = |e: String| GpuError::InvalidArgument(e);
         let splits = gnomon_shadowmath::sdsm::splits_from_depth_range(
@@ -255,9 +257,11 @@ impl SdsmStage {
                 })
             })
             .collect();
-        Ok((
-            gnomon_shadowmath::sdsm::fit_to_bounds(view, splits, &padded, &self.scene_bounds),
-            range,
+        Ok(gnomon_shadowmath::sdsm::fit_to_bounds(
+            view,
+            splits,
+            &padded,
+            &self.scene_bounds,
         ))
     }
 }
@@ -308,16 +312,17 @@ impl ShadowMapTechnique {
             (Partition::Sdsm { count, scheme }, Light::Directional { direction }) => {
                 let bounds = scene_bounds(at.scene)
                     .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+                // A deferred frame's own G-buffer holds the camera's depth.
+                let own_depth = if at.deferred {
+                    None
+                } else {
+                    Some((
+                        crate::passes::deferred::GBuffer::new(device, at.capabilities, at.size)?,
+                        crate::passes::deferred::GBufferPass::new(device, at.capabilities)?,
+                    ))
+                };
                 Some(SdsmStage {
-                    gbuffer: crate::passes::deferred::GBuffer::new(
-                        device,
-                        at.capabilities,
-                        at.size,
-                    )?,
-                    gbuffer_pass: crate::passes::deferred::GBufferPass::new(
-                        device,
-                        at.capabilities,
-                    )?,
+                    own_depth,
                     range: crate::passes::depth_reduce::DepthReducePass::new(
                         device,
                         at.capabilities,
@@ -415,7 +420,7 @@ impl FrameTechnique for ShadowMapTechnique {
     ) -> Result<(), GpuError> {
         let pass = if let Some(stage) = &self.sdsm {
             if pass == 0 {
-                let (cascades, _) = stage.fit(targets)?;
+                let cascades = stage.fit(targets)?;
                 let fitted = Fitted {
                     maps: cascades.maps,
                     splits: cascades.splits,
