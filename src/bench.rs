@@ -169,6 +169,12 @@ impl EngineLoop {
         }
     }
 
+    /// The face planes `(n, n·a)`, unnormalised, as the loop evaluates them.
+    #[must_use]
+    pub fn planes(&self) -> &[Vec4] {
+        &self.planes
+    }
+
     /// The silhouette for `light` into `out`: edges where the two faces' bytes differ,
     /// oriented along the light-facing face; a boundary edge when its face is dark (Doom's
     /// rule: the missing neighbour faces the light), reversed.

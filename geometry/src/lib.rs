@@ -30,7 +30,7 @@
 //! assert_eq!(report.euler_characteristic, 0);
 //! assert_eq!(report.genus(), Some(1));
 //! ```
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 mod adjacency;

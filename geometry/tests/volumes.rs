@@ -147,6 +147,87 @@ fn sample_points(mesh: &Mesh, seed: u64, n: usize) -> Vec<Vec3> {
         .collect()
 }
 
+/// `mesh` with its faces in an order drawn from `seed` (a closed mesh stays closed).
+fn shuffled(mesh: &Mesh, seed: u64) -> Mesh {
+    let mut tris = mesh.triangles().to_vec();
+    let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed);
+    for i in (1..tris.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        tris.swap(i, j);
+    }
+    Mesh::new(mesh.positions().to_vec(), tris).unwrap()
+}
+
+/// Small generated meshes, and a 20 k-face sphere whose blocks of 64 faces are often all
+/// light-facing (so the pair loop's block skip runs), in their own face order or shuffled
+/// (so that the twins leave their blocks and the caster chooses the masked loop).
+fn ordered_or_shuffled_mesh() -> impl Strategy<Value = Mesh> {
+    (
+        prop_oneof![
+            3 => closed_mesh(),
+            1 => Just(procedural::icosphere(5, 1.0).unwrap()),
+            1 => (4u32..12).prop_map(|s| procedural::torus_knot(2, 3, 1.0, 0.25, 100 * s, 10).unwrap()),
+        ],
+        any::<u64>(),
+        any::<bool>(),
+    )
+        .prop_map(|(m, seed, shuffle)| if shuffle { shuffled(&m, seed) } else { m })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Both pair loops give the same edges in the same order, and they are the naive
+    /// loop's; the parallel path agrees with both.
+    #[test]
+    fn both_pair_loops_give_the_naive_edges(
+        (mesh, light) in ordered_or_shuffled_mesh().prop_flat_map(|m| {
+            let l = light_near(&m);
+            (Just(m), l)
+        })
+    ) {
+        let mut caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let mut naive = NaiveSilhouette::new(&caster).extract(&caster, light).unwrap();
+        naive.sort_unstable();
+        let mut by_loop = Vec::new();
+        for pair_loop in [PairLoop::Branching, PairLoop::Masked] {
+            caster.set_pair_loop(pair_loop);
+            let mut s = Silhouette::new();
+            caster.silhouette(light, &mut s).unwrap();
+            prop_assert_eq!(&s.sorted_edges(), &naive, "{:?}", pair_loop);
+            #[cfg(feature = "parallel")]
+            {
+                let mut p = Silhouette::new();
+                caster.silhouette_parallel(light, &mut p).unwrap();
+                prop_assert_eq!(p.edges(), s.edges(), "{:?}", pair_loop);
+            }
+            by_loop.push(s.edges().to_vec());
+        }
+        prop_assert_eq!(&by_loop[0], &by_loop[1]);
+    }
+}
+
+/// The caster chooses the masked loop for a scattered face order and the branching loop
+/// for a mesh's own coherent order.
+#[test]
+fn the_pair_loop_follows_the_face_order() {
+    let sphere = procedural::icosphere(4, 1.0).unwrap();
+    let own = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+    assert!(
+        own.twins_in_own_block() > 0.8,
+        "{}",
+        own.twins_in_own_block()
+    );
+    assert_eq!(own.pair_loop(), PairLoop::Branching);
+    let scattered = Caster::new(&shuffled(&sphere, 3), OpenMeshPolicy::Reject).unwrap();
+    assert!(
+        scattered.twins_in_own_block() < 0.1,
+        "{}",
+        scattered.twins_in_own_block()
+    );
+    assert_eq!(scattered.pair_loop(), PairLoop::Masked);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 

@@ -227,6 +227,34 @@ pub(crate) struct MultiEdge {
     pub backward: Vec<u32>,
 }
 
+/// A block with more neighbour blocks than this is never skipped by the pair loop: checking
+/// them would cost more than its faces (a mesh whose face order has no locality, such as
+/// a scan's).
+pub(crate) const MAX_BLOCK_NEIGHBOURS: usize = 12;
+
+/// Below this share of manifold half-edges whose twin is in the same block of 64 faces, a
+/// caster's face order is taken as scattered (a scan's), and its pair loop as
+/// [`PairLoop::Masked`]. Measured with `cargo run --release --example silhouette_loops`
+/// (BENCHMARKS.md): the branching loop wins on the torus knots, icospheres, fandisk, spot,
+/// suzanne and the teapot (53–88% of twins in the same block), the masked loop on the
+/// bunny (30%) and the rocker arm (20%).
+pub const SCATTERED_BELOW: f64 = 0.4;
+
+/// How the linear silhouette's pair loop visits the light-facing faces of each word of 64
+/// faces. Both give the same edges in the same order; they differ in speed only, by how
+/// predictable the mesh's face order makes a branch per face. [`Caster::new`] chooses by
+/// the share of twins in their own block ([`Caster::twins_in_own_block`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PairLoop {
+    /// A branch per face on its twins' bits.
+    Branching,
+    /// The twins' bits gathered into masks, the edges written without a branch.
+    Masked,
+}
+
+/// The neighbour list of a block the pair loop never skips.
+pub(crate) const NEVER_SKIP: u32 = u32::MAX;
+
 /// A mesh prepared for silhouettes and shadow volumes: face planes in structure-of-arrays
 /// form, its edges sorted into manifold pairs, boundary edges and multiplicity edges, and
 /// the cap formulation its topology allows.
@@ -239,6 +267,15 @@ pub struct Caster {
     /// face in each direction), otherwise the half-edge's own face, so that the fast path
     /// never reports it (boundary and multiplicity edges have their own lists).
     pub(crate) twins: Vec<u32>,
+    /// Per block of 64 faces (the faces of one facing word), the other blocks that hold
+    /// twins of its faces: those of block `b` are `block_neighbours[block_offsets[b] ..
+    /// block_offsets[b + 1]]`, or [`NEVER_SKIP`] alone when there are more than
+    /// [`MAX_BLOCK_NEIGHBOURS`]. A block whose faces all face the light, beside blocks that
+    /// do too, has no silhouette edge, and the pair loop skips it.
+    pub(crate) block_offsets: Vec<u32>,
+    pub(crate) block_neighbours: Vec<u32>,
+    /// The pair loop for this face order.
+    pub(crate) pair_loop: PairLoop,
     /// The number of manifold edges.
     pub(crate) pair_count: usize,
     /// Per boundary edge: its face.
@@ -302,6 +339,9 @@ impl Caster {
             positions,
             triangles,
             twins: Vec::new(),
+            block_offsets: Vec::new(),
+            block_neighbours: Vec::new(),
+            pair_loop: PairLoop::Branching,
             pair_count: 0,
             boundary_faces: Vec::new(),
             boundary_vertices: Vec::new(),
@@ -319,6 +359,7 @@ impl Caster {
             },
         };
         caster.sort_edges(&adjacency);
+        caster.link_blocks();
         let balanced = caster.boundary_faces.is_empty()
             && caster
                 .multi_edges
@@ -365,6 +406,70 @@ impl Caster {
                 }),
             }
         }
+    }
+
+    /// Fills `block_offsets` and `block_neighbours` from the twins, and chooses the pair
+    /// loop by the share of twins in their own block.
+    fn link_blocks(&mut self) {
+        self.pair_loop = if self.twins_in_own_block() < SCATTERED_BELOW {
+            PairLoop::Masked
+        } else {
+            PairLoop::Branching
+        };
+        let blocks = self.triangles.len().div_ceil(64);
+        self.block_offsets = Vec::with_capacity(blocks + 1);
+        self.block_offsets.push(0);
+        let mut list: Vec<u32> = Vec::new();
+        for b in 0..blocks {
+            list.clear();
+            let faces = 64 * b..(64 * b + 64).min(self.triangles.len());
+            list.extend(
+                self.twins[3 * faces.start..3 * faces.end]
+                    .iter()
+                    .map(|&t| t / 64)
+                    .filter(|&o| o as usize != b),
+            );
+            list.sort_unstable();
+            list.dedup();
+            if list.len() > MAX_BLOCK_NEIGHBOURS {
+                list.clear();
+                list.push(NEVER_SKIP);
+            }
+            self.block_neighbours.extend_from_slice(&list);
+            self.block_offsets.push(self.block_neighbours.len() as u32);
+        }
+    }
+
+    /// The share of manifold half-edges whose twin face is in the same block of 64 faces
+    /// (one facing word): a measure of the face order's locality, 1 when there is no
+    /// manifold edge.
+    #[must_use]
+    pub fn twins_in_own_block(&self) -> f64 {
+        let (mut manifold, mut local) = (0usize, 0usize);
+        for (h, &t) in self.twins.iter().enumerate() {
+            let f = h / 3;
+            if t as usize != f {
+                manifold += 1;
+                local += usize::from(t as usize / 64 == f / 64);
+            }
+        }
+        if manifold == 0 {
+            1.0
+        } else {
+            local as f64 / manifold as f64
+        }
+    }
+
+    /// The pair loop the linear silhouette uses.
+    #[must_use]
+    pub fn pair_loop(&self) -> PairLoop {
+        self.pair_loop
+    }
+
+    /// Overrides the pair loop chosen at construction (for benchmarks, or a caller who
+    /// measured their own meshes). The edges do not change.
+    pub fn set_pair_loop(&mut self, pair_loop: PairLoop) {
+        self.pair_loop = pair_loop;
     }
 
     /// What preparation found and did.

@@ -1,6 +1,6 @@
 //! Silhouette extraction: the edges between light-facing and dark faces, oriented.
 
-use super::caster::{CapFormulation, Caster, MultiEdge};
+use super::caster::{CapFormulation, Caster, MultiEdge, NEVER_SKIP, PairLoop};
 use super::facing::{Facing, bit};
 use super::light::{VolumeLight, VolumeLightError, coplanar_point_in_triangle, plane_side};
 use super::winding::mesh_winding_number;
@@ -125,7 +125,8 @@ impl Silhouette {
     }
 
     pub(crate) fn prepare(&mut self, caster: &Caster) {
-        let need = caster.max_silhouette_edges();
+        // Two more: the pair loop writes each candidate edge before it keeps it.
+        let need = caster.max_silhouette_edges() + 2;
         if self.storage.len() < need {
             self.storage.resize(need, DirectedEdge::default());
         }
@@ -256,7 +257,7 @@ impl Caster {
     pub(crate) fn collect_edges(&self, out: &mut Silhouette) {
         let words = &out.facing.words;
         let storage = &mut out.storage[..];
-        let mut len = collect_pairs(&self.twins, &self.triangles, 0, words, words, storage);
+        let mut len = collect_pairs(self, 0, words, words, storage);
         self.collect_rest(words, storage, &mut len);
         out.len = len;
     }
@@ -310,7 +311,7 @@ impl Caster {
                 let faces = (block.len() * 64).min(self.triangles.len() - first);
                 dst.clear();
                 dst.resize(3 * faces, DirectedEdge::default());
-                let n = collect_pairs(&self.twins, &self.triangles, first, block, words, dst);
+                let n = collect_pairs(self, first, block, words, dst);
                 dst.truncate(n);
             });
         let mut len = 0;
@@ -374,34 +375,89 @@ impl Caster {
 }
 
 /// The inner loop, face-major: only light-facing faces are visited (64 at a time, skipping
-/// whole words of dark faces), and each reports the half-edges whose twin face is dark, in
-/// its own direction. Every manifold silhouette edge is found once, from its light-facing
-/// side. `block` holds the facing of faces `first..`, `words` that of all faces.
+/// whole words of dark faces, and whole words of light-facing faces whose twins are all in
+/// words of light-facing faces), and each reports the half-edges whose twin face is dark,
+/// in its own direction. Every manifold silhouette edge is found once, from its
+/// light-facing side. `block` holds the facing of faces `first..`, `words` that of all
+/// faces.
+///
+/// Two loops visit a word's faces, by the caster's [`PairLoop`]: one branches on each
+/// face's twins, which costs least where the branch is predictable (a face order with
+/// locality: its silhouette faces come in runs); the other gathers the twins' bits into one
+/// mask per edge slot with no branch on the data, then writes each candidate edge and keeps
+/// it by its bit. `out` must have room for two edges past the last one found.
 fn collect_pairs(
-    twins: &[u32],
-    triangles: &[[u32; 3]],
+    caster: &Caster,
     first: usize,
     block: &[u64],
     words: &[u64],
     out: &mut [DirectedEdge],
 ) -> usize {
+    let faces = caster.triangles.len();
+    // The word of block `b` when all its faces face the light.
+    let full = |b: usize| {
+        let n = (faces - 64 * b).min(64);
+        u64::MAX >> (64 - n)
+    };
+    let (twins, _) = caster.twins.as_chunks::<3>();
+    let edge = |v: [u32; 3], i: usize| DirectedEdge {
+        from: VertexId(v[i]),
+        to: VertexId(v[(i + 1) % 3]),
+    };
     let mut len = 0;
     for (w, &word) in block.iter().enumerate() {
+        let b = first / 64 + w;
+        if word == 0 {
+            continue;
+        }
+        if word == full(b) {
+            let start = caster.block_offsets[b] as usize;
+            let end = caster.block_offsets[b + 1] as usize;
+            let others = &caster.block_neighbours[start..end];
+            if others
+                .iter()
+                .all(|&o| o != NEVER_SKIP && words[o as usize] == full(o as usize))
+            {
+                continue;
+            }
+        }
         let mut m = word;
-        while m != 0 {
-            let f = first + w * 64 + m.trailing_zeros() as usize;
-            m &= m - 1;
-            let t = &twins[3 * f..3 * f + 3];
-            let dark = [0, 1, 2].map(|i| !bit(words, t[i] as usize));
-            if dark[0] | dark[1] | dark[2] {
-                let v = triangles[f];
-                for i in 0..3 {
-                    if dark[i] {
-                        out[len] = DirectedEdge {
-                            from: VertexId(v[i]),
-                            to: VertexId(v[(i + 1) % 3]),
-                        };
-                        len += 1;
+        match caster.pair_loop {
+            PairLoop::Branching => {
+                while m != 0 {
+                    let f = 64 * b + m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let dark = twins[f].map(|t| !bit(words, t as usize));
+                    if dark[0] | dark[1] | dark[2] {
+                        let v = caster.triangles[f];
+                        for (i, &d) in dark.iter().enumerate() {
+                            if d {
+                                out[len] = edge(v, i);
+                                len += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            PairLoop::Masked => {
+                let (mut d0, mut d1, mut d2) = (0u64, 0u64, 0u64);
+                while m != 0 {
+                    let j = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let [t0, t1, t2] = twins[64 * b + j];
+                    d0 |= u64::from(!bit(words, t0 as usize)) << j;
+                    d1 |= u64::from(!bit(words, t1 as usize)) << j;
+                    d2 |= u64::from(!bit(words, t2 as usize)) << j;
+                }
+                let dark = [d0, d1, d2];
+                let mut m = d0 | d1 | d2;
+                while m != 0 {
+                    let j = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let v = caster.triangles[64 * b + j];
+                    for (i, d) in dark.iter().enumerate() {
+                        out[len] = edge(v, i);
+                        len += ((d >> j) & 1) as usize;
                     }
                 }
             }

@@ -194,6 +194,43 @@ impl FacePlanes {
         triangles: &[[u32; 3]],
         touching: &mut Option<FaceId>,
     ) -> u64 {
+        let (mut front, mut unsure) = self.filter_word(base, count, terms);
+        let light = terms.light;
+        // Phase 3: the exact predicate for the faces the filter could not decide.
+        while unsure != 0 {
+            let j = unsure.trailing_zeros() as usize;
+            unsure &= unsure - 1;
+            let f = base + j;
+            let [a, b, c] = triangles[f].map(|i| positions[i as usize]);
+            let side = plane_side(a, b, c, light);
+            if side > 0.0 {
+                front |= 1 << j;
+            } else if side == 0.0
+                && touching.is_none()
+                && let VolumeLight::Point(p) = light
+                && coplanar_point_in_triangle(a, b, c, p)
+            {
+                *touching = Some(FaceId(f as u32));
+            }
+        }
+        front
+    }
+
+    /// The `f32` filter over the `count <= 64` faces from `base`: the bits of the faces it
+    /// finds light-facing, and of those it cannot decide. With AVX2 (detected at run time)
+    /// a full word takes eight 8-lane steps; the operations and their order are those of the
+    /// scalar loop, so both give the same bits (no fused multiply-add: the filter's error
+    /// bound counts separate roundings).
+    pub fn filter_word(&self, base: usize, count: usize, terms: &LightTerms) -> (u64, u64) {
+        #[cfg(target_arch = "x86_64")]
+        if count == 64 && simd::avx2() {
+            return simd::filter_word(self, base, terms);
+        }
+        self.filter_word_scalar(base, count, terms)
+    }
+
+    /// [`filter_word`](Self::filter_word) without SIMD dispatch.
+    pub fn filter_word_scalar(&self, base: usize, count: usize, terms: &LightTerms) -> (u64, u64) {
         let end = base + count;
         let LightTerms {
             lx,
@@ -201,7 +238,7 @@ impl FacePlanes {
             lz,
             lw,
             lambda,
-            light,
+            ..
         } = *terms;
         let nx = &self.nx[base..end];
         let ny = &self.ny[base..end];
@@ -224,24 +261,7 @@ impl FacePlanes {
             front |= pack_bytes(x & LOW_BITS) << (8 * k);
             unsure |= pack_bytes((x >> 1) & LOW_BITS) << (8 * k);
         }
-        // Phase 3: the exact predicate for the faces the filter could not decide.
-        while unsure != 0 {
-            let j = unsure.trailing_zeros() as usize;
-            unsure &= unsure - 1;
-            let f = base + j;
-            let [a, b, c] = triangles[f].map(|i| positions[i as usize]);
-            let side = plane_side(a, b, c, light);
-            if side > 0.0 {
-                front |= 1 << j;
-            } else if side == 0.0
-                && touching.is_none()
-                && let VolumeLight::Point(p) = light
-                && coplanar_point_in_triangle(a, b, c, p)
-            {
-                *touching = Some(FaceId(f as u32));
-            }
-        }
-        front
+        (front, unsure)
     }
 
     /// A lower bound on how far (in the units of the light's homogeneous coordinates) the
@@ -300,6 +320,87 @@ impl LightTerms {
     }
 }
 
+/// The AVX2 filter, chosen at run time.
+///
+/// The crate forbids `unsafe` everywhere but here: calling a `#[target_feature]` function
+/// is `unsafe` because the CPU must have the feature, which [`avx2`] checks first. Loads are
+/// built from bounds-checked slices (`_mm256_setr_ps` of eight values, which compiles to one
+/// unaligned load), so no raw pointer is read.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+pub(crate) mod simd {
+    use super::{FILTER_ABSOLUTE, FacePlanes, LightTerms};
+    use std::arch::x86_64::{
+        __m256, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_cmp_ps, _mm256_movemask_ps,
+        _mm256_mul_ps, _mm256_set1_ps, _mm256_setr_ps, _mm256_sub_ps,
+    };
+
+    /// Whether this CPU runs AVX2 (detected once; the macro caches it).
+    #[inline]
+    pub fn avx2() -> bool {
+        std::is_x86_feature_detected!("avx2")
+    }
+
+    /// The filter over the 64 faces from `base`, eight at a time.
+    ///
+    /// # Panics
+    /// When [`avx2`] is false, or fewer than 64 faces follow `base`.
+    pub fn filter_word(p: &FacePlanes, base: usize, terms: &LightTerms) -> (u64, u64) {
+        assert!(avx2(), "the AVX2 filter needs AVX2");
+        // SAFETY: the CPU has AVX2, checked just above.
+        unsafe { filter_word_avx2(p, base, terms) }
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn lanes(xs: &[f32], j: usize) -> __m256 {
+        let a: &[f32; 8] = xs[j..j + 8].try_into().expect("eight lanes");
+        _mm256_setr_ps(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7])
+    }
+
+    #[target_feature(enable = "avx2")]
+    fn filter_word_avx2(p: &FacePlanes, base: usize, terms: &LightTerms) -> (u64, u64) {
+        let (nx, ny, nz) = (
+            &p.nx[base..base + 64],
+            &p.ny[base..base + 64],
+            &p.nz[base..base + 64],
+        );
+        let (d, bk) = (&p.d[base..base + 64], &p.bound[base..base + 64]);
+        let (lx, ly, lz, lw) = (
+            _mm256_set1_ps(terms.lx),
+            _mm256_set1_ps(terms.ly),
+            _mm256_set1_ps(terms.lz),
+            _mm256_set1_ps(terms.lw),
+        );
+        let lambda = _mm256_set1_ps(terms.lambda);
+        let absolute = _mm256_set1_ps(FILTER_ABSOLUTE);
+        let zero = _mm256_set1_ps(0.0);
+        let (mut front, mut back) = (0u64, 0u64);
+        for k in 0..8 {
+            let j = 8 * k;
+            // ((nx lx + ny ly) + nz lz) - d lw, as the scalar loop rounds it.
+            let s = _mm256_sub_ps(
+                _mm256_add_ps(
+                    _mm256_add_ps(
+                        _mm256_mul_ps(lanes(nx, j), lx),
+                        _mm256_mul_ps(lanes(ny, j), ly),
+                    ),
+                    _mm256_mul_ps(lanes(nz, j), lz),
+                ),
+                _mm256_mul_ps(lanes(d, j), lw),
+            );
+            let bound = _mm256_add_ps(_mm256_mul_ps(lanes(bk, j), lambda), absolute);
+            // Ordered comparisons: a NaN value is neither front nor back, so unsure.
+            let f = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(s, bound)) as u64;
+            let b = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(s, _mm256_sub_ps(zero, bound)))
+                as u64;
+            front |= f << j;
+            back |= b << j;
+        }
+        (front, !(front | back))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -349,6 +450,52 @@ mod tests {
                 },
             );
         }
+    }
+
+    /// The AVX2 filter gives the scalar filter's bits on every word: meshes at every scale,
+    /// lights on, near and far from face planes, and planes with NaN and infinite values.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_filter_equals_the_scalar_filter() {
+        if !simd::avx2() {
+            eprintln!("SKIPPED: this CPU has no AVX2; the scalar filter is the only one");
+            return;
+        }
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(7);
+        let mut words = 0;
+        for (scale, level) in [(1.0, 3), (1e18, 2), (1e-30, 2), (3.0, 4)] {
+            let mesh = procedural::icosphere(level, scale).unwrap();
+            let (p, t) = (mesh.positions(), mesh.triangles());
+            let mut planes = FacePlanes::new(p, t);
+            // Poison a few planes: the filter must call them unsure in both paths.
+            planes.nx[5] = f32::NAN;
+            planes.d[70] = f32::INFINITY;
+            planes.bound[130] = f32::NAN;
+            let mut lights: Vec<VolumeLight> = p
+                .iter()
+                .take(20)
+                .map(|&v| VolumeLight::Point(v * 1.0000001))
+                .collect();
+            for _ in 0..40 {
+                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+                lights.push(VolumeLight::Point(v * scale * 3.0));
+                if let Some(d) = v.try_normalize() {
+                    lights.push(VolumeLight::Directional { toward_light: d });
+                }
+            }
+            for light in lights {
+                let terms = LightTerms::new(light);
+                for base in (0..planes.len() - 63).step_by(64) {
+                    assert_eq!(
+                        simd::filter_word(&planes, base, &terms),
+                        planes.filter_word_scalar(base, 64, &terms),
+                        "scale {scale}, word at face {base}, light {light:?}"
+                    );
+                    words += 1;
+                }
+            }
+        }
+        assert!(words > 10_000, "only {words} words compared");
     }
 
     #[test]

@@ -43,7 +43,8 @@ mod winding;
 
 pub use caster::{
     CapFailure, CapFormulation, Caster, CasterError, CasterReport, MAX_CASTER_TRIANGLES,
-    MAX_CASTER_VERTICES, OpenMeshPolicy, UncappedLoop, check_caster_counts,
+    MAX_CASTER_VERTICES, OpenMeshPolicy, PairLoop, SCATTERED_BELOW, UncappedLoop,
+    check_caster_counts,
 };
 pub use culling::{Sphere, light_scissor, near_rectangle, needs_z_fail, shadow_can_reach};
 pub use external::FilterArrays;
