@@ -198,7 +198,7 @@ proptest! {
             #[cfg(feature = "parallel")]
             {
                 let mut p = Silhouette::new();
-                caster.silhouette_parallel(light, &mut p).unwrap();
+                caster.silhouette_split(light, &mut p).unwrap();
                 prop_assert_eq!(p.edges(), s.edges(), "{:?}", pair_loop);
             }
             by_loop.push(s.edges().to_vec());
@@ -399,9 +399,16 @@ proptest! {
         let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
         let (mut a, mut b) = (Silhouette::new(), Silhouette::new());
         caster.silhouette(light, &mut a).unwrap();
+        // These meshes are below PARALLEL_MIN_FACES, so test the split itself too.
         caster.silhouette_parallel(light, &mut b).unwrap();
         prop_assert_eq!(a.edges(), b.edges());
         prop_assert_eq!(a.facing(), b.facing());
+        caster.silhouette_split(light, &mut b).unwrap();
+        prop_assert_eq!(a.edges(), b.edges());
+        prop_assert_eq!(a.facing(), b.facing());
+        let mut facing = Facing::new();
+        caster.classify_split(light, &mut facing).unwrap();
+        prop_assert_eq!(a.facing(), &facing);
     }
 }
 

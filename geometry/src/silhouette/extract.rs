@@ -85,9 +85,11 @@ pub struct Silhouette {
     pub(crate) storage: Vec<DirectedEdge>,
     pub(crate) len: usize,
     pub(crate) light: Option<VolumeLight>,
-    /// Per-chunk outputs of the parallel path, kept for their capacity.
+    /// Per-run outputs of the parallel path, kept for their capacity, and their lengths.
     #[cfg(feature = "parallel")]
     pub(crate) chunks: Vec<Vec<DirectedEdge>>,
+    #[cfg(feature = "parallel")]
+    pub(crate) chunk_lens: Vec<usize>,
 }
 
 impl Silhouette {
@@ -203,7 +205,9 @@ impl Caster {
         self.check_inside(light)
     }
 
-    /// Classifies in parallel (rayon), with the same result as [`classify`](Self::classify).
+    /// Classifies in parallel (rayon), with the same result as [`classify`](Self::classify):
+    /// one contiguous run of words per rayon thread. Below [`PARALLEL_MIN_FACES`] it runs
+    /// [`classify`](Self::classify) on the calling thread.
     ///
     /// # Errors
     /// As [`classify`](Self::classify).
@@ -213,17 +217,33 @@ impl Caster {
         light: VolumeLight,
         facing: &mut Facing,
     ) -> Result<(), VolumeError> {
+        if self.face_count() < PARALLEL_MIN_FACES {
+            return self.classify(light, facing);
+        }
+        self.classify_split(light, facing)
+    }
+
+    /// [`classify_parallel`](Self::classify_parallel) at any size.
+    ///
+    /// # Errors
+    /// As [`classify`](Self::classify).
+    #[cfg(feature = "parallel")]
+    pub fn classify_split(
+        &self,
+        light: VolumeLight,
+        facing: &mut Facing,
+    ) -> Result<(), VolumeError> {
         use rayon::prelude::*;
-        const WORDS: usize = 256;
         let light = light.validate()?;
         facing.reset(self.face_count());
+        let part = parallel_part_words(facing.words.len());
         let touching = facing
             .words
-            .par_chunks_mut(WORDS)
+            .par_chunks_mut(part)
             .enumerate()
             .filter_map(|(i, words)| {
                 self.planes.classify_words(
-                    i * WORDS * 64,
+                    i * part * 64,
                     words,
                     light,
                     &self.positions,
@@ -284,8 +304,11 @@ impl Caster {
         }
     }
 
-    /// [`silhouette`](Self::silhouette) on all cores (rayon). The edges come out in the
-    /// same order as the single-threaded path.
+    /// [`silhouette`](Self::silhouette) on all cores (rayon): the faces are cut into one
+    /// contiguous run of words per rayon thread, classified in parallel, and then the runs'
+    /// edges are gathered in parallel into buffers kept in `out` (after the first call with
+    /// a caster, nothing is allocated). The edges come out in the same order as the
+    /// single-threaded path. Below [`PARALLEL_MIN_FACES`] it is the single-threaded path.
     ///
     /// # Errors
     /// As [`classify`](Self::classify).
@@ -295,35 +318,71 @@ impl Caster {
         light: VolumeLight,
         out: &mut Silhouette,
     ) -> Result<(), VolumeError> {
+        if self.face_count() < PARALLEL_MIN_FACES {
+            return self.silhouette(light, out);
+        }
+        self.silhouette_split(light, out)
+    }
+
+    /// [`silhouette_parallel`](Self::silhouette_parallel) at any size: for measuring where
+    /// the split pays (the threshold's benchmark), or for a caller whose machine differs.
+    ///
+    /// # Errors
+    /// As [`classify`](Self::classify).
+    #[cfg(feature = "parallel")]
+    pub fn silhouette_split(
+        &self,
+        light: VolumeLight,
+        out: &mut Silhouette,
+    ) -> Result<(), VolumeError> {
         use rayon::prelude::*;
-        const WORDS: usize = 256;
         out.prepare(self);
-        self.classify_parallel(light, &mut out.facing)?;
+        self.classify_split(light, &mut out.facing)?;
         let words = &out.facing.words;
-        let chunks = words.len().div_ceil(WORDS);
-        out.chunks.resize_with(chunks, Vec::new);
+        let part = parallel_part_words(words.len());
+        let parts = words.len().div_ceil(part);
+        out.chunks.resize_with(parts, Vec::new);
+        out.chunk_lens.resize(parts, 0);
         out.chunks
             .par_iter_mut()
-            .zip(words.par_chunks(WORDS))
+            .zip(out.chunk_lens.par_iter_mut())
+            .zip(words.par_chunks(part))
             .enumerate()
-            .for_each(|(i, (dst, block))| {
-                let first = i * WORDS * 64;
+            .for_each(|(i, ((dst, n), block))| {
+                let first = i * part * 64;
                 let faces = (block.len() * 64).min(self.triangles.len() - first);
-                dst.clear();
-                dst.resize(3 * faces, DirectedEdge::default());
-                let n = collect_pairs(self, first, block, words, dst);
-                dst.truncate(n);
+                // Each manifold edge is reported once, from a face of this run, and the
+                // loop writes two candidates past the last edge kept.
+                let need = (3 * faces).min(self.pair_count) + 2;
+                if dst.len() < need {
+                    dst.resize(need, DirectedEdge::default());
+                }
+                *n = collect_pairs(self, first, block, words, dst);
             });
         let mut len = 0;
-        for c in &out.chunks {
-            out.storage[len..len + c.len()].copy_from_slice(c);
-            len += c.len();
+        for (c, &n) in out.chunks.iter().zip(&out.chunk_lens) {
+            out.storage[len..len + n].copy_from_slice(&c[..n]);
+            len += n;
         }
         self.collect_rest(words, &mut out.storage, &mut len);
         out.len = len;
         out.light = Some(light);
         Ok(())
     }
+}
+
+/// Below this many faces, [`Caster::silhouette_parallel`] and
+/// [`Caster::classify_parallel`] run on the calling thread: waking rayon's workers and
+/// joining them costs about as much as the second core saves. Measured on a 2-core machine
+/// with `cargo run --release --example silhouette_parallel` (BENCHMARKS.md): the split is
+/// 0.9–1.0× one thread at 10 k–20 k faces and 1.4–1.6× from 50 k.
+#[cfg(feature = "parallel")]
+pub const PARALLEL_MIN_FACES: usize = 40_000;
+
+/// Words per parallel run: the words split evenly over rayon's threads.
+#[cfg(feature = "parallel")]
+fn parallel_part_words(words: usize) -> usize {
+    words.div_ceil(rayon::current_num_threads().max(1)).max(1)
 }
 
 impl Caster {

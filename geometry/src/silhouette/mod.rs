@@ -48,6 +48,8 @@ pub use caster::{
 };
 pub use culling::{Sphere, light_scissor, near_rectangle, needs_z_fail, shadow_can_reach};
 pub use external::FilterArrays;
+#[cfg(feature = "parallel")]
+pub use extract::PARALLEL_MIN_FACES;
 pub use extract::{DirectedEdge, NaiveSilhouette, Silhouette, VolumeError};
 pub use facing::Facing;
 pub use hierarchy::{HierarchicalSilhouette, SilhouetteHierarchy};
