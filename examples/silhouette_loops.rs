@@ -12,31 +12,12 @@
 //! cargo run --release --example silhouette_loops
 //! ```
 
-use gnomon::bench::{EngineLoop, compute_limit, lights, standard_meshes};
+use gnomon::bench::{EngineLoop, best_time, compute_limit, lights, standard_meshes};
 use gnomon::geometry::silhouette::{
     Caster, Facing, OpenMeshPolicy, PairLoop, SCATTERED_BELOW, Silhouette,
 };
 use gnomon::geometry::{Mesh, ObjOptions, load_obj};
 use std::hint::black_box;
-use std::time::Instant;
-
-/// The best of seven samples of about 20 ms each, in seconds per call of `f`.
-fn best_time(mut f: impl FnMut()) -> f64 {
-    for _ in 0..3 {
-        f();
-    }
-    let mut best = f64::MAX;
-    for _ in 0..7 {
-        let t = Instant::now();
-        let mut n = 0u32;
-        while t.elapsed().as_secs_f64() < 0.02 {
-            f();
-            n += 1;
-        }
-        best = best.min(t.elapsed().as_secs_f64() / f64::from(n));
-    }
-    best
-}
 
 fn main() -> Result<(), String> {
     let mut meshes: Vec<(String, Mesh)> = standard_meshes(false);
@@ -79,7 +60,7 @@ fn main() -> Result<(), String> {
                     (PairLoop::Masked, &mut masked),
                 ] {
                     caster.set_pair_loop(pair_loop);
-                    let t = best_time(|| {
+                    let t = best_time(7, || {
                         for &l in &path {
                             black_box(caster.silhouette(l, &mut s).ok());
                         }
@@ -89,19 +70,19 @@ fn main() -> Result<(), String> {
             }
             caster.set_pair_loop(chosen);
             let mut facing = Facing::new();
-            let classify = best_time(|| {
+            let classify = best_time(7, || {
                 for &l in &path {
                     black_box(caster.classify(l, &mut facing).ok());
                 }
             });
             let mut edges = Vec::new();
-            let engine_t = best_time(|| {
+            let engine_t = best_time(7, || {
                 for &l in &path {
                     engine.extract(black_box(l), &mut edges);
                 }
             });
             let mut bytes = vec![0u8; tris];
-            let compute = best_time(|| {
+            let compute = best_time(7, || {
                 for &l in &path {
                     black_box(compute_limit(
                         &planes,

@@ -12,28 +12,10 @@
 //! cargo run --release --example silhouette_parallel
 //! ```
 
-use gnomon::bench::lights;
+use gnomon::bench::{best_time, lights};
 use gnomon::geometry::procedural;
 use gnomon::geometry::silhouette::{Caster, OpenMeshPolicy, PARALLEL_MIN_FACES, Silhouette};
 use std::hint::black_box;
-use std::time::Instant;
-
-fn best_time(mut f: impl FnMut()) -> f64 {
-    for _ in 0..3 {
-        f();
-    }
-    let mut best = f64::MAX;
-    for _ in 0..9 {
-        let t = Instant::now();
-        let mut n = 0u32;
-        while t.elapsed().as_secs_f64() < 0.02 {
-            f();
-            n += 1;
-        }
-        best = best.min(t.elapsed().as_secs_f64() / f64::from(n));
-    }
-    best
-}
 
 fn main() -> Result<(), String> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -61,21 +43,21 @@ fn main() -> Result<(), String> {
         let (mut linear, mut split) = (f64::MAX, f64::MAX);
         // Alternate, so that drift on a shared machine hits both alike.
         for _ in 0..3 {
-            linear = linear.min(best_time(|| {
+            linear = linear.min(best_time(9, || {
                 for &l in &path {
                     black_box(caster.silhouette(l, &mut s).ok());
                 }
             }));
-            split = split.min(best_time(|| {
+            split = split.min(best_time(9, || {
                 for &l in &path {
                     black_box(caster.silhouette_split(l, &mut s).ok());
                 }
             }));
         }
-        let one = best_time(|| {
+        let one = best_time(9, || {
             black_box(caster.bandwidth_probe());
         });
-        let two = best_time(|| {
+        let two = best_time(9, || {
             std::thread::scope(|scope| {
                 let other = scope.spawn(|| black_box(caster.bandwidth_probe()));
                 black_box(caster.bandwidth_probe());

@@ -301,6 +301,26 @@ fn time_per_call(lights: usize, budget: f64, mut f: impl FnMut(usize)) -> f64 {
     samples[samples.len() / 2]
 }
 
+/// The best of `samples` runs of about 20 ms each, in seconds per call of `f` (after three
+/// warm-up calls): for the examples that compare two code paths on a shared machine, where
+/// the best sample is the one least disturbed.
+pub fn best_time(samples: u32, mut f: impl FnMut()) -> f64 {
+    for _ in 0..3 {
+        f();
+    }
+    let mut best = f64::MAX;
+    for _ in 0..samples {
+        let t = Instant::now();
+        let mut n = 0u32;
+        while t.elapsed().as_secs_f64() < 0.02 {
+            f();
+            n += 1;
+        }
+        best = best.min(t.elapsed().as_secs_f64() / f64::from(n));
+    }
+    best
+}
+
 /// Why a mesh could not be benchmarked.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BenchError {
