@@ -104,6 +104,90 @@ pub(crate) struct FacePlanes {
     /// bound `FILTER_RELATIVE · Σ|nᵢ lᵢ| + sigma · (|x|₁ + |w|)`, so the classification
     /// needs one product per face instead of four absolute products.
     pub bound: Vec<f32>,
+    /// Per face, its group of faces in exactly the same oriented plane ([`NO_GROUP`] when
+    /// no other face shares it). Every light is on the same side of all the faces of a
+    /// group, so the exact fallback decides a group once per word of faces. Built the
+    /// first time a word has two faces the filter cannot decide (a light in the plane of a
+    /// flat region), so that meshes and lights that never need it never pay for it (it
+    /// costs about a quarter of `Caster::new` on a smooth 1.3 M-face sphere).
+    pub group: std::sync::OnceLock<Vec<u32>>,
+}
+
+/// The group of a face that shares its plane with no other face.
+pub(crate) const NO_GROUP: u32 = u32::MAX;
+
+/// Groups the faces that lie in exactly the same oriented plane. Candidates share a
+/// quantised normalised plane (2^-20 of the unit normal, and of the offset over the scene's
+/// size); each is then checked exactly against its group's first face: its three vertices
+/// on that face's plane (`orient3d` = 0) and its normal pointing the same way. A group
+/// split by the quantisation only costs speed.
+fn coplanar_groups(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<u32> {
+    use robust::{Coord3D, orient3d};
+    let c3 = |v: Vec3| Coord3D {
+        x: f64::from(v.x),
+        y: f64::from(v.y),
+        z: f64::from(v.z),
+    };
+    let scale = positions
+        .iter()
+        .map(|p| p.abs().max_element())
+        .fold(0.0f32, f32::max)
+        .max(f32::MIN_POSITIVE);
+    // The quantised plane, hashed to 64 bits: faces of one plane share the hash; a
+    // collision between planes fails the exact check below (and costs only speed).
+    let q = |x: f64| (x * 1_048_576.0).round() as i64 as u64;
+    let mix = |h: u64, x: u64| (h ^ x).wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(29);
+    let normal = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
+        ((b - a).cross(c - a), a)
+    };
+    let mut keyed: Vec<(u64, u32)> = Vec::with_capacity(triangles.len());
+    for (f, t) in triangles.iter().enumerate() {
+        let (n, a) = normal(t);
+        let len = n.length();
+        if !(len > 0.0 && len.is_finite()) {
+            continue;
+        }
+        let u = n / len;
+        let key = [u.x, u.y, u.z, u.dot(a) / f64::from(scale)]
+            .into_iter()
+            .fold(0, |h, x| mix(h, q(x)));
+        keyed.push((key, f as u32));
+    }
+    keyed.sort_unstable_by_key(|&(k, _)| k);
+    let mut group = vec![NO_GROUP; triangles.len()];
+    let mut next = 0u32;
+    let mut i = 0;
+    while i < keyed.len() {
+        let mut j = i + 1;
+        while j < keyed.len() && keyed[j].0 == keyed[i].0 {
+            j += 1;
+        }
+        if j - i > 1 {
+            let r = keyed[i].1 as usize;
+            let [ra, rb, rc] = triangles[r].map(|v| c3(positions[v as usize]));
+            let (rn, mut members) = (normal(&triangles[r]).0, 0);
+            for &(_, f) in &keyed[i + 1..j] {
+                let f = f as usize;
+                let on_plane = triangles[f]
+                    .iter()
+                    .all(|&v| orient3d(ra, rb, rc, c3(positions[v as usize])) == 0.0);
+                let n = normal(&triangles[f]).0;
+                // Exactly coplanar normals are parallel; ask for a clear agreement of the
+                // f64 approximations before trusting the direction.
+                if on_plane && rn.dot(n) > 0.5 * rn.length() * n.length() {
+                    group[f] = next;
+                    members += 1;
+                }
+            }
+            if members > 0 {
+                group[r] = next;
+                next += 1;
+            }
+        }
+        i = j;
+    }
+    group
 }
 
 impl FacePlanes {
@@ -116,6 +200,7 @@ impl FacePlanes {
             d: Vec::with_capacity(n),
             sigma: Vec::with_capacity(n),
             bound: Vec::with_capacity(n),
+            group: std::sync::OnceLock::new(),
         };
         for t in triangles {
             let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
@@ -196,13 +281,27 @@ impl FacePlanes {
     ) -> u64 {
         let (mut front, mut unsure) = self.filter_word(base, count, terms);
         let light = terms.light;
-        // Phase 3: the exact predicate for the faces the filter could not decide.
+        // Phase 3: the exact predicate for the faces the filter could not decide, once per
+        // group of coplanar faces in a run (a light in the plane of a large flat region
+        // leaves all its faces unsure, and the exact stage of `orient3d` is slow).
+        let mut last: (u32, f64) = (NO_GROUP, 0.0);
+        let groups = (unsure.count_ones() >= 2).then(|| {
+            self.group
+                .get_or_init(|| coplanar_groups(positions, triangles))
+        });
         while unsure != 0 {
             let j = unsure.trailing_zeros() as usize;
             unsure &= unsure - 1;
             let f = base + j;
             let [a, b, c] = triangles[f].map(|i| positions[i as usize]);
-            let side = plane_side(a, b, c, light);
+            let g = groups.map_or(NO_GROUP, |g| g[f]);
+            let side = if g != NO_GROUP && g == last.0 {
+                last.1
+            } else {
+                let side = plane_side(a, b, c, light);
+                last = (g, side);
+                side
+            };
             if side > 0.0 {
                 front |= 1 << j;
             } else if side == 0.0
@@ -496,6 +595,67 @@ mod tests {
             }
         }
         assert!(words > 10_000, "only {words} words compared");
+    }
+
+    /// A subdivided box: each side is one group of coplanar faces, and lights in the sides'
+    /// planes (points on the planes' extensions, directions along the sides) leave whole
+    /// sides unsure. The grouped fallback gives the exact bit of every face.
+    #[test]
+    fn coplanar_groups_decide_each_face_exactly() {
+        let mesh = procedural::cuboid(Vec3::new(1.0, 0.75, 0.5), 12).unwrap();
+        let (p, t) = (mesh.positions(), mesh.triangles());
+        let planes = FacePlanes::new(p, t);
+        assert!(
+            planes.group.get().is_none(),
+            "groups are built when first needed"
+        );
+        let mut groups: Vec<u32> = coplanar_groups(p, t);
+        groups.sort_unstable();
+        groups.dedup();
+        assert_eq!(groups, (0..6).collect::<Vec<u32>>(), "one group per side");
+        let b = mesh.bounds().unwrap();
+        let lights = [
+            VolumeLight::Point(Vec3::new(b.max.x, 3.0, 0.2)),
+            VolumeLight::Point(Vec3::new(-2.0, b.min.y, 5.0)),
+            VolumeLight::Point(Vec3::new(b.max.x, b.max.y, 9.0)),
+            VolumeLight::Directional {
+                toward_light: Vec3::X,
+            },
+            VolumeLight::Directional {
+                toward_light: Vec3::new(0.0, 0.6, -0.8),
+            },
+        ];
+        for light in lights {
+            check_against_exact(p, t, light);
+        }
+        let planes = FacePlanes::new(p, t);
+        let mut words = vec![0u64; t.len().div_ceil(64)];
+        let _ = planes.classify_words(0, &mut words, lights[0], p, t);
+        assert!(
+            planes.group.get().is_some(),
+            "a light in a side's plane builds them"
+        );
+        // A face in no group, and a face whose twin group member is reversed, stay apart.
+        let flipped: Vec<[u32; 3]> = t
+            .iter()
+            .enumerate()
+            .map(|(f, &[a, b, c])| if f % 7 == 0 { [a, c, b] } else { [a, b, c] })
+            .collect();
+        let group = coplanar_groups(p, &flipped);
+        for (f, tri) in flipped.iter().enumerate() {
+            for (g, other) in flipped.iter().enumerate() {
+                if group[f] != NO_GROUP && group[f] == group[g] {
+                    let n = |t: &[u32; 3]| {
+                        let [a, b, c] = t.map(|i| p[i as usize]);
+                        (b - a).cross(c - a)
+                    };
+                    assert!(n(tri).dot(n(other)) > 0.0, "faces {f} and {g}");
+                }
+            }
+        }
+        for light in lights {
+            check_against_exact(p, &flipped, light);
+        }
     }
 
     #[test]
