@@ -207,6 +207,52 @@ proptest! {
     }
 }
 
+/// A point light on the surface gives the same error, naming the same lowest face, from
+/// the split classification (faces in both runs hold the light) as from the linear one.
+#[cfg(feature = "parallel")]
+#[test]
+fn the_split_names_the_lowest_face_holding_the_light() {
+    let sphere = procedural::icosphere(5, 1.0).unwrap();
+    let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+    // Vertices whose faces lie in both halves of the face order (both runs on two threads).
+    let half = sphere.triangle_count() / 2;
+    let mut first_half = vec![false; sphere.vertex_count()];
+    let mut second_half = vec![false; sphere.vertex_count()];
+    for (f, t) in sphere.triangles().iter().enumerate() {
+        for &v in t {
+            if f < half {
+                first_half[v as usize] = true;
+            } else {
+                second_half[v as usize] = true;
+            }
+        }
+    }
+    let straddling: Vec<usize> = (0..sphere.vertex_count())
+        .filter(|&v| first_half[v] && second_half[v])
+        .take(8)
+        .collect();
+    assert!(
+        !straddling.is_empty(),
+        "no vertex with faces in both halves"
+    );
+    for light in straddling
+        .iter()
+        .map(|&v| VolumeLight::Point(sphere.positions()[v]))
+    {
+        let (mut a, mut b) = (Facing::new(), Facing::new());
+        let linear = caster.classify(light, &mut a).unwrap_err();
+        let split = caster.classify_split(light, &mut b).unwrap_err();
+        assert!(
+            matches!(linear, VolumeError::LightOnSurface { .. }),
+            "{linear:?}"
+        );
+        assert_eq!(linear, split);
+        let mut s = Silhouette::new();
+        assert_eq!(caster.silhouette_split(light, &mut s).unwrap_err(), linear);
+        assert!(s.edges().is_empty());
+    }
+}
+
 /// The caster chooses the masked loop for a scattered face order and the branching loop
 /// for a mesh's own coherent order.
 #[test]

@@ -233,24 +233,29 @@ impl Caster {
         light: VolumeLight,
         facing: &mut Facing,
     ) -> Result<(), VolumeError> {
-        use rayon::prelude::*;
         let light = light.validate()?;
         facing.reset(self.face_count());
         let part = parallel_part_words(facing.words.len());
-        let touching = facing
-            .words
-            .par_chunks_mut(part)
-            .enumerate()
-            .filter_map(|(i, words)| {
-                self.planes.classify_words(
-                    i * part * 64,
-                    words,
-                    light,
-                    &self.positions,
-                    &self.triangles,
-                )
-            })
-            .min_by_key(|f| f.0);
+        // The lowest face with the light on it, over the runs.
+        let lowest = std::sync::atomic::AtomicU32::new(u32::MAX);
+        let run = |i: usize, words: &mut [u64]| {
+            let touching = self.planes.classify_words(
+                i * part * 64,
+                words,
+                light,
+                &self.positions,
+                &self.triangles,
+            );
+            if let Some(f) = touching {
+                lowest.fetch_min(f.0, std::sync::atomic::Ordering::Relaxed);
+            }
+        };
+        in_parts(facing.words.chunks_mut(part).enumerate(), |(i, words)| {
+            run(i, words)
+        });
+        let touching = Some(lowest.into_inner())
+            .filter(|&f| f != u32::MAX)
+            .map(FaceId);
         if let Some(face) = touching {
             return Err(VolumeError::LightOnSurface { face });
         }
@@ -335,7 +340,6 @@ impl Caster {
         light: VolumeLight,
         out: &mut Silhouette,
     ) -> Result<(), VolumeError> {
-        use rayon::prelude::*;
         out.prepare(self);
         self.classify_split(light, &mut out.facing)?;
         let words = &out.facing.words;
@@ -343,22 +347,23 @@ impl Caster {
         let parts = words.len().div_ceil(part);
         out.chunks.resize_with(parts, Vec::new);
         out.chunk_lens.resize(parts, 0);
-        out.chunks
-            .par_iter_mut()
-            .zip(out.chunk_lens.par_iter_mut())
-            .zip(words.par_chunks(part))
-            .enumerate()
-            .for_each(|(i, ((dst, n), block))| {
-                let first = i * part * 64;
-                let faces = (block.len() * 64).min(self.triangles.len() - first);
-                // Each manifold edge is reported once, from a face of this run, and the
-                // loop writes two candidates past the last edge kept.
-                let need = (3 * faces).min(self.pair_count) + 2;
-                if dst.len() < need {
-                    dst.resize(need, DirectedEdge::default());
-                }
-                *n = collect_pairs(self, first, block, words, dst);
-            });
+        let runs = out
+            .chunks
+            .iter_mut()
+            .zip(out.chunk_lens.iter_mut())
+            .zip(words.chunks(part))
+            .enumerate();
+        in_parts(runs, |(i, ((dst, n), block))| {
+            let first = i * part * 64;
+            let faces = (block.len() * 64).min(self.triangles.len() - first);
+            // Each manifold edge is reported once, from a face of this run, and the loop
+            // writes two candidates past the last edge kept.
+            let need = (3 * faces).min(self.pair_count) + 2;
+            if dst.len() < need {
+                dst.resize(need, DirectedEdge::default());
+            }
+            *n = collect_pairs(self, first, block, words, dst);
+        });
         let mut len = 0;
         for (c, &n) in out.chunks.iter().zip(&out.chunk_lens) {
             out.storage[len..len + n].copy_from_slice(&c[..n]);
@@ -383,6 +388,26 @@ pub const PARALLEL_MIN_FACES: usize = 40_000;
 #[cfg(feature = "parallel")]
 fn parallel_part_words(words: usize) -> usize {
     words.div_ceil(rayon::current_num_threads().max(1)).max(1)
+}
+
+/// Runs `work` on every item: the first on the calling thread, the others as rayon tasks,
+/// and returns when all are done. The caller works instead of waiting: with
+/// `par_iter` from outside the pool, the caller sleeps while rayon's workers (as many as
+/// cores) take every part, and on this 2-core machine both parts often ran one after the
+/// other on one core, at 0.6–1.0× one thread, in some 80 ms windows of `gnomon bench
+/// silhouettes`.
+#[cfg(feature = "parallel")]
+fn in_parts<T: Send>(mut items: impl Iterator<Item = T>, work: impl Fn(T) + Sync) {
+    let Some(first) = items.next() else {
+        return;
+    };
+    let work = &work;
+    rayon::in_place_scope(|scope| {
+        for item in items {
+            scope.spawn(move |_| work(item));
+        }
+        work(first);
+    });
 }
 
 impl Caster {
