@@ -380,7 +380,7 @@ impl Caster {
 /// [`Caster::classify_parallel`] run on the calling thread: waking rayon's workers and
 /// joining them costs about as much as the second core saves. Measured on a 2-core machine
 /// with `cargo run --release --example silhouette_parallel` (BENCHMARKS.md): the split is
-/// 0.9–1.0× one thread at 10 k–20 k faces and 1.4–1.6× from 50 k.
+/// 0.8× one thread at 10 k–20 k faces and 1.4–2.3× from 50 k.
 #[cfg(feature = "parallel")]
 pub const PARALLEL_MIN_FACES: usize = 40_000;
 

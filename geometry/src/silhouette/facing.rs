@@ -109,7 +109,7 @@ pub(crate) struct FacePlanes {
     /// group, so the exact fallback decides a group once per word of faces. Built the
     /// first time a word has two faces the filter cannot decide (a light in the plane of a
     /// flat region), so that meshes and lights that never need it never pay for it (it
-    /// costs about a quarter of `Caster::new` on a smooth 1.3 M-face sphere).
+    /// costs 35–60% of `Caster::new` on a smooth 1.3 M-face sphere when built eagerly).
     pub group: std::sync::OnceLock<Vec<u32>>,
 }
 
