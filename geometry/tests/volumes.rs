@@ -192,6 +192,7 @@ proptest! {
         let mut by_loop = Vec::new();
         for pair_loop in [PairLoop::Branching, PairLoop::Masked] {
             caster.set_pair_loop(pair_loop);
+            prop_assert_eq!(caster.pair_loop(), pair_loop);
             let mut s = Silhouette::new();
             caster.silhouette(light, &mut s).unwrap();
             prop_assert_eq!(&s.sorted_edges(), &naive, "{:?}", pair_loop);
@@ -200,8 +201,9 @@ proptest! {
                 let mut p = Silhouette::new();
                 caster.silhouette_split(light, &mut p).unwrap();
                 prop_assert_eq!(p.edges(), s.edges(), "{:?}", pair_loop);
+                prop_assert_eq!(p.words_visited(), s.words_visited());
             }
-            by_loop.push(s.edges().to_vec());
+            by_loop.push((s.edges().to_vec(), s.words_visited()));
         }
         prop_assert_eq!(&by_loop[0], &by_loop[1]);
     }
@@ -250,6 +252,88 @@ fn the_split_names_the_lowest_face_holding_the_light() {
         let mut s = Silhouette::new();
         assert_eq!(caster.silhouette_split(light, &mut s).unwrap_err(), linear);
         assert!(s.edges().is_empty());
+    }
+}
+
+/// The word skip on spheres of 20 k and 82 k faces, whose words are often all light-facing:
+/// along 96 lights (directions, and points from just off the surface to far away) the
+/// edges are the naive loop's, and the skip leaves most words unvisited.
+#[test]
+fn the_word_skip_keeps_every_edge_and_skips_most_words() {
+    for level in [5, 6] {
+        let sphere = procedural::icosphere(level, 1.0).unwrap();
+        let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+        let naive = NaiveSilhouette::new(&caster);
+        let words = caster.face_count().div_ceil(64);
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(level.into());
+        let mut s = Silhouette::new();
+        let (mut visited, mut lights) = (0, 0);
+        for k in 0..96 {
+            let d = loop {
+                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+                if let Some(u) = v.try_normalize() {
+                    break u;
+                }
+            };
+            let light = match k % 3 {
+                0 => VolumeLight::Directional { toward_light: d },
+                1 => VolumeLight::Point(d * 1.05),
+                _ => VolumeLight::Point(d * 4.0),
+            };
+            caster.silhouette(light, &mut s).unwrap();
+            let mut expected = naive.extract(&caster, light).unwrap();
+            expected.sort_unstable();
+            assert_eq!(s.sorted_edges(), expected, "level {level}, light {light:?}");
+            visited += s.words_visited();
+            lights += 1;
+        }
+        // Measured: 14.4% of the words at level 5 and 7.4% at level 6 (over the lights);
+        // without the skip, every word with a light-facing face is visited (over half).
+        let share = visited as f64 / (words * lights) as f64;
+        assert!(
+            share < 0.2,
+            "level {level}: {share:.3} of the words visited"
+        );
+    }
+}
+
+/// Double-sided triangles (two faces on the same vertices, opposite windings) are closed,
+/// and every one of their edges is a silhouette edge: each light-facing face reports all
+/// three. The pair loops' room for the candidate edges they write past the last one kept,
+/// and each parallel run's room, are tested at the most edges a caster can give: one
+/// such triangle, and 200 of them side by side (several words, so several runs).
+#[test]
+fn every_edge_a_silhouette_edge_fits_both_pair_loops() {
+    for count in [1u32, 200] {
+        let mut p = Vec::new();
+        let mut t = Vec::new();
+        for k in 0..count {
+            let o = Vec3::new(k as f32 * 2.0, 0.0, 0.0);
+            let v = 3 * k;
+            p.extend([o, o + Vec3::X, o + Vec3::Y]);
+            t.extend([[v, v + 1, v + 2], [v, v + 2, v + 1]]);
+        }
+        let mesh = Mesh::new(p, t).unwrap();
+        let mut caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        assert_eq!(caster.max_silhouette_edges(), 3 * count as usize);
+        for pair_loop in [PairLoop::Branching, PairLoop::Masked] {
+            caster.set_pair_loop(pair_loop);
+            for light in [
+                VolumeLight::Point(Vec3::new(0.2, 0.2, 1.0)),
+                VolumeLight::Point(Vec3::new(0.2, 0.2, -1.0)),
+            ] {
+                let mut s = Silhouette::new();
+                caster.silhouette(light, &mut s).unwrap();
+                assert_eq!(s.edges().len(), 3 * count as usize, "{pair_loop:?}");
+                check_loops(s.edges());
+                #[cfg(feature = "parallel")]
+                {
+                    let mut split = Silhouette::new();
+                    caster.silhouette_split(light, &mut split).unwrap();
+                    assert_eq!(split.edges(), s.edges(), "{pair_loop:?}");
+                }
+            }
+        }
     }
 }
 
@@ -454,6 +538,9 @@ proptest! {
         prop_assert_eq!(a.facing(), b.facing());
         let mut facing = Facing::new();
         caster.classify_split(light, &mut facing).unwrap();
+        prop_assert_eq!(a.facing(), &facing);
+        let mut facing = Facing::new();
+        caster.classify_parallel(light, &mut facing).unwrap();
         prop_assert_eq!(a.facing(), &facing);
     }
 }

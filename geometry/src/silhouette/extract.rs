@@ -85,11 +85,13 @@ pub struct Silhouette {
     pub(crate) storage: Vec<DirectedEdge>,
     pub(crate) len: usize,
     pub(crate) light: Option<VolumeLight>,
+    /// Words of 64 faces the pair loop visited in the last extraction.
+    pub(crate) words_visited: usize,
     /// Per-run outputs of the parallel path, kept for their capacity, and their lengths.
     #[cfg(feature = "parallel")]
     pub(crate) chunks: Vec<Vec<DirectedEdge>>,
     #[cfg(feature = "parallel")]
-    pub(crate) chunk_lens: Vec<usize>,
+    pub(crate) chunk_lens: Vec<(usize, usize)>,
 }
 
 impl Silhouette {
@@ -118,6 +120,15 @@ impl Silhouette {
         self.light
     }
 
+    /// How many words of 64 faces the linear (or parallel) pair loop visited in the last
+    /// extraction: the others held no light-facing face, or only light-facing faces whose
+    /// twins are all light-facing too, and were skipped whole. Zero after the other
+    /// extractors and after an error.
+    #[must_use]
+    pub fn words_visited(&self) -> usize {
+        self.words_visited
+    }
+
     /// Sorted edges, for comparing implementations.
     #[must_use]
     pub fn sorted_edges(&self) -> Vec<DirectedEdge> {
@@ -134,6 +145,7 @@ impl Silhouette {
         }
         self.len = 0;
         self.light = None;
+        self.words_visited = 0;
     }
 }
 
@@ -282,9 +294,10 @@ impl Caster {
     pub(crate) fn collect_edges(&self, out: &mut Silhouette) {
         let words = &out.facing.words;
         let storage = &mut out.storage[..];
-        let mut len = collect_pairs(self, 0, words, words, storage);
+        let (mut len, visited) = collect_pairs(self, 0, words, words, storage);
         self.collect_rest(words, storage, &mut len);
         out.len = len;
+        out.words_visited = visited;
     }
 
     pub(crate) fn collect_rest(
@@ -346,7 +359,7 @@ impl Caster {
         let part = parallel_part_words(words.len());
         let parts = words.len().div_ceil(part);
         out.chunks.resize_with(parts, Vec::new);
-        out.chunk_lens.resize(parts, 0);
+        out.chunk_lens.resize(parts, (0, 0));
         let runs = out
             .chunks
             .iter_mut()
@@ -364,13 +377,15 @@ impl Caster {
             }
             *n = collect_pairs(self, first, block, words, dst);
         });
-        let mut len = 0;
-        for (c, &n) in out.chunks.iter().zip(&out.chunk_lens) {
+        let (mut len, mut visited) = (0, 0);
+        for (c, &(n, v)) in out.chunks.iter().zip(&out.chunk_lens) {
             out.storage[len..len + n].copy_from_slice(&c[..n]);
             len += n;
+            visited += v;
         }
         self.collect_rest(words, &mut out.storage, &mut len);
         out.len = len;
+        out.words_visited = visited;
         out.light = Some(light);
         Ok(())
     }
@@ -476,7 +491,7 @@ fn collect_pairs(
     block: &[u64],
     words: &[u64],
     out: &mut [DirectedEdge],
-) -> usize {
+) -> (usize, usize) {
     let faces = caster.triangles.len();
     // The word of block `b` when all its faces face the light.
     let full = |b: usize| {
@@ -488,7 +503,7 @@ fn collect_pairs(
         from: VertexId(v[i]),
         to: VertexId(v[(i + 1) % 3]),
     };
-    let mut len = 0;
+    let (mut len, mut visited) = (0, 0);
     for (w, &word) in block.iter().enumerate() {
         let b = first / 64 + w;
         if word == 0 {
@@ -505,6 +520,7 @@ fn collect_pairs(
                 continue;
             }
         }
+        visited += 1;
         let mut m = word;
         match caster.pair_loop {
             PairLoop::Branching => {
@@ -547,7 +563,7 @@ fn collect_pairs(
             }
         }
     }
-    len
+    (len, visited)
 }
 
 /// The textbook silhouette: a hash map from each undirected edge to its faces, and, per
