@@ -288,7 +288,7 @@ fn the_word_skip_keeps_every_edge_and_skips_most_words() {
             lights += 1;
         }
         // Measured: 14.4% of the words at level 5 and 7.4% at level 6 (over the lights);
-        // without the skip, every word with a light-facing face is visited (over half).
+        // with the skip disabled (every block marked never-skip) this bound fails.
         let share = visited as f64 / (words * lights) as f64;
         assert!(
             share < 0.2,
