@@ -288,10 +288,11 @@ fn the_word_skip_keeps_every_edge_and_skips_most_words() {
             lights += 1;
         }
         // Measured: 14.4% of the words at level 5 and 7.4% at level 6 (over the lights);
-        // with the skip disabled (every block marked never-skip) this bound fails.
+        // with the skip disabled (every block marked never-skip) the upper bound fails, and
+        // with a count that never counts, the lower one.
         let share = visited as f64 / (words * lights) as f64;
         assert!(
-            share < 0.2,
+            (0.03..0.2).contains(&share),
             "level {level}: {share:.3} of the words visited"
         );
     }
