@@ -257,13 +257,25 @@ fn the_split_names_the_lowest_face_holding_the_light() {
 
 /// The word skip on spheres of 20 k and 82 k faces, whose words are often all light-facing:
 /// along 96 lights (directions, and points from just off the surface to far away) the
-/// edges are the naive loop's, and the skip leaves most words unvisited.
+/// edges are those of every light-facing face whose twin faces away, and the skip leaves
+/// most words unvisited.
+///
+/// The per-light oracle is a twin map built here once, read with the run's own facing bits:
+/// it checks the pair loop and its skip, not the facing filter. Every eighth light is also
+/// checked against [`NaiveSilhouette`], whose exact predicate is independent of the filter;
+/// the naive loop on all 96 lights took 9 of this test's 11.5 s in a debug build.
 #[test]
 fn the_word_skip_keeps_every_edge_and_skips_most_words() {
     for level in [5, 6] {
         let sphere = procedural::icosphere(level, 1.0).unwrap();
         let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
         let naive = NaiveSilhouette::new(&caster);
+        let twin: HashMap<(u32, u32), u32> = caster
+            .triangles()
+            .iter()
+            .enumerate()
+            .flat_map(|(f, t)| (0..3).map(move |i| ((t[i], t[(i + 1) % 3]), f as u32)))
+            .collect();
         let words = caster.face_count().div_ceil(64);
         let mut rng = gnomon_shadowmath::rng::SplitMix64::new(level.into());
         let mut s = Silhouette::new();
@@ -281,9 +293,29 @@ fn the_word_skip_keeps_every_edge_and_skips_most_words() {
                 _ => VolumeLight::Point(d * 4.0),
             };
             caster.silhouette(light, &mut s).unwrap();
-            let mut expected = naive.extract(&caster, light).unwrap();
+            let lit = |f: u32| s.facing().faces_light(gnomon_geometry::FaceId(f));
+            let mut expected: Vec<DirectedEdge> = (0..caster.face_count() as u32)
+                .filter(|&f| lit(f))
+                .flat_map(|f| {
+                    let t = caster.triangles()[f as usize];
+                    (0..3).map(move |i| (t[i], t[(i + 1) % 3]))
+                })
+                .filter(|&(a, b)| !lit(twin[&(b, a)]))
+                .map(|(a, b)| DirectedEdge {
+                    from: VertexId(a),
+                    to: VertexId(b),
+                })
+                .collect();
             expected.sort_unstable();
             assert_eq!(s.sorted_edges(), expected, "level {level}, light {light:?}");
+            if k % 8 == 0 {
+                let mut naive_edges = naive.extract(&caster, light).unwrap();
+                naive_edges.sort_unstable();
+                assert_eq!(
+                    naive_edges, expected,
+                    "naive, level {level}, light {light:?}"
+                );
+            }
             visited += s.words_visited();
             lights += 1;
         }
