@@ -330,6 +330,92 @@ fn the_word_skip_keeps_every_edge_and_skips_most_words() {
     }
 }
 
+/// Edges that are not a plain pair of opposite half-edges, against [`NaiveSilhouette`], which
+/// groups each edge's faces by direction on its own: three pages on one spine, a cube with
+/// one face wound backwards (its edges have two faces running the same way), and two
+/// tetrahedra sharing an edge (four faces, two each way: closed, so light-facing caps). The
+/// first two are open and take Doom's rule. A caster that mixed up which of an edge's faces
+/// run forward, or paired two faces running the same way, reverses or loses edges here.
+#[test]
+fn non_manifold_edges_give_the_naive_edges() {
+    let book = Mesh::new(
+        vec![
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::X,
+            Vec3::new(-0.5, 0.5, 0.8),
+            Vec3::new(-0.5, 0.4, -0.9),
+        ],
+        vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+    )
+    .unwrap();
+    let (p, mut t) = procedural::cuboid(Vec3::ONE, 1).unwrap().into_parts();
+    let top = t
+        .iter()
+        .position(|f| f.iter().all(|&i| p[i as usize].y > 0.5))
+        .unwrap();
+    t[top].swap(1, 2);
+    let flipped = Mesh::new(p, t).unwrap();
+    let tetra = |apex: Vec3| {
+        let (a, b, c) = (Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0), apex);
+        let d = apex.with_y(-apex.y).with_z(-apex.z * 0.5);
+        [a, b, c, d]
+    };
+    let mut p: Vec<Vec3> = tetra(Vec3::new(0.1, 0.8, 0.5)).to_vec();
+    p.extend(&tetra(Vec3::new(-0.2, -0.3, -0.9))[2..]);
+    let faces = |c: u32, d: u32| {
+        let mut f = [[0, 1, c], [0, c, d], [1, d, c], [0, d, 1]];
+        let [pa, pb, pc, pd] = [0, 1, c, d].map(|i| p[i as usize]);
+        if (pb - pa).cross(pc - pa).dot(pd - pa) > 0.0 {
+            f.iter_mut().for_each(|t| t.swap(1, 2));
+        }
+        f
+    };
+    let mut t = faces(2, 3).to_vec();
+    t.extend(faces(4, 5));
+    let twins = Mesh::new(p, t).unwrap();
+    let mut rng = gnomon_shadowmath::rng::SplitMix64::new(7);
+    for (name, mesh, formulation) in [
+        ("book", &book, CapFormulation::DarkFaces),
+        ("flipped", &flipped, CapFormulation::DarkFaces),
+        ("twin tetrahedra", &twins, CapFormulation::LightFacing),
+    ] {
+        let caster = Caster::new(mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+        assert_eq!(caster.formulation(), formulation, "{name}");
+        assert!(caster.report().multiplicity_edges > 0, "{name}");
+        let naive = NaiveSilhouette::new(&caster);
+        let mut s = Silhouette::new();
+        let mut reversed = 0;
+        for k in 0..64 {
+            let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            let Some(d) = v.try_normalize() else { continue };
+            let light = if k % 2 == 0 {
+                VolumeLight::Directional { toward_light: d }
+            } else {
+                VolumeLight::Point(d * 3.0)
+            };
+            caster.silhouette(light, &mut s).unwrap();
+            let mut expected = naive.extract(&caster, light).unwrap();
+            expected.sort_unstable();
+            assert_eq!(s.sorted_edges(), expected, "{name}, light {light:?}");
+            check_loops(s.edges());
+            let mut back: Vec<DirectedEdge> = expected
+                .iter()
+                .map(|e| DirectedEdge {
+                    from: e.to,
+                    to: e.from,
+                })
+                .collect();
+            back.sort_unstable();
+            reversed += usize::from(back != expected);
+        }
+        assert!(
+            reversed > 32,
+            "{name}: the edges' directions were checked on {reversed} lights"
+        );
+    }
+}
+
 /// Double-sided triangles (two faces on the same vertices, opposite windings) are closed,
 /// and every one of their edges is a silhouette edge: each light-facing face reports all
 /// three. The pair loops' room for the candidate edges they write past the last one kept,
@@ -938,6 +1024,51 @@ fn cap_failures_say_why() {
     }
     .to_string();
     assert!(s.contains("0.250") && s.contains("plane"), "{s}");
+}
+
+/// The caster's report, printed, says what preparing it did: the open box's one planar hole
+/// capped, and a sphere cut by a saddle left open (its loop is not planar), with Doom's
+/// rule for what stays open.
+#[test]
+fn caster_reports_say_what_was_done() {
+    let capped = Caster::new(&open_box(), OpenMeshPolicy::CapHoles).unwrap();
+    let text = capped.report().to_string();
+    let triangles = capped.report().cap_triangles;
+    assert!(triangles > 0, "{text}");
+    for line in [
+        "policy: CapHoles\n".to_string(),
+        "caps: LightFacing\n".to_string(),
+        format!("capped loops: 1 ({triangles} triangles)\n"),
+        "boundary edges left: 0\n".to_string(),
+        "edges counted by multiplicity: 0\n".to_string(),
+    ] {
+        assert!(text.contains(&line), "{line:?} not in {text:?}");
+    }
+    let (p, t) = procedural::icosphere(3, 1.0).unwrap().into_parts();
+    let keep: Vec<[u32; 3]> = t
+        .into_iter()
+        .filter(|f| {
+            let c = f.iter().map(|&i| p[i as usize]).sum::<Vec3>() / 3.0;
+            c.y < 0.2 + 0.8 * (c.x * c.x - c.z * c.z)
+        })
+        .collect();
+    let open = Caster::new(&Mesh::new(p, keep).unwrap(), OpenMeshPolicy::CapHoles).unwrap();
+    let report = open.report();
+    let text = report.to_string();
+    assert_eq!(report.uncapped_loops.len(), 1, "{text}");
+    let l = &report.uncapped_loops[0];
+    let line = format!(
+        "uncapped loop of {} vertices from vertex {}: {}\n",
+        l.vertices.len(),
+        l.vertices[0].0,
+        l.reason
+    );
+    assert!(text.contains(&line), "{line:?} not in {text:?}");
+    assert!(text.contains("caps: DarkFaces\n"), "{text}");
+    assert!(
+        text.contains(&format!("boundary edges left: {}\n", l.vertices.len())),
+        "{text}"
+    );
 }
 
 /// A closed mesh with inexact coordinates (scaled and moved by values f32 cannot hold), so
