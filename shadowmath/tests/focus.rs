@@ -240,23 +240,61 @@ fn warps_fall_back_to_uniform_when_light_follows_the_view() {
     assert!(d.degenerated.is_none() && d.lispsm_near.is_some(), "{d:?}");
 }
 
+/// Lights whose source is behind the camera: in post-perspective space the light lands
+/// beyond infinity and PSM must flip its depth (Stamminger & Drettakis' inverted light).
+/// For three such lights the fit keeps PSM (no fallback), says the light is behind, covers
+/// every visible point, and keeps depth in order along each light ray: a point moved toward
+/// the light maps nearer. With the light straight along the view axis it lies inside the
+/// post-perspective body, and the fallback says so.
 #[test]
 fn psm_handles_the_light_behind_the_camera() {
-    // Camera looking away from the light's source direction: the light travels along the
-    // view direction, so in post-perspective space it sits behind.
     let cam = camera(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, -0.3, -1.0)).unwrap();
     let o = FocusOptions {
         fit: Fit::Tight,
         warp: Warp::Psm,
         resolution: 1024,
     };
-    let behind =
-        fit_directional(&cam, (0.1, 60.0), Vec3::new(0.0, -0.5, -1.0), &scene(), o).unwrap();
-    let front = fit_directional(&cam, (0.1, 60.0), Vec3::new(0.0, -0.5, 1.0), &scene(), o).unwrap();
-    assert_ne!(
-        behind.diagnostics.psm_light_behind, front.diagnostics.psm_light_behind,
-        "{:?} {:?}",
-        behind.diagnostics, front.diagnostics
+    let slice = (0.1, 60.0);
+    for (k, dir) in [
+        Vec3::new(1.0, -0.5, -1.0),
+        Vec3::new(0.0, -1.0, -0.3),
+        Vec3::new(0.7, -1.0, -0.5),
+        Vec3::new(0.0, -0.5, 1.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let behind = k < 3;
+        let map = fit_directional(&cam, slice, dir, &scene(), o).unwrap();
+        let d = map.diagnostics;
+        assert_eq!(d.degenerated, None, "{dir}: {d:?}");
+        assert_eq!(d.psm_light_behind, Some(behind), "{dir}: {d:?}");
+        let toward_light = -dir.normalize();
+        let mut ordered = 0;
+        let points = visible_points(&cam, slice, k as u64);
+        for &p in &points {
+            let (_, _, depth) = covered(&map.light_clip_from_world, p)
+                .unwrap_or_else(|| panic!("{dir}: {p} not covered"));
+            let q = p + toward_light * 0.5;
+            if let Some((_, _, nearer)) = covered(&map.light_clip_from_world, q) {
+                assert!(
+                    nearer < depth,
+                    "{dir}: {q} maps behind {p}: {nearer} >= {depth}"
+                );
+                ordered += 1;
+            }
+        }
+        assert!(
+            ordered * 2 > points.len(),
+            "{dir}: {ordered} of {} ordered",
+            points.len()
+        );
+    }
+    let along = fit_directional(&cam, slice, Vec3::new(0.0, -0.5, -1.0), &scene(), o).unwrap();
+    assert_eq!(along.diagnostics.psm_light_behind, Some(true));
+    assert_eq!(
+        along.diagnostics.degenerated,
+        Some("PSM: the light lies inside the post-perspective body")
     );
 }
 
