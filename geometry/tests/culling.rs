@@ -266,3 +266,75 @@ fn a_light_wholly_off_screen_has_no_scissor() {
     };
     assert_eq!(light_scissor(&m, aside, 400, 400), None);
 }
+
+/// Perspective and orthographic cameras at random places: each corner of the near
+/// rectangle lies on the near plane and projects to its corner of the screen, in the
+/// documented order (bottom left, bottom right, top right, top left).
+fn any_camera() -> impl Strategy<Value = Camera> {
+    (
+        vec3(6.0),
+        vec3(1.0),
+        0.3f32..1.5,
+        0.05f32..1.0,
+        0.5f32..3.0,
+        any::<bool>(),
+    )
+        .prop_filter_map("degenerate camera", |(eye, dir, fov, near, half, ortho)| {
+            let dir = dir.try_normalize()?;
+            let up = if dir.y.abs() > 0.9 { Vec3::X } else { Vec3::Y };
+            let projection = if ortho {
+                Projection::Orthographic {
+                    half_width: half * 1.5,
+                    half_height: half,
+                    near,
+                    far: near + 20.0,
+                }
+            } else {
+                Projection::Perspective {
+                    fov_y_radians: fov,
+                    aspect: 1.5,
+                    near,
+                    far: None,
+                }
+            };
+            Camera::look_at(eye, eye + dir, up, projection).ok()
+        })
+}
+
+proptest! {
+    #[test]
+    fn the_near_rectangle_is_the_screen_on_the_near_plane(cam in any_camera()) {
+        let near = match cam.projection {
+            Projection::Perspective { near, .. } | Projection::Orthographic { near, .. } => near,
+        };
+        let m = cam.clip_from_world();
+        let f = cam.forward.normalize();
+        let screen = [Vec2::new(-1.0, -1.0), Vec2::new(1.0, -1.0), Vec2::ONE, Vec2::new(-1.0, 1.0)];
+        for (corner, want) in near_rectangle(&cam).into_iter().zip(screen) {
+            prop_assert!(((corner - cam.eye).dot(f) - near).abs() < 1e-5 * (1.0 + near), "{corner} off the near plane");
+            let c = m * corner.extend(1.0);
+            let ndc = c.truncate().truncate() / c.w;
+            prop_assert!(ndc.distance(want) < 1e-4, "{corner} projects to {ndc}, not {want}");
+        }
+    }
+}
+
+/// The sphere around a box passes through all eight of its corners.
+#[test]
+fn the_sphere_around_a_box_touches_its_corners() {
+    let b = Aabb::new(Vec3::new(-1.0, 2.0, 0.5), Vec3::new(3.0, 2.5, 4.0));
+    let s = Sphere::around(&b);
+    assert_eq!(s.centre, Vec3::new(1.0, 2.25, 2.25));
+    for k in 0..8 {
+        let corner = Vec3::new(
+            if k & 1 == 0 { b.min.x } else { b.max.x },
+            if k & 2 == 0 { b.min.y } else { b.max.y },
+            if k & 4 == 0 { b.min.z } else { b.max.z },
+        );
+        assert!(
+            (corner.distance(s.centre) - s.radius).abs() < 1e-5,
+            "{corner}: radius {}",
+            s.radius
+        );
+    }
+}

@@ -1071,6 +1071,51 @@ fn caster_reports_say_what_was_done() {
     );
 }
 
+/// The planarity test of a hole, on a box without its top whose rim is bent into a saddle:
+/// two opposite top corners raised by `h`, the other two lowered by `h`. By symmetry the
+/// rim's normal is +y and its centre on y = 1, so its deviation is `h`, and over the rim's
+/// diagonal, sqrt(8 + 4h²), that is the reported relative deviation. Caps are refused above
+/// 0.25 (h > 0.816): h = 0.5 is capped, h = 1.2 is refused with 0.3235.
+#[test]
+fn a_bent_rim_is_capped_only_while_nearly_planar() {
+    let (p, t) = procedural::cuboid(Vec3::ONE, 1).unwrap().into_parts();
+    let keep: Vec<[u32; 3]> = t
+        .into_iter()
+        .filter(|f| f.iter().any(|&i| p[i as usize].y < 0.999))
+        .collect();
+    for (h, capped) in [(0.5f32, true), (1.2, false)] {
+        let bent: Vec<Vec3> = p
+            .iter()
+            .map(|&v| {
+                if v.y > 0.999 {
+                    v + Vec3::Y * h * (v.x * v.z).signum()
+                } else {
+                    v
+                }
+            })
+            .collect();
+        let caster = Caster::new(
+            &Mesh::new(bent, keep.clone()).unwrap(),
+            OpenMeshPolicy::CapHoles,
+        )
+        .unwrap();
+        let report = caster.report();
+        assert_eq!(report.capped_loops, usize::from(capped), "h {h}: {report}");
+        if !capped {
+            let expected = f64::from(h) / (8.0 + 4.0 * f64::from(h).powi(2)).sqrt();
+            assert_eq!(report.uncapped_loops.len(), 1, "{report}");
+            let CapFailure::NotPlanar { deviation_relative } = report.uncapped_loops[0].reason
+            else {
+                panic!("h {h}: {report}");
+            };
+            assert!(
+                (deviation_relative - expected).abs() < 1e-6,
+                "h {h}: {deviation_relative} against {expected}"
+            );
+        }
+    }
+}
+
 /// A closed mesh with inexact coordinates (scaled and moved by values f32 cannot hold), so
 /// that the facing filter's plane coefficients carry rounding error of their own.
 fn inexact_sphere(offset: Vec3) -> Mesh {
