@@ -1,6 +1,6 @@
 //! The volume culling helpers are conservative: checked against brute-force sampling.
 
-use glam::{Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 use gnomon_geometry::silhouette::*;
 use gnomon_shadowmath::{Aabb, Camera, Projection};
 use proptest::prelude::*;
@@ -336,5 +336,128 @@ fn the_sphere_around_a_box_touches_its_corners() {
             "{corner}: radius {}",
             s.radius
         );
+    }
+}
+
+/// The near-clip test is tight on every side of the prism that a directional light behind
+/// the eye sweeps back from the near rectangle (the eye at the origin looking down +x, near
+/// 0.1, fov 1 rad, square: the rectangle is ±0.1·tan 0.5 in y and z at x = 0.1). Small cubes
+/// 1e-3 outside any side (or past the near plane) are separated; cubes 1e-3 inside meet it;
+/// beside the prism 2 back from the eye, a gap of 1e-5, under the separating test's
+/// tolerance (1e-5 of the hull's size, there about 2.2e-5), counts as touching, which meets.
+#[test]
+fn needs_z_fail_separates_boxes_a_hair_beside_the_prism() {
+    let cam = camera_at(Vec3::ZERO, Vec3::X);
+    let sun = VolumeLight::Directional {
+        toward_light: Vec3::NEG_X,
+    };
+    let h = 0.1 * 0.5f32.tan();
+    let s = 0.02;
+    let cube = |centre: Vec3| Aabb::new(centre - s, centre + s);
+    for (gap, meets) in [(1e-3, false), (-1e-3, true), (1e-5, true)] {
+        let beside = h + s + gap;
+        for centre in [
+            Vec3::new(-2.0, beside, 0.0),
+            Vec3::new(-2.0, -beside, 0.0),
+            Vec3::new(-2.0, 0.0, beside),
+            Vec3::new(-2.0, 0.0, -beside),
+        ] {
+            assert_eq!(
+                needs_z_fail(&cube(centre), sun, &cam),
+                meets,
+                "gap {gap}, cube at {centre}"
+            );
+        }
+    }
+    // Past the near plane, away from the light.
+    for (gap, meets) in [(1e-3, false), (-1e-3, true)] {
+        let centre = Vec3::new(0.1 + s + gap, 0.0, 0.0);
+        assert_eq!(
+            needs_z_fail(&cube(centre), sun, &cam),
+            meets,
+            "gap {gap}, cube at {centre}"
+        );
+    }
+}
+
+/// A projection that overflows in x only, or in y only, for some corners of the range's
+/// box gives the whole target, not a rectangle cut by the finite axis.
+#[test]
+fn a_scissor_whose_projection_overflows_is_the_whole_target() {
+    let range = Sphere {
+        centre: Vec3::new(1.0, 1.0, -5.0),
+        radius: 1.0,
+    };
+    for scale in [Vec3::new(3e38, 1.0, 1.0), Vec3::new(1.0, 3e38, 1.0)] {
+        // w = 1 everywhere; the box spans 0 to 2 in x and y: 0 stays finite, 2 × 3e38
+        // overflows.
+        let m = Mat4::from_scale(scale);
+        assert_eq!(
+            light_scissor(&m, range, 400, 300),
+            Some([0, 0, 400, 300]),
+            "{scale}"
+        );
+    }
+}
+
+/// The distance from a box to the near rectangle swept toward a directional light, the
+/// parallelepiped `c0 + a·e1 + b·e2 + t·d` with a, b in [0, 1] and t ≥ 0. The distance to
+/// the box is convex in (a, b, t), and so is its minimum over the inner coordinates, so
+/// three nested golden-section searches find the minimum. An upper bound on the true
+/// distance, whatever the convergence.
+fn swept_distance(b: &Aabb, corners: &[Vec3; 4], d: Vec3) -> f32 {
+    fn minimise(lo: f32, hi: f32, f: impl Fn(f32) -> f32) -> f32 {
+        let (mut lo, mut hi) = (lo, hi);
+        for _ in 0..32 {
+            let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+            if f(m1) < f(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        f(lo).min(f(hi)).min(f((lo + hi) * 0.5))
+    }
+    let (e1, e2) = (corners[1] - corners[0], corners[3] - corners[0]);
+    let far = 2.0 * (corners[0].distance(b.center()) + b.diagonal_length());
+    minimise(0.0, 1.0, |a| {
+        minimise(0.0, 1.0, |s| {
+            minimise(0.0, far, |t| {
+                let p = corners[0] + e1 * a + e2 * s + d * t;
+                p.distance(p.clamp(b.min, b.max))
+            })
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    /// The near-clip test is exact for boxes, not only conservative: for a directional
+    /// light, a box it says meets the swept rectangle lies within 1e-3 of the box's size of
+    /// it (by [`swept_distance`]), and a box that touches it is said to meet it. The boxes
+    /// are placed around random points of the sweep, from inside it to a few sizes away.
+    #[test]
+    fn needs_z_fail_is_exact_for_boxes_under_a_directional_light(
+        cam in camera(),
+        toward in vec3(1.0).prop_filter("zero", |d| d.length() > 0.1),
+        at in prop::array::uniform3(-0.5f32..1.5),
+        offset in vec3(1.0),
+        size in 0.01f32..0.3,
+    ) {
+        let light = VolumeLight::Directional { toward_light: toward };
+        let d = toward.normalize();
+        let corners = near_rectangle(&cam);
+        let (e1, e2) = (corners[1] - corners[0], corners[3] - corners[0]);
+        let centre = corners[0] + e1 * at[0] + e2 * at[1] + d * at[2].abs() * 3.0 + offset * size * 2.0;
+        let b = Aabb::new(centre - Vec3::splat(size), centre + Vec3::splat(size));
+        let gap = swept_distance(&b, &corners, d);
+        let meets = needs_z_fail(&b, light, &cam);
+        if meets {
+            prop_assert!(gap <= 1e-3 * size, "said to meet, but {gap} apart (size {size})");
+        }
+        if gap == 0.0 {
+            prop_assert!(meets, "touches, but said to be separated");
+        }
     }
 }
