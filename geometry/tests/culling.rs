@@ -461,3 +461,75 @@ proptest! {
         }
     }
 }
+
+/// `shadow_can_reach` is tight: receivers just beside the shadow's cone or cylinder (by
+/// 1e-3 of the summed radii) are not reached, those just inside are, and so are those
+/// exactly touching it, or exactly touching the caster on the light's side (touching counts
+/// as reaching, conservatively).
+#[test]
+fn shadow_can_reach_is_tight_and_counts_touching() {
+    let caster = Sphere {
+        centre: Vec3::ZERO,
+        radius: 1.0,
+    };
+    let rr = 0.5;
+    let at = |centre: Vec3| Sphere { centre, radius: rr };
+    // A point light 10 above: the shadow is the cone of half angle asin(0.1) down -y.
+    let l = Vec3::new(0.0, 10.0, 0.0);
+    let light = VolumeLight::Point(l);
+    let d = 15.0f32;
+    let edge = (0.1f32).asin() + (rr / d).asin();
+    for (off, reached) in [(1e-3, false), (-1e-3, true), (0.0, true)] {
+        let th = edge + off;
+        let c = l + Vec3::new(th.sin(), -th.cos(), 0.0) * d;
+        assert_eq!(
+            shadow_can_reach(caster, light, at(c)),
+            reached,
+            "point light, {off}"
+        );
+    }
+    // Its far side exactly at the caster's nearest point (9 from the light).
+    assert!(shadow_can_reach(
+        caster,
+        light,
+        Sphere {
+            centre: Vec3::new(0.0, 2.0, 0.0),
+            radius: 1.0
+        }
+    ));
+    // The sun overhead: the shadow is the cylinder of radius 1 down -y.
+    let sun = VolumeLight::Directional {
+        toward_light: Vec3::Y,
+    };
+    let sum = caster.radius + rr;
+    for (across, reached) in [(sum * 1.001, false), (sum * 0.999, true), (sum, true)] {
+        let c = Vec3::new(across, -4.0, 0.0);
+        assert_eq!(
+            shadow_can_reach(caster, sun, at(c)),
+            reached,
+            "sun, across {across}"
+        );
+    }
+    // On the light's side, touching the caster.
+    assert!(shadow_can_reach(caster, sun, at(Vec3::new(0.0, sum, 0.0))));
+}
+
+/// A light off the screen on any of its four sides has no scissor rectangle, not an empty
+/// one.
+#[test]
+fn a_light_off_any_side_of_the_screen_has_no_scissor() {
+    let cam = camera_at(Vec3::new(0.0, -10.0, 0.0), Vec3::ZERO);
+    let m = cam.clip_from_world();
+    for centre in [
+        Vec3::new(30.0, 0.0, 0.0),
+        Vec3::new(-30.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 30.0),
+        Vec3::new(0.0, 0.0, -30.0),
+    ] {
+        let range = Sphere {
+            centre,
+            radius: 1.0,
+        };
+        assert_eq!(light_scissor(&m, range, 400, 300), None, "{centre}");
+    }
+}
