@@ -222,4 +222,28 @@ mod tests {
             }
         }
     }
+
+    /// Word counts that are not the caster's, for either array alone, or an unsure bit
+    /// past the last face, are refused as a mismatch, not read out of range.
+    #[test]
+    fn decide_unsure_refuses_shapes_that_are_not_the_casters() {
+        let mesh = procedural::icosphere(1, 1.0).unwrap();
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let faces = caster.face_count();
+        assert_ne!(faces % 32, 0);
+        let words = faces.div_ceil(32);
+        let light = VolumeLight::Point(Vec3::new(0.0, 3.0, 0.0));
+        let mismatch = Err(VolumeError::SilhouetteMismatch);
+        let (mut front, unsure) = (vec![0u32; words], vec![0u32; words]);
+        let mut short = vec![0u32; words - 1];
+        assert_eq!(caster.decide_unsure(light, &mut short, &unsure), mismatch);
+        assert_eq!(
+            caster.decide_unsure(light, &mut front, &unsure[1..]),
+            mismatch
+        );
+        let mut past = unsure.clone();
+        past[words - 1] = 1 << (faces % 32);
+        assert_eq!(caster.decide_unsure(light, &mut front, &past), mismatch);
+        assert_eq!(caster.decide_unsure(light, &mut front, &unsure), Ok(0));
+    }
 }
