@@ -158,7 +158,7 @@ impl Caster {
 mod tests {
     use super::*;
     use crate::procedural;
-    use crate::silhouette::OpenMeshPolicy;
+    use crate::silhouette::{Facing, OpenMeshPolicy};
     use glam::Vec3;
 
     /// An outside classification that is unsure of every face, then the pair loop over
@@ -245,5 +245,94 @@ mod tests {
         past[words - 1] = 1 << (faces % 32);
         assert_eq!(caster.decide_unsure(light, &mut front, &past), mismatch);
         assert_eq!(caster.decide_unsure(light, &mut front, &unsure), Ok(0));
+    }
+
+    /// Every face unsure, `front` starting with every face's bit set (the decisions must clear
+    /// as well as set), and lights that lie in face planes (a face in the light's plane
+    /// does not face it): the decided bits are [`Caster::classify`]'s.
+    #[test]
+    fn decided_bits_are_the_cpu_facing_whatever_front_held() {
+        let mesh = procedural::cuboid(Vec3::ONE, 3).unwrap();
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let faces = caster.face_count();
+        let words = faces.div_ceil(32);
+        let mut unsure = vec![0u32; words];
+        for f in 0..faces {
+            unsure[f / 32] |= 1 << (f % 32);
+        }
+        let mut in_plane = 0;
+        for light in [
+            VolumeLight::Directional {
+                toward_light: Vec3::X,
+            },
+            VolumeLight::Directional {
+                toward_light: Vec3::new(1.0, 1.0, 0.0),
+            },
+            VolumeLight::Point(Vec3::new(3.0, 1.0, 0.5)),
+            VolumeLight::Point(Vec3::new(2.5, 1.0, 1.0)),
+        ] {
+            let mut front = unsure.clone();
+            assert_eq!(caster.decide_unsure(light, &mut front, &unsure), Ok(faces));
+            let mut facing = Facing::new();
+            caster.classify(light, &mut facing).unwrap();
+            let cpu: Vec<u32> = facing
+                .words()
+                .iter()
+                .flat_map(|&w| [w as u32, (w >> 32) as u32])
+                .take(words)
+                .collect();
+            assert_eq!(front, cpu, "{light:?}");
+            in_plane += (0..faces)
+                .filter(|&f| {
+                    let [a, b, c] = caster.triangles[f].map(|i| caster.positions[i as usize]);
+                    plane_side(a, b, c, light) == 0.0
+                })
+                .count();
+        }
+        assert!(in_plane > 0);
+    }
+
+    /// `silhouette_from_pairs` takes up to one edge per manifold pair, and refuses more, a
+    /// set bit past the last face, and an edge with either end out of range.
+    #[test]
+    fn silhouette_from_pairs_refuses_what_cannot_be_the_casters() {
+        let mesh = procedural::icosphere(1, 1.0).unwrap();
+        let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+        let faces = caster.face_count();
+        assert_ne!(faces % 32, 0);
+        let words = faces.div_ceil(32);
+        let light = VolumeLight::Point(Vec3::new(0.0, 3.0, 0.0));
+        let mismatch = Err(VolumeError::SilhouetteMismatch);
+        let edge = |from: u32, to: u32| DirectedEdge {
+            from: crate::ids::VertexId(from),
+            to: crate::ids::VertexId(to),
+        };
+        let front = vec![0u32; words];
+        let mut out = Silhouette::new();
+        let full = vec![edge(0, 1); caster.edge_count()];
+        assert_eq!(
+            caster.silhouette_from_pairs(light, &front, &full, &mut out),
+            Ok(())
+        );
+        assert_eq!(out.edges().len(), full.len());
+        let mut more = full.clone();
+        more.push(edge(0, 1));
+        assert_eq!(
+            caster.silhouette_from_pairs(light, &front, &more, &mut out),
+            mismatch
+        );
+        let mut past = front.clone();
+        past[words - 1] = 1 << (faces % 32);
+        assert_eq!(
+            caster.silhouette_from_pairs(light, &past, &[], &mut out),
+            mismatch
+        );
+        let v = caster.positions.len() as u32;
+        for bad in [edge(v, 0), edge(0, v)] {
+            assert_eq!(
+                caster.silhouette_from_pairs(light, &front, &[bad], &mut out),
+                mismatch
+            );
+        }
     }
 }
