@@ -456,6 +456,50 @@ fn every_edge_a_silhouette_edge_fits_both_pair_loops() {
     }
 }
 
+/// The fewest pair edges a caster can have: two triangles sharing one edge (open, so
+/// Doom's rule). Lit so that the shared edge is a silhouette edge, both pair loops and the
+/// parallel split find it with the four boundary edges, in the room the one pair gives.
+#[test]
+fn a_caster_with_one_pair_edge_fits_every_loop() {
+    let mesh = Mesh::new(
+        vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(0.5, 1.0, 0.0),
+            Vec3::new(0.5, -1.0, 0.5),
+        ],
+        vec![[0, 1, 2], [1, 0, 3]],
+    )
+    .unwrap();
+    let mut caster = Caster::new(&mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+    let naive = NaiveSilhouette::new(&caster);
+    let light = VolumeLight::Point(Vec3::new(0.5, -3.0, 0.5));
+    let mut expected = naive.extract(&caster, light).unwrap();
+    expected.sort_unstable();
+    assert!(
+        expected.contains(&DirectedEdge {
+            from: VertexId(0),
+            to: VertexId(1)
+        }) || expected.contains(&DirectedEdge {
+            from: VertexId(1),
+            to: VertexId(0)
+        }),
+        "{expected:?}"
+    );
+    for pair_loop in [PairLoop::Branching, PairLoop::Masked] {
+        caster.set_pair_loop(pair_loop);
+        let mut s = Silhouette::new();
+        caster.silhouette(light, &mut s).unwrap();
+        assert_eq!(s.sorted_edges(), expected, "{pair_loop:?}");
+        #[cfg(feature = "parallel")]
+        {
+            let mut split = Silhouette::new();
+            caster.silhouette_split(light, &mut split).unwrap();
+            assert_eq!(split.sorted_edges(), expected, "{pair_loop:?}, split");
+        }
+    }
+}
+
 /// The caster chooses the masked loop for a scattered face order and the branching loop
 /// for a mesh's own coherent order.
 #[test]
