@@ -640,3 +640,38 @@ impl NaiveSilhouette {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::procedural;
+    use crate::silhouette::OpenMeshPolicy;
+
+    /// The bandwidth probe reads every element it claims to: its value is the wrapping sum
+    /// of the bit patterns of the five plane arrays (low half) and of the twins (high
+    /// half), summed here one element at a time. 20 faces (60 twins) leave a remainder to
+    /// the eight-lane loops; 80 to 1 280 faces leave none. Which lane an element goes to
+    /// does not change the total (only how the loop vectorises), so the lane index is not
+    /// checked.
+    #[test]
+    fn the_bandwidth_probe_sums_every_array_it_streams() {
+        for level in 0..4 {
+            let mesh = procedural::icosphere(level, 1.3).unwrap();
+            let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+            let p = &caster.planes;
+            let mut planes = 0u32;
+            for xs in [&p.nx, &p.ny, &p.nz, &p.d, &p.bound] {
+                assert_eq!(xs.len(), caster.face_count());
+                for x in xs.iter() {
+                    planes = planes.wrapping_add(x.to_bits());
+                }
+            }
+            let twins = caster.twins.iter().fold(0u32, |a, &t| a.wrapping_add(t));
+            assert_eq!(
+                caster.bandwidth_probe(),
+                u64::from(planes) | (u64::from(twins) << 32),
+                "level {level}"
+            );
+        }
+    }
+}
