@@ -506,6 +506,30 @@ mod tests {
     use crate::procedural;
     use crate::silhouette::light::faces_light;
 
+    /// A new set has classified no face; classified, it holds one bit per face of the
+    /// caster, and counts the light-facing ones.
+    #[test]
+    fn a_facing_set_is_empty_until_classified() {
+        let mut facing = Facing::new();
+        assert!(facing.is_empty());
+        assert_eq!(facing.len(), 0);
+        let mesh = procedural::icosphere(1, 1.0).unwrap();
+        let caster =
+            crate::silhouette::Caster::new(&mesh, crate::silhouette::OpenMeshPolicy::Reject)
+                .unwrap();
+        let light = VolumeLight::Directional {
+            toward_light: Vec3::Y,
+        };
+        caster.classify(light, &mut facing).unwrap();
+        assert!(!facing.is_empty());
+        assert_eq!(facing.len(), caster.face_count());
+        let lit = (0..caster.face_count())
+            .filter(|&f| facing.faces_light(crate::ids::FaceId(f as u32)))
+            .count();
+        assert!(lit > 0 && lit < caster.face_count());
+        assert_eq!(facing.count_facing(), lit);
+    }
+
     fn check_against_exact(positions: &[Vec3], tris: &[[u32; 3]], light: VolumeLight) {
         let planes = FacePlanes::new(positions, tris);
         let mut words = vec![0u64; tris.len().div_ceil(64)];
