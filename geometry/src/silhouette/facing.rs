@@ -654,6 +654,12 @@ mod tests {
         }
         let planes = FacePlanes::new(p, t);
         let mut words = vec![0u64; t.len().div_ceil(64)];
+        let generic = VolumeLight::Point(Vec3::new(3.1, 2.3, 1.7));
+        let _ = planes.classify_words(0, &mut words, generic, p, t);
+        assert!(
+            planes.group.get().is_none(),
+            "a light off every side's plane leaves no face undecided, and builds none"
+        );
         let _ = planes.classify_words(0, &mut words, lights[0], p, t);
         assert!(
             planes.group.get().is_some(),
