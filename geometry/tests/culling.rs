@@ -434,9 +434,12 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
 
     /// The near-clip test is exact for boxes, not only conservative: for a directional
-    /// light, a box it says meets the swept rectangle lies within 1e-3 of the box's size of
-    /// it (by [`swept_distance`]), and a box that touches it is said to meet it. The boxes
-    /// are placed around random points of the sweep, from inside it to a few sizes away.
+    /// light, a box it says meets the swept rectangle lies within the separating test's
+    /// tolerance of it (1e-5 of the hull's size, at most 3e-5 of `reach`, the farthest
+    /// rectangle corner from the box's centre plus the box's diagonal), plus 1e-3 of the
+    /// box's size for the search (by [`swept_distance`]); and a box that touches it is said
+    /// to meet it. The boxes are placed around random points of the sweep, from inside it to
+    /// a few sizes away.
     #[test]
     fn needs_z_fail_is_exact_for_boxes_under_a_directional_light(
         cam in camera(),
@@ -453,8 +456,13 @@ proptest! {
         let b = Aabb::new(centre - Vec3::splat(size), centre + Vec3::splat(size));
         let gap = swept_distance(&b, &corners, d);
         let meets = needs_z_fail(&b, light, &cam);
+        let reach = corners.iter().map(|c| c.distance(centre)).fold(0.0f32, f32::max)
+            + b.diagonal_length();
         if meets {
-            prop_assert!(gap <= 1e-3 * size, "said to meet, but {gap} apart (size {size})");
+            prop_assert!(
+                gap <= 3e-5 * reach + 1e-3 * size,
+                "said to meet, but {gap} apart (size {size}, reach {reach})"
+            );
         }
         if gap == 0.0 {
             prop_assert!(meets, "touches, but said to be separated");
