@@ -688,6 +688,42 @@ mod tests {
         }
     }
 
+    /// A directional light's length does not matter, down to subnormal lengths where the
+    /// filter's products underflow: there the filter's absolute term is the whole bound, and
+    /// a face whose plane holds the light (a dot product of exactly 0) must stay unsure and go
+    /// to the exact test. A box of 12 faces runs the scalar filter on one partial word; a
+    /// subdivided box runs full words too (the AVX2 filter where the CPU has it).
+    #[test]
+    fn a_subnormal_light_direction_is_classified_exactly() {
+        let small = procedural::cuboid(Vec3::new(1.0, 0.75, 0.5), 1).unwrap();
+        let large = procedural::cuboid(Vec3::new(1.0, 0.75, 0.5), 6).unwrap();
+        assert!(small.triangles().len() < 64 && large.triangles().len() > 64);
+        let smallest = f32::from_bits(1);
+        for toward_light in [
+            Vec3::X * 1e-40,
+            Vec3::new(0.0, -3e-41, 0.0),
+            Vec3::new(1e-40, 1e-40, 0.0),
+            Vec3::new(smallest, 0.0, -smallest),
+            Vec3::new(2e-39, -1e-41, 5e-42),
+        ] {
+            let light = VolumeLight::Directional { toward_light };
+            for mesh in [&small, &large] {
+                let (p, t) = (mesh.positions(), mesh.triangles());
+                check_against_exact(p, t, light);
+                // The same light at unit length gives the same bits.
+                let planes = FacePlanes::new(p, t);
+                let mut tiny = vec![0u64; t.len().div_ceil(64)];
+                let mut unit = tiny.clone();
+                let _ = planes.classify_words(0, &mut tiny, light, p, t);
+                let unit_light = VolumeLight::Directional {
+                    toward_light: (toward_light.as_dvec3().normalize()).as_vec3(),
+                };
+                let _ = planes.classify_words(0, &mut unit, unit_light, p, t);
+                assert_eq!(tiny, unit, "{toward_light:?}");
+            }
+        }
+    }
+
     #[test]
     fn byte_packing() {
         for pattern in [0u8, 1, 0x80, 0xA5, 0xFF, 0x3C] {
