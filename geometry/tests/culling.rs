@@ -419,7 +419,14 @@ fn swept_distance(b: &Aabb, corners: &[Vec3; 4], d: Vec3) -> f32 {
         f(lo).min(f(hi)).min(f((lo + hi) * 0.5))
     }
     let (e1, e2) = (corners[1] - corners[0], corners[3] - corners[0]);
-    let far = 2.0 * (corners[0].distance(b.center()) + b.diagonal_length());
+    // Past the farthest corner's distance plus the box's diagonal, no point of the box is
+    // on the sweep.
+    let far = 2.0
+        * (corners
+            .iter()
+            .map(|c| c.distance(b.center()))
+            .fold(0.0f32, f32::max)
+            + b.diagonal_length());
     minimise(0.0, 1.0, |a| {
         minimise(0.0, 1.0, |s| {
             minimise(0.0, far, |t| {
@@ -428,6 +435,37 @@ fn swept_distance(b: &Aabb, corners: &[Vec3; 4], d: Vec3) -> f32 {
             })
         })
     })
+}
+
+/// A box centred on a side of the sweep, far along it and at the far end of the rectangle
+/// from its first corner, touches the sweep, and [`swept_distance`] finds it: its search
+/// reaches past the farthest corner (a search bounded by the first corner's distance
+/// stopped short, at 0.13, and failed the exactness test on correct code).
+#[test]
+fn the_swept_distance_reaches_boxes_far_along_the_sweep() {
+    let cam = Camera {
+        eye: Vec3::ZERO,
+        forward: Vec3::new(-0.629_356_8, 0.464_366_97, -0.623_115_84),
+        up: Vec3::new(0.329_989_14, 0.885_643, 0.326_716_84),
+        projection: Projection::Perspective {
+            fov_y_radians: 1.410_958_5,
+            aspect: 1.5,
+            near: 0.590_153,
+            far: None,
+        },
+        reverse_z: false,
+    };
+    let toward = Vec3::new(-0.874_049_9, -0.452_860_33, 0.980_463_45);
+    let d = toward.normalize();
+    let corners = near_rectangle(&cam);
+    let centre = corners[0] + (corners[1] - corners[0]) * 0.915 + d * 1.457;
+    let b = Aabb::new(centre - Vec3::splat(0.01), centre + Vec3::splat(0.01));
+    assert!(corners[0].distance(centre) + b.diagonal_length() < 1.457 / 2.0);
+    assert_eq!(swept_distance(&b, &corners, d), 0.0);
+    let light = VolumeLight::Directional {
+        toward_light: toward,
+    };
+    assert!(needs_z_fail(&b, light, &cam));
 }
 
 proptest! {
@@ -541,3 +579,4 @@ fn a_light_off_any_side_of_the_screen_has_no_scissor() {
         assert_eq!(light_scissor(&m, range, 400, 300), None, "{centre}");
     }
 }
+
