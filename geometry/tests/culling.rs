@@ -579,4 +579,3 @@ fn a_light_off_any_side_of_the_screen_has_no_scissor() {
         assert_eq!(light_scissor(&m, range, 400, 300), None, "{centre}");
     }
 }
-

@@ -724,6 +724,68 @@ mod tests {
         }
     }
 
+    /// `slack` is a lower bound: no `f32` light closer than the slack to the light it was
+    /// computed for faces a face differently (the incremental silhouette skips a leaf while
+    /// its light stays within the leaf's smallest slack). The worst case is checked: lights
+    /// a few thousandths from each face's plane, on a sphere far from the origin (so the
+    /// plane offsets dominate the rounding), moved straight toward the plane in steps up to
+    /// the slack and rounded to `f32`. Point and directional lights.
+    #[test]
+    fn slack_is_a_lower_bound_for_every_f32_light() {
+        let mesh = procedural::icosphere(1, 3.0).unwrap();
+        let shift = Vec3::new(1000.0, -700.0, 1300.0);
+        let p: Vec<Vec3> = mesh.positions().iter().map(|&v| v + shift).collect();
+        let t = mesh.triangles();
+        let planes = FacePlanes::new(&p, t);
+        let (mut checked, mut positive) = (0, 0);
+        for (f, tri) in t.iter().enumerate() {
+            let [a, b, c] = tri.map(|i| p[i as usize]);
+            let n = (b.as_dvec3() - a.as_dvec3())
+                .cross(c.as_dvec3() - a.as_dvec3())
+                .normalize();
+            let centre = (a.as_dvec3() + b.as_dvec3() + c.as_dvec3()) / 3.0;
+            let along = (b.as_dvec3() - a.as_dvec3()).normalize();
+            // Point lights near 2000 from the origin (f32 steps of 1.2e-4) and unit
+            // directions (steps of 6e-8), each from just outside the filter's bound.
+            let near = [2e-3, -3e-3, 5e-3, -8e-3, 1.3e-2, -2.1e-2, 4e-2];
+            for (point, origin, scale) in [(true, centre + along * 0.37, 1.0), (false, along, 1e-4)]
+            {
+                for delta in near.map(|d| d * scale) {
+                    let at = origin + n * delta;
+                    let make = |v: glam::DVec3| {
+                        let v = v.as_vec3();
+                        if point {
+                            VolumeLight::Point(v)
+                        } else {
+                            VolumeLight::Directional { toward_light: v }
+                        }
+                    };
+                    let light = make(at);
+                    let l = light.homogeneous().as_dvec4();
+                    let slack = planes.slack(f, &LightTerms::new(light));
+                    let facing = faces_light(a, b, c, light);
+                    checked += 1;
+                    if slack <= 0.0 {
+                        continue;
+                    }
+                    positive += 1;
+                    for k in 0..=400 {
+                        let moved = make(at - n * delta.signum() * (slack * f64::from(k) / 400.0));
+                        if (moved.homogeneous().as_dvec4() - l).length() < slack {
+                            assert_eq!(
+                                faces_light(a, b, c, moved),
+                                facing,
+                                "face {f}: {light:?} has slack {slack}, but {moved:?} \
+                                 faces it otherwise"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(positive > checked / 4, "{positive} of {checked} with slack");
+    }
+
     #[test]
     fn byte_packing() {
         for pattern in [0u8, 1, 0x80, 0xA5, 0xFF, 0x3C] {
