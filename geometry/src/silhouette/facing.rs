@@ -786,6 +786,63 @@ mod tests {
         assert!(positive > checked / 4, "{positive} of {checked} with slack");
     }
 
+    /// Near the origin, the error of building a plane in `f64` (`sigma`) is the largest
+    /// term of the slack's bound: triangles `(a, b, 2a)` far from the origin have planes
+    /// exactly through it, but their `f64` offsets are not exactly 0. Point lights from 2 to
+    /// 1e5 times that error from the plane keep their facing within the slack, as above
+    /// (the bound, `sigma`, is about a hundred times the error here).
+    #[test]
+    fn slack_covers_the_plane_construction_error() {
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(11);
+        let mut r = |s: f32| (rng.next_f32() * 2.0 - 1.0) * s;
+        let (mut positive, mut inexact) = (0, 0);
+        for _ in 0..200 {
+            let a = Vec3::new(r(1000.0), r(1000.0), r(1000.0));
+            let b = Vec3::new(r(1000.0), r(1000.0), r(1000.0));
+            let (p, t) = ([a, b, a * 2.0], [[0u32, 1, 2]]);
+            let planes = FacePlanes::new(&p, &t);
+            if planes.d[0] != 0.0 {
+                inexact += 1;
+            }
+            let n = (b.as_dvec3() - a.as_dvec3())
+                .cross(a.as_dvec3())
+                .normalize();
+            let error = f64::from(planes.d[0].abs()).max(1e-20)
+                / f64::from(planes.nx[0])
+                    .hypot(f64::from(planes.ny[0]))
+                    .hypot(f64::from(planes.nz[0]));
+            for k in [
+                2.0, -3.0, 5.0, -8.0, 20.0, -50.0, 300.0, -1e3, 5e3, -2e4, 1e5,
+            ] {
+                let at = n * error * k;
+                let light = VolumeLight::Point(at.as_vec3());
+                let l = light.homogeneous().as_dvec4();
+                let slack = planes.slack(0, &LightTerms::new(light));
+                let facing = faces_light(a, b, a * 2.0, light);
+                if slack <= 0.0 {
+                    continue;
+                }
+                positive += 1;
+                for step in 0..=400 {
+                    let moved = (at - n * k.signum() * (slack * f64::from(step) / 400.0)).as_vec3();
+                    let moved = VolumeLight::Point(moved);
+                    if (moved.homogeneous().as_dvec4() - l).length() < slack {
+                        assert_eq!(
+                            faces_light(a, b, a * 2.0, moved),
+                            facing,
+                            "{a} {b}: {light:?} has slack {slack}, but {moved:?} faces it \
+                             otherwise"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            inexact > 50 && positive > 200,
+            "{inexact} inexact, {positive} with slack"
+        );
+    }
+
     #[test]
     fn byte_packing() {
         for pattern in [0u8, 1, 0x80, 0xA5, 0xFF, 0x3C] {
