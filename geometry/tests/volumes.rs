@@ -966,16 +966,28 @@ fn hierarchy_and_incremental_touch_few_leaves_on_a_smooth_mesh() {
     let mut h = HierarchicalSilhouette::new();
     tree.silhouette(&caster, VolumeLight::Point(light), &mut h)
         .unwrap();
-    let [_, _, mixed] = h.leaf_counts();
+    let [front, back, mixed] = h.leaf_counts();
     assert!(
         mixed * 10 < leaves,
         "{mixed} of {leaves} leaves classified face by face"
     );
+    assert_eq!(front + back + mixed, leaves, "every leaf is counted once");
+    assert!(front > 0 && back > 0 && mixed > 1, "{front} {back} {mixed}");
     assert!(
         h.nodes_visited() * 4 < tree.node_count(),
         "{} nodes",
         h.nodes_visited()
     );
+    // The root and every leaf classified face by face were visited.
+    assert!(h.nodes_visited() > mixed, "{} nodes", h.nodes_visited());
+    let mut unsorted = h.edges().to_vec();
+    unsorted.sort_unstable();
+    let mut linear = Silhouette::new();
+    caster
+        .silhouette(VolumeLight::Point(light), &mut linear)
+        .unwrap();
+    assert_eq!(unsorted, linear.sorted_edges());
+    assert_eq!(h.sorted_edges(), linear.sorted_edges());
 
     let mut inc = IncrementalSilhouette::new(&tree);
     inc.update(&tree, &caster, VolumeLight::Point(light))
