@@ -1277,3 +1277,80 @@ fn a_light_in_a_face_plane_is_on_the_surface_only_inside_the_face() {
         Err(VolumeError::LightOnSurface { .. })
     ));
 }
+
+/// The hierarchy and the incremental state give the linear extractor's edges on casters
+/// with boundary edges (an open box under Doom's rule) and with edges of more than two faces
+/// (a book of three pages, two tetrahedra sharing an edge), which they take from the
+/// caster's own rules; and the incremental state refuses a caster that is not its
+/// hierarchy's, even one with as many leaves.
+#[test]
+fn hierarchy_and_incremental_keep_boundary_and_multiplicity_edges() {
+    let book = Mesh::new(
+        vec![
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::X,
+            Vec3::new(-0.5, 0.5, 0.8),
+            Vec3::new(-0.5, 0.4, -0.9),
+        ],
+        vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+    )
+    .unwrap();
+    // A cube with its top face wound backwards: its edges have two faces running the same
+    // way.
+    let (p, mut t) = procedural::cuboid(Vec3::ONE, 1).unwrap().into_parts();
+    let top = t
+        .iter()
+        .position(|f| f.iter().all(|&i| p[i as usize].y > 0.5))
+        .unwrap();
+    t[top].swap(1, 2);
+    let flipped = Mesh::new(p, t).unwrap();
+    let meshes = [
+        (open_box(), OpenMeshPolicy::DoomBoundary),
+        (book, OpenMeshPolicy::DoomBoundary),
+        (flipped, OpenMeshPolicy::DoomBoundary),
+    ];
+    let (mut counted, mut linear) = (0, Silhouette::new());
+    for (mesh, policy) in meshes {
+        let caster = Caster::new(&mesh, policy).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let mut h = HierarchicalSilhouette::new();
+        let mut inc = IncrementalSilhouette::new(&tree);
+        for light in [
+            VolumeLight::Point(Vec3::new(2.5, 3.0, 1.5)),
+            VolumeLight::Point(Vec3::new(-3.0, -0.5, 2.0)),
+            VolumeLight::Point(Vec3::new(0.3, -4.0, -2.5)),
+            VolumeLight::Directional {
+                toward_light: Vec3::new(0.2, 1.0, -0.6),
+            },
+        ] {
+            caster.silhouette(light, &mut linear).unwrap();
+            counted += caster.report().boundary_edges + caster.report().multiplicity_edges;
+            tree.silhouette(&caster, light, &mut h).unwrap();
+            inc.update(&tree, &caster, light).unwrap();
+            let mut unsorted = inc.edges().to_vec();
+            unsorted.sort_unstable();
+            assert_eq!(h.sorted_edges(), linear.sorted_edges(), "{light:?}");
+            assert_eq!(inc.sorted_edges(), linear.sorted_edges(), "{light:?}");
+            assert_eq!(unsorted, linear.sorted_edges(), "{light:?}");
+        }
+    }
+    assert!(counted > 0);
+
+    let sphere = procedural::icosphere(2, 1.0).unwrap();
+    let cube = procedural::cuboid(Vec3::ONE, 5).unwrap();
+    let (a, b) = (
+        Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap(),
+        Caster::new(&cube, OpenMeshPolicy::Reject).unwrap(),
+    );
+    let (ta, tb) = (SilhouetteHierarchy::new(&a), SilhouetteHierarchy::new(&b));
+    assert_eq!(ta.leaf_count(), tb.leaf_count(), "as many leaves");
+    assert_ne!(a.face_count(), b.face_count());
+    let mut inc = IncrementalSilhouette::new(&ta);
+    let light = VolumeLight::Point(Vec3::splat(3.0));
+    assert_eq!(
+        inc.update(&ta, &b, light),
+        Err(VolumeError::SilhouetteMismatch)
+    );
+    inc.update(&ta, &a, light).unwrap();
+}
