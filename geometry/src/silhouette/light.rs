@@ -276,4 +276,54 @@ mod tests {
             Vec3::new(2.0, 0.0, 0.0)
         ));
     }
+
+    /// Both windings: the closed triangle holds its vertices, points on its edges and
+    /// inside; points past an edge are outside. A triangle wound clockwise in the projection
+    /// has negative orientations inside, and a point on an edge has one zero among them.
+    #[test]
+    fn coplanar_containment_in_both_windings() {
+        let (a, b, c) = (
+            Vec3::new(0.0, 0.0, 1.0),
+            Vec3::new(2.0, 0.0, 1.0),
+            Vec3::new(0.0, 2.0, 1.0),
+        );
+        let inside = [
+            a,
+            b,
+            c,
+            Vec3::new(1.0, 0.0, 1.0),
+            Vec3::new(1.0, 1.0, 1.0),
+            Vec3::new(0.0, 0.5, 1.0),
+            Vec3::new(0.25, 0.5, 1.0),
+        ];
+        let outside = [
+            Vec3::new(1.0, -0.25, 1.0),
+            Vec3::new(1.25, 1.0, 1.0),
+            Vec3::new(-0.5, 0.5, 1.0),
+            Vec3::new(3.0, 0.0, 1.0),
+        ];
+        for (a, b, c) in [(a, b, c), (a, c, b)] {
+            for p in inside {
+                assert!(coplanar_point_in_triangle(a, b, c, p), "{a} {b} {c} {p}");
+            }
+            for p in outside {
+                assert!(!coplanar_point_in_triangle(a, b, c, p), "{a} {b} {c} {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn light_errors_say_what_is_wrong() {
+        let e = VolumeLightError::NonFinite {
+            light: [1.0, f32::NAN, 0.0, 1.0],
+        };
+        assert_eq!(
+            e.to_string(),
+            "light [1.0, NaN, 0.0, 1.0] has a non-finite coordinate"
+        );
+        assert_eq!(
+            VolumeLightError::ZeroDirection.to_string(),
+            "directional light (w = 0) has a zero direction"
+        );
+    }
 }
