@@ -1354,3 +1354,59 @@ fn hierarchy_and_incremental_keep_boundary_and_multiplicity_edges() {
     );
     inc.update(&ta, &a, light).unwrap();
 }
+
+/// What each depth-test method draws: z-pass the sides, z-fail the whole closed volume
+/// (sides, near cap and far cap, in that order, covering every index), and the triangle
+/// count is that of the whole.
+#[test]
+fn z_pass_draws_the_sides_and_z_fail_everything() {
+    let mesh = procedural::icosphere(2, 1.0).unwrap();
+    let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+    let (mut s, mut v) = (Silhouette::new(), ShadowVolume::new());
+    for light in [
+        VolumeLight::Point(Vec3::new(2.0, 3.0, 1.0)),
+        VolumeLight::Directional {
+            toward_light: Vec3::new(0.3, 1.0, -0.2),
+        },
+    ] {
+        caster.silhouette(light, &mut s).unwrap();
+        for extrusion in [Extrusion::Infinite, Extrusion::Finite { distance: 10.0 }] {
+            caster.extrude(&s, extrusion, &mut v).unwrap();
+            assert_eq!(v.sides.start, 0);
+            assert_eq!(v.sides.end, v.near_cap.start);
+            assert_eq!(v.near_cap.end, v.far_cap.start);
+            assert_eq!(v.far_cap.end, v.indices.len());
+            assert_eq!(v.z_pass_indices(), &v.indices[v.sides.clone()]);
+            assert!(!v.z_pass_indices().is_empty() && !v.near_cap.is_empty());
+            assert_eq!(v.z_fail_indices(), &v.indices[..]);
+            assert_eq!(v.triangle_count() * 3, v.indices.len());
+            assert!(v.triangle_count() > s.edges().len());
+            // The far copies: away from the light by the distance, or at infinity.
+            let n = caster.positions().len();
+            for (i, &p) in caster.positions().iter().enumerate() {
+                assert_eq!(v.vertices[i], p.extend(1.0));
+                let away = match light {
+                    VolumeLight::Point(l) => (p - l).normalize(),
+                    VolumeLight::Directional { toward_light } => -toward_light.normalize(),
+                };
+                let far = match (light, extrusion) {
+                    (VolumeLight::Directional { .. }, Extrusion::Infinite) => v.vertices[n],
+                    _ => v.vertices[n + i],
+                };
+                match extrusion {
+                    Extrusion::Infinite => {
+                        assert_eq!(far.w, 0.0);
+                        assert!(far.truncate().normalize().distance(away) < 1e-6, "{far}");
+                    }
+                    Extrusion::Finite { distance } => {
+                        let expected = p + away * distance;
+                        assert!(
+                            far.truncate().distance(expected) < 1e-5 && far.w == 1.0,
+                            "{far}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

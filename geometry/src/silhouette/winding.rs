@@ -75,4 +75,24 @@ mod tests {
         assert!((w_in - 1.0).abs() < 1e-9, "{w_in}");
         assert!(w_out.abs() < 1e-9, "{w_out}");
     }
+
+    /// Off the origin the mesh's vertices are taken relative to the point, not mirrored:
+    /// a sphere centred at (3, 0, 0) winds once around a point inside it and not around its
+    /// mirror image. The volume's homogeneous vertices may have any w: `(2P, 2)` is `P`.
+    #[test]
+    fn winding_off_the_origin_and_with_any_w() {
+        let s = procedural::icosphere(2, 1.0).unwrap();
+        let shift = Vec3::new(3.0, 0.0, 0.0);
+        let p: Vec<Vec3> = s.positions().iter().map(|&v| v + shift).collect();
+        let t = s.triangles();
+        let inside = Vec3::new(3.1, 0.2, -0.1);
+        assert!((mesh_winding_number(&p, t, inside) - 1.0).abs() < 1e-9);
+        assert!(mesh_winding_number(&p, t, -inside).abs() < 1e-9);
+        let indices: Vec<u32> = t.iter().flatten().copied().collect();
+        for w in [1.0f32, 2.0, 0.5] {
+            let v: Vec<Vec4> = p.iter().map(|&q| (q * w).extend(w)).collect();
+            assert_eq!(volume_winding_number(&v, &indices, inside), 1, "w {w}");
+            assert_eq!(volume_winding_number(&v, &indices, -inside), 0, "w {w}");
+        }
+    }
 }
