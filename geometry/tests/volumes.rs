@@ -338,24 +338,8 @@ fn the_word_skip_keeps_every_edge_and_skips_most_words() {
 /// run forward, or paired two faces running the same way, reverses or loses edges here.
 #[test]
 fn non_manifold_edges_give_the_naive_edges() {
-    let book = Mesh::new(
-        vec![
-            Vec3::ZERO,
-            Vec3::Y,
-            Vec3::X,
-            Vec3::new(-0.5, 0.5, 0.8),
-            Vec3::new(-0.5, 0.4, -0.9),
-        ],
-        vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
-    )
-    .unwrap();
-    let (p, mut t) = procedural::cuboid(Vec3::ONE, 1).unwrap().into_parts();
-    let top = t
-        .iter()
-        .position(|f| f.iter().all(|&i| p[i as usize].y > 0.5))
-        .unwrap();
-    t[top].swap(1, 2);
-    let flipped = Mesh::new(p, t).unwrap();
+    let book = book();
+    let flipped = cube_with_a_flipped_face();
     let tetra = |apex: Vec3| {
         let (a, b, c) = (Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0), apex);
         let d = apex.with_y(-apex.y).with_z(-apex.z * 0.5);
@@ -1017,6 +1001,33 @@ fn hierarchy_and_incremental_touch_few_leaves_on_a_smooth_mesh() {
     assert_eq!(inc.leaves_reclassified(), leaves);
 }
 
+/// Three triangles on one edge: a book of three pages, open.
+fn book() -> Mesh {
+    Mesh::new(
+        vec![
+            Vec3::ZERO,
+            Vec3::Y,
+            Vec3::X,
+            Vec3::new(-0.5, 0.5, 0.8),
+            Vec3::new(-0.5, 0.4, -0.9),
+        ],
+        vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+    )
+    .unwrap()
+}
+
+/// A cube with its top face wound backwards: the top's edges have two faces running the
+/// same way.
+fn cube_with_a_flipped_face() -> Mesh {
+    let (p, mut t) = procedural::cuboid(Vec3::ONE, 1).unwrap().into_parts();
+    let top = t
+        .iter()
+        .position(|f| f.iter().all(|&i| p[i as usize].y > 0.5))
+        .unwrap();
+    t[top].swap(1, 2);
+    Mesh::new(p, t).unwrap()
+}
+
 /// An open box: a subdivided cube without its top (+y) faces.
 fn open_box() -> Mesh {
     let cube = procedural::cuboid(Vec3::ONE, 2).unwrap();
@@ -1285,26 +1296,8 @@ fn a_light_in_a_face_plane_is_on_the_surface_only_inside_the_face() {
 /// hierarchy's, even one with as many leaves.
 #[test]
 fn hierarchy_and_incremental_keep_boundary_and_multiplicity_edges() {
-    let book = Mesh::new(
-        vec![
-            Vec3::ZERO,
-            Vec3::Y,
-            Vec3::X,
-            Vec3::new(-0.5, 0.5, 0.8),
-            Vec3::new(-0.5, 0.4, -0.9),
-        ],
-        vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
-    )
-    .unwrap();
-    // A cube with its top face wound backwards: its edges have two faces running the same
-    // way.
-    let (p, mut t) = procedural::cuboid(Vec3::ONE, 1).unwrap().into_parts();
-    let top = t
-        .iter()
-        .position(|f| f.iter().all(|&i| p[i as usize].y > 0.5))
-        .unwrap();
-    t[top].swap(1, 2);
-    let flipped = Mesh::new(p, t).unwrap();
+    let book = book();
+    let flipped = cube_with_a_flipped_face();
     let meshes = [
         (open_box(), OpenMeshPolicy::DoomBoundary),
         (book, OpenMeshPolicy::DoomBoundary),
