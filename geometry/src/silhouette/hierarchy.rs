@@ -145,6 +145,8 @@ pub struct HierarchicalSilhouette {
     words: Vec<u64>,
     /// Nodes tested in the last call.
     nodes_visited: usize,
+    /// Twins whose facing was looked up in the last call.
+    twins_checked: usize,
 }
 
 impl HierarchicalSilhouette {
@@ -180,6 +182,15 @@ impl HierarchicalSilhouette {
     #[must_use]
     pub fn nodes_visited(&self) -> usize {
         self.nodes_visited
+    }
+
+    /// Half-edges whose twin's facing was looked up in the last call: those of the
+    /// light-facing faces of leaves classified face by face, and those that a light-facing
+    /// leaf shares with such a leaf. Edges between two leaves found facing the light, or one
+    /// facing it and one facing away, are decided without a look-up.
+    #[must_use]
+    pub fn twins_checked(&self) -> usize {
+        self.twins_checked
     }
 }
 
@@ -465,6 +476,7 @@ impl SilhouetteHierarchy {
                 to: VertexId(t[(i + 1) % 3]),
             });
         };
+        let mut checked = 0;
         for k in 0..leaves {
             match states[k] {
                 BACK => {}
@@ -477,6 +489,7 @@ impl SilhouetteHierarchy {
                             FRONT => {}
                             BACK => hs.iter().for_each(|&h| emit(&mut out.edges, h as usize)),
                             _ => {
+                                checked += hs.len();
                                 for &h in hs {
                                     if !front(self.twins[h as usize]) {
                                         emit(&mut out.edges, h as usize);
@@ -488,6 +501,7 @@ impl SilhouetteHierarchy {
                 }
                 _ => {
                     let mut m = words[k];
+                    checked += 3 * m.count_ones() as usize;
                     while m != 0 {
                         let s = k * LEAF + m.trailing_zeros() as usize;
                         m &= m - 1;
@@ -500,6 +514,7 @@ impl SilhouetteHierarchy {
                 }
             }
         }
+        out.twins_checked = checked;
         // Boundary and multiplicity edges, by the caster's rules.
         let face_front = |f: u32| front(self.slot_of_face[f as usize]);
         caster.collect_rest_with(face_front, &mut out.edges);
@@ -533,6 +548,150 @@ impl Caster {
                 DirectedEdge { from: hi, to: lo }
             };
             out.extend(std::iter::repeat_n(edge, m.unsigned_abs() as usize));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::procedural;
+    use crate::silhouette::OpenMeshPolicy;
+
+    /// Leaves whose faces, by an f64 facing test, face both ways.
+    fn exactly_mixed(tree: &SilhouetteHierarchy, light: VolumeLight) -> usize {
+        let l = light.homogeneous().as_dvec4();
+        (0..tree.leaf_count())
+            .filter(|&k| {
+                let (mut f, mut b) = (false, false);
+                for s in k * LEAF..k * LEAF + usize::from(tree.leaf_len[k]) {
+                    let [p, q, r] =
+                        tree.slot_triangles[s].map(|i| tree.positions[i as usize].as_dvec3());
+                    let n = (q - p).cross(r - p);
+                    let d = n.dot(l.truncate()) - l.w * n.dot(p);
+                    if d > 0.0 { f = true } else { b = true }
+                }
+                f && b
+            })
+            .count()
+    }
+
+    /// Point lights 1.5, 3 and 10 from the origin in three directions, and directional
+    /// lights in four.
+    fn lights() -> Vec<VolumeLight> {
+        let dirs = [
+            Vec3::new(0.3, 1.0, 0.2),
+            Vec3::new(-0.7, 0.1, 0.4),
+            Vec3::new(0.2, -0.5, -0.9),
+        ];
+        let mut out = Vec::new();
+        for d in dirs {
+            for r in [1.5, 3.0, 10.0] {
+                out.push(VolumeLight::Point(d.normalize() * r));
+            }
+            out.push(VolumeLight::Directional { toward_light: d });
+        }
+        out.push(VolumeLight::Directional {
+            toward_light: Vec3::Z,
+        });
+        out
+    }
+
+    /// The emission's look-ups are exactly those [`HierarchicalSilhouette::twins_checked`]
+    /// promises, counted here from the caster's own facing: three per light-facing face of a
+    /// leaf classified face by face, and one per half-edge from a light-facing leaf into such
+    /// a leaf. (Checking the edges between two uniform leaves one by one gives the same edges
+    /// more slowly.)
+    #[test]
+    fn twins_are_looked_up_only_next_to_leaves_classified_face_by_face() {
+        let torus = procedural::torus(1.0, 0.4, 128, 64).unwrap();
+        let caster = Caster::new(&torus, OpenMeshPolicy::Reject).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let mut h = HierarchicalSilhouette::new();
+        let mut facing = crate::silhouette::Facing::new();
+        let [mut front_front, mut front_back] = [0, 0];
+        for light in lights() {
+            tree.silhouette(&caster, light, &mut h).unwrap();
+            caster.classify(light, &mut facing).unwrap();
+            let leaf_of = |f: u32| tree.slot_of_face[f as usize] as usize / LEAF;
+            let mut expected = 0;
+            for f in 0..caster.face_count() as u32 {
+                if !facing.faces_light(FaceId(f)) {
+                    continue;
+                }
+                let k = leaf_of(f);
+                for i in 0..3 {
+                    let twin = caster.twins[3 * f as usize + i];
+                    let other = h.states[leaf_of(twin)];
+                    match (h.states[k], other) {
+                        (MIXED, _) | (FRONT, MIXED) => expected += 1,
+                        (FRONT, FRONT) if leaf_of(twin) != k => front_front += 1,
+                        (FRONT, BACK) => front_back += 1,
+                        _ => {}
+                    }
+                }
+            }
+            assert_eq!(h.twins_checked(), expected, "{light:?}");
+        }
+        // Both shortcuts were taken, so both are held by the count.
+        assert!(
+            front_front > 0 && front_back > 0,
+            "{front_front} {front_back}"
+        );
+    }
+
+    /// The hierarchy's cost, which BENCHMARKS.md's hierarchical speed-up measures: the
+    /// leaves classified face by face and the nodes tested, summed over [`lights`], are held
+    /// to the values the shipped tree gives (measured 2026-12-21) plus 1 % for `acos`, `sin`
+    /// and `cos` rounding on other platforms. A looser cone, a worse node centre or a node
+    /// that a directional light can never decide fails here although its edges stay exact.
+    /// Below, no tree can classify fewer leaves face by face than those that face both ways,
+    /// and this one classifies fewer than three times as many.
+    #[test]
+    fn the_tree_tests_no_more_leaves_and_nodes_than_measured() {
+        // (mesh, [point: mixed leaves, nodes], [directional: mixed leaves, nodes])
+        let cases = [
+            (
+                "icosphere",
+                procedural::icosphere(6, 1.0).unwrap(),
+                [751, 3585],
+                [399, 1800],
+            ),
+            (
+                "torus",
+                procedural::torus(1.0, 0.4, 256, 128).unwrap(),
+                [1082, 5303],
+                [613, 2748],
+            ),
+        ];
+        for (name, mesh, point, directional) in cases {
+            let caster = Caster::new(&mesh, OpenMeshPolicy::Reject).unwrap();
+            let tree = SilhouetteHierarchy::new(&caster);
+            let mut h = HierarchicalSilhouette::new();
+            // [point, directional] × [mixed leaves, nodes, leaves facing both ways]
+            let mut sums = [[0usize; 3]; 2];
+            for light in lights() {
+                tree.silhouette(&caster, light, &mut h).unwrap();
+                let sum = &mut sums[usize::from(light.is_directional())];
+                sum[0] += h.leaf_counts()[2];
+                sum[1] += h.nodes_visited();
+                sum[2] += exactly_mixed(&tree, light);
+            }
+            for (kind, [mixed, nodes, both], measured) in [
+                ("point", sums[0], point),
+                ("directional", sums[1], directional),
+            ] {
+                let ceiling = measured.map(|m: usize| m + m.div_ceil(100));
+                assert!(
+                    mixed <= ceiling[0] && nodes <= ceiling[1],
+                    "{name}, {kind} lights: {mixed} leaves classified face by face and \
+                     {nodes} nodes tested; measured {measured:?}"
+                );
+                assert!(
+                    both <= mixed && both * 3 > measured[0],
+                    "{name}, {kind} lights: {both} leaves face both ways, {mixed} classified"
+                );
+            }
         }
     }
 }

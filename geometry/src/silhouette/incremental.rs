@@ -255,3 +255,82 @@ impl IncrementalSilhouette {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::procedural;
+    use crate::silhouette::{OpenMeshPolicy, Silhouette};
+    use glam::Vec3;
+
+    /// An update re-examines the edges of exactly the faces whose facing changed: `changed`
+    /// holds each such slot once, and no other. (The edges would stay exact if it held more,
+    /// but every extra face costs three edge re-evaluations, which the incremental
+    /// speed-up in BENCHMARKS.md does not pay.)
+    #[test]
+    fn only_faces_whose_facing_changed_are_re_examined() {
+        let sphere = procedural::icosphere(5, 1.0).unwrap();
+        let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let mut inc = IncrementalSilhouette::new(&tree);
+        let start = Vec3::new(0.3, 1.0, 0.2).normalize() * 3.0;
+        inc.update(&tree, &caster, VolumeLight::Point(start))
+            .unwrap();
+        let mut total = 0;
+        for i in 1..12 {
+            let before = inc.words.clone();
+            let light = VolumeLight::Point(start + Vec3::new(0.01, -0.004, 0.007) * i as f32);
+            inc.update(&tree, &caster, light).unwrap();
+            let mut flipped = Vec::new();
+            for (k, (&a, &b)) in before.iter().zip(&inc.words).enumerate() {
+                let mut m = a ^ b;
+                while m != 0 {
+                    flipped.push((k * LEAF) as u32 + m.trailing_zeros());
+                    m &= m - 1;
+                }
+            }
+            let mut changed = inc.changed.clone();
+            changed.sort_unstable();
+            assert_eq!(changed, flipped, "update {i}");
+            assert!(inc.leaves_reclassified() > 0, "update {i}");
+            total += flipped.len();
+            let mut linear = Silhouette::new();
+            caster.silhouette(light, &mut linear).unwrap();
+            assert_eq!(inc.sorted_edges(), linear.sorted_edges(), "update {i}");
+        }
+        assert!(
+            total > 100,
+            "{total} faces changed facing: the light hardly moved"
+        );
+    }
+
+    /// A directional light that drifts is kept by the slack as a point light is: few leaves
+    /// are reclassified per small turn, and the edges stay the linear extractor's.
+    #[test]
+    fn a_drifting_directional_light_reclassifies_few_leaves() {
+        let sphere = procedural::icosphere(6, 1.0).unwrap();
+        let caster = Caster::new(&sphere, OpenMeshPolicy::Reject).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let leaves = tree.leaf_count();
+        let mut inc = IncrementalSilhouette::new(&tree);
+        let mut linear = Silhouette::new();
+        let start = Vec3::new(-0.7, 0.1, 0.4);
+        for i in 0..20 {
+            let light = VolumeLight::Directional {
+                toward_light: start + Vec3::new(1e-4, 2e-4, -1e-4) * i as f32,
+            };
+            inc.update(&tree, &caster, light).unwrap();
+            if i == 0 {
+                assert_eq!(inc.leaves_reclassified(), leaves);
+            } else {
+                assert!(
+                    inc.leaves_reclassified() * 20 < leaves,
+                    "turn {i}: {} of {leaves} leaves reclassified",
+                    inc.leaves_reclassified()
+                );
+            }
+            caster.silhouette(light, &mut linear).unwrap();
+            assert_eq!(inc.sorted_edges(), linear.sorted_edges(), "turn {i}");
+        }
+    }
+}
