@@ -843,6 +843,121 @@ mod tests {
         );
     }
 
+    /// The slack's last relative factors, `length · (1 + 1e-6)` in its denominator and the
+    /// final `1 - 1e-9`, leave it short of the true distance to the face's exact plane by
+    /// about a millionth: near the origin, where `f32` rounds a light by 6e-8 of its
+    /// size, lights 0.3 to 3 from each face's plane (point and directional) moved straight
+    /// toward it by all but 1e-8 of the slack keep their facing, and the distance left
+    /// over is a positive fraction of the slack below 1e-5.
+    #[test]
+    fn slack_is_within_a_millionth_of_the_distance_to_the_plane() {
+        let mesh = procedural::icosphere(1, 1.0).unwrap();
+        let (p, t) = (mesh.positions(), mesh.triangles());
+        let planes = FacePlanes::new(p, t);
+        let mut tight = 0;
+        for (f, tri) in t.iter().enumerate() {
+            let [a, b, c] = tri.map(|i| p[i as usize]);
+            let n = (b.as_dvec3() - a.as_dvec3())
+                .cross(c.as_dvec3() - a.as_dvec3())
+                .normalize();
+            let centre = (a.as_dvec3() + b.as_dvec3() + c.as_dvec3()) / 3.0;
+            for (point, origin) in [(true, centre), (false, glam::DVec3::ZERO)] {
+                for delta in [0.3, -0.5, 0.9, -1.4, 2.2, -3.0] {
+                    let make = |v: glam::DVec3| {
+                        let v = v.as_vec3();
+                        if point {
+                            VolumeLight::Point(v)
+                        } else {
+                            VolumeLight::Directional { toward_light: v }
+                        }
+                    };
+                    let at = origin + n * delta;
+                    let light = make(at);
+                    let l = light.homogeneous().as_dvec4();
+                    let slack = planes.slack(f, &LightTerms::new(light));
+                    assert!(slack > 0.0, "face {f}, {light:?}");
+                    let facing = faces_light(a, b, c, light);
+                    let moved = make(at - n * delta.signum() * slack * (1.0 - 1e-8));
+                    let m = moved.homogeneous().as_dvec4();
+                    if (m - l).length() < slack {
+                        assert_eq!(
+                            faces_light(a, b, c, moved),
+                            facing,
+                            "face {f}: {light:?} has slack {slack}, but {moved:?} faces \
+                             it otherwise"
+                        );
+                        tight += 1;
+                    }
+                    // The distance left to the plane, in the light's units.
+                    let left = (n.dot(m.truncate()) - m.w * n.dot(a.as_dvec3())).abs();
+                    assert!(
+                        left > 0.0 && left < 1e-5 * slack,
+                        "face {f}: {left} of {slack}"
+                    );
+                }
+            }
+        }
+        assert!(tight > t.len() * 3, "{tight} lights moved within the slack");
+    }
+
+    /// Where the rounding of a plane to `f32` is most of the slack's bound: 20 000 small
+    /// random triangles near the origin or about 1 from it, and lights about 1 away nearly
+    /// in each face's plane (the products `nᵢ lᵢ` and the offset, each below 1, large and
+    /// cancelling), from 1e-9 to 1e-5 from it. Moved toward the plane by up to all but 1e-8
+    /// of the slack, none faces it otherwise. (A bound that drops any one of the four
+    /// products is caught only where the rounding is near its worst, hence the count.)
+    #[test]
+    fn slack_covers_the_rounding_of_small_planes_to_f32() {
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(7);
+        let mut r = |s: f32| (rng.next_f32() * 2.0 - 1.0) * s;
+        let (mut positive, mut tight) = (0, 0);
+        for i in 0..20_000 {
+            // Near the origin, or about 1 from it (then the offset `d` is a large term too).
+            let size = if i % 2 == 0 { 0.1 } else { 1.0 };
+            let a = Vec3::new(r(size), r(size), r(size));
+            let [b, c] = [0; 2].map(|_| a + Vec3::new(r(0.01), r(0.01), r(0.01)));
+            let planes = FacePlanes::new(&[a, b, c], &[[0, 1, 2]]);
+            let n = (b.as_dvec3() - a.as_dvec3())
+                .cross(c.as_dvec3() - a.as_dvec3())
+                .normalize();
+            let inside = if i % 4 < 2 {
+                n.any_orthonormal_vector()
+            } else {
+                n.cross(Vec3::new(r(1.0), r(1.0), r(1.0)).as_dvec3())
+                    .normalize()
+            };
+            let origin = a.as_dvec3() + inside * f64::from(r(1.0).abs() + 0.5);
+            for k in 0..17 {
+                let delta = 1e-9 * 10f64.powf(f64::from(k) / 4.0);
+                for delta in [delta, -delta] {
+                    let light = VolumeLight::Point((origin + n * delta).as_vec3());
+                    let l = light.homogeneous().as_dvec4();
+                    let slack = planes.slack(0, &LightTerms::new(light));
+                    if slack <= 0.0 {
+                        continue;
+                    }
+                    positive += 1;
+                    let facing = faces_light(a, b, c, light);
+                    let at = l.truncate();
+                    for step in [0.5, 0.9, 0.99, 1.0 - 1e-8] {
+                        let moved =
+                            VolumeLight::Point((at - n * delta.signum() * slack * step).as_vec3());
+                        if (moved.homogeneous().as_dvec4() - l).length() < slack {
+                            tight += 1;
+                            assert_eq!(
+                                faces_light(a, b, c, moved),
+                                facing,
+                                "{a} {b} {c}: {light:?} has slack {slack}, but {moved:?} \
+                                 faces them otherwise"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(positive > 1000 && tight > 1000, "{positive} {tight}");
+    }
+
     #[test]
     fn byte_packing() {
         for pattern in [0u8, 1, 0x80, 0xA5, 0xFF, 0x3C] {

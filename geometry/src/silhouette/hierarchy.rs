@@ -555,6 +555,7 @@ impl Caster {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::Mesh;
     use crate::procedural;
     use crate::silhouette::OpenMeshPolicy;
 
@@ -638,6 +639,145 @@ mod tests {
             front_front > 0 && front_back > 0,
             "{front_front} {front_back}"
         );
+    }
+
+    /// A unit square at height `z`, facing +z, centred on `(x, 0)`.
+    fn square(x: f32, z: f32, first: u32) -> ([Vec3; 4], [[u32; 3]; 2]) {
+        let p = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+            .map(|(a, b)| Vec3::new(x + a, b, z));
+        (
+            p,
+            [[first, first + 1, first + 2], [first, first + 2, first + 3]],
+        )
+    }
+
+    /// The hierarchy's answer (edges or error) is the linear extractor's.
+    fn agrees(caster: &Caster, tree: &SilhouetteHierarchy, light: VolumeLight) -> bool {
+        let mut h = HierarchicalSilhouette::new();
+        let mut linear = crate::silhouette::Silhouette::new();
+        let a = tree
+            .silhouette(caster, light, &mut h)
+            .map(|()| h.sorted_edges());
+        let b = caster
+            .silhouette(light, &mut linear)
+            .map(|()| linear.sorted_edges());
+        a == b
+    }
+
+    /// Two parallel squares in one leaf, the light a hair above or below either one's plane,
+    /// so that one square faces it and the other does not. The node's offsets `e` span the
+    /// squares' distance, and a node near or far from the origin weighs the two distance
+    /// margins (the pad of the offsets, by the node's scale, and the test's, by the light's
+    /// distance and the scale) differently: whichever margin is kept, the leaf must not be
+    /// called all front or all back while one square faces the other way.
+    #[test]
+    fn a_light_a_hair_from_a_face_plane_is_decided_exactly() {
+        let mut decided = 0;
+        let mut mixed = 0;
+        for x in [0.0f32, 100.0, -1000.0] {
+            for low in [-0.5f32, -99.0] {
+                let (p0, t0) = square(x, 1.0, 0);
+                let (p1, t1) = square(x, low, 4);
+                let mesh = Mesh::new([p0, p1].concat(), [t0, t1].concat()).unwrap();
+                let caster = Caster::new(&mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+                let tree = SilhouetteHierarchy::new(&caster);
+                assert_eq!(tree.node_count(), 1);
+                for plane in [1.0f32, low] {
+                    for k in 0..40 {
+                        let hair = 1e-7 * 1.5f32.powi(k);
+                        for z in [plane - hair, plane + hair] {
+                            let light = VolumeLight::Point(Vec3::new(x + 0.1, 0.2, z));
+                            assert!(agrees(&caster, &tree, light), "{x} {low} {z}");
+                            match tree.nodes[0].classify(light) {
+                                MIXED => mixed += 1,
+                                _ => decided += 1,
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(decided > 0 && mixed > 0, "{decided} {mixed}");
+    }
+
+    /// Two faces 0.5 rad apart in one leaf, and directional lights that graze the tilted
+    /// one from behind or in front by 1e-8 to 1e-4 rad: the cone (half angle 0.25 rad,
+    /// widened by its margin) must never call the leaf all front while the tilted face
+    /// looks away by less than the margin.
+    #[test]
+    fn a_light_grazing_a_leaf_s_most_tilted_face_is_decided_exactly() {
+        let phi = 0.5f64;
+        let flat = [Vec3::ZERO, Vec3::X, Vec3::Y];
+        let (c, s) = (phi.cos() as f32, phi.sin() as f32);
+        let tilted = [
+            Vec3::new(0.0, -0.5, 0.0),
+            Vec3::new(0.0, -0.5 - c, s),
+            Vec3::new(1.0, -0.5, 0.0),
+        ];
+        let mesh = Mesh::new([flat, tilted].concat(), vec![[0, 1, 2], [3, 4, 5]]).unwrap();
+        let caster = Caster::new(&mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        let [q0, q1, q2] = tilted.map(Vec3::as_dvec3);
+        let n = (q1 - q0).cross(q2 - q0).normalize();
+        assert!(n.z > 0.8 && (n.z - phi.cos()).abs() < 1e-6, "{n}");
+        // In the plane of the two normals, perpendicular to the tilted one, on the flat
+        // face's front side.
+        let mut t = n.cross(DVec3::X).normalize();
+        if t.z < 0.0 {
+            t = -t;
+        }
+        let mut decided = 0;
+        for k in 0..50 {
+            let delta = 1e-8 * 1.25f64.powi(k);
+            for sign in [-1.0, 1.0] {
+                let d = t * delta.cos() + n * (sign * delta.sin());
+                let light = VolumeLight::Directional {
+                    toward_light: d.as_vec3(),
+                };
+                assert!(agrees(&caster, &tree, light), "{delta} {sign}");
+                decided += usize::from(tree.nodes[0].classify(light) != MIXED);
+            }
+        }
+        // Lights grazing the tilted face from in front, by more than the margin, are
+        // decided.
+        assert!(decided > 0, "never decided");
+    }
+
+    /// A sliver whose normal is too ill-conditioned for a cone (its cross product cancels
+    /// to 1e-6 of its products), wound against its leaf's other face: the leaf cannot be
+    /// decided by its cone, which leaves the sliver out, and the sliver's exact facing is
+    /// the linear extractor's.
+    #[test]
+    fn an_ill_conditioned_face_keeps_its_leaf_undecided() {
+        let e = f32::EPSILON * 8.0;
+        let mesh = Mesh::new(
+            vec![
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::Y,
+                Vec3::new(3.0, 0.0, 0.0),
+                Vec3::new(4.0, 1.0 + e, 0.0),
+                Vec3::new(4.0, 1.0, 0.0),
+            ],
+            vec![[0, 1, 2], [3, 4, 5]],
+        )
+        .unwrap();
+        let caster = Caster::new(&mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+        let tree = SilhouetteHierarchy::new(&caster);
+        assert!(!tree.nodes[0].decidable);
+        let mut facing = crate::silhouette::Facing::new();
+        for light in [
+            VolumeLight::Directional {
+                toward_light: Vec3::Z,
+            },
+            VolumeLight::Point(Vec3::new(1.0, 0.5, 10.0)),
+            VolumeLight::Point(Vec3::new(1.0, 0.5, -10.0)),
+        ] {
+            caster.classify(light, &mut facing).unwrap();
+            // The sliver faces the other way.
+            assert_ne!(facing.faces_light(FaceId(0)), facing.faces_light(FaceId(1)));
+            assert!(agrees(&caster, &tree, light), "{light:?}");
+        }
     }
 
     /// The hierarchy's cost, which BENCHMARKS.md's hierarchical speed-up measures: the
