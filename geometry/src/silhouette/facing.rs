@@ -958,6 +958,15 @@ mod tests {
         assert!(positive > 1000 && tight > 1000, "{positive} {tight}");
     }
 
+    /// The AVX2 filter is the one that runs wherever the CPU has AVX2 (the linear path's
+    /// speed in BENCHMARKS.md was measured with it): the dispatch asks the CPU, not a
+    /// constant.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_filter_is_chosen_wherever_the_cpu_has_it() {
+        assert_eq!(simd::avx2(), std::is_x86_feature_detected!("avx2"));
+    }
+
     #[test]
     fn byte_packing() {
         for pattern in [0u8, 1, 0x80, 0xA5, 0xFF, 0x3C] {
