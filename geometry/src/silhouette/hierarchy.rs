@@ -668,8 +668,9 @@ mod tests {
     /// so that one square faces it and the other does not. The node's offsets `e` span the
     /// squares' distance, and a node near or far from the origin weighs the two distance
     /// margins (the pad of the offsets, by the node's scale, and the test's, by the light's
-    /// distance and the scale) differently: whichever margin is kept, the leaf must not be
-    /// called all front or all back while one square faces the other way.
+    /// distance and the scale) differently. The leaf must never be called all front or all
+    /// back while one square faces the other way, as it is when either margin takes the
+    /// wrong sign and outweighs the other.
     #[test]
     fn a_light_a_hair_from_a_face_plane_is_decided_exactly() {
         let mut decided = 0;
@@ -701,7 +702,7 @@ mod tests {
     }
 
     /// Two faces 0.5 rad apart in one leaf, and directional lights that graze the tilted
-    /// one from behind or in front by 1e-8 to 1e-4 rad: the cone (half angle 0.25 rad,
+    /// one from behind or in front by 1e-8 to 6e-4 rad: the cone (half angle 0.25 rad,
     /// widened by its margin) must never call the leaf all front while the tilted face
     /// looks away by less than the margin.
     #[test]
