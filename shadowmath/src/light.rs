@@ -404,7 +404,15 @@ mod tests {
             let p = scene.min + (scene.max - scene.min) * Vec3::from(t);
             let c = m * p.extend(1.0);
             let ndc = c.truncate() / c.w;
-            prop_assert!((-1e-4..=1.0 + 1e-4).contains(&ndc.z), "depth {}", ndc.z);
+            // Every scene point in front of the light has a depth in the map's range. A
+            // tilted light leaves part of the box behind it (`along < 0`, or within the near
+            // plane, at most 1e-4 of the far distance, about 2e-3 here), where clip space
+            // puts points outside the range: no map can hold them.
+            let along = (p - position).dot(direction);
+            if along > 0.01 {
+                prop_assert!(c.w > 0.0, "w {} at {along}", c.w);
+                prop_assert!((-1e-4..=1.0 + 1e-4).contains(&ndc.z), "depth {} at {along}", ndc.z);
+            }
             // Inside the cone (with a margin for the square map's corners) means inside the map.
             let inside = (p - position).normalize().dot(direction) > (half * 0.99).cos();
             if inside {
