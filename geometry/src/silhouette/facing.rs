@@ -724,6 +724,22 @@ mod tests {
         }
     }
 
+    /// A point light at `v`, or a directional light toward `v`.
+    fn light_at(point: bool, v: glam::DVec3) -> VolumeLight {
+        let v = v.as_vec3();
+        if point {
+            VolumeLight::Point(v)
+        } else {
+            VolumeLight::Directional { toward_light: v }
+        }
+    }
+
+    /// A triangle's unit normal and centroid, in `f64`.
+    fn unit_normal_and_centre(a: Vec3, b: Vec3, c: Vec3) -> (glam::DVec3, glam::DVec3) {
+        let [a, b, c] = [a, b, c].map(Vec3::as_dvec3);
+        ((b - a).cross(c - a).normalize(), (a + b + c) / 3.0)
+    }
+
     /// `slack` is a lower bound: no `f32` light closer than the slack to the light it was
     /// computed for faces a face differently (the incremental silhouette skips a leaf while
     /// its light stays within the leaf's smallest slack). The worst case is checked: lights
@@ -740,10 +756,7 @@ mod tests {
         let (mut checked, mut positive) = (0, 0);
         for (f, tri) in t.iter().enumerate() {
             let [a, b, c] = tri.map(|i| p[i as usize]);
-            let n = (b.as_dvec3() - a.as_dvec3())
-                .cross(c.as_dvec3() - a.as_dvec3())
-                .normalize();
-            let centre = (a.as_dvec3() + b.as_dvec3() + c.as_dvec3()) / 3.0;
+            let (n, centre) = unit_normal_and_centre(a, b, c);
             let along = (b.as_dvec3() - a.as_dvec3()).normalize();
             // Point lights near 2000 from the origin (f32 steps of 1.2e-4) and unit
             // directions (steps of 6e-8), each from just outside the filter's bound.
@@ -752,14 +765,7 @@ mod tests {
             {
                 for delta in near.map(|d| d * scale) {
                     let at = origin + n * delta;
-                    let make = |v: glam::DVec3| {
-                        let v = v.as_vec3();
-                        if point {
-                            VolumeLight::Point(v)
-                        } else {
-                            VolumeLight::Directional { toward_light: v }
-                        }
-                    };
+                    let make = |v: glam::DVec3| light_at(point, v);
                     let light = make(at);
                     let l = light.homogeneous().as_dvec4();
                     let slack = planes.slack(f, &LightTerms::new(light));
@@ -857,20 +863,10 @@ mod tests {
         let mut tight = 0;
         for (f, tri) in t.iter().enumerate() {
             let [a, b, c] = tri.map(|i| p[i as usize]);
-            let n = (b.as_dvec3() - a.as_dvec3())
-                .cross(c.as_dvec3() - a.as_dvec3())
-                .normalize();
-            let centre = (a.as_dvec3() + b.as_dvec3() + c.as_dvec3()) / 3.0;
+            let (n, centre) = unit_normal_and_centre(a, b, c);
             for (point, origin) in [(true, centre), (false, glam::DVec3::ZERO)] {
                 for delta in [0.3, -0.5, 0.9, -1.4, 2.2, -3.0] {
-                    let make = |v: glam::DVec3| {
-                        let v = v.as_vec3();
-                        if point {
-                            VolumeLight::Point(v)
-                        } else {
-                            VolumeLight::Directional { toward_light: v }
-                        }
-                    };
+                    let make = |v: glam::DVec3| light_at(point, v);
                     let at = origin + n * delta;
                     let light = make(at);
                     let l = light.homogeneous().as_dvec4();
