@@ -954,6 +954,44 @@ mod tests {
         assert!(positive > 1000 && tight > 1000, "{positive} {tight}");
     }
 
+    /// A light exactly in a face's plane has no slack: the smallest move puts it in front
+    /// (`slack` with `sigma / λ` for `sigma · λ` fails this test).
+    /// The hard case for the bound is the `f64` construction of the plane's offset `d`: for
+    /// a plane through the origin whose face lies about 2^45 from it, `d`'s rounding is
+    /// about 2^-53 of `|n| |a|`, far above the filter's relative term for a light 2^9 to
+    /// 2^15 from the origin (about 2^-21 of `|n| |l|`). The construction error is `sigma`
+    /// per unit of the light's norm `λ`, so only `sigma · λ` covers it there.
+    #[test]
+    fn a_light_in_the_plane_of_a_far_face_through_the_origin_has_no_slack() {
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(5);
+        let mut lattice = || {
+            let mut v = || (rng.next_f32() * 2.0 - 1.0) * 8_388_607.0;
+            Vec3::new(v().round(), v().round(), v().round())
+        };
+        let (mut inexact, mut lights) = (0, 0);
+        for _ in 0..300 {
+            // Multiples of 2^22 up to 2^45: a + b is exact, and 0, a, b, a + b are coplanar.
+            let [a, b] = [0; 2].map(|_| lattice() * 2f32.powi(22));
+            let c = a + b;
+            let planes = FacePlanes::new(&[a, b, c], &[[0, 1, 2]]);
+            if planes.d[0] != 0.0 {
+                inexact += 1;
+            }
+            for k in [31, 33, 35, 37] {
+                // Exactly in the plane (a power-of-two multiple of a + b).
+                let light = VolumeLight::Point(c * 2f32.powi(-k));
+                assert_eq!(plane_side(a, b, c, light), 0.0, "{a} {b}: {light:?}");
+                let slack = planes.slack(0, &LightTerms::new(light));
+                lights += 1;
+                assert!(
+                    slack == 0.0,
+                    "{a} {b}: {light:?} lies in the face's plane, yet has slack {slack}"
+                );
+            }
+        }
+        assert!(inexact > 100 && lights == 1200, "{inexact} {lights}");
+    }
+
     /// The AVX2 filter is the one that runs wherever the CPU has AVX2 (the linear path's
     /// speed in BENCHMARKS.md was measured with it): the dispatch asks the CPU, not a
     /// constant.
