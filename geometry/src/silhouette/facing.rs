@@ -581,7 +581,20 @@ mod tests {
     #[test]
     fn avx2_filter_equals_the_scalar_filter() {
         if !simd::avx2() {
-            eprintln!("SKIPPED: this CPU has no AVX2; the scalar filter is the only one");
+            // Counted, and written past the harness's capture (which would hide an
+            // `eprintln!` from a passing test). Not a failure: the scalar filter is then
+            // the only one that can run.
+            use std::sync::atomic::{AtomicUsize, Ordering};
+            static SKIPPED: AtomicUsize = AtomicUsize::new(0);
+            let n = SKIPPED.fetch_add(1, Ordering::SeqCst) + 1;
+            let _ = std::io::Write::write_all(
+                &mut std::io::stderr(),
+                format!(
+                    "SKIPPED: avx2_filter_equals_the_scalar_filter: this CPU has no AVX2, so \
+                     the scalar filter is the only one ({n} skipped in this test binary)\n"
+                )
+                .as_bytes(),
+            );
             return;
         }
         let mut rng = gnomon_shadowmath::rng::SplitMix64::new(7);

@@ -781,6 +781,63 @@ mod tests {
         }
     }
 
+    /// The corner where both distance margins can vanish together: a node centred exactly
+    /// on the origin, and point lights 1e-30 from it. The faces are a fan around a vertex
+    /// at the origin, so every face plane passes through the centre and the node's offsets
+    /// `e` are exactly 0; in `f64` they, and whatever the margins' sum leaves after
+    /// rounding, are of order 1e-17 to 1e-23 instead, far above the light's distance. The
+    /// pad of the offsets (1e-7 of the node's scale, 3e-7 here) covers them; the test's own
+    /// margin (1e-7 of the light's distance plus the scale) covers them too; with either
+    /// shrunk to 1e-7 of the light's distance (1e-37) and the other removed, the node is
+    /// called all front or all back for lights that face its faces both ways.
+    #[test]
+    fn a_light_at_the_centre_of_a_node_at_the_origin_is_decided_exactly() {
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(3);
+        let mut r = |lo: f32, hi: f32| lo + (hi - lo) * rng.next_f32();
+        let mut facing = crate::silhouette::Facing::new();
+        let mut seen = [0usize; 4];
+        for i in 0..1000 {
+            // Three rim vertices that hold the bounding box's extremes: x and y ±1, z ±0.5,
+            // so that the box is centred exactly on the origin.
+            let rim = [
+                Vec3::new(1.0, r(-0.5, 0.5), 0.5),
+                Vec3::new(r(-0.5, 0.5), 1.0, -0.5),
+                Vec3::new(-1.0, -1.0, r(-0.4, 0.4)),
+            ];
+            let mut p = vec![Vec3::ZERO];
+            p.extend(rim);
+            // Each face starts at one of its two rim vertices (bit k of i says which), so
+            // the offsets are computed from different vertices.
+            let t: Vec<[u32; 3]> = (0..3u32)
+                .map(|k| {
+                    let (a, b) = (1 + k, 1 + (k + 1) % 3);
+                    if (i >> k) & 1 == 0 {
+                        [a, b, 0]
+                    } else {
+                        [b, 0, a]
+                    }
+                })
+                .collect();
+            let mesh = Mesh::new(p, t).unwrap();
+            let caster = Caster::new(&mesh, OpenMeshPolicy::DoomBoundary).unwrap();
+            let tree = SilhouetteHierarchy::new(&caster);
+            let node = &tree.nodes[0];
+            assert_eq!((tree.node_count(), node.centre), (1, DVec3::ZERO));
+            assert!(node.decidable);
+            for k in 0..24 {
+                let d = Vec3::new(r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0));
+                let light = VolumeLight::Point(d * 1e-30 + Vec3::new(0.0, 0.0, 1e-31) * k as f32);
+                assert!(agrees(&caster, &tree, light), "{rim:?}: {light:?}");
+                assert_eq!(node.classify(light), MIXED, "{rim:?}: {light:?}");
+                caster.classify(light, &mut facing).unwrap();
+                seen[facing.count_facing()] += 1;
+            }
+        }
+        // Lights that face all three faces, none, and some: a node wrongly decided either
+        // way disagrees with the linear extractor for some of them.
+        assert!(seen.iter().all(|&n| n > 500), "{seen:?}");
+    }
+
     /// The hierarchy's cost, which BENCHMARKS.md's hierarchical speed-up measures: the
     /// leaves classified face by face and the nodes tested, summed over [`lights`], are held
     /// to the values the shipped tree gives (measured 2026-12-21) plus 1 % for `acos`, `sin`
