@@ -967,8 +967,8 @@ mod tests {
         assert!(positive > 1000 && tight > 1000, "{positive} {tight}");
     }
 
-    /// A light exactly in a face's plane has no slack: the smallest move puts it in front
-    /// (`slack` with `sigma / λ` for `sigma · λ` fails this test).
+    /// A light exactly in a face's plane has no slack: a move however small to the front
+    /// side puts it in front (`slack` with `sigma / λ` for `sigma · λ` fails this test).
     /// The hard case for the bound is the `f64` construction of the plane's offset `d`: for
     /// a plane through the origin whose face lies about 2^45 from it, `d`'s rounding is
     /// about 2^-53 of `|n| |a|`, far above the filter's relative term for a light 2^9 to

@@ -785,11 +785,11 @@ mod tests {
     /// on the origin, and point lights 1e-30 from it. The faces are a fan around a vertex
     /// at the origin, so every face plane passes through the centre and the node's offsets
     /// `e` are exactly 0; in `f64` they, and whatever the margins' sum leaves after
-    /// rounding, are of order 1e-17 to 1e-23 instead, far above the light's distance. The
-    /// pad of the offsets (1e-7 of the node's scale, 3e-7 here) covers them; the test's own
-    /// margin (1e-7 of the light's distance plus the scale) covers them too; with either
-    /// shrunk to 1e-7 of the light's distance (1e-37) and the other removed, the node is
-    /// called all front or all back for lights that face its faces both ways.
+    /// rounding, are of order 1e-17 to 1e-23 instead, far above the light's distance. Each
+    /// distance margin covers that alone: the pad of the offsets (1e-7 of the node's scale,
+    /// 3e-7 here) and the test's margin (1e-7 of the light's distance plus the scale). With
+    /// one removed and the other shrunk to 1e-7 of the light's distance (1e-37), the node
+    /// is called all front or all back for lights that face its faces both ways.
     #[test]
     fn a_light_at_the_centre_of_a_node_at_the_origin_is_decided_exactly() {
         let mut rng = gnomon_shadowmath::rng::SplitMix64::new(3);
