@@ -823,9 +823,7 @@ mod tests {
             if planes.d[0] != 0.0 {
                 inexact += 1;
             }
-            let n = (b.as_dvec3() - a.as_dvec3())
-                .cross(a.as_dvec3())
-                .normalize();
+            let (n, _) = unit_normal_and_centre(a, b, a * 2.0);
             let error = f64::from(planes.d[0].abs()).max(1e-20)
                 / f64::from(planes.nx[0])
                     .hypot(f64::from(planes.ny[0]))
@@ -926,9 +924,7 @@ mod tests {
             let a = Vec3::new(r(size), r(size), r(size));
             let [b, c] = [0; 2].map(|_| a + Vec3::new(r(0.01), r(0.01), r(0.01)));
             let planes = FacePlanes::new(&[a, b, c], &[[0, 1, 2]]);
-            let n = (b.as_dvec3() - a.as_dvec3())
-                .cross(c.as_dvec3() - a.as_dvec3())
-                .normalize();
+            let (n, _) = unit_normal_and_centre(a, b, c);
             let inside = if i % 4 < 2 {
                 n.any_orthonormal_vector()
             } else {
