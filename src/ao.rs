@@ -301,8 +301,9 @@ pub struct AoMeasured {
     pub gpu_seconds: f64,
 }
 
-/// The mean of `value` over `mask`.
-fn masked_mean(value: &[f32], mask: &[bool]) -> f64 {
+/// The mean of `value` over `mask` (0 where the mask is empty).
+#[must_use]
+pub fn masked_mean(value: &[f32], mask: &[bool]) -> f64 {
     let (s, n) = value
         .iter()
         .zip(mask)

@@ -128,11 +128,29 @@ fn the_shadow_of_the_sum_is_not_the_sum_of_the_shadows() {
         "at P's pixel: reference {:.3}, accumulation {:.3}, PCSS {:.3}",
         reference.value[at], accumulated.value[at], pcss.value[at]
     );
+    // BENCHMARKS.md ("The lecture's claims, in numbers"): reference 0.441, accumulation
+    // 0.438, PCSS 0.344 at P's pixel. Accumulation is within 2× of its published 0.003
+    // of the reference; PCSS's error there, 0.097, is held within 0.5×–2×.
+    let (acc_error, pcss_error) = (
+        (accumulated.value[at] - reference.value[at]).abs(),
+        (pcss.value[at] - reference.value[at]).abs(),
+    );
+    in_claim_range("reference at P (0.441)", reference.value[at], 0.441);
     assert!(
-        (accumulated.value[at] - reference.value[at]).abs() < 0.15,
-        "accumulation {} vs reference {}",
+        acc_error <= 2.0 * 0.003,
+        "accumulation {} vs reference {}: published 0.003 apart",
         accumulated.value[at],
         reference.value[at]
+    );
+    in_claim_range("PCSS's error at P (0.097)", pcss_error, 0.097);
+}
+
+/// `value` within 0.5× to 2× of the published `figure` (BENCHMARKS.md, "The lecture's
+/// claims, in numbers").
+fn in_claim_range(what: &str, value: f32, figure: f32) {
+    assert!(
+        (0.5 * figure..=2.0 * figure).contains(&value),
+        "{what}: {value}, outside 0.5× to 2× of the published {figure}"
     );
 }
 
@@ -162,13 +180,15 @@ fn pcss_misses_an_occluder_hidden_from_the_lights_centre() {
         "false lit: with H hidden behind T, PCSS {hidden_pcss:.2}%, accumulation \
          {hidden_acc:.2}%; H alone, PCSS {alone_pcss:.2}%, accumulation {alone_acc:.2}%"
     );
-    // Hidden from the centre, H's shadow is missing from PCSS...
-    assert!(hidden_pcss > 1.0, "{hidden_pcss}");
+    // Hidden from the centre, H's shadow is missing from PCSS (published: 32.9% false lit,
+    // accumulation 0.0%)...
+    in_claim_range("PCSS false lit, H hidden (32.9%)", hidden_pcss as f32, 32.9);
     assert!(
-        hidden_pcss > 3.0 * hidden_acc.max(0.1),
-        "{hidden_pcss} vs {hidden_acc}"
+        hidden_acc == 0.0,
+        "accumulation: {hidden_acc}% false lit, published 0.0%"
     );
-    // ...but in plain view it is not.
+    // ...but in plain view it is not (published: 5.7%).
+    in_claim_range("PCSS false lit, H alone (5.7%)", alone_pcss as f32, 5.7);
     assert!(
         hidden_pcss > 3.0 * alone_pcss.max(0.1),
         "{hidden_pcss} vs {alone_pcss}"
@@ -188,11 +208,17 @@ fn pcss_is_approximate_for_a_non_flat_occluder() {
         "sphere: PCSS MAE {:.4} p99 {:.3}; accumulation (64 stencil samples) MAE {:.4} p99 {:.3}",
         pcss.metrics.mae, pcss.metrics.p99, accumulated.metrics.mae, accumulated.metrics.p99
     );
+    // Published: PCSS MAE 0.0068, accumulation 0.0008, 8.5× less.
+    in_claim_range("PCSS MAE (0.0068)", pcss.metrics.mae as f32, 0.0068);
     assert!(
-        pcss.metrics.mae > 1.5 * accumulated.metrics.mae,
-        "PCSS {} vs accumulation {}",
-        pcss.metrics.mae,
+        accumulated.metrics.mae <= 2.0 * 0.0008,
+        "accumulation MAE {}, published 0.0008",
         accumulated.metrics.mae
+    );
+    in_claim_range(
+        "PCSS over accumulation (8.5×)",
+        (pcss.metrics.mae / accumulated.metrics.mae) as f32,
+        8.5,
     );
 }
 
@@ -215,9 +241,9 @@ fn pcss_cuts_large_penumbrae_short() {
         "penumbra pixels: reference {truth}, PCSS {cut}; PCSS MAE {:.4}, p99 {:.3}",
         pcss.metrics.mae, pcss.metrics.p99
     );
-    assert!(truth > 2000, "a wide penumbra: {truth}");
-    assert!(
-        2 * cut < truth,
-        "PCSS keeps {cut} of {truth} penumbra pixels"
-    );
+    // Published: reference 3 065 penumbra pixels, PCSS 22 (its 32-texel cap), PCSS MAE
+    // 0.0487.
+    in_claim_range("reference penumbra pixels (3 065)", truth as f32, 3065.0);
+    in_claim_range("PCSS penumbra pixels (22)", cut as f32, 22.0);
+    in_claim_range("PCSS MAE (0.0487)", pcss.metrics.mae as f32, 0.0487);
 }

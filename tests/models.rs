@@ -123,7 +123,14 @@ fn reports_agree_with_the_measured_topology_table() {
 
 #[test]
 fn the_finer_defects_match_the_independent_tools() {
-    let Some(dir) = models_dir() else { return };
+    // The three models it reads, or a counted skip (a failure under CI=true).
+    if ["suzanne.obj", "teapot.obj", "stanford-bunny.obj"]
+        .iter()
+        .any(|f| support::model(f).is_none())
+    {
+        return;
+    }
+    let dir = models_dir().expect("the models are there");
     let report = |f: &str| {
         MeshReport::new(
             &load_obj(dir.join(f), ObjOptions::default()).unwrap().mesh,

@@ -196,6 +196,198 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
         stdout.contains(&format!("wrote {}", dir.join("index.html").display())),
         "{stdout}"
     );
+    let backend = adapter.rsplit(", ").next().expect("a backend");
+    rows_hold_their_figures(rows, backend);
+}
+
+/// One held figure of `tests/figures/report-quick.toml`: the value on each backend, the
+/// upper bound and, for shares and ratios, the lower one.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Figure {
+    vulkan: Option<f64>,
+    gl: Option<f64>,
+    bound: Option<f64>,
+    lower: Option<f64>,
+}
+
+#[derive(Debug, serde::Deserialize)]
+struct RowFigures {
+    name: String,
+    kind: String,
+    #[serde(flatten)]
+    figures: std::collections::BTreeMap<String, Figure>,
+}
+
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FiguresFile {
+    row: Vec<RowFigures>,
+}
+
+/// The figures each kind of row must have, so that an entry cannot drop one unseen.
+fn required(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "hard" => &["mismatch_percent", "away_percent", "acne_px", "leaks_px"],
+        "visibility" | "occlusion" => &["mae", "p99", "shadow_share", "nothing_over_mae"],
+        "light" => &["mae", "p99"],
+        other => panic!("no row kind {other}"),
+    }
+}
+
+/// A row's measured value of `key` in report.json.
+fn measured(row: &Value, kind: &str, key: &str) -> f64 {
+    let m = &row["metrics"];
+    let s = &row["soft"];
+    let get = |v: &Value| v.as_f64().unwrap_or_else(|| panic!("{key} in {row}"));
+    match key {
+        "mismatch_percent" | "away_percent" | "acne_px" | "leaks_px" => get(&m[key]),
+        "plane_mismatch_percent" => get(&m["plane"]["mismatch_percent"]),
+        "mae" | "p99" => get(&s[key]),
+        "shadow_share" if kind == "visibility" => 1.0 - get(&s["mean"]),
+        "shadow_share" => get(&s["mean"]),
+        "nothing_over_mae" if kind == "visibility" => {
+            (1.0 - get(&s["reference_mean"])) / get(&s["mae"])
+        }
+        "nothing_over_mae" => get(&s["reference_mean"]) / get(&s["mae"]),
+        other => panic!("no figure {other}"),
+    }
+}
+
+/// `x` rounded up to 3 significant digits, as `.ci/figures` rounds the bounds it writes.
+fn up3(x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    let scale = 10f64.powi(2 - x.log10().floor() as i32);
+    (x * scale - 1e-9).ceil() / scale
+}
+
+/// `x` rounded down to 3 significant digits, as `.ci/figures` rounds the lower bounds.
+fn down3(x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    let scale = 10f64.powi(2 - x.log10().floor() as i32);
+    (x * scale + 1e-9).floor() / scale
+}
+
+/// `tests/figures/report-quick.toml`, checked against its rules: every entry has the
+/// figures of its kind, and every bound is 1.5× the larger figure (rounded up to 3 digits,
+/// or to the next pixel), exactly 0 for a figure of 0 on both backends, and a lower bound is
+/// no further than 1/1.5 below the smaller figure.
+///
+/// # Panics
+/// Where a bound is looser than the rules allow or tighter than its own figures.
+fn figures_file() -> (std::path::PathBuf, FiguresFile) {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/figures/report-quick.toml");
+    let file: FiguresFile = toml::from_str(&std::fs::read_to_string(&path).unwrap())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for entry in &file.row {
+        for key in required(&entry.kind) {
+            assert!(
+                entry.figures.contains_key(*key),
+                "{}: no {key} in {}",
+                entry.name,
+                path.display()
+            );
+        }
+        for (key, f) in &entry.figures {
+            let figs: Vec<f64> = [f.vulkan, f.gl].into_iter().flatten().collect();
+            assert!(!figs.is_empty(), "{} {key}: no figure", entry.name);
+            let hi = figs.iter().copied().fold(f64::MIN, f64::max);
+            let lo = figs.iter().copied().fold(f64::MAX, f64::min);
+            if let Some(bound) = f.bound {
+                let most = if key.ends_with("_px") {
+                    (1.5 * hi).ceil()
+                } else {
+                    up3(1.5 * hi)
+                };
+                assert!(
+                    bound >= hi && bound <= most,
+                    "{} {key}: bound {bound} for figures {figs:?} (the rule allows {hi} to {most})",
+                    entry.name
+                );
+            }
+            if let Some(lower) = f.lower {
+                assert!(
+                    lower <= lo && lower >= down3(lo / 1.5) * (1.0 - 1e-9),
+                    "{} {key}: lower bound {lower} for figures {figs:?}",
+                    entry.name
+                );
+            }
+            assert!(
+                f.bound.is_some() || f.lower.is_some(),
+                "{} {key}: no bound",
+                entry.name
+            );
+        }
+    }
+    (path, file)
+}
+
+#[test]
+fn the_figures_file_keeps_its_rules() {
+    let (path, file) = figures_file();
+    assert!(file.row.len() >= 50, "{} rows", file.row.len());
+    // A soft row that writes all ones (fully lit), or an occlusion row that writes all
+    // zeros, shows no darkness: its shadow share (0) is below every such entry's lower
+    // bound, so the report test fails for it.
+    for entry in &file.row {
+        if let Some(share) = entry.figures.get("shadow_share") {
+            assert!(
+                share.lower.is_some_and(|l| l > 0.0),
+                "{}: a shadow share without a lower bound above 0 in {}",
+                entry.name,
+                path.display()
+            );
+        }
+    }
+}
+
+/// Every measured row of this run is within the bounds of its figures.
+///
+/// # Panics
+/// Where a row has no entry or no figure for this backend, and where a measured value is
+/// outside its bounds.
+fn rows_hold_their_figures(rows: &[Value], backend: &str) {
+    let (path, file) = figures_file();
+    let mut failures = Vec::new();
+    for row in rows {
+        let name = row["name"].as_str().unwrap();
+        let entry = file
+            .row
+            .iter()
+            .find(|e| e.name == name)
+            .unwrap_or_else(|| panic!("row {name} has no figures in {}", path.display()));
+        for (key, f) in &entry.figures {
+            let figure = match backend {
+                "vulkan" => f.vulkan,
+                "gl" => f.gl,
+                _ => f.vulkan.or(f.gl),
+            };
+            assert!(
+                figure.is_some(),
+                "{name} {key}: no figure for the {backend} backend in {}",
+                path.display()
+            );
+            let value = measured(row, &entry.kind, key);
+            let above = f.bound.is_some_and(|b| value > b);
+            let below = f.lower.is_some_and(|l| value < l);
+            if above || below {
+                failures.push(format!(
+                    "{name} {key}: {value} on {backend}, figure {figure:?}, bounds {:?} to {:?}",
+                    f.lower, f.bound
+                ));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "outside their figures' bounds:\n{}",
+        failures.join("\n")
+    );
 }
 
 #[test]

@@ -161,6 +161,13 @@ pub struct SoftNumbers {
     pub p99: f64,
     /// Pixels at least 0.1 lighter than the reference, percent.
     pub false_lit_percent: f64,
+    /// The row's mean value over the same pixels: visibility for soft shadows, occlusion
+    /// (0 = open sky) or light for AO rows, as `mae` compares it.
+    pub mean: f64,
+    /// The reference's mean over the same pixels. With `mean`, it says what an output that
+    /// did nothing would score: a soft row of all ones has an MAE of `1 - reference_mean`,
+    /// an occlusion row of all zeros one of `reference_mean`.
+    pub reference_mean: f64,
 }
 
 /// One pass of a timed frame.
@@ -491,6 +498,8 @@ fn measure_visibility(
                     rmse: m.metrics.rmse,
                     p99: m.metrics.p99,
                     false_lit_percent: too_light,
+                    mean: m.mean.0,
+                    reference_mean: m.mean.1,
                 }),
                 metrics: None,
                 value: m.value,
@@ -510,6 +519,8 @@ fn measure_visibility(
                     rmse: m.metrics.rmse,
                     p99: m.metrics.p99,
                     false_lit_percent: m.false_lit_percent,
+                    mean: crate::ao::masked_mean(&m.value, &reference.receiver),
+                    reference_mean: crate::ao::masked_mean(&reference.value, &reference.receiver),
                 }),
                 metrics: None,
                 value: m.value,

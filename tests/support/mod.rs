@@ -21,10 +21,10 @@ pub fn skip_requested() -> bool {
 /// Records one skipped test (or part of one), visibly.
 pub fn skipped(test: &str, why: &str) {
     let n = SKIPPED.fetch_add(1, Ordering::SeqCst) + 1;
-    let _ = writeln!(
-        std::io::stderr().lock(),
-        "SKIPPED: {test}: {why} ({n} skipped in this test binary)"
-    );
+    // One write of one whole line, so that the harness's own lines on stdout cannot land
+    // inside it where both go to one pipe (`.ci/run` reads these lines back).
+    let line = format!("SKIPPED: {test}: {why} ({n} skipped in this test binary)\n");
+    let _ = std::io::stderr().lock().write_all(line.as_bytes());
 }
 
 /// The running test's name (the test harness names each test's thread after it).
