@@ -48,34 +48,95 @@ fn kinds() -> Vec<AoKind> {
     ]
 }
 
+/// What a technique's AO is held to: its MAE within 1.5× of the figure (and above it
+/// over 1.5), and its mean AO within 1.5× of its figure either way, so that an output of
+/// zeros (mean 0) fails whatever its MAE. Figures: `(name, MAE, mean AO)`, the same on
+/// lavapipe and llvmpipe GL to the digits given (`cargo test --test gpu_ao -- --nocapture`).
+fn hold_ao_figures(what: &str, measured: &[(String, f64, f64)], figures: &[(&str, f64, f64)]) {
+    assert_eq!(
+        measured.len(),
+        figures.len(),
+        "{what}: a figure for every technique"
+    );
+    for (name, mae, mean) in measured {
+        let &(_, fig_mae, fig_mean) = figures
+            .iter()
+            .find(|f| f.0 == name)
+            .unwrap_or_else(|| panic!("{what}: no figure for {name}"));
+        assert!(
+            (fig_mae / 1.5..=fig_mae * 1.5).contains(mae),
+            "{what}: {name} MAE {mae}, figure {fig_mae}"
+        );
+        assert!(
+            (fig_mean / 1.5..=fig_mean * 1.5).contains(mean),
+            "{what}: {name} mean AO {mean}, figure {fig_mean}"
+        );
+    }
+}
+
+/// The error of an output that does nothing (no occlusion anywhere) against `reference`.
+fn nothing(reference: &gnomon::geometry::reference::ReferenceImage) -> (f64, f64) {
+    let zeros = vec![0.0; reference.value.len()];
+    let m = gnomon::geometry::compare::compare_soft(&reference.value, &zeros, &reference.receiver);
+    (m.mae, m.rmse)
+}
+
 #[test]
 fn every_ao_technique_is_near_the_ray_traced_ao_of_the_builtin_scene() {
     let gpu = gpu!();
     let (scene, camera) = builtin(MainLight::Sun, SIZE);
     let reference = ao_reference(&scene, &camera, SIZE, ao_quantity(), 256).unwrap();
-    let mut mae = Vec::new();
+    let (zero_mae, zero_rmse) = nothing(&reference);
+    eprintln!("no occlusion at all: MAE {zero_mae:.4}, RMSE {zero_rmse:.4}");
+    let mut measured = Vec::new();
+    let mut rmse = Vec::new();
     for kind in kinds() {
         let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
         eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
-        mae.push((kind.name(), m.metrics.mae, m.metrics.rmse));
+        measured.push((kind.name(), m.metrics.mae, m.mean.0));
+        rmse.push((kind.name(), m.metrics.rmse));
     }
-    // Measured at 160×120 on lavapipe and llvmpipe (GL): SSAO 0.014, GTAO low 0.019, GTAO
-    // high 0.015, baked 0.015; the bound leaves a margin for the two rasterisers.
-    for (name, mae, _) in &mae {
-        assert!(*mae < 0.025, "{name}: MAE {mae}");
+    // Measured at 160×120 against the 256-spp reference (mean AO 0.016 over 10 508 receiver
+    // pixels), lavapipe and llvmpipe GL alike.
+    hold_ao_figures(
+        "built-in scene",
+        &measured,
+        &[
+            ("SSAO-8", 0.0140, 0.005),
+            ("SSAO-16", 0.0145, 0.003),
+            ("SSAO-32", 0.0138, 0.004),
+            ("GTAO low", 0.0186, 0.011),
+            ("GTAO high", 0.0153, 0.010),
+            ("baked per-vertex (256 rays)", 0.0150, 0.025),
+            ("baked per-texel (512², 64 rays)", 0.0092, 0.025),
+        ],
+    );
+    // Against doing nothing (no occlusion: MAE 0.0165, RMSE 0.0773 here). On this open
+    // scene, whose AO is thin contact creases, the screen-space techniques are barely
+    // better by MAE (SSAO 0.014, GTAO high 0.015) and GTAO low is worse (0.0186): they
+    // darken wide areas a little where the reference is 0. By RMSE, which weighs the
+    // creases, every technique is better: 1.14× (SSAO-16) to 1.37× (the per-texel bake).
+    // Each must stay at least 1.1× better.
+    let rmse_of = |n: &str| rmse.iter().find(|m| m.0 == n).unwrap().1;
+    for (name, r) in &rmse {
+        assert!(
+            zero_rmse >= 1.1 * r,
+            "{name}: RMSE {r}, only {:.3}× better than no occlusion ({zero_rmse})",
+            zero_rmse / r
+        );
     }
+    let mae = |n: &str| measured.iter().find(|m| m.0 == n).unwrap().1;
     // GTAO's analytic integral beats its own lowest quality, and SSAO's RMSE: its errors are
     // smaller where the occlusion is (SSAO's MAE is close on this open scene).
-    let get = |n: &str| mae.iter().find(|m| m.0 == n).unwrap();
-    assert!(get("GTAO high").1 < get("GTAO low").1, "{mae:?}");
+    assert!(mae("GTAO high") < mae("GTAO low"), "{measured:?}");
     // The ground's AO in a texture resolves its contact shadows, which its vertices, metres
     // apart, cannot (the other meshes keep their per-vertex bake): measured 0.0092 against
     // 0.0150 here on both backends, 0.0024 against 0.0095 in the overview view at 320×240.
     assert!(
-        get("baked per-texel (512², 64 rays)").1 < 0.75 * get("baked per-vertex (256 rays)").1,
-        "{mae:?}"
+        mae("baked per-texel (512², 64 rays)") < 0.75 * mae("baked per-vertex (256 rays)"),
+        "{measured:?}"
     );
-    assert!(get("GTAO high").2 < get("SSAO-16").2, "{mae:?}");
+    assert!(rmse_of("GTAO high") < rmse_of("SSAO-16"), "{rmse:?}");
 }
 
 #[test]
@@ -97,17 +158,18 @@ fn an_open_plane_does_not_occlude_itself() {
         let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
         eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
         // SSAO's tangent-plane test gives exactly 0; GTAO's 16 slice angles per 4×4 tile
-        // integrate the plane's visibility to within 0.02 (measured: mean 0.004, p99 0.037).
+        // integrate the plane's visibility nearly (measured on both backends: MAE 0.0037
+        // and p99 0.037 at low quality, 0.0028 and 0.021 at high); held at 1.5×.
+        let (mae, p99) = match kind.name().as_str() {
+            "GTAO low" => (0.0037, 0.037),
+            "GTAO high" => (0.0028, 0.021),
+            _ => (0.0, 0.0),
+        };
         assert!(
-            m.metrics.mae < 0.01,
-            "{}: MAE {}",
+            m.metrics.mae <= 1.5 * mae && m.metrics.p99 <= 1.5 * p99,
+            "{}: MAE {} (figure {mae}), p99 {} (figure {p99})",
             kind.name(),
-            m.metrics.mae
-        );
-        assert!(
-            m.metrics.p99 < 0.05,
-            "{}: p99 {}",
-            kind.name(),
+            m.metrics.mae,
             m.metrics.p99
         );
     }
@@ -288,10 +350,9 @@ fn deferred_stencil_volumes_use_the_gbuffer_depth_with_every_extrusion() {
                 "{:?}",
                 d.passes
             );
-            assert!(
-                differ as f64 <= 1e-3 * reference.visibility.len() as f64,
-                "{extrusion:?} {mode:?}: {differ} pixels differ"
-            );
+            // The forward pass's visibility exactly (measured: 0 pixels on both backends,
+            // every extrusion and mode).
+            assert_eq!(differ, 0, "{extrusion:?} {mode:?}: {differ} pixels differ");
         }
     }
 }
@@ -411,8 +472,10 @@ fn ssdo_on_an_open_plane_sees_the_whole_sky() {
         .collect();
     let mae = errors.iter().sum::<f32>() / errors.len() as f32;
     let worst = errors.iter().copied().fold(0.0, f32::max);
-    eprintln!("against the exact {open:.4}: MAE {mae:.4}, worst {worst:.4}");
-    assert!(mae < 0.01 && worst < 0.05, "MAE {mae}, worst {worst}");
+    eprintln!("against the exact {open:.4}: MAE {mae:.5}, worst {worst:.5}");
+    // Measured: 0 on lavapipe; MAE 0.0003, worst 0.0008 on llvmpipe GL (its G-buffer is
+    // Rgba16Float, whose normals are 11-bit).
+    assert!(mae <= 0.0005 && worst <= 0.0012, "MAE {mae}, worst {worst}");
 }
 
 #[test]
@@ -434,7 +497,13 @@ fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
     eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
     eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
     // Measured at 160×120 on both backends: MAE 0.0024–0.0027 against 0.0043, RMSE 0.015
-    // against 0.028 (BENCHMARKS.md has 320×240 and the other views).
+    // against 0.028 (BENCHMARKS.md has 320×240 and the other views); both MAEs held at 1.5×.
+    assert!(
+        m.metrics.mae <= 1.5 * 0.0027 && b.metrics.mae <= 1.5 * 0.0043,
+        "SSDO MAE {}, SSAO × sky {}",
+        m.metrics.mae,
+        b.metrics.mae
+    );
     assert!(
         m.metrics.mae < b.metrics.mae,
         "MAE {} vs {}",
@@ -544,19 +613,40 @@ fn ao_on_the_shared_models() {
         "spot, and only spot, has texture coordinates"
     );
     let reference = ao_reference(&scene, &camera, SIZE, ao_quantity(), 256).unwrap();
-    let mut mae = Vec::new();
+    let (zero_mae, zero_rmse) = nothing(&reference);
+    eprintln!("no occlusion at all: MAE {zero_mae:.4}, RMSE {zero_rmse:.4}");
+    let mut measured = Vec::new();
     for kind in kinds() {
         let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
         eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
-        mae.push((kind.name(), m.metrics.mae));
+        measured.push((kind.name(), m.metrics.mae, m.mean.0));
+        // Here every technique beats doing nothing (MAE 0.123, the reference's mean AO) by
+        // MAE too: SSAO by 1.27× (it misses the creases under the bodies), GTAO high by
+        // 2.8×, the bakes by 6.3×; each must stay at least 1.2× better.
+        assert!(
+            zero_mae >= 1.2 * m.metrics.mae,
+            "{}: MAE {}, no occlusion {zero_mae}",
+            kind.name(),
+            m.metrics.mae
+        );
     }
+    // Measured at 160×120 against the 256-spp reference (mean AO 0.123 over 15 381
+    // receiver pixels), lavapipe and llvmpipe GL alike.
+    hold_ao_figures(
+        "shared models",
+        &measured,
+        &[
+            ("SSAO-8", 0.0897, 0.042),
+            ("SSAO-16", 0.0967, 0.033),
+            ("SSAO-32", 0.0910, 0.038),
+            ("GTAO low", 0.0588, 0.072),
+            ("GTAO high", 0.0445, 0.085),
+            ("baked per-vertex (256 rays)", 0.0190, 0.122),
+            ("baked per-texel (512², 64 rays)", 0.0196, 0.121),
+        ],
+    );
+    let mae: Vec<(String, f64)> = measured.iter().map(|m| (m.0.clone(), m.1)).collect();
     let get = |n: &str| mae.iter().find(|m| m.0 == n).unwrap().1;
-    // Measured at 320×240: SSAO 0.09–0.10 (it misses the creases under the bodies: mean AO
-    // 0.03 against 0.12), GTAO low 0.059, high 0.045, baked per vertex 0.019, per texel
-    // 0.020.
-    for (name, m) in &mae {
-        assert!(*m < 0.13, "{name}: MAE {m}");
-    }
     assert!(get("GTAO high") < 0.7 * get("SSAO-16"), "{mae:?}");
     assert!(get("GTAO high") < get("GTAO low"), "{mae:?}");
     for baked in [
@@ -575,10 +665,16 @@ fn ao_on_the_shared_models() {
     let b = measure_ao(&gpu, &scene, &camera, SIZE, &baseline, &sky).unwrap();
     eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
     eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
+    // Measured on both backends: SSDO 0.0224, SSAO-16 × sky 0.0564 (0.40×).
     assert!(
         m.metrics.mae < 0.6 * b.metrics.mae,
         "SSDO {} vs {}",
         m.metrics.mae,
         b.metrics.mae
+    );
+    assert!(
+        (0.0224 / 1.5..=0.0224 * 1.5).contains(&m.metrics.mae),
+        "SSDO MAE {}, figure 0.0224",
+        m.metrics.mae
     );
 }

@@ -30,6 +30,11 @@ fn a_host_vertex_format_and_the_wgsl_lookup_match_the_reference_and_gnomons_own_
     assert!(m.within_tolerance(), "{m:?}");
     assert!(m.apart <= m.receivers / 1000, "{m:?}");
     assert!((m.host_mismatch - m.gnomon_mismatch).abs() < 1e-3, "{m:?}");
+    // The figures beside those tolerances: exactly 0 pixels apart, so exactly gnomon's
+    // error, and that within 1.5× of its 0.197%.
+    assert_eq!(m.apart, 0, "{m:?}");
+    assert_eq!(m.host_mismatch, m.gnomon_mismatch, "{m:?}");
+    assert!(m.host_mismatch <= 1.5 * 0.00197, "{m:?}");
 }
 
 #[test]
@@ -51,6 +56,12 @@ fn a_wrong_vertex_layout_is_caught_by_the_measurement() {
     assert!(!m.within_tolerance(), "{m:?}");
     assert!(m.host_mismatch > 0.01, "{m:?}");
     assert!(m.apart > m.receivers / 100, "{m:?}");
+    // Held near the figures (both backends): the error within 1.5× of 2.12% either way.
+    assert!(
+        (0.0212 / 1.5..=0.0212 * 1.5).contains(&m.host_mismatch),
+        "{m:?}"
+    );
+    assert!(3 * m.apart >= 2 * 572 && 2 * m.apart <= 3 * 572, "{m:?}");
 }
 
 #[test]
@@ -137,6 +148,10 @@ fn stencil_volumes_over_a_host_depth_stencil_target_and_vertex_format_match_gnom
     assert!(m.within_tolerance(), "{m:?}");
     assert!(m.apart <= m.receivers / 1000, "{m:?}");
     assert!((m.host_mismatch - m.gnomon_mismatch).abs() < 1e-3, "{m:?}");
+    // The figures beside those tolerances: exactly 0 apart, and 1.5× of 0.104%.
+    assert_eq!(m.apart, 0, "{m:?}");
+    assert_eq!(m.host_mismatch, m.gnomon_mismatch, "{m:?}");
+    assert!(m.host_mismatch <= 1.5 * 0.00104, "{m:?}");
 }
 
 #[test]

@@ -150,6 +150,23 @@ fn band(
     (m.band_fraction(), image.maps)
 }
 
+/// The visibility image of `settings` on `view`, as [`band`] renders it.
+fn visibility(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &gnomon::geometry::scene::Scene,
+    view: &str,
+    settings: &gnomon::gpu::ShadowMapSettings,
+) -> Vec<f32> {
+    let size = (256, 192);
+    let mut camera = scene.view(Some(view)).unwrap().camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = size.0 as f32 / size.1 as f32;
+    }
+    gnomon::gpu::render_shadow_map_visibility(gpu, scene, &camera, size, settings)
+        .unwrap()
+        .value
+}
+
 fn settings(partition: &str, warp: &str, cascades: usize) -> gnomon::gpu::ShadowMapSettings {
     let args = gnomon::technique::ShadowMapArgs {
         resolution: 512,
@@ -183,13 +200,31 @@ fn sdsm_cascades_beat_fixed_splits_in_the_edge_band() {
             seen < fixed,
             "{view}: SDSM {seen} against fixed splits {fixed}"
         );
+        // BENCHMARKS.md's figures (lavapipe and llvmpipe GL alike), each within 1.5×.
+        let (want_seen, want_fixed) = match view {
+            "grazing" => (0.00874, 0.00941),
+            "overview" => (0.00914, 0.01827),
+            _ => (0.00532, 0.00798),
+        };
+        near(&format!("{view}: SDSM"), seen, want_seen);
+        near(&format!("{view}: fixed splits"), fixed, want_fixed);
     }
+}
+
+/// `value` within 1.5× of the measured `figure`, either way.
+fn near(what: &str, value: f64, figure: f64) {
+    assert!(
+        (figure / 1.5..=figure * 1.5).contains(&value),
+        "{what}: {:.3}%, figure {:.3}%",
+        100.0 * value,
+        100.0 * figure
+    );
 }
 
 /// Face partitioning on the GPU: with a low sun shining toward the light-facing view (the
 /// duelling frusta), face partition + LiSPSM has less edge-band mismatch than LiSPSM alone
 /// and than 4 cascades + LiSPSM at the same texels (measured on lavapipe: 1.69% against
-/// 5.61% and 3.41%; SDSM 2.12%);
+/// 5.61% and 3.41%; SDSM 2.12%; GL 1.72% for faces + LiSPSM);
 /// with the built-in sun (57° high, outside that view's frustum) it is the single map,
 /// pixel for pixel.
 #[test]
@@ -205,6 +240,16 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
     );
     assert_eq!(maps.len(), 1, "the high sun is across the view: one map");
     assert_eq!(parts, one);
+    // Pixel for pixel, not only the same share of the band.
+    let single = visibility(&gpu, &scene, "light-facing", &settings("none", "lispsm", 1));
+    let faces = visibility(
+        &gpu,
+        &scene,
+        "light-facing",
+        &settings("faces", "lispsm", 1),
+    );
+    let apart = single.iter().zip(&faces).filter(|(a, b)| a != b).count();
+    assert_eq!(apart, 0, "{apart} pixels differ from the single map");
 
     let sun = gnomon::builtin::sun_direction();
     let flat = glam::Vec3::new(sun.x, 0.0, sun.z).normalize();
@@ -239,6 +284,12 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
         parts < cascades,
         "faces + LiSPSM {parts} against 4 cascades + LiSPSM {cascades}"
     );
+    // The figures: faces + LiSPSM 1.693% (lavapipe) and 1.715% (GL), LiSPSM 5.614%,
+    // 4 cascades + LiSPSM 3.408%, SDSM 2.116% on both.
+    near("faces + LiSPSM", parts, 0.01715);
+    near("LiSPSM", one, 0.05614);
+    near("4 cascades + LiSPSM", cascades, 0.03408);
+    near("SDSM", sdsm, 0.02116);
 }
 
 /// In a deferred frame SDSM reduces the frame's own G-buffer depth (it allocates none of

@@ -103,6 +103,19 @@ fn focused_map_with_automatic_bias_matches_the_reference() {
         m.away_false_shadow,
         m.away_pixels
     );
+    // The goals above are issue 6's; the figures (BENCHMARKS.md, lavapipe and GL alike):
+    // 0.197% mismatched, 2 pixels away from edges, both acne. Held at 1.5×.
+    assert!(
+        m.mismatch_fraction() <= 1.5 * 0.00197,
+        "mismatched {:.4}%, figure 0.197%",
+        100.0 * m.mismatch_fraction()
+    );
+    assert!(
+        m.away_mismatched <= 3 && m.away_false_shadow <= 3,
+        "{} away from edges, {} acne: figure 2 and 2",
+        m.away_mismatched,
+        m.away_false_shadow
+    );
 }
 
 #[test]
@@ -525,6 +538,13 @@ fn point_lights_use_seamless_cube_maps() {
     assert!(all.pixels > 10_000);
     assert!(all.away_fraction() <= 0.005, "away {}", all.away_fraction());
     assert!(acne(&all) <= 0.001, "acne {}", acne(&all));
+    // The figures (BENCHMARKS.md, both backends): 0.045% mismatched, none away from edges.
+    assert_eq!(all.away_mismatched, 0, "away from edges, figure 0");
+    assert!(
+        all.mismatch_fraction() <= 1.5 * 0.00045,
+        "mismatched {:.4}%, figure 0.045%",
+        100.0 * all.mismatch_fraction()
+    );
     // Near the faces' seams (the two largest axes of the light-to-point direction within
     // 3% of each other) the error is no worse than elsewhere.
     let seam = |p: glam::Vec3| {
@@ -544,6 +564,9 @@ fn point_lights_use_seamless_cube_maps() {
         "seams: {}",
         near_seams.away_fraction()
     );
+    // Figure: none away from edges near the seams either (it was 0.38% acne before the
+    // automatic bias's corner margin).
+    assert_eq!(near_seams.away_mismatched, 0, "seams, away from edges");
     // Without bias the faces show acne: the cube faces are really compared.
     let raw = measure_light(
         &gpu,
@@ -577,6 +600,14 @@ fn spot_lights_use_one_perspective_map() {
     assert!(m.pixels > 5_000, "{} pixels in the cone", m.pixels);
     assert!(m.away_fraction() <= 0.005, "away {}", m.away_fraction());
     assert!(acne(&m) <= 0.001, "acne {}", acne(&m));
+    // The figures (BENCHMARKS.md, both backends): 0.062% mismatched inside the cone, none
+    // away from edges.
+    assert_eq!(m.away_mismatched, 0, "away from edges, figure 0");
+    assert!(
+        m.mismatch_fraction() <= 1.5 * 0.00062,
+        "mismatched {:.4}%, figure 0.062%",
+        100.0 * m.mismatch_fraction()
+    );
     // Cascades and warps belong to directional lights: asking is an error, not a picture.
     let camera = s.view(None).unwrap().camera;
     let cascaded = ShadowMapSettings {
@@ -619,6 +650,13 @@ fn each_cascade_can_have_its_own_warp() {
     let m = measure(&gpu, mixed);
     report("LiSPSM near, none far", &m);
     assert!(m.away_fraction() <= 0.005);
+    // Measured on both backends: 0.078% mismatched, none away from edges.
+    assert_eq!(m.away_mismatched, 0);
+    assert!(
+        m.mismatch_fraction() <= 1.5 * 0.00078,
+        "mismatched {:.4}%, figure 0.078%",
+        100.0 * m.mismatch_fraction()
+    );
     // A list that does not match the count is an error.
     let wrong = settings(vec![lispsm]);
     assert!(render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &wrong).is_err());

@@ -78,6 +78,22 @@ fn assert_matches(what: &str, m: &HardMetrics) {
     );
 }
 
+/// The measured figures beside the tolerances above: `mismatched` pixels within 1.5× of
+/// the figure either way, and `away` pixels at most 1.5× theirs (exactly 0 for 0).
+fn assert_near_figures(what: &str, m: &HardMetrics, mismatched: usize, away: usize) {
+    let most = |f: usize| (3 * f).div_ceil(2);
+    assert!(
+        m.mismatched <= most(mismatched) && 3 * m.mismatched >= 2 * mismatched,
+        "{what}: {} pixels mismatched, figure {mismatched} ({m:?})",
+        m.mismatched
+    );
+    assert!(
+        m.away_mismatched <= most(away),
+        "{what}: {} pixels away from edges, figure {away} ({m:?})",
+        m.away_mismatched
+    );
+}
+
 #[test]
 fn z_fail_matches_the_reference_for_sun_and_point_light() {
     let gpu = gpu!();
@@ -96,6 +112,20 @@ fn z_fail_matches_the_reference_for_sun_and_point_light() {
                 let m = metrics(&reference, &value);
                 eprintln!("{light:?} {view} {extrusion:?}: {m:?} {stats:?}");
                 assert_matches(&format!("{light:?} {view} {extrusion:?}"), &m);
+                // Measured on lavapipe and llvmpipe GL alike, either extrusion: (pixels
+                // mismatched, away from edges) of 26 921 (grazing) and 49 152 (overview).
+                let (mismatched, away) = match (light, view) {
+                    (MainLight::Sun, "grazing") => (28, 0),
+                    (MainLight::Sun, _) => (24, 0),
+                    (_, "grazing") => (52, 1),
+                    _ => (31, 0),
+                };
+                assert_near_figures(
+                    &format!("{light:?} {view} {extrusion:?}"),
+                    &m,
+                    mismatched,
+                    away,
+                );
                 assert_eq!(stats.z_fail, stats.casters - stats.culled);
                 assert!(stats.silhouette_edges > 0 && stats.triangles > 0);
             }
@@ -174,6 +204,14 @@ fn with_the_eye_in_shadow_z_pass_is_wrong_and_z_fail_and_auto_are_right() {
     );
     assert_matches("z-fail, eye in shadow", &mf);
     assert_matches("auto, eye in shadow", &ma);
+    // Measured on both backends: 148 of 49 152 pixels, none away from edges; z-pass
+    // 45 545 (92.7%).
+    assert_near_figures("z-fail, eye in shadow", &mf, 148, 0);
+    assert_near_figures("auto, eye in shadow", &ma, 148, 0);
+    assert!(
+        3 * mp.mismatched >= 2 * 45_545,
+        "z-pass with the eye in shadow: {mp:?}"
+    );
     assert!(
         a.z_fail >= 1 && a.z_fail < a.casters,
         "auto uses z-fail for the slab over the eye only: {a:?}"
@@ -219,7 +257,9 @@ fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
     assert!(cs.triangles < ps.triangles);
     assert_eq!(plain, culled, "CC culling changed the picture");
     let reference = hard_reference(&s, &camera);
-    assert_matches("CC", &metrics(&reference, &culled));
+    let m = metrics(&reference, &culled);
+    eprintln!("CC against the reference: {m:?}");
+    assert_matches("CC", &m);
 }
 
 /// A unit cube (half extent 1) under a point light 2 above its top, seen from 3 above the
@@ -354,6 +394,13 @@ fn volumes_of_the_shared_models_match_the_reference() {
                 "{policy:?} {mode:?}: {} pixels away from edges",
                 m.away_mismatched
             );
+            // Measured (of 35 312): capped holes 28 mismatched, 1 away from edges on
+            // lavapipe, 26 and 0 on llvmpipe GL; Doom's rule 18 and 0 on both.
+            let (mismatched, away) = match policy {
+                OpenMeshPolicy::CapHoles => (28, 1),
+                _ => (18, 0),
+            };
+            assert_near_figures(&format!("{policy:?} {mode:?}"), &m, mismatched, away);
         }
     }
 }
@@ -384,11 +431,9 @@ fn overdraw_counts_each_volume_fragment_once() {
         let total: f32 = count.iter().sum();
         eprintln!("{name}: {total} fragments, {covered} pixels expected covered, {off} off");
         assert!(covered > 5000, "{covered}");
-        // Pixel centres within rounding of a projected edge may go either way.
-        assert!(
-            off * 1000 <= covered,
-            "{name}: {off} of {covered} pixels off"
-        );
+        // Pixel centres within rounding of a projected edge could go either way, but none
+        // does on lavapipe or llvmpipe GL (5 376 and 6 400 pixels covered): held exactly.
+        assert_eq!(off, 0, "{name}: {off} of {covered} pixels off");
     }
 }
 
