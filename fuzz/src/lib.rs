@@ -32,12 +32,19 @@ pub enum Stage {
     SilhouettesCompared,
     /// `mesh_pipeline`: the volume was extruded and checked closed and finite.
     VolumeChecked,
+    /// `mesh_pipeline`: that, for a closed caster with at least 8 silhouette edges (the
+    /// case shadow volumes are for, not a lone triangle or a degenerate sliver).
+    ClosedCasterEdges,
     /// `caps`: a loop triangulated, and the triangulation checked.
     CapTriangulated,
     /// `scene_toml`: a scene file parsed and validated.
     SceneParsed,
     /// `shadowmath`: a directional map fitted and checked finite.
     MapFitted,
+    /// `shadowmath`: that, for input in a realistic range (finite and moderate, the camera
+    /// outside the scene box, a usable field of view), with the warp it asked for (not a
+    /// fallback to the uniform map), and four cascades fitted and checked finite.
+    MapRealistic,
     /// `gltf_scene`: a glTF or GLB file read into a scene that validates.
     GltfParsed,
 }
@@ -72,6 +79,29 @@ pub struct MeshInput {
     pub policy: u8,
 }
 
+impl MeshInput {
+    /// The bytes that `arbitrary` decodes into this input (each vector element behind an
+    /// odd "one more" byte, an even byte to end it, integers little-endian): how the seed
+    /// corpus is written.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::new();
+        for v in &self.vertices {
+            out.push(1);
+            out.extend(v.map(|c| c as u8));
+        }
+        out.push(0);
+        for t in &self.triangles {
+            out.push(1);
+            out.extend(t);
+        }
+        out.push(0);
+        out.extend(self.light.map(|c| c as u8));
+        out.push(u8::from(self.directional));
+        out.push(self.policy);
+        out
+    }
+}
+
 fn vertex(v: [i8; 3]) -> Vec3 {
     Vec3::new(
         f32::from(v[0] % 8),
@@ -96,7 +126,9 @@ pub fn mesh_pipeline(input: &MeshInput) -> Stage {
     let Ok(mut mesh) = Mesh::new(positions, tris) else {
         return Stage::None;
     };
-    let _ = MeshReport::new(&mesh, ReportOptions::default()).to_string();
+    let report = MeshReport::new(&mesh, ReportOptions::default());
+    let _ = report.to_string();
+    let closed = report.is_closed();
     let _ = orient(&mut mesh);
     let policy = match input.policy % 3 {
         0 => OpenMeshPolicy::Reject,
@@ -171,6 +203,9 @@ pub fn mesh_pipeline(input: &MeshInput) -> Stage {
         v.vertices.iter().all(|p| p.is_finite()),
         "non-finite volume vertex"
     );
+    if closed && edges.len() >= 8 {
+        return Stage::ClosedCasterEdges;
+    }
     Stage::VolumeChecked
 }
 
@@ -220,6 +255,17 @@ pub struct MathInput {
     pub resolution: u16,
 }
 
+impl MathInput {
+    /// The bytes that `arbitrary` decodes into this input (little-endian floats by their
+    /// bits, then the choice and the resolution): how the seed corpus is written.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out: Vec<u8> = self.floats.iter().flat_map(|f| f.to_le_bytes()).collect();
+        out.push(self.choice);
+        out.extend(self.resolution.to_le_bytes());
+        out
+    }
+}
+
 /// Focusing, warps, cascades and bias: an error, or finite output.
 pub fn shadowmath(input: &MathInput) -> Stage {
     let mut stage = Stage::None;
@@ -250,6 +296,7 @@ pub fn shadowmath(input: &MathInput) -> Stage {
         warp,
         resolution: u32::from(input.resolution),
     };
+    let mut undegenerated = false;
     if let Ok(map) = fit_directional(&camera, (0.1, f[16].abs()), v3(6), &scene, options) {
         let m = map.light_clip_from_world;
         if scene.min.is_finite() && scene.max.is_finite() && scene.diagonal_length().is_finite() {
@@ -258,9 +305,10 @@ pub fn shadowmath(input: &MathInput) -> Stage {
                 "non-finite map for finite input"
             );
         }
+        undegenerated = map.diagnostics.degenerated.is_none();
         stage = Stage::MapFitted;
     }
-    let _ = fit_cascades(
+    let cascades = fit_cascades(
         &camera,
         (0.1, f[16].abs()),
         4,
@@ -269,6 +317,17 @@ pub fn shadowmath(input: &MathInput) -> Stage {
         &scene,
         options,
     );
+    if stage == Stage::MapFitted && undegenerated && realistic(input) {
+        if let Ok(c) = &cascades {
+            assert!(
+                c.maps
+                    .iter()
+                    .all(|m| m.map_or(true, |m| m.light_clip_from_world.is_finite())),
+                "non-finite cascade for realistic input"
+            );
+            stage = Stage::MapRealistic;
+        }
+    }
     let b = bias::automatic(f[0], f[1], f[2], f[3]);
     if f[0].is_finite()
         && f[2].is_finite()
@@ -287,6 +346,23 @@ pub fn shadowmath(input: &MathInput) -> Stage {
         Vec4::new(f[4], f[5], f[6], f[7]),
     );
     stage
+}
+
+/// Input in the range a renderer gives: every float finite, positions and the far plane
+/// within 1e4, a field of view of 0.2 to 2.5 rad, a scene box 0.01 to 1e4 across with the
+/// eye outside it, a light direction of some length and a far plane past the near one.
+pub fn realistic(input: &MathInput) -> bool {
+    let f = &input.floats;
+    let v3 = |i: usize| Vec3::new(f[i], f[i + 1], f[i + 2]);
+    let scene = gnomon::shadowmath::Aabb::new(v3(9), v3(12));
+    let diagonal = scene.diagonal_length();
+    f.iter().all(|x| x.is_finite() && x.abs() <= 1e4)
+        && (0.2..=2.5).contains(&f[15])
+        && f[16].abs() > 0.2
+        && (0.01..=1e4).contains(&diagonal)
+        && !scene.contains(v3(0))
+        && v3(6).length() > 1e-3
+        && input.resolution >= 16
 }
 
 fn m4(f: &[f32; 17]) -> glam::Mat4 {
