@@ -108,11 +108,19 @@ fn the_shadow_of_the_sum_is_not_the_sum_of_the_shadows() {
         "light seen from P: A alone {a:.3}, B alone {b:.3}, both {both:.3}; the sum of the \
          shadows predicts {sum_of_shadows:.3}, the product {product:.3}"
     );
-    assert!((a - 0.5).abs() < 0.05 && (b - 0.5).abs() < 0.05, "{a} {b}");
-    assert!(
-        (both - 0.5).abs() < 0.05,
-        "together they hide the same half: {both}"
-    );
+    // BENCHMARKS.md: A alone 0.500, B alone 0.500, both 0.500; the sum of the shadows
+    // predicts 0.000, the product 0.250: each as printed (within half its last digit).
+    let printed = |what: &str, x: f32, figure: f32| {
+        assert!(
+            (x - figure).abs() <= 0.0005,
+            "{what}: {x}, published {figure:.3}"
+        );
+    };
+    printed("A alone", a, 0.5);
+    printed("B alone", b, 0.5);
+    printed("together they hide the same half", both, 0.5);
+    printed("the sum of the shadows", sum_of_shadows, 0.0);
+    printed("the product", product, 0.25);
     assert!((both - sum_of_shadows).abs() > 0.4 && (both - product).abs() > 0.2);
 
     // What the GPU techniques make of it, at P's pixel: accumulation samples the light as
@@ -143,6 +151,11 @@ fn the_shadow_of_the_sum_is_not_the_sum_of_the_shadows() {
         reference.value[at]
     );
     in_claim_range("PCSS's error at P (0.097)", pcss_error, 0.097);
+    in_claim_range("accumulation at P (0.438)", accumulated.value[at], 0.438);
+    in_claim_range("PCSS at P (0.344)", pcss.value[at], 0.344);
+    // Most of the ground is in plate A's 3 m penumbra, which PCSS cuts short: published,
+    // 42% of its pixels at least 0.1 too light.
+    in_claim_range("PCSS false lit (42%)", pcss.false_lit_percent as f32, 42.0);
 }
 
 /// `value` within 0.5× to 2× of the published `figure` (BENCHMARKS.md, "The lecture's
@@ -220,6 +233,13 @@ fn pcss_is_approximate_for_a_non_flat_occluder() {
         (pcss.metrics.mae / accumulated.metrics.mae) as f32,
         8.5,
     );
+    // And their p99: 0.195 and 0.023.
+    in_claim_range("PCSS p99 (0.195)", pcss.metrics.p99 as f32, 0.195);
+    in_claim_range(
+        "accumulation p99 (0.023)",
+        accumulated.metrics.p99 as f32,
+        0.023,
+    );
 }
 
 #[test]
@@ -246,4 +266,40 @@ fn pcss_cuts_large_penumbrae_short() {
     in_claim_range("reference penumbra pixels (3 065)", truth as f32, 3065.0);
     in_claim_range("PCSS penumbra pixels (22)", cut as f32, 22.0);
     in_claim_range("PCSS MAE (0.0487)", pcss.metrics.mae as f32, 0.0487);
+}
+
+/// The pictures of BENCHMARKS.md's claims table (`docs/claims/`), 192×192 against the
+/// 256-spp reference, as `gnomon render --scene tests/scenes/claims/NAME.toml --size
+/// 192x192` measures them: the MAE of PCSS and of 64 stencil-volume samples, each within
+/// 0.5× to 2× of the published figure.
+#[test]
+fn the_claims_pictures_have_the_published_errors() {
+    let gpu = gpu!();
+    let size = (192, 192);
+    for (file, pcss_mae, accumulated_mae) in [
+        ("sum-of-shadows.toml", 0.1235, 0.0120),
+        ("hidden-occluder.toml", 0.0741, 0.0122),
+        ("large-penumbra.toml", 0.0472, 0.0043),
+        ("non-flat-occluder.toml", 0.0069, 0.0008),
+    ] {
+        let s = scene(file);
+        let camera = camera(&s, size);
+        let reference = soft_reference(&s, &camera, size, 256).unwrap();
+        let pcss = soft(&gpu, &s, &camera, size, &SoftKind::Pcss(None), &reference);
+        let accumulated = accumulated_64(&gpu, &s, &camera, size, &reference);
+        eprintln!(
+            "{file}: MAE PCSS {:.4}, accumulation {:.4}",
+            pcss.metrics.mae, accumulated.metrics.mae
+        );
+        in_claim_range(
+            &format!("{file}: PCSS MAE ({pcss_mae})"),
+            pcss.metrics.mae as f32,
+            pcss_mae,
+        );
+        in_claim_range(
+            &format!("{file}: accumulation MAE ({accumulated_mae})"),
+            accumulated.metrics.mae as f32,
+            accumulated_mae,
+        );
+    }
 }

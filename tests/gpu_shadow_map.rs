@@ -535,10 +535,13 @@ fn point_lights_use_seamless_cube_maps() {
     let st = ShadowMapSettings::default();
     let all = measure_light(&gpu, &s, &st, |_| true);
     report("point light, cube", &all);
+    eprintln!("{all:?}");
     assert!(all.pixels > 10_000);
     assert!(all.away_fraction() <= 0.005, "away {}", all.away_fraction());
     assert!(acne(&all) <= 0.001, "acne {}", acne(&all));
-    // The figures (BENCHMARKS.md, both backends): 0.045% mismatched, none away from edges.
+    // The figures (BENCHMARKS.md, both backends): 49 152 pixels compared, 0.045%
+    // mismatched, none away from edges (so no acne: 0.000%).
+    assert_eq!(all.pixels, 49_152, "pixels compared");
     assert_eq!(all.away_mismatched, 0, "away from edges, figure 0");
     assert!(
         all.mismatch_fraction() <= 1.5 * 0.00045,
@@ -554,6 +557,7 @@ fn point_lights_use_seamless_cube_maps() {
     };
     let near_seams = measure_light(&gpu, &s, &st, seam);
     report("point light, seams", &near_seams);
+    eprintln!("{near_seams:?}");
     assert!(
         near_seams.away_pixels > 500,
         "{} seam pixels",
@@ -564,9 +568,15 @@ fn point_lights_use_seamless_cube_maps() {
         "seams: {}",
         near_seams.away_fraction()
     );
-    // Figure: none away from edges near the seams either (it was 0.38% acne before the
-    // automatic bias's corner margin).
+    // Figures: 2 235 pixels near the seams, 0.045% mismatched there, none away from edges
+    // (it was 0.38% acne before the automatic bias's corner margin).
+    assert_eq!(near_seams.pixels, 2_235, "pixels near the seams");
     assert_eq!(near_seams.away_mismatched, 0, "seams, away from edges");
+    assert!(
+        near_seams.mismatch_fraction() <= 1.5 * 0.00045,
+        "seams: mismatched {:.4}%, figure 0.045%",
+        100.0 * near_seams.mismatch_fraction()
+    );
     // Without bias the faces show acne: the cube faces are really compared.
     let raw = measure_light(
         &gpu,

@@ -464,10 +464,19 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
         mae(&last),
         mae(&all)
     );
-    assert!(
-        worst < 1e-3,
-        "4 progressive frames are the full sum: {worst}"
-    );
+    // To the last bit (measured 0 on both backends).
+    assert_eq!(worst, 0.0, "4 progressive frames are the full sum: {worst}");
+    // BENCHMARKS.md: MAE 0.0141 after one frame, 0.0077 after four (lavapipe; 0.0137 and
+    // 0.0074 on GL), each held within 1.5×.
+    for (what, got, figure) in [
+        ("one frame", mae(&first), 0.0141),
+        ("four frames", mae(&last), 0.0077),
+    ] {
+        assert!(
+            (figure / 1.5..=figure * 1.5).contains(&got),
+            "progressive, {what}: MAE {got}, figure {figure}"
+        );
+    }
     assert!(
         mae(&first) > 1.2 * mae(&last),
         "{} vs {}",
