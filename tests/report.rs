@@ -228,7 +228,13 @@ struct FiguresFile {
 /// The figures each kind of row must have, so that an entry cannot drop one unseen.
 fn required(kind: &str) -> &'static [&'static str] {
     match kind {
-        "hard" => &["mismatch_percent", "away_percent", "acne_px", "leaks_px"],
+        "hard" => &[
+            "mismatch_percent",
+            "band_percent",
+            "away_percent",
+            "acne_px",
+            "leaks_px",
+        ],
         "visibility" | "occlusion" => &["mae", "p99", "shadow_share", "nothing_over_mae"],
         "light" => &["mae", "p99"],
         other => panic!("no row kind {other}"),
@@ -241,7 +247,9 @@ fn measured(row: &Value, kind: &str, key: &str) -> f64 {
     let s = &row["soft"];
     let get = |v: &Value| v.as_f64().unwrap_or_else(|| panic!("{key} in {row}"));
     match key {
-        "mismatch_percent" | "away_percent" | "acne_px" | "leaks_px" => get(&m[key]),
+        "mismatch_percent" | "band_percent" | "away_percent" | "acne_px" | "leaks_px" => {
+            get(&m[key])
+        }
         "plane_mismatch_percent" => get(&m["plane"]["mismatch_percent"]),
         "mae" | "p99" => get(&s[key]),
         "shadow_share" if kind == "visibility" => 1.0 - get(&s["mean"]),
