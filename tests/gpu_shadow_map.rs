@@ -426,6 +426,33 @@ fn aliasing_remedies_reduce_the_boundary_error() {
             m.away_fraction()
         );
     }
+    // BENCHMARKS.md's table (lavapipe and GL alike): the band of 2 975 pixels, then per row
+    // its band mismatch, its ratio to the unfocused row's, all pixels and away from edges
+    // (in percent); each within 1.5× either way, the zeros exactly.
+    let figures: [(&str, f64, f64, f64, f64); 5] = [
+        ("unfocused", 7.93, 1.00, 0.888, 0.013),
+        ("focused", 6.05, 0.76, 0.687, 0.021),
+        ("LiSPSM", 2.15, 0.27, 0.249, 0.013),
+        ("4 cascades", 0.94, 0.12, 0.104, 0.000),
+        ("4 cascades + LiSPSM", 0.87, 0.11, 0.097, 0.000),
+    ];
+    let unfocused = rows[0].1.band_fraction();
+    for ((name, m), (fig_name, band, ratio, all, away)) in rows.iter().zip(figures) {
+        assert_eq!(*name, fig_name);
+        assert_eq!(m.pixels - m.away_pixels, 2_975, "{name}: band pixels");
+        let near = |what: &str, got: f64, figure: f64| {
+            let ok = if figure == 0.0 {
+                got == 0.0
+            } else {
+                (figure / 1.5..=figure * 1.5).contains(&got)
+            };
+            assert!(ok, "{name} {what}: {got:.4}, figure {figure}");
+        };
+        near("band %", 100.0 * m.band_fraction(), band);
+        near("× unfocused", m.band_fraction() / unfocused, ratio);
+        near("all %", 100.0 * m.mismatch_fraction(), all);
+        near("away %", 100.0 * m.away_fraction(), away);
+    }
 }
 
 #[test]
@@ -486,6 +513,16 @@ fn debug_views_show_cascades_and_texel_density() {
         bottom(&cascaded)
     );
     assert!(bottom(&single) > 0.0);
+    // BENCHMARKS.md: 0.62 and 8.1 texels per pixel, each within 1.5×.
+    for (what, got, figure) in [
+        ("single map", bottom(&single), 0.62),
+        ("4 cascades", bottom(&cascaded), 8.1),
+    ] {
+        assert!(
+            (figure / 1.5..=figure * 1.5).contains(&got),
+            "{what}: {got} texels per pixel, figure {figure}"
+        );
+    }
     // Measured 8.08 against 0.62 (13.0×) on both backends; the margin is 10%, for the
     // rasterisers' derivatives.
     let ratio = bottom(&cascaded) / bottom(&single);

@@ -36,13 +36,12 @@ fn each_non_finite_position_alone_is_an_error() {
     let (e, t, u) = (Vec3::new(0.0, 1.0, 5.0), Vec3::ZERO, Vec3::Y);
     for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
         let b = Vec3::new(bad, 0.0, 0.0);
-        for (what, eye, target, up) in [
-            ("eye", b, t, u),
-            ("target", e, b, u),
-            ("up", e, t, b),
-        ] {
+        for (what, eye, target, up) in [("eye", b, t, u), ("target", e, b, u), ("up", e, t, b)] {
             let err = camera(eye, target, up, good()).expect_err(what);
-            assert_eq!(err, "invalid camera: non-finite eye, target or up", "{what}");
+            assert_eq!(
+                err, "invalid camera: non-finite eye, target or up",
+                "{what}"
+            );
         }
     }
     assert!(camera(e, t, u, good()).is_ok());
@@ -68,7 +67,10 @@ fn perspective_parameters_at_their_bounds() {
     // The field of view: open at 0 and at π.
     for fov in [0.0, pi, -1.0, f32::NAN] {
         let err = at(perspective(fov, 1.5, 0.1, None)).unwrap_err();
-        assert!(err.contains("fov_y_radians") && err.contains("outside (0, pi)"), "{err}");
+        assert!(
+            err.contains("fov_y_radians") && err.contains("outside (0, pi)"),
+            "{err}"
+        );
     }
     for fov in [1e-6, pi - 1e-6] {
         assert!(at(perspective(fov, 1.5, 0.1, None)).is_ok(), "{fov}");
@@ -99,7 +101,10 @@ fn orthographic_parameters_at_their_bounds() {
     let at = |p| camera(Vec3::new(0.0, 1.0, 5.0), Vec3::ZERO, Vec3::Y, p);
     // Each half size alone: positive and finite.
     for bad in [0.0, -1.0, f32::INFINITY, f32::NAN] {
-        for p in [orthographic(bad, 1.0, 0.0, 10.0), orthographic(1.0, bad, 0.0, 10.0)] {
+        for p in [
+            orthographic(bad, 1.0, 0.0, 10.0),
+            orthographic(1.0, bad, 0.0, 10.0),
+        ] {
             let err = at(p).unwrap_err();
             assert!(err.contains("half sizes must be positive"), "{bad}: {err}");
         }
@@ -115,7 +120,10 @@ fn orthographic_parameters_at_their_bounds() {
         (5.0, 4.0),
     ] {
         let err = at(orthographic(1.0, 1.0, near, far)).unwrap_err();
-        assert!(err.starts_with("invalid camera: near"), "{near} {far}: {err}");
+        assert!(
+            err.starts_with("invalid camera: near"),
+            "{near} {far}: {err}"
+        );
     }
     assert!(at(orthographic(1.0, 1.0, -5.0, -4.999)).is_ok());
 }
