@@ -54,6 +54,10 @@ fn the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths() {
             "{}: {far} vs {ray_far}",
             view.name
         );
+        // BENCHMARKS.md: the overview sees depths 10.7 to 50.4 m (the GPU range, as printed).
+        if view.name == "overview" {
+            assert!((near - 10.7).abs() <= 0.05 && (far - 50.4).abs() <= 0.05);
+        }
         // And splits from it.
         let splits = sdsm::splits_from_depth_range(
             0.1,
@@ -211,13 +215,89 @@ fn sdsm_cascades_beat_fixed_splits_in_the_edge_band() {
     }
 }
 
+/// BENCHMARKS.md's edge-band table, cell by cell: for each view LiSPSM, 4 cascades, 4
+/// cascades + LiSPSM, the face partition + LiSPSM (and its map count, exactly), SDSM and
+/// SDSM over 4 cascades, each within 1.5× (lavapipe and GL give the same to the printed
+/// digits).
+#[test]
+fn the_edge_band_table_holds_its_figures() {
+    let gpu = gpu!();
+    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    type Row = (&'static str, f64, f64, f64, f64, usize, f64, f64);
+    #[rustfmt::skip]
+    let table: [Row; 3] = [
+        ("grazing", 0.0215, 0.0094, 0.0087, 0.0215, 1, 0.0087, 0.93),
+        ("overview", 0.0206, 0.0183, 0.0137, 0.0152, 3, 0.0091, 0.50),
+        ("light-facing", 0.0094, 0.0080, 0.0114, 0.0094, 1, 0.0053, 0.67),
+    ];
+    for (view, lispsm, cascades, both, faces, maps, sdsm, ratio) in table {
+        let cell =
+            |partition, warp, count| band(&gpu, &scene, view, &settings(partition, warp, count));
+        let (got_faces, face_maps) = cell("faces", "lispsm", 1);
+        let got_cascades = cell("none", "none", 4).0;
+        let got_sdsm = cell("sdsm", "none", 4).0;
+        near(
+            &format!("{view}: LiSPSM"),
+            cell("none", "lispsm", 1).0,
+            lispsm,
+        );
+        near(&format!("{view}: 4 cascades"), got_cascades, cascades);
+        near(
+            &format!("{view}: 4 cascades + LiSPSM"),
+            cell("none", "lispsm", 4).0,
+            both,
+        );
+        near(&format!("{view}: faces + LiSPSM"), got_faces, faces);
+        assert_eq!(face_maps.len(), maps, "{view}: face partition maps");
+        near(&format!("{view}: SDSM"), got_sdsm, sdsm);
+        near(
+            &format!("{view}: SDSM ÷ 4 cascades"),
+            got_sdsm / got_cascades,
+            ratio,
+        );
+    }
+    // The overview: SDSM's splits start where the depths the camera sees start (10.7 m,
+    // `the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths`), where the fixed
+    // splits spend their first cascade on 0.1 to 8.3 m, on nothing (each as printed).
+    let splits = |settings| {
+        let size = (256, 192);
+        let mut camera = scene.view(Some("overview")).unwrap().camera;
+        if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+            *aspect = size.0 as f32 / size.1 as f32;
+        }
+        gnomon::gpu::render_shadow_map_visibility(&gpu, &scene, &camera, size, &settings)
+            .unwrap()
+            .splits
+    };
+    let (seen, fixed) = (
+        splits(settings("sdsm", "none", 4)),
+        splits(settings("none", "none", 4)),
+    );
+    eprintln!("overview splits: SDSM {seen:?}, fixed {fixed:?}");
+    let printed = |what: &str, got: f32, figure: f32| {
+        assert!(
+            (got - figure).abs() <= 0.05,
+            "{what}: {got}, published {figure}"
+        );
+    };
+    printed("SDSM's first split", seen[0], 10.7);
+    printed("the fixed first split", fixed[0], 0.1);
+    printed("the fixed second split", fixed[1], 8.3);
+    // From the overview the unwarped face partition loses to the focused map: 3.24% against
+    // 3.08% in the band.
+    let unwarped = band(&gpu, &scene, "overview", &settings("faces", "none", 1)).0;
+    let focused = band(&gpu, &scene, "overview", &settings("none", "none", 1)).0;
+    eprintln!("overview: unwarped faces {unwarped:.5}, focused {focused:.5}");
+    near("overview: unwarped faces", unwarped, 0.0324);
+    near("overview: focused", focused, 0.0308);
+    assert!(unwarped > focused, "{unwarped} against {focused}");
+}
+
 /// `value` within 1.5× of the measured `figure`, either way.
 fn near(what: &str, value: f64, figure: f64) {
     assert!(
         (figure / 1.5..=figure * 1.5).contains(&value),
-        "{what}: {:.3}%, figure {:.3}%",
-        100.0 * value,
-        100.0 * figure
+        "{what}: {value:.5}, figure {figure}"
     );
 }
 
@@ -287,6 +367,10 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
     // The figures: faces + LiSPSM 1.693% (lavapipe) and 1.715% (GL), LiSPSM 5.614%,
     // 4 cascades + LiSPSM 3.408%, SDSM 2.116% on both.
     near("faces + LiSPSM", parts, 0.01715);
+    assert_eq!(maps.len(), 4, "the low sun's face partition: 4 maps");
+    // 3.3× less edge error than LiSPSM, 2.0× less than 4 cascades + LiSPSM.
+    near("LiSPSM ÷ faces", one / parts, 3.3);
+    near("4 cascades + LiSPSM ÷ faces", cascades / parts, 2.0);
     near("LiSPSM", one, 0.05614);
     near("4 cascades + LiSPSM", cascades, 0.03408);
     near("SDSM", sdsm, 0.02116);

@@ -247,4 +247,52 @@ mod tests {
             fit_light_bounds(v, Vec3::ONE, Vec3::ZERO, &Aabb::new(Vec3::ZERO, Vec3::ONE)).is_err()
         );
     }
+
+    #[test]
+    fn a_single_depth_is_widened_by_a_thousandth_and_a_zero_near_plane_is_refused() {
+        // One depth, 5: the range becomes 5 to 5.005, split evenly.
+        let s = splits_from_depth_range(0.1, (5.0, 5.0), 2, &SplitScheme::Uniform).unwrap();
+        assert_eq!(s[0], 5.0);
+        assert!((s[2] - 5.005).abs() < 1e-6, "{s:?}");
+        assert!((s[1] - 5.0025).abs() < 1e-6, "{s:?}");
+        // The near plane must be positive: 0 is refused, however good the range.
+        for near in [0.0, -1.0, f32::NAN] {
+            let e = splits_from_depth_range(near, (1.0, 2.0), 2, &SplitScheme::Uniform);
+            assert!(
+                matches!(e, Err(SplitError::BadRange { .. })),
+                "{near}: {e:?}"
+            );
+        }
+        // A range that ends exactly at the near plane is one depth, widened.
+        let s = splits_from_depth_range(0.5, (0.1, 0.5), 1, &SplitScheme::Uniform).unwrap();
+        assert_eq!(s[0], 0.5);
+        assert!((s[1] - 0.5005).abs() < 1e-6, "{s:?}");
+    }
+
+    #[test]
+    fn the_light_view_keeps_the_cameras_forward_up_unless_it_is_along_the_light() {
+        // The sun straight down, the camera looking along -z (perpendicular): the view's up
+        // is the camera's forward, so the map's rows run away from the camera.
+        let v = light_view(Vec3::NEG_Y, Vec3::NEG_Z).unwrap();
+        let up = v.transform_vector3(Vec3::NEG_Z);
+        assert!((up - Vec3::Y).length() < 1e-6, "{up}");
+        // Tilted: forward's part across the light, normalised, is the up.
+        let dir = Vec3::new(0.3, -1.0, 0.2).normalize();
+        let forward = Vec3::new(0.2, -0.3, -1.0).normalize();
+        let v = light_view(dir, forward).unwrap();
+        let across = (forward - dir * forward.dot(dir)).normalize();
+        assert!((v.transform_vector3(across) - Vec3::Y).length() < 1e-5);
+        assert!((v.transform_vector3(dir) - Vec3::NEG_Z).length() < 1e-5);
+        // Within 0.9997 of the light's direction the projection is unstable: the fixed
+        // perpendicular (world +x for a light near the vertical) is the up instead.
+        let near_parallel = (Vec3::NEG_Y + Vec3::new(0.0, 0.0, 0.02)).normalize();
+        assert!(near_parallel.dot(Vec3::NEG_Y) > 0.9997);
+        let v = light_view(Vec3::NEG_Y, near_parallel).unwrap();
+        assert!((v.transform_vector3(Vec3::X) - Vec3::Y).length() < 1e-6);
+        // Just outside it, the camera's forward again (its part across the light is +z).
+        let outside = (Vec3::NEG_Y + Vec3::new(0.0, 0.0, 0.03)).normalize();
+        assert!(outside.dot(Vec3::NEG_Y) < 0.9997);
+        let v = light_view(Vec3::NEG_Y, outside).unwrap();
+        assert!((v.transform_vector3(Vec3::Z) - Vec3::Y).length() < 1e-5);
+    }
 }
