@@ -294,5 +294,80 @@ mod tests {
         assert!(outside.dot(Vec3::NEG_Y) < 0.9997);
         let v = light_view(Vec3::NEG_Y, outside).unwrap();
         assert!((v.transform_vector3(Vec3::Z) - Vec3::Y).length() < 1e-5);
+        // Along a tilted near-vertical light, the fallback's part across the light.
+        let dir = Vec3::new(0.1, -1.0, 0.05).normalize();
+        let v = light_view(dir, dir).unwrap();
+        let across = (Vec3::X - dir * Vec3::X.dot(dir)).normalize();
+        assert!((v.transform_vector3(across) - Vec3::Y).length() < 1e-5);
+        // Along a horizontal light the fallback is world +y (+x would be the light itself).
+        let v = light_view(Vec3::NEG_X, Vec3::NEG_X).unwrap();
+        assert!(v.is_finite());
+        assert!((v.transform_vector3(Vec3::Y) - Vec3::Y).length() < 1e-6);
+    }
+
+    #[test]
+    fn the_fitted_window_is_the_box_padded_by_a_ten_thousandth() {
+        let view = light_view(Vec3::new(-0.4, -1.0, -0.3), Vec3::NEG_Z).unwrap();
+        let (lo, hi) = (Vec3::new(-3.0, -2.0, -15.0), Vec3::new(4.0, 1.0, -5.0));
+        // The scene's casters reach 3 nearer the light than the box: its near plane.
+        let corners_in_view = |b: &Aabb| b.corners().map(|c| view.transform_point3(c));
+        let inverse = view.inverse();
+        let scene = Aabb::new(
+            inverse.transform_point3(Vec3::new(-3.0, -2.0, -2.0)),
+            inverse.transform_point3(Vec3::new(4.0, 1.0, -15.0)),
+        );
+        let nearest = corners_in_view(&scene)
+            .iter()
+            .map(|c| -c.z)
+            .fold(f32::INFINITY, f32::min);
+        let m = fit_light_bounds(view, lo, hi, &scene).unwrap();
+        let clip = |q: Vec3| m.project_point3(inverse.transform_point3(q));
+        // The box's sides land just inside the window's: within 2e-3 of ±1 (the pad is
+        // 1e-4 of the largest extent, here the depth range, about 1e-3 of the window).
+        for (q, want) in [
+            (Vec3::new(lo.x, 0.0, -10.0), Vec3::new(-1.0, 0.0, 0.0)),
+            (Vec3::new(hi.x, 0.0, -10.0), Vec3::new(1.0, 0.0, 0.0)),
+            (Vec3::new(0.5, lo.y, -10.0), Vec3::new(0.0, -1.0, 0.0)),
+            (Vec3::new(0.5, hi.y, -10.0), Vec3::new(0.0, 1.0, 0.0)),
+        ] {
+            let c = clip(q);
+            let along = c.dot(want);
+            assert!(along < 1.0 && along > 1.0 - 2e-3, "{q} -> {c}");
+        }
+        // Depth: 0 at the casters' nearest point, 1 at the box's far side, within the pad.
+        let near_depth = clip(Vec3::new(0.5, 0.0, -nearest)).z;
+        let far_depth = clip(Vec3::new(0.5, 0.0, lo.z)).z;
+        assert!(near_depth > 0.0 && near_depth < 2e-3, "{near_depth}");
+        assert!(far_depth < 1.0 && far_depth > 1.0 - 2e-3, "{far_depth}");
+        // A scene behind the box (farther from the light): the box's own near side.
+        let behind = Aabb::new(
+            inverse.transform_point3(Vec3::new(-3.0, -2.0, -30.0)),
+            inverse.transform_point3(Vec3::new(4.0, 1.0, -40.0)),
+        );
+        let m = fit_light_bounds(view, lo, hi, &behind).unwrap();
+        let d = m
+            .project_point3(inverse.transform_point3(Vec3::new(0.5, 0.0, hi.z)))
+            .z;
+        assert!(d > 0.0 && d < 2e-3, "{d}");
+    }
+
+    #[test]
+    fn a_depth_goes_to_the_slice_that_holds_it_and_a_split_starts_its_slice() {
+        let splits = [1.0, 2.0, 4.0, 8.0];
+        for (depth, want) in [
+            (0.5, 0),
+            (1.5, 0),
+            (2.0, 1),
+            (3.0, 1),
+            (4.0, 2),
+            (8.0, 2),
+            (9.0, 2),
+        ] {
+            assert_eq!(cascade_for_depth(&splits, depth), Some(want), "{depth}");
+        }
+        assert_eq!(cascade_for_depth(&splits, f32::NAN), None);
+        assert_eq!(cascade_for_depth(&[1.0], 1.0), None);
+        assert_eq!(cascade_for_depth(&[], 1.0), None);
+        assert_eq!(cascade_for_depth(&[1.0, 3.0], 2.0), Some(0));
     }
 }
