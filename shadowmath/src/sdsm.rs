@@ -322,18 +322,31 @@ mod tests {
             .fold(f32::INFINITY, f32::min);
         let m = fit_light_bounds(view, lo, hi, &scene).unwrap();
         let clip = |q: Vec3| m.project_point3(inverse.transform_point3(q));
-        // The box's sides land just inside the window's: within 2e-3 of ±1 (the pad is
-        // 1e-4 of the largest extent, here the depth range, about 1e-3 of the window).
-        for (q, want) in [
-            (Vec3::new(lo.x, 0.0, -10.0), Vec3::new(-1.0, 0.0, 0.0)),
-            (Vec3::new(hi.x, 0.0, -10.0), Vec3::new(1.0, 0.0, 0.0)),
-            (Vec3::new(0.5, lo.y, -10.0), Vec3::new(0.0, -1.0, 0.0)),
-            (Vec3::new(0.5, hi.y, -10.0), Vec3::new(0.0, 1.0, 0.0)),
+        // The box's sides land just inside the window's, by the pad: 1e-4 of the largest
+        // extent, here the depth range from the casters' nearest point (13 m), so 1.3 mm on
+        // each side of a 7 m by 3 m window.
+        let pad = 1e-4 * (-lo.z - nearest);
+        for (q, want, width) in [
+            (Vec3::new(lo.x, 0.0, -10.0), Vec3::new(-1.0, 0.0, 0.0), hi.x - lo.x),
+            (Vec3::new(hi.x, 0.0, -10.0), Vec3::new(1.0, 0.0, 0.0), hi.x - lo.x),
+            (Vec3::new(0.5, lo.y, -10.0), Vec3::new(0.0, -1.0, 0.0), hi.y - lo.y),
+            (Vec3::new(0.5, hi.y, -10.0), Vec3::new(0.0, 1.0, 0.0), hi.y - lo.y),
         ] {
-            let c = clip(q);
-            let along = c.dot(want);
-            assert!(along < 1.0 && along > 1.0 - 2e-3, "{q} -> {c}");
+            let inside = 1.0 - clip(q).dot(want);
+            let expected = 2.0 * pad / (width + 2.0 * pad);
+            assert!(
+                (inside - expected).abs() < 0.02 * expected,
+                "{q}: {inside} inside the window, expected {expected}"
+            );
         }
+        // A box wider than the depth range: its width sets the pad (1e-4 of 60 m).
+        let (wide_lo, wide_hi) = (Vec3::new(-30.0, -2.0, -15.0), Vec3::new(30.0, 1.0, -5.0));
+        let wide = fit_light_bounds(view, wide_lo, wide_hi, &scene).unwrap();
+        let x = wide
+            .project_point3(inverse.transform_point3(Vec3::new(wide_lo.x, 0.0, -10.0)))
+            .x;
+        let expected = 2.0 * 6e-3 / (60.0 + 2.0 * 6e-3);
+        assert!(((x + 1.0) - expected).abs() < 0.02 * expected, "{x}");
         // Depth: 0 at the casters' nearest point, 1 at the box's far side, within the pad.
         let near_depth = clip(Vec3::new(0.5, 0.0, -nearest)).z;
         let far_depth = clip(Vec3::new(0.5, 0.0, lo.z)).z;
