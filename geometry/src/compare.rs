@@ -242,6 +242,175 @@ mod tests {
     }
 
     #[test]
+    fn the_fractions_divide_the_right_counts_and_are_zero_over_nothing() {
+        let m = HardMetrics {
+            pixels: 200,
+            mismatched: 30,
+            away_pixels: 150,
+            away_mismatched: 6,
+            false_shadow: 0,
+            false_lit: 0,
+            away_false_shadow: 0,
+            away_false_lit: 0,
+            k: 2,
+        };
+        assert_eq!(m.mismatch_fraction(), 0.15);
+        assert_eq!(m.away_fraction(), 0.04);
+        // The band: 24 of the 50 pixels near a boundary.
+        assert_eq!(m.band_fraction(), 0.48);
+        let empty = HardMetrics {
+            pixels: 0,
+            mismatched: 0,
+            away_pixels: 0,
+            away_mismatched: 0,
+            ..m
+        };
+        assert_eq!(
+            (
+                empty.mismatch_fraction(),
+                empty.away_fraction(),
+                empty.band_fraction()
+            ),
+            (0.0, 0.0, 0.0)
+        );
+    }
+
+    /// The metrics by their definitions, pixel by pixel: a boundary pixel is a masked pixel
+    /// with a masked 4-neighbour of the other state; near is within Chebyshev distance k
+    /// of one.
+    fn brute_force(r: &[f32], t: &[f32], mask: &[bool], w: usize, h: usize, k: u32) -> HardMetrics {
+        let lit = |v: f32| v >= 0.5;
+        let at = |x: i64, y: i64| {
+            (x >= 0 && y >= 0 && x < w as i64 && y < h as i64)
+                .then(|| (y as usize) * w + x as usize)
+        };
+        let boundary = |i: usize| {
+            let (x, y) = ((i % w) as i64, (i / w) as i64);
+            mask[i]
+                && [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|(dx, dy)| {
+                    at(x + dx, y + dy).is_some_and(|j| mask[j] && lit(r[j]) != lit(r[i]))
+                })
+        };
+        let near = |i: usize| {
+            let (x, y) = ((i % w) as i64, (i / w) as i64);
+            let k = i64::from(k);
+            (-k..=k).any(|dy| (-k..=k).any(|dx| at(x + dx, y + dy).is_some_and(boundary)))
+        };
+        let mut m = HardMetrics {
+            pixels: 0,
+            mismatched: 0,
+            away_pixels: 0,
+            away_mismatched: 0,
+            false_shadow: 0,
+            false_lit: 0,
+            away_false_shadow: 0,
+            away_false_lit: 0,
+            k,
+        };
+        for i in (0..w * h).filter(|&i| mask[i]) {
+            let (ri, ti) = (lit(r[i]), lit(t[i]));
+            let away = !near(i);
+            m.pixels += 1;
+            m.away_pixels += usize::from(away);
+            m.mismatched += usize::from(ri != ti);
+            m.false_shadow += usize::from(ri && !ti);
+            m.false_lit += usize::from(!ri && ti);
+            m.away_mismatched += usize::from(away && ri != ti);
+            m.away_false_shadow += usize::from(away && ri && !ti);
+            m.away_false_lit += usize::from(away && !ri && ti);
+        }
+        m
+    }
+
+    #[test]
+    fn hard_metrics_are_their_definitions_on_random_images() {
+        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(34);
+        for case in 0..400 {
+            let (w, h) = (
+                1 + (rng.next_u64() % 9) as usize,
+                1 + (rng.next_u64() % 7) as usize,
+            );
+            let k = (rng.next_u64() % 4) as u32;
+            // Blobs, so that boundaries are lines, plus values at exactly 0.5 (lit).
+            let value = |rng: &mut gnomon_shadowmath::rng::SplitMix64| match rng.next_u64() % 5 {
+                0 => 0.5,
+                1 => 0.499,
+                2 | 3 => 1.0,
+                _ => 0.0,
+            };
+            let r: Vec<f32> = (0..w * h).map(|_| value(&mut rng)).collect();
+            let t: Vec<f32> = (0..w * h).map(|_| value(&mut rng)).collect();
+            let mask: Vec<bool> = (0..w * h).map(|_| rng.next_u64() % 6 != 0).collect();
+            assert_eq!(
+                compare_hard(&r, &t, &mask, w, h, k),
+                brute_force(&r, &t, &mask, w, h, k),
+                "case {case}: {w}x{h}, k {k}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_vertical_edge_in_two_dimensions() {
+        // 6×3: lit in columns 0..3, dark in 3..6; the test shifts the edge one column left
+        // and has one acne pixel at (0, 1) and one leak at (5, 2).
+        let (w, h) = (6, 3);
+        let r: Vec<f32> = (0..w * h).map(|i| f32::from(u8::from(i % w < 3))).collect();
+        let mut t: Vec<f32> = (0..w * h).map(|i| f32::from(u8::from(i % w < 2))).collect();
+        t[w] = 0.0;
+        t[2 * w + 5] = 1.0;
+        let m = compare_hard(&r, &t, &vec![true; w * h], w, h, 1);
+        // Boundary columns 2 and 3, near columns 1..=4: away columns 0 and 5.
+        assert_eq!((m.pixels, m.away_pixels), (18, 6));
+        assert_eq!((m.mismatched, m.false_shadow, m.false_lit), (5, 4, 1));
+        assert_eq!(
+            (m.away_mismatched, m.away_false_shadow, m.away_false_lit),
+            (2, 1, 1)
+        );
+        assert_eq!(m.k, 1);
+        // k = 0: only the boundary columns are near.
+        let m0 = compare_hard(&r, &t, &vec![true; w * h], w, h, 0);
+        assert_eq!((m0.away_pixels, m0.away_mismatched), (12, 2));
+    }
+
+    #[test]
+    #[should_panic(expected = "images must all be 4x2")]
+    fn hard_images_of_another_size_are_refused() {
+        let _ = compare_hard(&[0.0; 8], &[0.0; 7], &[true; 8], 4, 2, 1);
+    }
+
+    #[test]
+    #[should_panic(expected = "images differ in size")]
+    fn soft_images_of_another_size_are_refused() {
+        let _ = compare_soft(&[0.0; 3], &[0.0; 3], &[true; 2]);
+    }
+
+    #[test]
+    fn the_soft_p99_is_the_rounded_rank_and_nothing_masked_is_zero() {
+        // Errors 0, 0.01, ..., 1.00 (101 of them): the 99th percentile is the one of rank
+        // round(100 · 0.99) = 99, 0.99; the mean 0.5.
+        let reference: Vec<f32> = (0..=100).map(|i| i as f32 / 100.0).collect();
+        let test = vec![0.0; 101];
+        let m = compare_soft(&reference, &test, &[true; 101]);
+        assert_eq!(m.pixels, 101);
+        assert!((m.p99 - 0.99).abs() < 1e-6, "{}", m.p99);
+        assert!((m.mae - 0.5).abs() < 1e-6);
+        // Masked out pixels do not count, whatever their error.
+        let mut mask = [true; 101];
+        mask[100] = false;
+        let m = compare_soft(&reference, &test, &mask);
+        assert_eq!(m.pixels, 100);
+        assert!((m.mae - 0.495).abs() < 1e-6, "{}", m.mae);
+        let none = compare_soft(&reference, &test, &[false; 101]);
+        assert_eq!(
+            (none.pixels, none.mae, none.rmse, none.p99),
+            (0, 0.0, 0.0, 0.0)
+        );
+        // Signs do not cancel.
+        let m = compare_soft(&[0.5, 0.5], &[0.2, 0.8], &[true, true]);
+        assert!((m.mae - 0.3).abs() < 1e-6 && (m.rmse - 0.3).abs() < 1e-6);
+    }
+
+    #[test]
     fn soft_metrics() {
         let m = compare_soft(&[0.0, 0.5, 1.0, 1.0], &[0.1, 0.5, 0.7, 1.0], &[true; 4]);
         assert!((m.mae - 0.1).abs() < 1e-6);

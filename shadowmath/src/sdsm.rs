@@ -327,10 +327,26 @@ mod tests {
         // each side of a 7 m by 3 m window.
         let pad = 1e-4 * (-lo.z - nearest);
         for (q, want, width) in [
-            (Vec3::new(lo.x, 0.0, -10.0), Vec3::new(-1.0, 0.0, 0.0), hi.x - lo.x),
-            (Vec3::new(hi.x, 0.0, -10.0), Vec3::new(1.0, 0.0, 0.0), hi.x - lo.x),
-            (Vec3::new(0.5, lo.y, -10.0), Vec3::new(0.0, -1.0, 0.0), hi.y - lo.y),
-            (Vec3::new(0.5, hi.y, -10.0), Vec3::new(0.0, 1.0, 0.0), hi.y - lo.y),
+            (
+                Vec3::new(lo.x, 0.0, -10.0),
+                Vec3::new(-1.0, 0.0, 0.0),
+                hi.x - lo.x,
+            ),
+            (
+                Vec3::new(hi.x, 0.0, -10.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                hi.x - lo.x,
+            ),
+            (
+                Vec3::new(0.5, lo.y, -10.0),
+                Vec3::new(0.0, -1.0, 0.0),
+                hi.y - lo.y,
+            ),
+            (
+                Vec3::new(0.5, hi.y, -10.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                hi.y - lo.y,
+            ),
         ] {
             let inside = 1.0 - clip(q).dot(want);
             let expected = 2.0 * pad / (width + 2.0 * pad);
