@@ -235,3 +235,185 @@ impl Scene {
             .sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gnomon_shadowmath::Projection;
+
+    fn scene() -> Scene {
+        let camera = Camera::look_at(
+            Vec3::new(0.0, 2.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Perspective {
+                fov_y_radians: 1.0,
+                aspect: 1.0,
+                near: 0.1,
+                far: None,
+            },
+        )
+        .unwrap();
+        Scene {
+            meshes: vec![crate::procedural::icosphere(0, 1.0).unwrap()],
+            instances: vec![Instance {
+                mesh: 0,
+                transform: Affine3A::IDENTITY,
+                material: Material::default(),
+                caster: true,
+                receiver: true,
+            }],
+            views: vec![View {
+                name: "main".into(),
+                camera,
+            }],
+            lights: vec![SceneLight::Hard(Light::directional(Vec3::NEG_Y).unwrap())],
+            ambient: 0.2,
+        }
+    }
+
+    /// `scene()` changed by `f`, validated.
+    fn with(f: impl FnOnce(&mut Scene)) -> Result<(), SceneError> {
+        let mut s = scene();
+        f(&mut s);
+        s.validate()
+    }
+
+    fn material(f: impl FnOnce(&mut Material)) -> Result<(), SceneError> {
+        with(|s| f(&mut s.instances[0].material))
+    }
+
+    #[test]
+    fn every_check_at_its_bound() {
+        assert_eq!(with(|_| {}), Ok(()));
+        assert_eq!(
+            with(|s| s.instances[0].mesh = 1),
+            Err(SceneError::NoSuchMesh {
+                instance: 0,
+                mesh: 1
+            })
+        );
+        // Transforms: finite and invertible (a determinant above the least normal float).
+        for bad in [
+            Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+            Affine3A::from_translation(Vec3::new(f32::NAN, 0.0, 0.0)),
+            Affine3A::from_scale(Vec3::splat(1e-13)),
+        ] {
+            assert_eq!(
+                with(|s| s.instances[0].transform = bad),
+                Err(SceneError::BadTransform { instance: 0 }),
+                "{bad:?}"
+            );
+        }
+        assert_eq!(
+            with(|s| s.instances[0].transform = Affine3A::from_scale(Vec3::splat(1e-12))),
+            Ok(())
+        );
+        // Albedo: every channel finite and in [0, 1], the ends included.
+        let albedo = Err(SceneError::BadMaterial {
+            instance: 0,
+            what: "albedo must be in [0, 1]",
+        });
+        for bad in [
+            Vec3::new(f32::NAN, 0.5, 0.5),
+            Vec3::new(0.5, -0.01, 0.5),
+            Vec3::new(0.5, 0.5, 1.01),
+            Vec3::new(f32::INFINITY, 0.5, 0.5),
+        ] {
+            assert_eq!(material(|m| m.albedo = bad), albedo, "{bad}");
+        }
+        for good in [Vec3::ZERO, Vec3::ONE] {
+            assert_eq!(material(|m| m.albedo = good), Ok(()));
+        }
+        let specular = Err(SceneError::BadMaterial {
+            instance: 0,
+            what: "specular must be in [0, 1]",
+        });
+        for bad in [-0.01, 1.01, f32::NAN] {
+            assert_eq!(material(|m| m.specular = bad), specular, "{bad}");
+        }
+        for good in [0.0, 1.0] {
+            assert_eq!(material(|m| m.specular = good), Ok(()));
+        }
+        let shininess = Err(SceneError::BadMaterial {
+            instance: 0,
+            what: "shininess must be positive",
+        });
+        for bad in [0.0, -1.0, f32::INFINITY, f32::NAN] {
+            assert_eq!(material(|m| m.shininess = bad), shininess, "{bad}");
+        }
+        assert_eq!(material(|m| m.shininess = 1e-6), Ok(()));
+        // World coordinates: finite and below MAX_WORLD_COORDINATE (1e18) on every axis.
+        let coordinate = Err(SceneError::BadCoordinate {
+            instance: 0,
+            vertex: 0,
+        });
+        for bad in [Vec3::new(1e18, 0.0, 0.0), Vec3::new(0.0, -1e18, 0.0)] {
+            assert_eq!(
+                with(|s| s.instances[0].transform = Affine3A::from_translation(bad)),
+                coordinate,
+                "{bad}"
+            );
+        }
+        // A finite transform whose vertices overflow to infinity.
+        let overflow = Affine3A::from_scale_rotation_translation(
+            Vec3::splat(3e38),
+            glam::Quat::IDENTITY,
+            Vec3::splat(3e38),
+        );
+        assert_eq!(with(|s| s.instances[0].transform = overflow), coordinate);
+        assert_eq!(
+            with(|s| s.instances[0].transform =
+                Affine3A::from_translation(Vec3::new(9e17, 0.0, 0.0))),
+            Ok(())
+        );
+        // Views: at least one, names unique.
+        assert_eq!(
+            with(|s| s.views.clear()),
+            Err(SceneError::BadViews("there is no view".into()))
+        );
+        assert_eq!(
+            with(|s| {
+                let v = s.views[0].clone();
+                s.views.push(View {
+                    name: "other".into(),
+                    ..v.clone()
+                });
+                s.views.push(v);
+            }),
+            Err(SceneError::BadViews("two views are named \"main\"".into()))
+        );
+        assert_eq!(
+            with(|s| {
+                let v = s.views[0].clone();
+                s.views.push(View {
+                    name: "other".into(),
+                    ..v
+                });
+            }),
+            Ok(())
+        );
+        assert_eq!(with(|s| s.lights.clear()), Err(SceneError::NoLight));
+        // Ambient: in [0, 1], the ends included.
+        for bad in [-0.01, 1.01] {
+            assert_eq!(with(|s| s.ambient = bad), Err(SceneError::BadAmbient(bad)));
+        }
+        assert!(matches!(
+            with(|s| s.ambient = f32::NAN),
+            Err(SceneError::BadAmbient(a)) if a.is_nan()
+        ));
+        for good in [0.0, 1.0] {
+            assert_eq!(with(|s| s.ambient = good), Ok(()));
+        }
+    }
+
+    #[test]
+    fn views_are_found_by_name_and_triangles_are_counted_per_instance() {
+        let mut s = scene();
+        assert_eq!(s.view(None).unwrap().name, "main");
+        assert_eq!(s.view(Some("main")).unwrap().name, "main");
+        assert!(s.view(Some("none")).is_none());
+        s.instances.push(s.instances[0].clone());
+        assert_eq!(s.triangle_count(), 40);
+    }
+}
