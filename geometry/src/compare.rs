@@ -340,7 +340,9 @@ mod tests {
             };
             let r: Vec<f32> = (0..w * h).map(|_| value(&mut rng)).collect();
             let t: Vec<f32> = (0..w * h).map(|_| value(&mut rng)).collect();
-            let mask: Vec<bool> = (0..w * h).map(|_| rng.next_u64() % 6 != 0).collect();
+            let mask: Vec<bool> = (0..w * h)
+                .map(|_| !rng.next_u64().is_multiple_of(6))
+                .collect();
             assert_eq!(
                 compare_hard(&r, &t, &mask, w, h, k),
                 brute_force(&r, &t, &mask, w, h, k),
