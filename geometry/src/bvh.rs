@@ -248,4 +248,42 @@ mod tests {
         assert_eq!(hit.map(|h| h.position), brute.map(|h| h.position));
         assert!(bvh.occluded(origin, direction, 0.0, f32::INFINITY));
     }
+
+    #[test]
+    fn the_scale_is_the_boxs_largest_side_and_the_triangles_are_counted() {
+        let tris = [
+            [
+                Vec3::new(-1.0, 2.0, 0.0),
+                Vec3::new(3.0, 2.0, 0.0),
+                Vec3::new(0.0, 2.5, 0.5),
+            ],
+            [
+                Vec3::new(0.0, 4.0, -1.0),
+                Vec3::new(1.0, 4.0, -1.0),
+                Vec3::new(0.0, 4.0, 0.0),
+            ],
+        ];
+        let bvh = SceneBvh::from_triangles(&tris).unwrap();
+        // x spans -1..3 (4), y 2..4 (2), z -1..0.5 (1.5).
+        assert_eq!(bvh.scale(), 4.0);
+        assert_eq!(bvh.triangle_count(), 2);
+        let empty = SceneBvh::from_triangles(&[]).unwrap();
+        assert_eq!((empty.scale(), empty.triangle_count()), (1.0, 0));
+    }
+
+    #[test]
+    fn the_brute_force_baseline_keeps_the_first_of_two_equal_hits() {
+        // Two copies of one triangle: the same distance; the first wins, as a strict `<`
+        // keeps it.
+        let t = [
+            Vec3::new(-1.0, 1.0, -1.0),
+            Vec3::new(1.0, 1.0, -1.0),
+            Vec3::new(0.0, 1.0, 1.0),
+        ];
+        let bvh = SceneBvh::from_triangles(&[t, t]).unwrap();
+        let hit = bvh
+            .closest_hit_brute_force(Vec3::ZERO, Vec3::Y, 0.0, f32::INFINITY)
+            .unwrap();
+        assert_eq!(hit.triangle, 0);
+    }
 }

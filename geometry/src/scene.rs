@@ -408,6 +408,45 @@ mod tests {
     }
 
     #[test]
+    fn errors_say_what_and_where() {
+        for (e, text) in [
+            (
+                SceneError::NoSuchMesh {
+                    instance: 2,
+                    mesh: 7,
+                },
+                "instance 2 names mesh 7, which does not exist",
+            ),
+            (
+                SceneError::BadTransform { instance: 1 },
+                "instance 1 has a non-finite or singular transform",
+            ),
+            (
+                SceneError::BadMaterial {
+                    instance: 0,
+                    what: "specular must be in [0, 1]",
+                },
+                "instance 0 has a bad material: specular must be in [0, 1]",
+            ),
+            (
+                SceneError::BadViews("there is no view".into()),
+                "views: there is no view",
+            ),
+            (SceneError::NoLight, "the scene has no light"),
+            (SceneError::BadAmbient(1.5), "ambient 1.5 is outside [0, 1]"),
+            (
+                SceneError::BadCoordinate {
+                    instance: 3,
+                    vertex: 9,
+                },
+                "instance 3, vertex 9: world coordinate not finite or beyond 1e18",
+            ),
+        ] {
+            assert_eq!(e.to_string(), text);
+        }
+    }
+
+    #[test]
     fn views_are_found_by_name_and_triangles_are_counted_per_instance() {
         let mut s = scene();
         assert_eq!(s.view(None).unwrap().name, "main");
