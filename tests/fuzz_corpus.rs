@@ -92,14 +92,15 @@ fn mesh_pipeline_corpus() {
     count(
         "mesh_pipeline",
         &reached,
-        // 307, 277, 270, 270 and 64 of 311 reach them (2026-12-21); the last are the
-        // procedural seeds (`write_seed_corpus`): the fuzzer's own inputs reach none.
+        // 314, 284, 277, 277 and 71 of 318 reach them (2026-12-21). The last are the 64
+        // procedural seeds (`write_seed_corpus`) and 7 inputs a 15 s CI fuzz run found from
+        // them: the fuzzer's earlier corpus reached none.
         &[
-            (harness::Stage::MeshBuilt, 276),
-            (harness::Stage::CasterBuilt, 249),
-            (harness::Stage::SilhouettesCompared, 243),
-            (harness::Stage::VolumeChecked, 243),
-            (harness::Stage::ClosedCasterEdges, 57),
+            (harness::Stage::MeshBuilt, 283),
+            (harness::Stage::CasterBuilt, 256),
+            (harness::Stage::SilhouettesCompared, 249),
+            (harness::Stage::VolumeChecked, 249),
+            (harness::Stage::ClosedCasterEdges, 64),
         ],
     );
 }
@@ -129,11 +130,12 @@ fn shadowmath_corpus() {
     count(
         "shadowmath",
         &reached,
-        // 60 and 36 of 99 reach them (2026-12-21); the realistic ones are the seeds
-        // (`write_seed_corpus`): of the fuzzer's own 63 inputs, none.
+        // 87 and 63 of 126 reach them (2026-12-21). The realistic ones are the 36 seeds
+        // (`write_seed_corpus`) and 27 inputs a 15 s CI fuzz run found from them: of the
+        // fuzzer's earlier 63 inputs, none.
         &[
-            (harness::Stage::MapFitted, 54),
-            (harness::Stage::MapRealistic, 32),
+            (harness::Stage::MapFitted, 78),
+            (harness::Stage::MapRealistic, 57),
         ],
     );
 }
@@ -299,9 +301,11 @@ fn stage_of(target: &str, bytes: &[u8]) -> harness::Stage {
 }
 
 /// What a fuzz run found beyond the committed corpus (`.ci/fuzz` keeps each target's new
-/// inputs under `GNOMON_FUZZ_FOUND/<target>/` and runs this): each input that reaches a
-/// stage, and so raises that stage's count, is listed with it and kept; the others are
-/// removed. Merge the kept ones into `fuzz/corpus/<target>/` by hand.
+/// inputs under `GNOMON_FUZZ_FOUND/<target>/` and runs this): the inputs that reach a stage,
+/// and so raise that stage's count, are kept and counted per stage, and those that reach the
+/// deep stages the fuzzer's own corpus never reached (`ClosedCasterEdges`, `MapRealistic`)
+/// are listed by name; the others are removed. Merge the kept ones into
+/// `fuzz/corpus/<target>/` by hand.
 #[test]
 #[ignore = "run by .ci/fuzz on the inputs its run found"]
 fn found_inputs_are_listed_with_their_stage() {
@@ -309,22 +313,37 @@ fn found_inputs_are_listed_with_their_stage() {
         std::env::var_os("GNOMON_FUZZ_FOUND").expect("GNOMON_FUZZ_FOUND names the directory"),
     );
     let mut kept = 0;
-    for entry in std::fs::read_dir(&root).unwrap() {
-        let dir = entry.unwrap().path();
+    let mut targets: Vec<PathBuf> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    targets.sort();
+    for dir in targets {
         let target = dir.file_name().unwrap().to_string_lossy().into_owned();
         let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().path())
             .collect();
         files.sort();
+        let mut per_stage: std::collections::BTreeMap<harness::Stage, usize> =
+            std::collections::BTreeMap::new();
         for path in files {
             let stage = stage_of(&target, &std::fs::read(&path).unwrap());
             if stage == harness::Stage::None {
                 std::fs::remove_file(&path).unwrap();
-            } else {
-                println!("found: {target} {stage:?} {}", path.display());
-                kept += 1;
+                continue;
             }
+            kept += 1;
+            *per_stage.entry(stage).or_default() += 1;
+            if matches!(
+                stage,
+                harness::Stage::ClosedCasterEdges | harness::Stage::MapRealistic
+            ) {
+                println!("found: {target} {stage:?} {}", path.display());
+            }
+        }
+        for (stage, n) in per_stage {
+            println!("found: {target}: {n} new inputs whose deepest stage is {stage:?}");
         }
     }
     println!(
