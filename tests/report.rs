@@ -197,7 +197,17 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
         "{stdout}"
     );
     let backend = adapter.rsplit(", ").next().expect("a backend");
-    rows_hold_their_figures(rows, backend);
+    // The figures are Mesa's software adapters' (lavapipe and llvmpipe GL, the ones CI
+    // has): another adapter rasterises and rounds otherwise, and is held by the goal
+    // bounds above only, visibly.
+    if adapter.starts_with("llvmpipe") && (backend == "vulkan" || backend == "gl") {
+        rows_hold_their_figures(rows, backend);
+    } else {
+        support::skipped(
+            &support::test_name(),
+            &format!("the report's figures are llvmpipe's and lavapipe's, not {adapter}'s"),
+        );
+    }
 }
 
 /// One held figure of `tests/figures/report-quick.toml`: the value on each backend, the
