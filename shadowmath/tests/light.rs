@@ -95,3 +95,87 @@ fn a_spot_lights_map_spans_its_formulas_depths() {
     assert!(spot_light_matrix(&side, &scene).is_some_and(|m| m.is_finite()));
     assert!(spot_light_matrix(&Light::point(Vec3::ZERO).unwrap(), &scene).is_none());
 }
+
+fn area(shape: gnomon_shadowmath::AreaShape) -> gnomon_shadowmath::AreaLight {
+    gnomon_shadowmath::AreaLight::new(Vec3::new(1.0, 6.0, -2.0), Vec3::NEG_Y, Vec3::X, shape)
+        .unwrap()
+}
+
+#[test]
+fn an_area_lights_size_is_its_larger_side_or_diameter() {
+    use gnomon_shadowmath::AreaShape;
+    let rect = area(AreaShape::Rectangle {
+        half_extents: glam::Vec2::new(1.5, 0.5),
+    });
+    assert_eq!(rect.size_world(), 3.0);
+    assert_eq!(area(AreaShape::Disk { radius: 1.25 }).size_world(), 2.5);
+    assert_eq!(area(AreaShape::Sphere { radius: 0.75 }).size_world(), 1.5);
+}
+
+#[test]
+fn the_sample_map_puts_each_sample_where_its_shape_says() {
+    use glam::Vec2;
+    use gnomon_shadowmath::AreaShape;
+    let c = Vec3::new(1.0, 6.0, -2.0);
+    // The bitangent is normal × tangent = -y × x = +z.
+    let rect = area(AreaShape::Rectangle {
+        half_extents: Vec2::new(1.5, 0.5),
+    });
+    for (s, want) in [
+        (Vec2::new(1.0, 1.0), c + Vec3::new(1.5, 0.0, 0.5)),
+        (Vec2::new(-1.0, 0.5), c + Vec3::new(-1.5, 0.0, 0.25)),
+        (Vec2::new(0.5, -1.0), c + Vec3::new(0.75, 0.0, -0.5)),
+        // Samples outside the square are clamped to it.
+        (Vec2::new(3.0, -7.0), c + Vec3::new(1.5, 0.0, -0.5)),
+    ] {
+        assert!(
+            (rect.point(s) - want).length() < 1e-6,
+            "{s}: {}",
+            rect.point(s)
+        );
+    }
+    // The disk: the square's edge midpoints land on the rim along the axes, and every
+    // sample inside the radius, in the light's plane.
+    let disk = area(AreaShape::Disk { radius: 2.0 });
+    assert!((disk.point(Vec2::new(1.0, 0.0)) - (c + Vec3::new(2.0, 0.0, 0.0))).length() < 1e-5);
+    assert!((disk.point(Vec2::new(0.0, 1.0)) - (c + Vec3::new(0.0, 0.0, 2.0))).length() < 1e-5);
+    assert!((disk.point(Vec2::new(0.0, -1.0)) - (c + Vec3::new(0.0, 0.0, -2.0))).length() < 1e-5);
+    // The sphere: on its surface; s.y is the height along the normal, s.x the turn about it.
+    let sphere = area(AreaShape::Sphere { radius: 0.5 });
+    for (s, want) in [
+        (Vec2::new(0.0, 1.0), c + Vec3::new(0.0, -0.5, 0.0)),
+        (Vec2::new(0.0, -1.0), c + Vec3::new(0.0, 0.5, 0.0)),
+        (Vec2::new(0.0, 0.0), c + Vec3::new(0.5, 0.0, 0.0)),
+        (Vec2::new(0.5, 0.0), c + Vec3::new(0.0, 0.0, 0.5)),
+        (Vec2::new(-0.5, 0.0), c + Vec3::new(0.0, 0.0, -0.5)),
+    ] {
+        assert!(
+            (sphere.point(s) - want).length() < 1e-5,
+            "{s}: {}",
+            sphere.point(s)
+        );
+    }
+    // Area-preserving: a 64 × 64 grid of strata averages to the centre on each shape, and
+    // puts a quarter of the disk's samples in each quadrant of its plane.
+    let n = 64;
+    for light in [rect, disk, sphere] {
+        let mut sum = Vec3::ZERO;
+        let mut quadrant = [0usize; 4];
+        for i in 0..n {
+            for j in 0..n {
+                let s = Vec2::new(
+                    (i as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                    (j as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                );
+                let p = light.point(s) - c;
+                sum += p;
+                quadrant[usize::from(p.x > 0.0) + 2 * usize::from(p.z > 0.0)] += 1;
+            }
+        }
+        let mean = sum / (n * n) as f32;
+        assert!(mean.length() < 1e-4, "{:?}: mean {mean}", light.shape);
+        for q in quadrant {
+            assert_eq!(q, n * n / 4, "{:?}: {quadrant:?}", light.shape);
+        }
+    }
+}
