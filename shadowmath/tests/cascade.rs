@@ -78,6 +78,12 @@ fn the_blend_fades_the_last_band_of_a_cascade_into_the_next() {
     // A band over 1 is the whole cascade.
     let (_, w) = cascade_blend(&splits, 1.5, 2.0).unwrap();
     assert!((w - 0.5).abs() < 1e-5, "{w}");
+    // With five cascades the fourth still blends into the fifth, and the fifth does not.
+    let five = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let (i, w) = cascade_blend(&five, 4.75, 0.5).unwrap();
+    assert_eq!(i, 3);
+    assert!((w - 0.5).abs() < 1e-5, "{w}");
+    assert_eq!(cascade_blend(&five, 5.75, 0.5), Some((4, 0.0)));
     // No band, or the last cascade: no blend.
     assert_eq!(cascade_blend(&splits, 1.9, 0.0), Some((0, 0.0)));
     assert_eq!(cascade_blend(&splits, 7.9, 0.5), Some((2, 0.0)));
