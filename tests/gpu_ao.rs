@@ -63,14 +63,8 @@ fn hold_ao_figures(what: &str, measured: &[(String, f64, f64)], figures: &[(&str
             .iter()
             .find(|f| f.0 == name)
             .unwrap_or_else(|| panic!("{what}: no figure for {name}"));
-        assert!(
-            (fig_mae / 1.5..=fig_mae * 1.5).contains(mae),
-            "{what}: {name} MAE {mae}, figure {fig_mae}"
-        );
-        assert!(
-            (fig_mean / 1.5..=fig_mean * 1.5).contains(mean),
-            "{what}: {name} mean AO {mean}, figure {fig_mean}"
-        );
+        support::near_figure(&format!("{what}: {name} MAE"), *mae, fig_mae);
+        support::near_figure(&format!("{what}: {name} mean AO"), *mean, fig_mean);
     }
 }
 
@@ -672,9 +666,5 @@ fn ao_on_the_shared_models() {
         m.metrics.mae,
         b.metrics.mae
     );
-    assert!(
-        (0.0224 / 1.5..=0.0224 * 1.5).contains(&m.metrics.mae),
-        "SSDO MAE {}, figure 0.0224",
-        m.metrics.mae
-    );
+    support::near_figure("SSDO MAE", m.metrics.mae, 0.0224);
 }

@@ -57,10 +57,7 @@ fn a_wrong_vertex_layout_is_caught_by_the_measurement() {
     assert!(m.host_mismatch > 0.01, "{m:?}");
     assert!(m.apart > m.receivers / 100, "{m:?}");
     // Held near the figures (both backends): the error within 1.5× of 2.12% either way.
-    assert!(
-        (0.0212 / 1.5..=0.0212 * 1.5).contains(&m.host_mismatch),
-        "{m:?}"
-    );
+    support::near_figure("the wrong layout's error", m.host_mismatch, 0.0212);
     assert!(3 * m.apart >= 2 * 572 && 2 * m.apart <= 3 * 572, "{m:?}");
 }
 

@@ -3,6 +3,8 @@
 
 mod support;
 
+use support::near_figure as near;
+
 use gnomon::gpu::render_depth_range;
 use gnomon::shadowmath::{Projection, SplitScheme, sdsm};
 
@@ -128,6 +130,29 @@ fn the_gpu_cascade_boxes_are_the_cpu_boxes_of_the_same_pixels() {
     }
 }
 
+/// The size of the edge-band tables' pictures.
+const BAND_SIZE: (u32, u32) = (256, 192);
+
+/// The camera of `view`, with `BAND_SIZE`'s aspect.
+fn band_camera(scene: &gnomon::geometry::scene::Scene, view: &str) -> gnomon::shadowmath::Camera {
+    let mut camera = scene.view(Some(view)).unwrap().camera;
+    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
+        *aspect = BAND_SIZE.0 as f32 / BAND_SIZE.1 as f32;
+    }
+    camera
+}
+
+/// `settings` on `view` at `BAND_SIZE`: the visibility, with its maps and splits.
+fn render(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &gnomon::geometry::scene::Scene,
+    view: &str,
+    settings: &gnomon::gpu::ShadowMapSettings,
+) -> gnomon::gpu::VisibilityImage {
+    let camera = band_camera(scene, view);
+    gnomon::gpu::render_shadow_map_visibility(gpu, scene, &camera, BAND_SIZE, settings).unwrap()
+}
+
 /// Edge-band mismatch (the aliasing table of the default run) of `settings` on `view`.
 fn band(
     gpu: &gnomon::gpu::GpuContext,
@@ -135,40 +160,18 @@ fn band(
     view: &str,
     settings: &gnomon::gpu::ShadowMapSettings,
 ) -> (f64, Vec<Option<gnomon::shadowmath::FocusedMap>>) {
-    let size = (256, 192);
-    let mut camera = scene.view(Some(view)).unwrap().camera;
-    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = size.0 as f32 / size.1 as f32;
-    }
-    let reference = gnomon::technique::hard_reference(scene, &camera, size).unwrap();
-    let image =
-        gnomon::gpu::render_shadow_map_visibility(gpu, scene, &camera, size, settings).unwrap();
+    let camera = band_camera(scene, view);
+    let reference = gnomon::technique::hard_reference(scene, &camera, BAND_SIZE).unwrap();
+    let image = render(gpu, scene, view, settings);
     let m = gnomon::geometry::compare::compare_hard(
         &reference.value,
         &image.value,
         &reference.receiver,
-        size.0 as usize,
-        size.1 as usize,
+        BAND_SIZE.0 as usize,
+        BAND_SIZE.1 as usize,
         2,
     );
     (m.band_fraction(), image.maps)
-}
-
-/// The visibility image of `settings` on `view`, as [`band`] renders it.
-fn visibility(
-    gpu: &gnomon::gpu::GpuContext,
-    scene: &gnomon::geometry::scene::Scene,
-    view: &str,
-    settings: &gnomon::gpu::ShadowMapSettings,
-) -> Vec<f32> {
-    let size = (256, 192);
-    let mut camera = scene.view(Some(view)).unwrap().camera;
-    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = size.0 as f32 / size.1 as f32;
-    }
-    gnomon::gpu::render_shadow_map_visibility(gpu, scene, &camera, size, settings)
-        .unwrap()
-        .value
 }
 
 fn settings(partition: &str, warp: &str, cascades: usize) -> gnomon::gpu::ShadowMapSettings {
@@ -259,16 +262,7 @@ fn the_edge_band_table_holds_its_figures() {
     // The overview: SDSM's splits start where the depths the camera sees start (10.7 m,
     // `the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths`), where the fixed
     // splits spend their first cascade on 0.1 to 8.3 m, on nothing (each as printed).
-    let splits = |settings| {
-        let size = (256, 192);
-        let mut camera = scene.view(Some("overview")).unwrap().camera;
-        if let Projection::Perspective { aspect, .. } = &mut camera.projection {
-            *aspect = size.0 as f32 / size.1 as f32;
-        }
-        gnomon::gpu::render_shadow_map_visibility(&gpu, &scene, &camera, size, &settings)
-            .unwrap()
-            .splits
-    };
+    let splits = |settings| render(&gpu, &scene, "overview", &settings).splits;
     let (seen, fixed) = (
         splits(settings("sdsm", "none", 4)),
         splits(settings("none", "none", 4)),
@@ -293,14 +287,6 @@ fn the_edge_band_table_holds_its_figures() {
     assert!(unwarped > focused, "{unwarped} against {focused}");
 }
 
-/// `value` within 1.5× of the measured `figure`, either way.
-fn near(what: &str, value: f64, figure: f64) {
-    assert!(
-        (figure / 1.5..=figure * 1.5).contains(&value),
-        "{what}: {value:.5}, figure {figure}"
-    );
-}
-
 /// Face partitioning on the GPU: with a low sun shining toward the light-facing view (the
 /// duelling frusta), face partition + LiSPSM has less edge-band mismatch than LiSPSM alone
 /// and than 4 cascades + LiSPSM at the same texels (measured on lavapipe: 1.69% against
@@ -321,13 +307,14 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
     assert_eq!(maps.len(), 1, "the high sun is across the view: one map");
     assert_eq!(parts, one);
     // Pixel for pixel, not only the same share of the band.
-    let single = visibility(&gpu, &scene, "light-facing", &settings("none", "lispsm", 1));
-    let faces = visibility(
+    let single = render(&gpu, &scene, "light-facing", &settings("none", "lispsm", 1)).value;
+    let faces = render(
         &gpu,
         &scene,
         "light-facing",
         &settings("faces", "lispsm", 1),
-    );
+    )
+    .value;
     let apart = single.iter().zip(&faces).filter(|(a, b)| a != b).count();
     assert_eq!(apart, 0, "{apart} pixels differ from the single map");
 

@@ -441,12 +441,11 @@ fn aliasing_remedies_reduce_the_boundary_error() {
         assert_eq!(*name, fig_name);
         assert_eq!(m.pixels - m.away_pixels, 2_975, "{name}: band pixels");
         let near = |what: &str, got: f64, figure: f64| {
-            let ok = if figure == 0.0 {
-                got == 0.0
+            if figure == 0.0 {
+                assert_eq!(got, 0.0, "{name} {what}");
             } else {
-                (figure / 1.5..=figure * 1.5).contains(&got)
-            };
-            assert!(ok, "{name} {what}: {got:.4}, figure {figure}");
+                support::near_figure(&format!("{name} {what}"), got, figure);
+            }
         };
         near("band %", 100.0 * m.band_fraction(), band);
         near("× unfocused", m.band_fraction() / unfocused, ratio);
@@ -518,10 +517,7 @@ fn debug_views_show_cascades_and_texel_density() {
         ("single map", bottom(&single), 0.62),
         ("4 cascades", bottom(&cascaded), 8.1),
     ] {
-        assert!(
-            (figure / 1.5..=figure * 1.5).contains(&got),
-            "{what}: {got} texels per pixel, figure {figure}"
-        );
+        support::near_figure(&format!("{what}: texels per pixel"), f64::from(got), figure);
     }
     // Measured 8.08 against 0.62 (13.0×) on both backends; the margin is 10%, for the
     // rasterisers' derivatives.

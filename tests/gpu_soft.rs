@@ -472,10 +472,7 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
         ("one frame", mae(&first), 0.0141),
         ("four frames", mae(&last), 0.0077),
     ] {
-        assert!(
-            (figure / 1.5..=figure * 1.5).contains(&got),
-            "progressive, {what}: MAE {got}, figure {figure}"
-        );
+        support::near_figure(&format!("progressive, {what}: MAE"), got, figure);
     }
     assert!(
         mae(&first) > 1.2 * mae(&last),

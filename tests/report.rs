@@ -272,22 +272,18 @@ fn measured(row: &Value, kind: &str, key: &str) -> f64 {
     }
 }
 
-/// `x` rounded up to 3 significant digits, as `.ci/figures` rounds the bounds it writes.
-fn up3(x: f64) -> f64 {
+/// `x` rounded to 3 significant digits, up or down, as `.ci/figures` rounds the upper and
+/// lower bounds it writes.
+fn round3(x: f64, up: bool) -> f64 {
     if x <= 0.0 {
         return 0.0;
     }
     let scale = 10f64.powi(2 - x.log10().floor() as i32);
-    (x * scale - 1e-9).ceil() / scale
-}
-
-/// `x` rounded down to 3 significant digits, as `.ci/figures` rounds the lower bounds.
-fn down3(x: f64) -> f64 {
-    if x <= 0.0 {
-        return 0.0;
+    if up {
+        (x * scale - 1e-9).ceil() / scale
+    } else {
+        (x * scale + 1e-9).floor() / scale
     }
-    let scale = 10f64.powi(2 - x.log10().floor() as i32);
-    (x * scale + 1e-9).floor() / scale
 }
 
 /// `tests/figures/report-quick.toml`, checked against its rules: every entry has the
@@ -320,7 +316,7 @@ fn figures_file() -> (std::path::PathBuf, FiguresFile) {
                 let most = if key.ends_with("_px") {
                     (1.5 * hi).ceil()
                 } else {
-                    up3(1.5 * hi)
+                    round3(1.5 * hi, true)
                 };
                 assert!(
                     bound >= hi && bound <= most,
@@ -330,7 +326,7 @@ fn figures_file() -> (std::path::PathBuf, FiguresFile) {
             }
             if let Some(lower) = f.lower {
                 assert!(
-                    lower <= lo && lower >= down3(lo / 1.5) * (1.0 - 1e-9),
+                    lower <= lo && lower >= round3(lo / 1.5, false) * (1.0 - 1e-9),
                     "{} {key}: lower bound {lower} for figures {figs:?}",
                     entry.name
                 );

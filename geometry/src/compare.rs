@@ -1,7 +1,7 @@
 //! Comparison metrics between a technique's image and the reference, over receiver pixels.
 
-/// Hard-shadow agreement.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Hard-shadow agreement (the default: nothing compared).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HardMetrics {
     /// Receiver pixels compared.
     pub pixels: usize,
@@ -122,15 +122,8 @@ pub fn compare_hard(
     };
     let near = dilate(&dilate(&boundary, true), false);
     let mut m = HardMetrics {
-        pixels: 0,
-        mismatched: 0,
-        away_pixels: 0,
-        away_mismatched: 0,
-        false_shadow: 0,
-        false_lit: 0,
-        away_false_shadow: 0,
-        away_false_lit: 0,
         k: k as u32,
+        ..HardMetrics::default()
     };
     for i in 0..n {
         if !mask[i] {
@@ -248,11 +241,8 @@ mod tests {
             mismatched: 30,
             away_pixels: 150,
             away_mismatched: 6,
-            false_shadow: 0,
-            false_lit: 0,
-            away_false_shadow: 0,
-            away_false_lit: 0,
             k: 2,
+            ..HardMetrics::default()
         };
         assert_eq!(m.mismatch_fraction(), 0.15);
         assert_eq!(m.away_fraction(), 0.04);
@@ -297,15 +287,8 @@ mod tests {
             (-k..=k).any(|dy| (-k..=k).any(|dx| at(x + dx, y + dy).is_some_and(boundary)))
         };
         let mut m = HardMetrics {
-            pixels: 0,
-            mismatched: 0,
-            away_pixels: 0,
-            away_mismatched: 0,
-            false_shadow: 0,
-            false_lit: 0,
-            away_false_shadow: 0,
-            away_false_lit: 0,
             k,
+            ..HardMetrics::default()
         };
         for i in (0..w * h).filter(|&i| mask[i]) {
             let (ri, ti) = (lit(r[i]), lit(t[i]));

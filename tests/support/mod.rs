@@ -88,3 +88,15 @@ pub fn model(file: &str) -> Option<std::path::PathBuf> {
     skipped(&test_name(), &why);
     None
 }
+
+/// Holds a measured `value` within 1.5× of its published `figure`, either way (the
+/// project's rule for a test that holds a figure; a figure of 0 is held exactly instead).
+///
+/// # Panics
+/// When `value` is outside `[figure / 1.5, figure × 1.5]`.
+pub fn near_figure(what: &str, value: f64, figure: f64) {
+    assert!(
+        (figure / 1.5..=figure * 1.5).contains(&value),
+        "{what}: {value}, figure {figure} (held within 1.5×)"
+    );
+}
