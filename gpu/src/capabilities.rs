@@ -6,7 +6,7 @@
 //! features here, chooses formats from the answers, and a technique that cannot run says
 //! which capability it lacks ([`GpuError::Unsupported`]).
 
-use crate::context::GpuError;
+use crate::error::GpuError;
 use std::fmt;
 
 /// The visibility (and later AO) target's format, chosen per adapter: the first of these
@@ -204,6 +204,19 @@ impl Capabilities {
             }
         }
         n
+    }
+
+    /// `Ok` for a frame size the adapter can render: not empty, within its largest
+    /// texture.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for an empty size; as
+    /// [`check_texture_side`](Self::check_texture_side) for one too large.
+    pub(crate) fn check_frame_size(&self, size: (u32, u32)) -> Result<(), GpuError> {
+        if size.0 == 0 || size.1 == 0 {
+            return Err(GpuError::InvalidArgument(format!("frame size {size:?}")));
+        }
+        self.check_texture_side("frames", size.0.max(size.1))
     }
 
     /// `Ok` when a square texture of `side` texels fits the adapter.

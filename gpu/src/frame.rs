@@ -6,16 +6,19 @@
 //! waited for on its own, so its CPU wall-clock time is its cost (on lavapipe that is
 //! the rasteriser's time; on a hardware GPU it includes a submission round trip).
 
-use crate::context::{GpuContext, GpuError};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::passes::deferred::{
     DeferredLightingPass, GBUFFER_DEBUG_FORMAT, GBuffer, GBufferChannel, GBufferDebugPass,
     GBufferPass,
 };
 use crate::passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass};
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
-use crate::scene::{GpuScene, main_light};
-use crate::techniques::shadow_map::frame_light;
-use crate::techniques::{FrameTargets, Prepare, Technique, check_frame_size, prepare};
+use crate::scene::GpuScene;
+use crate::techniques::interface::{FrameTargets, Prepare};
+use crate::techniques::kit::frame_light;
+use crate::techniques::kit::shading_light;
+use crate::techniques::{Technique, prepare};
 use glam::Vec3;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
@@ -186,20 +189,6 @@ impl FrameSettings {
     }
 }
 
-/// The light a frame of `scene` shades with: the main light, or an area main light's proxy
-/// spot light (see [`crate::techniques::area_light_proxy`]).
-pub(crate) fn shading_light(
-    scene: &Scene,
-    camera: &Camera,
-) -> Result<gnomon_shadowmath::Light, GpuError> {
-    match scene.lights.first() {
-        Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
-            Ok(crate::techniques::area_light_proxy(scene, camera)?.spot)
-        }
-        _ => main_light(scene),
-    }
-}
-
 /// Renders `scene` through `camera` with `technique` (see [`FrameSettings::of`]) and shades
 /// it forward, `frames` times after one untimed warm-up frame (at least once), and returns
 /// the last frame with each pass's median time.
@@ -256,7 +245,7 @@ pub fn render_frame_with(
     }
     let deferred = settings.path == ShadingPath::Deferred;
     let caps = gpu.capabilities();
-    check_frame_size(caps, size)?;
+    caps.check_frame_size(size)?;
     let light = shading_light(scene, camera)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
@@ -501,7 +490,7 @@ pub fn render_gbuffer_channel(
     channel: GBufferChannel,
 ) -> Result<Vec<u8>, GpuError> {
     let caps = gpu.capabilities();
-    check_frame_size(caps, size)?;
+    caps.check_frame_size(size)?;
     // The range of the visible depths, from a 32×24 grid of rays cast on the CPU.
     let bvh = gnomon_geometry::bvh::SceneBvh::new(scene)
         .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;

@@ -13,7 +13,7 @@
 //! the vertex is read. The host sets its buffers and issues its draws inside
 //! [`ShadowCasters::draw_casters`]; gnomon sets its own pipeline and bind group 0 first.
 
-use crate::context::GpuError;
+use crate::error::GpuError;
 use crate::scene::GpuScene;
 
 /// A per-instance `world_from_object` matrix in vertex-buffer slot 1: four `Float32x4`

@@ -48,20 +48,29 @@
 
 mod capabilities;
 mod context;
+mod error;
 mod frame;
 pub mod host;
+pub(crate) mod kit;
+mod lookup;
 mod passes;
 mod scene;
 pub mod techniques;
 pub mod wgsl;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
-pub use context::{GpuContext, GpuError, INSTALL_HINT, OPTIONAL_FEATURES};
+pub use context::{GpuContext, OPTIONAL_FEATURES};
+pub use error::{GpuError, INSTALL_HINT};
 pub use frame::{
     Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with,
     render_gbuffer_channel,
 };
 pub use host::{HostVertexLayout, InstanceTransform, SCENE_CASTER_LAYOUT, ShadowCasters};
+pub use kit::{CAMERA_DEPTH_FORMAT, render_target};
+pub use lookup::{
+    DiskKernel, Filter, FrameLight, KernelRadius, LookupBias, MAX_BACKPROJECTION_GRID,
+    MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS, VisibilityFrame, VisibilityOutput,
+};
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
     BAKED_AO_TEXTURE_FORMAT, BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame,
@@ -78,15 +87,13 @@ pub use passes::depth_reduce::{
 pub use passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 pub use passes::projected::{PROJECTED_FORMAT, ProjectedTexturePass};
 pub use passes::shading::{AmbientInput, COLOUR_FORMAT, ShadingFrame, ShadingPass, clear_target};
-pub use passes::shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthCull, DepthPassOptions, DiskKernel, Filter, FrameLight, KernelRadius,
-    LookupBias, MAX_BACKPROJECTION_GRID, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS,
-    SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput,
-    VisibilityPass, render_target,
+pub use passes::shadow_depth::{
+    DepthCull, DepthPassOptions, SHADOW_FORMAT, ShadowDepthPass, ShadowMapArray,
 };
 pub use passes::silhouette::{GpuCaster, GpuSilhouettePass, GpuSilhouetteStats};
 pub use passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
 pub use passes::stencil_volume::{CAP_DEPTH_BIAS, OVERDRAW_FORMAT, StencilVolumePass, VolumeDraw};
+pub use passes::visibility::VisibilityPass;
 pub use passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 pub use passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, wedge_triangles};
 pub use scene::{

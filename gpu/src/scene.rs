@@ -7,7 +7,7 @@
 //! buffer saves what it can without smoothing.
 
 use crate::capabilities::Capabilities;
-use crate::context::GpuError;
+use crate::error::GpuError;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Vec3};
 use gnomon_geometry::scene::{Scene, SceneLight};

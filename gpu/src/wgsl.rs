@@ -41,7 +41,7 @@
 //! # let _ = host_shader;
 //! ```
 
-use crate::passes::shadow_map::LookupBias;
+use crate::lookup::LookupBias;
 use bytemuck::{Pod, Zeroable};
 
 /// The shadow-map lookup library (`gpu/shaders/shadow_lookup.wgsl`).

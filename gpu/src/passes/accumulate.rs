@@ -2,7 +2,7 @@
 //! third, `out = a·wa + b·wb`. Soft shadows by accumulation add each hard sample to a running
 //! sum with it and divide by the count at the end, on every adapter (no float blending).
 
-use crate::passes::shadow_map::{texture_entry, uniform_entry};
+use crate::kit::{texture_entry, uniform_entry};
 use crate::scene::{clearing_pass, fullscreen_pipeline, fullscreen_shader, one_group_layout};
 
 /// The weighted sum of two images, as a reusable pass.

@@ -4,10 +4,10 @@
 //! the quantity of the ray-traced reference, into a single-channel float target. SSDO, a
 //! [`ScreenAoPass`] too, writes the sky's light and the main light's bounce instead.
 
-use crate::context::GpuError;
+use crate::error::GpuError;
+use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
+use crate::lookup::FrameLight;
 use crate::passes::deferred::GBuffer;
-use crate::passes::shadow_map::FrameLight;
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::scene::{clearing_pass, depth_state, fullscreen_pipeline, one_group_layout};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};

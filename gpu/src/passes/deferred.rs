@@ -11,9 +11,9 @@
 //! | material | [`Capabilities::gbuffer_format`] | rgb: the albedo (linear); a: the specular reflectance |
 
 use crate::capabilities::Capabilities;
-use crate::context::GpuError;
+use crate::error::GpuError;
+use crate::kit::{CAMERA_DEPTH_FORMAT, render_target, texture_entry, uniform_entry};
 use crate::passes::shading::{COLOUR_FORMAT, ShadingFrame, ShadingUniform, lit_shader};
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target, texture_entry, uniform_entry};
 use crate::scene::{GpuScene, SCENE_LAYOUTS, clearing_pass, depth_state, one_group_layout};
 use glam::Mat4;
 

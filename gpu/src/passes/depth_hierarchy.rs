@@ -7,8 +7,8 @@
 //! passes, so that no texture is read and written in one pass on any backend.
 
 use crate::capabilities::Capabilities;
+use crate::kit::texture_entry;
 use crate::passes::render_pipeline;
-use crate::passes::shadow_map::texture_entry;
 use std::collections::HashMap;
 use std::sync::Mutex;
 

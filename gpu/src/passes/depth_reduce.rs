@@ -4,7 +4,8 @@
 
 use super::{compute_buffer, compute_depth, compute_pipeline};
 use crate::capabilities::Capabilities;
-use crate::context::{GpuContext, GpuError, read_buffer_on};
+use crate::context::{GpuContext, read_buffer_on};
+use crate::error::GpuError;
 use bytemuck::{Pod, Zeroable};
 
 /// The reduction's result.
@@ -259,7 +260,7 @@ fn camera_depth(
     size: (u32, u32),
 ) -> Result<crate::passes::deferred::GBuffer, GpuError> {
     let caps = gpu.capabilities();
-    crate::techniques::check_frame_size(caps, size)?;
+    caps.check_frame_size(size)?;
     gpu.scoped(|device| -> Result<_, GpuError> {
         let gpu_scene = crate::scene::GpuScene::upload(device, caps, scene)?;
         let gbuffer = crate::passes::deferred::GBuffer::new(device, caps, size)?;

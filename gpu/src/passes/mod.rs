@@ -10,10 +10,11 @@ pub(crate) mod depth_reduce;
 pub(crate) mod planar;
 pub(crate) mod projected;
 pub(crate) mod shading;
-pub(crate) mod shadow_map;
+pub(crate) mod shadow_depth;
 pub(crate) mod silhouette;
 pub(crate) mod smoothies;
 pub(crate) mod stencil_volume;
+pub(crate) mod visibility;
 pub(crate) mod vsm;
 pub(crate) mod wedges;
 

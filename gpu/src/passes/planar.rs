@@ -3,8 +3,8 @@
 //! through the stencil. Its limits are the lecture's: no self-shadowing and no curved or
 //! other receivers.
 
-use crate::context::GpuError;
-use crate::passes::shadow_map::uniform_entry;
+use crate::error::GpuError;
+use crate::kit::uniform_entry;
 use crate::scene::{GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;

@@ -3,8 +3,8 @@
 //! lecture's: no self-shadowing, only the chosen receivers, and no depth (a receiver in
 //! front of an occluder is darkened too).
 
-use crate::context::GpuError;
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
+use crate::error::GpuError;
+use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::scene::main_direction;
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,

@@ -4,7 +4,8 @@
 //! visibility where an ambient-occlusion target is given. The model itself is
 //! `gpu/shaders/lighting.wgsl`, which the deferred lighting pass shares.
 
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, FrameLight, texture_entry, uniform_entry};
+use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
+use crate::lookup::FrameLight;
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };

@@ -16,7 +16,8 @@
 
 use super::{compute_buffer, compute_pipeline};
 use crate::capabilities::Capabilities;
-use crate::context::{GpuError, read_buffer_on};
+use crate::context::read_buffer_on;
+use crate::error::GpuError;
 use bytemuck::{Pod, Zeroable};
 use gnomon_geometry::VertexId;
 use gnomon_geometry::silhouette::{Caster, DirectedEdge, Silhouette, VolumeLight};

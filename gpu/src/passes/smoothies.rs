@@ -9,9 +9,9 @@
 //! | smoothie buffer | the G-buffer's format | r: the nearest smoothie's blocker distance from the light (0: none); g: its alpha |
 //! | smoothie depth | [`CAMERA_DEPTH_FORMAT`] | the smoothies' depth in the light's clip space |
 
+use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::passes::deferred::GBuffer;
 use crate::passes::render_pipeline;
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::scene::{clearing_pass, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};

@@ -14,10 +14,11 @@
 //! whether they were extruded on the CPU or the GPU.
 
 use crate::capabilities::Capabilities;
-use crate::context::GpuError;
+use crate::error::GpuError;
 use crate::host::{HostVertexLayout, ShadowCasters};
+use crate::kit::{texture_entry, uniform_entry};
+use crate::lookup::FrameLight;
 use crate::passes::deferred::GBuffer;
-use crate::passes::shadow_map::{FrameLight, texture_entry, uniform_entry};
 use crate::scene::{
     GpuScene, one_group_layout, scene_pipeline, scene_shader, specialised_scene_pipeline,
 };

@@ -3,7 +3,8 @@
 //! box blur, a mip chain, and the camera pass that bounds each pixel's visibility with
 //! Chebyshev's inequality from the trilinearly filtered moments.
 
-use crate::passes::shadow_map::{FrameLight, texture_entry, uniform_entry};
+use crate::kit::{texture_entry, uniform_entry};
+use crate::lookup::FrameLight;
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, fullscreen_pipeline, one_group_layout, scene_pipeline,
     scene_shader,

@@ -8,10 +8,10 @@
 //! |---|---|---|
 //! | terms | [`WEDGE_TERMS_FORMAT`] | r: the summed signed shares of the light the edges add |
 
-use crate::context::GpuError;
+use crate::error::GpuError;
+use crate::kit::{texture_entry, uniform_entry};
 use crate::passes::deferred::GBuffer;
 use crate::passes::render_pipeline;
-use crate::passes::shadow_map::{texture_entry, uniform_entry};
 use crate::scene::{clearing_pass, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3};

@@ -9,14 +9,14 @@
 //! - [`SsdoSettings`]: screen-space directional occlusion with a bounce, which writes light
 //!   (the reference's `SkyBounce`), not occlusion.
 
-use crate::context::GpuError;
+use crate::error::GpuError;
+use crate::kit::{CAMERA_DEPTH_FORMAT, render_target};
 use crate::passes::ao::{
     BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass,
     SsdoLight, TextureAoPass, TexturedAo, TexturedVertex, VertexAoPass,
 };
 use crate::passes::deferred::{GBuffer, GBufferPass};
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, render_target};
-use crate::techniques::{FrameTargets, FrameTechnique, Prepare};
+use crate::techniques::interface::{FrameTargets, FrameTechnique, Prepare};
 use glam::{Mat4, Vec2, Vec3};
 use gnomon_geometry::Mesh;
 use gnomon_geometry::bvh::SceneBvh;
@@ -342,7 +342,7 @@ impl ScreenAo {
         s.sky
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-        let light = crate::frame::shading_light(at.scene, at.camera)?;
+        let light = crate::techniques::kit::shading_light(at.scene, at.camera)?;
         // Stratified points of the unit square, which the shader shifts per pixel and maps
         // to cosine-weighted directions (as `cosine_hemisphere` does).
         let side = f64::from(s.directions).sqrt().ceil() as u32;
@@ -366,7 +366,7 @@ impl ScreenAo {
                 sky: s.sky,
                 bounce: s.bounce,
                 steps: s.steps,
-                light: crate::techniques::shadow_map::frame_light(&light),
+                light: crate::techniques::kit::frame_light(&light),
                 cone: match light {
                     Light::Spot {
                         direction,

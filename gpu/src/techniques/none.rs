@@ -1,7 +1,7 @@
 //! No shadows: every pixel is lit. The timing baseline of every frame.
 
-use super::{FrameTargets, FrameTechnique};
-use crate::context::GpuError;
+use super::interface::{FrameTargets, FrameTechnique};
+use crate::error::GpuError;
 use crate::passes::shading::clear_target;
 
 /// Clears the visibility to 1.

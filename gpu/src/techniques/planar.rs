@@ -1,8 +1,9 @@
 //! Flat shadows (lecture, "Flat shadows") as a technique: one [`PlanarPass`] with its own
 //! depth-stencil target.
 
-use super::{FrameTargets, FrameTechnique, Prepare};
-use crate::context::{GpuContext, GpuError};
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use crate::context::GpuContext;
+use crate::error::GpuError;
 use crate::passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 use glam::Vec4;
 use gnomon_geometry::scene::Scene;
@@ -78,7 +79,7 @@ pub fn render_planar_visibility(
     plane: Vec4,
     lift: f32,
 ) -> Result<Vec<f32>, GpuError> {
-    super::run_visibility(gpu, scene, camera, size, |at| {
+    super::kit::run_visibility(gpu, scene, camera, size, |at| {
         Planar::prepare_lifted(at, receiver, plane, lift)
     })
     .map(|(v, _)| v)

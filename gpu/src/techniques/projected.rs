@@ -1,11 +1,13 @@
 //! Projected-texture shadows (lecture, "Using textures") as a technique: the occluder
 //! texture, then the receivers.
 
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
 use super::shadow_map::{ShadowMapSettings, fit_for_camera};
-use super::{FrameTargets, FrameTechnique, Prepare, Technique, render_visibility};
-use crate::context::{GpuContext, GpuError};
+use super::{Technique, render_visibility};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::passes::projected::ProjectedTexturePass;
-use crate::passes::shadow_map::CAMERA_DEPTH_FORMAT;
 use crate::scene::main_direction;
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;

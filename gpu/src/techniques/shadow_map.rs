@@ -2,19 +2,21 @@
 //! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
 //! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
-use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::kit::{frame_light, run_visibility, scene_bounds, view_range};
 use crate::capabilities::Capabilities;
-use crate::context::{GpuContext, GpuError};
-use crate::passes::shadow_map::{
-    CAMERA_DEPTH_FORMAT, DepthPassOptions, Filter, FrameLight, LookupBias, MAX_CASCADES,
-    ShadowDepthPass, ShadowMapArray, VisibilityFrame, VisibilityOutput, VisibilityPass,
-};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::CAMERA_DEPTH_FORMAT;
+use crate::lookup::{Filter, LookupBias, MAX_CASCADES, VisibilityFrame, VisibilityOutput};
+use crate::passes::shadow_depth::{DepthPassOptions, ShadowDepthPass, ShadowMapArray};
+use crate::passes::visibility::VisibilityPass;
 use crate::scene::main_light;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::partition::fit_face_partition;
 use gnomon_shadowmath::{
-    Aabb, Camera, FocusOptions, FocusedMap, Light, Projection, SplitScheme, cube_face_matrices,
-    fit_cascades, fit_directional, point_light_range, spot_light_matrix,
+    Aabb, Camera, FocusOptions, FocusedMap, Light, SplitScheme, cube_face_matrices, fit_cascades,
+    fit_directional, point_light_range, spot_light_matrix,
 };
 
 /// Cascaded shadow maps: the view range cut into slices, one focused (and optionally
@@ -113,16 +115,6 @@ pub struct VisibilityImage {
     /// The split distances (view depth), `maps.len() + 1` of them; for a single map, the
     /// camera's near and far.
     pub splits: Vec<f32>,
-}
-
-/// The bounds of every instance's world-space vertices.
-pub(crate) fn scene_bounds(scene: &Scene) -> Option<Aabb> {
-    Aabb::from_points(scene.instances.iter().flat_map(|i| {
-        scene.meshes[i.mesh]
-            .positions()
-            .iter()
-            .map(move |&p| i.transform.transform_point3(p))
-    }))
 }
 
 /// Renders the visibility of `scene`'s main light through `camera`: a focused, warped or
@@ -291,7 +283,7 @@ impl ShadowMapTechnique {
         // from its centre, for PCF and PCSS.
         let proxy = match at.scene.lights.first() {
             Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
-                Some(super::soft::area_light_proxy(at.scene, at.camera)?)
+                Some(super::kit::area_light_proxy(at.scene, at.camera)?)
             }
             _ => None,
         };
@@ -493,15 +485,6 @@ pub(crate) fn depth_options(light: &Light, settings: &ShadowMapSettings) -> Dept
     }
 }
 
-/// The visibility pass's view of a light.
-pub(crate) fn frame_light(light: &Light) -> FrameLight {
-    match *light {
-        Light::Directional { direction } => FrameLight::Directional(-direction),
-        Light::Spot { position, .. } => FrameLight::Spot(position),
-        Light::Point { position } => FrameLight::Point(position),
-    }
-}
-
 /// What a fit gives the frame: the maps, their splits, and a face partition's wedges.
 #[derive(Debug, Clone)]
 pub(crate) struct Fitted {
@@ -600,22 +583,6 @@ pub(crate) fn visibility_frame(
     frame.filter = settings.filter;
     frame.wedges = fitted.wedges;
     frame
-}
-
-/// The camera's near plane, and its far plane pulled in to the farthest corner of the
-/// scene's box (cascades spent beyond the scene would be wasted).
-pub(crate) fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
-    let (near, far) = match camera.projection {
-        Projection::Perspective { near, far, .. } => (near, far.unwrap_or(f32::INFINITY)),
-        Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),
-    };
-    let deepest = bounds
-        .corners()
-        .iter()
-        .map(|&c| camera.forward.dot(c - camera.eye))
-        .fold(f32::NEG_INFINITY, f32::max);
-    let far = far.min(deepest.max(near * 2.0));
-    (near, far)
 }
 
 /// The maps and splits the settings ask for.

@@ -22,14 +22,14 @@
 //! - **Corners**: each quad runs its own width past both ends of its edge, so the
 //!   smoothies of a convex corner overlap in a square, not a rounded corner.
 
-use super::shadow_map::scene_bounds;
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::kit::scene_bounds;
+use super::kit::{area_light_proxy, run_visibility, upload_vertices};
 use super::stencil_volume::world_mesh;
-use super::{
-    FrameTargets, FrameTechnique, Prepare, area_light_proxy, run_visibility, upload_vertices,
-};
-use crate::context::{GpuContext, GpuError};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::render_target;
 use crate::passes::deferred::{GBuffer, GBufferPass, gbuffer_format};
-use crate::passes::shadow_map::render_target;
 use crate::passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
 use glam::{Mat4, Vec3};
 use gnomon_geometry::scene::Scene;
@@ -163,7 +163,7 @@ impl Smoothies {
             device,
             "gnomon smoothie depth",
             side,
-            crate::passes::shadow_map::CAMERA_DEPTH_FORMAT,
+            crate::kit::CAMERA_DEPTH_FORMAT,
             wgpu::TextureUsages::empty(),
         )
         .create_view(&wgpu::TextureViewDescriptor::default());

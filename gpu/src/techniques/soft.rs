@@ -8,82 +8,16 @@
 //!   volume: the lecture's "soft shadows through sampling", and the GPU's estimate of what the
 //!   ray-traced reference computes.
 
-use super::shadow_map::{scene_bounds, view_range};
-use super::{FrameTargets, FrameTechnique, Prepare, Technique, prepare};
-use crate::context::GpuError;
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::kit::area_light_proxy;
+use super::stencil_volume::StencilVolumes;
+use crate::error::GpuError;
+use crate::kit::render_target;
 use crate::passes::accumulate::AccumulatePass;
-use crate::passes::shadow_map::render_target;
 use crate::techniques::shadow_map::ShadowMapSettings;
 use crate::techniques::stencil_volume::StencilVolumeSettings;
-use glam::Vec3;
 use gnomon_geometry::scene::{Scene, SceneLight};
-use gnomon_shadowmath::{Aabb, AreaLight, Camera, Frustum, Light};
-
-/// An area light seen as a spot light: see [`area_light_proxy`].
-#[derive(Debug, Clone)]
-pub struct AreaProxy {
-    /// The scene with the spot light as its main light.
-    pub scene: Scene,
-    /// The area light it stands for.
-    pub area: AreaLight,
-    /// The spot light at the area light's centre.
-    pub spot: Light,
-    /// The distance from the light's centre to the nearest caster's bounding box, world
-    /// units (PCSS bounds its blocker search with it).
-    pub nearest_caster: f32,
-}
-
-/// The proxy of `scene`'s area main light for `camera`: a spot light at the light's centre,
-/// aimed at the centroid of the part of the scene's box the camera sees, its cone just wide
-/// enough for all of it (at most 80° half angle). One perspective map from it serves PCF
-/// and PCSS; its cone, the shading.
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] when the main light is not an area light, or the scene is
-/// empty or lies behind the light.
-pub fn area_light_proxy(scene: &Scene, camera: &Camera) -> Result<AreaProxy, GpuError> {
-    let bad = |m: &str| GpuError::InvalidArgument(m.to_string());
-    let Some(SceneLight::Area(area)) = scene.lights.first().copied() else {
-        return Err(bad("soft shadows need an area main light"));
-    };
-    let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices"))?;
-    let (near, far) = view_range(camera, &bounds);
-    let mut seen: Vec<Vec3> = Frustum::slice(camera, near, far)
-        .map(|f| f.intersect_aabb(&bounds))
-        .unwrap_or_default();
-    if seen.is_empty() {
-        seen = bounds.corners().to_vec();
-    }
-    let centroid = seen.iter().copied().sum::<Vec3>() / seen.len() as f32;
-    let axis = (centroid - area.centre).normalize_or_zero();
-    if axis == Vec3::ZERO {
-        return Err(bad(
-            "the area light sits at the middle of what the camera sees",
-        ));
-    }
-    let widest = seen
-        .iter()
-        .map(|&p| axis.angle_between((p - area.centre).normalize_or(axis)))
-        .fold(0.0_f32, f32::max);
-    let half = (widest + 1f32.to_radians()).clamp(1f32.to_radians(), 80f32.to_radians());
-    let spot = Light::spot(area.centre, axis, half).map_err(|e| bad(&e.to_string()))?;
-    let mut proxy = scene.clone();
-    proxy.lights[0] = SceneLight::Hard(spot);
-    let casters = Aabb::from_points(scene.instances.iter().filter(|i| i.caster).flat_map(|i| {
-        scene.meshes[i.mesh]
-            .positions()
-            .iter()
-            .map(move |&p| i.transform.transform_point3(p))
-    }))
-    .unwrap_or(bounds);
-    let nearest = area.centre.clamp(casters.min, casters.max);
-    Ok(AreaProxy {
-        scene: proxy,
-        area,
-        spot,
-        nearest_caster: area.centre.distance(nearest).max(1e-3),
-    })
-}
+use gnomon_shadowmath::{Camera, Light};
 
 /// How each hard sample of [`AccumulationSettings`] is rendered.
 // Settings, made once per frame: the size of the larger variant does not matter.
@@ -256,8 +190,8 @@ impl Accumulation {
             SampleTechnique::ShadowMap(s) => {
                 Some(super::shadow_map::ShadowMapTechnique::prepare(&first, s)?)
             }
-            SampleTechnique::StencilVolume(_) => {
-                prepare(&sample_technique(&settings.sample), &first)?;
+            SampleTechnique::StencilVolume(s) => {
+                StencilVolumes::prepare(&first, s)?;
                 None
             }
         };
@@ -278,13 +212,6 @@ impl Accumulation {
             per_frame: settings.per_frame,
             done: 0,
         })
-    }
-}
-
-fn sample_technique(sample: &SampleTechnique) -> Technique {
-    match sample {
-        SampleTechnique::ShadowMap(s) => Technique::ShadowMap(s.clone()),
-        SampleTechnique::StencilVolume(s) => Technique::StencilVolume(*s),
     }
 }
 
@@ -312,7 +239,6 @@ impl FrameTechnique for Accumulation {
         let n = self.scenes.len();
         if pass == 0 {
             let sample_view = view(&self.sample_target);
-            let technique = sample_technique(&self.sample);
             // Every sample each frame, or the next batch of a progressive sum.
             let (start, end) = match self.per_frame {
                 None => (0, n),
@@ -337,7 +263,7 @@ impl FrameTechnique for Accumulation {
                     for p in 0..map.passes().len() {
                         map.record(p, &sample_targets, &mut sub)?;
                     }
-                } else {
+                } else if let SampleTechnique::StencilVolume(settings) = &self.sample {
                     let at = Prepare {
                         device,
                         capabilities: &self.capabilities,
@@ -346,7 +272,7 @@ impl FrameTechnique for Accumulation {
                         size: self.size,
                         deferred: self.deferred,
                     };
-                    let mut sample = prepare(&technique, &at)?;
+                    let mut sample = StencilVolumes::prepare(&at, settings)?;
                     for p in 0..sample.passes().len() {
                         sample.record(p, &sample_targets, &mut sub)?;
                     }

@@ -11,13 +11,15 @@
 //! technique for that caster, because a picture that mixes techniques without saying so
 //! would be measured as if it were one.
 
-use super::{FrameTargets, FrameTechnique, Prepare, run_visibility};
-use crate::context::{GpuContext, GpuError};
-use crate::passes::shadow_map::FrameLight;
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::kit::run_visibility;
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::lookup::FrameLight;
 use crate::passes::silhouette::GpuSilhouettePass;
 use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
 use crate::scene::main_light;
-use crate::techniques::shadow_map::{frame_light, scene_bounds, view_range};
+use crate::techniques::kit::{frame_light, scene_bounds, view_range};
 use glam::{Mat4, Vec4};
 use gnomon_geometry::Mesh;
 use gnomon_geometry::scene::Scene;
@@ -607,7 +609,7 @@ pub fn render_stencil_overdraw(
     settings: &StencilVolumeSettings,
 ) -> Result<(Vec<f32>, VolumeStats), GpuError> {
     let caps = gpu.capabilities();
-    super::check_frame_size(caps, size)?;
+    caps.check_frame_size(size)?;
     let (target, stats) = gpu.scoped(|device| -> Result<_, GpuError> {
         let at = Prepare {
             device,
@@ -625,7 +627,7 @@ pub fn render_stencil_overdraw(
             volumes.frame_light,
             volumes.gbuffer_clip_from_world,
         );
-        let target = crate::passes::shadow_map::render_target(
+        let target = crate::kit::render_target(
             device,
             "gnomon stencil overdraw",
             size,

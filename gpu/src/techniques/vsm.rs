@@ -2,10 +2,12 @@
 //! [`VsmPass`]'s moments, blur, mip chain and Chebyshev visibility. Directional lights
 //! (one focused, unwarped map) and spot lights, so also an area light through its proxy.
 
-use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique, scene_bounds};
-use super::{FrameTargets, FrameTechnique, Prepare};
-use crate::context::GpuError;
-use crate::passes::shadow_map::{CAMERA_DEPTH_FORMAT, Filter, FrameLight};
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::kit::scene_bounds;
+use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique};
+use crate::error::GpuError;
+use crate::kit::CAMERA_DEPTH_FORMAT;
+use crate::lookup::{Filter, FrameLight};
 use crate::passes::vsm::{VsmFrame, VsmPass, VsmTargets};
 
 /// The most texels the blur reaches on each side.

@@ -26,13 +26,15 @@
 //!   [`PenumbraWedgeSettings::disk_sides`] sides; **sphere lights** the disk of their radius
 //!   facing each receiver.
 
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::kit::{run_visibility, upload_vertices};
 use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
-use super::{FrameTargets, FrameTechnique, Prepare, run_visibility, upload_vertices};
-use crate::context::{GpuContext, GpuError};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::render_target;
 use crate::passes::deferred::{GBuffer, GBufferPass};
-use crate::passes::shadow_map::render_target;
 use crate::passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, wedge_triangles};
-use crate::techniques::shadow_map::scene_bounds;
+use crate::techniques::kit::scene_bounds;
 use glam::{Mat4, Vec3};
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::wedge::{DEFAULT_DISK_SIDES, WedgeLight};

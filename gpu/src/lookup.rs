@@ -1,0 +1,458 @@
+//! The shadow-map lookup's vocabulary, without wgpu: the main light as the lookup sees it,
+//! how a lookup is biased and filtered, what it writes, and the per-frame values of the
+//! visibility pass. The passes that read it ([`crate::VisibilityPass`], the VSM and
+//! smoothie passes) and the WGSL lookup library ([`crate::wgsl`]) share these types.
+
+use glam::{Mat4, Vec3, Vec4};
+
+/// The most cascades one visibility pass reads: cascades share one texture array.
+pub const MAX_CASCADES: usize = 4;
+/// The most layers of a shadow-map array: the six faces of a point light's cube map.
+pub const MAX_LAYERS: usize = 6;
+
+/// The main light as the visibility pass sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrameLight {
+    /// A directional light: the unit direction toward it. Maps are orthographic (or warped)
+    /// and may be cascaded.
+    Directional(Vec3),
+    /// A spot light at this position: one perspective map (layer 0).
+    Spot(Vec3),
+    /// A point light at this position: six cube faces in layers 0..6 in the order of
+    /// `gnomon_shadowmath::cube_face_matrices` (+X, −X, +Y, −Y, +Z, −Z). Each lookup takes
+    /// the face of the major axis of its (offset) point's direction from the light, the
+    /// cube-map rule, so the faces meet without seams.
+    Point(Vec3),
+}
+
+impl FrameLight {
+    /// The unit direction from `p` toward the light.
+    #[must_use]
+    pub fn toward(&self, p: Vec3) -> Vec3 {
+        match *self {
+            Self::Directional(l) => l.normalize_or_zero(),
+            Self::Spot(q) | Self::Point(q) => (q - p).normalize_or_zero(),
+        }
+    }
+
+    /// The uniform form: xyz, and w = 0 (directional), 1 (spot) or 2 (point).
+    pub(crate) fn to_uniform(self) -> [f32; 4] {
+        match self {
+            Self::Directional(l) => l.normalize_or_zero().extend(0.0).to_array(),
+            Self::Spot(q) => q.extend(1.0).to_array(),
+            Self::Point(q) => q.extend(2.0).to_array(),
+        }
+    }
+}
+
+/// How the receiver's lookup is biased (the lecture's "Other bias methods").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LookupBias {
+    /// None: the raw comparison (acne everywhere surfaces face the light at an angle).
+    None,
+    /// A constant in depth units subtracted from the receiver's depth.
+    Constant(f32),
+    /// `gnomon_shadowmath::bias::slope_scaled_depth`: `slope * tan θ + constant`, clamped
+    /// to `max`, all in depth units.
+    SlopeScaled {
+        /// Depth units.
+        constant: f32,
+        /// Depth units per unit of tan θ.
+        slope: f32,
+        /// The clamp, depth units.
+        max: f32,
+    },
+    /// `gnomon_shadowmath::bias::is_lit_relative`: lit when `depth * (1 - epsilon)` is
+    /// not beyond the stored depth.
+    Relative(f32),
+    /// `gnomon_shadowmath::bias::normal_offset_world` with this many texels at grazing
+    /// incidence, the texel size measured per fragment.
+    NormalOffset(f32),
+    /// Receiver-plane depth bias (Isidoro 2006): the receiver's plane, from its screen
+    /// derivatives, is evaluated at the centre of the texel the lookup reads, plus this
+    /// constant. Falls back to the constant alone where the plane is edge-on in the map.
+    ReceiverPlane(f32),
+    /// gnomon-shadowmath's automatic bias: a normal offset of `(√2/2 + r) t sin θ` from
+    /// the map's local texel size `t` (measured per fragment from the map's uv Jacobian,
+    /// so warped and non-square texels work) and the filter radius `r` (0 for nearest
+    /// lookups), a corner margin of half a texel width along the light, and a 1e-6 depth
+    /// constant.
+    Automatic,
+}
+
+impl LookupBias {
+    /// A slope-scaled bias derived from an orthographic map instead of tuned by hand: the
+    /// depth change across half a texel diagonal per unit of tan θ, `slope = (√2/2) t z'`,
+    /// where `t` is the map's texel size in world units (from its x row) and `z'` its depth
+    /// per world unit (its z row), plus a 1e-6 constant for Depth32Float rounding, clamped
+    /// at `max_texels` texels of lateral error. `None` for a matrix that is not an
+    /// orthographic map (w depends on position) or is singular.
+    #[must_use]
+    pub fn slope_scaled_for_map(
+        light_clip_from_world: Mat4,
+        resolution: u32,
+        max_texels: f32,
+    ) -> Option<Self> {
+        let m = light_clip_from_world;
+        let w_row = m.row(3);
+        if w_row.truncate().length_squared() > 0.0 || w_row.w == 0.0 || resolution == 0 {
+            return None;
+        }
+        let x_per_world = m.row(0).truncate().length() / w_row.w;
+        let z_per_world = m.row(2).truncate().length() / w_row.w;
+        if !(x_per_world > 0.0 && z_per_world > 0.0 && x_per_world.is_finite()) {
+            return None;
+        }
+        let texel = 2.0 / (x_per_world * resolution as f32);
+        let slope = std::f32::consts::FRAC_1_SQRT_2 * texel * z_per_world;
+        Some(Self::SlopeScaled {
+            constant: 1e-6,
+            slope,
+            max: slope * max_texels.max(0.0),
+        })
+    }
+}
+
+/// What the visibility pass writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VisibilityOutput {
+    /// Visibility of the main light, 1 = lit.
+    #[default]
+    Visibility,
+    /// One plus the cascade index (0 stays the background), plus half the blend weight of
+    /// the next cascade in a blend band.
+    CascadeIndex,
+    /// Shadow-map texels per screen pixel (the larger side of a pixel's footprint in the
+    /// map, in texels): above 1 the map is finer than the screen, below 1 it is blocky.
+    TexelsPerPixel,
+}
+
+/// The most taps of a disk kernel (Poisson, Vogel, PCSS's search and filter).
+pub const MAX_DISK_TAPS: u32 = 64;
+/// The largest box kernel side, texels.
+pub const MAX_BOX_SIZE: u32 = 17;
+
+/// Which disk of taps a [`Filter::Disk`] or [`Filter::Pcss`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DiskKernel {
+    /// A Poisson disk (Bridson's dart throwing, `gnomon_shadowmath::poisson_disk`).
+    Poisson,
+    /// A Vogel (golden-angle) spiral, `gnomon_shadowmath::vogel_disk`.
+    #[default]
+    Vogel,
+}
+
+/// A filter radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KernelRadius {
+    /// In texels of the map that is looked up.
+    Texels(f32),
+    /// In world units across the light: converted per fragment with the local texel size,
+    /// so the kernel keeps its world size across cascades and warps.
+    World(f32),
+}
+
+/// How the visibility pass filters its comparisons (the lecture's PCF and PCSS).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Filter {
+    /// One nearest texel, compared: hard shadows, exactly the lookup semantics.
+    #[default]
+    Nearest,
+    /// The hardware 2×2: one tap of a comparison sampler with linear filtering, which
+    /// weights the four nearest comparisons bilinearly.
+    Hardware2x2,
+    /// Castaño's tent PCF (2013): a `size` × `size` tent (3, 5 or 7 texels) from
+    /// `((size + 1) / 2)²` taps of a linear comparison sampler, weighted as
+    /// `gnomon_shadowmath::tent_taps` weights them.
+    Tent {
+        /// 3, 5 or 7.
+        size: u32,
+    },
+    /// PCF over an odd `size` × `size` box of nearest comparisons (1 to
+    /// [`MAX_BOX_SIZE`]), equally weighted.
+    Box {
+        /// The side, texels (odd).
+        size: u32,
+    },
+    /// PCF over a disk of `taps` nearest comparisons, rotated per pixel by interleaved
+    /// gradient noise, so that the banding of few taps becomes noise.
+    Disk {
+        /// Poisson or Vogel.
+        kernel: DiskKernel,
+        /// 1 to [`MAX_DISK_TAPS`].
+        taps: u32,
+        /// The disk's radius.
+        radius: KernelRadius,
+    },
+    /// Percentage-closer soft shadows (Fernando 2005), for lights with a position (spot
+    /// lights, and the proxy of an area light): a blocker search over the region the light
+    /// can be seen through, the average blocker distance, the penumbra width
+    /// `light_size (d_r − d_b) / d_b`, then disk PCF of that width.
+    Pcss {
+        /// The light's size (diameter), world units.
+        light_size: f32,
+        /// The nearest a blocker can be to the light, world units (the nearest caster):
+        /// it bounds the search region.
+        nearest_blocker: f32,
+        /// Blocker-search taps, 1 to [`MAX_DISK_TAPS`].
+        search_taps: u32,
+        /// Filter taps, 1 to [`MAX_DISK_TAPS`].
+        filter_taps: u32,
+        /// Neither the search nor the filter reaches further than this, texels.
+        max_radius_texels: f32,
+    },
+    /// PCSS's blocker search alone, its taps reused (after Filament's DPCF): the search disk's
+    /// Vogel taps are ordered by radius, so its innermost `taps (radius / search)²` taps (at
+    /// least 4) are the ones inside the penumbra radius PCSS would filter with, and their
+    /// unblocked share is that PCF, at half PCSS's taps.
+    ContactHardening {
+        /// The light's size (diameter), world units.
+        light_size: f32,
+        /// The nearest a blocker can be to the light, world units.
+        nearest_blocker: f32,
+        /// Search taps, 1 to [`MAX_DISK_TAPS`].
+        taps: u32,
+        /// The search reaches no further than this, texels.
+        max_radius_texels: f32,
+    },
+    /// Soft shadow mapping by backprojection (Guennebaud, Barthe and Paulin 2006, its
+    /// flat, single-level variant): the region of the map through which the receiver can
+    /// see the light is cut into `grid × grid` cells; each cell whose depth (at its centre
+    /// texel) is in front of the receiver is a micro-occluder, a square at that depth,
+    /// projected from the receiver onto the light's plane and clipped to the light's
+    /// rectangle exactly (a projected square is a general quad on a tilted light); the
+    /// clipped areas, summed and clamped to the light's area, are what is hidden. The
+    /// light's centre is the map's position (the proxy spot light of an area light).
+    Backprojection {
+        /// The light's unit normal.
+        light_normal: glam::Vec3,
+        /// Its unit tangent (the rectangle's first axis), perpendicular to the normal.
+        light_tangent: glam::Vec3,
+        /// The rectangle's half extents along the tangent and the bitangent, world units
+        /// (a disk is taken as the square of its area).
+        half_extents: glam::Vec2,
+        /// The nearest a blocker can be to the light, world units: it bounds the search.
+        nearest_blocker: f32,
+        /// Cells per side of the search region, 1 to [`MAX_BACKPROJECTION_GRID`].
+        grid: u32,
+        /// The search reaches no further than this, texels.
+        max_radius_texels: f32,
+    },
+}
+
+/// The most cells per side of a [`Filter::Backprojection`] search.
+pub const MAX_BACKPROJECTION_GRID: u32 = 16;
+
+impl Filter {
+    /// Whether it searches for blockers (PCSS and its contact-hardening variant), which
+    /// needs a light with a position.
+    #[must_use]
+    pub fn searches_blockers(&self) -> bool {
+        matches!(
+            self,
+            Self::Pcss { .. } | Self::ContactHardening { .. } | Self::Backprojection { .. }
+        )
+    }
+
+    /// `Ok` for settings the pass can run.
+    ///
+    /// # Errors
+    /// A message naming the bad value.
+    pub fn validate(&self) -> Result<(), String> {
+        let taps_ok = |t: u32, what: &str| {
+            if (1..=MAX_DISK_TAPS).contains(&t) {
+                Ok(())
+            } else {
+                Err(format!("{what} {t} is not between 1 and {MAX_DISK_TAPS}"))
+            }
+        };
+        let positive = |x: f32, what: &str| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{what} {x} is not a finite positive number"))
+            }
+        };
+        match *self {
+            Self::Nearest | Self::Hardware2x2 => Ok(()),
+            Self::Tent { size } => {
+                if matches!(size, 3 | 5 | 7) {
+                    Ok(())
+                } else {
+                    Err(format!("tent size {size} is not 3, 5 or 7"))
+                }
+            }
+            Self::Box { size } => {
+                if size % 2 == 1 && size <= MAX_BOX_SIZE {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "box size {size} is not odd and at most {MAX_BOX_SIZE}"
+                    ))
+                }
+            }
+            Self::Disk { taps, radius, .. } => {
+                taps_ok(taps, "disk taps")?;
+                match radius {
+                    KernelRadius::Texels(r) => positive(r, "disk radius (texels)"),
+                    KernelRadius::World(r) => positive(r, "disk radius (world)"),
+                }
+            }
+            Self::Pcss {
+                light_size,
+                nearest_blocker,
+                search_taps,
+                filter_taps,
+                max_radius_texels,
+            } => {
+                positive(light_size, "PCSS light size")?;
+                positive(nearest_blocker, "PCSS nearest blocker distance")?;
+                positive(max_radius_texels, "PCSS largest radius")?;
+                taps_ok(search_taps, "PCSS search taps")?;
+                taps_ok(filter_taps, "PCSS filter taps")
+            }
+            Self::ContactHardening {
+                light_size,
+                nearest_blocker,
+                taps,
+                max_radius_texels,
+            } => {
+                positive(light_size, "contact-hardening light size")?;
+                positive(
+                    nearest_blocker,
+                    "contact-hardening nearest blocker distance",
+                )?;
+                positive(max_radius_texels, "contact-hardening largest radius")?;
+                taps_ok(taps, "contact-hardening taps")
+            }
+            Self::Backprojection {
+                light_normal,
+                light_tangent,
+                half_extents,
+                nearest_blocker,
+                grid,
+                max_radius_texels,
+            } => {
+                let unit = |v: glam::Vec3| v.is_finite() && (v.length() - 1.0).abs() < 1e-3;
+                if !(unit(light_normal) && unit(light_tangent)) {
+                    return Err(
+                        "backprojection: the light's normal and tangent must be unit vectors"
+                            .into(),
+                    );
+                }
+                if light_normal.dot(light_tangent).abs() > 1e-3 {
+                    return Err(
+                        "backprojection: the light's tangent must be perpendicular to its normal"
+                            .into(),
+                    );
+                }
+                positive(half_extents.x, "backprojection light half width")?;
+                positive(half_extents.y, "backprojection light half height")?;
+                positive(nearest_blocker, "backprojection nearest blocker distance")?;
+                positive(max_radius_texels, "backprojection largest radius")?;
+                if (1..=MAX_BACKPROJECTION_GRID).contains(&grid) {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "backprojection grid {grid} is not between 1 and {MAX_BACKPROJECTION_GRID}"
+                    ))
+                }
+            }
+        }
+    }
+
+    /// The unit-disk taps the shader reads (empty for box and single-tap filters).
+    #[must_use]
+    pub fn disk_taps(&self) -> Vec<glam::Vec2> {
+        let disk = |kernel: DiskKernel, n: u32| match kernel {
+            DiskKernel::Vogel => gnomon_shadowmath::kernels::vogel_disk(n, 0.0),
+            DiskKernel::Poisson => {
+                // The widest spacing whose dart throwing fills the unit disk with at least
+                // n points, so that the first n cover the whole disk.
+                let n = n.max(1) as usize;
+                let mut spacing = 2.0 / (n as f32).sqrt();
+                loop {
+                    let taps = gnomon_shadowmath::kernels::poisson_disk(spacing, 4 * n, 7);
+                    if taps.len() >= n || spacing <= 0.011 {
+                        break taps.into_iter().take(n).collect();
+                    }
+                    spacing *= 0.95;
+                }
+            }
+        };
+        match *self {
+            Self::Disk { kernel, taps, .. } => disk(kernel, taps),
+            // PCSS searches and filters with one Vogel disk of the larger count: the search
+            // reads its first `search_taps`, the filter its first `filter_taps`.
+            Self::Pcss {
+                search_taps,
+                filter_taps,
+                ..
+            } => disk(DiskKernel::Vogel, search_taps.max(filter_taps)),
+            Self::ContactHardening { taps, .. } => disk(DiskKernel::Vogel, taps),
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// Per-frame values of the visibility pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VisibilityFrame {
+    /// The camera.
+    pub clip_from_world: Mat4,
+    /// The view depth of a world point is `dot(xyz, p) + w` (the camera's forward axis);
+    /// cascades are chosen by it.
+    pub view_depth: Vec4,
+    /// The maps' matrices, one per layer of the shadow-map array: the first
+    /// `cascade_count` are used, or all six faces of a point light.
+    pub light_clip_from_world: [Mat4; MAX_LAYERS],
+    /// 1 for a single map, up to [`MAX_CASCADES`] (directional lights only).
+    pub cascade_count: u32,
+    /// The `cascade_count + 1` split distances in view depth; unused entries are ignored.
+    pub splits: [f32; MAX_CASCADES + 1],
+    /// The fraction of each cascade's depth range (0..1) that fades into the next.
+    pub blend_band: f32,
+    /// The main light.
+    pub light: FrameLight,
+    /// The receiver-side bias.
+    pub bias: LookupBias,
+    /// The map's resolution, texels.
+    pub map_resolution: u32,
+    /// What to write.
+    pub output: VisibilityOutput,
+    /// How the comparisons are filtered.
+    pub filter: Filter,
+    /// For a face partition (`gnomon_shadowmath::partition`): each part's two wedge
+    /// planes, and the map of a point is the part whose wedge holds it, not the cascade of
+    /// its depth. `None`: maps are chosen by view depth.
+    pub wedges: Option<[[Vec4; 2]; MAX_CASCADES]>,
+}
+
+impl VisibilityFrame {
+    /// One map, `light_clip_from_world`, for `camera`, writing visibility.
+    #[must_use]
+    pub fn single(
+        camera: &gnomon_shadowmath::Camera,
+        light_clip_from_world: Mat4,
+        light: FrameLight,
+        bias: LookupBias,
+        map_resolution: u32,
+    ) -> Self {
+        let mut maps = [Mat4::ZERO; MAX_LAYERS];
+        maps[0] = light_clip_from_world;
+        Self {
+            clip_from_world: camera.clip_from_world(),
+            view_depth: camera.forward.extend(-camera.forward.dot(camera.eye)),
+            light_clip_from_world: maps,
+            cascade_count: 1,
+            splits: [0.0; MAX_CASCADES + 1],
+            blend_band: 0.0,
+            light,
+            bias,
+            map_resolution,
+            output: VisibilityOutput::Visibility,
+            filter: Filter::Nearest,
+            wedges: None,
+        }
+    }
+}

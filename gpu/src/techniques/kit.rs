@@ -1,0 +1,205 @@
+//! Helpers that two or more techniques (or the frame) use: the scene's bounds and the
+//! camera's useful depth range, the visibility pass's view of a light, an area light's spot
+//! proxy and the light a frame shades with, vertex uploads, and the one-frame render that
+//! the `render_*_visibility` functions share.
+
+use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::render_target;
+use crate::lookup::FrameLight;
+use crate::scene::{GpuScene, main_light};
+use glam::Vec3;
+use gnomon_geometry::scene::{Scene, SceneLight};
+use gnomon_shadowmath::{Aabb, AreaLight, Camera, Frustum, Light, Projection};
+
+/// The bounds of every instance's world-space vertices.
+pub(crate) fn scene_bounds(scene: &Scene) -> Option<Aabb> {
+    Aabb::from_points(scene.instances.iter().flat_map(|i| {
+        scene.meshes[i.mesh]
+            .positions()
+            .iter()
+            .map(move |&p| i.transform.transform_point3(p))
+    }))
+}
+
+/// The visibility pass's view of a light.
+pub(crate) fn frame_light(light: &Light) -> FrameLight {
+    match *light {
+        Light::Directional { direction } => FrameLight::Directional(-direction),
+        Light::Spot { position, .. } => FrameLight::Spot(position),
+        Light::Point { position } => FrameLight::Point(position),
+    }
+}
+
+/// The camera's near plane, and its far plane pulled in to the farthest corner of the
+/// scene's box (cascades spent beyond the scene would be wasted).
+pub(crate) fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
+    let (near, far) = match camera.projection {
+        Projection::Perspective { near, far, .. } => (near, far.unwrap_or(f32::INFINITY)),
+        Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),
+    };
+    let deepest = bounds
+        .corners()
+        .iter()
+        .map(|&c| camera.forward.dot(c - camera.eye))
+        .fold(f32::NEG_INFINITY, f32::max);
+    let far = far.min(deepest.max(near * 2.0));
+    (near, far)
+}
+
+/// An area light seen as a spot light: see [`area_light_proxy`].
+#[derive(Debug, Clone)]
+pub struct AreaProxy {
+    /// The scene with the spot light as its main light.
+    pub scene: Scene,
+    /// The area light it stands for.
+    pub area: AreaLight,
+    /// The spot light at the area light's centre.
+    pub spot: Light,
+    /// The distance from the light's centre to the nearest caster's bounding box, world
+    /// units (PCSS bounds its blocker search with it).
+    pub nearest_caster: f32,
+}
+
+/// The proxy of `scene`'s area main light for `camera`: a spot light at the light's centre,
+/// aimed at the centroid of the part of the scene's box the camera sees, its cone just wide
+/// enough for all of it (at most 80° half angle). One perspective map from it serves PCF
+/// and PCSS; its cone, the shading.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] when the main light is not an area light, or the scene is
+/// empty or lies behind the light.
+pub fn area_light_proxy(scene: &Scene, camera: &Camera) -> Result<AreaProxy, GpuError> {
+    let bad = |m: &str| GpuError::InvalidArgument(m.to_string());
+    let Some(SceneLight::Area(area)) = scene.lights.first().copied() else {
+        return Err(bad("soft shadows need an area main light"));
+    };
+    let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices"))?;
+    let (near, far) = view_range(camera, &bounds);
+    let mut seen: Vec<Vec3> = Frustum::slice(camera, near, far)
+        .map(|f| f.intersect_aabb(&bounds))
+        .unwrap_or_default();
+    if seen.is_empty() {
+        seen = bounds.corners().to_vec();
+    }
+    let centroid = seen.iter().copied().sum::<Vec3>() / seen.len() as f32;
+    let axis = (centroid - area.centre).normalize_or_zero();
+    if axis == Vec3::ZERO {
+        return Err(bad(
+            "the area light sits at the middle of what the camera sees",
+        ));
+    }
+    let widest = seen
+        .iter()
+        .map(|&p| axis.angle_between((p - area.centre).normalize_or(axis)))
+        .fold(0.0_f32, f32::max);
+    let half = (widest + 1f32.to_radians()).clamp(1f32.to_radians(), 80f32.to_radians());
+    let spot = Light::spot(area.centre, axis, half).map_err(|e| bad(&e.to_string()))?;
+    let mut proxy = scene.clone();
+    proxy.lights[0] = SceneLight::Hard(spot);
+    let casters = Aabb::from_points(scene.instances.iter().filter(|i| i.caster).flat_map(|i| {
+        scene.meshes[i.mesh]
+            .positions()
+            .iter()
+            .map(move |&p| i.transform.transform_point3(p))
+    }))
+    .unwrap_or(bounds);
+    let nearest = area.centre.clamp(casters.min, casters.max);
+    Ok(AreaProxy {
+        scene: proxy,
+        area,
+        spot,
+        nearest_caster: area.centre.distance(nearest).max(1e-3),
+    })
+}
+
+/// The light a frame of `scene` shades with: the main light, or an area main light's proxy
+/// spot light (see [`area_light_proxy`]).
+pub(crate) fn shading_light(
+    scene: &Scene,
+    camera: &Camera,
+) -> Result<gnomon_shadowmath::Light, GpuError> {
+    match scene.lights.first() {
+        Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
+            Ok(area_light_proxy(scene, camera)?.spot)
+        }
+        _ => main_light(scene),
+    }
+}
+
+/// Writes `data` into `slot`'s vertex buffer, first replacing it by one twice as large
+/// (rounded to a power of two) where it is missing or too small; nothing for no data.
+pub(crate) fn upload_vertices<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    slot: &mut Option<wgpu::Buffer>,
+    label: &str,
+    data: &[T],
+) {
+    let bytes = std::mem::size_of_val(data) as u64;
+    if bytes == 0 {
+        return;
+    }
+    if slot.as_ref().is_none_or(|b| b.size() < bytes) {
+        *slot = Some(device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: bytes.next_power_of_two(),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        }));
+    }
+    if let Some(b) = slot {
+        queue.write_buffer(b, 0, bytemuck::cast_slice(data));
+    }
+}
+
+/// Prepares a technique with `make`, records every pass into one submission, and returns
+/// the visibility (row-major from the top-left) with the prepared technique.
+pub(crate) fn run_visibility<T: FrameTechnique>(
+    gpu: &GpuContext,
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    make: impl FnOnce(&Prepare<'_>) -> Result<T, GpuError>,
+) -> Result<(Vec<f32>, T), GpuError> {
+    let caps = gpu.capabilities();
+    caps.check_frame_size(size)?;
+    let (vis, technique) = gpu.scoped(|device| -> Result<_, GpuError> {
+        let at = Prepare {
+            device,
+            capabilities: caps,
+            scene,
+            camera,
+            size,
+            deferred: false,
+        };
+        let mut technique = make(&at)?;
+        let gpu_scene = GpuScene::upload(device, caps, scene)?;
+        let vis = render_target(
+            device,
+            "gnomon visibility",
+            size,
+            caps.visibility_format,
+            wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let view = vis.create_view(&wgpu::TextureViewDescriptor::default());
+        let targets = FrameTargets {
+            device,
+            queue: gpu.queue(),
+            scene: &gpu_scene,
+            visibility: &view,
+            gbuffer: None,
+            lit: None,
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("gnomon visibility frame"),
+        });
+        for k in 0..technique.passes().len() {
+            technique.record(k, &targets, &mut encoder)?;
+        }
+        gpu.queue().submit([encoder.finish()]);
+        Ok((vis, technique))
+    })??;
+    Ok((gpu.read_f32_texture(&vis)?, technique))
+}
