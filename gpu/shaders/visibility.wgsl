@@ -29,10 +29,12 @@ const FILTER_BACKPROJECTION: u32 = 7u; // micro-occluders projected onto the lig
 
 const MAX_TAPS: u32 = 64u;
 
-// The pipeline's specialisation (VisibilityPass builds one pipeline per combination): the
-// light kind, bias mode, filter and output, as pipeline-overridable constants, so that the
-// driver compiles only the code the lookup takes. The uniform keeps the same values as
-// numbers beside them (toward_light.w, bias.w, kernel.x, cascade.z).
+// The pipeline's variant (VisibilityPass builds one pipeline per gnomon_gpu::VisibilityKey):
+// the light kind, bias mode, filter and output, as pipeline-overridable constants, so that
+// the driver compiles only the code the lookup takes. The numbers above mirror the key's
+// enums (LightKind, BiasMode, FilterMode, VisibilityOutput; gpu/tests/shaders.rs holds them
+// equal); the uniform keeps the same values beside them (toward_light.w, bias.w, kernel.x,
+// cascade.z), written from the same key.
 override LIGHT_KIND: u32 = 0u;
 override BIAS_MODE: u32 = 0u;
 override FILTER: u32 = 0u;

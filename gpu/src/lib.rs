@@ -68,8 +68,9 @@ pub use frame::{
 pub use host::{HostVertexLayout, InstanceTransform, SCENE_CASTER_LAYOUT, ShadowCasters};
 pub use kit::{CAMERA_DEPTH_FORMAT, render_target};
 pub use lookup::{
-    DiskKernel, Filter, FrameLight, KernelRadius, LookupBias, MAX_BACKPROJECTION_GRID,
-    MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS, VisibilityFrame, VisibilityOutput,
+    BiasMode, DiskKernel, Filter, FilterMode, FrameLight, KernelRadius, LightKind, LookupBias,
+    MAX_BACKPROJECTION_GRID, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS,
+    VisibilityFrame, VisibilityKey, VisibilityOutput,
 };
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{

@@ -114,17 +114,17 @@ impl LookupBias {
 }
 
 /// What the visibility pass writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum VisibilityOutput {
     /// Visibility of the main light, 1 = lit.
     #[default]
-    Visibility,
+    Visibility = 0,
     /// One plus the cascade index (0 stays the background), plus half the blend weight of
     /// the next cascade in a blend band.
-    CascadeIndex,
+    CascadeIndex = 1,
     /// Shadow-map texels per screen pixel (the larger side of a pixel's footprint in the
     /// map, in texels): above 1 the map is finer than the screen, below 1 it is blocky.
-    TexelsPerPixel,
+    TexelsPerPixel = 2,
 }
 
 /// The most taps of a disk kernel (Poisson, Vogel, PCSS's search and filter).
@@ -454,5 +454,180 @@ impl VisibilityFrame {
             filter: Filter::Nearest,
             wedges: None,
         }
+    }
+}
+
+/// The kind of the main light, as the visibility shader's `LIGHT_KIND` constant takes it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum LightKind {
+    /// One orthographic (or warped) map, or cascades.
+    #[default]
+    Directional = 0,
+    /// One perspective map.
+    Spot = 1,
+    /// Six cube faces.
+    Point = 2,
+}
+
+/// The bias formula the shader's `BIAS_MODE` constant selects (the numbers of each live in
+/// the uniform's `GnomonBias`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum BiasMode {
+    /// A constant depth bias and a normal offset, either possibly 0 (none, constant, normal
+    /// offset and the automatic bias).
+    #[default]
+    Plain = 0,
+    /// Slope-scaled, clamped.
+    Slope = 1,
+    /// Relative to the depth.
+    Relative = 2,
+    /// The receiver's plane at the texel centre.
+    ReceiverPlane = 3,
+}
+
+/// The lookup the shader's `FILTER` constant selects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum FilterMode {
+    /// One nearest comparison.
+    #[default]
+    Nearest = 0,
+    /// The hardware 2×2.
+    Hardware = 1,
+    /// A box of nearest comparisons.
+    Box = 2,
+    /// A disk of taps.
+    Disk = 3,
+    /// PCSS.
+    Pcss = 4,
+    /// Castaño's tent.
+    Tent = 5,
+    /// Contact hardening from PCSS's search taps.
+    Contact = 6,
+    /// Backprojection.
+    Backprojection = 7,
+}
+
+/// One variant of the visibility pipeline: its light kind, bias formula, filter and
+/// output, chosen from a [`VisibilityFrame`]. Each is a pipeline-overridable constant of
+/// the shader ([`constants`](Self::constants)), so the driver compiles only the lookup the
+/// frame takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct VisibilityKey {
+    /// `LIGHT_KIND`.
+    pub light: LightKind,
+    /// `BIAS_MODE`.
+    pub bias: BiasMode,
+    /// `FILTER`.
+    pub filter: FilterMode,
+    /// `OUTPUT`.
+    pub output: VisibilityOutput,
+}
+
+impl LookupBias {
+    /// The formula the shader applies for this bias.
+    #[must_use]
+    pub fn mode(&self) -> BiasMode {
+        match self {
+            Self::SlopeScaled { .. } => BiasMode::Slope,
+            Self::Relative(_) => BiasMode::Relative,
+            Self::ReceiverPlane(_) => BiasMode::ReceiverPlane,
+            Self::None | Self::Constant(_) | Self::NormalOffset(_) | Self::Automatic => {
+                BiasMode::Plain
+            }
+        }
+    }
+}
+
+impl Filter {
+    /// The shader's lookup for this filter.
+    #[must_use]
+    pub fn mode(&self) -> FilterMode {
+        match self {
+            Self::Nearest => FilterMode::Nearest,
+            Self::Hardware2x2 => FilterMode::Hardware,
+            Self::Box { .. } => FilterMode::Box,
+            Self::Tent { .. } => FilterMode::Tent,
+            Self::Disk { .. } => FilterMode::Disk,
+            Self::Pcss { .. } => FilterMode::Pcss,
+            Self::ContactHardening { .. } => FilterMode::Contact,
+            Self::Backprojection { .. } => FilterMode::Backprojection,
+        }
+    }
+}
+
+impl FrameLight {
+    /// The light's kind.
+    #[must_use]
+    pub fn kind(&self) -> LightKind {
+        match self {
+            Self::Directional(_) => LightKind::Directional,
+            Self::Spot(_) => LightKind::Spot,
+            Self::Point(_) => LightKind::Point,
+        }
+    }
+}
+
+impl VisibilityKey {
+    /// The variant `frame` takes.
+    #[must_use]
+    pub fn of(frame: &VisibilityFrame) -> Self {
+        Self {
+            light: frame.light.kind(),
+            bias: frame.bias.mode(),
+            filter: frame.filter.mode(),
+            output: frame.output,
+        }
+    }
+
+    /// The shader's override constants, by name.
+    #[must_use]
+    pub fn constants(&self) -> [(&'static str, f64); 4] {
+        [
+            ("LIGHT_KIND", f64::from(self.light as u32)),
+            ("BIAS_MODE", f64::from(self.bias as u32)),
+            ("FILTER", f64::from(self.filter as u32)),
+            ("OUTPUT", f64::from(self.output as u32)),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The uniform's fourth number of a light is its kind, as the shared shaders read it.
+    #[test]
+    fn a_frame_light_carries_its_kind_in_the_uniform() {
+        for light in [
+            FrameLight::Directional(Vec3::Y),
+            FrameLight::Spot(Vec3::ONE),
+            FrameLight::Point(Vec3::ONE),
+        ] {
+            assert_eq!(light.to_uniform()[3], light.kind() as u32 as f32);
+        }
+    }
+
+    /// Every bias and filter takes the shader variant of its formula.
+    #[test]
+    fn each_bias_and_filter_takes_its_variant() {
+        assert_eq!(LookupBias::Automatic.mode(), BiasMode::Plain);
+        assert_eq!(LookupBias::NormalOffset(1.0).mode(), BiasMode::Plain);
+        assert_eq!(LookupBias::Relative(1e-3).mode(), BiasMode::Relative);
+        assert_eq!(
+            LookupBias::ReceiverPlane(1e-5).mode(),
+            BiasMode::ReceiverPlane
+        );
+        assert_eq!(
+            LookupBias::SlopeScaled {
+                constant: 0.0,
+                slope: 1.0,
+                max: 1.0
+            }
+            .mode(),
+            BiasMode::Slope
+        );
+        assert_eq!(Filter::Tent { size: 5 }.mode(), FilterMode::Tent);
+        assert_eq!(Filter::Box { size: 3 }.mode(), FilterMode::Box);
+        assert_eq!(Filter::Hardware2x2.mode(), FilterMode::Hardware);
     }
 }

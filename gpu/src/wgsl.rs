@@ -41,7 +41,7 @@
 //! # let _ = host_shader;
 //! ```
 
-use crate::lookup::LookupBias;
+use crate::lookup::{BiasMode, LookupBias};
 use bytemuck::{Pod, Zeroable};
 
 /// The shadow-map lookup library (`gpu/shaders/shadow_lookup.wgsl`).
@@ -58,7 +58,7 @@ pub struct WgslBias {
     pub normal_offset_texels: f32,
     /// The depth change over this many texel widths along the light, subtracted too.
     pub texel_depth: f32,
-    /// 0 plain, 1 slope-scaled, 2 relative, 3 receiver-plane.
+    /// The formula: a [`BiasMode`] (0 plain, 1 slope-scaled, 2 relative, 3 receiver-plane).
     pub mode: u32,
     /// Slope-scaled: depth units per unit of tan θ.
     pub slope: f32,
@@ -89,13 +89,13 @@ impl WgslBias {
                 max,
             } => Self {
                 constant,
-                mode: 1,
+                mode: BiasMode::Slope as u32,
                 slope,
                 max,
                 ..plain
             },
             LookupBias::Relative(epsilon) => Self {
-                mode: 2,
+                mode: BiasMode::Relative as u32,
                 epsilon,
                 ..plain
             },
@@ -105,7 +105,7 @@ impl WgslBias {
             },
             LookupBias::ReceiverPlane(c) => Self {
                 constant: c,
-                mode: 3,
+                mode: BiasMode::ReceiverPlane as u32,
                 ..plain
             },
             LookupBias::Automatic => {

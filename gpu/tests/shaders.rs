@@ -65,3 +65,82 @@ fn every_shader_validates() {
         dir.display()
     );
 }
+
+/// The value of `const NAME: u32 = Nu;` in `source`.
+fn wgsl_u32(source: &str, name: &str) -> u32 {
+    let line = source
+        .lines()
+        .find(|l| l.trim_start().starts_with(&format!("const {name}: u32 = ")))
+        .unwrap_or_else(|| panic!("no const {name} in the shader"));
+    let value = line.split('=').nth(1).unwrap().trim();
+    value[..value.find('u').unwrap()].parse().unwrap()
+}
+
+/// The visibility pipeline's typed key and the shader's constants name the same variants:
+/// the WGSL side is written by hand, so a variant added or renumbered on one side only
+/// fails here.
+#[test]
+fn the_visibility_key_matches_the_shader_constants() {
+    use gnomon_gpu::{BiasMode, FilterMode, LightKind, VisibilityOutput};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let shader = std::fs::read_to_string(dir.join("visibility.wgsl")).unwrap();
+    let lookup = gnomon_gpu::wgsl::SHADOW_LOOKUP;
+    let pairs: [(&str, &str, u32); 22] = [
+        (&shader, "LIGHT_DIRECTIONAL", LightKind::Directional as u32),
+        (&shader, "LIGHT_SPOT", LightKind::Spot as u32),
+        (&shader, "LIGHT_POINT", LightKind::Point as u32),
+        (&shader, "BIAS_PLAIN", BiasMode::Plain as u32),
+        (&shader, "BIAS_SLOPE", BiasMode::Slope as u32),
+        (&shader, "BIAS_RELATIVE", BiasMode::Relative as u32),
+        (
+            &shader,
+            "BIAS_RECEIVER_PLANE",
+            BiasMode::ReceiverPlane as u32,
+        ),
+        (lookup, "GNOMON_BIAS_PLAIN", BiasMode::Plain as u32),
+        (lookup, "GNOMON_BIAS_SLOPE", BiasMode::Slope as u32),
+        (lookup, "GNOMON_BIAS_RELATIVE", BiasMode::Relative as u32),
+        (
+            lookup,
+            "GNOMON_BIAS_RECEIVER_PLANE",
+            BiasMode::ReceiverPlane as u32,
+        ),
+        (&shader, "FILTER_NEAREST", FilterMode::Nearest as u32),
+        (&shader, "FILTER_HARDWARE", FilterMode::Hardware as u32),
+        (&shader, "FILTER_BOX", FilterMode::Box as u32),
+        (&shader, "FILTER_DISK", FilterMode::Disk as u32),
+        (&shader, "FILTER_PCSS", FilterMode::Pcss as u32),
+        (&shader, "FILTER_TENT", FilterMode::Tent as u32),
+        (&shader, "FILTER_CONTACT", FilterMode::Contact as u32),
+        (
+            &shader,
+            "FILTER_BACKPROJECTION",
+            FilterMode::Backprojection as u32,
+        ),
+        (
+            &shader,
+            "OUT_VISIBILITY",
+            VisibilityOutput::Visibility as u32,
+        ),
+        (
+            &shader,
+            "OUT_CASCADE",
+            VisibilityOutput::CascadeIndex as u32,
+        ),
+        (
+            &shader,
+            "OUT_TEXELS_PER_PIXEL",
+            VisibilityOutput::TexelsPerPixel as u32,
+        ),
+    ];
+    for (source, name, rust) in pairs {
+        assert_eq!(wgsl_u32(source, name), rust, "{name}");
+    }
+    // The key's constants are the shader's override names.
+    for (name, _) in gnomon_gpu::VisibilityKey::default().constants() {
+        assert!(
+            shader.contains(&format!("override {name}: u32")),
+            "no override {name}"
+        );
+    }
+}

@@ -6,7 +6,7 @@ use crate::capabilities::Capabilities;
 use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::lookup::{
     Filter, FrameLight, KernelRadius, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS, VisibilityFrame,
-    VisibilityOutput,
+    VisibilityKey,
 };
 use crate::passes::depth_hierarchy::{DepthHierarchy, DepthHierarchyPass};
 use crate::scene::{
@@ -42,40 +42,26 @@ struct FrameUniform {
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 560 + 32 + 64 + 512 + 128);
 
 impl FrameUniform {
-    /// The pipeline-overridable constants of visibility.wgsl, from the numbers the uniform
-    /// carries: light kind, bias mode, filter, output.
-    fn specialisation(&self) -> [u32; 4] {
-        [
-            self.toward_light[3],
-            self.bias[3],
-            self.filter[0],
-            self.cascade[2],
-        ]
-        .map(|v| v as u32)
-    }
-
     fn new(frame: &VisibilityFrame) -> Self {
         // bias: constant, normal offset texels, resolution, mode; bias2: slope, max,
         // epsilon, texel depth (the lookup library's GnomonBias, packed).
+        let key = VisibilityKey::of(frame);
         let b = crate::wgsl::WgslBias::new(frame.bias);
-        let (constant, offset, mode) = (b.constant, b.normal_offset_texels, b.mode as f32);
+        let (constant, offset, mode) = (b.constant, b.normal_offset_texels, key.bias as u32 as f32);
         let bias2 = [b.slope, b.max, b.epsilon, b.texel_depth];
-        let output = match frame.output {
-            VisibilityOutput::Visibility => 0.0,
-            VisibilityOutput::CascadeIndex => 1.0,
-            VisibilityOutput::TexelsPerPixel => 2.0,
-        };
+        let output = key.output as u32 as f32;
+        let filter_mode = key.filter as u32 as f32;
         let (filter, filter2) = match frame.filter {
-            Filter::Nearest => ([0.0; 4], [0.0; 4]),
-            Filter::Hardware2x2 => ([1.0, 0.0, 0.0, 0.0], [0.0; 4]),
-            Filter::Box { size } => ([2.0, size as f32, 0.0, 0.0], [0.0; 4]),
-            Filter::Tent { size } => ([5.0, size as f32, 0.0, 0.0], [0.0; 4]),
+            Filter::Nearest => ([filter_mode, 0.0, 0.0, 0.0], [0.0; 4]),
+            Filter::Hardware2x2 => ([filter_mode, 0.0, 0.0, 0.0], [0.0; 4]),
+            Filter::Box { size } => ([filter_mode, size as f32, 0.0, 0.0], [0.0; 4]),
+            Filter::Tent { size } => ([filter_mode, size as f32, 0.0, 0.0], [0.0; 4]),
             Filter::Disk { taps, radius, .. } => {
                 let (r, world) = match radius {
                     KernelRadius::Texels(r) => (r, 0.0),
                     KernelRadius::World(r) => (r, 1.0),
                 };
-                ([3.0, taps as f32, r, world], [0.0; 4])
+                ([filter_mode, taps as f32, r, world], [0.0; 4])
             }
             Filter::Pcss {
                 light_size,
@@ -84,7 +70,12 @@ impl FrameUniform {
                 filter_taps,
                 max_radius_texels,
             } => (
-                [4.0, filter_taps as f32, max_radius_texels, light_size],
+                [
+                    filter_mode,
+                    filter_taps as f32,
+                    max_radius_texels,
+                    light_size,
+                ],
                 [search_taps as f32, nearest_blocker, 0.0, 0.0],
             ),
             Filter::ContactHardening {
@@ -93,7 +84,7 @@ impl FrameUniform {
                 taps,
                 max_radius_texels,
             } => (
-                [6.0, taps as f32, max_radius_texels, light_size],
+                [filter_mode, taps as f32, max_radius_texels, light_size],
                 [taps as f32, nearest_blocker, 0.0, 0.0],
             ),
             Filter::Backprojection {
@@ -103,7 +94,7 @@ impl FrameUniform {
                 max_radius_texels,
                 ..
             } => (
-                [7.0, grid as f32, max_radius_texels, 0.0],
+                [filter_mode, grid as f32, max_radius_texels, 0.0],
                 [0.0, nearest_blocker, half_extents.x, half_extents.y],
             ),
         };
@@ -172,7 +163,7 @@ pub struct VisibilityPass {
     /// first use: the shader's branches on them are pipeline-overridable constants, so the
     /// driver compiles only the lookup a frame takes (the hard lookup 7.4× faster on
     /// llvmpipe GL than one pipeline branching on uniforms, BENCHMARKS.md).
-    pipelines: std::sync::Mutex<std::collections::HashMap<[u32; 4], wgpu::RenderPipeline>>,
+    pipelines: std::sync::Mutex<std::collections::HashMap<VisibilityKey, wgpu::RenderPipeline>>,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     sampler: wgpu::Sampler,
@@ -285,13 +276,12 @@ impl VisibilityPass {
         };
         // The plain hard-shadow lookup is made at once, so that a shader error shows here.
         // (All zeros: a directional light, the plain bias, nearest, visibility.)
-        pass.pipeline(device, &FrameUniform::zeroed());
+        pass.pipeline(device, VisibilityKey::default());
         pass
     }
 
-    /// The pipeline specialised for `uniform`'s light kind, bias mode, filter and output.
-    fn pipeline(&self, device: &wgpu::Device, uniform: &FrameUniform) -> wgpu::RenderPipeline {
-        let key = uniform.specialisation();
+    /// The pipeline of variant `key`, made on its first use.
+    fn pipeline(&self, device: &wgpu::Device, key: VisibilityKey) -> wgpu::RenderPipeline {
         let mut cache = self
             .pipelines
             .lock()
@@ -299,12 +289,7 @@ impl VisibilityPass {
         cache
             .entry(key)
             .or_insert_with(|| {
-                let constants = [
-                    ("LIGHT_KIND", f64::from(key[0])),
-                    ("BIAS_MODE", f64::from(key[1])),
-                    ("FILTER", f64::from(key[2])),
-                    ("OUTPUT", f64::from(key[3])),
-                ];
+                let constants = key.constants();
                 specialised_scene_pipeline(
                     device,
                     "gnomon visibility pipeline",
@@ -376,7 +361,7 @@ impl VisibilityPass {
         let levels = hierarchy
             .as_deref()
             .map_or(&self.no_hierarchy.levels, |h| &h.levels);
-        let pipeline = self.pipeline(device, &uniform);
+        let pipeline = self.pipeline(device, VisibilityKey::of(frame));
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("gnomon visibility bind group"),
