@@ -18,7 +18,7 @@ use crate::scene::GpuScene;
 use crate::techniques::interface::{FrameTargets, Prepare};
 use crate::techniques::kit::frame_light;
 use crate::techniques::kit::shading_light;
-use crate::techniques::{Technique, prepare};
+use crate::techniques::{FrameInputs, Technique, prepare};
 use glam::Vec3;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
@@ -54,6 +54,10 @@ pub struct Frame {
     pub occlusion: Option<Vec<f32>>,
     /// Per-pass times, in order.
     pub passes: Vec<PassTime>,
+    /// The median CPU time of the techniques' per-frame updates (fitting to the camera and
+    /// lights, writing uniforms), seconds: not a pass, and not in
+    /// [`total_seconds`](Self::total_seconds).
+    pub update_seconds: f64,
 }
 
 impl Frame {
@@ -277,17 +281,22 @@ pub fn render_frame_with(
         wgpu::Texture,
         Option<wgpu::Texture>,
         Vec<PassTime>,
+        f64,
     );
-    let (colour, visibility, occlusion, passes) =
+    let (colour, visibility, occlusion, passes, update_seconds) =
         gpu.scoped(|device| -> Result<Rendered, GpuError> {
             let queue = gpu.queue();
             let at = Prepare {
                 device,
                 capabilities: caps,
                 scene,
-                camera,
                 size,
                 deferred,
+            };
+            let inputs = FrameInputs {
+                scene,
+                camera,
+                time: 0.0,
             };
             let mut prepared = prepare(&settings.shadows, &at)?;
             let mut occluder = match &settings.occlusion {
@@ -383,7 +392,16 @@ pub fn render_frame_with(
             let stamps = Timestamps::new(gpu, names.len());
             let mut times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
             let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+            let mut update_times = Vec::new();
             for frame_index in 0..=frames.max(1) {
+                let started = Instant::now();
+                prepared.update(device, queue, &inputs)?;
+                if let Some(o) = occluder.as_mut() {
+                    o.update(device, queue, &inputs)?;
+                }
+                if frame_index > 0 {
+                    update_times.push(started.elapsed().as_secs_f64());
+                }
                 for (k, (name, step)) in steps.iter().enumerate() {
                     let started = Instant::now();
                     let mut encoder =
@@ -456,7 +474,7 @@ pub fn render_frame_with(
                     gpu_seconds: stamps.as_ref().map(|_| median(g)),
                 })
                 .collect();
-            Ok((colour, vis, ao, passes))
+            Ok((colour, vis, ao, passes, median(update_times)))
         })??;
     let colour = gpu.read_texture(&colour)?;
     let visibility = gpu.read_f32_texture(&visibility)?;
@@ -471,6 +489,7 @@ pub fn render_frame_with(
         visibility,
         occlusion,
         passes,
+        update_seconds,
     })
 }
 

@@ -372,22 +372,7 @@ impl GpuScene {
             vertices.extend(v);
             indices.extend(i);
         }
-        let instances: Vec<InstanceData> = scene
-            .instances
-            .iter()
-            .map(|inst| {
-                let m = glam::Mat4::from(inst.transform);
-                let cofactor = cofactor(Mat3::from(inst.transform.matrix3));
-                let mat = &inst.material;
-                InstanceData {
-                    model: m.to_cols_array_2d(),
-                    normal: [cofactor.x_axis, cofactor.y_axis, cofactor.z_axis]
-                        .map(|c| c.extend(0.0).to_array()),
-                    material: mat.albedo.extend(mat.specular).to_array(),
-                    shininess: [mat.shininess, 0.0, 0.0, 0.0],
-                }
-            })
-            .collect();
+        let instances = instance_rows(scene);
         let buffer = |label, bytes: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -410,12 +395,43 @@ impl GpuScene {
             instances: buffer(
                 "gnomon scene instances",
                 bytemuck::cast_slice(&instances),
-                wgpu::BufferUsages::VERTEX,
+                wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             ),
             meshes,
             instance_mesh: scene.instances.iter().map(|i| i.mesh).collect(),
             instance_caster: scene.instances.iter().map(|i| i.caster).collect(),
         })
+    }
+
+    /// Writes the instances' transforms and materials of `scene`, laid out as the uploaded
+    /// one (the same instances of the same meshes), for this frame's draws: moving an
+    /// instance needs no new upload.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] when `scene`'s instances are not the uploaded ones
+    /// (another count, mesh or caster flag).
+    pub fn update_instances(&self, queue: &wgpu::Queue, scene: &Scene) -> Result<(), GpuError> {
+        let same = scene.instances.len() == self.instance_mesh.len()
+            && scene
+                .instances
+                .iter()
+                .zip(self.instance_mesh.iter().zip(&self.instance_caster))
+                .all(|(i, (&m, &c))| i.mesh == m && i.caster == c);
+        if !same {
+            return Err(GpuError::InvalidArgument(format!(
+                "the frame's scene has {} instances laid out otherwise than the {} uploaded",
+                scene.instances.len(),
+                self.instance_mesh.len()
+            )));
+        }
+        if !scene.instances.is_empty() {
+            queue.write_buffer(
+                &self.instances,
+                0,
+                bytemuck::cast_slice(&instance_rows(scene)),
+            );
+        }
+        Ok(())
     }
 
     /// The instanced draws of the instances `pick` selects: runs of consecutive picked
@@ -497,6 +513,26 @@ pub(crate) fn main_light(scene: &Scene) -> Result<Light, GpuError> {
                 .into(),
         )),
     }
+}
+
+/// One [`InstanceData`] row per instance of `scene`, in scene order.
+fn instance_rows(scene: &Scene) -> Vec<InstanceData> {
+    scene
+        .instances
+        .iter()
+        .map(|inst| {
+            let m = glam::Mat4::from(inst.transform);
+            let cofactor = cofactor(Mat3::from(inst.transform.matrix3));
+            let mat = &inst.material;
+            InstanceData {
+                model: m.to_cols_array_2d(),
+                normal: [cofactor.x_axis, cofactor.y_axis, cofactor.z_axis]
+                    .map(|c| c.extend(0.0).to_array()),
+                material: mat.albedo.extend(mat.specular).to_array(),
+                shininess: [mat.shininess, 0.0, 0.0, 0.0],
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

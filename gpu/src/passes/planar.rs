@@ -7,10 +7,9 @@ use crate::error::GpuError;
 use crate::kit::uniform_entry;
 use crate::scene::{GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
 use bytemuck::{Pod, Zeroable};
-use glam::Vec4;
+use glam::{Vec3, Vec4};
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{Camera, Light, planar_shadow_matrix};
-use wgpu::util::DeviceExt;
 
 /// The depth-stencil format of the planar pass.
 pub const PLANAR_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
@@ -33,15 +32,19 @@ pub struct PlanarPass {
     scene_pipe: wgpu::RenderPipeline,
     shadow_pipe: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
+    uniform: wgpu::Buffer,
     receiver: usize,
+    /// The lifted receiver plane.
+    plane: Vec4,
 }
 
 impl PlanarPass {
-    /// Prepares flat shadows of `scene`'s directional main light through `camera`:
+    /// Prepares flat shadows of the directional main light of scenes laid out as `scene`:
     /// instance `receiver` is the receiver, lying on `plane` (`(n, d)` with `n·p + d = 0`,
     /// `n` toward the light); the projected shadows are drawn `lift` world units above it,
     /// against depth fighting, into a visibility target of `visibility_format` (see
-    /// [`crate::VISIBILITY_FORMATS`]).
+    /// [`crate::VISIBILITY_FORMATS`]). Each frame's light and camera are given to
+    /// [`update`](Self::update).
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light.
@@ -49,7 +52,6 @@ impl PlanarPass {
         device: &wgpu::Device,
         visibility_format: wgpu::TextureFormat,
         scene: &Scene,
-        camera: &Camera,
         receiver: usize,
         plane: Vec4,
         lift: f32,
@@ -60,23 +62,10 @@ impl PlanarPass {
         if receiver >= scene.instances.len() {
             return Err(GpuError::InvalidArgument(format!("no instance {receiver}")));
         }
-        let Some(SceneLight::Hard(light @ Light::Directional { direction })) =
-            scene.lights.first().copied()
-        else {
-            return Err(GpuError::InvalidArgument(
-                "planar shadows here need a directional main light".into(),
-            ));
-        };
         let n = plane.truncate().normalize_or_zero();
         let lifted = n.extend(plane.w / plane.truncate().length().max(f32::MIN_POSITIVE) - lift);
-        let m = planar_shadow_matrix(lifted, light.homogeneous())
-            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-        let uniform = PlanarUniform {
-            clip_from_world: camera.clip_from_world().to_cols_array_2d(),
-            plane_from_world: m.to_cols_array_2d(),
-            plane: lifted.to_array(),
-            toward_light: (-direction).extend(0.0).to_array(),
-        };
+        // The light's kind is the layout's: checked now, so that bad settings fail here.
+        Self::plane_from_world(scene, lifted)?;
         let shader = scene_shader(
             device,
             "gnomon planar.wgsl",
@@ -86,10 +75,11 @@ impl PlanarPass {
             label: Some("gnomon planar layout"),
             entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
         });
-        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        let ubuf = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("gnomon planar uniform"),
-            contents: bytemuck::bytes_of(&uniform),
-            usage: wgpu::BufferUsages::UNIFORM,
+            size: std::mem::size_of::<PlanarUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("gnomon planar bind group"),
@@ -156,8 +146,52 @@ impl PlanarPass {
             scene_pipe,
             shadow_pipe,
             bind_group,
+            uniform: ubuf,
             receiver,
+            plane: lifted,
         })
+    }
+
+    /// The projection onto the lifted plane from `scene`'s directional main light, and the
+    /// unit direction toward the light.
+    fn plane_from_world(scene: &Scene, lifted: Vec4) -> Result<(glam::Mat4, Vec3), GpuError> {
+        let Some(SceneLight::Hard(light @ Light::Directional { direction })) =
+            scene.lights.first().copied()
+        else {
+            return Err(GpuError::InvalidArgument(
+                "planar shadows here need a directional main light".into(),
+            ));
+        };
+        let m = planar_shadow_matrix(lifted, light.homogeneous())
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        Ok((m, -direction))
+    }
+
+    fn uniform(scene: &Scene, camera: &Camera, lifted: Vec4) -> Result<PlanarUniform, GpuError> {
+        let (m, toward) = Self::plane_from_world(scene, lifted)?;
+        Ok(PlanarUniform {
+            clip_from_world: camera.clip_from_world().to_cols_array_2d(),
+            plane_from_world: m.to_cols_array_2d(),
+            plane: lifted.to_array(),
+            toward_light: toward.extend(0.0).to_array(),
+        })
+    }
+
+    /// Sets the frame's main light (from `scene`, laid out as the prepared one) and
+    /// camera, for the next [`record`](Self::record).
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] when the main light is not directional, or lies in
+    /// the receiver's plane.
+    pub fn update(
+        &self,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        camera: &Camera,
+    ) -> Result<(), GpuError> {
+        let uniform = Self::uniform(scene, camera, self.plane)?;
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
+        Ok(())
     }
 
     /// Records the pass: `scene` (the upload of the scene this pass was built for) into

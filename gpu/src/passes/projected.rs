@@ -13,7 +13,6 @@ use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
-use wgpu::util::DeviceExt;
 
 /// The projected texture's format.
 pub const PROJECTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
@@ -40,15 +39,18 @@ pub struct ProjectedTexturePass {
     occluder_group: wgpu::BindGroup,
     texture_view: wgpu::TextureView,
     receivers: Vec<usize>,
-    /// The light's matrix.
+    /// The light's matrix, as the last [`update`](Self::update) set it.
     pub light_clip_from_world: Mat4,
+    /// The receivers' uniform and the others'.
+    uniforms: [wgpu::Buffer; 2],
 }
 
 impl ProjectedTexturePass {
-    /// Prepares the technique for `scene`'s directional main light through `camera`:
-    /// instances `receivers` receive, every other caster occludes, into a `resolution`²
-    /// texture through the light's `light_clip_from_world`, writing visibility of
-    /// `visibility_format` (see [`crate::VISIBILITY_FORMATS`]).
+    /// Prepares the technique for the directional main light of scenes laid out as
+    /// `scene`: instances `receivers` receive, every other caster occludes, into a
+    /// `resolution`² texture, writing visibility of `visibility_format` (see
+    /// [`crate::VISIBILITY_FORMATS`]). Each frame's light, camera and light matrix are
+    /// given to [`update`](Self::update).
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] for a bad scene, light, receiver index or resolution.
@@ -56,12 +58,10 @@ impl ProjectedTexturePass {
         device: &wgpu::Device,
         visibility_format: wgpu::TextureFormat,
         scene: &Scene,
-        camera: &Camera,
         receivers: &[usize],
-        light_clip_from_world: Mat4,
         resolution: u32,
     ) -> Result<Self, GpuError> {
-        let direction = main_direction(scene)?;
+        main_direction(scene)?;
         if let Some(&r) = receivers.iter().find(|&&r| r >= scene.instances.len()) {
             return Err(GpuError::InvalidArgument(format!("no instance {r}")));
         }
@@ -69,11 +69,6 @@ impl ProjectedTexturePass {
             return Err(GpuError::InvalidArgument(format!(
                 "projected texture resolution {resolution}"
             )));
-        }
-        if !light_clip_from_world.is_finite() {
-            return Err(GpuError::InvalidArgument(
-                "the light matrix is not finite".into(),
-            ));
         }
         let shader = scene_shader(
             device,
@@ -123,17 +118,12 @@ impl ProjectedTexturePass {
             min_filter: wgpu::FilterMode::Linear,
             ..wgpu::SamplerDescriptor::default()
         });
-        let uniform = |receiver: bool| {
-            let u = ProjectedUniform {
-                clip_from_world: camera.clip_from_world().to_cols_array_2d(),
-                light_clip_from_world: light_clip_from_world.to_cols_array_2d(),
-                toward_light: (-direction).normalize_or_zero().extend(0.0).to_array(),
-                flags: [if receiver { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
-            };
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        let uniform = |_receiver: bool| {
+            device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("gnomon projected uniform"),
-                contents: bytemuck::bytes_of(&u),
-                usage: wgpu::BufferUsages::UNIFORM,
+                size: std::mem::size_of::<ProjectedUniform>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
             })
         };
         let (receiving, other) = (uniform(true), uniform(false));
@@ -201,8 +191,41 @@ impl ProjectedTexturePass {
             occluder_group,
             texture_view,
             receivers: receivers.to_vec(),
-            light_clip_from_world,
+            light_clip_from_world: Mat4::ZERO,
+            uniforms: [receiving, other],
         })
+    }
+
+    /// Sets the frame's main light (from `scene`, laid out as the prepared one), camera
+    /// and the light's `light_clip_from_world`, for the next records.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a main light that is not directional, or a light
+    /// matrix that is not finite.
+    pub fn update(
+        &mut self,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        camera: &Camera,
+        light_clip_from_world: Mat4,
+    ) -> Result<(), GpuError> {
+        let direction = main_direction(scene)?;
+        if !light_clip_from_world.is_finite() {
+            return Err(GpuError::InvalidArgument(
+                "the light matrix is not finite".into(),
+            ));
+        }
+        for (buffer, receiver) in self.uniforms.iter().zip([1.0, 0.0]) {
+            let u = ProjectedUniform {
+                clip_from_world: camera.clip_from_world().to_cols_array_2d(),
+                light_clip_from_world: light_clip_from_world.to_cols_array_2d(),
+                toward_light: (-direction).normalize_or_zero().extend(0.0).to_array(),
+                flags: [receiver, 0.0, 0.0, 0.0],
+            };
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&u));
+        }
+        self.light_clip_from_world = light_clip_from_world;
+        Ok(())
     }
 
     /// Records the occluders of `scene` (the upload of the scene this pass was built for)

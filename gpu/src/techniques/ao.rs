@@ -16,14 +16,14 @@ use crate::passes::ao::{
     SsdoLight, TextureAoPass, TexturedAo, TexturedVertex, VertexAoPass,
 };
 use crate::passes::deferred::{GBuffer, GBufferPass};
-use crate::techniques::interface::{FrameTargets, FrameTechnique, Prepare};
+use crate::techniques::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use glam::{Mat4, Vec2, Vec3};
 use gnomon_geometry::Mesh;
 use gnomon_geometry::bvh::SceneBvh;
 use gnomon_shadowmath::kernels::GTAO_QUALITY;
 use gnomon_shadowmath::kernels::stratified_square;
 use gnomon_shadowmath::kernels::{rotation_noise_tile, ssao_hemisphere};
-use gnomon_shadowmath::{Light, Sky};
+use gnomon_shadowmath::{Camera, Light, Sky};
 
 /// Crytek-style SSAO (see [`crate::ScreenAoPass`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -227,16 +227,26 @@ pub(crate) struct ScreenAo {
     gbuffer_pass: GBufferPass,
     gbuffer: GBuffer,
     pass: ScreenAoPass,
-    frame: ScreenAoFrame,
+    /// The frame's values for a camera (SSDO's light is set each frame).
+    spec: Box<dyn Fn(Camera) -> ScreenAoFrame>,
+    /// This frame's values, set by the update.
+    frame: Option<ScreenAoFrame>,
     raw: wgpu::TextureView,
     clip_from_world: Mat4,
     names: [&'static str; 3],
 }
 
 impl ScreenAo {
-    fn new(at: &Prepare<'_>, kind: ScreenAoKind, frame: ScreenAoFrame) -> Result<Self, GpuError> {
-        check_radius(frame.radius)?;
-        check_blur(frame.blur)?;
+    /// `frame` gives the frame's values for each frame's camera; `radius` and `blur` are
+    /// the ones it writes.
+    fn new(
+        at: &Prepare<'_>,
+        kind: ScreenAoKind,
+        (radius, blur): (f32, u32),
+        frame: impl Fn(Camera) -> ScreenAoFrame + 'static,
+    ) -> Result<Self, GpuError> {
+        check_radius(radius)?;
+        check_blur(blur)?;
         let format = at.capabilities.visibility_format;
         let raw = render_target(
             at.device,
@@ -251,13 +261,14 @@ impl ScreenAo {
             gbuffer: GBuffer::new(at.device, at.capabilities, at.size)?,
             pass: ScreenAoPass::new(at.device, format, kind),
             raw,
-            clip_from_world: at.camera.clip_from_world(),
+            clip_from_world: Mat4::IDENTITY,
             names: match kind {
                 ScreenAoKind::Ssao => ["ao g-buffer", "ssao", "ao blur"],
                 ScreenAoKind::Gtao => ["ao g-buffer", "gtao", "ao blur"],
                 ScreenAoKind::Ssdo => ["ao g-buffer", "ssdo", "ao blur"],
             },
-            frame,
+            spec: Box::new(frame),
+            frame: None,
         })
     }
 
@@ -274,20 +285,22 @@ impl ScreenAo {
                 s.bias
             )));
         }
-        let frame = ScreenAoFrame {
-            camera: *at.camera,
-            radius: s.radius,
-            bias: s.bias,
-            kernel: ssao_hemisphere(s.samples, s.seed),
+        let (radius, bias, blur) = (s.radius, s.bias, s.blur);
+        let (kernel, noise) = (ssao_hemisphere(s.samples, s.seed), noise_tile(s.seed));
+        let frame = move |camera| ScreenAoFrame {
+            camera,
+            radius,
+            bias,
+            kernel: kernel.clone(),
             slices: 0,
             steps: 0,
             falloff: 0.0,
-            noise: noise_tile(s.seed),
-            blur: s.blur,
+            noise,
+            blur,
             blur_depth_tolerance: 0.05,
             ssdo: None,
         };
-        Self::new(at, ScreenAoKind::Ssao, frame)
+        Self::new(at, ScreenAoKind::Ssao, (radius, blur), frame)
     }
 
     pub(crate) fn gtao(at: &Prepare<'_>, s: &GtaoSettings) -> Result<Self, GpuError> {
@@ -304,20 +317,22 @@ impl ScreenAo {
             )));
         }
         let (slices, steps) = s.quality.slices_and_steps();
-        let frame = ScreenAoFrame {
-            camera: *at.camera,
-            radius: s.radius,
-            bias: s.bias,
+        let (radius, bias, blur, falloff) = (s.radius, s.bias, s.blur, s.falloff);
+        let noise = noise_tile(0);
+        let frame = move |camera| ScreenAoFrame {
+            camera,
+            radius,
+            bias,
             kernel: Vec::new(),
             slices,
             steps,
-            falloff: s.falloff,
-            noise: noise_tile(0),
-            blur: s.blur,
+            falloff,
+            noise,
+            blur,
             blur_depth_tolerance: 0.05,
             ssdo: None,
         };
-        Self::new(at, ScreenAoKind::Gtao, frame)
+        Self::new(at, ScreenAoKind::Gtao, (radius, blur), frame)
     }
 
     pub(crate) fn ssdo(at: &Prepare<'_>, s: &SsdoSettings) -> Result<Self, GpuError> {
@@ -342,7 +357,6 @@ impl ScreenAo {
         s.sky
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-        let light = crate::techniques::kit::shading_light(at.scene, at.camera)?;
         // Stratified points of the unit square, which the shader shifts per pixel and maps
         // to cosine-weighted directions (as `cosine_hemisphere` does).
         let side = f64::from(s.directions).sqrt().ceil() as u32;
@@ -351,33 +365,29 @@ impl ScreenAo {
             .take(s.directions as usize)
             .map(|p| ((p + Vec2::ONE) * 0.5).extend(0.0))
             .collect();
-        let frame = ScreenAoFrame {
-            camera: *at.camera,
-            radius: s.radius,
-            bias: s.bias,
-            kernel,
+        let (radius, bias, blur) = (s.radius, s.bias, s.blur);
+        let (sky, bounce, steps) = (s.sky, s.bounce, s.steps);
+        let noise = noise_tile(s.seed);
+        let frame = move |camera| ScreenAoFrame {
+            camera,
+            radius,
+            bias,
+            kernel: kernel.clone(),
             slices: 0,
             steps: 0,
             falloff: 0.0,
-            noise: noise_tile(s.seed),
-            blur: s.blur,
+            noise,
+            blur,
             blur_depth_tolerance: 0.05,
             ssdo: Some(SsdoLight {
-                sky: s.sky,
-                bounce: s.bounce,
-                steps: s.steps,
-                light: crate::techniques::kit::frame_light(&light),
-                cone: match light {
-                    Light::Spot {
-                        direction,
-                        half_angle_radians,
-                        ..
-                    } => Some((direction, half_angle_radians.cos())),
-                    _ => None,
-                },
+                sky,
+                bounce,
+                steps,
+                light: crate::lookup::FrameLight::Directional(Vec3::Y),
+                cone: None,
             }),
         };
-        Self::new(at, ScreenAoKind::Ssdo, frame)
+        Self::new(at, ScreenAoKind::Ssdo, (radius, blur), frame)
     }
 }
 
@@ -389,6 +399,30 @@ fn noise_tile(seed: u64) -> [Vec2; 16] {
 impl FrameTechnique for ScreenAo {
     fn passes(&self) -> &[&'static str] {
         &self.names
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        let mut f = (self.spec)(*frame.camera);
+        if let Some(ssdo) = &mut f.ssdo {
+            let light = crate::techniques::kit::shading_light(frame.scene, frame.camera)?;
+            ssdo.light = crate::techniques::kit::frame_light(&light);
+            ssdo.cone = match light {
+                Light::Spot {
+                    direction,
+                    half_angle_radians,
+                    ..
+                } => Some((direction, half_angle_radians.cos())),
+                _ => None,
+            };
+        }
+        self.clip_from_world = frame.camera.clip_from_world();
+        self.frame = Some(f);
+        Ok(())
     }
 
     fn record(
@@ -412,7 +446,9 @@ impl FrameTechnique for ScreenAo {
                 targets.device,
                 targets.queue,
                 encoder,
-                &self.frame,
+                self.frame
+                    .as_ref()
+                    .ok_or_else(super::shadow_map::not_updated)?,
                 gbuffer,
                 targets.lit,
                 &self.raw,
@@ -434,6 +470,8 @@ pub(crate) struct BakedVertexAo {
     pass: VertexAoPass,
     depth: wgpu::TextureView,
     clip_from_world: Mat4,
+    /// The instance transforms the bake is of.
+    baked: Vec<glam::Affine3A>,
 }
 
 /// Bakes per-vertex AO for every instance of `scene` in world space, against the whole
@@ -621,14 +659,41 @@ impl BakedVertexAo {
                 &indices,
             ),
             depth: at.attachment("gnomon baked ao depth", CAMERA_DEPTH_FORMAT),
-            clip_from_world: at.camera.clip_from_world(),
+            clip_from_world: Mat4::IDENTITY,
+            baked: at.scene.instances.iter().map(|i| i.transform).collect(),
         })
+    }
+}
+
+/// `Ok` when the frame's instances stand where the bake put them: a baked technique draws
+/// its own world-space copy of the scene, so a moved instance would be drawn, and
+/// occluded, where it was.
+fn check_baked(baked: &[glam::Affine3A], frame: &FrameInputs<'_>) -> Result<(), GpuError> {
+    let moved = (0..baked.len().max(frame.scene.instances.len()))
+        .find(|&i| baked.get(i) != frame.scene.instances.get(i).map(|inst| &inst.transform));
+    match moved {
+        None => Ok(()),
+        Some(i) => Err(GpuError::InvalidArgument(format!(
+            "baked AO was baked for the prepared instances, and instance {i} moved (or was \
+             added): prepare it again to re-bake"
+        ))),
     }
 }
 
 impl FrameTechnique for BakedVertexAo {
     fn passes(&self) -> &[&'static str] {
         &["baked ao"]
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        check_baked(&self.baked, frame)?;
+        self.clip_from_world = frame.camera.clip_from_world();
+        Ok(())
     }
 
     fn record(
@@ -649,13 +714,15 @@ impl FrameTechnique for BakedVertexAo {
 }
 
 /// Baked per-texel AO, prepared: the bake is done; its textures are uploaded, and the pass
-/// made, on the first record (which has the queue).
+/// made, on the first update (which has the queue).
 pub(crate) struct BakedTextureAo {
     bake: Option<TextureBake>,
     pass: Option<TextureAoPass>,
     format: wgpu::TextureFormat,
     depth: wgpu::TextureView,
     clip_from_world: Mat4,
+    /// The instance transforms the bake is of.
+    baked: Vec<glam::Affine3A>,
 }
 
 impl BakedTextureAo {
@@ -689,7 +756,8 @@ impl BakedTextureAo {
             pass: None,
             format: at.capabilities.visibility_format,
             depth: at.attachment("gnomon baked texture ao depth", CAMERA_DEPTH_FORMAT),
-            clip_from_world: at.camera.clip_from_world(),
+            clip_from_world: Mat4::IDENTITY,
+            baked: at.scene.instances.iter().map(|i| i.transform).collect(),
         })
     }
 }
@@ -699,22 +767,34 @@ impl FrameTechnique for BakedTextureAo {
         &["baked ao"]
     }
 
-    fn record(
+    /// The first update uploads the bake's textures.
+    fn update(
         &mut self,
-        _pass: usize,
-        targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
+        check_baked(&self.baked, frame)?;
         if let Some((textured, vertices, indices)) = self.bake.take() {
             self.pass = Some(TextureAoPass::new(
-                targets.device,
-                targets.queue,
+                device,
+                queue,
                 self.format,
                 &textured,
                 &vertices,
                 &indices,
             )?);
         }
+        self.clip_from_world = frame.camera.clip_from_world();
+        Ok(())
+    }
+
+    fn record(
+        &mut self,
+        _pass: usize,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
         if let Some(pass) = &self.pass {
             pass.record(
                 targets.queue,

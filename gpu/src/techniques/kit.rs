@@ -3,7 +3,7 @@
 //! proxy and the light a frame shades with, vertex uploads, and the one-frame render that
 //! the `render_*_visibility` functions share.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::render_target;
@@ -170,12 +170,20 @@ pub(crate) fn run_visibility<T: FrameTechnique>(
             device,
             capabilities: caps,
             scene,
-            camera,
             size,
             deferred: false,
         };
         let mut technique = make(&at)?;
         let gpu_scene = GpuScene::upload(device, caps, scene)?;
+        technique.update(
+            device,
+            gpu.queue(),
+            &FrameInputs {
+                scene,
+                camera,
+                time: 0.0,
+            },
+        )?;
         let vis = render_target(
             device,
             "gnomon visibility",

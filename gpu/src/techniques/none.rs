@@ -1,6 +1,6 @@
 //! No shadows: every pixel is lit. The timing baseline of every frame.
 
-use super::interface::{FrameTargets, FrameTechnique};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique};
 use crate::error::GpuError;
 use crate::passes::shading::clear_target;
 
@@ -10,6 +10,15 @@ pub(crate) struct Unshadowed;
 impl FrameTechnique for Unshadowed {
     fn passes(&self) -> &[&'static str] {
         &["clear visibility"]
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        _frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        Ok(())
     }
 
     fn record(

@@ -1,7 +1,7 @@
 //! Flat shadows (lecture, "Flat shadows") as a technique: one [`PlanarPass`] with its own
 //! depth-stencil target.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
@@ -37,7 +37,6 @@ impl Planar {
             at.device,
             at.capabilities.visibility_format,
             at.scene,
-            at.camera,
             receiver,
             plane,
             lift,
@@ -50,6 +49,15 @@ impl Planar {
 impl FrameTechnique for Planar {
     fn passes(&self) -> &[&'static str] {
         &["planar"]
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        self.pass.update(queue, frame.scene, frame.camera)
     }
 
     fn record(

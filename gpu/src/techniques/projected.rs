@@ -1,7 +1,7 @@
 //! Projected-texture shadows (lecture, "Using textures") as a technique: the occluder
 //! texture, then the receivers.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use super::shadow_map::{ShadowMapSettings, fit_for_camera};
 use super::{Technique, render_visibility};
 use crate::context::GpuContext;
@@ -16,6 +16,7 @@ use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
 pub(crate) struct Projected {
     pass: ProjectedTexturePass,
     depth: wgpu::TextureView,
+    resolution: u32,
 }
 
 impl Projected {
@@ -24,24 +25,35 @@ impl Projected {
         receivers: &[usize],
         resolution: u32,
     ) -> Result<Self, GpuError> {
-        let m = projected_light_matrix(at.scene, at.camera, resolution)?;
         let pass = ProjectedTexturePass::new(
             at.device,
             at.capabilities.visibility_format,
             at.scene,
-            at.camera,
             receivers,
-            m,
             resolution,
         )?;
         let depth = at.attachment("gnomon projected depth", CAMERA_DEPTH_FORMAT);
-        Ok(Self { pass, depth })
+        Ok(Self {
+            pass,
+            depth,
+            resolution,
+        })
     }
 }
 
 impl FrameTechnique for Projected {
     fn passes(&self) -> &[&'static str] {
         &["projected texture", "projected receivers"]
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        let m = projected_light_matrix(frame.scene, frame.camera, self.resolution)?;
+        self.pass.update(queue, frame.scene, frame.camera, m)
     }
 
     fn record(

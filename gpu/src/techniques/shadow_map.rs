@@ -2,13 +2,15 @@
 //! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
 //! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
-use super::kit::{frame_light, run_visibility, scene_bounds, view_range};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::kit::{area_light_proxy, frame_light, run_visibility, scene_bounds, view_range};
 use crate::capabilities::Capabilities;
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::CAMERA_DEPTH_FORMAT;
-use crate::lookup::{Filter, LookupBias, MAX_CASCADES, VisibilityFrame, VisibilityOutput};
+use crate::lookup::{
+    Filter, LightKind, LookupBias, MAX_CASCADES, VisibilityFrame, VisibilityOutput,
+};
 use crate::passes::shadow_depth::{DepthPassOptions, ShadowDepthPass, ShadowMapArray};
 use crate::passes::visibility::VisibilityPass;
 use crate::scene::main_light;
@@ -147,9 +149,13 @@ pub fn render_shadow_map_visibility(
 /// The shadow-map technique, prepared: the fitted maps, the depth pass into them and the
 /// camera's visibility pass; for SDSM, the reductions that fit the maps each frame.
 pub(crate) struct ShadowMapTechnique {
+    settings: ShadowMapSettings,
+    /// The map array's layers: the most maps the settings fit.
+    layers: u32,
+    /// The last frame's maps, splits and visibility frame.
     maps: Vec<Option<FocusedMap>>,
     splits: Vec<f32>,
-    frame: VisibilityFrame,
+    frame: Option<VisibilityFrame>,
     depth_pass: ShadowDepthPass,
     visibility_pass: VisibilityPass,
     array: ShadowMapArray,
@@ -167,15 +173,21 @@ struct SdsmStage {
     )>,
     range: crate::passes::depth_reduce::DepthReducePass,
     bounds: crate::passes::depth_reduce::SdsmBoundsPass,
-    camera: Camera,
     size: (u32, u32),
-    near: f32,
     count: usize,
     scheme: SplitScheme,
+    settings: ShadowMapSettings,
+    /// This frame's camera and light, set by the update.
+    view: Option<SdsmView>,
+}
+
+/// What SDSM's fit takes from the frame's inputs.
+struct SdsmView {
+    camera: Camera,
+    near: f32,
     direction: glam::Vec3,
     scene_bounds: Aabb,
     light: Light,
-    settings: ShadowMapSettings,
 }
 
 impl SdsmStage {
@@ -187,6 +199,7 @@ impl SdsmStage {
     /// Reduces this frame's depth and fits the cascades: the splits over the seen range,
     /// the maps over each cascade's box. A frame that sees nothing keeps no map (all lit).
     fn fit(&self, targets: &FrameTargets<'_>) -> Result<gnomon_shadowmath::Cascades, GpuError> {
+        let v = self.view.as_ref().ok_or_else(not_updated)?;
         let depth = match (&self.own_depth, targets.gbuffer) {
             (None, Some(g)) => &g.depth_view,
             (Some((gbuffer, pass)), _) => {
@@ -200,7 +213,7 @@ impl SdsmStage {
                     targets.queue,
                     &mut encoder,
                     targets.scene,
-                    self.camera.clip_from_world(),
+                    v.camera.clip_from_world(),
                     gbuffer,
                 );
                 targets.queue.submit([encoder.finish()]);
@@ -217,26 +230,26 @@ impl SdsmStage {
                 .reduce_on(targets.device, targets.queue, depth, self.size, false)?;
         if range.pixels == 0 {
             return Ok(gnomon_shadowmath::Cascades {
-                splits: split_distances_or_near(self.near, self.count, &self.scheme)?,
+                splits: split_distances_or_near(v.near, self.count, &self.scheme)?,
                 maps: vec![None; self.count],
             });
         }
         let bad = |e: String| GpuError::InvalidArgument(e);
         let splits = gnomon_shadowmath::sdsm::splits_from_depth_range(
-            self.near,
-            range.view_depths(&self.camera),
+            v.near,
+            range.view_depths(&v.camera),
             self.count,
             &self.scheme,
         )
         .map_err(|e| bad(e.to_string()))?;
-        let view = gnomon_shadowmath::sdsm::light_view(self.direction, self.camera.forward)
+        let view = gnomon_shadowmath::sdsm::light_view(v.direction, v.camera.forward)
             .map_err(|e| bad(e.to_string()))?;
         let boxes = self.bounds.reduce_on(
             targets.device,
             targets.queue,
             depth,
             self.size,
-            &self.camera,
+            &v.camera,
             view,
             &splits,
         )?;
@@ -253,7 +266,7 @@ impl SdsmStage {
             view,
             splits,
             &padded,
-            &self.scene_bounds,
+            &v.scene_bounds,
         ))
     }
 }
@@ -279,31 +292,23 @@ impl ShadowMapTechnique {
             .filter
             .validate()
             .map_err(GpuError::InvalidArgument)?;
-        // An area main light is seen through its proxy spot light: one perspective map
-        // from its centre, for PCF and PCSS.
-        let proxy = match at.scene.lights.first() {
-            Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
-                Some(super::kit::area_light_proxy(at.scene, at.camera)?)
-            }
-            _ => None,
+        // An area main light is seen through its proxy spot light (fitted each frame): one
+        // perspective map from its centre, for PCF and PCSS.
+        let kind = match at.scene.lights.first() {
+            Some(gnomon_geometry::scene::SceneLight::Area(_)) => LightKind::Spot,
+            _ => main_light(at.scene)?.into(),
         };
-        let scene = proxy.as_ref().map_or(at.scene, |p| &p.scene);
-        let at = &Prepare { scene, ..*at };
-        let light = main_light(at.scene)?;
-        if settings.filter.searches_blockers() && !matches!(light, Light::Spot { .. }) {
+        if settings.filter.searches_blockers() && kind != LightKind::Spot {
             return Err(GpuError::InvalidArgument(
                 "PCSS needs a light with a position and one perspective map: a spot light, or \
                  an area light through its proxy (area_light_proxy)"
                     .into(),
             ));
         }
-        let fitted = fit_for_camera(at.scene, at.camera, &light, settings)?;
-        let frame = visibility_frame(at.camera, &light, &fitted, settings);
+        let layers = map_layers(kind, settings)?;
         let device = at.device;
-        let sdsm = match (&settings.partition, light) {
-            (Partition::Sdsm { count, scheme }, Light::Directional { direction }) => {
-                let bounds = scene_bounds(at.scene)
-                    .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+        let sdsm = match (&settings.partition, kind) {
+            (Partition::Sdsm { count, scheme }, LightKind::Directional) => {
                 // A deferred frame's own G-buffer holds the camera's depth.
                 let own_depth = if at.deferred {
                     None
@@ -323,75 +328,74 @@ impl ShadowMapTechnique {
                         device,
                         at.capabilities,
                     )?,
-                    camera: *at.camera,
                     size: at.size,
-                    near: view_range(at.camera, &bounds).0,
                     count: *count,
                     scheme: scheme.clone(),
-                    direction,
-                    scene_bounds: bounds,
-                    light,
+                    view: None,
                     settings: settings.clone(),
                 })
             }
             _ => None,
         };
+        let depth = match kind {
+            LightKind::Point => settings.depth.mirrored(),
+            _ => settings.depth,
+        };
         Ok(Self {
-            depth_pass: ShadowDepthPass::new(device, depth_options(&light, settings)),
+            settings: settings.clone(),
+            layers,
+            depth_pass: ShadowDepthPass::new(device, depth),
             visibility_pass: VisibilityPass::new(device, at.capabilities),
-            array: ShadowMapArray::new(
-                device,
-                at.capabilities,
-                settings.focus.resolution,
-                fitted.maps.len() as u32,
-            ),
+            array: ShadowMapArray::new(device, at.capabilities, settings.focus.resolution, layers),
             camera_depth: at.attachment("gnomon camera depth", CAMERA_DEPTH_FORMAT),
-            maps: fitted.maps,
-            splits: fitted.splits,
-            frame,
+            maps: Vec::new(),
+            splits: Vec::new(),
+            frame: None,
             sdsm,
         })
     }
-}
 
-impl ShadowMapTechnique {
     /// The visibility pass's frame: the maps' matrices and the light.
-    pub(crate) fn frame(&self) -> &VisibilityFrame {
-        &self.frame
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] before the first [`FrameTechnique::update`].
+    pub(crate) fn frame(&self) -> Result<&VisibilityFrame, GpuError> {
+        self.frame.as_ref().ok_or_else(not_updated)
     }
 
     /// The map array the depth pass renders.
     pub(crate) fn array(&self) -> &ShadowMapArray {
         &self.array
     }
+}
 
-    /// Refits the maps for `scene`'s main light (another light of the same kind, giving
-    /// the same number of maps), keeping the passes and the map array: accumulation moves
-    /// one technique over the light's samples this way.
-    pub(crate) fn relight(
-        &mut self,
-        scene: &Scene,
-        camera: &Camera,
-        settings: &ShadowMapSettings,
-    ) -> Result<(), GpuError> {
-        if self.sdsm.is_some() {
-            return Err(GpuError::InvalidArgument(
-                "SDSM fits its maps each frame; relighting it is not supported".into(),
-            ));
+/// The error of a technique recorded before its first update.
+pub(crate) fn not_updated() -> GpuError {
+    GpuError::InvalidArgument("a technique was recorded before its first update".into())
+}
+
+/// The most maps `settings` can fit for a light of `kind`: the layers of the map array.
+fn map_layers(kind: LightKind, settings: &ShadowMapSettings) -> Result<u32, GpuError> {
+    Ok(match kind {
+        LightKind::Point => 6,
+        LightKind::Spot => 1,
+        LightKind::Directional if settings.map_override.is_some() => 1,
+        LightKind::Directional => match (&settings.partition, &settings.cascades) {
+            (Partition::Faces, _) => MAX_CASCADES as u32,
+            (Partition::Sdsm { count, .. }, _) => (*count).clamp(1, MAX_CASCADES) as u32,
+            (Partition::None, Some(c)) => c.count.clamp(1, MAX_CASCADES) as u32,
+            (Partition::None, None) => 1,
+        },
+    })
+}
+
+impl From<Light> for LightKind {
+    fn from(light: Light) -> Self {
+        match light {
+            Light::Directional { .. } => Self::Directional,
+            Light::Spot { .. } => Self::Spot,
+            Light::Point { .. } => Self::Point,
         }
-        let light = main_light(scene)?;
-        let fitted = fit_for_camera(scene, camera, &light, settings)?;
-        if fitted.maps.len() != self.maps.len() {
-            return Err(GpuError::InvalidArgument(format!(
-                "relighting {} maps with a light that needs {}",
-                self.maps.len(),
-                fitted.maps.len()
-            )));
-        }
-        self.frame = visibility_frame(camera, &light, &fitted, settings);
-        self.maps = fitted.maps;
-        self.splits = fitted.splits;
-        Ok(())
     }
 }
 
@@ -402,6 +406,57 @@ impl FrameTechnique for ShadowMapTechnique {
         } else {
             &["shadow depth", "visibility"]
         }
+    }
+
+    /// Fits the maps to the frame's camera and main light (an area light through its
+    /// proxy spot light); SDSM fits them in its first pass, from this frame's depth.
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        let proxy = match frame.scene.lights.first() {
+            Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
+                Some(area_light_proxy(frame.scene, frame.camera)?)
+            }
+            _ => None,
+        };
+        let scene = proxy.as_ref().map_or(frame.scene, |p| &p.scene);
+        let light = main_light(scene)?;
+        let fitted = fit_for_camera(scene, frame.camera, &light, &self.settings)?;
+        if fitted.maps.len() > self.layers as usize {
+            return Err(GpuError::InvalidArgument(format!(
+                "the frame's light needs {} maps; the technique was prepared for {}",
+                fitted.maps.len(),
+                self.layers
+            )));
+        }
+        if let Some(stage) = &mut self.sdsm {
+            let Light::Directional { direction } = light else {
+                return Err(GpuError::InvalidArgument(
+                    "SDSM was prepared for a directional main light".into(),
+                ));
+            };
+            let bounds = scene_bounds(scene)
+                .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+            stage.view = Some(SdsmView {
+                camera: *frame.camera,
+                near: view_range(frame.camera, &bounds).0,
+                direction,
+                scene_bounds: bounds,
+                light,
+            });
+        }
+        self.frame = Some(visibility_frame(
+            frame.camera,
+            &light,
+            &fitted,
+            &self.settings,
+        ));
+        self.maps = fitted.maps;
+        self.splits = fitted.splits;
+        Ok(())
     }
 
     fn record(
@@ -418,8 +473,13 @@ impl FrameTechnique for ShadowMapTechnique {
                     splits: cascades.splits,
                     wedges: None,
                 };
-                self.frame =
-                    visibility_frame(&stage.camera, &stage.light, &fitted, &stage.settings);
+                let v = stage.view.as_ref().ok_or_else(not_updated)?;
+                self.frame = Some(visibility_frame(
+                    &v.camera,
+                    &v.light,
+                    &fitted,
+                    &stage.settings,
+                ));
                 self.maps = fitted.maps;
                 self.splits = fitted.splits;
                 return Ok(());
@@ -428,8 +488,9 @@ impl FrameTechnique for ShadowMapTechnique {
         } else {
             pass
         };
+        let frame = self.frame.as_ref().ok_or_else(not_updated)?;
         if pass == 0 {
-            let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = self.frame.light_clip_from_world
+            let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = frame.light_clip_from_world
                 [..self.maps.len()]
                 .iter()
                 .copied()
@@ -443,7 +504,7 @@ impl FrameTechnique for ShadowMapTechnique {
                 targets.queue,
                 encoder,
                 targets.scene,
-                &self.frame,
+                frame,
                 &self.array.array_view,
                 targets.visibility,
                 &self.camera_depth,
@@ -474,15 +535,6 @@ pub(crate) fn check_shadow_map(
         });
     }
     Ok(())
-}
-
-/// The depth pass's options for this light: cube faces are mirrored.
-pub(crate) fn depth_options(light: &Light, settings: &ShadowMapSettings) -> DepthPassOptions {
-    if matches!(light, Light::Point { .. }) {
-        settings.depth.mirrored()
-    } else {
-        settings.depth
-    }
 }
 
 /// What a fit gives the frame: the maps, their splits, and a face partition's wedges.

@@ -22,7 +22,7 @@
 //! - **Corners**: each quad runs its own width past both ends of its edge, so the
 //!   smoothies of a convex corner overlap in a square, not a rounded corner.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use super::kit::scene_bounds;
 use super::kit::{area_light_proxy, run_visibility, upload_vertices};
 use super::stencil_volume::world_mesh;
@@ -32,7 +32,7 @@ use crate::kit::render_target;
 use crate::passes::deferred::{GBuffer, GBufferPass, gbuffer_format};
 use crate::passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
 use glam::{Mat4, Vec3};
-use gnomon_geometry::scene::Scene;
+use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_geometry::silhouette::{Caster, OpenMeshPolicy, Silhouette, VolumeLight};
 use gnomon_shadowmath::{Camera, Light, spot_light_matrix};
 
@@ -78,7 +78,10 @@ pub(crate) struct Smoothies {
     light_map: GBuffer,
     buffer: wgpu::TextureView,
     buffer_depth: wgpu::TextureView,
-    casters: Vec<Caster>,
+    /// Per casting instance: its index, the transform its world-space caster was built
+    /// with, and the caster.
+    casters: Vec<(usize, glam::Affine3A, Caster)>,
+    policy: gnomon_geometry::silhouette::OpenMeshPolicy,
     silhouette: Silhouette,
     light: VolumeLight,
     centre: Vec3,
@@ -92,6 +95,8 @@ pub(crate) struct Smoothies {
     vertex_data: Vec<SmoothieVertex>,
     names: &'static [&'static str],
     pub(crate) stats: SmoothieStats,
+    /// The first update has set the frame.
+    updated: bool,
 }
 
 impl Smoothies {
@@ -105,48 +110,21 @@ impl Smoothies {
                 settings.resolution
             )));
         }
-        let proxy = area_light_proxy(at.scene, at.camera)?;
-        let Light::Spot {
-            half_angle_radians, ..
-        } = proxy.spot
-        else {
-            return Err(bad("the area light's proxy is not a spot light".into()));
+        let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
+            return Err(bad("smoothies need an area main light".into()));
         };
-        let bounds =
-            scene_bounds(at.scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
-        let light_from_world = spot_light_matrix(&proxy.spot, &bounds)
-            .ok_or_else(|| bad("the scene lies behind the area light".into()))?;
-        let centre = proxy.area.centre;
-        let light_size = proxy.area.size_world();
-        // As wide as the outer half of the widest penumbra: the nearest caster over the
-        // farthest receiver, in the light's NDC.
-        let farthest = bounds
-            .corners()
-            .iter()
-            .map(|c| c.distance(centre))
-            .fold(0.0_f32, f32::max);
-        let nearest = proxy.nearest_caster.min(farthest);
-        let widest = 0.5 * light_size * (farthest - nearest)
-            / (nearest * farthest)
-            / half_angle_radians.tan();
-        let width = widest.clamp(1e-4, MAX_SMOOTHIE_WIDTH);
         let mut casters = Vec::new();
         for (i, inst) in at.scene.instances.iter().enumerate() {
-            let mesh = &at.scene.meshes[inst.mesh];
-            if !inst.caster || mesh.is_empty() {
-                continue;
+            if inst.caster && !at.scene.meshes[inst.mesh].is_empty() {
+                casters.push((
+                    i,
+                    inst.transform,
+                    smoothie_caster(at.scene, i, settings.policy)?,
+                ));
             }
-            let world =
-                world_mesh(mesh, inst.transform).map_err(|e| bad(format!("instance {i}: {e}")))?;
-            casters.push(Caster::new(&world, settings.policy).map_err(|e| {
-                bad(format!(
-                    "instance {i} (mesh {}) has no silhouette for smoothies under {:?}: {e}",
-                    inst.mesh, settings.policy
-                ))
-            })?);
         }
         let light = VolumeLight::from(
-            Light::point(centre).map_err(|e| bad(format!("the light's centre: {e}")))?,
+            Light::point(area.centre).map_err(|e| bad(format!("the light's centre: {e}")))?,
         );
         let device = at.device;
         let side = (settings.resolution, settings.resolution);
@@ -187,15 +165,17 @@ impl Smoothies {
             buffer,
             buffer_depth,
             casters,
+            policy: settings.policy,
             silhouette: Silhouette::new(),
             light,
-            centre,
-            light_size,
-            half_angle: half_angle_radians,
+            centre: area.centre,
+            light_size: area.size_world(),
+            half_angle: 0.0,
             resolution: settings.resolution,
-            light_from_world,
-            clip_from_world: at.camera.clip_from_world(),
-            width,
+            light_from_world: Mat4::IDENTITY,
+            clip_from_world: Mat4::IDENTITY,
+            width: 0.0,
+            updated: false,
             vertices: None,
             vertex_data: Vec::new(),
             names,
@@ -203,14 +183,70 @@ impl Smoothies {
         })
     }
 
+    /// Takes the frame's area light and camera: the proxy spot light's map, the smoothies'
+    /// width, and the casters of instances that moved.
+    fn take_frame(&mut self, frame: &FrameInputs<'_>) -> Result<(), GpuError> {
+        let bad = |m: String| GpuError::InvalidArgument(m);
+        let proxy = area_light_proxy(frame.scene, frame.camera)?;
+        let Light::Spot {
+            half_angle_radians, ..
+        } = proxy.spot
+        else {
+            return Err(bad("the area light's proxy is not a spot light".into()));
+        };
+        let bounds =
+            scene_bounds(frame.scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
+        let light_from_world = spot_light_matrix(&proxy.spot, &bounds)
+            .ok_or_else(|| bad("the scene lies behind the area light".into()))?;
+        let centre = proxy.area.centre;
+        let light_size = proxy.area.size_world();
+        // As wide as the outer half of the widest penumbra: the nearest caster over the
+        // farthest receiver, in the light's NDC.
+        let farthest = bounds
+            .corners()
+            .iter()
+            .map(|c| c.distance(centre))
+            .fold(0.0_f32, f32::max);
+        let nearest = proxy.nearest_caster.min(farthest);
+        let widest = 0.5 * light_size * (farthest - nearest)
+            / (nearest * farthest)
+            / half_angle_radians.tan();
+        for (i, transform, caster) in &mut self.casters {
+            let now = frame
+                .scene
+                .instances
+                .get(*i)
+                .ok_or_else(|| bad(format!("the frame's scene has no instance {i}")))?
+                .transform;
+            if now != *transform {
+                *caster = smoothie_caster(frame.scene, *i, self.policy)?;
+                *transform = now;
+            }
+        }
+        self.light = VolumeLight::from(
+            Light::point(centre).map_err(|e| bad(format!("the light's centre: {e}")))?,
+        );
+        self.centre = centre;
+        self.light_size = light_size;
+        self.half_angle = half_angle_radians;
+        self.light_from_world = light_from_world;
+        self.clip_from_world = frame.camera.clip_from_world();
+        self.width = widest.clamp(1e-4, MAX_SMOOTHIE_WIDTH);
+        self.updated = true;
+        Ok(())
+    }
+
     /// The CPU step: every caster's silhouette and its smoothies, into the vertex buffer.
     fn build(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), GpuError> {
+        if !self.updated {
+            return Err(super::shadow_map::not_updated());
+        }
         self.vertex_data.clear();
         let mut stats = SmoothieStats {
             width: self.width,
             ..SmoothieStats::default()
         };
-        for c in &self.casters {
+        for (_, _, c) in &self.casters {
             c.silhouette(self.light, &mut self.silhouette)
                 .map_err(|e| GpuError::InvalidArgument(format!("smoothies: {e}")))?;
             let at = c.positions();
@@ -237,9 +273,35 @@ impl Smoothies {
     }
 }
 
+/// The world-space caster of instance `i` of `scene`, for smoothies.
+fn smoothie_caster(
+    scene: &Scene,
+    i: usize,
+    policy: gnomon_geometry::silhouette::OpenMeshPolicy,
+) -> Result<Caster, GpuError> {
+    let inst = &scene.instances[i];
+    let world = world_mesh(&scene.meshes[inst.mesh], inst.transform)
+        .map_err(|e| GpuError::InvalidArgument(format!("instance {i}: {e}")))?;
+    Caster::new(&world, policy).map_err(|e| {
+        GpuError::InvalidArgument(format!(
+            "instance {i} (mesh {}) has no silhouette for smoothies under {policy:?}: {e}",
+            inst.mesh
+        ))
+    })
+}
+
 impl FrameTechnique for Smoothies {
     fn passes(&self) -> &[&'static str] {
         self.names
+    }
+
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        self.take_frame(frame)
     }
 
     fn record(

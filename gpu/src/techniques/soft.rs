@@ -8,8 +8,9 @@
 //!   volume: the lecture's "soft shadows through sampling", and the GPU's estimate of what the
 //!   ray-traced reference computes.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use super::kit::area_light_proxy;
+use super::shadow_map::ShadowMapTechnique;
 use super::stencil_volume::StencilVolumes;
 use crate::error::GpuError;
 use crate::kit::render_target;
@@ -17,7 +18,7 @@ use crate::passes::accumulate::AccumulatePass;
 use crate::techniques::shadow_map::ShadowMapSettings;
 use crate::techniques::stencil_volume::StencilVolumeSettings;
 use gnomon_geometry::scene::{Scene, SceneLight};
-use gnomon_shadowmath::{Camera, Light};
+use gnomon_shadowmath::{AreaLight, Camera, Light};
 
 /// How each hard sample of [`AccumulationSettings`] is rendered.
 // Settings, made once per frame: the size of the larger variant does not matter.
@@ -89,20 +90,22 @@ impl AccumulationSettings {
     }
 }
 
-/// The accumulation technique, prepared: the light samples and the scenes that carry them.
+/// The accumulation technique, prepared: the light's strata, one hard technique moved
+/// over the samples, and the running sum.
 pub(crate) struct Accumulation {
-    scenes: Vec<Scene>,
+    /// The strata of the unit square, in the order they are summed.
+    strata: Vec<glam::Vec2>,
     sample: SampleTechnique,
-    capabilities: crate::Capabilities,
-    camera: Camera,
-    size: (u32, u32),
-    /// The frame is deferred (its stencil-volume samples read the G-buffer's depth).
-    deferred: bool,
     pass: AccumulatePass,
     sums: [wgpu::Texture; 2],
     sample_target: wgpu::Texture,
-    /// Shadow-map samples: one technique, refitted to each sample in turn.
-    map: Option<super::shadow_map::ShadowMapTechnique>,
+    /// The hard technique, updated to each sample's light in turn.
+    hard: Box<dyn FrameTechnique>,
+    /// This frame's scene with the proxy's light in place of the area light, and the
+    /// camera: each sample replaces the light.
+    frame: Option<(Scene, AreaLight, Light, Camera)>,
+    /// The inputs the running sum is of: a progressive sum restarts when they change.
+    summed: Option<(Camera, Scene)>,
     /// Progressive mode's samples per frame.
     per_frame: Option<u32>,
     /// Samples in the running sum.
@@ -125,7 +128,9 @@ impl Accumulation {
                 side * side
             )));
         }
-        let proxy = area_light_proxy(at.scene, at.camera)?;
+        let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
+            return Err(bad("soft shadows need an area main light".into()));
+        };
         if settings.per_frame == Some(0) {
             return Err(bad(
                 "progressive accumulation needs at least 1 sample a frame".into(),
@@ -139,30 +144,6 @@ impl Accumulation {
             let j = (rng.next_u64() % (i as u64 + 1)) as usize;
             strata.swap(i, j);
         }
-        let scenes = strata
-            .into_iter()
-            .map(|s| {
-                let q = proxy.area.point(s);
-                let light = match &settings.sample {
-                    SampleTechnique::ShadowMap(_) => {
-                        let Light::Spot {
-                            direction,
-                            half_angle_radians,
-                            ..
-                        } = proxy.spot
-                        else {
-                            unreachable!("the proxy is a spot light")
-                        };
-                        Light::spot(q, direction, half_angle_radians)
-                    }
-                    SampleTechnique::StencilVolume(_) => Light::point(q),
-                }
-                .map_err(|e| bad(format!("light sample {q}: {e}")))?;
-                let mut scene = proxy.scene.clone();
-                scene.lights[0] = SceneLight::Hard(light);
-                Ok(scene)
-            })
-            .collect::<Result<Vec<_>, GpuError>>()?;
         if let SampleTechnique::ShadowMap(s) = &settings.sample
             && (s.cascades.is_some() || s.focus.warp != gnomon_shadowmath::Warp::None)
         {
@@ -181,37 +162,61 @@ impl Accumulation {
                 wgpu::TextureUsages::TEXTURE_BINDING,
             )
         };
-        // Prepare the first sample now, so that bad settings fail here, not mid-frame.
-        let first = Prepare {
-            scene: &scenes[0],
-            ..*at
-        };
-        let map = match &settings.sample {
-            SampleTechnique::ShadowMap(s) => {
-                Some(super::shadow_map::ShadowMapTechnique::prepare(&first, s)?)
-            }
+        // The hard technique, prepared for a scene whose main light is a sample's kind:
+        // a spot light (the area light through its proxy) or a point light.
+        let hard: Box<dyn FrameTechnique> = match &settings.sample {
+            SampleTechnique::ShadowMap(s) => Box::new(ShadowMapTechnique::prepare(at, s)?),
             SampleTechnique::StencilVolume(s) => {
-                StencilVolumes::prepare(&first, s)?;
-                None
+                let mut layout = at.scene.clone();
+                layout.lights[0] = SceneLight::Hard(
+                    Light::point(area.centre)
+                        .map_err(|e| bad(format!("light sample {}: {e}", area.centre)))?,
+                );
+                Box::new(StencilVolumes::prepare(
+                    &Prepare {
+                        scene: &layout,
+                        ..*at
+                    },
+                    s,
+                )?)
             }
         };
         Ok(Self {
-            scenes,
+            strata,
             sample: settings.sample.clone(),
-            capabilities: at.capabilities.clone(),
-            camera: *at.camera,
-            size: at.size,
-            deferred: at.deferred,
             pass: AccumulatePass::new(device, format),
             sums: [
                 target("gnomon accumulation sum a"),
                 target("gnomon accumulation sum b"),
             ],
             sample_target: target("gnomon accumulation sample"),
-            map,
+            hard,
+            frame: None,
+            summed: None,
             per_frame: settings.per_frame,
             done: 0,
         })
+    }
+
+    /// The main light of sample `k`: a spot light at the stratum's point of the area
+    /// light, aimed as the proxy is, or a point light there.
+    fn sample_light(&self, area: &AreaLight, spot: &Light, k: usize) -> Result<Light, GpuError> {
+        let q = area.point(self.strata[k]);
+        match &self.sample {
+            SampleTechnique::ShadowMap(_) => {
+                let Light::Spot {
+                    direction,
+                    half_angle_radians,
+                    ..
+                } = *spot
+                else {
+                    unreachable!("the proxy is a spot light")
+                };
+                Light::spot(q, direction, half_angle_radians)
+            }
+            SampleTechnique::StencilVolume(_) => Light::point(q),
+        }
+        .map_err(|e| GpuError::InvalidArgument(format!("light sample {q}: {e}")))
     }
 }
 
@@ -224,10 +229,33 @@ impl FrameTechnique for Accumulation {
         &["hard samples", "average"]
     }
 
-    /// The samples are recorded and submitted one at a time inside pass 0 (one shadow map
-    /// refitted to each sample, or one sample's volumes at a time), so that only one
-    /// sample's resources exist at once; the caller's encoder gets the final average. GPU timestamps around pass 0 therefore cover none of its samples: its
-    /// CPU wall-clock (submit and wait) is its cost.
+    /// Aims the proxy for the frame's camera; a progressive sum restarts when the camera,
+    /// the light or an instance moved.
+    fn update(
+        &mut self,
+        _device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        let proxy = area_light_proxy(frame.scene, frame.camera)?;
+        let same = self.summed.as_ref().is_some_and(|(c, s)| {
+            c == frame.camera
+                && s.lights == frame.scene.lights
+                && s.instances == frame.scene.instances
+        });
+        if !same {
+            self.done = 0;
+            self.summed = Some((*frame.camera, frame.scene.clone()));
+        }
+        self.frame = Some((proxy.scene, proxy.area, proxy.spot, *frame.camera));
+        Ok(())
+    }
+
+    /// The samples are recorded and submitted one at a time inside pass 0 (the hard
+    /// technique updated to each sample's light), so that only one sample's resources
+    /// exist at once; the caller's encoder gets the final average. GPU timestamps around
+    /// pass 0 therefore cover none of its samples: its CPU wall-clock (submit and wait) is
+    /// its cost.
     fn record(
         &mut self,
         pass: usize,
@@ -236,9 +264,12 @@ impl FrameTechnique for Accumulation {
     ) -> Result<(), GpuError> {
         let (device, queue) = (targets.device, targets.queue);
         let sums = [view(&self.sums[0]), view(&self.sums[1])];
-        let n = self.scenes.len();
+        let n = self.strata.len();
         if pass == 0 {
             let sample_view = view(&self.sample_target);
+            let Some((mut scene, area, spot, camera)) = self.frame.take() else {
+                return Err(super::shadow_map::not_updated());
+            };
             // Every sample each frame, or the next batch of a progressive sum.
             let (start, end) = match self.per_frame {
                 None => (0, n),
@@ -247,7 +278,8 @@ impl FrameTechnique for Accumulation {
             self.done = end;
             // The running sum starts at 0: the first step adds the first sample to itself
             // weighted 0.
-            for (k, scene) in self.scenes.iter().enumerate().take(end).skip(start) {
+            for k in start..end {
+                scene.lights[0] = SceneLight::Hard(self.sample_light(&area, &spot, k)?);
                 let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("gnomon accumulation sample"),
                 });
@@ -255,27 +287,14 @@ impl FrameTechnique for Accumulation {
                     visibility: &sample_view,
                     ..*targets
                 };
-                if let (Some(map), SampleTechnique::ShadowMap(settings)) =
-                    (&mut self.map, &self.sample)
-                {
-                    // Every sample, the first too: a later frame starts where the last ended.
-                    map.relight(scene, &self.camera, settings)?;
-                    for p in 0..map.passes().len() {
-                        map.record(p, &sample_targets, &mut sub)?;
-                    }
-                } else if let SampleTechnique::StencilVolume(settings) = &self.sample {
-                    let at = Prepare {
-                        device,
-                        capabilities: &self.capabilities,
-                        scene,
-                        camera: &self.camera,
-                        size: self.size,
-                        deferred: self.deferred,
-                    };
-                    let mut sample = StencilVolumes::prepare(&at, settings)?;
-                    for p in 0..sample.passes().len() {
-                        sample.record(p, &sample_targets, &mut sub)?;
-                    }
+                let inputs = FrameInputs {
+                    scene: &scene,
+                    camera: &camera,
+                    time: 0.0,
+                };
+                self.hard.update(device, queue, &inputs)?;
+                for p in 0..self.hard.passes().len() {
+                    self.hard.record(p, &sample_targets, &mut sub)?;
                 }
                 let (from, to) = (&sums[k % 2], &sums[(k + 1) % 2]);
                 let step = if k == 0 {
@@ -291,6 +310,7 @@ impl FrameTechnique for Accumulation {
                         .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
                 }
             }
+            self.frame = Some((scene, area, spot, camera));
             Ok(())
         } else {
             let done = self.done.max(1);

@@ -11,7 +11,7 @@
 //! technique for that caster, because a picture that mixes techniques without saying so
 //! would be measured as if it were one.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use super::kit::run_visibility;
 use crate::context::GpuContext;
 use crate::error::GpuError;
@@ -103,7 +103,11 @@ pub struct VolumeStats {
 
 /// One caster instance, in world space.
 struct WorldCaster {
-    caster: Caster,
+    /// The instance, and the transform its caster was built with.
+    instance: usize,
+    transform: glam::Affine3A,
+    /// `None` for a receiver that casts nothing.
+    caster: Option<Caster>,
     z_fail: bool,
     culled: bool,
     /// Its arrays on the GPU, for GPU silhouettes.
@@ -112,6 +116,10 @@ struct WorldCaster {
 
 pub(crate) struct StencilVolumes {
     pass: StencilVolumePass,
+    settings: StencilVolumeSettings,
+    size: (u32, u32),
+    /// The first update has set the frame.
+    updated: bool,
     light: VolumeLight,
     extrusion: Extrusion,
     casters: Vec<WorldCaster>,
@@ -155,6 +163,35 @@ pub(crate) fn world_mesh(mesh: &Mesh, transform: glam::Affine3A) -> Result<Mesh,
     Ok(m)
 }
 
+/// The world-space caster of instance `i` of `scene`.
+fn world_caster(scene: &Scene, i: usize, policy: OpenMeshPolicy) -> Result<Caster, GpuError> {
+    let inst = &scene.instances[i];
+    let world = world_mesh(&scene.meshes[inst.mesh], inst.transform)
+        .map_err(|e| GpuError::InvalidArgument(format!("instance {i}: {e}")))?;
+    Caster::new(&world, policy).map_err(|e| {
+        GpuError::InvalidArgument(format!(
+            "instance {i} (mesh {}) cannot cast a shadow volume under {policy:?}: {e}",
+            inst.mesh
+        ))
+    })
+}
+
+/// A volume vertex or index buffer of `bytes` (never zero-sized: an empty scene still
+/// binds a buffer, and draws nothing).
+fn volume_buffer(
+    device: &wgpu::Device,
+    label: &str,
+    bytes: usize,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: (bytes.max(16) as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 impl StencilVolumes {
     pub(crate) fn prepare(
         at: &Prepare<'_>,
@@ -163,34 +200,12 @@ impl StencilVolumes {
         let caps = at.capabilities;
         let scene = at.scene;
         let light = main_light(scene)?;
-        let volume_light = VolumeLight::from(light)
+        VolumeLight::from(light)
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
         let bad = |e: String| GpuError::InvalidArgument(e);
-        let (volume_camera, extrusion, unclipped) = match settings.extrusion {
-            ExtrusionMode::InfiniteFar => {
-                let Projection::Perspective {
-                    fov_y_radians,
-                    aspect,
-                    near,
-                    ..
-                } = at.camera.projection
-                else {
-                    return Err(bad(
-                        "infinite shadow volumes need a perspective camera; use a finite \
-                         extrusion with an orthographic one"
-                            .into(),
-                    ));
-                };
-                let mut c = *at.camera;
-                c.projection = Projection::Perspective {
-                    fov_y_radians,
-                    aspect,
-                    near,
-                    far: None,
-                };
-                (c, Extrusion::Infinite, false)
-            }
+        let unclipped = match settings.extrusion {
+            ExtrusionMode::InfiniteFar => false,
             ExtrusionMode::UnclippedDepth => {
                 if !caps.unclipped_depth {
                     return Err(GpuError::Unsupported {
@@ -198,14 +213,7 @@ impl StencilVolumes {
                         needs: "wgpu::Features::DEPTH_CLIP_CONTROL (unclipped depth)".into(),
                     });
                 }
-                if matches!(at.camera.projection, Projection::Orthographic { .. }) {
-                    return Err(bad(
-                        "infinite shadow volumes need a perspective camera; use a finite \
-                         extrusion with an orthographic one"
-                            .into(),
-                    ));
-                }
-                (*at.camera, Extrusion::Infinite, true)
+                true
             }
             ExtrusionMode::Finite { distance } => {
                 if !(distance.is_finite() && distance > 0.0) {
@@ -213,113 +221,30 @@ impl StencilVolumes {
                         "finite extrusion distance {distance} must be positive"
                     )));
                 }
-                (*at.camera, Extrusion::Finite { distance }, false)
+                false
             }
         };
-        let volume_camera = volume_camera.with_reverse_z(false);
-
-        // World-space casters, and the receivers' spheres for CC culling.
-        let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
-        let (near, far) = view_range(at.camera, &bounds);
-        let view = Frustum::slice(at.camera, near, far).map_err(|e| bad(e.to_string()))?;
-        let mut receivers: Vec<Sphere> = Vec::new();
-        let mut receivers_box: Option<Aabb> = None;
+        // World-space casters (rebuilt by the update for an instance that moves).
         let mut casters = Vec::new();
         for (i, inst) in scene.instances.iter().enumerate() {
             let mesh = &scene.meshes[inst.mesh];
             if !(inst.caster || inst.receiver) || mesh.is_empty() {
                 continue;
             }
-            let world =
-                world_mesh(mesh, inst.transform).map_err(|e| bad(format!("instance {i}: {e}")))?;
-            let Some(b) = world.bounds() else { continue };
-            if inst.receiver {
-                // The visible part of the receiver's box, or nothing when it is out of view.
-                let visible = view.intersect_aabb(&b);
-                if let Some(v) = Aabb::from_points(visible) {
-                    receivers.push(Sphere::around(&v));
-                    receivers_box = Some(receivers_box.map_or(v, |r| r.union(&v)));
-                }
-            }
-            if !inst.caster {
-                continue;
-            }
-            let caster = Caster::new(&world, settings.policy).map_err(|e| {
-                bad(format!(
-                    "instance {i} (mesh {}) cannot cast a shadow volume under {:?}: {e}",
-                    inst.mesh, settings.policy
-                ))
-            })?;
-            let cb = caster.bounds();
-            let z_fail = match settings.mode {
-                VolumeMode::ZPass => false,
-                VolumeMode::ZFail => true,
-                VolumeMode::Auto => needs_z_fail(&cb, volume_light, &volume_camera),
-            };
             casters.push(WorldCaster {
-                caster,
-                z_fail,
+                instance: i,
+                transform: inst.transform,
+                caster: if inst.caster {
+                    Some(world_caster(scene, i, settings.policy)?)
+                } else {
+                    None
+                },
+                z_fail: false,
                 culled: false,
                 gpu: None,
             });
         }
-        if settings.cc_culling {
-            for c in &mut casters {
-                let s = Sphere::around(&c.caster.bounds());
-                c.culled = !receivers
-                    .iter()
-                    .any(|&r| shadow_can_reach(s, volume_light, r));
-            }
-        }
-        // Shadows matter only on receivers in view: scissor to their box (`None`: no
-        // receiver is in view, and no volume is drawn).
-        let scissor = receivers_box.and_then(|b| {
-            light_scissor(
-                &volume_camera.clip_from_world(),
-                Sphere::around(&b),
-                at.size.0,
-                at.size.1,
-            )
-        });
-        let (mut vertex_cap, mut index_cap) = (0usize, 0usize);
-        for c in casters.iter().filter(|c| !c.culled) {
-            vertex_cap += 2 * c.caster.positions().len();
-            index_cap += 6 * c.caster.max_silhouette_edges() + 6 * c.caster.face_count();
-        }
-        if vertex_cap > caps.max_index_value as usize + 1 {
-            return Err(GpuError::Unsupported {
-                technique: "these shadow volumes".into(),
-                needs: format!(
-                    "index values up to {vertex_cap} (the adapter's largest index is {})",
-                    caps.max_index_value
-                ),
-            });
-        }
         let device = at.device;
-        let buffer = |label, bytes: usize, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                // Never zero-sized: an empty scene still binds a buffer, and draws nothing.
-                size: (bytes.max(16) as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT),
-                usage: usage | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        };
-        let vertices = buffer(
-            "gnomon shadow volume vertices",
-            vertex_cap * 16,
-            wgpu::BufferUsages::VERTEX,
-        );
-        let indices = buffer(
-            "gnomon shadow volume indices",
-            index_cap * 4,
-            wgpu::BufferUsages::INDEX,
-        );
-        let stats = VolumeStats {
-            casters: casters.len(),
-            culled: casters.iter().filter(|c| c.culled).count(),
-            ..VolumeStats::default()
-        };
         let pass = StencilVolumePass::new(device, caps, caps.visibility_format, unclipped);
         // GPU silhouettes where asked and possible; the CPU otherwise (the stats and the
         // pass name say which).
@@ -332,40 +257,225 @@ impl StencilVolumes {
             },
         };
         if let Some(p) = &gpu_silhouettes {
-            for c in casters.iter_mut().filter(|c| !c.culled) {
-                c.gpu = Some(p.upload(device, &c.caster)?);
+            for c in &mut casters {
+                if let Some(caster) = &c.caster {
+                    c.gpu = Some(p.upload(device, caster)?);
+                }
             }
         }
-        let mut stats = stats;
-        stats.gpu_silhouettes = gpu_silhouettes.is_some();
+        let stats = VolumeStats {
+            casters: casters.iter().filter(|c| c.caster.is_some()).count(),
+            gpu_silhouettes: gpu_silhouettes.is_some(),
+            ..VolumeStats::default()
+        };
         Ok(Self {
             pass,
-            light: volume_light,
-            extrusion,
+            settings: *settings,
+            size: at.size,
+            light: VolumeLight::from(light),
+            extrusion: Extrusion::Infinite,
             casters,
-            clip_from_world: volume_camera.clip_from_world(),
-            gbuffer_clip_from_world: at.camera.clip_from_world(),
+            clip_from_world: Mat4::IDENTITY,
+            gbuffer_clip_from_world: Mat4::IDENTITY,
             from_gbuffer: at.deferred,
-            scissor,
+            scissor: None,
             frame_light: frame_light(&light),
             depth_stencil: at.attachment(
                 "gnomon stencil volume depth-stencil",
                 caps.depth_stencil_format,
             ),
-            vertices,
-            indices,
+            vertices: volume_buffer(
+                device,
+                "gnomon shadow volume vertices",
+                0,
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: volume_buffer(
+                device,
+                "gnomon shadow volume indices",
+                0,
+                wgpu::BufferUsages::INDEX,
+            ),
             draws: Vec::new(),
             silhouette: Silhouette::new(),
             volume: ShadowVolume::new(),
-            vertex_data: Vec::with_capacity(vertex_cap),
-            index_data: Vec::with_capacity(index_cap),
+            vertex_data: Vec::new(),
+            index_data: Vec::new(),
             max_index_value: caps.max_index_value,
             stats,
             gpu_silhouettes,
             asked_gpu: settings.silhouettes == SilhouetteSource::Gpu,
             keep_edges: false,
             edges: Vec::new(),
+            updated: false,
         })
+    }
+
+    /// Takes the frame's light and camera: the volume camera and extrusion, the casters
+    /// that moved (their world-space casters rebuilt), z-fail per caster, CC culling, the
+    /// receivers' scissor, and room in the buffers for the volumes that can be drawn.
+    fn take_frame(
+        &mut self,
+        device: &wgpu::Device,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        let bad = |e: String| GpuError::InvalidArgument(e);
+        let (scene, camera, settings) = (frame.scene, frame.camera, self.settings);
+        let light = main_light(scene)?;
+        let volume_light = VolumeLight::from(light)
+            .validate()
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        if frame_light(&light).kind() != self.frame_light.kind() {
+            return Err(bad(
+                "the frame's main light is of another kind than the prepared one".into(),
+            ));
+        }
+        let perspective_only = || {
+            bad(
+                "infinite shadow volumes need a perspective camera; use a finite \
+                 extrusion with an orthographic one"
+                    .into(),
+            )
+        };
+        let (volume_camera, extrusion) = match settings.extrusion {
+            ExtrusionMode::InfiniteFar => {
+                let Projection::Perspective {
+                    fov_y_radians,
+                    aspect,
+                    near,
+                    ..
+                } = camera.projection
+                else {
+                    return Err(perspective_only());
+                };
+                let mut c = *camera;
+                c.projection = Projection::Perspective {
+                    fov_y_radians,
+                    aspect,
+                    near,
+                    far: None,
+                };
+                (c, Extrusion::Infinite)
+            }
+            ExtrusionMode::UnclippedDepth => {
+                if matches!(camera.projection, Projection::Orthographic { .. }) {
+                    return Err(perspective_only());
+                }
+                (*camera, Extrusion::Infinite)
+            }
+            ExtrusionMode::Finite { distance } => (*camera, Extrusion::Finite { distance }),
+        };
+        let volume_camera = volume_camera.with_reverse_z(false);
+        // The receivers' spheres for CC culling: the visible part of each one's box.
+        let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
+        let (near, far) = view_range(camera, &bounds);
+        let view = Frustum::slice(camera, near, far).map_err(|e| bad(e.to_string()))?;
+        let mut receivers: Vec<Sphere> = Vec::new();
+        let mut receivers_box: Option<Aabb> = None;
+        for c in &mut self.casters {
+            let inst = scene
+                .instances
+                .get(c.instance)
+                .ok_or_else(|| bad(format!("the frame's scene has no instance {}", c.instance)))?;
+            if inst.transform != c.transform {
+                c.transform = inst.transform;
+                if c.caster.is_some() {
+                    let caster = world_caster(scene, c.instance, settings.policy)?;
+                    if let Some(pass) = &self.gpu_silhouettes {
+                        c.gpu = Some(pass.upload(device, &caster)?);
+                    }
+                    c.caster = Some(caster);
+                }
+            }
+            if inst.receiver {
+                let b = match &c.caster {
+                    Some(caster) => Some(caster.bounds()),
+                    None => world_mesh(&scene.meshes[inst.mesh], inst.transform)
+                        .map_err(|e| bad(format!("instance {}: {e}", c.instance)))?
+                        .bounds(),
+                };
+                // The visible part of the receiver's box, or nothing when it is out of view.
+                if let Some(b) = b
+                    && let Some(v) = Aabb::from_points(view.intersect_aabb(&b))
+                {
+                    receivers.push(Sphere::around(&v));
+                    receivers_box = Some(receivers_box.map_or(v, |r| r.union(&v)));
+                }
+            }
+        }
+        for c in &mut self.casters {
+            let Some(caster) = &c.caster else { continue };
+            let cb = caster.bounds();
+            c.z_fail = match settings.mode {
+                VolumeMode::ZPass => false,
+                VolumeMode::ZFail => true,
+                VolumeMode::Auto => needs_z_fail(&cb, volume_light, &volume_camera),
+            };
+            c.culled = settings.cc_culling && {
+                let s = Sphere::around(&cb);
+                !receivers
+                    .iter()
+                    .any(|&r| shadow_can_reach(s, volume_light, r))
+            };
+        }
+        // Shadows matter only on receivers in view: scissor to their box (`None`: no
+        // receiver is in view, and no volume is drawn).
+        self.scissor = receivers_box.and_then(|b| {
+            light_scissor(
+                &volume_camera.clip_from_world(),
+                Sphere::around(&b),
+                self.size.0,
+                self.size.1,
+            )
+        });
+        let (mut vertex_cap, mut index_cap) = (0usize, 0usize);
+        for caster in self
+            .casters
+            .iter()
+            .filter(|c| !c.culled)
+            .filter_map(|c| c.caster.as_ref())
+        {
+            vertex_cap += 2 * caster.positions().len();
+            index_cap += 6 * caster.max_silhouette_edges() + 6 * caster.face_count();
+        }
+        if vertex_cap > self.max_index_value as usize + 1 {
+            return Err(GpuError::Unsupported {
+                technique: "these shadow volumes".into(),
+                needs: format!(
+                    "index values up to {vertex_cap} (the adapter's largest index is {})",
+                    self.max_index_value
+                ),
+            });
+        }
+        // The buffers grow to the largest volumes a frame can draw, and never shrink.
+        if self.vertices.size() < (vertex_cap * 16) as u64 {
+            self.vertices = volume_buffer(
+                device,
+                "gnomon shadow volume vertices",
+                vertex_cap * 16,
+                wgpu::BufferUsages::VERTEX,
+            );
+        }
+        if self.indices.size() < (index_cap * 4) as u64 {
+            self.indices = volume_buffer(
+                device,
+                "gnomon shadow volume indices",
+                index_cap * 4,
+                wgpu::BufferUsages::INDEX,
+            );
+        }
+        self.stats.culled = self
+            .casters
+            .iter()
+            .filter(|c| c.culled && c.caster.is_some())
+            .count();
+        self.light = volume_light;
+        self.frame_light = frame_light(&light);
+        self.extrusion = extrusion;
+        self.clip_from_world = volume_camera.clip_from_world();
+        self.gbuffer_clip_from_world = camera.clip_from_world();
+        self.updated = true;
+        Ok(())
     }
 
     /// The CPU step: every drawn caster's silhouette and volume, into the buffers.
@@ -379,7 +489,11 @@ impl StencilVolumes {
         self.draws.clear();
         self.edges.clear();
         let (mut edges, mut z_fail, mut unsure) = (0, 0, 0);
+        if !self.updated {
+            return Err(super::shadow_map::not_updated());
+        }
         for c in self.casters.iter().filter(|c| !c.culled) {
+            let Some(caster) = &c.caster else { continue };
             let bad = |e: gnomon_geometry::silhouette::VolumeError| {
                 GpuError::InvalidArgument(format!("shadow volume: {e}"))
             };
@@ -390,23 +504,22 @@ impl StencilVolumes {
                             device,
                             queue,
                             uploaded,
-                            &c.caster,
+                            caster,
                             self.light,
                             &mut self.silhouette,
                         )?
                         .unsure_faces;
                 }
-                _ => c
-                    .caster
+                _ => caster
                     .silhouette(self.light, &mut self.silhouette)
                     .map_err(bad)?,
             }
-            c.caster
+            caster
                 .extrude(&self.silhouette, self.extrusion, &mut self.volume)
                 .map_err(bad)?;
             edges += self.silhouette.edges().len();
             if self.keep_edges {
-                let at = c.caster.positions();
+                let at = caster.positions();
                 self.edges.extend(
                     self.silhouette
                         .edges()
@@ -429,7 +542,7 @@ impl StencilVolumes {
         }
         debug_assert!(
             self.vertex_data.len() <= self.max_index_value as usize + 1,
-            "checked in prepare"
+            "checked in the update"
         );
         if !self.vertex_data.is_empty() {
             queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&self.vertex_data));
@@ -497,6 +610,15 @@ impl FrameTechnique for StencilVolumes {
             ],
         ];
         &PASSES[source + if self.from_gbuffer { 3 } else { 0 }]
+    }
+
+    fn update(
+        &mut self,
+        device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        self.take_frame(device, frame)
     }
 
     fn record(
@@ -615,11 +737,19 @@ pub fn render_stencil_overdraw(
             device,
             capabilities: caps,
             scene,
-            camera,
             size,
             deferred: false,
         };
         let mut volumes = StencilVolumes::prepare(&at, settings)?;
+        volumes.update(
+            device,
+            gpu.queue(),
+            &FrameInputs {
+                scene,
+                camera,
+                time: 0.0,
+            },
+        )?;
         volumes.build_volumes(gpu.device(), gpu.queue())?;
         volumes.pass.write_frame(
             gpu.queue(),

@@ -2,13 +2,15 @@
 //! [`VsmPass`]'s moments, blur, mip chain and Chebyshev visibility. Directional lights
 //! (one focused, unwarped map) and spot lights, so also an area light through its proxy.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use super::kit::scene_bounds;
-use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique};
+use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique, not_updated};
 use crate::error::GpuError;
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{Filter, FrameLight};
 use crate::passes::vsm::{VsmFrame, VsmPass, VsmTargets};
+use gnomon_geometry::scene::SceneLight;
+use gnomon_shadowmath::Light;
 
 /// The most texels the blur reaches on each side.
 pub const MAX_VSM_BLUR: u32 = 16;
@@ -110,7 +112,11 @@ pub(crate) struct Vsm {
     map: ShadowMapTechnique,
     pass: VsmPass,
     targets: VsmTargets,
-    frame: VsmFrame,
+    settings: VsmSettings,
+    /// The moments' exponents (EVSM), from the moments' format.
+    exponents: Option<(f32, f32)>,
+    /// This frame's values, set by the update.
+    frame: Option<VsmFrame>,
     camera_depth: wgpu::TextureView,
 }
 
@@ -129,43 +135,30 @@ impl Vsm {
                         .into(),
             });
         };
+        if matches!(
+            at.scene.lights.first(),
+            Some(SceneLight::Hard(Light::Point { .. }))
+        ) {
+            return Err(point_light());
+        }
         let map = ShadowMapTechnique::prepare(at, &settings.map)?;
-        let light = map.frame().light;
-        let range = match light {
-            FrameLight::Point(_) => {
-                return Err(GpuError::InvalidArgument(
-                    "variance shadow maps take a directional or spot light (no cube maps)".into(),
-                ));
-            }
-            FrameLight::Directional(_) => 1.0,
-            FrameLight::Spot(p) => scene_bounds(at.scene)
-                .map_or(1.0, |b| {
-                    b.corners()
-                        .iter()
-                        .map(|c| c.distance(p))
-                        .fold(0.0_f32, f32::max)
-                })
-                .max(1e-3),
-        };
         let resolution = settings.map.focus.resolution;
         Ok(Self {
-            frame: VsmFrame {
-                clip_from_world: at.camera.clip_from_world(),
-                light_clip_from_world: map.frame().light_clip_from_world[0],
-                light,
-                min_variance: settings.min_variance,
-                bleed_reduction: settings.bleed_reduction,
-                range,
-                blur_radius: settings.blur_radius,
-                exponents: (settings.warp == MomentWarp::Exponential)
-                    .then(|| evsm_exponents(format)),
-            },
+            exponents: (settings.warp == MomentWarp::Exponential).then(|| evsm_exponents(format)),
+            settings: settings.clone(),
+            frame: None,
             pass: VsmPass::new(at.device, format, at.capabilities.visibility_format),
             targets: VsmTargets::new(at.device, format, resolution),
             camera_depth: at.attachment("gnomon vsm camera depth", CAMERA_DEPTH_FORMAT),
             map,
         })
     }
+}
+
+fn point_light() -> GpuError {
+    GpuError::InvalidArgument(
+        "variance shadow maps take a directional or spot light (no cube maps)".into(),
+    )
 }
 
 impl FrameTechnique for Vsm {
@@ -176,6 +169,40 @@ impl FrameTechnique for Vsm {
             "mip chain",
             "visibility",
         ]
+    }
+
+    fn update(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        self.map.update(device, queue, frame)?;
+        let map_frame = self.map.frame()?;
+        let light = map_frame.light;
+        let range = match light {
+            FrameLight::Point(_) => return Err(point_light()),
+            FrameLight::Directional(_) => 1.0,
+            FrameLight::Spot(p) => scene_bounds(frame.scene)
+                .map_or(1.0, |b| {
+                    b.corners()
+                        .iter()
+                        .map(|c| c.distance(p))
+                        .fold(0.0_f32, f32::max)
+                })
+                .max(1e-3),
+        };
+        self.frame = Some(VsmFrame {
+            clip_from_world: frame.camera.clip_from_world(),
+            light_clip_from_world: map_frame.light_clip_from_world[0],
+            light,
+            min_variance: self.settings.min_variance,
+            bleed_reduction: self.settings.bleed_reduction,
+            range,
+            blur_radius: self.settings.blur_radius,
+            exponents: self.exponents,
+        });
+        Ok(())
     }
 
     fn record(
@@ -189,8 +216,9 @@ impl FrameTechnique for Vsm {
         match pass {
             0 => self.map.record(0, targets, encoder),
             1 => {
+                let frame = self.frame.as_ref().ok_or_else(not_updated)?;
                 self.pass
-                    .record_moments(device, queue, encoder, &self.frame, depth, &self.targets);
+                    .record_moments(device, queue, encoder, frame, depth, &self.targets);
                 Ok(())
             }
             2 => {

@@ -26,7 +26,7 @@
 //!   [`PenumbraWedgeSettings::disk_sides`] sides; **sphere lights** the disk of their radius
 //!   facing each receiver.
 
-use super::interface::{FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
 use super::kit::{run_visibility, upload_vertices};
 use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
 use crate::context::GpuContext;
@@ -38,7 +38,7 @@ use crate::techniques::kit::scene_bounds;
 use glam::{Mat4, Vec3};
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::wedge::{DEFAULT_DISK_SIDES, WedgeLight};
-use gnomon_shadowmath::{Aabb, Light};
+use gnomon_shadowmath::{Aabb, AreaLight, Light};
 
 /// Penumbra wedges: the settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,8 +77,14 @@ pub(crate) struct PenumbraWedges {
     gbuffer_pass: Option<(GBufferPass, GBuffer)>,
     light: WedgeLight,
     corners: Vec<Vec3>,
-    bounds: Aabb,
+    disk_sides: u32,
+    /// This frame's box of the scene, padded (`None` before the first update).
+    bounds: Option<Aabb>,
+    /// The scene with a point light at the area light's centre, following the frame's.
+    proxy: Scene,
     clip_from_world: Mat4,
+    /// A vertex buffer bound when a frame has no wedges.
+    empty: wgpu::Buffer,
     hard: wgpu::TextureView,
     terms: wgpu::TextureView,
     vertices: Option<wgpu::Buffer>,
@@ -102,19 +108,8 @@ impl PenumbraWedges {
             ));
         };
         let light = WedgeLight::new(&area, settings.disk_sides).map_err(|e| bad(e.to_string()))?;
-        let bounds =
-            scene_bounds(at.scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
-        // Every receiver lies within the scene's box (a little larger, for rounding), so
-        // wedges end there.
-        let pad = 1e-3 * (bounds.max - bounds.min).length() + 1e-6;
-        let bounds = Aabb {
-            min: bounds.min - Vec3::splat(pad),
-            max: bounds.max + Vec3::splat(pad),
-        };
         let mut proxy = at.scene.clone();
-        proxy.lights[0] = SceneLight::Hard(
-            Light::point(area.centre).map_err(|e| bad(format!("the light's centre: {e}")))?,
-        );
+        centre_proxy(&mut proxy, &area)?;
         let mut volumes = StencilVolumes::prepare(
             &Prepare {
                 scene: &proxy,
@@ -152,10 +147,18 @@ impl PenumbraWedges {
             corners: light.corners(),
             pass: PenumbraWedgePass::new(at.device, at.capabilities.visibility_format),
             light,
-            bounds,
+            disk_sides: settings.disk_sides,
+            bounds: None,
+            proxy,
             volumes,
             gbuffer_pass,
-            clip_from_world: at.camera.clip_from_world(),
+            clip_from_world: Mat4::IDENTITY,
+            empty: at.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gnomon wedge vertices (none)"),
+                size: 48,
+                usage: wgpu::BufferUsages::VERTEX,
+                mapped_at_creation: false,
+            }),
             hard: target(
                 "gnomon wedge hard shadow",
                 at.capabilities.visibility_format,
@@ -169,7 +172,8 @@ impl PenumbraWedges {
     }
 
     /// The CPU step: every silhouette edge's screen hull, into the vertex buffer.
-    fn build_wedges(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
+    fn build_wedges(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), GpuError> {
+        let bounds = self.bounds.ok_or_else(super::shadow_map::not_updated)?;
         self.vertex_data.clear();
         let mut stats = WedgeStats {
             edges: self.volumes.edges.len(),
@@ -180,7 +184,7 @@ impl PenumbraWedges {
                 self.clip_from_world,
                 &self.light,
                 &self.corners,
-                &self.bounds,
+                &bounds,
                 edge,
                 &mut self.vertex_data,
             );
@@ -195,12 +199,60 @@ impl PenumbraWedges {
             "gnomon wedge vertices",
             &self.vertex_data,
         );
+        Ok(())
     }
+}
+
+/// `scene` with its area main light replaced by a point light at the area light's centre:
+/// the light of the hard volumes.
+fn centre_proxy(scene: &mut Scene, area: &AreaLight) -> Result<(), GpuError> {
+    scene.lights[0] = SceneLight::Hard(
+        Light::point(area.centre)
+            .map_err(|e| GpuError::InvalidArgument(format!("the light's centre: {e}")))?,
+    );
+    Ok(())
 }
 
 impl FrameTechnique for PenumbraWedges {
     fn passes(&self) -> &[&'static str] {
         &self.names
+    }
+
+    /// Takes the frame's area light and camera: the wedges' light and bounds, and the hard
+    /// volumes from the light's centre.
+    fn update(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        let bad = |m: String| GpuError::InvalidArgument(m);
+        let Some(SceneLight::Area(area)) = frame.scene.lights.first().copied() else {
+            return Err(bad("penumbra wedges need an area main light".into()));
+        };
+        self.light = WedgeLight::new(&area, self.disk_sides).map_err(|e| bad(e.to_string()))?;
+        self.corners = self.light.corners();
+        let bounds =
+            scene_bounds(frame.scene).ok_or_else(|| bad("the scene has no vertices".into()))?;
+        // Every receiver lies within the scene's box (a little larger, for rounding), so
+        // wedges end there.
+        let pad = 1e-3 * (bounds.max - bounds.min).length() + 1e-6;
+        self.bounds = Some(Aabb {
+            min: bounds.min - Vec3::splat(pad),
+            max: bounds.max + Vec3::splat(pad),
+        });
+        self.proxy.instances.clone_from(&frame.scene.instances);
+        self.proxy.lights.clone_from(&frame.scene.lights);
+        centre_proxy(&mut self.proxy, &area)?;
+        self.clip_from_world = frame.camera.clip_from_world();
+        self.volumes.update(
+            device,
+            queue,
+            &FrameInputs {
+                scene: &self.proxy,
+                ..*frame
+            },
+        )
     }
 
     fn record(
@@ -224,7 +276,7 @@ impl FrameTechnique for PenumbraWedges {
         let volume_passes = self.volumes.passes().len();
         let k = pass - own;
         if k == volume_passes {
-            self.build_wedges(targets.device, targets.queue);
+            self.build_wedges(targets.device, targets.queue)?;
         }
         let gbuffer = match (&self.gbuffer_pass, targets.gbuffer) {
             (Some((_, g)), _) => g,
@@ -254,18 +306,12 @@ impl FrameTechnique for PenumbraWedges {
                 }
                 _ => {
                     // No wedges: the terms are cleared to 0 all the same.
-                    let empty = targets.device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some("gnomon wedge vertices (none)"),
-                        size: 48,
-                        usage: wgpu::BufferUsages::VERTEX,
-                        mapped_at_creation: false,
-                    });
                     self.pass.record_wedges(
                         targets.device,
                         encoder,
                         gbuffer,
                         &self.terms,
-                        &empty,
+                        &self.empty,
                         0,
                     );
                 }
