@@ -53,6 +53,7 @@ mod frame;
 pub mod host;
 pub(crate) mod kit;
 mod lookup;
+mod offscreen;
 mod passes;
 mod scene;
 pub mod techniques;
@@ -72,6 +73,7 @@ pub use lookup::{
     MAX_BACKPROJECTION_GRID, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS,
     VisibilityFrame, VisibilityKey, VisibilityOutput,
 };
+pub use offscreen::VisibilityRenderer;
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
     BAKED_AO_TEXTURE_FORMAT, BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame,
@@ -101,13 +103,13 @@ pub use scene::{
     FULLSCREEN_WGSL, GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex,
 };
 pub use techniques::{
-    AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameTargets, FrameTechnique,
-    MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition, PenumbraWedgeSettings, Prepare,
-    SampleTechnique, ShadowMapSettings, SilhouetteSource, StencilVolumeSettings, Technique,
-    VisibilityImage, VolumeMode, VolumeStats, VsmSettings, WedgeStats, area_light_proxy,
-    binary_standard_error, evsm_exponents, prepare, render_planar_visibility,
-    render_projected_visibility, render_shadow_map_visibility, render_stencil_overdraw,
-    render_stencil_visibility, render_visibility, render_wedge_visibility,
+    AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameInputs, FrameTargets,
+    FrameTechnique, MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition,
+    PenumbraWedgeSettings, Prepare, SampleTechnique, ShadowMapSettings, SilhouetteSource,
+    StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats, VsmSettings,
+    WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
+    render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
+    render_stencil_overdraw, render_stencil_visibility, render_visibility, render_wedge_visibility,
 };
 pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,

@@ -3,12 +3,12 @@
 //! proxy and the light a frame shades with, vertex uploads, and the one-frame render that
 //! the `render_*_visibility` functions share.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTechnique, Prepare};
 use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::kit::render_target;
 use crate::lookup::FrameLight;
-use crate::scene::{GpuScene, main_light};
+use crate::offscreen::VisibilityRenderer;
+use crate::scene::main_light;
 use glam::Vec3;
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{Aabb, AreaLight, Camera, Frustum, Light, Projection};
@@ -154,8 +154,8 @@ pub(crate) fn upload_vertices<T: bytemuck::Pod>(
     }
 }
 
-/// Prepares a technique with `make`, records every pass into one submission, and returns
-/// the visibility (row-major from the top-left) with the prepared technique.
+/// Prepares a technique with `make`, renders one frame of `scene` through `camera`, and
+/// returns the visibility (row-major from the top-left) with the prepared technique.
 pub(crate) fn run_visibility<T: FrameTechnique>(
     gpu: &GpuContext,
     scene: &Scene,
@@ -163,51 +163,14 @@ pub(crate) fn run_visibility<T: FrameTechnique>(
     size: (u32, u32),
     make: impl FnOnce(&Prepare<'_>) -> Result<T, GpuError>,
 ) -> Result<(Vec<f32>, T), GpuError> {
-    let caps = gpu.capabilities();
-    caps.check_frame_size(size)?;
-    let (vis, technique) = gpu.scoped(|device| -> Result<_, GpuError> {
-        let at = Prepare {
-            device,
-            capabilities: caps,
+    let mut renderer = VisibilityRenderer::with(gpu, scene, size, make)?;
+    let value = renderer.render(
+        gpu,
+        &FrameInputs {
             scene,
-            size,
-            deferred: false,
-        };
-        let mut technique = make(&at)?;
-        let gpu_scene = GpuScene::upload(device, caps, scene)?;
-        technique.update(
-            device,
-            gpu.queue(),
-            &FrameInputs {
-                scene,
-                camera,
-                time: 0.0,
-            },
-        )?;
-        let vis = render_target(
-            device,
-            "gnomon visibility",
-            size,
-            caps.visibility_format,
-            wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
-        );
-        let view = vis.create_view(&wgpu::TextureViewDescriptor::default());
-        let targets = FrameTargets {
-            device,
-            queue: gpu.queue(),
-            scene: &gpu_scene,
-            visibility: &view,
-            gbuffer: None,
-            lit: None,
-        };
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("gnomon visibility frame"),
-        });
-        for k in 0..technique.passes().len() {
-            technique.record(k, &targets, &mut encoder)?;
-        }
-        gpu.queue().submit([encoder.finish()]);
-        Ok((vis, technique))
-    })??;
-    Ok((gpu.read_f32_texture(&vis)?, technique))
+            camera,
+            time: 0.0,
+        },
+    )?;
+    Ok((value, renderer.into_technique()))
 }

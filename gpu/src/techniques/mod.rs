@@ -48,6 +48,7 @@ pub use wedges::{PenumbraWedgeSettings, WedgeStats, render_wedge_visibility};
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
+use crate::offscreen::VisibilityRenderer;
 use glam::Vec4;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
@@ -176,6 +177,23 @@ pub fn prepare(
         Technique::Ssdo(settings) => Box::new(ao::ScreenAo::ssdo(at, settings)?),
         Technique::BakedTextureAo(settings) => Box::new(ao::BakedTextureAo::prepare(at, settings)?),
     })
+}
+
+impl VisibilityRenderer<Box<dyn FrameTechnique>> {
+    /// Prepares `technique` for scenes laid out as `scene`, at `size`: then
+    /// [`render`](VisibilityRenderer::render) each frame.
+    ///
+    /// # Errors
+    /// As [`prepare`]; [`GpuError::InvalidArgument`] for an empty size; the scene's upload
+    /// errors; any validation error.
+    pub fn new(
+        gpu: &GpuContext,
+        scene: &Scene,
+        size: (u32, u32),
+        technique: &Technique,
+    ) -> Result<Self, GpuError> {
+        Self::with(gpu, scene, size, |at| prepare(technique, at))
+    }
 }
 
 /// Renders the main light's visibility (1 = lit) of `scene` through `camera` with any

@@ -1,0 +1,111 @@
+//! A technique's visibility rendered off screen, frame after frame: the technique is
+//! prepared once for a scene's layout and a size, the scene is uploaded once, and each
+//! [`VisibilityRenderer::render`] moves the instances, updates the technique with the
+//! frame's inputs and reads the visibility back. This is what the comparisons with the CPU
+//! reference, the motion measurements and the tests drive.
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kit::render_target;
+use crate::scene::GpuScene;
+use crate::techniques::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use gnomon_geometry::scene::Scene;
+
+/// A prepared technique with its scene upload and visibility target (see the module
+/// docs). `T` is the prepared technique: any [`FrameTechnique`], boxed by
+/// [`VisibilityRenderer::new`](crate::VisibilityRenderer::new).
+pub struct VisibilityRenderer<T> {
+    technique: T,
+    scene: GpuScene,
+    target: wgpu::Texture,
+    view: wgpu::TextureView,
+}
+
+impl<T> std::fmt::Debug for VisibilityRenderer<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VisibilityRenderer")
+            .field("size", &(self.target.width(), self.target.height()))
+            .finish_non_exhaustive()
+    }
+}
+
+impl<T: FrameTechnique> VisibilityRenderer<T> {
+    /// Prepares a technique with `make` for scenes laid out as `scene`, at `size`.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for an empty size; what `make` returns; the scene's
+    /// upload errors; any validation error.
+    pub(crate) fn with(
+        gpu: &GpuContext,
+        scene: &Scene,
+        size: (u32, u32),
+        make: impl FnOnce(&Prepare<'_>) -> Result<T, GpuError>,
+    ) -> Result<Self, GpuError> {
+        let caps = gpu.capabilities();
+        caps.check_frame_size(size)?;
+        gpu.scoped(|device| -> Result<Self, GpuError> {
+            let technique = make(&Prepare {
+                device,
+                capabilities: caps,
+                scene,
+                size,
+                deferred: false,
+            })?;
+            let target = render_target(
+                device,
+                "gnomon visibility",
+                size,
+                caps.visibility_format,
+                wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+            );
+            Ok(Self {
+                technique,
+                scene: GpuScene::upload(device, caps, scene)?,
+                view: target.create_view(&wgpu::TextureViewDescriptor::default()),
+                target,
+            })
+        })?
+    }
+
+    /// Renders one frame: the instances moved to `frame`'s transforms, the technique
+    /// updated with `frame`, every pass recorded into one submission. Returns the
+    /// visibility (1 = lit; for an ambient technique, the sky's occlusion or light),
+    /// row-major from the top-left, 0 for the background.
+    ///
+    /// # Errors
+    /// A frame the technique cannot take ([`FrameTechnique::update`]); a scene laid out
+    /// otherwise than the prepared one; any validation error.
+    pub fn render(
+        &mut self,
+        gpu: &GpuContext,
+        frame: &FrameInputs<'_>,
+    ) -> Result<Vec<f32>, GpuError> {
+        gpu.scoped(|device| -> Result<(), GpuError> {
+            let queue = gpu.queue();
+            self.scene.update_instances(queue, frame.scene)?;
+            self.technique.update(device, queue, frame)?;
+            let targets = FrameTargets {
+                device,
+                queue,
+                scene: &self.scene,
+                visibility: &self.view,
+                gbuffer: None,
+                lit: None,
+            };
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("gnomon visibility frame"),
+            });
+            for k in 0..self.technique.passes().len() {
+                self.technique.record(k, &targets, &mut encoder)?;
+            }
+            queue.submit([encoder.finish()]);
+            Ok(())
+        })??;
+        gpu.read_f32_texture(&self.target)
+    }
+
+    /// The prepared technique, taken out.
+    pub(crate) fn into_technique(self) -> T {
+        self.technique
+    }
+}

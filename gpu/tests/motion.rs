@@ -1,0 +1,373 @@
+//! Every technique prepared once and driven over 30 frames in which the camera orbits, the
+//! main light turns and moves, and one caster slides, against the same technique freshly
+//! prepared for each frame's inputs: the pictures must be equal to the bit, and after the
+//! first frame the moving technique must hold no more GPU objects than it did then.
+//!
+//! The scene is built here, from gnomon-geometry's procedural meshes, so that
+//! `cargo test -p gnomon-gpu` needs nothing outside the crate.
+
+use glam::{Affine3A, Vec3, Vec4};
+use gnomon_geometry::procedural::{cuboid, icosphere, slab};
+use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight};
+use gnomon_gpu::{
+    AccumulationSettings, BakedAoSettings, CascadeSettings, FrameInputs, GpuContext, GtaoSettings,
+    Partition, PenumbraWedgeSettings, SampleTechnique, ShadowMapSettings, SmoothieSettings,
+    SsaoSettings, StencilVolumeSettings, Technique, VisibilityRenderer, VsmSettings,
+};
+use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
+
+const SIZE: (u32, u32) = (96, 72);
+const FRAMES: usize = 30;
+
+/// A ground slab, a box, a sphere and a second box that slides (instance 3).
+fn scene(light: SceneLight) -> Scene {
+    let instance = |mesh, transform, caster| Instance {
+        mesh,
+        transform,
+        material: Material::default(),
+        caster,
+        receiver: true,
+    };
+    Scene {
+        meshes: vec![
+            slab(8.0, 4, 0.2).unwrap(),
+            cuboid(Vec3::splat(0.6), 1).unwrap(),
+            icosphere(2, 0.7).unwrap(),
+        ],
+        instances: vec![
+            instance(0, Affine3A::IDENTITY, true),
+            instance(
+                1,
+                Affine3A::from_translation(Vec3::new(-1.5, 0.6, 0.0)),
+                true,
+            ),
+            instance(
+                2,
+                Affine3A::from_translation(Vec3::new(1.2, 1.0, 0.5)),
+                true,
+            ),
+            instance(
+                1,
+                Affine3A::from_translation(Vec3::new(0.0, 0.6, -1.5)),
+                true,
+            ),
+        ],
+        views: Vec::new(),
+        lights: vec![light],
+        ambient: 0.2,
+    }
+}
+
+fn directional(t: f32) -> SceneLight {
+    let a = 0.6 + 0.4 * t;
+    SceneLight::Hard(Light::directional(Vec3::new(a.cos() * 0.5, -1.0, a.sin() * 0.5)).unwrap())
+}
+
+fn area(t: f32) -> SceneLight {
+    SceneLight::Area(
+        AreaLight::new(
+            Vec3::new(1.0 + t, 7.0, 1.0 - 0.5 * t),
+            Vec3::NEG_Y,
+            Vec3::X,
+            AreaShape::Disk { radius: 0.8 },
+        )
+        .unwrap(),
+    )
+}
+
+fn point(t: f32) -> SceneLight {
+    SceneLight::Hard(Light::point(Vec3::new(0.5 + t, 5.0, 0.5)).unwrap())
+}
+
+/// Frame `k`'s scene and camera: the light from `light`, instance 3 slid along x, the
+/// camera a little further round its orbit.
+fn frame(k: usize, light: fn(f32) -> SceneLight) -> (Scene, Camera) {
+    let t = k as f32 / FRAMES as f32;
+    let mut s = scene(light(t));
+    s.instances[3].transform = Affine3A::from_translation(Vec3::new(-1.0 + 2.0 * t, 0.6, -1.5));
+    let angle = 0.8 + 0.5 * t;
+    let eye = Vec3::new(7.0 * angle.cos(), 4.5, 7.0 * angle.sin());
+    let camera = Camera::look_at(
+        eye,
+        Vec3::ZERO,
+        Vec3::Y,
+        Projection::Perspective {
+            fov_y_radians: 50f32.to_radians(),
+            aspect: SIZE.0 as f32 / SIZE.1 as f32,
+            near: 0.1,
+            far: Some(40.0),
+        },
+    )
+    .unwrap();
+    s.views = vec![gnomon_geometry::scene::View {
+        name: "orbit".into(),
+        camera,
+    }];
+    (s, camera)
+}
+
+/// The GPU objects the device holds now.
+fn objects(gpu: &GpuContext) -> [isize; 9] {
+    gpu.wait_idle().unwrap();
+    let c = gpu.device().get_internal_counters().hal;
+    [
+        c.buffers.read(),
+        c.textures.read(),
+        c.texture_views.read(),
+        c.bind_groups.read(),
+        c.bind_group_layouts.read(),
+        c.render_pipelines.read(),
+        c.compute_pipelines.read(),
+        c.samplers.read(),
+        c.shader_modules.read(),
+    ]
+}
+
+/// Drives `technique` over the frames; returns what differs from a fresh technique, per
+/// frame, and the objects after frame 1 and after the last.
+fn drive(
+    gpu: &GpuContext,
+    name: &str,
+    technique: &Technique,
+    light: fn(f32) -> SceneLight,
+    moves_instances: bool,
+) -> Vec<String> {
+    let mut problems = Vec::new();
+    let frames: Vec<(Scene, Camera)> = (0..FRAMES)
+        .map(|k| {
+            let (mut s, c) = frame(k, light);
+            if !moves_instances {
+                s.instances[3].transform = frame(0, light).0.instances[3].transform;
+            }
+            (s, c)
+        })
+        .collect();
+    let mut moving = VisibilityRenderer::new(gpu, &frames[0].0, SIZE, technique)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut pictures = Vec::new();
+    let mut after_first = None;
+    for (k, (s, c)) in frames.iter().enumerate() {
+        let inputs = FrameInputs {
+            scene: s,
+            camera: c,
+            time: k as f32 / 30.0,
+        };
+        pictures.push(
+            moving
+                .render(gpu, &inputs)
+                .unwrap_or_else(|e| panic!("{name}, frame {k}: {e}")),
+        );
+        if k == 0 {
+            after_first = Some(objects(gpu));
+        }
+    }
+    let last = objects(gpu);
+    assert!(
+        after_first.is_some_and(|o| o[0] > 0 && o[2] > 0),
+        "the device counts no buffers or views: wgpu's `counters` feature is off"
+    );
+    if after_first != Some(last) {
+        problems.push(format!(
+            "{name}: GPU objects after frame 1 {after_first:?}, after frame {FRAMES} {last:?}"
+        ));
+    }
+    drop(moving);
+    for (k, ((s, c), moved)) in frames.iter().zip(&pictures).enumerate() {
+        let inputs = FrameInputs {
+            scene: s,
+            camera: c,
+            time: k as f32 / 30.0,
+        };
+        let fresh = VisibilityRenderer::new(gpu, s, SIZE, technique)
+            .and_then(|mut r| r.render(gpu, &inputs))
+            .unwrap_or_else(|e| panic!("{name}, fresh frame {k}: {e}"));
+        let differing = fresh
+            .iter()
+            .zip(moved)
+            .filter(|(a, b)| a.to_bits() != b.to_bits())
+            .count();
+        if differing > 0 {
+            problems.push(format!(
+                "{name}, frame {k}: {differing} of {} pixels differ from a fresh technique",
+                fresh.len()
+            ));
+        }
+    }
+    // The frames must move something: the first and last pictures differ (but for no
+    // shadows, all lit).
+    if name != "none" && pictures.first() == pictures.last() {
+        problems.push(format!(
+            "{name}: the first and last frames are the same picture"
+        ));
+    }
+    problems
+}
+
+#[test]
+fn every_technique_moves_without_being_prepared_again() {
+    let gpu = GpuContext::new_headless().expect("a GPU adapter (see the README)");
+    let map = ShadowMapSettings::default();
+    let spot_map = ShadowMapSettings {
+        filter: gnomon_gpu::Filter::Box { size: 3 },
+        ..ShadowMapSettings::default()
+    };
+    let hard: Vec<(&str, Technique, fn(f32) -> SceneLight)> = vec![
+        ("none", Technique::None, directional),
+        (
+            "planar",
+            Technique::Planar {
+                receiver: 0,
+                plane: Vec4::new(0.0, 1.0, 0.0, 0.0),
+            },
+            directional,
+        ),
+        (
+            "projected texture",
+            Technique::ProjectedTexture {
+                receivers: vec![0],
+                resolution: 256,
+            },
+            directional,
+        ),
+        ("shadow map", Technique::ShadowMap(map.clone()), directional),
+        (
+            "cascades",
+            Technique::ShadowMap(ShadowMapSettings {
+                cascades: Some(CascadeSettings {
+                    count: 3,
+                    scheme: gnomon_shadowmath::SplitScheme::Practical { lambda: 0.75 },
+                    blend_band: 0.1,
+                    warps: Vec::new(),
+                }),
+                ..map.clone()
+            }),
+            directional,
+        ),
+        (
+            "face partition",
+            Technique::ShadowMap(ShadowMapSettings {
+                partition: Partition::Faces,
+                ..map.clone()
+            }),
+            directional,
+        ),
+        (
+            "point light cube map",
+            Technique::ShadowMap(map.clone()),
+            point,
+        ),
+        (
+            "stencil volumes",
+            Technique::StencilVolume(StencilVolumeSettings::default()),
+            directional,
+        ),
+        (
+            "stencil volumes, point light",
+            Technique::StencilVolume(StencilVolumeSettings::default()),
+            point,
+        ),
+        ("vsm", Technique::Vsm(VsmSettings::default()), directional),
+        ("pcf, area light", Technique::ShadowMap(spot_map), area),
+        (
+            "accumulation",
+            Technique::Accumulation(AccumulationSettings {
+                samples: 4,
+                ..AccumulationSettings::default()
+            }),
+            area,
+        ),
+        (
+            "accumulation of volumes",
+            Technique::Accumulation(AccumulationSettings {
+                samples: 4,
+                sample: SampleTechnique::StencilVolume(StencilVolumeSettings::default()),
+                ..AccumulationSettings::default()
+            }),
+            area,
+        ),
+        (
+            "penumbra wedges",
+            Technique::PenumbraWedges(PenumbraWedgeSettings::default()),
+            area,
+        ),
+        (
+            "smoothies",
+            Technique::Smoothies(SmoothieSettings::default()),
+            area,
+        ),
+        (
+            "ssao",
+            Technique::Ssao(SsaoSettings::default()),
+            directional,
+        ),
+        (
+            "gtao",
+            Technique::Gtao(GtaoSettings::default()),
+            directional,
+        ),
+        // SSDO reads the main light's visibility that a frame's shadow technique wrote,
+        // which a visibility render alone has not: it is not driven here.
+    ];
+    let mut problems = Vec::new();
+    for (name, technique, light) in &hard {
+        problems.extend(drive(&gpu, name, technique, *light, true));
+    }
+    // A baked technique draws its own world-space copy of the scene: the camera and the
+    // light move, the instances stay (moving one is an error, held below).
+    let baked = Technique::BakedVertexAo(BakedAoSettings {
+        rays: 16,
+        ..BakedAoSettings::default()
+    });
+    problems.extend(drive(&gpu, "baked vertex ao", &baked, directional, false));
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn a_baked_technique_refuses_a_moved_instance() {
+    let gpu = GpuContext::new_headless().expect("a GPU adapter (see the README)");
+    let baked = Technique::BakedVertexAo(BakedAoSettings {
+        rays: 4,
+        ..BakedAoSettings::default()
+    });
+    let (first, camera) = frame(0, directional);
+    let (moved, _) = frame(FRAMES - 1, directional);
+    let mut r = VisibilityRenderer::new(&gpu, &first, SIZE, &baked).unwrap();
+    let inputs = |scene| FrameInputs {
+        scene,
+        camera: &camera,
+        time: 0.0,
+    };
+    r.render(&gpu, &inputs(&first)).unwrap();
+    let e = r.render(&gpu, &inputs(&moved)).unwrap_err().to_string();
+    assert!(e.contains("instance 3 moved"), "{e}");
+}
+
+#[test]
+fn a_frame_laid_out_otherwise_is_refused() {
+    let gpu = GpuContext::new_headless().expect("a GPU adapter (see the README)");
+    let (first, camera) = frame(0, directional);
+    let mut fewer = first.clone();
+    fewer.instances.pop();
+    let mut r = VisibilityRenderer::new(
+        &gpu,
+        &first,
+        SIZE,
+        &Technique::ShadowMap(ShadowMapSettings::default()),
+    )
+    .unwrap();
+    let e = r
+        .render(
+            &gpu,
+            &FrameInputs {
+                scene: &fewer,
+                camera: &camera,
+                time: 0.0,
+            },
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("3 instances laid out otherwise than the 4 uploaded"),
+        "{e}"
+    );
+}
