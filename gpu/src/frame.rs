@@ -18,7 +18,7 @@ use crate::scene::GpuScene;
 use crate::techniques::interface::{FrameTargets, Prepare};
 use crate::techniques::kit::frame_light;
 use crate::techniques::kit::shading_light;
-use crate::techniques::{FrameInputs, Technique, prepare};
+use crate::techniques::{FrameInputs, PassBody, Recorder, Technique, prepare};
 use glam::Vec3;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
@@ -114,14 +114,14 @@ impl Timestamps {
         })
     }
 
-    /// The last frame's seconds per pass.
-    fn read(&self, gpu: &GpuContext) -> Result<Vec<f64>, GpuError> {
+    /// The last frame's seconds per pass, for its first `passes` passes.
+    fn read(&self, gpu: &GpuContext, passes: usize) -> Result<Vec<f64>, GpuError> {
         let mut encoder = gpu
             .device()
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("gnomon timestamp resolve"),
             });
-        let count = 2 * self.passes as u32;
+        let count = 2 * passes.min(self.passes) as u32;
         encoder.resolve_query_set(&self.set, 0..count, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, None);
         gpu.queue().submit([encoder.finish()]);
@@ -132,8 +132,70 @@ impl Timestamps {
             .collect();
         Ok(ticks
             .chunks_exact(2)
+            .take(passes)
             .map(|t| t[1].saturating_sub(t[0]) as f64 * f64::from(self.period_ns) * 1e-9)
             .collect())
+    }
+}
+
+/// The most passes one frame times (the timestamp queries are made for this many).
+const MAX_FRAME_PASSES: usize = 32;
+
+/// Records each pass in its own encoder and submission, between timestamps where the
+/// device has them, and waits for it: its CPU wall-clock time is its cost. The first frame
+/// learns the pass names; every later frame must record the same passes in order.
+struct TimedRecorder<'a> {
+    gpu: &'a GpuContext,
+    stamps: Option<&'a Timestamps>,
+    names: Vec<&'static str>,
+    times: Vec<Vec<f64>>,
+    /// The next pass's index in this frame.
+    next: usize,
+    /// Whether this frame's times are kept (not the warm-up frame's).
+    timed: bool,
+}
+
+impl Recorder for TimedRecorder<'_> {
+    fn pass(&mut self, name: &'static str, body: &mut PassBody<'_>) -> Result<(), GpuError> {
+        let k = self.next;
+        match self.names.get(k) {
+            Some(&known) if known != name => {
+                return Err(GpuError::InvalidArgument(format!(
+                    "pass {k} of the frame is {name:?}, where the first frame's was {known:?}"
+                )));
+            }
+            Some(_) => {}
+            None if k >= MAX_FRAME_PASSES => {
+                return Err(GpuError::InvalidArgument(format!(
+                    "a frame of more than {MAX_FRAME_PASSES} passes"
+                )));
+            }
+            None => {
+                self.names.push(name);
+                self.times.push(Vec::new());
+            }
+        }
+        let started = Instant::now();
+        let mut encoder = self
+            .gpu
+            .device()
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(name) });
+        if let Some(t) = self.stamps {
+            encoder.write_timestamp(&t.set, 2 * k as u32);
+        }
+        encoder.push_debug_group(name);
+        let recorded = body(&mut encoder);
+        encoder.pop_debug_group();
+        if let Some(t) = self.stamps {
+            encoder.write_timestamp(&t.set, 2 * k as u32 + 1);
+        }
+        self.gpu.queue().submit([encoder.finish()]);
+        self.gpu.wait_idle()?;
+        if self.timed {
+            self.times[k].push(started.elapsed().as_secs_f64());
+        }
+        self.next += 1;
+        recorded
     }
 }
 
@@ -361,37 +423,16 @@ pub fn render_frame_with(
                 lit: Some(&vis_view),
                 ..targets
             });
-            // Which code records each pass.
-            enum Step {
-                GBuffer,
-                Shadows(usize),
-                Occlusion(usize),
-                Shading,
-            }
-            let mut steps: Vec<(&'static str, Step)> = Vec::new();
-            if deferred {
-                steps.push(("g-buffer", Step::GBuffer));
-            }
-            steps.extend(
-                prepared
-                    .passes()
-                    .iter()
-                    .enumerate()
-                    .map(|(k, n)| (*n, Step::Shadows(k))),
-            );
-            if let Some(o) = &occluder {
-                steps.extend(
-                    o.passes()
-                        .iter()
-                        .enumerate()
-                        .map(|(k, n)| (*n, Step::Occlusion(k))),
-                );
-            }
-            steps.push((if deferred { "lighting" } else { "shading" }, Step::Shading));
-            let names: Vec<&'static str> = steps.iter().map(|(n, _)| *n).collect();
-            let stamps = Timestamps::new(gpu, names.len());
-            let mut times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-            let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+            let stamps = Timestamps::new(gpu, MAX_FRAME_PASSES);
+            let mut recorder = TimedRecorder {
+                gpu,
+                stamps: stamps.as_ref(),
+                names: Vec::new(),
+                times: Vec::new(),
+                next: 0,
+                timed: false,
+            };
+            let mut gpu_times: Vec<Vec<f64>> = Vec::new();
             let mut update_times = Vec::new();
             for frame_index in 0..=frames.max(1) {
                 let started = Instant::now();
@@ -402,44 +443,35 @@ pub fn render_frame_with(
                 if frame_index > 0 {
                     update_times.push(started.elapsed().as_secs_f64());
                 }
-                for (k, (name, step)) in steps.iter().enumerate() {
-                    let started = Instant::now();
-                    let mut encoder =
-                        device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                            label: Some(name),
-                        });
-                    if let Some(t) = &stamps {
-                        encoder.write_timestamp(&t.set, 2 * k as u32);
-                    }
-                    match (step, &deferred_passes) {
-                        (Step::GBuffer, Some((pass, _, g))) => pass.record(
-                            queue,
-                            &mut encoder,
-                            &gpu_scene,
-                            shading_frame.clip_from_world,
-                            g,
-                        ),
-                        (Step::GBuffer, None) => {}
-                        (Step::Shadows(j), _) => prepared.record(*j, &targets, &mut encoder)?,
-                        (Step::Occlusion(j), _) => {
-                            if let (Some(o), Some(t)) = (occluder.as_mut(), ao_targets.as_ref()) {
-                                o.record(*j, t, &mut encoder)?;
-                            }
-                        }
-                        (Step::Shading, Some((_, lighting, g))) => lighting.record(
+                recorder.next = 0;
+                recorder.timed = frame_index > 0;
+                if let Some((pass, _, g)) = &deferred_passes {
+                    recorder.pass("g-buffer", &mut |encoder| {
+                        pass.record(queue, encoder, &gpu_scene, shading_frame.clip_from_world, g);
+                        Ok(())
+                    })?;
+                }
+                prepared.record(&targets, &mut recorder)?;
+                if let (Some(o), Some(t)) = (occluder.as_mut(), ao_targets.as_ref()) {
+                    o.record(t, &mut recorder)?;
+                }
+                let shading_name = if deferred { "lighting" } else { "shading" };
+                recorder.pass(shading_name, &mut |encoder| {
+                    match &deferred_passes {
+                        Some((_, lighting, g)) => lighting.record(
                             device,
                             queue,
-                            &mut encoder,
+                            encoder,
                             &shading_frame,
                             g,
                             &vis_view,
                             ao_view.as_ref(),
                             &colour_view,
                         ),
-                        (Step::Shading, None) => shading.record(
+                        None => shading.record(
                             device,
                             queue,
-                            &mut encoder,
+                            encoder,
                             &gpu_scene,
                             &shading_frame,
                             &vis_view,
@@ -448,26 +480,33 @@ pub fn render_frame_with(
                             &depth_view,
                         ),
                     }
-                    if let Some(t) = &stamps {
-                        encoder.write_timestamp(&t.set, 2 * k as u32 + 1);
-                    }
-                    queue.submit([encoder.finish()]);
-                    gpu.wait_idle()?;
-                    if frame_index > 0 {
-                        times[k].push(started.elapsed().as_secs_f64());
-                    }
+                    Ok(())
+                })?;
+                if recorder.next != recorder.names.len() {
+                    return Err(GpuError::InvalidArgument(format!(
+                        "the frame recorded {} passes where its first recorded {}",
+                        recorder.next,
+                        recorder.names.len()
+                    )));
                 }
                 if let Some(t) = &stamps
                     && frame_index > 0
                 {
-                    for (k, s) in t.read(gpu)?.into_iter().enumerate() {
+                    gpu_times.resize(recorder.names.len(), Vec::new());
+                    for (k, s) in t.read(gpu, recorder.names.len())?.into_iter().enumerate() {
                         gpu_times[k].push(s);
                     }
                 }
             }
-            let passes = names
+            gpu_times.resize(recorder.names.len(), Vec::new());
+            let passes = recorder
+                .names
                 .iter()
-                .zip(times.into_iter().zip(gpu_times))
+                .zip(
+                    std::mem::take(&mut recorder.times)
+                        .into_iter()
+                        .zip(gpu_times),
+                )
                 .map(|(name, (t, g))| PassTime {
                     name,
                     seconds: median(t),

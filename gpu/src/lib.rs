@@ -103,11 +103,11 @@ pub use scene::{
     FULLSCREEN_WGSL, GpuScene, InstanceData, SCENE_LAYOUTS, SCENE_VERTEX_WGSL, Vertex,
 };
 pub use techniques::{
-    AccumulationSettings, AreaProxy, CascadeSettings, ExtrusionMode, FrameInputs, FrameTargets,
-    FrameTechnique, MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition,
-    PenumbraWedgeSettings, Prepare, SampleTechnique, ShadowMapSettings, SilhouetteSource,
-    StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats, VsmSettings,
-    WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
+    AccumulationSettings, AreaProxy, CascadeSettings, EncoderRecorder, ExtrusionMode, FrameInputs,
+    FrameTargets, FrameTechnique, MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition,
+    PassBody, PenumbraWedgeSettings, Prepare, Recorder, SampleTechnique, ShadowMapSettings,
+    SilhouetteSource, StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats,
+    VsmSettings, WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
     render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
     render_stencil_overdraw, render_stencil_visibility, render_visibility, render_wedge_visibility,
 };

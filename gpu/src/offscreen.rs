@@ -8,7 +8,9 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::render_target;
 use crate::scene::GpuScene;
-use crate::techniques::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use crate::techniques::interface::{
+    EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, Prepare,
+};
 use gnomon_geometry::scene::Scene;
 
 /// A prepared technique with its scene upload and visibility target (see the module
@@ -95,9 +97,12 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("gnomon visibility frame"),
             });
-            for k in 0..self.technique.passes().len() {
-                self.technique.record(k, &targets, &mut encoder)?;
-            }
+            self.technique.record(
+                &targets,
+                &mut EncoderRecorder {
+                    encoder: &mut encoder,
+                },
+            )?;
             queue.submit([encoder.finish()]);
             Ok(())
         })??;

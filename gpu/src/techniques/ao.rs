@@ -16,7 +16,7 @@ use crate::passes::ao::{
     SsdoLight, TextureAoPass, TexturedAo, TexturedVertex, VertexAoPass,
 };
 use crate::passes::deferred::{GBuffer, GBufferPass};
-use crate::techniques::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use crate::techniques::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use glam::{Mat4, Vec2, Vec3};
 use gnomon_geometry::Mesh;
 use gnomon_geometry::bvh::SceneBvh;
@@ -397,10 +397,6 @@ fn noise_tile(seed: u64) -> [Vec2; 16] {
 }
 
 impl FrameTechnique for ScreenAo {
-    fn passes(&self) -> &[&'static str] {
-        &self.names
-    }
-
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -427,22 +423,25 @@ impl FrameTechnique for ScreenAo {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
         let gbuffer = targets.gbuffer.unwrap_or(&self.gbuffer);
-        match pass {
+        recorder.pass(self.names[0], &mut |encoder| {
             // A deferred frame lends its G-buffer: nothing to draw.
-            0 if targets.gbuffer.is_none() => self.gbuffer_pass.record(
-                targets.queue,
-                encoder,
-                targets.scene,
-                self.clip_from_world,
-                &self.gbuffer,
-            ),
-            0 => {}
-            1 => self.pass.record_estimate(
+            if targets.gbuffer.is_none() {
+                self.gbuffer_pass.record(
+                    targets.queue,
+                    encoder,
+                    targets.scene,
+                    self.clip_from_world,
+                    &self.gbuffer,
+                );
+            }
+            Ok(())
+        })?;
+        recorder.pass(self.names[1], &mut |encoder| {
+            self.pass.record_estimate(
                 targets.device,
                 targets.queue,
                 encoder,
@@ -452,16 +451,18 @@ impl FrameTechnique for ScreenAo {
                 gbuffer,
                 targets.lit,
                 &self.raw,
-            )?,
-            _ => self.pass.record_blur(
+            )
+        })?;
+        recorder.pass(self.names[2], &mut |encoder| {
+            self.pass.record_blur(
                 targets.device,
                 encoder,
                 gbuffer,
                 &self.raw,
                 targets.visibility,
-            ),
-        }
-        Ok(())
+            );
+            Ok(())
+        })
     }
 }
 
@@ -681,10 +682,6 @@ fn check_baked(baked: &[glam::Affine3A], frame: &FrameInputs<'_>) -> Result<(), 
 }
 
 impl FrameTechnique for BakedVertexAo {
-    fn passes(&self) -> &[&'static str] {
-        &["baked ao"]
-    }
-
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -698,18 +695,19 @@ impl FrameTechnique for BakedVertexAo {
 
     fn record(
         &mut self,
-        _pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        self.pass.record(
-            targets.queue,
-            encoder,
-            self.clip_from_world,
-            targets.visibility,
-            &self.depth,
-        );
-        Ok(())
+        recorder.pass("baked ao", &mut |encoder| {
+            self.pass.record(
+                targets.queue,
+                encoder,
+                self.clip_from_world,
+                targets.visibility,
+                &self.depth,
+            );
+            Ok(())
+        })
     }
 }
 
@@ -763,10 +761,6 @@ impl BakedTextureAo {
 }
 
 impl FrameTechnique for BakedTextureAo {
-    fn passes(&self) -> &[&'static str] {
-        &["baked ao"]
-    }
-
     /// The first update uploads the bake's textures.
     fn update(
         &mut self,
@@ -791,11 +785,14 @@ impl FrameTechnique for BakedTextureAo {
 
     fn record(
         &mut self,
-        _pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        if let Some(pass) = &self.pass {
+        recorder.pass("baked ao", &mut |encoder| {
+            let pass = self
+                .pass
+                .as_ref()
+                .ok_or_else(super::shadow_map::not_updated)?;
             pass.record(
                 targets.queue,
                 encoder,
@@ -803,7 +800,7 @@ impl FrameTechnique for BakedTextureAo {
                 targets.visibility,
                 &self.depth,
             );
-        }
-        Ok(())
+            Ok(())
+        })
     }
 }

@@ -85,11 +85,8 @@ pub struct FrameTargets<'a> {
 }
 
 /// One technique, prepared: each frame, [`update`](Self::update) with the frame's inputs,
-/// then its passes, recorded in order.
+/// then [`record`](Self::record) its named passes.
 pub trait FrameTechnique {
-    /// The names of the passes, in the order [`record`](Self::record) takes them.
-    fn passes(&self) -> &[&'static str];
-
     /// Takes this frame's inputs: fits what follows the camera and the lights, and writes
     /// the uniforms the passes read. Called once a frame, before the frame's passes are
     /// recorded; GPU resources made here are only those the frame needs beyond the last
@@ -105,25 +102,51 @@ pub trait FrameTechnique {
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError>;
 
-    /// Records pass `pass` (an index into [`passes`](Self::passes)) into `encoder`. Each
-    /// pass may be submitted on its own, and every pass is recorded once per frame, in
-    /// order.
+    /// Records the frame's passes into `recorder`, each through [`Recorder::pass`] under
+    /// its name: the same passes every frame, in the same order. Each pass may be
+    /// submitted on its own.
     ///
     /// # Errors
-    /// Errors of the technique's per-frame work (for example a CPU silhouette step).
+    /// Errors of the technique's per-frame work (for example a CPU silhouette step), and
+    /// a record before the first [`update`](Self::update).
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError>;
 }
 
-impl<T: FrameTechnique + ?Sized> FrameTechnique for Box<T> {
-    fn passes(&self) -> &[&'static str] {
-        (**self).passes()
-    }
+/// What a pass records: its commands, into the encoder it is handed.
+pub type PassBody<'b> = dyn FnMut(&mut wgpu::CommandEncoder) -> Result<(), GpuError> + 'b;
 
+/// Where a technique's passes go: a frame times each one, an off-screen render puts them
+/// all in one encoder. Every pass is recorded under its name, in a wgpu debug group of
+/// that name, so that a GPU debugger shows the frame as the technique names it.
+pub trait Recorder {
+    /// Records the pass `name`: `body` writes its commands into the encoder it is handed.
+    ///
+    /// # Errors
+    /// What `body` returns.
+    fn pass(&mut self, name: &'static str, body: &mut PassBody<'_>) -> Result<(), GpuError>;
+}
+
+/// A recorder into one encoder: every pass in one submission, each in its debug group.
+#[derive(Debug)]
+pub struct EncoderRecorder<'a> {
+    /// The encoder.
+    pub encoder: &'a mut wgpu::CommandEncoder,
+}
+
+impl Recorder for EncoderRecorder<'_> {
+    fn pass(&mut self, name: &'static str, body: &mut PassBody<'_>) -> Result<(), GpuError> {
+        self.encoder.push_debug_group(name);
+        let result = body(self.encoder);
+        self.encoder.pop_debug_group();
+        result
+    }
+}
+
+impl<T: FrameTechnique + ?Sized> FrameTechnique for Box<T> {
     fn update(
         &mut self,
         device: &wgpu::Device,
@@ -135,10 +158,9 @@ impl<T: FrameTechnique + ?Sized> FrameTechnique for Box<T> {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        (**self).record(pass, targets, encoder)
+        (**self).record(targets, recorder)
     }
 }

@@ -26,7 +26,9 @@ pub use ao::{
     MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
 };
-pub use interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+pub use interface::{
+    EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, PassBody, Prepare, Recorder,
+};
 pub use kit::{AreaProxy, area_light_proxy};
 pub use planar::render_planar_visibility;
 pub use projected::render_projected_visibility;

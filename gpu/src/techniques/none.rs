@@ -1,6 +1,6 @@
 //! No shadows: every pixel is lit. The timing baseline of every frame.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Recorder};
 use crate::error::GpuError;
 use crate::passes::shading::clear_target;
 
@@ -8,10 +8,6 @@ use crate::passes::shading::clear_target;
 pub(crate) struct Unshadowed;
 
 impl FrameTechnique for Unshadowed {
-    fn passes(&self) -> &[&'static str] {
-        &["clear visibility"]
-    }
-
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -23,11 +19,12 @@ impl FrameTechnique for Unshadowed {
 
     fn record(
         &mut self,
-        _pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        clear_target(encoder, targets.visibility, 1.0);
-        Ok(())
+        recorder.pass("clear visibility", &mut |encoder| {
+            clear_target(encoder, targets.visibility, 1.0);
+            Ok(())
+        })
     }
 }

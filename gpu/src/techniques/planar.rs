@@ -1,7 +1,7 @@
 //! Flat shadows (lecture, "Flat shadows") as a technique: one [`PlanarPass`] with its own
 //! depth-stencil target.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
@@ -47,10 +47,6 @@ impl Planar {
 }
 
 impl FrameTechnique for Planar {
-    fn passes(&self) -> &[&'static str] {
-        &["planar"]
-    }
-
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -62,13 +58,14 @@ impl FrameTechnique for Planar {
 
     fn record(
         &mut self,
-        _pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        self.pass
-            .record(encoder, targets.scene, targets.visibility, &self.depth);
-        Ok(())
+        recorder.pass("planar", &mut |encoder| {
+            self.pass
+                .record(encoder, targets.scene, targets.visibility, &self.depth);
+            Ok(())
+        })
     }
 }
 

@@ -1,7 +1,7 @@
 //! Projected-texture shadows (lecture, "Using textures") as a technique: the occluder
 //! texture, then the receivers.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::shadow_map::{ShadowMapSettings, fit_for_camera};
 use super::{Technique, render_visibility};
 use crate::context::GpuContext;
@@ -42,10 +42,6 @@ impl Projected {
 }
 
 impl FrameTechnique for Projected {
-    fn passes(&self) -> &[&'static str] {
-        &["projected texture", "projected receivers"]
-    }
-
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -58,17 +54,18 @@ impl FrameTechnique for Projected {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        if pass == 0 {
+        recorder.pass("projected texture", &mut |encoder| {
             self.pass.record_texture(encoder, targets.scene);
-        } else {
+            Ok(())
+        })?;
+        recorder.pass("projected receivers", &mut |encoder| {
             self.pass
                 .record_receivers(encoder, targets.scene, targets.visibility, &self.depth);
-        }
-        Ok(())
+            Ok(())
+        })
     }
 }
 

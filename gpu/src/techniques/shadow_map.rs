@@ -2,7 +2,7 @@
 //! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
 //! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::{area_light_proxy, frame_light, run_visibility, scene_bounds, view_range};
 use crate::capabilities::Capabilities;
 use crate::context::GpuContext;
@@ -400,14 +400,6 @@ impl From<Light> for LightKind {
 }
 
 impl FrameTechnique for ShadowMapTechnique {
-    fn passes(&self) -> &[&'static str] {
-        if self.sdsm.is_some() {
-            &["sdsm reduce", "shadow depth", "visibility"]
-        } else {
-            &["shadow depth", "visibility"]
-        }
-    }
-
     /// Fits the maps to the frame's camera and main light (an area light through its
     /// proxy spot light); SDSM fits them in its first pass, from this frame's depth.
     fn update(
@@ -461,44 +453,17 @@ impl FrameTechnique for ShadowMapTechnique {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        let pass = if let Some(stage) = &self.sdsm {
-            if pass == 0 {
-                let cascades = stage.fit(targets)?;
-                let fitted = Fitted {
-                    maps: cascades.maps,
-                    splits: cascades.splits,
-                    wedges: None,
-                };
-                let v = stage.view.as_ref().ok_or_else(not_updated)?;
-                self.frame = Some(visibility_frame(
-                    &v.camera,
-                    &v.light,
-                    &fitted,
-                    &stage.settings,
-                ));
-                self.maps = fitted.maps;
-                self.splits = fitted.splits;
-                return Ok(());
-            }
-            pass - 1
-        } else {
-            pass
-        };
-        let frame = self.frame.as_ref().ok_or_else(not_updated)?;
-        if pass == 0 {
-            let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = frame.light_clip_from_world
-                [..self.maps.len()]
-                .iter()
-                .copied()
-                .zip(&self.array.layer_views)
-                .collect();
-            self.depth_pass
-                .record(targets.queue, encoder, targets.scene, &layers)
-        } else {
+        if self.sdsm.is_some() {
+            recorder.pass("sdsm reduce", &mut |_| self.fit_sdsm(targets))?;
+        }
+        recorder.pass("shadow depth", &mut |encoder| {
+            self.record_depth(targets, encoder)
+        })?;
+        recorder.pass("visibility", &mut |encoder| {
+            let frame = self.frame.as_ref().ok_or_else(not_updated)?;
             self.visibility_pass.record(
                 targets.device,
                 targets.queue,
@@ -510,7 +475,49 @@ impl FrameTechnique for ShadowMapTechnique {
                 &self.camera_depth,
             );
             Ok(())
-        }
+        })
+    }
+}
+
+impl ShadowMapTechnique {
+    /// SDSM's fit from this frame's depth: the splits and the maps.
+    fn fit_sdsm(&mut self, targets: &FrameTargets<'_>) -> Result<(), GpuError> {
+        let Some(stage) = &self.sdsm else {
+            return Ok(());
+        };
+        let cascades = stage.fit(targets)?;
+        let fitted = Fitted {
+            maps: cascades.maps,
+            splits: cascades.splits,
+            wedges: None,
+        };
+        let v = stage.view.as_ref().ok_or_else(not_updated)?;
+        self.frame = Some(visibility_frame(
+            &v.camera,
+            &v.light,
+            &fitted,
+            &stage.settings,
+        ));
+        self.maps = fitted.maps;
+        self.splits = fitted.splits;
+        Ok(())
+    }
+
+    /// The depth pass into the maps fitted this frame.
+    pub(crate) fn record_depth(
+        &self,
+        targets: &FrameTargets<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuError> {
+        let frame = self.frame.as_ref().ok_or_else(not_updated)?;
+        let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = frame.light_clip_from_world
+            [..self.maps.len()]
+            .iter()
+            .copied()
+            .zip(&self.array.layer_views)
+            .collect();
+        self.depth_pass
+            .record(targets.queue, encoder, targets.scene, &layers)
     }
 }
 

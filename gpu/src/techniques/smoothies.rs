@@ -22,7 +22,7 @@
 //! - **Corners**: each quad runs its own width past both ends of its edge, so the
 //!   smoothies of a convex corner overlap in a square, not a rounded corner.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::scene_bounds;
 use super::kit::{area_light_proxy, run_visibility, upload_vertices};
 use super::stencil_volume::world_mesh;
@@ -93,7 +93,6 @@ pub(crate) struct Smoothies {
     width: f32,
     vertices: Option<wgpu::Buffer>,
     vertex_data: Vec<SmoothieVertex>,
-    names: &'static [&'static str],
     pub(crate) stats: SmoothieStats,
     /// The first update has set the frame.
     updated: bool,
@@ -145,13 +144,6 @@ impl Smoothies {
             wgpu::TextureUsages::empty(),
         )
         .create_view(&wgpu::TextureViewDescriptor::default());
-        const FORWARD: &[&str] = &[
-            "smoothie g-buffer",
-            "smoothie light depth",
-            "smoothies (cpu silhouettes)",
-            "smoothie lookup",
-        ];
-        let names = if at.deferred { &FORWARD[1..] } else { FORWARD };
         Ok(Self {
             pass: SmoothiePass::new(device, format, at.capabilities.visibility_format),
             gbuffer_pass: GBufferPass::new(device, at.capabilities)?,
@@ -178,7 +170,6 @@ impl Smoothies {
             updated: false,
             vertices: None,
             vertex_data: Vec::new(),
-            names,
             stats: SmoothieStats::default(),
         })
     }
@@ -291,10 +282,6 @@ fn smoothie_caster(
 }
 
 impl FrameTechnique for Smoothies {
-    fn passes(&self) -> &[&'static str] {
-        self.names
-    }
-
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -306,67 +293,73 @@ impl FrameTechnique for Smoothies {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        // The forward passes: g-buffer, light depth, smoothies, lookup.
-        let step = pass + usize::from(self.own_gbuffer.is_none());
-        if step == 2 {
-            self.build(targets.device, targets.queue)?;
+        if self.own_gbuffer.is_none() && targets.gbuffer.is_none() {
+            return Err(GpuError::InvalidArgument(
+                "smoothies prepared for a deferred frame were given no G-buffer".into(),
+            ));
         }
-        let gbuffer = match (&self.own_gbuffer, targets.gbuffer) {
-            (Some(g), _) | (None, Some(g)) => g,
-            (None, None) => {
-                return Err(GpuError::InvalidArgument(
-                    "smoothies prepared for a deferred frame were given no G-buffer".into(),
-                ));
-            }
-        };
-        match step {
-            0 => self.gbuffer_pass.record(
-                targets.queue,
-                encoder,
-                targets.scene,
-                self.clip_from_world,
-                gbuffer,
-            ),
-            1 => self.light_pass.record(
+        if let Some(own) = &self.own_gbuffer {
+            recorder.pass("smoothie g-buffer", &mut |encoder| {
+                self.gbuffer_pass.record(
+                    targets.queue,
+                    encoder,
+                    targets.scene,
+                    self.clip_from_world,
+                    own,
+                );
+                Ok(())
+            })?;
+        }
+        recorder.pass("smoothie light depth", &mut |encoder| {
+            self.light_pass.record(
                 targets.queue,
                 encoder,
                 targets.scene,
                 self.light_from_world,
                 &self.light_map,
-            ),
-            2 => {
-                self.pass.write_frame(
-                    targets.queue,
-                    self.light_from_world,
-                    self.centre,
-                    self.light_size,
-                    self.width,
-                    self.half_angle,
-                    self.resolution,
-                    self.clip_from_world,
-                );
-                self.pass.record_smoothies(
-                    encoder,
-                    &self.buffer,
-                    &self.buffer_depth,
-                    self.vertices.as_ref(),
-                    self.vertex_data.len() as u32,
-                );
-            }
-            _ => self.pass.record_lookup(
+            );
+            Ok(())
+        })?;
+        recorder.pass("smoothies (cpu silhouettes)", &mut |encoder| {
+            self.build(targets.device, targets.queue)?;
+            self.pass.write_frame(
+                targets.queue,
+                self.light_from_world,
+                self.centre,
+                self.light_size,
+                self.width,
+                self.half_angle,
+                self.resolution,
+                self.clip_from_world,
+            );
+            self.pass.record_smoothies(
+                encoder,
+                &self.buffer,
+                &self.buffer_depth,
+                self.vertices.as_ref(),
+                self.vertex_data.len() as u32,
+            );
+            Ok(())
+        })?;
+        recorder.pass("smoothie lookup", &mut |encoder| {
+            let gbuffer = self
+                .own_gbuffer
+                .as_ref()
+                .or(targets.gbuffer)
+                .ok_or_else(super::shadow_map::not_updated)?;
+            self.pass.record_lookup(
                 targets.device,
                 encoder,
                 gbuffer,
                 &self.light_map.depth_view,
                 &self.buffer,
                 targets.visibility,
-            ),
-        }
-        Ok(())
+            );
+            Ok(())
+        })
     }
 }
 

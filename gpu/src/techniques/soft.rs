@@ -8,7 +8,9 @@
 //!   volume: the lecture's "soft shadows through sampling", and the GPU's estimate of what the
 //!   ray-traced reference computes.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{
+    EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder,
+};
 use super::kit::area_light_proxy;
 use super::shadow_map::ShadowMapTechnique;
 use super::stencil_volume::StencilVolumes;
@@ -225,10 +227,6 @@ fn view(t: &wgpu::Texture) -> wgpu::TextureView {
 }
 
 impl FrameTechnique for Accumulation {
-    fn passes(&self) -> &[&'static str] {
-        &["hard samples", "average"]
-    }
-
     /// Aims the proxy for the frame's camera; a progressive sum restarts when the camera,
     /// the light or an instance moved.
     fn update(
@@ -251,75 +249,86 @@ impl FrameTechnique for Accumulation {
         Ok(())
     }
 
-    /// The samples are recorded and submitted one at a time inside pass 0 (the hard
-    /// technique updated to each sample's light), so that only one sample's resources
-    /// exist at once; the caller's encoder gets the final average. GPU timestamps around
-    /// pass 0 therefore cover none of its samples: its CPU wall-clock (submit and wait) is
-    /// its cost.
+    /// The samples are recorded and submitted one at a time inside the first pass (the
+    /// hard technique updated to each sample's light), so that only one sample's
+    /// resources exist at once; the recorder's encoder gets the final average. GPU
+    /// timestamps around the first pass therefore cover none of its samples: its CPU
+    /// wall-clock (submit and wait) is its cost.
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
+        recorder.pass("hard samples", &mut |_| self.record_samples(targets))?;
+        recorder.pass("average", &mut |encoder| {
+            let sums = [view(&self.sums[0]), view(&self.sums[1])];
+            let done = self.done.max(1);
+            let total = &sums[done % 2];
+            let step = self.pass.step(
+                targets.device,
+                targets.queue,
+                total,
+                total,
+                1.0 / done as f32,
+                0.0,
+            );
+            self.pass.record(encoder, &step, targets.visibility);
+            Ok(())
+        })
+    }
+}
+
+impl Accumulation {
+    /// This frame's samples (all, or a progressive sum's next batch) into the running sum,
+    /// each in its own submission.
+    fn record_samples(&mut self, targets: &FrameTargets<'_>) -> Result<(), GpuError> {
         let (device, queue) = (targets.device, targets.queue);
         let sums = [view(&self.sums[0]), view(&self.sums[1])];
         let n = self.strata.len();
-        if pass == 0 {
-            let sample_view = view(&self.sample_target);
-            let Some((mut scene, area, spot, camera)) = self.frame.take() else {
-                return Err(super::shadow_map::not_updated());
+        let sample_view = view(&self.sample_target);
+        let Some((mut scene, area, spot, camera)) = self.frame.take() else {
+            return Err(super::shadow_map::not_updated());
+        };
+        // Every sample each frame, or the next batch of a progressive sum.
+        let (start, end) = match self.per_frame {
+            None => (0, n),
+            Some(b) => (self.done, (self.done + b as usize).min(n)),
+        };
+        self.done = end;
+        // The running sum starts at 0: the first step adds the first sample to itself
+        // weighted 0.
+        for k in start..end {
+            scene.lights[0] = SceneLight::Hard(self.sample_light(&area, &spot, k)?);
+            let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("gnomon accumulation sample"),
+            });
+            let sample_targets = FrameTargets {
+                visibility: &sample_view,
+                ..*targets
             };
-            // Every sample each frame, or the next batch of a progressive sum.
-            let (start, end) = match self.per_frame {
-                None => (0, n),
-                Some(b) => (self.done, (self.done + b as usize).min(n)),
+            let inputs = FrameInputs {
+                scene: &scene,
+                camera: &camera,
+                time: 0.0,
             };
-            self.done = end;
-            // The running sum starts at 0: the first step adds the first sample to itself
-            // weighted 0.
-            for k in start..end {
-                scene.lights[0] = SceneLight::Hard(self.sample_light(&area, &spot, k)?);
-                let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("gnomon accumulation sample"),
-                });
-                let sample_targets = FrameTargets {
-                    visibility: &sample_view,
-                    ..*targets
-                };
-                let inputs = FrameInputs {
-                    scene: &scene,
-                    camera: &camera,
-                    time: 0.0,
-                };
-                self.hard.update(device, queue, &inputs)?;
-                for p in 0..self.hard.passes().len() {
-                    self.hard.record(p, &sample_targets, &mut sub)?;
-                }
-                let (from, to) = (&sums[k % 2], &sums[(k + 1) % 2]);
-                let step = if k == 0 {
-                    self.pass
-                        .step(device, queue, &sample_view, &sample_view, 1.0, 0.0)
-                } else {
-                    self.pass.step(device, queue, from, &sample_view, 1.0, 1.0)
-                };
-                self.pass.record(&mut sub, &step, to);
-                queue.submit([sub.finish()]);
-                if k % 8 == 7 {
-                    crate::context::wait_for_submissions(device)
-                        .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
-                }
+            self.hard.update(device, queue, &inputs)?;
+            self.hard
+                .record(&sample_targets, &mut EncoderRecorder { encoder: &mut sub })?;
+            let (from, to) = (&sums[k % 2], &sums[(k + 1) % 2]);
+            let step = if k == 0 {
+                self.pass
+                    .step(device, queue, &sample_view, &sample_view, 1.0, 0.0)
+            } else {
+                self.pass.step(device, queue, from, &sample_view, 1.0, 1.0)
+            };
+            self.pass.record(&mut sub, &step, to);
+            queue.submit([sub.finish()]);
+            if k % 8 == 7 {
+                crate::context::wait_for_submissions(device)
+                    .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
             }
-            self.frame = Some((scene, area, spot, camera));
-            Ok(())
-        } else {
-            let done = self.done.max(1);
-            let total = &sums[done % 2];
-            let step = self
-                .pass
-                .step(device, queue, total, total, 1.0 / done as f32, 0.0);
-            self.pass.record(encoder, &step, targets.visibility);
-            Ok(())
         }
+        self.frame = Some((scene, area, spot, camera));
+        Ok(())
     }
 }

@@ -11,7 +11,7 @@
 //! technique for that caster, because a picture that mixes techniques without saying so
 //! would be measured as if it were one.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::run_visibility;
 use crate::context::GpuContext;
 use crate::error::GpuError;
@@ -564,7 +564,88 @@ impl StencilVolumes {
 }
 
 impl FrameTechnique for StencilVolumes {
-    fn passes(&self) -> &[&'static str] {
+    fn update(
+        &mut self,
+        device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        frame: &FrameInputs<'_>,
+    ) -> Result<(), GpuError> {
+        self.take_frame(device, frame)
+    }
+
+    fn record(
+        &mut self,
+        targets: &FrameTargets<'_>,
+        recorder: &mut dyn Recorder,
+    ) -> Result<(), GpuError> {
+        let names = self.pass_names();
+        recorder.pass(names[0], &mut |_| {
+            self.pass.write_frame(
+                targets.queue,
+                self.clip_from_world,
+                self.frame_light,
+                self.gbuffer_clip_from_world,
+            );
+            self.build_volumes(targets.device, targets.queue)
+        })?;
+        recorder.pass(names[1], &mut |encoder| {
+            match (self.from_gbuffer, targets.gbuffer) {
+                (false, _) => self.pass.record_prepass(
+                    encoder,
+                    targets.scene,
+                    targets.visibility,
+                    &self.depth_stencil,
+                ),
+                (true, Some(g)) => self.pass.record_from_gbuffer(
+                    targets.device,
+                    encoder,
+                    g,
+                    targets.visibility,
+                    &self.depth_stencil,
+                ),
+                (true, None) => {
+                    return Err(GpuError::InvalidArgument(
+                        "stencil volumes prepared for a deferred frame were given no G-buffer"
+                            .into(),
+                    ));
+                }
+            }
+            Ok(())
+        })?;
+        recorder.pass(names[2], &mut |encoder| {
+            let draws: &[VolumeDraw] = if self.scissor.is_some() {
+                &self.draws
+            } else {
+                &[]
+            };
+            self.pass.record_volumes(
+                encoder,
+                &self.depth_stencil,
+                &self.vertices,
+                &self.indices,
+                draws,
+                self.scissor,
+            );
+            Ok(())
+        })?;
+        recorder.pass(names[3], &mut |encoder| {
+            if self.scissor.is_some() {
+                self.pass.record_shadow(
+                    encoder,
+                    targets.visibility,
+                    &self.depth_stencil,
+                    self.scissor,
+                );
+            }
+            Ok(())
+        })
+    }
+}
+
+impl StencilVolumes {
+    /// The names of the four passes: the silhouette step (which says where the silhouettes
+    /// come from), the depth, the volumes and the shadow.
+    fn pass_names(&self) -> &'static [&'static str; 4] {
         let source = match (self.gpu_silhouettes.is_some(), self.asked_gpu) {
             (true, _) => 1,
             (false, true) => 2,
@@ -610,86 +691,6 @@ impl FrameTechnique for StencilVolumes {
             ],
         ];
         &PASSES[source + if self.from_gbuffer { 3 } else { 0 }]
-    }
-
-    fn update(
-        &mut self,
-        device: &wgpu::Device,
-        _queue: &wgpu::Queue,
-        frame: &FrameInputs<'_>,
-    ) -> Result<(), GpuError> {
-        self.take_frame(device, frame)
-    }
-
-    fn record(
-        &mut self,
-        pass: usize,
-        targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
-    ) -> Result<(), GpuError> {
-        match pass {
-            0 => {
-                self.pass.write_frame(
-                    targets.queue,
-                    self.clip_from_world,
-                    self.frame_light,
-                    self.gbuffer_clip_from_world,
-                );
-                self.build_volumes(targets.device, targets.queue)
-            }
-            1 => {
-                match (self.from_gbuffer, targets.gbuffer) {
-                    (false, _) => self.pass.record_prepass(
-                        encoder,
-                        targets.scene,
-                        targets.visibility,
-                        &self.depth_stencil,
-                    ),
-                    (true, Some(g)) => self.pass.record_from_gbuffer(
-                        targets.device,
-                        encoder,
-                        g,
-                        targets.visibility,
-                        &self.depth_stencil,
-                    ),
-                    (true, None) => {
-                        return Err(GpuError::InvalidArgument(
-                            "stencil volumes prepared for a deferred frame were given no \
-                             G-buffer"
-                                .into(),
-                        ));
-                    }
-                }
-                Ok(())
-            }
-            2 => {
-                let draws: &[VolumeDraw] = if self.scissor.is_some() {
-                    &self.draws
-                } else {
-                    &[]
-                };
-                self.pass.record_volumes(
-                    encoder,
-                    &self.depth_stencil,
-                    &self.vertices,
-                    &self.indices,
-                    draws,
-                    self.scissor,
-                );
-                Ok(())
-            }
-            _ => {
-                if self.scissor.is_some() {
-                    self.pass.record_shadow(
-                        encoder,
-                        targets.visibility,
-                        &self.depth_stencil,
-                        self.scissor,
-                    );
-                }
-                Ok(())
-            }
-        }
     }
 }
 

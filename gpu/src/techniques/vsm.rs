@@ -2,7 +2,7 @@
 //! [`VsmPass`]'s moments, blur, mip chain and Chebyshev visibility. Directional lights
 //! (one focused, unwarped map) and spot lights, so also an area light through its proxy.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::scene_bounds;
 use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique, not_updated};
 use crate::error::GpuError;
@@ -162,15 +162,6 @@ fn point_light() -> GpuError {
 }
 
 impl FrameTechnique for Vsm {
-    fn passes(&self) -> &[&'static str] {
-        &[
-            "shadow depth",
-            "moments and blur",
-            "mip chain",
-            "visibility",
-        ]
-    }
-
     fn update(
         &mut self,
         device: &wgpu::Device,
@@ -207,36 +198,35 @@ impl FrameTechnique for Vsm {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
         let (device, queue) = (targets.device, targets.queue);
         let depth = &self.map.array().array_view;
-        match pass {
-            0 => self.map.record(0, targets, encoder),
-            1 => {
-                let frame = self.frame.as_ref().ok_or_else(not_updated)?;
-                self.pass
-                    .record_moments(device, queue, encoder, frame, depth, &self.targets);
-                Ok(())
-            }
-            2 => {
-                self.pass.record_mips(device, encoder, depth, &self.targets);
-                Ok(())
-            }
-            _ => {
-                self.pass.record_visibility(
-                    device,
-                    encoder,
-                    targets.scene,
-                    depth,
-                    &self.targets,
-                    targets.visibility,
-                    &self.camera_depth,
-                );
-                Ok(())
-            }
-        }
+        recorder.pass("shadow depth", &mut |encoder| {
+            self.map.record_depth(targets, encoder)
+        })?;
+        recorder.pass("moments and blur", &mut |encoder| {
+            let frame = self.frame.as_ref().ok_or_else(not_updated)?;
+            self.pass
+                .record_moments(device, queue, encoder, frame, depth, &self.targets);
+            Ok(())
+        })?;
+        recorder.pass("mip chain", &mut |encoder| {
+            self.pass.record_mips(device, encoder, depth, &self.targets);
+            Ok(())
+        })?;
+        recorder.pass("visibility", &mut |encoder| {
+            self.pass.record_visibility(
+                device,
+                encoder,
+                targets.scene,
+                depth,
+                &self.targets,
+                targets.visibility,
+                &self.camera_depth,
+            );
+            Ok(())
+        })
     }
 }

@@ -26,7 +26,7 @@
 //!   [`PenumbraWedgeSettings::disk_sides`] sides; **sphere lights** the disk of their radius
 //!   facing each receiver.
 
-use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare};
+use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::{run_visibility, upload_vertices};
 use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
 use crate::context::GpuContext;
@@ -89,7 +89,6 @@ pub(crate) struct PenumbraWedges {
     terms: wgpu::TextureView,
     vertices: Option<wgpu::Buffer>,
     vertex_data: Vec<WedgeVertex>,
-    names: Vec<&'static str>,
     pub(crate) stats: WedgeStats,
 }
 
@@ -137,12 +136,6 @@ impl PenumbraWedges {
             )
             .create_view(&wgpu::TextureViewDescriptor::default())
         };
-        let mut names = Vec::new();
-        if gbuffer_pass.is_some() {
-            names.push("wedge g-buffer");
-        }
-        names.extend_from_slice(volumes.passes());
-        names.extend(["penumbra wedges", "wedge combine"]);
         Ok(Self {
             corners: light.corners(),
             pass: PenumbraWedgePass::new(at.device, at.capabilities.visibility_format),
@@ -166,7 +159,6 @@ impl PenumbraWedges {
             terms: target("gnomon wedge terms", WEDGE_TERMS_FORMAT),
             vertices: None,
             vertex_data: Vec::new(),
-            names,
             stats: WedgeStats::default(),
         })
     }
@@ -214,10 +206,6 @@ fn centre_proxy(scene: &mut Scene, area: &AreaLight) -> Result<(), GpuError> {
 }
 
 impl FrameTechnique for PenumbraWedges {
-    fn passes(&self) -> &[&'static str] {
-        &self.names
-    }
-
     /// Takes the frame's area light and camera: the wedges' light and bounds, and the hard
     /// volumes from the light's centre.
     fn update(
@@ -257,28 +245,38 @@ impl FrameTechnique for PenumbraWedges {
 
     fn record(
         &mut self,
-        pass: usize,
         targets: &FrameTargets<'_>,
-        encoder: &mut wgpu::CommandEncoder,
+        recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
-        let own = usize::from(self.gbuffer_pass.is_some());
-        if own == 1 && pass == 0 {
-            let (p, g) = self.gbuffer_pass.as_ref().expect("checked");
-            p.record(
-                targets.queue,
-                encoder,
-                targets.scene,
-                self.clip_from_world,
-                g,
-            );
-            return Ok(());
+        // The own G-buffer is taken out for the frame, so that the passes can borrow it
+        // while the wedges' CPU step changes the rest.
+        let own = self.gbuffer_pass.take();
+        let recorded = self.record_with(own.as_ref(), targets, recorder);
+        self.gbuffer_pass = own;
+        recorded
+    }
+}
+
+impl PenumbraWedges {
+    fn record_with(
+        &mut self,
+        own: Option<&(GBufferPass, GBuffer)>,
+        targets: &FrameTargets<'_>,
+        recorder: &mut dyn Recorder,
+    ) -> Result<(), GpuError> {
+        if let Some((p, g)) = own {
+            recorder.pass("wedge g-buffer", &mut |encoder| {
+                p.record(
+                    targets.queue,
+                    encoder,
+                    targets.scene,
+                    self.clip_from_world,
+                    g,
+                );
+                Ok(())
+            })?;
         }
-        let volume_passes = self.volumes.passes().len();
-        let k = pass - own;
-        if k == volume_passes {
-            self.build_wedges(targets.device, targets.queue)?;
-        }
-        let gbuffer = match (&self.gbuffer_pass, targets.gbuffer) {
+        let gbuffer = match (own, targets.gbuffer) {
             (Some((_, g)), _) => g,
             (None, Some(g)) => g,
             (None, None) => {
@@ -287,46 +285,44 @@ impl FrameTechnique for PenumbraWedges {
                 ));
             }
         };
-        if k < volume_passes {
-            let inner = FrameTargets {
-                visibility: &self.hard,
-                gbuffer: Some(gbuffer),
-                ..*targets
-            };
-            return self.volumes.record(k, &inner, encoder);
-        }
-        if k == volume_passes {
+        let inner = FrameTargets {
+            visibility: &self.hard,
+            gbuffer: Some(gbuffer),
+            ..*targets
+        };
+        self.volumes.record(&inner, recorder)?;
+        recorder.pass("penumbra wedges", &mut |encoder| {
+            // The CPU step reads the silhouettes the volumes' first pass kept.
+            self.build_wedges(targets.device, targets.queue)?;
             self.pass
                 .write_frame(targets.queue, &self.light, self.clip_from_world)?;
             let count = self.vertex_data.len() as u32;
-            match &self.vertices {
-                Some(v) if count > 0 => {
-                    self.pass
-                        .record_wedges(targets.device, encoder, gbuffer, &self.terms, v, count)
-                }
-                _ => {
-                    // No wedges: the terms are cleared to 0 all the same.
-                    self.pass.record_wedges(
-                        targets.device,
-                        encoder,
-                        gbuffer,
-                        &self.terms,
-                        &self.empty,
-                        0,
-                    );
-                }
-            }
-            return Ok(());
-        }
-        self.pass.record_combine(
-            targets.device,
-            encoder,
-            gbuffer,
-            &self.hard,
-            &self.terms,
-            targets.visibility,
-        );
-        Ok(())
+            // No wedges: the terms are cleared to 0 all the same.
+            let vertices = match &self.vertices {
+                Some(v) if count > 0 => v,
+                _ => &self.empty,
+            };
+            self.pass.record_wedges(
+                targets.device,
+                encoder,
+                gbuffer,
+                &self.terms,
+                vertices,
+                count,
+            );
+            Ok(())
+        })?;
+        recorder.pass("wedge combine", &mut |encoder| {
+            self.pass.record_combine(
+                targets.device,
+                encoder,
+                gbuffer,
+                &self.hard,
+                &self.terms,
+                targets.visibility,
+            );
+            Ok(())
+        })
     }
 }
 
