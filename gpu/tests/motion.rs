@@ -17,6 +17,9 @@ use gnomon_gpu::{
 use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
 
 const SIZE: (u32, u32) = (96, 72);
+
+/// The main light at a time in [0, 1].
+type LightPath = fn(f32) -> SceneLight;
 const FRAMES: usize = 30;
 
 /// A ground slab, a box, a sphere and a second box that slides (instance 3).
@@ -81,7 +84,7 @@ fn point(t: f32) -> SceneLight {
 
 /// Frame `k`'s scene and camera: the light from `light`, instance 3 slid along x, the
 /// camera a little further round its orbit.
-fn frame(k: usize, light: fn(f32) -> SceneLight) -> (Scene, Camera) {
+fn frame(k: usize, light: LightPath) -> (Scene, Camera) {
     let t = k as f32 / FRAMES as f32;
     let mut s = scene(light(t));
     s.instances[3].transform = Affine3A::from_translation(Vec3::new(-1.0 + 2.0 * t, 0.6, -1.5));
@@ -129,7 +132,7 @@ fn drive(
     gpu: &GpuContext,
     name: &str,
     technique: &Technique,
-    light: fn(f32) -> SceneLight,
+    light: LightPath,
     moves_instances: bool,
 ) -> Vec<String> {
     let mut problems = Vec::new();
@@ -211,7 +214,7 @@ fn every_technique_moves_without_being_prepared_again() {
         filter: gnomon_gpu::Filter::Box { size: 3 },
         ..ShadowMapSettings::default()
     };
-    let hard: Vec<(&str, Technique, fn(f32) -> SceneLight)> = vec![
+    let hard: Vec<(&str, Technique, LightPath)> = vec![
         ("none", Technique::None, directional),
         (
             "planar",
