@@ -518,8 +518,14 @@ pub fn run_with(out: &std::path::Path, layout: HostVertexLayout) -> Result<Measu
         bias: LookupBias::Automatic,
         ..ShadowMapSettings::default()
     };
-    let own = gnomon::gpu::render_shadow_map_visibility(&gpu, &scene, &camera, SIZE, &settings)
-        .map_err(|e| e.to_string())?;
+    let own = gnomon::gpu::render_visibility(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &gnomon::gpu::Technique::ShadowMap(settings.clone()),
+    )
+    .map_err(|e| e.to_string())?;
     let compared = Compared {
         scene: &scene,
         camera: &camera,
@@ -661,8 +667,18 @@ pub fn run_volumes(out: &std::path::Path) -> Result<Measured, String> {
         mode: VolumeMode::ZFail,
         ..StencilVolumeSettings::default()
     };
-    let (own, _) = gnomon::gpu::render_stencil_visibility(&gpu, &scene, &camera, SIZE, &settings)
-        .map_err(|e| e.to_string())?;
+    let (own, _) = gnomon::gpu::render_visibility(
+        &gpu,
+        &scene,
+        &camera,
+        SIZE,
+        &gnomon::gpu::Technique::StencilVolume(settings),
+    )
+    .map(|v| {
+        let s = v.diagnostics.volumes.unwrap_or_default();
+        (v.value, s)
+    })
+    .map_err(|e| e.to_string())?;
     let compared = Compared {
         scene: &scene,
         camera: &camera,

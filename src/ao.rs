@@ -357,10 +357,10 @@ pub fn measure_ao(
                 .ok_or_else(|| RowError::Failed("the SSDO frame returned no sky light".into()))?
         }
         AoKind::SsaoTimesSky(_) => {
-            let ao = gnomon_gpu::render_visibility(gpu, scene, camera, size, &technique)?;
+            let ao = gnomon_gpu::render_visibility(gpu, scene, camera, size, &technique)?.value;
             ao_times_sky(&ao, reference, &Sky::default())
         }
-        _ => gnomon_gpu::render_visibility(gpu, scene, camera, size, &technique)?,
+        _ => gnomon_gpu::render_visibility(gpu, scene, camera, size, &technique)?.value,
     };
     let gpu_seconds = started.elapsed().as_secs_f64();
     Ok(AoMeasured {

@@ -957,6 +957,7 @@ fn render_gpu(
                     .map(|m| {
                         let note = m
                             .image
+                            .diagnostics
                             .maps
                             .iter()
                             .flatten()

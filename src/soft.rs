@@ -302,7 +302,7 @@ pub fn measure_soft(
     reference: &ReferenceImage,
 ) -> Result<SoftMeasured, RowError> {
     let started = Instant::now();
-    let value = gnomon_gpu::render_visibility(gpu, scene, camera, size, technique)?;
+    let value = gnomon_gpu::render_visibility(gpu, scene, camera, size, technique)?.value;
     let gpu_seconds = started.elapsed().as_secs_f64();
     Ok(SoftMeasured {
         metrics: compare_soft(&reference.value, &value, &reference.receiver),

@@ -9,7 +9,7 @@ use gnomon_geometry::silhouette::OpenMeshPolicy;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, DiskKernel, ExtrusionMode, Filter, GpuContext,
     KernelRadius, LookupBias, MAX_CASCADES, Partition, ShadowMapSettings, SilhouetteSource,
-    StencilVolumeSettings, VisibilityImage, VisibilityOutput, VolumeMode, VolumeStats,
+    StencilVolumeSettings, Visibility, VisibilityOutput, VolumeMode, VolumeStats,
 };
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, SplitScheme, Warp};
 use std::time::Instant;
@@ -596,8 +596,13 @@ pub fn default_rows(
         rows.push((name.into(), with(&|a| a.bias = bias.into())));
     }
     let plain = with(&|a| a.bias = "none".into());
-    if let Ok(fitted) = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, (8, 8), &plain)
-        && let Some(Some(map)) = fitted.maps.first()
+    if let Ok(fitted) = gnomon_gpu::render_visibility(
+        gpu,
+        scene,
+        camera,
+        (8, 8),
+        &gnomon_gpu::Technique::ShadowMap(plain.clone()),
+    ) && let Some(Some(map)) = fitted.diagnostics.maps.first()
         && let Some(bias) = LookupBias::slope_scaled_for_map(map.light_clip_from_world, 2048, 8.0)
     {
         let mut s = plain.clone();
@@ -666,7 +671,7 @@ pub fn file_stem(name: &str) -> String {
 #[derive(Debug, Clone)]
 pub struct Measured {
     /// The GPU image.
-    pub image: VisibilityImage,
+    pub image: Visibility,
     /// The metrics against the reference (k = 2).
     pub metrics: HardMetrics,
     /// GPU wall time (upload, passes, readback), seconds.
@@ -763,7 +768,13 @@ pub fn measure_shadow_map(
     reference: &ReferenceImage,
 ) -> Result<Measured, RowError> {
     let started = Instant::now();
-    let image = gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, size, settings)?;
+    let image = gnomon_gpu::render_visibility(
+        gpu,
+        scene,
+        camera,
+        size,
+        &gnomon_gpu::Technique::ShadowMap(settings.clone()),
+    )?;
     let gpu_seconds = started.elapsed().as_secs_f64();
     let metrics = compare_hard(
         &reference.value,
@@ -794,23 +805,23 @@ pub fn measure_stencil(
     reference: &ReferenceImage,
 ) -> Result<(Measured, VolumeStats), RowError> {
     let started = Instant::now();
-    let (value, stats) = gnomon_gpu::render_stencil_visibility(gpu, scene, camera, size, settings)?;
+    let image = gnomon_gpu::render_visibility(
+        gpu,
+        scene,
+        camera,
+        size,
+        &gnomon_gpu::Technique::StencilVolume(*settings),
+    )?;
     let gpu_seconds = started.elapsed().as_secs_f64();
+    let stats = image.diagnostics.volumes.unwrap_or_default();
     let metrics = compare_hard(
         &reference.value,
-        &value,
+        &image.value,
         &reference.receiver,
         size.0 as usize,
         size.1 as usize,
         2,
     );
-    let image = VisibilityImage {
-        width: size.0,
-        height: size.1,
-        value,
-        maps: Vec::new(),
-        splits: Vec::new(),
-    };
     Ok((
         Measured {
             image,
@@ -948,7 +959,14 @@ pub fn measure_planar(
 ) -> Result<PlanarMeasured, RowError> {
     let started = Instant::now();
     let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
-    let value = gnomon_gpu::render_planar_visibility(gpu, scene, camera, size, 0, plane, 2e-3)?;
+    let value = gnomon_gpu::render_visibility(
+        gpu,
+        scene,
+        camera,
+        size,
+        &gnomon_gpu::Technique::Planar { receiver: 0, plane },
+    )?
+    .value;
     measure_on_ground(
         scene,
         camera,
@@ -973,7 +991,17 @@ pub fn measure_projected(
     reference: &ReferenceImage,
 ) -> Result<PlanarMeasured, RowError> {
     let started = Instant::now();
-    let value = gnomon_gpu::render_projected_visibility(gpu, scene, camera, size, &[0], 2048)?;
+    let value = gnomon_gpu::render_visibility(
+        gpu,
+        scene,
+        camera,
+        size,
+        &gnomon_gpu::Technique::ProjectedTexture {
+            receivers: vec![0],
+            resolution: 2048,
+        },
+    )?
+    .value;
     measure_on_ground(
         scene,
         camera,

@@ -178,8 +178,12 @@ fn ssao_and_gtao_are_deterministic() {
         AoKind::gtao(&AoArgs::default()),
     ] {
         let t = kind.technique();
-        let a = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t).unwrap();
-        let b = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t).unwrap();
+        let a = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t)
+            .unwrap()
+            .value;
+        let b = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t)
+            .unwrap()
+            .value;
         assert_eq!(a, b, "{}", kind.name());
         assert!(
             a.iter().any(|&v| v > 0.1),

@@ -158,8 +158,14 @@ fn what_the_adapter_cannot_do_is_a_named_error_not_a_validation_error() {
     let camera = scene.views[0].camera;
     let mut settings = gnomon_gpu::ShadowMapSettings::default();
     settings.focus.resolution = caps.max_texture_side + 1;
-    let e = gnomon_gpu::render_shadow_map_visibility(&gpu, &scene, &camera, (32, 24), &settings)
-        .expect_err("too large");
+    let e = gnomon_gpu::render_visibility(
+        &gpu,
+        &scene,
+        &camera,
+        (32, 24),
+        &gnomon_gpu::Technique::ShadowMap(settings.clone()),
+    )
+    .expect_err("too large");
     assert!(
         matches!(&e, GpuError::Unsupported { technique, needs }
             if technique == "shadow maps" && needs.contains(&caps.max_texture_side.to_string())),

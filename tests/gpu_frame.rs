@@ -192,7 +192,9 @@ fn every_technique_reports_its_passes() {
         let got: Vec<&str> = f.passes.iter().map(|p| p.name).collect();
         assert_eq!(got, names);
         // The frame's visibility is the technique's own, through the one interface.
-        let alone = gnomon_gpu::render_visibility(&gpu, &s, &camera, SIZE, &technique).unwrap();
+        let alone = gnomon_gpu::render_visibility(&gpu, &s, &camera, SIZE, &technique)
+            .unwrap()
+            .value;
         assert_eq!(f.visibility, alone, "{technique:?}");
         assert!(f.passes.iter().all(|p| p.seconds > 0.0 && p.seconds < 10.0));
         // Timestamps where the device has them (lavapipe does), never longer than the
@@ -241,12 +243,12 @@ fn instances_of_one_mesh_share_a_draw_and_mirrors_render_right() {
         inst.transform *= glam::Affine3A::from_scale(glam::Vec3::new(-1.0, 0.7, 1.0));
     }
     let camera = s.view(None).unwrap().camera;
-    let image = gnomon_gpu::render_shadow_map_visibility(
+    let image = gnomon_gpu::render_visibility(
         &gpu,
         &s,
         &camera,
         SIZE,
-        &ShadowMapSettings::default(),
+        &gnomon_gpu::Technique::ShadowMap(ShadowMapSettings::default().clone()),
     )
     .unwrap();
     let reference = hard_reference(&s, &camera);

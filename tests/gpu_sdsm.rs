@@ -148,9 +148,16 @@ fn render(
     scene: &gnomon::geometry::scene::Scene,
     view: &str,
     settings: &gnomon::gpu::ShadowMapSettings,
-) -> gnomon::gpu::VisibilityImage {
+) -> gnomon::gpu::Visibility {
     let camera = band_camera(scene, view);
-    gnomon::gpu::render_shadow_map_visibility(gpu, scene, &camera, BAND_SIZE, settings).unwrap()
+    gnomon::gpu::render_visibility(
+        gpu,
+        scene,
+        &camera,
+        BAND_SIZE,
+        &gnomon::gpu::Technique::ShadowMap((*settings).clone()),
+    )
+    .unwrap()
 }
 
 /// Edge-band mismatch (the aliasing table of the default run) of `settings` on `view`.
@@ -171,7 +178,7 @@ fn band(
         BAND_SIZE.1 as usize,
         2,
     );
-    (m.band_fraction(), image.maps)
+    (m.band_fraction(), image.diagnostics.maps)
 }
 
 fn settings(partition: &str, warp: &str, cascades: usize) -> gnomon::gpu::ShadowMapSettings {
@@ -262,7 +269,11 @@ fn the_edge_band_table_holds_its_figures() {
     // The overview: SDSM's splits start where the depths the camera sees start (10.7 m,
     // `the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths`), where the fixed
     // splits spend their first cascade on 0.1 to 8.3 m, on nothing (each as printed).
-    let splits = |settings| render(&gpu, &scene, "overview", &settings).splits;
+    let splits = |settings| {
+        render(&gpu, &scene, "overview", &settings)
+            .diagnostics
+            .splits
+    };
     let (seen, fixed) = (
         splits(settings("sdsm", "none", 4)),
         splits(settings("none", "none", 4)),

@@ -10,7 +10,7 @@ use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
 use gnomon::shadowmath::{Fit, FocusOptions, SplitScheme, Warp};
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, ShadowMapSettings,
-    VisibilityOutput, render_shadow_map_visibility,
+    Technique, VisibilityOutput, render_visibility,
 };
 
 const SIZE: (u32, u32) = (256, 192);
@@ -40,7 +40,14 @@ fn measure(gpu: &GpuContext, settings: ShadowMapSettings) -> HardMetrics {
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let reference = hard_reference(&s, &camera);
-    let image = render_shadow_map_visibility(gpu, &s, &camera, SIZE, &settings).unwrap();
+    let image = render_visibility(
+        gpu,
+        &s,
+        &camera,
+        SIZE,
+        &Technique::ShadowMap(settings.clone()),
+    )
+    .unwrap();
     compare_hard(
         &reference.value,
         &image.value,
@@ -182,7 +189,8 @@ fn points_behind_the_light_or_outside_the_map_are_lit_not_garbage() {
         * glam::camera::rh::view::look_to_mat4(eye, Vec3::new(0.0, -0.6, -1.0), Vec3::Y);
     let mut st = settings(LookupBias::Constant(5e-4), DepthCull::Back, 0.0);
     st.map_override = Some(light);
-    let image = render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &st).unwrap();
+    let image =
+        render_visibility(&gpu, &s, &camera, SIZE, &Technique::ShadowMap(st.clone())).unwrap();
     let reference = hard_reference(&s, &camera);
     let (mut behind, mut outside) = (0, 0);
     for (i, (&g, &r)) in image.value.iter().zip(&reference.value).enumerate() {
@@ -254,8 +262,15 @@ fn planar_shadows_match_the_reference_on_the_ground_and_cast_nothing_else() {
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let plane = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
-    let vis =
-        gnomon_gpu::render_planar_visibility(&gpu, &s, &camera, SIZE, 0, plane, 2e-3).unwrap();
+    let vis = gnomon_gpu::render_visibility(
+        &gpu,
+        &s,
+        &camera,
+        SIZE,
+        &gnomon_gpu::Technique::Planar { receiver: 0, plane },
+    )
+    .map(|v| v.value)
+    .unwrap();
     let (ground, ground_bad, others_ref, others_gpu) = ground_and_elsewhere(&vis, &s, &camera);
     let fraction = ground_bad as f64 / ground as f64;
     println!(
@@ -276,7 +291,18 @@ fn projected_texture_shadows_match_on_their_receiver_and_nowhere_else() {
     let gpu = gpu!();
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
-    let vis = gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[0], 2048).unwrap();
+    let vis = gnomon_gpu::render_visibility(
+        &gpu,
+        &s,
+        &camera,
+        SIZE,
+        &gnomon_gpu::Technique::ProjectedTexture {
+            receivers: vec![0],
+            resolution: 2048,
+        },
+    )
+    .map(|v| v.value)
+    .unwrap();
     let (ground, ground_bad, others_ref, others_gpu) = ground_and_elsewhere(&vis, &s, &camera);
     let fraction = ground_bad as f64 / ground as f64;
     println!(
@@ -288,8 +314,34 @@ fn projected_texture_shadows_match_on_their_receiver_and_nowhere_else() {
     // The lecture's limit: occluders do not shadow themselves or each other.
     assert_eq!(others_gpu, 0, "a non-receiver was shadowed");
     // Bad input is an error.
-    assert!(gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[99], 256).is_err());
-    assert!(gnomon_gpu::render_projected_visibility(&gpu, &s, &camera, SIZE, &[0], 0).is_err());
+    assert!(
+        gnomon_gpu::render_visibility(
+            &gpu,
+            &s,
+            &camera,
+            SIZE,
+            &gnomon_gpu::Technique::ProjectedTexture {
+                receivers: vec![99],
+                resolution: 256
+            }
+        )
+        .map(|v| v.value)
+        .is_err()
+    );
+    assert!(
+        gnomon_gpu::render_visibility(
+            &gpu,
+            &s,
+            &camera,
+            SIZE,
+            &gnomon_gpu::Technique::ProjectedTexture {
+                receivers: vec![0],
+                resolution: 0
+            }
+        )
+        .map(|v| v.value)
+        .is_err()
+    );
 }
 
 #[test]
@@ -303,15 +355,18 @@ fn every_bias_method_of_the_lecture() {
     // The slope-scaled bias derived from the focused map itself (no hand tuning).
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
-    let fitted = render_shadow_map_visibility(
+    let fitted = render_visibility(
         &gpu,
         &s,
         &camera,
         (8, 8),
-        &settings(LookupBias::None, DepthCull::Back, 0.0),
+        &Technique::ShadowMap(settings(LookupBias::None, DepthCull::Back, 0.0).clone()),
     )
     .unwrap();
-    let map = fitted.maps[0].as_ref().unwrap().light_clip_from_world;
+    let map = fitted.diagnostics.maps[0]
+        .as_ref()
+        .unwrap()
+        .light_clip_from_world;
     let slope = LookupBias::slope_scaled_for_map(map, 2048, 8.0).unwrap();
     println!("derived: {slope:?}");
     let rows = [
@@ -466,7 +521,7 @@ fn debug_views_show_cascades_and_texel_density() {
             output,
             ..ShadowMapSettings::default()
         };
-        render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &st).unwrap()
+        render_visibility(&gpu, &s, &camera, SIZE, &Technique::ShadowMap(st.clone())).unwrap()
     };
     let four = Some(CascadeSettings {
         count: 4,
@@ -475,7 +530,7 @@ fn debug_views_show_cascades_and_texel_density() {
         warps: Vec::new(),
     });
     let index = view(VisibilityOutput::CascadeIndex, four.clone());
-    assert_eq!(index.maps.len(), 4);
+    assert_eq!(index.diagnostics.maps.len(), 4);
     // Every cascade is used, and the index never decreases with view depth.
     let mut by_depth: Vec<(f32, f32)> = Vec::new();
     for (i, &v) in index.value.iter().enumerate() {
@@ -501,7 +556,7 @@ fn debug_views_show_cascades_and_texel_density() {
     // Texels per pixel: cascades give the near ground more texels than one map does.
     let single = view(VisibilityOutput::TexelsPerPixel, None);
     let cascaded = view(VisibilityOutput::TexelsPerPixel, four);
-    let bottom = |img: &gnomon_gpu::VisibilityImage| {
+    let bottom = |img: &gnomon_gpu::Visibility| {
         let row = (SIZE.1 - 4) as usize * SIZE.0 as usize;
         let v: Vec<f32> = img.value[row..row + SIZE.0 as usize].to_vec();
         v.iter().sum::<f32>() / v.len() as f32
@@ -534,7 +589,14 @@ fn measure_light(
 ) -> HardMetrics {
     let camera = s.view(Some("overview")).unwrap().camera;
     let reference = hard_reference(s, &camera);
-    let image = render_shadow_map_visibility(gpu, s, &camera, SIZE, settings).unwrap();
+    let image = render_visibility(
+        gpu,
+        s,
+        &camera,
+        SIZE,
+        &Technique::ShadowMap((*settings).clone()),
+    )
+    .unwrap();
     let keep: Vec<bool> = (0..reference.value.len())
         .map(|i| {
             reference.receiver[i] && {
@@ -662,7 +724,16 @@ fn spot_lights_use_one_perspective_map() {
         }),
         ..ShadowMapSettings::default()
     };
-    assert!(render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &cascaded).is_err());
+    assert!(
+        render_visibility(
+            &gpu,
+            &s,
+            &camera,
+            SIZE,
+            &Technique::ShadowMap(cascaded.clone())
+        )
+        .is_err()
+    );
 }
 
 #[test]
@@ -683,8 +754,16 @@ fn each_cascade_can_have_its_own_warp() {
         ..ShadowMapSettings::default()
     };
     let mixed = settings(vec![lispsm, lispsm, Warp::None, Warp::None]);
-    let image = render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &mixed).unwrap();
+    let image = render_visibility(
+        &gpu,
+        &s,
+        &camera,
+        SIZE,
+        &Technique::ShadowMap(mixed.clone()),
+    )
+    .unwrap();
     let warped: Vec<bool> = image
+        .diagnostics
         .maps
         .iter()
         .map(|m| m.as_ref().unwrap().diagnostics.lispsm_near.is_some())
@@ -702,5 +781,14 @@ fn each_cascade_can_have_its_own_warp() {
     );
     // A list that does not match the count is an error.
     let wrong = settings(vec![lispsm]);
-    assert!(render_shadow_map_visibility(&gpu, &s, &camera, SIZE, &wrong).is_err());
+    assert!(
+        render_visibility(
+            &gpu,
+            &s,
+            &camera,
+            SIZE,
+            &Technique::ShadowMap(wrong.clone())
+        )
+        .is_err()
+    );
 }

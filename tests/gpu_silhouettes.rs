@@ -145,7 +145,7 @@ fn gpu_silhouettes_equal_the_cpu_on_the_shared_models() {
 fn stencil_volumes_from_gpu_silhouettes_are_the_cpu_picture() {
     use gnomon::builtin::{MainLight, scene};
     use gnomon::gpu::{
-        SilhouetteSource, StencilVolumeSettings, VolumeMode, render_stencil_visibility,
+        SilhouetteSource, StencilVolumeSettings, Technique, VolumeMode, render_visibility,
     };
     let gpu = gpu!();
     for light in [MainLight::Sun, MainLight::Point] {
@@ -158,21 +158,29 @@ fn stencil_volumes_from_gpu_silhouettes_are_the_cpu_picture() {
                     silhouettes,
                     ..StencilVolumeSettings::default()
                 };
-                let (cpu, cpu_stats) = render_stencil_visibility(
+                let (cpu, cpu_stats) = render_visibility(
                     &gpu,
                     &s,
                     &camera,
                     (160, 120),
-                    &settings(SilhouetteSource::Cpu),
+                    &Technique::StencilVolume(settings(SilhouetteSource::Cpu)),
                 )
+                .map(|v| {
+                    let s = v.diagnostics.volumes.unwrap_or_default();
+                    (v.value, s)
+                })
                 .unwrap();
-                let (on_gpu, gpu_stats) = render_stencil_visibility(
+                let (on_gpu, gpu_stats) = render_visibility(
                     &gpu,
                     &s,
                     &camera,
                     (160, 120),
-                    &settings(SilhouetteSource::Gpu),
+                    &Technique::StencilVolume(settings(SilhouetteSource::Gpu)),
                 )
+                .map(|v| {
+                    let s = v.diagnostics.volumes.unwrap_or_default();
+                    (v.value, s)
+                })
                 .unwrap();
                 assert!(gpu_stats.gpu_silhouettes && !cpu_stats.gpu_silhouettes);
                 assert_eq!(gpu_stats.silhouette_edges, cpu_stats.silhouette_edges);

@@ -275,8 +275,14 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         },
         ..Default::default()
     };
-    let e = gnomon::gpu::render_shadow_map_visibility(&gpu, &sun, &camera, (16, 12), &settings)
-        .unwrap_err();
+    let e = gnomon::gpu::render_visibility(
+        &gpu,
+        &sun,
+        &camera,
+        (16, 12),
+        &gnomon::gpu::Technique::ShadowMap(settings.clone()),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("PCSS"), "{e}");
     // VSM's own limits.
     let e = technique(
@@ -445,11 +451,15 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
         ..settings.clone()
     });
     // One frame: the first 4 of the 16 samples; 4 frames (a warm-up and 3): all 16.
-    let first = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &progressive).unwrap();
+    let first = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &progressive)
+        .unwrap()
+        .value;
     let last = gnomon::gpu::render_frame(&gpu, &scene, &camera, SIZE, &progressive, 3)
         .unwrap()
         .visibility;
-    let all = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &full).unwrap();
+    let all = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &full)
+        .unwrap()
+        .value;
     let mae = |v: &[f32]| {
         gnomon::geometry::compare::compare_soft(&reference.value, v, &reference.receiver).mae
     };
@@ -504,7 +514,14 @@ fn a_world_sized_pcf_kernel_keeps_its_size_across_cascades_and_a_texel_sized_one
         let mut s = gnomon::technique::shadow_map_settings(&args).unwrap();
         s.filter = filter;
         s.output = output;
-        gnomon::gpu::render_shadow_map_visibility(&gpu, &sun, &camera, size, &s).unwrap()
+        gnomon::gpu::render_visibility(
+            &gpu,
+            &sun,
+            &camera,
+            size,
+            &gnomon::gpu::Technique::ShadowMap(s.clone()),
+        )
+        .unwrap()
     };
     let index = cascades(
         gnomon::gpu::Filter::Nearest,
@@ -512,7 +529,10 @@ fn a_world_sized_pcf_kernel_keeps_its_size_across_cascades_and_a_texel_sized_one
     );
     // Cascade 1's texel, world units (its map is orthographic: 2 / (x scale * res)); in this
     // view cascade 0 holds little but lit ground.
-    let near = index.maps[1].as_ref().unwrap().light_clip_from_world;
+    let near = index.diagnostics.maps[1]
+        .as_ref()
+        .unwrap()
+        .light_clip_from_world;
     let texel = 2.0 / (near.row(0).truncate().length() * 1024.0);
     let disk = |radius| gnomon::gpu::Filter::Disk {
         kernel: gnomon::gpu::DiskKernel::Vogel,
@@ -718,13 +738,17 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
     // As the light shrinks to a point, the wedges vanish and the hard volume of its centre
     // is left: a 1e-4 m disk against stencil volumes from a point light there.
     let tiny = with_shape(&scene, AreaShape::Disk { radius: 1e-4 });
-    let (soft, stats) = gnomon::gpu::render_wedge_visibility(
+    let (soft, stats) = gnomon::gpu::render_visibility(
         &gpu,
         &tiny,
         &camera,
         SIZE,
-        &PenumbraWedgeSettings::default(),
+        &gnomon::gpu::Technique::PenumbraWedges(PenumbraWedgeSettings::default()),
     )
+    .map(|v| {
+        let s = v.diagnostics.wedges.unwrap_or_default();
+        (v.value, s)
+    })
     .unwrap();
     assert!(
         stats.edges > 100 && stats.triangles >= stats.edges / 2,
@@ -735,13 +759,17 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
         unreachable!()
     };
     point.lights[0] = SceneLight::Hard(gnomon::shadowmath::Light::point(a.centre).unwrap());
-    let (hard, _) = gnomon::gpu::render_stencil_visibility(
+    let (hard, _) = gnomon::gpu::render_visibility(
         &gpu,
         &point,
         &camera,
         SIZE,
-        &gnomon::gpu::StencilVolumeSettings::default(),
+        &gnomon::gpu::Technique::StencilVolume(gnomon::gpu::StencilVolumeSettings::default()),
     )
+    .map(|v| {
+        let s = v.diagnostics.volumes.unwrap_or_default();
+        (v.value, s)
+    })
     .unwrap();
     let differ = soft
         .iter()
@@ -774,25 +802,33 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
     assert!(widths[1] > 2 * widths[0], "{widths:?}");
     // Bad input is refused by name: a hard main light, and a disk polygon of 2 sides.
     let sun = gnomon::builtin::scene(MainLight::Sun);
-    let e = gnomon::gpu::render_wedge_visibility(
+    let e = gnomon::gpu::render_visibility(
         &gpu,
         &sun,
         &camera,
         SIZE,
-        &PenumbraWedgeSettings::default(),
+        &gnomon::gpu::Technique::PenumbraWedges(PenumbraWedgeSettings::default()),
     )
+    .map(|v| {
+        let s = v.diagnostics.wedges.unwrap_or_default();
+        (v.value, s)
+    })
     .unwrap_err();
     assert!(e.to_string().contains("area main light"), "{e}");
-    let e = gnomon::gpu::render_wedge_visibility(
+    let e = gnomon::gpu::render_visibility(
         &gpu,
         &scene,
         &camera,
         SIZE,
-        &PenumbraWedgeSettings {
+        &gnomon::gpu::Technique::PenumbraWedges(PenumbraWedgeSettings {
             disk_sides: 2,
             ..PenumbraWedgeSettings::default()
-        },
+        }),
     )
+    .map(|v| {
+        let s = v.diagnostics.wedges.unwrap_or_default();
+        (v.value, s)
+    })
     .unwrap_err();
     assert!(e.to_string().contains("not 2"), "{e}");
 }
@@ -858,16 +894,20 @@ fn smoothies_penumbrae_grow_with_the_blockers_height_and_their_inner_half_is_mis
         ("smoothie g-buffer", "smoothie lookup"),
     );
     // Bad settings are refused by name.
-    let e = gnomon::gpu::render_smoothie_visibility(
+    let e = gnomon::gpu::render_visibility(
         &gpu,
         &scene,
         &camera,
         SIZE,
-        &gnomon::gpu::SmoothieSettings {
+        &gnomon::gpu::Technique::Smoothies(gnomon::gpu::SmoothieSettings {
             resolution: 8,
             ..gnomon::gpu::SmoothieSettings::default()
-        },
+        }),
     )
+    .map(|v| {
+        let s = v.diagnostics.smoothies.unwrap_or_default();
+        (v.value, s)
+    })
     .unwrap_err();
     assert!(e.to_string().contains("too small"), "{e}");
 }
@@ -884,7 +924,11 @@ fn deferred_matches_forward(
     (own, shared): (&str, &str),
 ) {
     let forward = forward.map_or_else(
-        || gnomon::gpu::render_visibility(gpu, scene, camera, SIZE, technique).unwrap(),
+        || {
+            gnomon::gpu::render_visibility(gpu, scene, camera, SIZE, technique)
+                .unwrap()
+                .value
+        },
         <[f32]>::to_vec,
     );
     let deferred = gnomon::gpu::render_frame_with(

@@ -10,8 +10,8 @@ use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::Scene;
 use gnomon::shadowmath::{Camera, Projection};
 use gnomon_gpu::{
-    ExtrusionMode, GpuContext, GpuError, StencilVolumeSettings, VolumeMode, VolumeStats,
-    render_stencil_overdraw, render_stencil_visibility,
+    ExtrusionMode, GpuContext, GpuError, StencilVolumeSettings, Technique, VolumeMode, VolumeStats,
+    render_stencil_overdraw, render_visibility,
 };
 
 const SIZE: (u32, u32) = (256, 192);
@@ -32,7 +32,12 @@ fn volumes(
         extrusion,
         ..StencilVolumeSettings::default()
     };
-    render_stencil_visibility(gpu, s, camera, SIZE, &settings).unwrap()
+    render_visibility(gpu, s, camera, SIZE, &Technique::StencilVolume(settings))
+        .map(|v| {
+            let s = v.diagnostics.volumes.unwrap_or_default();
+            (v.value, s)
+        })
+        .unwrap()
 }
 
 fn metrics(reference: &ReferenceImage, value: &[f32]) -> HardMetrics {
@@ -244,7 +249,12 @@ fn cc_culling_leaves_the_picture_unchanged_and_draws_fewer_volumes() {
             cc_culling,
             ..StencilVolumeSettings::default()
         };
-        render_stencil_visibility(&gpu, &s, &camera, SIZE, &settings).unwrap()
+        render_visibility(&gpu, &s, &camera, SIZE, &Technique::StencilVolume(settings))
+            .map(|v| {
+                let s = v.diagnostics.volumes.unwrap_or_default();
+                (v.value, s)
+            })
+            .unwrap()
     };
     let (plain, ps) = render(false);
     let (culled, cs) = render(true);
@@ -378,8 +388,18 @@ fn volumes_of_the_shared_models_match_the_reference() {
                 policy,
                 ..StencilVolumeSettings::default()
             };
-            let (value, stats) =
-                render_stencil_visibility(&gpu, scene, &camera, SIZE, &settings).unwrap();
+            let (value, stats) = render_visibility(
+                &gpu,
+                scene,
+                &camera,
+                SIZE,
+                &Technique::StencilVolume(settings),
+            )
+            .map(|v| {
+                let s = v.diagnostics.volumes.unwrap_or_default();
+                (v.value, s)
+            })
+            .unwrap();
             let m = metrics(&reference, &value);
             eprintln!("{policy:?} {mode:?}: {m:?}; {stats:?}");
             assert_eq!(stats.casters, casters);
@@ -469,7 +489,10 @@ fn bad_settings_and_missing_capabilities_are_errors() {
     let s = scene(MainLight::Sun);
     let camera = s.view(None).unwrap().camera;
     let run = |settings: StencilVolumeSettings, camera: &Camera| {
-        render_stencil_visibility(&gpu, &s, camera, SIZE, &settings)
+        render_visibility(&gpu, &s, camera, SIZE, &Technique::StencilVolume(settings)).map(|v| {
+            let s = v.diagnostics.volumes.unwrap_or_default();
+            (v.value, s)
+        })
     };
     let finite = |distance| StencilVolumeSettings {
         extrusion: ExtrusionMode::Finite { distance },
@@ -543,7 +566,12 @@ fn an_open_caster_under_reject_is_refused_by_name() {
         policy: gnomon::geometry::silhouette::OpenMeshPolicy::Reject,
         ..StencilVolumeSettings::default()
     };
-    let e = render_stencil_visibility(&gpu, &s, &camera, SIZE, &settings).unwrap_err();
+    let e = render_visibility(&gpu, &s, &camera, SIZE, &Technique::StencilVolume(settings))
+        .map(|v| {
+            let s = v.diagnostics.volumes.unwrap_or_default();
+            (v.value, s)
+        })
+        .unwrap_err();
     let text = e.to_string();
     assert!(
         text.contains(&format!("instance {}", s.instances.len() - 1)),
@@ -554,6 +582,11 @@ fn an_open_caster_under_reject_is_refused_by_name() {
         policy: gnomon::geometry::silhouette::OpenMeshPolicy::DoomBoundary,
         ..StencilVolumeSettings::default()
     };
-    let (_, stats) = render_stencil_visibility(&gpu, &s, &camera, SIZE, &doom).unwrap();
+    let (_, stats) = render_visibility(&gpu, &s, &camera, SIZE, &Technique::StencilVolume(doom))
+        .map(|v| {
+            let s = v.diagnostics.volumes.unwrap_or_default();
+            (v.value, s)
+        })
+        .unwrap();
     assert_eq!(stats.casters, 12);
 }

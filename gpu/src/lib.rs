@@ -21,8 +21,8 @@
 //! | [`VertexAoPass`] | baked per-vertex ambient occlusion, drawn |
 //!
 //! [`render_frame`] composes them for a [`Technique`] and times each pass;
-//! [`render_shadow_map_visibility`], [`render_planar_visibility`] and
-//! [`render_projected_visibility`] return a technique's visibility alone, for comparison
+//! [`render_visibility`] (one frame) and [`VisibilityRenderer`] (frame after frame) return a
+//! technique's visibility alone with its [`Diagnostics`], for comparison
 //! with the CPU reference.
 //!
 //! # Conventions
@@ -73,7 +73,7 @@ pub use lookup::{
     MAX_BACKPROJECTION_GRID, MAX_BOX_SIZE, MAX_CASCADES, MAX_DISK_TAPS, MAX_LAYERS,
     VisibilityFrame, VisibilityKey, VisibilityOutput,
 };
-pub use offscreen::VisibilityRenderer;
+pub use offscreen::{Visibility, VisibilityRenderer};
 pub use passes::accumulate::{AccumulatePass, AccumulateStep};
 pub use passes::ao::{
     BAKED_AO_TEXTURE_FORMAT, BakedVertex, MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame,
@@ -106,17 +106,14 @@ pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, EncoderRecorder, ExtrusionMode, FrameInputs,
     FrameTargets, FrameTechnique, MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition,
     PassBody, PenumbraWedgeSettings, Prepare, Recorder, SampleTechnique, ShadowMapSettings,
-    SilhouetteSource, StencilVolumeSettings, Technique, VisibilityImage, VolumeMode, VolumeStats,
-    VsmSettings, WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
-    render_planar_visibility, render_projected_visibility, render_shadow_map_visibility,
-    render_stencil_overdraw, render_stencil_visibility, render_visibility, render_wedge_visibility,
+    SilhouetteSource, StencilVolumeSettings, Technique, VolumeMode, VolumeStats, VsmSettings,
+    WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
+    render_stencil_overdraw, render_visibility,
 };
 pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,
     MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
 };
-pub use techniques::{
-    MAX_SMOOTHIE_WIDTH, SmoothieSettings, SmoothieStats, render_smoothie_visibility,
-};
+pub use techniques::{Diagnostics, MAX_SMOOTHIE_WIDTH, SmoothieSettings, SmoothieStats};
 pub use wgpu;

@@ -8,10 +8,26 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::render_target;
 use crate::scene::GpuScene;
+use crate::techniques::Diagnostics;
 use crate::techniques::interface::{
     EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, Prepare,
 };
 use gnomon_geometry::scene::Scene;
+
+/// One frame's visibility and what the technique reports of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Visibility {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// The visibility (1 = lit; for an ambient technique, the sky's occlusion or light)
+    /// per pixel, row-major from the top-left, 0 for the background; a debug output's
+    /// value where the technique writes one.
+    pub value: Vec<f32>,
+    /// What the technique reports of the frame (fitted maps, volume counts, ...).
+    pub diagnostics: Diagnostics,
+}
 
 /// A prepared technique with its scene upload and visibility target (see the module
 /// docs). `T` is the prepared technique: any [`FrameTechnique`], boxed by
@@ -71,8 +87,7 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
 
     /// Renders one frame: the instances moved to `frame`'s transforms, the technique
     /// updated with `frame`, every pass recorded into one submission. Returns the
-    /// visibility (1 = lit; for an ambient technique, the sky's occlusion or light),
-    /// row-major from the top-left, 0 for the background.
+    /// visibility with the technique's diagnostics.
     ///
     /// # Errors
     /// A frame the technique cannot take ([`FrameTechnique::update`]); a scene laid out
@@ -81,7 +96,7 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
         &mut self,
         gpu: &GpuContext,
         frame: &FrameInputs<'_>,
-    ) -> Result<Vec<f32>, GpuError> {
+    ) -> Result<Visibility, GpuError> {
         gpu.scoped(|device| -> Result<(), GpuError> {
             let queue = gpu.queue();
             self.scene.update_instances(queue, frame.scene)?;
@@ -106,11 +121,11 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
             queue.submit([encoder.finish()]);
             Ok(())
         })??;
-        gpu.read_f32_texture(&self.target)
-    }
-
-    /// The prepared technique, taken out.
-    pub(crate) fn into_technique(self) -> T {
-        self.technique
+        Ok(Visibility {
+            width: self.target.width(),
+            height: self.target.height(),
+            value: gpu.read_f32_texture(&self.target)?,
+            diagnostics: self.technique.diagnostics(),
+        })
     }
 }

@@ -185,20 +185,29 @@ fn drive(
             .and_then(|mut r| r.render(gpu, &inputs))
             .unwrap_or_else(|e| panic!("{name}, fresh frame {k}: {e}"));
         let differing = fresh
+            .value
             .iter()
-            .zip(moved)
+            .zip(&moved.value)
             .filter(|(a, b)| a.to_bits() != b.to_bits())
             .count();
         if differing > 0 {
             problems.push(format!(
                 "{name}, frame {k}: {differing} of {} pixels differ from a fresh technique",
-                fresh.len()
+                fresh.value.len()
+            ));
+        }
+        // What the technique reports of the frame is the fresh one's too, but for a
+        // progressive sum's count (none here: every sample every frame).
+        if fresh.diagnostics != moved.diagnostics {
+            problems.push(format!(
+                "{name}, frame {k}: diagnostics {:?} against a fresh technique's {:?}",
+                moved.diagnostics, fresh.diagnostics
             ));
         }
     }
     // The frames must move something: the first and last pictures differ (but for no
     // shadows, all lit).
-    if name != "none" && pictures.first() == pictures.last() {
+    if name != "none" && pictures.first().map(|p| &p.value) == pictures.last().map(|p| &p.value) {
         problems.push(format!(
             "{name}: the first and last frames are the same picture"
         ));

@@ -534,7 +534,8 @@ fn measure_visibility(
                 camera,
                 size,
                 &method.technique(scene, camera)?,
-            )?;
+            )?
+            .value;
             let metrics = Metrics::from_hard(&hard(&value));
             Seen {
                 value,
@@ -889,8 +890,13 @@ fn panels(
             ..crate::technique::ShadowMapArgs::default()
         };
         let settings = crate::technique::shadow_map_settings(&args)?;
-        match gnomon_gpu::render_shadow_map_visibility(gpu, scene, camera, options.size, &settings)
-        {
+        match gnomon_gpu::render_visibility(
+            gpu,
+            scene,
+            camera,
+            options.size,
+            &gnomon_gpu::Technique::ShadowMap(settings.clone()),
+        ) {
             Ok(image) => {
                 let rgb = crate::technique::debug_colours(settings.output, &image.value);
                 let file = format!("debug-{debug}.png");

@@ -5,6 +5,7 @@
 //! than it had, and then records its named passes into targets the caller owns
 //! ([`FrameTargets`]).
 
+use super::diagnostics::Diagnostics;
 use crate::capabilities::Capabilities;
 use crate::error::GpuError;
 use crate::kit::render_target;
@@ -114,6 +115,12 @@ pub trait FrameTechnique {
         targets: &FrameTargets<'_>,
         recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError>;
+
+    /// What the last frame was, beside its picture (empty for a technique with nothing
+    /// to report).
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics::default()
+    }
 }
 
 /// What a pass records: its commands, into the encoder it is handed.
@@ -162,5 +169,9 @@ impl<T: FrameTechnique + ?Sized> FrameTechnique for Box<T> {
         recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
         (**self).record(targets, recorder)
+    }
+
+    fn diagnostics(&self) -> Diagnostics {
+        (**self).diagnostics()
     }
 }

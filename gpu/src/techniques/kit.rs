@@ -3,11 +3,8 @@
 //! proxy and the light a frame shades with, vertex uploads, and the one-frame render that
 //! the `render_*_visibility` functions share.
 
-use super::interface::{FrameInputs, FrameTechnique, Prepare};
-use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::lookup::FrameLight;
-use crate::offscreen::VisibilityRenderer;
 use crate::scene::main_light;
 use glam::Vec3;
 use gnomon_geometry::scene::{Scene, SceneLight};
@@ -152,25 +149,4 @@ pub(crate) fn upload_vertices<T: bytemuck::Pod>(
     if let Some(b) = slot {
         queue.write_buffer(b, 0, bytemuck::cast_slice(data));
     }
-}
-
-/// Prepares a technique with `make`, renders one frame of `scene` through `camera`, and
-/// returns the visibility (row-major from the top-left) with the prepared technique.
-pub(crate) fn run_visibility<T: FrameTechnique>(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    make: impl FnOnce(&Prepare<'_>) -> Result<T, GpuError>,
-) -> Result<(Vec<f32>, T), GpuError> {
-    let mut renderer = VisibilityRenderer::with(gpu, scene, size, make)?;
-    let value = renderer.render(
-        gpu,
-        &FrameInputs {
-            scene,
-            camera,
-            time: 0.0,
-        },
-    )?;
-    Ok((value, renderer.into_technique()))
 }

@@ -9,6 +9,7 @@
 //! technique by name.
 
 pub(crate) mod ao;
+mod diagnostics;
 pub(crate) mod interface;
 pub(crate) mod kit;
 mod none;
@@ -26,35 +27,28 @@ pub use ao::{
     MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
 };
+pub use diagnostics::{Diagnostics, SmoothieStats, VolumeStats, WedgeStats};
 pub use interface::{
     EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, PassBody, Prepare, Recorder,
 };
 pub use kit::{AreaProxy, area_light_proxy};
-pub use planar::render_planar_visibility;
-pub use projected::render_projected_visibility;
-pub use shadow_map::{
-    CascadeSettings, Partition, ShadowMapSettings, VisibilityImage, render_shadow_map_visibility,
-};
-pub use smoothies::{
-    MAX_SMOOTHIE_WIDTH, SmoothieSettings, SmoothieStats, render_smoothie_visibility,
-};
+pub use shadow_map::{CascadeSettings, Partition, ShadowMapSettings};
+pub use smoothies::{MAX_SMOOTHIE_WIDTH, SmoothieSettings};
 pub use soft::{
     AccumulationSettings, MAX_ACCUMULATION_SAMPLES, SampleTechnique, binary_standard_error,
 };
 pub use stencil_volume::{
-    ExtrusionMode, SilhouetteSource, StencilVolumeSettings, VolumeMode, VolumeStats,
-    render_stencil_overdraw, render_stencil_visibility,
+    ExtrusionMode, SilhouetteSource, StencilVolumeSettings, VolumeMode, render_stencil_overdraw,
 };
 pub use vsm::{MAX_VSM_BLUR, MomentWarp, VsmSettings, evsm_exponents};
-pub use wedges::{PenumbraWedgeSettings, WedgeStats, render_wedge_visibility};
+pub use wedges::PenumbraWedgeSettings;
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::offscreen::VisibilityRenderer;
+use crate::offscreen::{Visibility, VisibilityRenderer};
 use glam::Vec4;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::Camera;
-use kit::run_visibility;
 
 /// The techniques a frame can use for the main light's visibility.
 #[derive(Debug, Clone, PartialEq)]
@@ -198,17 +192,27 @@ impl VisibilityRenderer<Box<dyn FrameTechnique>> {
     }
 }
 
-/// Renders the main light's visibility (1 = lit) of `scene` through `camera` with any
-/// technique, row-major from the top-left, 0 for the background.
+/// Renders one frame of the main light's visibility (1 = lit; for an ambient technique, the
+/// sky's occlusion or light) of `scene` through `camera` with any technique, with what the
+/// technique reports of the frame: the one door to every technique's picture. To render
+/// frame after frame, keep a [`VisibilityRenderer`].
 ///
 /// # Errors
-/// As [`prepare`], for an empty size, and any validation error.
+/// As [`prepare`] and [`FrameTechnique::update`], for an empty size, and any validation
+/// error.
 pub fn render_visibility(
     gpu: &GpuContext,
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
     technique: &Technique,
-) -> Result<Vec<f32>, GpuError> {
-    run_visibility(gpu, scene, camera, size, |at| prepare(technique, at)).map(|(v, _)| v)
+) -> Result<Visibility, GpuError> {
+    VisibilityRenderer::new(gpu, scene, size, technique)?.render(
+        gpu,
+        &FrameInputs {
+            scene,
+            camera,
+            time: 0.0,
+        },
+    )
 }

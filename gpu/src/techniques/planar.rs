@@ -2,12 +2,9 @@
 //! depth-stencil target.
 
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
-use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::passes::planar::{PLANAR_DEPTH_FORMAT, PlanarPass};
 use glam::Vec4;
-use gnomon_geometry::scene::Scene;
-use gnomon_shadowmath::Camera;
 
 /// How far above the receiver plane the projected shadows are drawn, world units (against
 /// depth fighting with the receiver).
@@ -24,22 +21,13 @@ impl Planar {
         receiver: usize,
         plane: Vec4,
     ) -> Result<Self, GpuError> {
-        Self::prepare_lifted(at, receiver, plane, PLANAR_LIFT)
-    }
-
-    fn prepare_lifted(
-        at: &Prepare<'_>,
-        receiver: usize,
-        plane: Vec4,
-        lift: f32,
-    ) -> Result<Self, GpuError> {
         let pass = PlanarPass::new(
             at.device,
             at.capabilities.visibility_format,
             at.scene,
             receiver,
             plane,
-            lift,
+            PLANAR_LIFT,
         )?;
         let depth = at.attachment("gnomon planar depth", PLANAR_DEPTH_FORMAT);
         Ok(Self { pass, depth })
@@ -67,25 +55,4 @@ impl FrameTechnique for Planar {
             Ok(())
         })
     }
-}
-
-/// Renders flat-shadow visibility (1 = lit) of `scene`'s directional main light through
-/// `camera` with a [`PlanarPass`] (see there for `receiver`, `plane` and `lift`).
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for a bad scene, receiver, plane or light; validation
-/// errors.
-pub fn render_planar_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    receiver: usize,
-    plane: Vec4,
-    lift: f32,
-) -> Result<Vec<f32>, GpuError> {
-    super::kit::run_visibility(gpu, scene, camera, size, |at| {
-        Planar::prepare_lifted(at, receiver, plane, lift)
-    })
-    .map(|(v, _)| v)
 }

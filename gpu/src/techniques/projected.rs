@@ -3,8 +3,6 @@
 
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::shadow_map::{ShadowMapSettings, fit_for_camera};
-use super::{Technique, render_visibility};
-use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::passes::projected::ProjectedTexturePass;
@@ -92,30 +90,4 @@ pub(crate) fn projected_light_matrix(
         .next()
         .map(|m| m.light_clip_from_world)
         .ok_or_else(|| GpuError::InvalidArgument("the light sees nothing of the view".into()))
-}
-
-/// Renders projected-texture visibility (1 = lit) of `scene`'s directional main light
-/// through `camera`, with instances `receivers` receiving and a `resolution`² texture
-/// fitted to the view.
-///
-/// # Errors
-/// As [`ProjectedTexturePass::new`]; validation errors.
-pub fn render_projected_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    receivers: &[usize],
-    resolution: u32,
-) -> Result<Vec<f32>, GpuError> {
-    render_visibility(
-        gpu,
-        scene,
-        camera,
-        size,
-        &Technique::ProjectedTexture {
-            receivers: receivers.to_vec(),
-            resolution,
-        },
-    )
 }

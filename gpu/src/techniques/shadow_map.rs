@@ -2,10 +2,10 @@
 //! gnomon-shadowmath for the scene's main light (directional: focused, warped or cascaded;
 //! spot: one perspective map; point: six cube faces), then the visibility through a camera.
 
+use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
-use super::kit::{area_light_proxy, frame_light, run_visibility, scene_bounds, view_range};
+use super::kit::{area_light_proxy, frame_light, scene_bounds, view_range};
 use crate::capabilities::Capabilities;
-use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{
@@ -99,51 +99,6 @@ impl Default for ShadowMapSettings {
             partition: Partition::None,
         }
     }
-}
-
-/// What a shadow-map render produced.
-#[derive(Debug, Clone)]
-pub struct VisibilityImage {
-    /// Width, pixels.
-    pub width: u32,
-    /// Height, pixels.
-    pub height: u32,
-    /// Visibility (or the debug value) per pixel, row-major from the top-left; 0 for
-    /// background.
-    pub value: Vec<f32>,
-    /// The fitted maps, one per cascade; `None` for a cascade that sees nothing of the
-    /// scene (everything in it is lit).
-    pub maps: Vec<Option<FocusedMap>>,
-    /// The split distances (view depth), `maps.len() + 1` of them; for a single map, the
-    /// camera's near and far.
-    pub splits: Vec<f32>,
-}
-
-/// Renders the visibility of `scene`'s main light through `camera`: a focused, warped or
-/// cascaded map for a directional light, one perspective map for a spot light, six cube
-/// faces for a point light.
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for an area main light, an invalid scene, cascades or
-/// warps asked of a spot or point light, or a fit that fails; any validation error of the
-/// passes.
-pub fn render_shadow_map_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    settings: &ShadowMapSettings,
-) -> Result<VisibilityImage, GpuError> {
-    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
-        ShadowMapTechnique::prepare(at, settings)
-    })?;
-    Ok(VisibilityImage {
-        width: size.0,
-        height: size.1,
-        value,
-        maps: technique.maps,
-        splits: technique.splits,
-    })
 }
 
 /// The shadow-map technique, prepared: the fitted maps, the depth pass into them and the
@@ -402,6 +357,14 @@ impl From<Light> for LightKind {
 impl FrameTechnique for ShadowMapTechnique {
     /// Fits the maps to the frame's camera and main light (an area light through its
     /// proxy spot light); SDSM fits them in its first pass, from this frame's depth.
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            maps: self.maps.clone(),
+            splits: self.splits.clone(),
+            ..Diagnostics::default()
+        }
+    }
+
     fn update(
         &mut self,
         _device: &wgpu::Device,

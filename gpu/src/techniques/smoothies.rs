@@ -22,11 +22,11 @@
 //! - **Corners**: each quad runs its own width past both ends of its edge, so the
 //!   smoothies of a convex corner overlap in a square, not a rounded corner.
 
+use super::diagnostics::{Diagnostics, SmoothieStats};
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::scene_bounds;
-use super::kit::{area_light_proxy, run_visibility, upload_vertices};
+use super::kit::{area_light_proxy, upload_vertices};
 use super::stencil_volume::world_mesh;
-use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::render_target;
 use crate::passes::deferred::{GBuffer, GBufferPass, gbuffer_format};
@@ -34,7 +34,7 @@ use crate::passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
 use glam::{Mat4, Vec3};
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_geometry::silhouette::{Caster, OpenMeshPolicy, Silhouette, VolumeLight};
-use gnomon_shadowmath::{Camera, Light, spot_light_matrix};
+use gnomon_shadowmath::{Light, spot_light_matrix};
 
 /// The widest smoothie, in the light's NDC (an eighth of the map's side).
 pub const MAX_SMOOTHIE_WIDTH: f32 = 0.25;
@@ -55,17 +55,6 @@ impl Default for SmoothieSettings {
             policy: OpenMeshPolicy::default(),
         }
     }
-}
-
-/// What the last frame's smoothies were.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SmoothieStats {
-    /// Silhouette edges, over every caster.
-    pub edges: usize,
-    /// Smoothies drawn (edges behind the light or seen end-on have none).
-    pub smoothies: usize,
-    /// Their width, in the light's NDC.
-    pub width: f32,
 }
 
 pub(crate) struct Smoothies {
@@ -282,6 +271,13 @@ fn smoothie_caster(
 }
 
 impl FrameTechnique for Smoothies {
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            smoothies: Some(self.stats),
+            ..Diagnostics::default()
+        }
+    }
+
     fn update(
         &mut self,
         _device: &wgpu::Device,
@@ -361,24 +357,4 @@ impl FrameTechnique for Smoothies {
             Ok(())
         })
     }
-}
-
-/// Renders smoothie visibility (1 = lit) of `scene`'s area main light through `camera`, and
-/// what the smoothies were.
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for a main light that is not an area light, a caster the
-/// policy rejects (named by instance) or a buffer under 16²; [`GpuError::Unsupported`] for
-/// a resolution past the adapter's textures or no G-buffer format; validation errors.
-pub fn render_smoothie_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    settings: &SmoothieSettings,
-) -> Result<(Vec<f32>, SmoothieStats), GpuError> {
-    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
-        Smoothies::prepare(at, settings)
-    })?;
-    Ok((value, technique.stats))
 }

@@ -8,6 +8,7 @@
 //!   volume: the lecture's "soft shadows through sampling", and the GPU's estimate of what the
 //!   ray-traced reference computes.
 
+use super::diagnostics::Diagnostics;
 use super::interface::{
     EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder,
 };
@@ -229,6 +230,13 @@ fn view(t: &wgpu::Texture) -> wgpu::TextureView {
 impl FrameTechnique for Accumulation {
     /// Aims the proxy for the frame's camera; a progressive sum restarts when the camera,
     /// the light or an instance moved.
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            samples: Some(self.done),
+            ..self.hard.diagnostics()
+        }
+    }
+
     fn update(
         &mut self,
         _device: &wgpu::Device,

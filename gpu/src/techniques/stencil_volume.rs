@@ -11,8 +11,8 @@
 //! technique for that caster, because a picture that mixes techniques without saying so
 //! would be measured as if it were one.
 
+use super::diagnostics::{Diagnostics, VolumeStats};
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
-use super::kit::run_visibility;
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::lookup::FrameLight;
@@ -79,26 +79,6 @@ pub struct StencilVolumeSettings {
     pub cc_culling: bool,
     /// Where the silhouettes are extracted.
     pub silhouettes: SilhouetteSource,
-}
-
-/// What the last frame's volumes were.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct VolumeStats {
-    /// Caster instances in the scene.
-    pub casters: usize,
-    /// Of those, the ones CC culling left out.
-    pub culled: usize,
-    /// Of the drawn ones, the ones counted with z-fail.
-    pub z_fail: usize,
-    /// Silhouette edges, with multiplicity, over the drawn casters.
-    pub silhouette_edges: usize,
-    /// Volume triangles drawn (sides, and caps for z-fail).
-    pub triangles: usize,
-    /// Whether the silhouettes were extracted on the GPU (asked, and the adapter has
-    /// compute).
-    pub gpu_silhouettes: bool,
-    /// GPU extraction: the faces its filter left to the CPU's exact predicate.
-    pub unsure_faces: usize,
 }
 
 /// One caster instance, in world space.
@@ -564,6 +544,13 @@ impl StencilVolumes {
 }
 
 impl FrameTechnique for StencilVolumes {
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            volumes: Some(self.stats),
+            ..Diagnostics::default()
+        }
+    }
+
     fn update(
         &mut self,
         device: &wgpu::Device,
@@ -692,28 +679,6 @@ impl StencilVolumes {
         ];
         &PASSES[source + if self.from_gbuffer { 3 } else { 0 }]
     }
-}
-
-/// Renders stencil-volume visibility (1 = lit) of `scene`'s main light (directional, spot
-/// or point; a spot light's volumes ignore its cone, which shading applies) through
-/// `camera`, and what the volumes were.
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for an area main light, a caster the policy rejects (named
-/// by instance), an infinite extrusion with an orthographic camera, or a bad finite
-/// distance; [`GpuError::Unsupported`] for [`ExtrusionMode::UnclippedDepth`] without
-/// depth-clip control, or volumes past the adapter's index range; validation errors.
-pub fn render_stencil_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    settings: &StencilVolumeSettings,
-) -> Result<(Vec<f32>, VolumeStats), GpuError> {
-    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
-        StencilVolumes::prepare(at, settings)
-    })?;
-    Ok((value, technique.stats))
 }
 
 /// The stencil overdraw of `scene`'s volumes through `camera` (the lecture's "Overdraw"):

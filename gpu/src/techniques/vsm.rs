@@ -2,6 +2,7 @@
 //! [`VsmPass`]'s moments, blur, mip chain and Chebyshev visibility. Directional lights
 //! (one focused, unwarped map) and spot lights, so also an area light through its proxy.
 
+use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::scene_bounds;
 use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique, not_updated};
@@ -162,6 +163,10 @@ fn point_light() -> GpuError {
 }
 
 impl FrameTechnique for Vsm {
+    fn diagnostics(&self) -> Diagnostics {
+        self.map.diagnostics()
+    }
+
     fn update(
         &mut self,
         device: &wgpu::Device,

@@ -26,10 +26,10 @@
 //!   [`PenumbraWedgeSettings::disk_sides`] sides; **sphere lights** the disk of their radius
 //!   facing each receiver.
 
+use super::diagnostics::{Diagnostics, WedgeStats};
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
-use super::kit::{run_visibility, upload_vertices};
+use super::kit::upload_vertices;
 use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
-use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::render_target;
 use crate::passes::deferred::{GBuffer, GBufferPass};
@@ -58,17 +58,6 @@ impl Default for PenumbraWedgeSettings {
             disk_sides: DEFAULT_DISK_SIDES,
         }
     }
-}
-
-/// What the last frame's wedges were.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct WedgeStats {
-    /// Silhouette edges (one wedge each).
-    pub edges: usize,
-    /// Screen triangles drawn for them.
-    pub triangles: usize,
-    /// Wedges drawn over the whole screen, because a bound point was behind the eye.
-    pub whole_screen: usize,
 }
 
 pub(crate) struct PenumbraWedges {
@@ -208,6 +197,13 @@ fn centre_proxy(scene: &mut Scene, area: &AreaLight) -> Result<(), GpuError> {
 impl FrameTechnique for PenumbraWedges {
     /// Takes the frame's area light and camera: the wedges' light and bounds, and the hard
     /// volumes from the light's centre.
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            wedges: Some(self.stats),
+            ..self.volumes.diagnostics()
+        }
+    }
+
     fn update(
         &mut self,
         device: &wgpu::Device,
@@ -324,24 +320,4 @@ impl PenumbraWedges {
             Ok(())
         })
     }
-}
-
-/// Renders penumbra-wedge visibility (1 = lit) of `scene`'s area main light through
-/// `camera`, and what the wedges were.
-///
-/// # Errors
-/// [`GpuError::InvalidArgument`] for a main light that is not an area light, bad disk
-/// sides, or what the hard volumes refuse ([`crate::render_stencil_visibility`]);
-/// validation errors.
-pub fn render_wedge_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &gnomon_shadowmath::Camera,
-    size: (u32, u32),
-    settings: &PenumbraWedgeSettings,
-) -> Result<(Vec<f32>, WedgeStats), GpuError> {
-    let (value, technique) = run_visibility(gpu, scene, camera, size, |at| {
-        PenumbraWedges::prepare(at, settings)
-    })?;
-    Ok((value, technique.stats))
 }
