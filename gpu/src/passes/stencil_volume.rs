@@ -91,6 +91,10 @@ pub struct StencilVolumePass {
     pipeline_layout: wgpu::PipelineLayout,
     visibility_format: wgpu::TextureFormat,
     depth_stencil_format: wgpu::TextureFormat,
+    /// The shader and depth clipping of the volume pipelines, for
+    /// [`Self::volume_pipeline`].
+    shader: wgpu::ShaderModule,
+    unclipped_depth: bool,
 }
 
 /// The format of [`StencilVolumePass::record_overdraw`]'s counts: blendable everywhere
@@ -124,6 +128,57 @@ fn depth_stencil_attachment(
             store: wgpu::StoreOp::Store,
         }),
     }
+}
+
+/// A volume-counting pipeline: volume triangles (homogeneous vertices) of `shader` with
+/// `layout`, those facing `cull` dropped, the stencil operations `(front, back)`, depth
+/// tested and not written, with the depth `bias`.
+#[allow(clippy::too_many_arguments)]
+fn volume_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    (ds_format, unclipped_depth): (wgpu::TextureFormat, bool),
+    label: &str,
+    cull: Option<wgpu::Face>,
+    (front, back): (wgpu::StencilFaceState, wgpu::StencilFaceState),
+    bias: (i32, f32),
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_volume"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[Some(VOLUME_LAYOUT)],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: cull,
+            unclipped_depth,
+            ..wgpu::PrimitiveState::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: ds_format,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: wgpu::StencilState {
+                front,
+                back,
+                read_mask: 0xff,
+                write_mask: 0xff,
+            },
+            bias: wgpu::DepthBiasState {
+                constant: bias.0,
+                slope_scale: bias.1,
+                clamp: 0.0,
+            },
+        }),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: None,
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 impl StencilVolumePass {
@@ -250,42 +305,17 @@ impl StencilVolumePass {
         // enter it and back faces leave it.
         let z_pass_stencil = (face(keep, inc), face(keep, dec));
         let z_fail_stencil = (face(dec, keep), face(inc, keep));
-        let volume = |label: &str, (front, back), bias: (i32, f32)| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some("vs_volume"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[Some(VOLUME_LAYOUT)],
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: None,
-                    unclipped_depth,
-                    ..wgpu::PrimitiveState::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: ds_format,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: wgpu::StencilState {
-                        front,
-                        back,
-                        read_mask: 0xff,
-                        write_mask: 0xff,
-                    },
-                    bias: wgpu::DepthBiasState {
-                        constant: bias.0,
-                        slope_scale: bias.1,
-                        clamp: 0.0,
-                    },
-                }),
-                multisample: wgpu::MultisampleState::default(),
-                fragment: None,
-                multiview_mask: None,
-                cache: None,
-            })
+        let volume = |label: &str, faces, bias: (i32, f32)| {
+            volume_pipeline(
+                device,
+                &pipeline_layout,
+                &shader,
+                (ds_format, unclipped_depth),
+                label,
+                None,
+                faces,
+                bias,
+            )
         };
         // The overdraw counter: the same triangles, clipped the same way, each fragment
         // adding 1 (every rasterised volume fragment runs a stencil operation, whether it
@@ -385,6 +415,81 @@ impl StencilVolumePass {
             pipeline_layout,
             visibility_format,
             depth_stencil_format: ds_format,
+            shader,
+            unclipped_depth,
+        }
+    }
+
+    /// A volume-counting pipeline of this pass's shader and frame ([`Self::write_frame`]):
+    /// the faces `cull` names dropped, the stencil operations `faces` (front, back), and
+    /// the depth `bias` ([`CAP_DEPTH_BIAS`] for z-fail caps). The pass's own count draws
+    /// both faces in one pass with wrapping operations (two-sided stencil); another count,
+    /// such as the lecture's original one pass per face, is drawn with pipelines made here
+    /// and [`Self::record_counting`].
+    #[must_use]
+    pub fn volume_pipeline(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        cull: Option<wgpu::Face>,
+        faces: (wgpu::StencilFaceState, wgpu::StencilFaceState),
+        bias: (i32, f32),
+    ) -> wgpu::RenderPipeline {
+        volume_pipeline(
+            device,
+            &self.pipeline_layout,
+            &self.shader,
+            (self.depth_stencil_format, self.unclipped_depth),
+            label,
+            cull,
+            faces,
+            bias,
+        )
+    }
+
+    /// Counts volumes into the stencil of `depth_stencil` (whose depth the pre-pass wrote):
+    /// the stencil cleared to 0, then for each step its index ranges of `indices` drawn with
+    /// its pipeline, in order, inside `scissor` (see [`Self::record_volumes`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_counting(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        label: &str,
+        depth_stencil: &wgpu::TextureView,
+        vertices: &wgpu::Buffer,
+        indices: &wgpu::Buffer,
+        steps: &[(&wgpu::RenderPipeline, Vec<Range<u32>>)],
+        scissor: Option<[u32; 4]>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(depth_stencil_attachment(
+                depth_stencil,
+                wgpu::LoadOp::Load,
+                wgpu::LoadOp::Clear(0),
+            )),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if steps.iter().all(|(_, r)| r.iter().all(Range::is_empty)) {
+            return;
+        }
+        if let Some([x0, y0, x1, y1]) = scissor {
+            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+        }
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        for (pipeline, ranges) in steps {
+            if ranges.iter().all(Range::is_empty) {
+                continue;
+            }
+            pass.set_pipeline(pipeline);
+            for r in ranges.iter().filter(|r| !r.is_empty()) {
+                pass.draw_indexed(r.clone(), 0, 0..1);
+            }
         }
     }
 
@@ -603,53 +708,32 @@ impl StencilVolumePass {
         draws: &[VolumeDraw],
         scissor: Option<[u32; 4]>,
     ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("gnomon stencil volumes"),
-            color_attachments: &[],
-            depth_stencil_attachment: Some(depth_stencil_attachment(
-                depth_stencil,
-                wgpu::LoadOp::Load,
-                wgpu::LoadOp::Clear(0),
-            )),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        if draws
-            .iter()
-            .all(|d| d.sides.is_empty() && (!d.z_fail || d.caps.is_empty()))
-        {
-            return;
-        }
-        if let Some([x0, y0, x1, y1]) = scissor {
-            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
-        }
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.set_vertex_buffer(0, vertices.slice(..));
-        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-        for (pipeline, pick) in [
-            (&self.z_pass, 0),
-            (&self.z_fail_sides, 1),
-            (&self.z_fail_caps, 2),
-        ] {
-            let ranges: Vec<Range<u32>> = draws
+        let pick = |z_fail: bool, caps: bool| -> Vec<Range<u32>> {
+            draws
                 .iter()
-                .filter_map(|d| match pick {
-                    0 if !d.z_fail => Some(d.sides.clone()),
-                    1 if d.z_fail => Some(d.sides.clone()),
-                    2 if d.z_fail => Some(d.caps.clone()),
-                    _ => None,
+                .filter(|d| d.z_fail == z_fail)
+                .map(|d| {
+                    if caps {
+                        d.caps.clone()
+                    } else {
+                        d.sides.clone()
+                    }
                 })
-                .filter(|r| !r.is_empty())
-                .collect();
-            if ranges.is_empty() {
-                continue;
-            }
-            pass.set_pipeline(pipeline);
-            for r in ranges {
-                pass.draw_indexed(r, 0, 0..1);
-            }
-        }
+                .collect()
+        };
+        self.record_counting(
+            encoder,
+            "gnomon stencil volumes",
+            depth_stencil,
+            vertices,
+            indices,
+            &[
+                (&self.z_pass, pick(false, false)),
+                (&self.z_fail_sides, pick(true, false)),
+                (&self.z_fail_caps, pick(true, true)),
+            ],
+            scissor,
+        );
     }
 
     /// The overdraw of [`record_volumes`](Self::record_volumes) with the same arguments:

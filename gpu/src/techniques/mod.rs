@@ -18,6 +18,7 @@ mod projected;
 pub(crate) mod shadow_map;
 pub(crate) mod smoothies;
 pub(crate) mod soft;
+mod stencil_two_pass;
 pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
 pub(crate) mod wedges;
@@ -73,6 +74,10 @@ pub enum Technique {
     ShadowMap(ShadowMapSettings),
     /// Stencil shadow volumes (see [`crate::StencilVolumePass`]).
     StencilVolume(StencilVolumeSettings),
+    /// Stencil shadow volumes counted as the lecture first did: each volume drawn twice,
+    /// one face culled per pass, with saturating operations (the same picture as
+    /// [`Technique::StencilVolume`]'s one two-sided pass, at twice the volume draws).
+    StencilTwoPass(StencilVolumeSettings),
     /// Soft shadows of an area main light by accumulating hard shadows over samples of it
     /// (see [`AccumulationSettings`] and [`area_light_proxy`]).
     Accumulation(AccumulationSettings),
@@ -160,6 +165,9 @@ pub fn prepare(
         }
         Technique::StencilVolume(settings) => {
             Box::new(stencil_volume::StencilVolumes::prepare(at, settings)?)
+        }
+        Technique::StencilTwoPass(settings) => {
+            Box::new(stencil_two_pass::TwoPassVolumes::prepare(at, settings)?)
         }
         Technique::Accumulation(settings) => Box::new(soft::Accumulation::prepare(at, settings)?),
         Technique::Vsm(settings) => Box::new(vsm::Vsm::prepare(at, settings)?),

@@ -565,6 +565,46 @@ impl FrameTechnique for StencilVolumes {
         targets: &FrameTargets<'_>,
         recorder: &mut dyn Recorder,
     ) -> Result<(), GpuError> {
+        let name = self.pass_names()[2];
+        self.record_with(targets, recorder, name, &mut |v, encoder| {
+            v.pass.record_volumes(
+                encoder,
+                v.depth_stencil,
+                v.vertices,
+                v.indices,
+                v.draws,
+                v.scissor,
+            );
+        })
+    }
+}
+
+/// What a frame's volume count draws: the pass (its frame written), the depth-stencil
+/// target whose depth the pre-pass wrote, the volumes' buffers and draws (none where no
+/// receiver is in view), and the receivers' scissor.
+pub(crate) struct VolumeGeometry<'a> {
+    pub pass: &'a StencilVolumePass,
+    pub depth_stencil: &'a wgpu::TextureView,
+    pub vertices: &'a wgpu::Buffer,
+    pub indices: &'a wgpu::Buffer,
+    pub draws: &'a [VolumeDraw],
+    pub scissor: Option<[u32; 4]>,
+}
+
+/// How a frame's volumes are counted into the stencil, given their geometry.
+pub(crate) type VolumeCount<'b> = dyn FnMut(&VolumeGeometry<'_>, &mut wgpu::CommandEncoder) + 'b;
+
+impl StencilVolumes {
+    /// The technique's four passes (silhouettes and volumes, depth, count, shadow), the
+    /// count (named `count_name`) drawn by `count`: the two-sided count of this technique,
+    /// or another technique's.
+    pub(crate) fn record_with(
+        &mut self,
+        targets: &FrameTargets<'_>,
+        recorder: &mut dyn Recorder,
+        count_name: &'static str,
+        count: &mut VolumeCount<'_>,
+    ) -> Result<(), GpuError> {
         let names = self.pass_names();
         recorder.pass(names[0], &mut |_| {
             self.pass.write_frame(
@@ -599,20 +639,20 @@ impl FrameTechnique for StencilVolumes {
             }
             Ok(())
         })?;
-        recorder.pass(names[2], &mut |encoder| {
-            let draws: &[VolumeDraw] = if self.scissor.is_some() {
-                &self.draws
-            } else {
-                &[]
+        recorder.pass(count_name, &mut |encoder| {
+            let geometry = VolumeGeometry {
+                pass: &self.pass,
+                depth_stencil: &self.depth_stencil,
+                vertices: &self.vertices,
+                indices: &self.indices,
+                draws: if self.scissor.is_some() {
+                    &self.draws
+                } else {
+                    &[]
+                },
+                scissor: self.scissor,
             };
-            self.pass.record_volumes(
-                encoder,
-                &self.depth_stencil,
-                &self.vertices,
-                &self.indices,
-                draws,
-                self.scissor,
-            );
+            count(&geometry, encoder);
             Ok(())
         })?;
         recorder.pass(names[3], &mut |encoder| {
@@ -626,6 +666,11 @@ impl FrameTechnique for StencilVolumes {
             }
             Ok(())
         })
+    }
+
+    /// The pass this technique counts with (for another count's pipelines).
+    pub(crate) fn pass(&self) -> &StencilVolumePass {
+        &self.pass
     }
 }
 
