@@ -2,6 +2,9 @@
 //! second box that slides, under a directional, point or area light that moves, seen by a
 //! camera that orbits.
 
+// Each test crate that includes this module uses a part of it.
+#![allow(dead_code)]
+
 use glam::{Affine3A, Vec3};
 use gnomon_geometry::procedural::{cuboid, icosphere, slab};
 use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight};
