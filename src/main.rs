@@ -923,8 +923,12 @@ fn render_gpu(
                     }),
             ),
         ),
-        TechniqueName::StencilVolume => (
-            gnomon::gpu::Technique::StencilVolume(*volume_settings),
+        TechniqueName::StencilVolume | TechniqueName::StencilTwoPass => (
+            if technique == TechniqueName::StencilTwoPass {
+                gnomon::gpu::Technique::StencilTwoPass(*volume_settings)
+            } else {
+                gnomon::gpu::Technique::StencilVolume(*volume_settings)
+            },
             Some(
                 reference()
                     .and_then(|r| {
@@ -933,7 +937,7 @@ fn render_gpu(
                             scene,
                             &camera,
                             size,
-                            volume_settings,
+                            (volume_settings, technique == TechniqueName::StencilTwoPass),
                             &r,
                         )
                     })

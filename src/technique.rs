@@ -92,6 +92,9 @@ pub enum TechniqueName {
     ShadowMap,
     /// Stencil shadow volumes (the volume options apply).
     StencilVolume,
+    /// Stencil shadow volumes counted as the lecture first did: each volume drawn twice, one
+    /// face culled per pass, with saturating operations (the volume options apply).
+    StencilTwoPass,
     /// Percentage-closer filtering: a shadow map looked up through `--kernel` (box=9 by
     /// default). With an area main light, from its centre.
     Pcf,
@@ -792,7 +795,8 @@ pub fn measure_shadow_map(
 }
 
 /// Renders stencil-volume visibility and compares it with `reference` ([`hard_reference`]),
-/// returning what the volumes were too.
+/// returning what the volumes were too; `two_pass` counts them as the lecture first did
+/// ([`gnomon_gpu::Technique::StencilTwoPass`]).
 ///
 /// # Errors
 /// GPU or reference errors; [`RowError::Unsupported`] where the adapter lacks a capability.
@@ -801,17 +805,16 @@ pub fn measure_stencil(
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
-    settings: &StencilVolumeSettings,
+    (settings, two_pass): (&StencilVolumeSettings, bool),
     reference: &ReferenceImage,
 ) -> Result<(Measured, VolumeStats), RowError> {
     let started = Instant::now();
-    let image = gnomon_gpu::render_visibility(
-        gpu,
-        scene,
-        camera,
-        size,
-        &gnomon_gpu::Technique::StencilVolume(*settings),
-    )?;
+    let technique = if two_pass {
+        gnomon_gpu::Technique::StencilTwoPass(*settings)
+    } else {
+        gnomon_gpu::Technique::StencilVolume(*settings)
+    };
+    let image = gnomon_gpu::render_visibility(gpu, scene, camera, size, &technique)?;
     let gpu_seconds = started.elapsed().as_secs_f64();
     let stats = image.diagnostics.volumes.unwrap_or_default();
     let metrics = compare_hard(

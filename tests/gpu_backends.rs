@@ -104,8 +104,15 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
     }
     for (name, settings) in gnomon::technique::volume_rows() {
         let [a, b] = [&vk, &gl].map(|g| {
-            gnomon::technique::measure_stencil(g, &sun, &camera, SIZE, &settings, &reference)
-                .unwrap_or_else(|e| panic!("{name} on {}: {e}", g.describe()))
+            gnomon::technique::measure_stencil(
+                g,
+                &sun,
+                &camera,
+                SIZE,
+                (&settings, false),
+                &reference,
+            )
+            .unwrap_or_else(|e| panic!("{name} on {}: {e}", g.describe()))
         });
         eprintln!(
             "{name:>28}: vulkan {}, gl {}",

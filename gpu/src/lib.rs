@@ -25,6 +25,18 @@
 //! technique's visibility alone with its [`Diagnostics`], for comparison
 //! with the CPU reference.
 //!
+//! # A technique, frame after frame
+//!
+//! [`prepare`] turns a [`Technique`] into a [`FrameTechnique`] once per scene *layout*
+//! (meshes, instances, light kinds) and frame size. Each frame,
+//! [`FrameTechnique::update`] takes the frame's [`FrameInputs`] (the scene's instance
+//! transforms and lights, the camera, the time) and refits what follows them without
+//! making GPU resources; [`FrameTechnique::record`] then records its named passes through
+//! a [`Recorder`] (each a wgpu debug group), and [`FrameTechnique::diagnostics`] says what
+//! the frame was ([`Diagnostics`]). [`render_frame`] times each pass;
+//! [`VisibilityRenderer`] renders off screen, frame after frame. A baked technique (baked
+//! AO) refuses a frame whose instances moved rather than draw them where they were.
+//!
 //! # Conventions
 //!
 //! | item | convention |

@@ -8,7 +8,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::kit::render_target;
 use crate::scene::GpuScene;
-use crate::techniques::Diagnostics;
+use crate::techniques::diagnostics::Diagnostics;
 use crate::techniques::interface::{
     EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, Prepare,
 };

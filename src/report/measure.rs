@@ -553,8 +553,10 @@ fn measure_visibility(
                 notes: None,
             }
         }
-        Method::Stencil(settings) => {
-            let (m, s) = measure_stencil(gpu, scene, camera, size, settings, reference)?;
+        Method::Stencil(settings) | Method::StencilTwoPass(settings) => {
+            let two_pass = matches!(method, Method::StencilTwoPass(_));
+            let (m, s) =
+                measure_stencil(gpu, scene, camera, size, (settings, two_pass), reference)?;
             Seen {
                 metrics: Some(Metrics::from_hard(&m.metrics)),
                 soft: None,

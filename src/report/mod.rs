@@ -128,6 +128,8 @@ pub enum Method {
     ShadowMap(ShadowMapSettings),
     /// Stencil shadow volumes with these settings.
     Stencil(StencilVolumeSettings),
+    /// Stencil shadow volumes with these settings, counted in two passes.
+    StencilTwoPass(StencilVolumeSettings),
     /// A soft-shadow technique of the area main light, measured against the soft
     /// reference.
     Soft(SoftKind),
@@ -156,6 +158,7 @@ impl Method {
             },
             Self::ShadowMap(s) => Technique::ShadowMap(s.clone()),
             Self::Stencil(s) => Technique::StencilVolume(*s),
+            Self::StencilTwoPass(s) => Technique::StencilTwoPass(*s),
             Self::Soft(kind) => {
                 crate::soft::technique(kind, scene, camera, &ShadowMapSettings::default())?
             }
@@ -209,6 +212,7 @@ impl Method {
             Self::Projected => TechniqueName::ProjectedTexture,
             Self::ShadowMap(_) => TechniqueName::ShadowMap,
             Self::Stencil(_) => TechniqueName::StencilVolume,
+            Self::StencilTwoPass(_) => TechniqueName::StencilTwoPass,
             Self::Soft(SoftKind::Pcf(_)) => TechniqueName::Pcf,
             Self::Soft(SoftKind::Pcss(_)) => TechniqueName::Pcss,
             Self::Soft(SoftKind::Accumulation { .. }) => TechniqueName::Accumulation,
@@ -474,6 +478,14 @@ pub fn rows(gpu: &GpuContext, scene: &Scene, camera: &Camera) -> Vec<RowSpec> {
             Method::Stencil(*settings),
         ));
     }
+    out.push(row(
+        Group::Volumes,
+        "volumes auto, two passes",
+        "The lecture's original count: each volume drawn twice, front faces then back faces (one culled per pass), with saturating operations instead of two-sided wrapping ones. The same picture as one two-sided pass (but where a count goes negative), at twice the volume draws.",
+        MainLight::Sun,
+        None,
+        Method::StencilTwoPass(volumes[2].1),
+    ));
     out.push(row(
         Group::Volumes,
         "volumes z-fail, point light",

@@ -9,7 +9,8 @@
 //! technique by name.
 
 pub(crate) mod ao;
-mod diagnostics;
+mod baked_ao;
+pub(crate) mod diagnostics;
 pub(crate) mod interface;
 pub(crate) mod kit;
 mod none;
@@ -23,9 +24,9 @@ pub(crate) mod stencil_volume;
 pub(crate) mod vsm;
 pub(crate) mod wedges;
 
-pub use ao::{
-    BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,
-    MAX_SSDO_STEPS, SsaoSettings, SsdoSettings, TextureBake, bake_scene_texture_ao,
+pub use ao::{GtaoQuality, GtaoSettings, MAX_SSDO_STEPS, SsaoSettings, SsdoSettings};
+pub use baked_ao::{
+    BakedAoSettings, BakedTextureAoSettings, MAX_AO_TEXTURE, TextureBake, bake_scene_texture_ao,
     bake_scene_vertex_ao,
 };
 pub use diagnostics::{Diagnostics, SmoothieStats, VolumeStats, WedgeStats};
@@ -177,9 +178,13 @@ pub fn prepare(
         Technique::Smoothies(settings) => Box::new(smoothies::Smoothies::prepare(at, settings)?),
         Technique::Ssao(settings) => Box::new(ao::ScreenAo::ssao(at, settings)?),
         Technique::Gtao(settings) => Box::new(ao::ScreenAo::gtao(at, settings)?),
-        Technique::BakedVertexAo(settings) => Box::new(ao::BakedVertexAo::prepare(at, settings)?),
+        Technique::BakedVertexAo(settings) => {
+            Box::new(baked_ao::BakedVertexAo::prepare(at, settings)?)
+        }
         Technique::Ssdo(settings) => Box::new(ao::ScreenAo::ssdo(at, settings)?),
-        Technique::BakedTextureAo(settings) => Box::new(ao::BakedTextureAo::prepare(at, settings)?),
+        Technique::BakedTextureAo(settings) => {
+            Box::new(baked_ao::BakedTextureAo::prepare(at, settings)?)
+        }
     })
 }
 

@@ -729,11 +729,11 @@ impl StencilVolumes {
 /// The stencil overdraw of `scene`'s volumes through `camera` (the lecture's "Overdraw"):
 /// per pixel, how many volume fragments the stencil pass rasterises there (row-major from
 /// the top-left; counts are exact up to 2048), and what the volumes were. The frame is the
-/// one [`render_stencil_visibility`] draws with the same settings, CC culling and scissor
-/// included.
+/// one [`crate::render_visibility`] draws with [`crate::Technique::StencilVolume`] and the
+/// same settings, CC culling and scissor included.
 ///
 /// # Errors
-/// As [`render_stencil_visibility`].
+/// As [`crate::render_visibility`] for stencil volumes.
 pub fn render_stencil_overdraw(
     gpu: &GpuContext,
     scene: &Scene,
