@@ -1,0 +1,95 @@
+//! `gnomon reference`.
+
+use super::{failure, parse_size, usage};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The arguments of `gnomon reference`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A scene file (TOML, see the README); the built-in scene when absent.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// hard, hard-point, hard-spot, soft, ao, sky or sky-bounce.
+    #[arg(long, default_value = "hard")]
+    pub quantity: String,
+    /// The view: grazing (default), overview or light-facing.
+    #[arg(long)]
+    pub view: Option<String>,
+    /// Image size, WxH.
+    #[arg(long, default_value = "512x384")]
+    pub size: String,
+    /// Samples per pixel (soft and ao).
+    #[arg(long, default_value_t = 256)]
+    pub spp: u32,
+    /// AO and sky maximum distance, world units.
+    #[arg(long, default_value_t = 2.0)]
+    pub ao_distance: f32,
+    /// Output directory.
+    #[arg(short, long, default_value = "out")]
+    pub output: PathBuf,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> ExitCode {
+    let Args {
+        scene,
+        quantity,
+        view,
+        size,
+        spp,
+        ao_distance,
+        output,
+    } = args;
+    let Some(size) = parse_size(&size) else {
+        return usage(&format!(
+            "--size {size:?} is not WxH with positive integers"
+        ));
+    };
+    if spp == 0 || !(ao_distance.is_finite() && ao_distance > 0.0) {
+        return usage("--spp and --ao-distance must be positive");
+    }
+    let (name, q, light) = match gnomon::reference::parse_quantity(&quantity, ao_distance) {
+        Ok(x) => x,
+        Err(e) => return usage(&e),
+    };
+    let scene = match scene {
+        Some(path) => match gnomon::scene_file::load_scene_with_warnings(&path) {
+            Ok((s, warnings)) => {
+                for w in warnings {
+                    eprintln!("gnomon: {}: warning: {w}", path.display());
+                }
+                s
+            }
+            Err(e) => return failure(&e),
+        },
+        None => gnomon::builtin::scene(light),
+    };
+    match gnomon::reference::run(
+        name,
+        q,
+        &scene,
+        view.as_deref(),
+        size,
+        spp,
+        Some(&output),
+        true,
+    ) {
+        Ok(r) => {
+            println!(
+                "{}: {}x{}, {} spp, {:.2} s, {:.2} Mrays/s, mean standard error {:.4} over {} receiver pixels; wrote {}",
+                r.name,
+                size.0,
+                size.1,
+                spp,
+                r.seconds,
+                r.rays as f64 / r.seconds / 1e6,
+                r.mean_std_error,
+                r.receivers,
+                output.join(format!("{name}.png")).display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => failure(&e),
+    }
+}
