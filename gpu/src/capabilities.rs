@@ -84,6 +84,22 @@ pub struct Capabilities {
     /// `Rgba32Float` where it is renderable (forward and deferred shading then agree to
     /// float rounding), else `Rgba16Float` (core WebGPU, and GL), or `None` where neither is.
     pub gbuffer_format: Option<wgpu::TextureFormat>,
+    /// Whether passes are recorded inside debug groups (named regions a GPU debugger
+    /// shows). Off on Vulkan drivers of Mesa before 23: lavapipe of Mesa 22.3.6 crashes
+    /// (SIGSEGV) in `vkCmdBeginDebugUtilsLabelEXT` when wgpu's debug flags enable the
+    /// labels (debug builds, `WGPU_DEBUG=1`); Mesa 23 and later were not tried here.
+    pub debug_groups: bool,
+}
+
+/// Whether debug groups are safe on an adapter: not on a Vulkan driver of Mesa before 23
+/// (see [`Capabilities::debug_groups`]).
+#[must_use]
+pub fn debug_groups_work(backend: wgpu::Backend, driver_info: &str) -> bool {
+    let mesa_major = driver_info
+        .split_once("Mesa ")
+        .and_then(|(_, v)| v.split('.').next())
+        .and_then(|major| major.trim().parse::<u32>().ok());
+    !(backend == wgpu::Backend::Vulkan && mesa_major.is_some_and(|m| m < 23))
 }
 
 impl Capabilities {
@@ -150,6 +166,7 @@ impl Capabilities {
         .into_iter()
         .find(|&f| usable(f, target));
         Ok(Self {
+            debug_groups: debug_groups_work(info.backend, &info.driver_info),
             gbuffer_format,
             moments_format,
             moments4_format,
@@ -291,7 +308,18 @@ mod tests {
             moments_format: Some(wgpu::TextureFormat::Rgba16Float),
             moments4_format: Some(wgpu::TextureFormat::Rgba16Float),
             gbuffer_format: Some(wgpu::TextureFormat::Rgba16Float),
+            debug_groups: true,
         }
+    }
+
+    #[test]
+    fn debug_groups_are_off_on_vulkan_drivers_of_mesa_before_23() {
+        use wgpu::Backend::{Gl, Vulkan};
+        assert!(!debug_groups_work(Vulkan, "Mesa 22.3.6 (LLVM 15.0.6)"));
+        assert!(debug_groups_work(Vulkan, "Mesa 24.0.1"));
+        assert!(debug_groups_work(Gl, "4.5 (Core Profile) Mesa 22.3.6"));
+        assert!(debug_groups_work(Vulkan, "NVIDIA 550.54"));
+        assert!(debug_groups_work(Vulkan, ""));
     }
 
     #[test]

@@ -183,9 +183,14 @@ impl Recorder for TimedRecorder<'_> {
         if let Some(t) = self.stamps {
             encoder.write_timestamp(&t.set, 2 * k as u32);
         }
-        encoder.push_debug_group(name);
+        let group = self.gpu.capabilities().debug_groups;
+        if group {
+            encoder.push_debug_group(name);
+        }
         let recorded = body(&mut encoder);
-        encoder.pop_debug_group();
+        if group {
+            encoder.pop_debug_group();
+        }
         if let Some(t) = self.stamps {
             encoder.write_timestamp(&t.set, 2 * k as u32 + 1);
         }

@@ -71,7 +71,7 @@ mod scene;
 pub mod techniques;
 pub mod wgsl;
 
-pub use capabilities::{Capabilities, VISIBILITY_FORMATS};
+pub use capabilities::{Capabilities, VISIBILITY_FORMATS, debug_groups_work};
 pub use context::{GpuContext, OPTIONAL_FEATURES};
 pub use error::{GpuError, INSTALL_HINT};
 pub use frame::{

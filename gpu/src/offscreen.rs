@@ -116,6 +116,7 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
                 &targets,
                 &mut EncoderRecorder {
                     encoder: &mut encoder,
+                    debug_groups: gpu.capabilities().debug_groups,
                 },
             )?;
             queue.submit([encoder.finish()]);

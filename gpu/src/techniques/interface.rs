@@ -137,18 +137,25 @@ pub trait Recorder {
     fn pass(&mut self, name: &'static str, body: &mut PassBody<'_>) -> Result<(), GpuError>;
 }
 
-/// A recorder into one encoder: every pass in one submission, each in its debug group.
+/// A recorder into one encoder: every pass in one submission, each in its debug group
+/// where the adapter takes them ([`Capabilities::debug_groups`]).
 #[derive(Debug)]
 pub struct EncoderRecorder<'a> {
     /// The encoder.
     pub encoder: &'a mut wgpu::CommandEncoder,
+    /// Whether to wrap each pass in a debug group.
+    pub debug_groups: bool,
 }
 
 impl Recorder for EncoderRecorder<'_> {
     fn pass(&mut self, name: &'static str, body: &mut PassBody<'_>) -> Result<(), GpuError> {
-        self.encoder.push_debug_group(name);
+        if self.debug_groups {
+            self.encoder.push_debug_group(name);
+        }
         let result = body(self.encoder);
-        self.encoder.pop_debug_group();
+        if self.debug_groups {
+            self.encoder.pop_debug_group();
+        }
         result
     }
 }

@@ -111,6 +111,8 @@ pub(crate) struct Accumulation {
     summed: Option<(Camera, Scene)>,
     /// Progressive mode's samples per frame.
     per_frame: Option<u32>,
+    /// Whether the samples' passes go in debug groups ([`crate::Capabilities`]).
+    debug_groups: bool,
     /// Samples in the running sum.
     done: usize,
 }
@@ -197,6 +199,7 @@ impl Accumulation {
             frame: None,
             summed: None,
             per_frame: settings.per_frame,
+            debug_groups: at.capabilities.debug_groups,
             done: 0,
         })
     }
@@ -320,8 +323,13 @@ impl Accumulation {
                 time: 0.0,
             };
             self.hard.update(device, queue, &inputs)?;
-            self.hard
-                .record(&sample_targets, &mut EncoderRecorder { encoder: &mut sub })?;
+            self.hard.record(
+                &sample_targets,
+                &mut EncoderRecorder {
+                    encoder: &mut sub,
+                    debug_groups: self.debug_groups,
+                },
+            )?;
             let (from, to) = (&sums[k % 2], &sums[(k + 1) % 2]);
             let step = if k == 0 {
                 self.pass
