@@ -62,8 +62,8 @@ fn the_two_pass_count_is_the_two_sided_count() {
             }
         }
     }
-    // Both counts shadow something: the equality is not of two empty pictures (334 419
-    // shadowed pixels on both backends).
+    // Both counts shadow something: the equality is not of two empty pictures (334 410
+    // shadowed pixels on lavapipe, 334 419 on llvmpipe GL).
     assert!(shadowed > 220_000, "only {shadowed} shadowed pixels");
     // The negative counts: 2 per mode on both backends, held at 1.5x.
     assert!(

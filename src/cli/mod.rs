@@ -11,6 +11,7 @@ pub mod scale;
 pub mod showcase;
 pub mod volume;
 
+use std::path::Path;
 use std::process::ExitCode;
 
 /// `WxH` with both sides positive and at most 16384.
@@ -30,4 +31,17 @@ pub fn usage(message: &str) -> ExitCode {
 pub fn failure(message: &str) -> ExitCode {
     eprintln!("gnomon: {message}");
     ExitCode::FAILURE
+}
+
+/// The scene file at `path` (its warnings printed), or the exit of a failure.
+pub fn load_scene(path: &Path) -> Result<gnomon_geometry::scene::Scene, ExitCode> {
+    match gnomon::scene_file::load_scene_with_warnings(path) {
+        Ok((s, warnings)) => {
+            for w in warnings {
+                eprintln!("gnomon: {}: warning: {w}", path.display());
+            }
+            Ok(s)
+        }
+        Err(e) => Err(failure(&e)),
+    }
 }

@@ -54,14 +54,9 @@ pub fn run(args: Args) -> ExitCode {
         Err(e) => return usage(&e),
     };
     let scene = match scene {
-        Some(path) => match gnomon::scene_file::load_scene_with_warnings(&path) {
-            Ok((s, warnings)) => {
-                for w in warnings {
-                    eprintln!("gnomon: {}: warning: {w}", path.display());
-                }
-                s
-            }
-            Err(e) => return failure(&e),
+        Some(path) => match super::load_scene(&path) {
+            Ok(s) => s,
+            Err(exit) => return exit,
         },
         None => gnomon::builtin::scene(light),
     };

@@ -52,6 +52,25 @@ pub struct VolumeDraw {
     pub caps: Range<u32>,
 }
 
+impl VolumeDraw {
+    /// The index ranges of `draws` counted with z-fail (or with z-pass): their caps, or
+    /// their sides.
+    #[must_use]
+    pub fn ranges(draws: &[Self], z_fail: bool, caps: bool) -> Vec<Range<u32>> {
+        draws
+            .iter()
+            .filter(|d| d.z_fail == z_fail)
+            .map(|d| {
+                if caps {
+                    d.caps.clone()
+                } else {
+                    d.sides.clone()
+                }
+            })
+            .collect()
+    }
+}
+
 /// The depth bias of the cap pipeline, in the format's depth units and per unit of depth
 /// slope: it pushes each near cap behind the caster faces it lies on, so that the
 /// pre-pass's depth of those faces always fails the cap's depth test (the caster's lit
@@ -623,19 +642,7 @@ impl StencilVolumePass {
         draws: &[VolumeDraw],
         scissor: Option<[u32; 4]>,
     ) {
-        let pick = |z_fail: bool, caps: bool| -> Vec<Range<u32>> {
-            draws
-                .iter()
-                .filter(|d| d.z_fail == z_fail)
-                .map(|d| {
-                    if caps {
-                        d.caps.clone()
-                    } else {
-                        d.sides.clone()
-                    }
-                })
-                .collect()
-        };
+        let pick = |z_fail, caps| VolumeDraw::ranges(draws, z_fail, caps);
         self.record_counting(
             encoder,
             "gnomon stencil volumes",

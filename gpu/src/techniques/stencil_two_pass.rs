@@ -16,8 +16,7 @@ use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::stencil_volume::{StencilVolumeSettings, StencilVolumes};
 use crate::error::GpuError;
-use crate::passes::stencil_volume::CAP_DEPTH_BIAS;
-use std::ops::Range;
+use crate::passes::stencil_volume::{CAP_DEPTH_BIAS, VolumeDraw};
 
 /// The stencil-volume technique counted in two passes per volume.
 pub(crate) struct TwoPassVolumes {
@@ -117,19 +116,7 @@ impl FrameTechnique for TwoPassVolumes {
             recorder,
             "stencil volumes (two passes)",
             &mut |v, encoder| {
-                let pick = |z_fail: bool, caps: bool| -> Vec<Range<u32>> {
-                    v.draws
-                        .iter()
-                        .filter(|d| d.z_fail == z_fail)
-                        .map(|d| {
-                            if caps {
-                                d.caps.clone()
-                            } else {
-                                d.sides.clone()
-                            }
-                        })
-                        .collect()
-                };
+                let pick = |z_fail, caps| VolumeDraw::ranges(v.draws, z_fail, caps);
                 let (z_pass, z_fail, z_fail_caps) =
                     (pick(false, false), pick(true, false), pick(true, true));
                 v.pass.record_counting(
