@@ -115,7 +115,7 @@ mod tests {
             panic!("gnomon showcase is not the showcase");
         };
         let defaults = gnomon::report::measure::Options::default();
-        assert_eq!(cli::parse_size(&args.size), Some(defaults.size));
+        assert_eq!(args.size, defaults.size);
         assert_eq!(args.scene, defaults.scene);
         assert_eq!(args.techniques, defaults.techniques);
         assert_eq!(args.out, defaults.out);

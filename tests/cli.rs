@@ -572,3 +572,18 @@ fn bench_silhouettes_writes_json_and_plots_for_a_users_mesh() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("/nonexistent/mesh.obj"));
 }
+
+/// `--size` says what is wrong with it: too large, empty, not WxH, not numbers.
+#[test]
+fn a_bad_size_names_its_problem() {
+    for (size, says) in [
+        ("16385x16385", "larger than 16384 pixels a side"),
+        ("0x5", "has an empty side"),
+        ("512", "is not WxH"),
+        ("5x1.5", "is not a whole number of pixels"),
+    ] {
+        let (code, _, err) = gnomon(&["render", "--size", size]);
+        assert_eq!(code, 2, "{size}: {err}");
+        assert!(err.contains(says), "{size}: {err}");
+    }
+}

@@ -10,8 +10,8 @@ pub struct Args {
     #[arg(long, default_value_t = 2048)]
     pub resolution: u32,
     /// Screen size, WxH.
-    #[arg(long, default_value = "512x384")]
-    pub size: String,
+    #[arg(long, default_value = "512x384", value_parser = parse_size)]
+    pub size: (u32, u32),
     /// Sample every N pixels.
     #[arg(long, default_value_t = 2)]
     pub step: u32,
@@ -24,11 +24,7 @@ pub fn run(args: Args) -> ExitCode {
         size,
         step,
     } = args;
-    let Some((w, h)) = parse_size(&size) else {
-        return usage(&format!(
-            "--size {size:?} is not WxH with positive integers"
-        ));
-    };
+    let (w, h) = size;
     if resolution == 0 || step == 0 {
         return usage("--resolution and --step must be positive");
     }

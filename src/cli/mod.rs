@@ -14,11 +14,31 @@ pub mod volume;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// `WxH` with both sides positive and at most 16384.
-pub fn parse_size(text: &str) -> Option<(u32, u32)> {
-    let (w, h) = text.split_once(['x', 'X'])?;
-    let (w, h) = (w.trim().parse().ok()?, h.trim().parse().ok()?);
-    (w > 0 && h > 0 && w <= 16384 && h <= 16384).then_some((w, h))
+/// The largest frame side the commands take (the adapter may allow less: its largest
+/// texture is checked when a frame is rendered).
+pub const MAX_SIDE: u32 = 16384;
+
+/// `--size`: `WxH` with both sides whole, positive and at most [`MAX_SIDE`]; the message
+/// names what is wrong.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let Some((w, h)) = text.split_once(['x', 'X']) else {
+        return Err(format!("{text:?} is not WxH (for example 512x384)"));
+    };
+    let side = |s: &str| {
+        s.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("{s:?} in {text:?} is not a whole number of pixels"))
+    };
+    let (w, h) = (side(w)?, side(h)?);
+    if w == 0 || h == 0 {
+        return Err(format!("{text:?} has an empty side"));
+    }
+    if w > MAX_SIDE || h > MAX_SIDE {
+        return Err(format!(
+            "{w}x{h} is larger than {MAX_SIDE} pixels a side, the largest frame gnomon renders"
+        ));
+    }
+    Ok((w, h))
 }
 
 /// A usage error: the message, and exit status 2.

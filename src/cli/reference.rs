@@ -17,8 +17,8 @@ pub struct Args {
     #[arg(long)]
     pub view: Option<String>,
     /// Image size, WxH.
-    #[arg(long, default_value = "512x384")]
-    pub size: String,
+    #[arg(long, default_value = "512x384", value_parser = parse_size)]
+    pub size: (u32, u32),
     /// Samples per pixel (soft and ao).
     #[arg(long, default_value_t = 256)]
     pub spp: u32,
@@ -41,11 +41,6 @@ pub fn run(args: Args) -> ExitCode {
         ao_distance,
         output,
     } = args;
-    let Some(size) = parse_size(&size) else {
-        return usage(&format!(
-            "--size {size:?} is not WxH with positive integers"
-        ));
-    };
     if spp == 0 || !(ao_distance.is_finite() && ao_distance > 0.0) {
         return usage("--spp and --ao-distance must be positive");
     }

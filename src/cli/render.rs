@@ -41,8 +41,8 @@ pub struct Args {
     #[arg(long, default_value = "sun")]
     pub light: String,
     /// Image size, WxH.
-    #[arg(long, default_value = "512x384")]
-    pub size: String,
+    #[arg(long, default_value = "512x384", value_parser = parse_size)]
+    pub size: (u32, u32),
     /// The PNG to write.
     #[arg(short, long, default_value = "out/render.png")]
     pub output: PathBuf,
@@ -68,11 +68,6 @@ pub fn run(args: Args) -> ExitCode {
         output,
         visibility,
     } = args;
-    let Some(size) = parse_size(&size) else {
-        return usage(&format!(
-            "--size {size:?} is not WxH with positive integers"
-        ));
-    };
     // A G-buffer channel is a debug view of any technique's frame.
     let gbuffer_channel = match shadow_map.debug.as_str() {
         "gbuffer-depth" => Some(gnomon::gpu::GBufferChannel::Depth),

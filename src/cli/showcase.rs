@@ -1,6 +1,6 @@
 //! `gnomon showcase`.
 
-use super::{failure, parse_size, usage};
+use super::{failure, parse_size};
 use gnomon_geometry::{MeshReport, ReportOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -9,8 +9,8 @@ use std::process::ExitCode;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The measured pictures' size, WxH.
-    #[arg(long, default_value = "256x192")]
-    pub size: String,
+    #[arg(long, default_value = "256x192", value_parser = parse_size)]
+    pub size: (u32, u32),
     /// A scene file (TOML); the built-in scene when absent. Rows that need the built-in
     /// scene (its point and spot lights, its ground plane) are listed as not run.
     #[arg(long)]
@@ -36,11 +36,6 @@ pub fn run(args: Args) -> ExitCode {
         out,
         quick,
     } = args;
-    let Some(size) = parse_size(&size) else {
-        return usage(&format!(
-            "--size {size:?} is not WxH with positive integers"
-        ));
-    };
     let mut options = gnomon::report::measure::Options {
         size,
         scene,
