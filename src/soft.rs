@@ -177,7 +177,7 @@ pub fn technique(
                 grid: *grid,
                 max_radius_texels: BACKPROJECTION_MAX_RADIUS_TEXELS,
             };
-            filter.validate()?;
+            filter.validate().map_err(|e| e.to_string())?;
             Technique::ShadowMap(ShadowMapSettings {
                 filter,
                 ..base.clone()

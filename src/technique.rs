@@ -563,7 +563,7 @@ pub fn parse_kernel(text: &str) -> Result<Filter, String> {
             }
         }
     };
-    filter.validate().map_err(|e| bad(&e))?;
+    filter.validate().map_err(|e| bad(&e.to_string()))?;
     Ok(filter)
 }
 

@@ -322,7 +322,10 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
     assert!(e.to_string().contains("cube"), "{e}");
     // Too many samples, or none.
     let (area, camera) = builtin_area((16, 12));
-    for (samples, says) in [(5000, "at most"), (0, "at least 1")] {
+    for (samples, says) in [
+        (5000, "5041 is not between 1 and"),
+        (0, "0 is not between 1 and"),
+    ] {
         let t = technique(
             &SoftKind::Accumulation {
                 samples,

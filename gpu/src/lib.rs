@@ -73,7 +73,7 @@ pub mod wgsl;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS, debug_groups_work};
 pub use context::{GpuContext, OPTIONAL_FEATURES};
-pub use error::{GpuError, INSTALL_HINT};
+pub use error::{GpuError, INSTALL_HINT, SettingError};
 pub use frame::{
     Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with,
     render_gbuffer_channel,

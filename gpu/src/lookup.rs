@@ -3,6 +3,7 @@
 //! visibility pass. The passes that read it ([`crate::VisibilityPass`], the VSM and
 //! smoothie passes) and the WGSL lookup library ([`crate::wgsl`]) share these types.
 
+use crate::error::SettingError;
 use glam::{Mat4, Vec3, Vec4};
 
 /// The most cascades one visibility pass reads: cascades share one texture array.
@@ -257,42 +258,34 @@ impl Filter {
     /// `Ok` for settings the pass can run.
     ///
     /// # Errors
-    /// A message naming the bad value.
-    pub fn validate(&self) -> Result<(), String> {
-        let taps_ok = |t: u32, what: &str| {
-            if (1..=MAX_DISK_TAPS).contains(&t) {
-                Ok(())
-            } else {
-                Err(format!("{what} {t} is not between 1 and {MAX_DISK_TAPS}"))
-            }
-        };
-        let positive = |x: f32, what: &str| {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{what} {x} is not a finite positive number"))
-            }
-        };
+    /// The setting out of its range, with its value ([`SettingError`]).
+    pub fn validate(&self) -> Result<(), SettingError> {
+        let taps = |t: u32, what: &str| SettingError::within(what, t, 1, MAX_DISK_TAPS);
+        let positive = |x: f32, what: &str| SettingError::positive(what, x);
         match *self {
             Self::Nearest | Self::Hardware2x2 => Ok(()),
             Self::Tent { size } => {
                 if matches!(size, 3 | 5 | 7) {
                     Ok(())
                 } else {
-                    Err(format!("tent size {size} is not 3, 5 or 7"))
+                    Err(SettingError::new("tent size", size, "3, 5 or 7"))
                 }
             }
             Self::Box { size } => {
                 if size % 2 == 1 && size <= MAX_BOX_SIZE {
                     Ok(())
                 } else {
-                    Err(format!(
-                        "box size {size} is not odd and at most {MAX_BOX_SIZE}"
+                    Err(SettingError::new(
+                        "box size",
+                        size,
+                        format!("odd and at most {MAX_BOX_SIZE}"),
                     ))
                 }
             }
-            Self::Disk { taps, radius, .. } => {
-                taps_ok(taps, "disk taps")?;
+            Self::Disk {
+                taps: n, radius, ..
+            } => {
+                taps(n, "disk taps")?;
                 match radius {
                     KernelRadius::Texels(r) => positive(r, "disk radius (texels)"),
                     KernelRadius::World(r) => positive(r, "disk radius (world)"),
@@ -308,13 +301,13 @@ impl Filter {
                 positive(light_size, "PCSS light size")?;
                 positive(nearest_blocker, "PCSS nearest blocker distance")?;
                 positive(max_radius_texels, "PCSS largest radius")?;
-                taps_ok(search_taps, "PCSS search taps")?;
-                taps_ok(filter_taps, "PCSS filter taps")
+                taps(search_taps, "PCSS search taps")?;
+                taps(filter_taps, "PCSS filter taps")
             }
             Self::ContactHardening {
                 light_size,
                 nearest_blocker,
-                taps,
+                taps: n,
                 max_radius_texels,
             } => {
                 positive(light_size, "contact-hardening light size")?;
@@ -323,7 +316,7 @@ impl Filter {
                     "contact-hardening nearest blocker distance",
                 )?;
                 positive(max_radius_texels, "contact-hardening largest radius")?;
-                taps_ok(taps, "contact-hardening taps")
+                taps(n, "contact-hardening taps")
             }
             Self::Backprojection {
                 light_normal,
@@ -334,29 +327,26 @@ impl Filter {
                 max_radius_texels,
             } => {
                 let unit = |v: glam::Vec3| v.is_finite() && (v.length() - 1.0).abs() < 1e-3;
-                if !(unit(light_normal) && unit(light_tangent)) {
-                    return Err(
-                        "backprojection: the light's normal and tangent must be unit vectors"
-                            .into(),
-                    );
+                for (what, v) in [
+                    ("backprojection light normal", light_normal),
+                    ("backprojection light tangent", light_tangent),
+                ] {
+                    if !unit(v) {
+                        return Err(SettingError::new(what, v, "a unit vector"));
+                    }
                 }
                 if light_normal.dot(light_tangent).abs() > 1e-3 {
-                    return Err(
-                        "backprojection: the light's tangent must be perpendicular to its normal"
-                            .into(),
-                    );
+                    return Err(SettingError::new(
+                        "backprojection light tangent",
+                        light_tangent,
+                        "perpendicular to the light's normal",
+                    ));
                 }
                 positive(half_extents.x, "backprojection light half width")?;
                 positive(half_extents.y, "backprojection light half height")?;
                 positive(nearest_blocker, "backprojection nearest blocker distance")?;
                 positive(max_radius_texels, "backprojection largest radius")?;
-                if (1..=MAX_BACKPROJECTION_GRID).contains(&grid) {
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "backprojection grid {grid} is not between 1 and {MAX_BACKPROJECTION_GRID}"
-                    ))
-                }
+                SettingError::within("backprojection grid", grid, 1, MAX_BACKPROJECTION_GRID)
             }
         }
     }

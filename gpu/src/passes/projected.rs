@@ -3,7 +3,7 @@
 //! lecture's: no self-shadowing, only the chosen receivers, and no depth (a receiver in
 //! front of an occluder is darkened too).
 
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
 use crate::scene::main_direction;
 use crate::scene::{
@@ -65,11 +65,12 @@ impl ProjectedTexturePass {
         if let Some(&r) = receivers.iter().find(|&&r| r >= scene.instances.len()) {
             return Err(GpuError::InvalidArgument(format!("no instance {r}")));
         }
-        if !(1..=device.limits().max_texture_dimension_2d).contains(&resolution) {
-            return Err(GpuError::InvalidArgument(format!(
-                "projected texture resolution {resolution}"
-            )));
-        }
+        SettingError::within(
+            "projected texture resolution",
+            resolution,
+            1,
+            device.limits().max_texture_dimension_2d,
+        )?;
         let shader = scene_shader(
             device,
             "gnomon projected.wgsl",

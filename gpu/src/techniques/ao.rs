@@ -9,7 +9,7 @@
 //! - [`SsdoSettings`]: screen-space directional occlusion with a bounce, which writes light
 //!   (the reference's `SkyBounce`), not occlusion.
 
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::render_target;
 use crate::passes::ao::{
     MAX_AO_BLUR, MAX_SSAO_SAMPLES, ScreenAoFrame, ScreenAoKind, ScreenAoPass, SsdoLight,
@@ -151,24 +151,12 @@ impl Default for SsdoSettings {
 /// The most steps along one SSDO direction.
 pub const MAX_SSDO_STEPS: u32 = 16;
 
-pub(crate) fn check_radius(radius: f32) -> Result<(), GpuError> {
-    if radius.is_finite() && radius > 0.0 {
-        Ok(())
-    } else {
-        Err(GpuError::InvalidArgument(format!(
-            "the AO radius must be positive and finite, not {radius}"
-        )))
-    }
+pub(crate) fn check_radius(radius: f32) -> Result<(), SettingError> {
+    SettingError::positive("AO radius", radius)
 }
 
-fn check_blur(blur: u32) -> Result<(), GpuError> {
-    if blur <= MAX_AO_BLUR {
-        Ok(())
-    } else {
-        Err(GpuError::InvalidArgument(format!(
-            "the AO blur side must be at most {MAX_AO_BLUR} pixels, not {blur}"
-        )))
-    }
+fn check_blur(blur: u32) -> Result<(), SettingError> {
+    SettingError::at_most("AO blur side (pixels)", blur, MAX_AO_BLUR)
 }
 
 /// Screen-space AO, prepared: its G-buffer (unless the frame lends one), the estimate and
@@ -223,18 +211,8 @@ impl ScreenAo {
     }
 
     pub(crate) fn ssao(at: &Prepare<'_>, s: &SsaoSettings) -> Result<Self, GpuError> {
-        if s.samples == 0 || s.samples > MAX_SSAO_SAMPLES {
-            return Err(GpuError::InvalidArgument(format!(
-                "SSAO takes 1 to {MAX_SSAO_SAMPLES} samples, not {}",
-                s.samples
-            )));
-        }
-        if !(s.bias.is_finite() && s.bias >= 0.0) {
-            return Err(GpuError::InvalidArgument(format!(
-                "the SSAO bias must be finite and not negative, not {}",
-                s.bias
-            )));
-        }
+        SettingError::within("SSAO samples", s.samples, 1, MAX_SSAO_SAMPLES)?;
+        SettingError::non_negative("SSAO bias", s.bias)?;
         let (radius, bias, blur) = (s.radius, s.bias, s.blur);
         let (kernel, noise) = (ssao_hemisphere(s.samples, s.seed), noise_tile(s.seed));
         let frame = move |camera| ScreenAoFrame {
@@ -255,17 +233,14 @@ impl ScreenAo {
 
     pub(crate) fn gtao(at: &Prepare<'_>, s: &GtaoSettings) -> Result<Self, GpuError> {
         if !(s.falloff.is_finite() && s.falloff > 0.0 && s.falloff <= 1.0) {
-            return Err(GpuError::InvalidArgument(format!(
-                "the GTAO falloff is a fraction of the radius in (0, 1], not {}",
-                s.falloff
-            )));
+            return Err(SettingError::new(
+                "GTAO falloff",
+                s.falloff,
+                "a fraction of the radius in (0, 1]",
+            )
+            .into());
         }
-        if !(s.bias.is_finite() && s.bias >= 0.0) {
-            return Err(GpuError::InvalidArgument(format!(
-                "the GTAO bias must be finite and not negative, not {}",
-                s.bias
-            )));
-        }
+        SettingError::non_negative("GTAO bias", s.bias)?;
         let (slices, steps) = s.quality.slices_and_steps();
         let (radius, bias, blur, falloff) = (s.radius, s.bias, s.blur, s.falloff);
         let noise = noise_tile(0);
@@ -286,24 +261,9 @@ impl ScreenAo {
     }
 
     pub(crate) fn ssdo(at: &Prepare<'_>, s: &SsdoSettings) -> Result<Self, GpuError> {
-        if s.directions == 0 || s.directions > MAX_SSAO_SAMPLES {
-            return Err(GpuError::InvalidArgument(format!(
-                "SSDO takes 1 to {MAX_SSAO_SAMPLES} directions, not {}",
-                s.directions
-            )));
-        }
-        if s.steps == 0 || s.steps > MAX_SSDO_STEPS {
-            return Err(GpuError::InvalidArgument(format!(
-                "SSDO takes 1 to {MAX_SSDO_STEPS} steps per direction, not {}",
-                s.steps
-            )));
-        }
-        if !(s.bias.is_finite() && s.bias >= 0.0) {
-            return Err(GpuError::InvalidArgument(format!(
-                "the SSDO bias must be finite and not negative, not {}",
-                s.bias
-            )));
-        }
+        SettingError::within("SSDO directions", s.directions, 1, MAX_SSAO_SAMPLES)?;
+        SettingError::within("SSDO steps per direction", s.steps, 1, MAX_SSDO_STEPS)?;
+        SettingError::non_negative("SSDO bias", s.bias)?;
         s.sky
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;

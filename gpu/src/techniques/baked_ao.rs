@@ -5,7 +5,7 @@
 //! again to re-bake), never drawn where the instances were.
 
 use super::ao::check_radius;
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::passes::ao::{BakedVertex, TextureAoPass, TexturedAo, TexturedVertex, VertexAoPass};
 use crate::techniques::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
@@ -79,9 +79,7 @@ pub fn bake_scene_vertex_ao(
     settings: &BakedAoSettings,
 ) -> Result<(Vec<BakedVertex>, Vec<u32>), GpuError> {
     check_radius(settings.radius)?;
-    if settings.rays == 0 {
-        return Err(GpuError::InvalidArgument("AO baking needs rays".into()));
-    }
+    SettingError::within("baked AO rays", settings.rays, 1, u32::MAX)?;
     let bvh = SceneBvh::new(scene).map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
     let (mut vertices, mut indices) = (Vec::new(), Vec::new());
     for k in 0..scene.instances.len() {
@@ -168,15 +166,19 @@ pub fn bake_scene_texture_ao(
     settings: &BakedTextureAoSettings,
 ) -> Result<TextureBake, GpuError> {
     check_radius(settings.vertex.radius)?;
-    if settings.rays == 0 || settings.vertex.rays == 0 {
-        return Err(GpuError::InvalidArgument("AO baking needs rays".into()));
-    }
-    if settings.resolution == 0 || settings.resolution > MAX_AO_TEXTURE {
-        return Err(GpuError::InvalidArgument(format!(
-            "the AO texture's side must be 1 to {MAX_AO_TEXTURE} texels, not {}",
-            settings.resolution
-        )));
-    }
+    SettingError::within("baked AO rays per texel", settings.rays, 1, u32::MAX)?;
+    SettingError::within(
+        "baked AO rays per vertex",
+        settings.vertex.rays,
+        1,
+        u32::MAX,
+    )?;
+    SettingError::within(
+        "baked AO texture side",
+        settings.resolution,
+        1,
+        MAX_AO_TEXTURE,
+    )?;
     let bvh = SceneBvh::new(scene).map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
     let (mut textured, mut vertices, mut indices) = (Vec::new(), Vec::new(), Vec::new());
     for k in 0..scene.instances.len() {

@@ -6,7 +6,7 @@ use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::{area_light_proxy, frame_light, scene_bounds, view_range};
 use crate::capabilities::Capabilities;
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{
     Filter, LightKind, LookupBias, MAX_CASCADES, VisibilityFrame, VisibilityOutput,
@@ -243,10 +243,7 @@ impl ShadowMapTechnique {
         settings: &ShadowMapSettings,
     ) -> Result<Self, GpuError> {
         check_shadow_map(at.capabilities, settings)?;
-        settings
-            .filter
-            .validate()
-            .map_err(GpuError::InvalidArgument)?;
+        settings.filter.validate()?;
         // An area main light is seen through its proxy spot light (fitted each frame): one
         // perspective map from its centre, for PCF and PCSS.
         let kind = match at.scene.lights.first() {
@@ -644,11 +641,7 @@ fn fit_maps(
             });
         }
         Partition::Sdsm { count, scheme } => {
-            if !(1..=MAX_CASCADES).contains(count) {
-                return Err(bad(format!(
-                    "{count} SDSM cascades; 1 to {MAX_CASCADES} are supported"
-                )));
-            }
+            SettingError::within("SDSM cascades", *count, 1, MAX_CASCADES)?;
             if settings.focus.warp != gnomon_shadowmath::Warp::None {
                 return Err(bad(
                     "SDSM fits orthographic maps to the seen samples; warps apply to one map, \
@@ -669,24 +662,15 @@ fn fit_maps(
             Ok((vec![Some(map)], vec![near, far]).into())
         }
         Some(c) => {
-            if !(1..=MAX_CASCADES).contains(&c.count) {
-                return Err(bad(format!(
-                    "{} cascades; 1 to {MAX_CASCADES} are supported",
-                    c.count
-                )));
-            }
-            if !(0.0..=1.0).contains(&c.blend_band) {
-                return Err(bad(format!(
-                    "cascade blend band {} is outside 0..1",
-                    c.blend_band
-                )));
-            }
+            SettingError::within("cascades", c.count, 1, MAX_CASCADES)?;
+            SettingError::within("cascade blend band", c.blend_band, 0.0, 1.0)?;
             if !c.warps.is_empty() && c.warps.len() != c.count {
-                return Err(bad(format!(
-                    "{} per-cascade warps for {} cascades",
+                return Err(SettingError::new(
+                    "per-cascade warps",
                     c.warps.len(),
-                    c.count
-                )));
+                    format!("none or one per cascade ({})", c.count),
+                )
+                .into());
             }
             let mut cascades = fit_cascades(
                 camera,

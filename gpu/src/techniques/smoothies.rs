@@ -27,7 +27,7 @@ use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recor
 use super::kit::scene_bounds;
 use super::kit::{area_light_proxy, upload_vertices};
 use super::stencil_volume::world_mesh;
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::render_target;
 use crate::passes::deferred::{GBuffer, GBufferPass, gbuffer_format};
 use crate::passes::smoothies::{SmoothiePass, SmoothieVertex, smoothie_quads};
@@ -93,10 +93,12 @@ impl Smoothies {
         at.capabilities
             .check_texture_side("smoothie buffers", settings.resolution)?;
         if settings.resolution < 16 {
-            return Err(bad(format!(
-                "smoothies: a {}² buffer is too small (at least 16²)",
-                settings.resolution
-            )));
+            return Err(SettingError::new(
+                "smoothie buffer side",
+                settings.resolution,
+                "at least 16 texels (a smaller buffer is too small to hold the smoothies)",
+            )
+            .into());
         }
         let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
             return Err(bad("smoothies need an area main light".into()));

@@ -15,7 +15,7 @@ use super::interface::{
 use super::kit::area_light_proxy;
 use super::shadow_map::ShadowMapTechnique;
 use super::stencil_volume::StencilVolumes;
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::render_target;
 use crate::passes::accumulate::AccumulatePass;
 use crate::techniques::shadow_map::ShadowMapSettings;
@@ -123,23 +123,27 @@ impl Accumulation {
         settings: &AccumulationSettings,
     ) -> Result<Self, GpuError> {
         let bad = |m: String| GpuError::InvalidArgument(m);
-        if settings.samples == 0 {
-            return Err(bad("accumulation needs at least 1 light sample".into()));
-        }
         let side = settings.side();
-        if side * side > MAX_ACCUMULATION_SAMPLES {
-            return Err(bad(format!(
-                "{} samples: at most {MAX_ACCUMULATION_SAMPLES}",
+        SettingError::within(
+            "accumulation samples (rounded up to a square)",
+            if settings.samples == 0 {
+                0
+            } else {
                 side * side
-            )));
-        }
+            },
+            1,
+            MAX_ACCUMULATION_SAMPLES,
+        )?;
         let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
             return Err(bad("soft shadows need an area main light".into()));
         };
-        if settings.per_frame == Some(0) {
-            return Err(bad(
-                "progressive accumulation needs at least 1 sample a frame".into(),
-            ));
+        if let Some(n) = settings.per_frame {
+            SettingError::within(
+                "progressive samples a frame",
+                n,
+                1,
+                MAX_ACCUMULATION_SAMPLES,
+            )?;
         }
         // The strata in a shuffled order, so that every prefix (a progressive frame) is
         // spread over the whole light; the full sum does not depend on the order.

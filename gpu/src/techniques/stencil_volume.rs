@@ -14,7 +14,7 @@
 use super::diagnostics::{Diagnostics, VolumeStats};
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use crate::context::GpuContext;
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::lookup::FrameLight;
 use crate::passes::silhouette::GpuSilhouettePass;
 use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
@@ -183,7 +183,6 @@ impl StencilVolumes {
         VolumeLight::from(light)
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-        let bad = |e: String| GpuError::InvalidArgument(e);
         let unclipped = match settings.extrusion {
             ExtrusionMode::InfiniteFar => false,
             ExtrusionMode::UnclippedDepth => {
@@ -196,11 +195,7 @@ impl StencilVolumes {
                 true
             }
             ExtrusionMode::Finite { distance } => {
-                if !(distance.is_finite() && distance > 0.0) {
-                    return Err(bad(format!(
-                        "finite extrusion distance {distance} must be positive"
-                    )));
-                }
+                SettingError::positive("finite extrusion distance", distance)?;
                 false
             }
         };

@@ -6,7 +6,7 @@ use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
 use super::kit::scene_bounds;
 use super::shadow_map::{ShadowMapSettings, ShadowMapTechnique, not_updated};
-use crate::error::GpuError;
+use crate::error::{GpuError, SettingError};
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{Filter, FrameLight};
 use crate::passes::vsm::{VsmFrame, VsmPass, VsmTargets};
@@ -76,35 +76,25 @@ impl VsmSettings {
     /// `Ok` for settings the technique can run.
     ///
     /// # Errors
-    /// A message naming the bad value.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The setting out of its range, with its value ([`SettingError`]).
+    pub fn validate(&self) -> Result<(), SettingError> {
         if self.map.cascades.is_some() || self.map.focus.warp != gnomon_shadowmath::Warp::None {
-            return Err("variance shadow maps take one unwarped map: no cascades or warps".into());
+            return Err(SettingError::new(
+                "variance shadow map",
+                "cascaded or warped",
+                "one unwarped map (no cascades or warps)",
+            ));
         }
         if self.map.filter != Filter::Nearest {
-            return Err(
-                "variance shadow maps filter their moments, not comparisons: no PCF kernel".into(),
-            );
-        }
-        if self.blur_radius > MAX_VSM_BLUR {
-            return Err(format!(
-                "blur radius {} is above {MAX_VSM_BLUR} texels",
-                self.blur_radius
+            return Err(SettingError::new(
+                "variance shadow map filter",
+                format!("{:?}", self.map.filter),
+                "nearest: the moments are filtered, not comparisons (no PCF kernel)",
             ));
         }
-        if !(self.min_variance.is_finite() && self.min_variance >= 0.0) {
-            return Err(format!(
-                "minimum variance {} is not finite and >= 0",
-                self.min_variance
-            ));
-        }
-        if !(0.0..1.0).contains(&self.bleed_reduction) {
-            return Err(format!(
-                "light-bleeding reduction {} is outside 0..1",
-                self.bleed_reduction
-            ));
-        }
-        Ok(())
+        SettingError::at_most("VSM blur radius", self.blur_radius, MAX_VSM_BLUR)?;
+        SettingError::non_negative("VSM minimum variance", self.min_variance)?;
+        SettingError::fraction("VSM light-bleeding reduction", self.bleed_reduction)
     }
 }
 
@@ -123,7 +113,7 @@ pub(crate) struct Vsm {
 
 impl Vsm {
     pub(crate) fn prepare(at: &Prepare<'_>, settings: &VsmSettings) -> Result<Self, GpuError> {
-        settings.validate().map_err(GpuError::InvalidArgument)?;
+        settings.validate()?;
         let format = match settings.warp {
             MomentWarp::Variance => at.capabilities.moments_format,
             MomentWarp::Exponential => at.capabilities.moments4_format,
