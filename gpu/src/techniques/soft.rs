@@ -108,7 +108,11 @@ pub(crate) struct Accumulation {
     /// camera: each sample replaces the light.
     frame: Option<(Scene, AreaLight, Light, Camera)>,
     /// The inputs the running sum is of: a progressive sum restarts when they change.
-    summed: Option<(Camera, Scene)>,
+    summed: Option<(
+        Camera,
+        Vec<SceneLight>,
+        Vec<gnomon_geometry::scene::Instance>,
+    )>,
     /// Progressive mode's samples per frame.
     per_frame: Option<u32>,
     /// Whether the samples' passes go in debug groups ([`crate::Capabilities`]).
@@ -251,14 +255,18 @@ impl FrameTechnique for Accumulation {
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
         let proxy = area_light_proxy(frame.scene, frame.camera)?;
-        let same = self.summed.as_ref().is_some_and(|(c, s)| {
+        let same = self.summed.as_ref().is_some_and(|(c, lights, instances)| {
             c == frame.camera
-                && s.lights == frame.scene.lights
-                && s.instances == frame.scene.instances
+                && *lights == frame.scene.lights
+                && *instances == frame.scene.instances
         });
         if !same {
             self.done = 0;
-            self.summed = Some((*frame.camera, frame.scene.clone()));
+            self.summed = Some((
+                *frame.camera,
+                frame.scene.lights.clone(),
+                frame.scene.instances.clone(),
+            ));
         }
         self.frame = Some((proxy.scene, proxy.area, proxy.spot, *frame.camera));
         Ok(())
