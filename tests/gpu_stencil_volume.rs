@@ -499,10 +499,7 @@ fn bad_settings_and_missing_capabilities_are_errors() {
         ..StencilVolumeSettings::default()
     };
     for d in [0.0, -1.0, f32::NAN, f32::INFINITY] {
-        assert!(matches!(
-            run(finite(d), &camera),
-            Err(GpuError::InvalidArgument(_))
-        ));
+        assert!(matches!(run(finite(d), &camera), Err(GpuError::Setting(_))));
     }
     let ortho = Camera::look_at(
         glam::Vec3::new(0.0, 10.0, 10.0),
