@@ -85,21 +85,23 @@ pub struct Capabilities {
     /// float rounding), else `Rgba16Float` (core WebGPU, and GL), or `None` where neither is.
     pub gbuffer_format: Option<wgpu::TextureFormat>,
     /// Whether passes are recorded inside debug groups (named regions a GPU debugger
-    /// shows). Off on Vulkan drivers of Mesa before 23: lavapipe of Mesa 22.3.6 crashes
-    /// (SIGSEGV) in `vkCmdBeginDebugUtilsLabelEXT` when wgpu's debug flags enable the
-    /// labels (debug builds, `WGPU_DEBUG=1`); Mesa 23 and later were not tried here.
+    /// shows). Off on drivers of Mesa before 23: lavapipe of Mesa 22.3.6 crashes (SIGSEGV)
+    /// in `vkCmdBeginDebugUtilsLabelEXT` when wgpu's debug flags enable the labels (debug
+    /// builds, `WGPU_DEBUG=1`), and a release run on llvmpipe GL of the same Mesa crashed
+    /// once where debug groups were the new code on its path; Mesa 23 and later were not
+    /// tried here.
     pub debug_groups: bool,
 }
 
-/// Whether debug groups are safe on an adapter: not on a Vulkan driver of Mesa before 23
-/// (see [`Capabilities::debug_groups`]).
+/// Whether debug groups are safe on an adapter: not on a driver of Mesa before 23, Vulkan
+/// or GL (see [`Capabilities::debug_groups`]).
 #[must_use]
-pub fn debug_groups_work(backend: wgpu::Backend, driver_info: &str) -> bool {
+pub fn debug_groups_work(driver_info: &str) -> bool {
     let mesa_major = driver_info
         .split_once("Mesa ")
         .and_then(|(_, v)| v.split('.').next())
         .and_then(|major| major.trim().parse::<u32>().ok());
-    !(backend == wgpu::Backend::Vulkan && mesa_major.is_some_and(|m| m < 23))
+    mesa_major.is_none_or(|m| m >= 23)
 }
 
 impl Capabilities {
@@ -166,7 +168,7 @@ impl Capabilities {
         .into_iter()
         .find(|&f| usable(f, target));
         Ok(Self {
-            debug_groups: debug_groups_work(info.backend, &info.driver_info),
+            debug_groups: debug_groups_work(&info.driver_info),
             gbuffer_format,
             moments_format,
             moments4_format,
@@ -313,13 +315,13 @@ mod tests {
     }
 
     #[test]
-    fn debug_groups_are_off_on_vulkan_drivers_of_mesa_before_23() {
-        use wgpu::Backend::{Gl, Vulkan};
-        assert!(!debug_groups_work(Vulkan, "Mesa 22.3.6 (LLVM 15.0.6)"));
-        assert!(debug_groups_work(Vulkan, "Mesa 24.0.1"));
-        assert!(debug_groups_work(Gl, "4.5 (Core Profile) Mesa 22.3.6"));
-        assert!(debug_groups_work(Vulkan, "NVIDIA 550.54"));
-        assert!(debug_groups_work(Vulkan, ""));
+    fn debug_groups_are_off_on_drivers_of_mesa_before_23() {
+        assert!(!debug_groups_work("Mesa 22.3.6 (LLVM 15.0.6)"));
+        assert!(debug_groups_work("Mesa 24.0.1"));
+        assert!(!debug_groups_work("4.5 (Core Profile) Mesa 22.3.6"));
+        assert!(debug_groups_work("4.6 (Core Profile) Mesa 24.1.0"));
+        assert!(debug_groups_work("NVIDIA 550.54"));
+        assert!(debug_groups_work(""));
     }
 
     #[test]
