@@ -4,81 +4,17 @@
 //! pixels); SSDO, measured against the ray-traced sky light with its bounce, beside its
 //! baseline, SSAO times the open sky's irradiance.
 
+use crate::args::AoArgs;
 use crate::technique::RowError;
 use gnomon_geometry::compare::{SoftMetrics, compare_soft};
 use gnomon_geometry::reference::{Quantity, ReferenceImage};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
-    BakedAoSettings, BakedTextureAoSettings, FrameSettings, GpuContext, GtaoQuality, GtaoSettings,
-    ShadingPath, ShadowMapSettings, SsaoSettings, SsdoSettings, Technique,
+    BakedAoSettings, BakedTextureAoSettings, FrameSettings, GpuContext, GtaoSettings, ShadingPath,
+    ShadowMapSettings, SsaoSettings, SsdoSettings, Technique,
 };
 use gnomon_shadowmath::{Camera, Sky};
 use std::time::Instant;
-
-/// `--quality` of GTAO.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum QualityArg {
-    /// 1 slice, 2 steps per side.
-    Low,
-    /// 2 slices, 2 steps.
-    Medium,
-    /// 3 slices, 3 steps.
-    High,
-    /// 9 slices, 3 steps.
-    Ultra,
-}
-
-impl From<QualityArg> for GtaoQuality {
-    fn from(q: QualityArg) -> Self {
-        match q {
-            QualityArg::Low => Self::Low,
-            QualityArg::Medium => Self::Medium,
-            QualityArg::High => Self::High,
-            QualityArg::Ultra => Self::Ultra,
-        }
-    }
-}
-
-/// The ambient-occlusion options of `gnomon render`.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
-pub struct AoArgs {
-    /// AO: the radius, world units (the reference uses the same).
-    #[arg(long, default_value_t = 1.0)]
-    pub radius: f32,
-    /// SSAO: kernel samples (1 to 64); baked AO: rays per vertex (256 by default).
-    #[arg(long = "ao-samples")]
-    pub ao_samples: Option<u32>,
-    /// GTAO: slices and steps.
-    #[arg(long, value_enum, default_value = "high")]
-    pub quality: QualityArg,
-    /// SSAO, GTAO and SSDO: the bilateral blur's side, pixels (0 to 8; 0 or 1: none).
-    #[arg(long, default_value_t = 4)]
-    pub ao_blur: u32,
-    /// Baked texture AO: each texture's side, texels.
-    #[arg(long, default_value_t = 512)]
-    pub ao_texture: u32,
-    /// SSDO: steps along each direction (1 to 16; 1 is the paper's one point).
-    #[arg(long, default_value_t = 4)]
-    pub ssdo_steps: u32,
-    /// SSDO: the sky alone, without the main light's bounce (measured against the
-    /// reference's `sky` instead of `sky-bounce`).
-    #[arg(long)]
-    pub no_bounce: bool,
-}
-
-impl Default for AoArgs {
-    fn default() -> Self {
-        Self {
-            radius: 1.0,
-            ao_samples: None,
-            quality: QualityArg::High,
-            ao_blur: 4,
-            ao_texture: 512,
-            ssdo_steps: 4,
-            no_bounce: false,
-        }
-    }
-}
 
 /// Which AO technique.
 #[derive(Debug, Clone, Copy, PartialEq)]

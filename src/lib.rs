@@ -21,6 +21,7 @@
 
 pub mod aliasing;
 pub mod ao;
+pub mod args;
 pub mod bake;
 pub mod bench;
 pub mod builtin;

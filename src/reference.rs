@@ -25,47 +25,60 @@ pub struct RenderReport {
     pub image: ReferenceImage,
 }
 
-/// Parses `hard`, `hard-point`, `hard-spot`, `soft`, `ao`, `sky` or `sky-bounce` (the sky
-/// quantities use the default [`gnomon_shadowmath::Sky`] and `ao_distance`).
-///
-/// # Errors
-/// A message listing the names.
-pub fn parse_quantity(
-    text: &str,
-    ao_distance: f32,
-) -> Result<(&'static str, Quantity, MainLight), String> {
-    match text {
-        "hard" => Ok(("hard", Quantity::Hard, MainLight::Sun)),
-        "hard-point" => Ok(("hard-point", Quantity::Hard, MainLight::Point)),
-        "hard-spot" => Ok(("hard-spot", Quantity::Hard, MainLight::Spot)),
-        "soft" => Ok(("soft", Quantity::Soft, MainLight::Area)),
-        "ao" => Ok((
-            "ao",
-            Quantity::Ao {
-                max_distance: ao_distance,
-            },
-            MainLight::Sun,
-        )),
-        "sky" => Ok((
-            "sky",
-            Quantity::Sky {
-                max_distance: ao_distance,
-                sky: gnomon_shadowmath::Sky::default(),
-            },
-            MainLight::Sun,
-        )),
-        "sky-bounce" => Ok((
-            "sky-bounce",
-            Quantity::SkyBounce {
-                max_distance: ao_distance,
-                sky: gnomon_shadowmath::Sky::default(),
-            },
-            MainLight::Sun,
-        )),
-        _ => Err(format!(
-            "quantity {text:?} is not one of hard, hard-point, hard-spot, soft, ao, sky, \
-             sky-bounce"
-        )),
+/// `gnomon reference --quantity`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum QuantityArg {
+    /// Hard visibility of the built-in scene's sun.
+    Hard,
+    /// Hard visibility of its point light.
+    HardPoint,
+    /// Hard visibility of its spot light.
+    HardSpot,
+    /// Soft visibility of its area light.
+    Soft,
+    /// Ambient occlusion within `--ao-distance`.
+    Ao,
+    /// The default sky's light within `--ao-distance`.
+    Sky,
+    /// The sky's light with one bounce of the sun.
+    SkyBounce,
+}
+
+impl QuantityArg {
+    /// Its name, the quantity it renders (the sky quantities use the default
+    /// [`gnomon_shadowmath::Sky`] and `ao_distance`) and the built-in scene's light for it.
+    #[must_use]
+    pub fn quantity(self, ao_distance: f32) -> (&'static str, Quantity, MainLight) {
+        let sky = gnomon_shadowmath::Sky::default();
+        match self {
+            Self::Hard => ("hard", Quantity::Hard, MainLight::Sun),
+            Self::HardPoint => ("hard-point", Quantity::Hard, MainLight::Point),
+            Self::HardSpot => ("hard-spot", Quantity::Hard, MainLight::Spot),
+            Self::Soft => ("soft", Quantity::Soft, MainLight::Area),
+            Self::Ao => (
+                "ao",
+                Quantity::Ao {
+                    max_distance: ao_distance,
+                },
+                MainLight::Sun,
+            ),
+            Self::Sky => (
+                "sky",
+                Quantity::Sky {
+                    max_distance: ao_distance,
+                    sky,
+                },
+                MainLight::Sun,
+            ),
+            Self::SkyBounce => (
+                "sky-bounce",
+                Quantity::SkyBounce {
+                    max_distance: ao_distance,
+                    sky,
+                },
+                MainLight::Sun,
+            ),
+        }
     }
 }
 

@@ -2,7 +2,8 @@
 //! main light (PCF, PCSS, accumulation) built from the command's options, rendered, and
 //! measured against the ray-traced soft-visibility reference.
 
-use crate::technique::{RowError, ShadowMapArgs, shadow_map_settings};
+use crate::args::SampleArg;
+use crate::technique::RowError;
 use gnomon_geometry::compare::{SoftMetrics, compare_soft};
 use gnomon_geometry::reference::{Quantity, ReferenceImage};
 use gnomon_geometry::scene::Scene;
@@ -12,51 +13,6 @@ use gnomon_gpu::{
 };
 use gnomon_shadowmath::Camera;
 use std::time::Instant;
-
-/// `--sample-technique`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum SampleArg {
-    /// A 1024² spot-light shadow map per sample.
-    ShadowMap,
-    /// Stencil shadow volumes per sample (exact hard shadows).
-    StencilVolume,
-}
-
-/// The soft-shadow options of `gnomon render`.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
-pub struct SoftArgs {
-    /// PCSS: the light's size (diameter), world units; the area light's own by default.
-    #[arg(long)]
-    pub light_size: Option<f32>,
-    /// Accumulation: samples over the light, rounded up to a square.
-    #[arg(long, default_value_t = 16)]
-    pub samples: u32,
-    /// Backprojection: cells per side of its search region (1 to 16).
-    #[arg(long, default_value_t = 16)]
-    pub grid: u32,
-    /// Accumulation: how each sample's hard shadow is rendered.
-    #[arg(long, value_enum, default_value = "shadow-map")]
-    pub sample_technique: SampleArg,
-    /// VSM: the moments' box blur half width, texels (0 to 16).
-    #[arg(long, default_value_t = 2)]
-    pub vsm_blur: u32,
-    /// VSM: light-bleeding reduction, 0 (none) to below 1.
-    #[arg(long, default_value_t = 0.2)]
-    pub bleed: f32,
-}
-
-impl Default for SoftArgs {
-    fn default() -> Self {
-        Self {
-            light_size: None,
-            samples: 16,
-            grid: 16,
-            sample_technique: SampleArg::ShadowMap,
-            vsm_blur: 2,
-            bleed: 0.2,
-        }
-    }
-}
 
 /// Which soft technique.
 #[derive(Debug, Clone, PartialEq)]
@@ -220,11 +176,7 @@ pub fn technique(
             Technique::Vsm(settings)
         }
         SoftKind::Accumulation { samples, sample } => {
-            let mut map = shadow_map_settings(&ShadowMapArgs {
-                resolution: 1024,
-                ..ShadowMapArgs::default()
-            })?;
-            map.filter = Filter::Nearest;
+            let map = ShadowMapSettings::default().with_resolution(1024);
             Technique::Accumulation(AccumulationSettings {
                 samples: *samples,
                 sample: match sample {

@@ -1,48 +1,11 @@
 //! `gnomon volume`: build a mesh's shadow volume for one light, write it as OBJ, and print
 //! silhouette and volume statistics.
 
-use glam::Vec4;
-use gnomon_geometry::silhouette::{
-    Caster, Extrusion, OpenMeshPolicy, ShadowVolume, Silhouette, VolumeLight,
-};
+use gnomon_geometry::silhouette::{Caster, Extrusion, ShadowVolume, Silhouette, VolumeLight};
 use gnomon_geometry::{Mesh, MeshError};
 use std::collections::HashMap;
 use std::fmt;
 use std::time::Instant;
-
-/// Parses `x,y,z` (a point light) or `x,y,z,w` (w = 0: a direction toward the light).
-///
-/// # Errors
-/// A message naming the bad part.
-pub fn parse_light(text: &str) -> Result<VolumeLight, String> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if !(parts.len() == 3 || parts.len() == 4) {
-        return Err(format!(
-            "light {text:?} needs 3 or 4 comma-separated numbers, got {}",
-            parts.len()
-        ));
-    }
-    let mut v = [0.0f32, 0.0, 0.0, 1.0];
-    for (i, p) in parts.iter().enumerate() {
-        v[i] = p
-            .parse()
-            .map_err(|_| format!("light {text:?}: {p:?} is not a number"))?;
-    }
-    VolumeLight::from_homogeneous(Vec4::from(v)).map_err(|e| format!("light {text:?}: {e}"))
-}
-
-/// Parses a policy name: `cap`, `doom` or `reject`.
-///
-/// # Errors
-/// A message listing the names.
-pub fn parse_policy(text: &str) -> Result<OpenMeshPolicy, String> {
-    match text {
-        "cap" => Ok(OpenMeshPolicy::CapHoles),
-        "doom" => Ok(OpenMeshPolicy::DoomBoundary),
-        "reject" => Ok(OpenMeshPolicy::Reject),
-        _ => Err(format!("policy {text:?} is not one of cap, doom, reject")),
-    }
-}
 
 /// What building one volume measured.
 #[derive(Debug, Clone)]

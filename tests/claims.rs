@@ -5,11 +5,12 @@
 mod support;
 
 use glam::Vec3;
+use gnomon::args::SampleArg;
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Scene, SceneLight};
 use gnomon::shadowmath::{Camera, Projection};
-use gnomon::soft::{SampleArg, SoftKind, measure_soft, soft_reference, technique};
+use gnomon::soft::{SoftKind, measure_soft, soft_reference, technique};
 
 fn scene(file: &str) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

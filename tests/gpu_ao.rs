@@ -5,7 +5,8 @@
 
 mod support;
 
-use gnomon::ao::{AoArgs, AoKind, QualityArg, ao_reference, measure_ao};
+use gnomon::ao::{AoKind, ao_reference, measure_ao};
+use gnomon::args::{AoArgs, QualityArg};
 use gnomon::builtin::MainLight;
 use gnomon::geometry::reference::Quantity;
 use gnomon::geometry::scene::{Instance, Material, Scene};
@@ -208,7 +209,7 @@ fn forward_and_deferred_shading_agree_for_every_kind_of_technique() {
     let gpu = gpu!();
     let (scene, camera) = builtin(MainLight::Sun, SIZE);
     let pcf = gnomon::gpu::ShadowMapSettings {
-        filter: gnomon::technique::parse_kernel("tent=5").unwrap(),
+        filter: gnomon::gpu::Filter::Tent { size: 5 },
         ..gnomon::gpu::ShadowMapSettings::default()
     };
     let cases = [

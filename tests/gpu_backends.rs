@@ -44,7 +44,7 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
     let camera = sun.views[0].camera;
     let reference = gnomon::technique::hard_reference(&sun, &camera, SIZE).expect("reference");
     let mut compared = 0;
-    for (name, settings) in gnomon::technique::default_rows(&vk, &sun, &camera) {
+    for (name, settings) in gnomon::report::default_rows(&vk, &sun, &camera) {
         let on = |gpu: &GpuContext| {
             gnomon::technique::measure_shadow_map(gpu, &sun, &camera, SIZE, &settings, &reference)
                 .unwrap_or_else(|e| panic!("{name} on {}: {e}", gpu.describe()))
@@ -102,7 +102,7 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
         assert!(m[0].abs_diff(m[1]) <= SLACK_PIXELS, "{name}: {m:?}");
         compared += 1;
     }
-    for (name, settings) in gnomon::technique::volume_rows() {
+    for (name, settings) in gnomon::report::volume_rows() {
         let [a, b] = [&vk, &gl].map(|g| {
             gnomon::technique::measure_stencil(
                 g,

@@ -182,14 +182,20 @@ fn band(
 }
 
 fn settings(partition: &str, warp: &str, cascades: usize) -> gnomon::gpu::ShadowMapSettings {
-    let args = gnomon::technique::ShadowMapArgs {
-        resolution: 512,
-        warp: warp.into(),
-        cascades,
-        partition: partition.into(),
-        ..Default::default()
-    };
-    gnomon::technique::shadow_map_settings(&args).unwrap()
+    let cascades = cascades.to_string();
+    let args = <gnomon::args::ShadowMapArgs as clap::Parser>::try_parse_from([
+        "render",
+        "--resolution",
+        "512",
+        "--warp",
+        warp,
+        "--cascades",
+        &cascades,
+        "--partition",
+        partition,
+    ])
+    .unwrap();
+    args.settings().unwrap()
 }
 
 /// Issue 19's acceptance on the GPU: SDSM cascades (the same practical splits, over the

@@ -6,12 +6,13 @@
 mod support;
 
 use glam::{Affine3A, Vec3};
+use gnomon::args::SampleArg;
 use gnomon::builtin::MainLight;
 use gnomon::geometry::procedural;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon::shadowmath::{AreaLight, AreaShape, Camera, Projection};
-use gnomon::soft::{SampleArg, SoftKind, measure_soft, soft_reference, technique};
+use gnomon::soft::{SoftKind, measure_soft, soft_reference, technique};
 
 const SIZE: (u32, u32) = (128, 96);
 
@@ -261,8 +262,14 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         "tent=5,2",
         "gauss=3",
     ] {
-        let e = gnomon::technique::parse_kernel(bad).unwrap_err();
-        assert!(e.starts_with("--kernel"), "{bad}: {e}");
+        let e = bad
+            .parse::<gnomon::args::values::KernelArg>()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("(it takes nearest, hardware, box=N"),
+            "{bad}: {e}"
+        );
     }
     // PCSS asked of a directional light's map.
     let settings = gnomon::gpu::ShadowMapSettings {
@@ -509,12 +516,9 @@ fn a_world_sized_pcf_kernel_keeps_its_size_across_cascades_and_a_texel_sized_one
         *aspect = size.0 as f32 / size.1 as f32;
     }
     let cascades = |filter, output| {
-        let args = gnomon::technique::ShadowMapArgs {
-            resolution: 1024,
-            cascades: 4,
-            ..Default::default()
-        };
-        let mut s = gnomon::technique::shadow_map_settings(&args).unwrap();
+        let mut s = gnomon::gpu::ShadowMapSettings::default()
+            .with_resolution(1024)
+            .with_cascades(gnomon::gpu::CascadeSettings::new(4));
         s.filter = filter;
         s.output = output;
         gnomon::gpu::render_visibility(

@@ -107,7 +107,7 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
     let spec_names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, spec_names);
     // Every technique family of the command has a row.
-    for family in <gnomon::technique::TechniqueName as clap::ValueEnum>::value_variants() {
+    for family in <gnomon::args::TechniqueName as clap::ValueEnum>::value_variants() {
         let name = clap::ValueEnum::to_possible_value(family).unwrap();
         assert!(
             rows.iter().any(|r| r["technique"] == name.get_name()),

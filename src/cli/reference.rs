@@ -10,9 +10,9 @@ pub struct Args {
     /// A scene file (TOML, see the README); the built-in scene when absent.
     #[arg(long)]
     pub scene: Option<PathBuf>,
-    /// hard, hard-point, hard-spot, soft, ao, sky or sky-bounce.
-    #[arg(long, default_value = "hard")]
-    pub quantity: String,
+    /// What to render.
+    #[arg(long, value_enum, default_value = "hard")]
+    pub quantity: gnomon::reference::QuantityArg,
     /// The view: grazing (default), overview or light-facing.
     #[arg(long)]
     pub view: Option<String>,
@@ -44,10 +44,7 @@ pub fn run(args: Args) -> ExitCode {
     if spp == 0 || !(ao_distance.is_finite() && ao_distance > 0.0) {
         return usage("--spp and --ao-distance must be positive");
     }
-    let (name, q, light) = match gnomon::reference::parse_quantity(&quantity, ao_distance) {
-        Ok(x) => x,
-        Err(e) => return usage(&e),
-    };
+    let (name, q, light) = quantity.quantity(ao_distance);
     let scene = match scene {
         Some(path) => match super::load_scene(&path) {
             Ok(s) => s,

@@ -16,19 +16,19 @@ pub struct Args {
     /// The technique. The shadow-map options apply to shadow-map, the volume options
     /// to stencil-volume.
     #[arg(long, value_enum, default_value = "shadow-map")]
-    pub technique: gnomon::technique::TechniqueName,
+    pub technique: gnomon::args::TechniqueName,
     /// The shadow-map options.
     #[command(flatten)]
-    pub shadow_map: gnomon::technique::ShadowMapArgs,
+    pub shadow_map: gnomon::args::ShadowMapArgs,
     /// The stencil-volume options.
     #[command(flatten)]
-    pub volumes: gnomon::technique::VolumeArgs,
+    pub volumes: gnomon::args::VolumeArgs,
     /// The soft-shadow options (pcss, accumulation).
     #[command(flatten)]
-    pub soft: gnomon::soft::SoftArgs,
+    pub soft: gnomon::args::SoftArgs,
     /// The ambient-occlusion options (ssao, gtao, baked-ao).
     #[command(flatten)]
-    pub ao: gnomon::ao::AoArgs,
+    pub ao: gnomon::args::AoArgs,
     /// Shade deferred: a G-buffer, then one full-screen lighting pass (any technique).
     #[arg(long)]
     pub deferred: bool,
@@ -38,8 +38,8 @@ pub struct Args {
     /// The built-in scene's main light: sun, point (a cube map), spot (one
     /// perspective map) or area (a disk, for pcf, pcss and accumulation). Ignored with
     /// --scene.
-    #[arg(long, default_value = "sun")]
-    pub light: String,
+    #[arg(long, value_enum, default_value = "sun")]
+    pub light: gnomon::args::LightArg,
     /// Image size, WxH.
     #[arg(long, default_value = "512x384", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -69,85 +69,68 @@ pub fn run(args: Args) -> ExitCode {
         visibility,
     } = args;
     // A G-buffer channel is a debug view of any technique's frame.
-    let gbuffer_channel = match shadow_map.debug.as_str() {
-        "gbuffer-depth" => Some(gnomon::gpu::GBufferChannel::Depth),
-        "gbuffer-normal" => Some(gnomon::gpu::GBufferChannel::Normal),
-        "gbuffer-albedo" => Some(gnomon::gpu::GBufferChannel::Albedo),
+    use gnomon::args::values::DebugArg;
+    let gbuffer_channel = match shadow_map.debug {
+        DebugArg::GbufferDepth => Some(gnomon::gpu::GBufferChannel::Depth),
+        DebugArg::GbufferNormal => Some(gnomon::gpu::GBufferChannel::Normal),
+        DebugArg::GbufferAlbedo => Some(gnomon::gpu::GBufferChannel::Albedo),
         _ => None,
     };
-    let overdraw = shadow_map.debug == "overdraw";
-    if overdraw && technique != gnomon::technique::TechniqueName::StencilVolume {
+    let overdraw = shadow_map.debug == DebugArg::Overdraw;
+    if overdraw && technique != gnomon::args::TechniqueName::StencilVolume {
         return usage("--debug overdraw is a view of --technique stencil-volume");
     }
-    let mut shadow_map = shadow_map;
-    if gbuffer_channel.is_some() || overdraw {
-        shadow_map.debug = "visibility".into();
-    }
-    let settings = match gnomon::technique::shadow_map_settings(&shadow_map) {
+    let settings = match shadow_map.settings() {
         Ok(s) => s,
-        Err(e) => return usage(&e),
+        Err(e) => return usage(&e.to_string()),
     };
-    let volume_settings = match gnomon::technique::volume_settings(&volumes) {
+    let volume_settings = match volumes.settings() {
         Ok(s) => s,
-        Err(e) => return usage(&e),
+        Err(e) => return usage(&e.to_string()),
     };
     let scene = match scene {
         Some(path) => match super::load_scene(&path) {
             Ok(s) => s,
             Err(exit) => return exit,
         },
-        None => gnomon::builtin::scene(match light.as_str() {
-            "sun" => gnomon::builtin::MainLight::Sun,
-            "point" => gnomon::builtin::MainLight::Point,
-            "spot" => gnomon::builtin::MainLight::Spot,
-            "area" => gnomon::builtin::MainLight::Area,
-            other => {
-                return usage(&format!(
-                    "--light {other:?} is not one of sun, point, spot, area"
-                ));
-            }
-        }),
+        None => gnomon::builtin::scene(light.into()),
     };
     let soft_kind = match technique {
-        gnomon::technique::TechniqueName::Pcf => Some(gnomon::soft::SoftKind::Pcf(
+        gnomon::args::TechniqueName::Pcf => Some(gnomon::soft::SoftKind::Pcf(
             if shadow_map.kernel.is_none() {
                 gnomon::gpu::Filter::Box { size: 9 }
             } else {
                 settings.filter
             },
         )),
-        gnomon::technique::TechniqueName::Pcss => {
-            Some(gnomon::soft::SoftKind::Pcss(soft.light_size))
-        }
-        gnomon::technique::TechniqueName::Vsm => Some(gnomon::soft::SoftKind::Vsm {
+        gnomon::args::TechniqueName::Pcss => Some(gnomon::soft::SoftKind::Pcss(soft.light_size)),
+        gnomon::args::TechniqueName::Vsm => Some(gnomon::soft::SoftKind::Vsm {
             blur: soft.vsm_blur,
             bleed: soft.bleed,
         }),
-        gnomon::technique::TechniqueName::ContactHardening => {
+        gnomon::args::TechniqueName::ContactHardening => {
             Some(gnomon::soft::SoftKind::ContactHardening(soft.light_size))
         }
-        gnomon::technique::TechniqueName::Backprojection => {
+        gnomon::args::TechniqueName::Backprojection => {
             Some(gnomon::soft::SoftKind::Backprojection { grid: soft.grid })
         }
-        gnomon::technique::TechniqueName::Evsm => Some(gnomon::soft::SoftKind::Evsm {
+        gnomon::args::TechniqueName::Evsm => Some(gnomon::soft::SoftKind::Evsm {
             blur: soft.vsm_blur,
             bleed: soft.bleed,
         }),
-        gnomon::technique::TechniqueName::PenumbraWedges => Some(
+        gnomon::args::TechniqueName::PenumbraWedges => Some(
             gnomon::soft::SoftKind::PenumbraWedges(gnomon::gpu::PenumbraWedgeSettings {
                 volumes: volume_settings,
                 ..gnomon::gpu::PenumbraWedgeSettings::default()
             }),
         ),
-        gnomon::technique::TechniqueName::Smoothies => Some(gnomon::soft::SoftKind::Smoothies(
+        gnomon::args::TechniqueName::Smoothies => Some(gnomon::soft::SoftKind::Smoothies(
             gnomon::gpu::SmoothieSettings::default(),
         )),
-        gnomon::technique::TechniqueName::Accumulation => {
-            Some(gnomon::soft::SoftKind::Accumulation {
-                samples: soft.samples,
-                sample: soft.sample_technique,
-            })
-        }
+        gnomon::args::TechniqueName::Accumulation => Some(gnomon::soft::SoftKind::Accumulation {
+            samples: soft.samples,
+            sample: soft.sample_technique,
+        }),
         _ => None,
     };
     if let Some(channel) = gbuffer_channel {
@@ -260,11 +243,11 @@ fn render_gpu(
     scene: &gnomon_geometry::scene::Scene,
     view: Option<&str>,
     size: (u32, u32),
-    technique: gnomon::technique::TechniqueName,
+    technique: gnomon::args::TechniqueName,
     settings: &gnomon::gpu::ShadowMapSettings,
     volume_settings: &gnomon::gpu::StencilVolumeSettings,
     soft: Option<&gnomon::soft::SoftKind>,
-    ao: &gnomon::ao::AoArgs,
+    ao: &gnomon::args::AoArgs,
     (deferred, frames): (bool, u32),
     output: &Path,
     visibility: Option<&Path>,
@@ -279,7 +262,7 @@ fn render_gpu(
         gnomon::technique::hard_reference(scene, &camera, size)
             .map_err(gnomon::technique::RowError::from)
     };
-    use gnomon::technique::TechniqueName;
+    use gnomon::args::TechniqueName;
     let (frame_technique, measured) = match technique {
         TechniqueName::Pcf
         | TechniqueName::Pcss

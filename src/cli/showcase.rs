@@ -18,7 +18,7 @@ pub struct Args {
     /// Only these technique families, comma-separated (the no-shadow frame is still
     /// timed, as the baseline).
     #[arg(long, value_enum, value_delimiter = ',')]
-    pub techniques: Option<Vec<gnomon::technique::TechniqueName>>,
+    pub techniques: Option<Vec<gnomon::args::TechniqueName>>,
     /// The output directory.
     #[arg(short, long, default_value = "out")]
     pub out: PathBuf,

@@ -14,10 +14,10 @@ pub struct Args {
     pub file: PathBuf,
     /// The light: x,y,z for a point light, or x,y,z,0 for a direction toward the light.
     #[arg(long, value_name = "X,Y,Z[,W]", allow_hyphen_values = true)]
-    pub light: String,
-    /// What to do with holes and edges with 3+ faces: cap, doom or reject.
-    #[arg(long, default_value = "cap")]
-    pub policy: String,
+    pub light: gnomon::args::values::VolumeLightArg,
+    /// What to do with holes and edges with 3+ faces.
+    #[arg(long, value_enum, default_value = "cap")]
+    pub policy: gnomon::args::PolicyArg,
     /// Weld vertices within this distance first (0 welds identical positions only).
     #[arg(long, value_name = "EPS")]
     pub weld: Option<f32>,
@@ -39,25 +39,17 @@ pub fn run(args: Args) -> ExitCode {
         view_distance,
         output,
     } = args;
-    volume(&file, &light, &policy, weld, view_distance, &output)
+    volume(&file, light.0, policy.into(), weld, view_distance, &output)
 }
 
 fn volume(
     file: &Path,
-    light: &str,
-    policy: &str,
+    light: gnomon_geometry::silhouette::VolumeLight,
+    policy: gnomon_geometry::silhouette::OpenMeshPolicy,
     weld: Option<f32>,
     view_distance: f32,
     output: &Path,
 ) -> ExitCode {
-    let light = match volume::parse_light(light) {
-        Ok(l) => l,
-        Err(e) => return usage(&e),
-    };
-    let policy = match volume::parse_policy(policy) {
-        Ok(p) => p,
-        Err(e) => return usage(&e),
-    };
     if let Some(d) = weld.filter(|d| !(d.is_finite() && *d >= 0.0)) {
         return usage(&format!("--weld {d} is not a finite non-negative distance"));
     }

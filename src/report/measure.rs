@@ -2,10 +2,11 @@
 //! reference, its error heat map, its shaded frame and its frame time against `none`).
 
 use super::{Group, Method, RowSpec, rows};
+use crate::args::TechniqueName;
 use crate::builtin::MainLight;
 use crate::image_io::{grey, hard_error_map, heat_map, write_png};
 use crate::technique::{
-    RowError, TechniqueName, hard_reference, measure_planar, measure_projected, measure_shadow_map,
+    RowError, hard_reference, measure_planar, measure_projected, measure_shadow_map,
     measure_stencil,
 };
 use gnomon_geometry::compare::{HardMetrics, compare_hard};
@@ -878,20 +879,22 @@ fn panels(
             image: None,
         });
     }
-    for (debug, title) in [
+    for (debug, output, title) in [
         (
             "texels",
+            gnomon_gpu::VisibilityOutput::TexelsPerPixel,
             "Texel density, 512², 4 cascades (blue: under one texel per pixel, red: magnified)",
         ),
-        ("cascade", "Cascade index, 512², 4 cascades"),
+        (
+            "cascade",
+            gnomon_gpu::VisibilityOutput::CascadeIndex,
+            "Cascade index, 512², 4 cascades",
+        ),
     ] {
-        let args = crate::technique::ShadowMapArgs {
-            resolution: 512,
-            cascades: 4,
-            debug: debug.into(),
-            ..crate::technique::ShadowMapArgs::default()
-        };
-        let settings = crate::technique::shadow_map_settings(&args)?;
+        let mut settings = gnomon_gpu::ShadowMapSettings::default()
+            .with_resolution(512)
+            .with_cascades(gnomon_gpu::CascadeSettings::new(4));
+        settings.output = output;
         match gnomon_gpu::render_visibility(
             gpu,
             scene,

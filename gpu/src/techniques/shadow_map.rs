@@ -101,6 +101,102 @@ impl Default for ShadowMapSettings {
     }
 }
 
+impl CascadeSettings {
+    /// `count` cascades split by the practical scheme with λ = 0.75 (`gnomon render`'s
+    /// default), with no blend band and the settings' one warp.
+    #[must_use]
+    pub fn new(count: usize) -> Self {
+        Self {
+            count,
+            scheme: SplitScheme::Practical { lambda: 0.75 },
+            blend_band: 0.0,
+            warps: Vec::new(),
+        }
+    }
+
+    /// With this split scheme.
+    #[must_use]
+    pub fn with_scheme(mut self, scheme: SplitScheme) -> Self {
+        self.scheme = scheme;
+        self
+    }
+
+    /// With this blend band (a fraction of each cascade).
+    #[must_use]
+    pub fn with_blend_band(mut self, blend_band: f32) -> Self {
+        self.blend_band = blend_band;
+        self
+    }
+}
+
+/// Presets: each returns the settings with one part replaced, so that a row of the report
+/// or a host's configuration reads as the default plus what differs.
+impl ShadowMapSettings {
+    /// With this receiver-side bias.
+    #[must_use]
+    pub fn with_bias(mut self, bias: LookupBias) -> Self {
+        self.bias = bias;
+        self
+    }
+
+    /// With this lookup filter.
+    #[must_use]
+    pub fn with_filter(mut self, filter: Filter) -> Self {
+        self.filter = filter;
+        self
+    }
+
+    /// With maps of `resolution`² texels.
+    #[must_use]
+    pub fn with_resolution(mut self, resolution: u32) -> Self {
+        self.focus.resolution = resolution;
+        self
+    }
+
+    /// With this fit.
+    #[must_use]
+    pub fn with_fit(mut self, fit: gnomon_shadowmath::Fit) -> Self {
+        self.focus.fit = fit;
+        self
+    }
+
+    /// With this warp.
+    #[must_use]
+    pub fn with_warp(mut self, warp: gnomon_shadowmath::Warp) -> Self {
+        self.focus.warp = warp;
+        self
+    }
+
+    /// With this depth-pass culling.
+    #[must_use]
+    pub fn with_cull(mut self, cull: crate::passes::shadow_depth::DepthCull) -> Self {
+        self.depth.cull = cull;
+        self
+    }
+
+    /// With this raster bias in the depth pass (wgpu's `DepthBiasState` constant and slope).
+    #[must_use]
+    pub fn with_raster_bias(mut self, constant: i32, slope: f32) -> Self {
+        self.depth.depth_bias_constant = constant;
+        self.depth.depth_bias_slope = slope;
+        self
+    }
+
+    /// With these cascades.
+    #[must_use]
+    pub fn with_cascades(mut self, cascades: CascadeSettings) -> Self {
+        self.cascades = Some(cascades);
+        self
+    }
+
+    /// With this partition of the view.
+    #[must_use]
+    pub fn with_partition(mut self, partition: Partition) -> Self {
+        self.partition = partition;
+        self
+    }
+}
+
 /// The shadow-map technique, prepared: the fitted maps, the depth pass into them and the
 /// camera's visibility pass; for SDSM, the reductions that fit the maps each frame.
 pub(crate) struct ShadowMapTechnique {

@@ -1,0 +1,131 @@
+//! The command's words: every option of `gnomon render` (and the commands that share its
+//! options) as typed clap arguments, and the one map from those words to the settings of a
+//! technique. Each closed word set is a `ValueEnum`, each structured value a `FromStr` type
+//! in [`values`], and each default is written once, in its `#[arg]`.
+
+pub mod ao;
+pub mod shadow_map;
+pub mod soft;
+pub mod values;
+pub mod volumes;
+
+pub use ao::{AoArgs, QualityArg};
+pub use shadow_map::ShadowMapArgs;
+pub use soft::{SampleArg, SoftArgs};
+pub use volumes::{ExtrusionArg, PolicyArg, SilhouettesArg, VolumeArgs, VolumeModeArg};
+
+use crate::builtin::MainLight;
+use std::fmt;
+
+/// Options that clap read but that do not make settings: which option, its value, and what
+/// is wrong (a number out of its range, options that do not go together).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ArgError {
+    /// The option, as typed: `--cascades`.
+    pub option: &'static str,
+    /// Its value, as written (or what of it is wrong: "has 3 warps").
+    pub value: String,
+    /// What is wrong with it, as the rest of a sentence: "is more than 4".
+    pub problem: String,
+}
+
+impl ArgError {
+    /// `option`'s `value` and what is wrong with it.
+    pub fn new(option: &'static str, value: impl fmt::Display, problem: impl Into<String>) -> Self {
+        Self {
+            option,
+            value: value.to_string(),
+            problem: problem.into(),
+        }
+    }
+}
+
+impl fmt::Display for ArgError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} {} {}", self.option, self.value, self.problem)
+    }
+}
+
+impl std::error::Error for ArgError {}
+
+/// `--light`: the built-in scene's main light.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LightArg {
+    /// A directional sun.
+    Sun,
+    /// A point light (a cube map).
+    Point,
+    /// A spot light (one perspective map).
+    Spot,
+    /// A disk area light (for the soft techniques).
+    Area,
+}
+
+impl From<LightArg> for MainLight {
+    fn from(l: LightArg) -> Self {
+        match l {
+            LightArg::Sun => Self::Sun,
+            LightArg::Point => Self::Point,
+            LightArg::Spot => Self::Spot,
+            LightArg::Area => Self::Area,
+        }
+    }
+}
+
+/// The techniques `gnomon render --technique` takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TechniqueName {
+    /// No shadows.
+    None,
+    /// Flat shadows cast on the scene's first instance, lying on y = 0.
+    Planar,
+    /// A 2048² slide of the casters projected onto the first instance.
+    ProjectedTexture,
+    /// Shadow maps (the shadow-map options apply).
+    ShadowMap,
+    /// Stencil shadow volumes (the volume options apply).
+    StencilVolume,
+    /// Stencil shadow volumes counted as the lecture first did: each volume drawn twice, one
+    /// face culled per pass, with saturating operations (the volume options apply).
+    StencilTwoPass,
+    /// Percentage-closer filtering: a shadow map looked up through `--kernel` (box=9 by
+    /// default). With an area main light, from its centre.
+    Pcf,
+    /// Percentage-closer soft shadows of the area main light (`--light-size`).
+    Pcss,
+    /// Soft shadows of the area main light: `--samples` hard shadows averaged
+    /// (`--sample-technique`).
+    Accumulation,
+    /// Variance shadow maps: blurred, mip-mapped moments (`--vsm-blur`, `--bleed`).
+    Vsm,
+    /// Exponential variance shadow maps (the same options).
+    Evsm,
+    /// PCSS's blocker search alone, its taps reused for contact hardening (after Filament's
+    /// DPCF; `--light-size`).
+    ContactHardening,
+    /// Soft shadow mapping by backprojection (Guennebaud et al. 2006): the map's texels near
+    /// the lookup as micro-occluders projected onto the area light (`--grid`).
+    Backprojection,
+    /// Penumbra wedges (Assarsson & Akenine-Möller 2003): the hard stencil volume of the
+    /// area light's centre, and per silhouette edge the share of the light it adds (the
+    /// volume options apply).
+    PenumbraWedges,
+    /// Smoothies (Chan & Durand 2003): the area light's centre's hard shadow map, softened
+    /// outward by quads on the silhouette edges, scaled by the blocker-receiver ratio.
+    Smoothies,
+    /// Ambient occlusion by Crytek-style SSAO (`--ao-samples`, `--radius`, `--ao-blur`),
+    /// measured against the ray-traced AO of the same radius.
+    Ssao,
+    /// Ambient occlusion by GTAO (`--quality`, `--radius`, `--ao-blur`).
+    Gtao,
+    /// Ambient occlusion baked per vertex by ray casting (`--ao-samples` rays, `--radius`).
+    BakedAo,
+    /// Ambient occlusion baked per texel into a texture by ray casting, for meshes with
+    /// texture coordinates (`--ao-texture` side, `--ao-samples` rays per texel, `--radius`);
+    /// per vertex for the others.
+    BakedTextureAo,
+    /// Screen-space directional occlusion of a sky with one bounce of the sun
+    /// (`--ao-samples` directions, `--ssdo-steps`, `--radius`, `--ao-blur`, `--no-bounce`),
+    /// measured against the ray-traced sky light, beside SSAO times the sky.
+    Ssdo,
+}
