@@ -17,6 +17,7 @@ mod none;
 mod planar;
 mod projected;
 pub(crate) mod shadow_map;
+pub(crate) mod shadow_map_settings;
 pub(crate) mod smoothies;
 pub(crate) mod soft;
 mod stencil_two_pass;
@@ -34,7 +35,7 @@ pub use interface::{
     EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, PassBody, Prepare, Recorder,
 };
 pub use kit::{AreaProxy, area_light_proxy};
-pub use shadow_map::{CascadeSettings, Partition, ShadowMapSettings};
+pub use shadow_map_settings::{CascadeSettings, Partition, ShadowMapSettings};
 pub use smoothies::{MAX_SMOOTHIE_WIDTH, SmoothieSettings};
 pub use soft::{
     AccumulationSettings, MAX_ACCUMULATION_SAMPLES, SampleTechnique, binary_standard_error,
