@@ -63,23 +63,21 @@ fn run() -> Result<bool, String> {
         scene.lights.len(),
         view.name
     );
-    let reference = gnomon::technique::hard_reference(&scene, &camera, SIZE)?;
+    // The facade's one measuring door: the method, what it is measured against, the
+    // measurement.
+    let method = gnomon::measure::Method::ShadowMap(ShadowMapSettings::default());
+    let reference = gnomon::measure::Against::of(&method, &scene)
+        .reference(&scene, &camera, SIZE, 1)
+        .map_err(|e| e.to_string())?;
     let gpu = GpuContext::new_headless().map_err(|e| e.to_string())?;
     println!("adapter: {}", gpu.describe());
-    let measured = gnomon::technique::measure_shadow_map(
-        &gpu,
-        &scene,
-        &camera,
-        SIZE,
-        &ShadowMapSettings::default(),
-        &reference,
-    )
-    .map_err(|e| e.to_string())?;
-    println!(
-        "{}",
-        gnomon::technique::report_line("shadow map 2048²", &measured)
-    );
-    let mismatch = measured.metrics.mismatch_fraction();
+    let measured = gnomon::measure::measure(&gpu, &scene, &camera, SIZE, &method, &reference)
+        .map_err(|e| e.to_string())?;
+    println!("{}", measured.line("shadow map 2048²"));
+    let mismatch = measured
+        .hard
+        .as_ref()
+        .map_or(1.0, |h| h.mismatch_percent / 100.0);
     if builtin && mismatch > BUILTIN_TOLERANCE {
         eprintln!(
             "gltf_measure: {:.3}% mismatched, over the {:.1}% the built-in scene allows",

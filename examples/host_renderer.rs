@@ -705,7 +705,7 @@ impl Compared<'_> {
         gpu: &gnomon::gpu::GpuContext,
         png: &std::path::Path,
     ) -> Result<Measured, String> {
-        let reference = gnomon::technique::hard_reference(self.scene, self.camera, SIZE)?;
+        let reference = gnomon::measure::hard::hard_reference(self.scene, self.camera, SIZE)?;
         let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
         let compare = |v: &[f32]| compare_hard(&reference.value, v, &reference.receiver, w, h, 2);
         let apart = (0..w * h)

@@ -163,9 +163,33 @@ pub fn hard_error_map(reference: &[f32], test: &[f32], mask: &[bool]) -> Vec<u8>
     out
 }
 
+/// A row name as a file name: lower-case ASCII letters and digits, runs of anything else
+/// as one `-`.
+#[must_use]
+pub fn file_stem(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn file_stems_are_plain() {
+        assert_eq!(
+            file_stem("512²: 4 cascades + LiSPSM"),
+            "512-4-cascades-lispsm"
+        );
+        assert_eq!(file_stem("constant 5e-3"), "constant-5e-3");
+    }
 
     #[test]
     fn the_hard_error_map_tells_acne_from_leaks() {

@@ -1,6 +1,9 @@
 //! gnomon: real-time shadows, measured against ray-traced ground truth.
 //!
-//! This facade re-exports the layers and holds the `gnomon` command's library side.
+//! This facade re-exports the layers and holds the `gnomon` command's library side: the
+//! command's words ([`args`], one map from them to a [`measure::Method`]), one measuring
+//! door ([`measure::measure`], against the reference [`measure::Against::of`] names) and
+//! the report built on it ([`report`]).
 //!
 //! | crate | what it holds |
 //! |---|---|
@@ -26,15 +29,16 @@ pub mod bake;
 pub mod bench;
 pub mod builtin;
 pub mod check;
+pub mod debug_view;
 pub mod gltf_scene;
 pub mod image_io;
+pub mod measure;
 pub mod memory;
 pub mod reference;
 pub mod report;
 pub mod scale;
 pub mod scene_file;
 pub mod soft;
-pub mod technique;
 pub mod volume;
 
 pub use gnomon_geometry as geometry;

@@ -9,8 +9,9 @@ use gnomon::args::SampleArg;
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Scene, SceneLight};
+use gnomon::measure::soft::{measure_soft, soft_reference};
 use gnomon::shadowmath::{Camera, Projection};
-use gnomon::soft::{SoftKind, measure_soft, soft_reference, technique};
+use gnomon::soft::{SoftKind, technique};
 
 fn scene(file: &str) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -72,7 +73,7 @@ fn soft(
     size: (u32, u32),
     kind: &SoftKind,
     reference: &ReferenceImage,
-) -> gnomon::soft::SoftMeasured {
+) -> gnomon::measure::soft::SoftMeasured {
     let t = technique(kind, scene, camera, &Default::default()).unwrap();
     measure_soft(gpu, scene, camera, size, &t, reference).unwrap()
 }
@@ -85,7 +86,7 @@ fn accumulated_64(
     camera: &Camera,
     size: (u32, u32),
     reference: &ReferenceImage,
-) -> gnomon::soft::SoftMeasured {
+) -> gnomon::measure::soft::SoftMeasured {
     let kind = SoftKind::Accumulation {
         samples: 64,
         sample: SampleArg::StencilVolume,

@@ -226,7 +226,7 @@ fn reference(scene: &gnomon::geometry::scene::Scene) -> Vec<f32> {
     if let gnomon::shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = SIZE.0 as f32 / SIZE.1 as f32;
     }
-    gnomon::technique::hard_reference(scene, &camera, SIZE)
+    gnomon::measure::hard::hard_reference(scene, &camera, SIZE)
         .unwrap()
         .value
 }

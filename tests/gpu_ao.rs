@@ -5,12 +5,13 @@
 
 mod support;
 
-use gnomon::ao::{AoKind, ao_reference, measure_ao};
+use gnomon::ao::AoKind;
 use gnomon::args::{AoArgs, QualityArg};
 use gnomon::builtin::MainLight;
 use gnomon::geometry::reference::Quantity;
 use gnomon::geometry::scene::{Instance, Material, Scene};
 use gnomon::gpu::{FrameSettings, ShadingPath, Technique, render_frame_with};
+use gnomon::measure::ao::{ao_reference, measure_ao};
 use gnomon::shadowmath::{Camera, Projection};
 
 const SIZE: (u32, u32) = (160, 120);
@@ -87,7 +88,7 @@ fn every_ao_technique_is_near_the_ray_traced_ao_of_the_builtin_scene() {
     let mut rmse = Vec::new();
     for kind in kinds() {
         let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
-        eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+        eprintln!("{}", gnomon::measure::ao::ao_line(&kind.name(), &m));
         measured.push((kind.name(), m.metrics.mae, m.mean.0));
         rmse.push((kind.name(), m.metrics.rmse));
     }
@@ -151,7 +152,7 @@ fn an_open_plane_does_not_occlude_itself() {
     assert!(reference.value.iter().all(|&v| v == 0.0));
     for kind in kinds().into_iter().take(5) {
         let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
-        eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+        eprintln!("{}", gnomon::measure::ao::ao_line(&kind.name(), &m));
         // SSAO's tangent-plane test gives exactly 0; GTAO's 16 slice angles per 4×4 tile
         // integrate the plane's visibility nearly (measured on both backends: MAE 0.0037
         // and p99 0.037 at low quality, 0.0028 and 0.021 at high); held at 1.5×.
@@ -457,7 +458,7 @@ fn ssdo_on_an_open_plane_sees_the_whole_sky() {
     let kind = AoKind::ssdo(&args);
     let reference = ao_reference(&scene, &camera, SIZE, kind.quantity(), 16).unwrap();
     let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
-    eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+    eprintln!("{}", gnomon::measure::ao::ao_line(&kind.name(), &m));
     // The open irradiance of the default sky for a plane facing up.
     let open = gnomon::shadowmath::Sky::default().irradiance(glam::Vec3::Y);
     assert!((m.mean.1 - f64::from(open)).abs() < 1e-3, "{}", m.mean.1);
@@ -493,8 +494,8 @@ fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
     let reference = ao_reference(&scene, &camera, SIZE, ssdo.quantity(), 256).unwrap();
     let m = measure_ao(&gpu, &scene, &camera, SIZE, &ssdo, &reference).unwrap();
     let b = measure_ao(&gpu, &scene, &camera, SIZE, &baseline, &reference).unwrap();
-    eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
-    eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
+    eprintln!("{}", gnomon::measure::ao::ao_line(&ssdo.name(), &m));
+    eprintln!("{}", gnomon::measure::ao::ao_line(&baseline.name(), &b));
     // Measured at 160×120 on both backends: MAE 0.0024–0.0027 against 0.0043, RMSE 0.015
     // against 0.028 (BENCHMARKS.md has 320×240 and the other views); both MAEs held at 1.5×.
     assert!(
@@ -617,7 +618,7 @@ fn ao_on_the_shared_models() {
     let mut measured = Vec::new();
     for kind in kinds() {
         let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
-        eprintln!("{}", gnomon::ao::ao_line(&kind.name(), &m));
+        eprintln!("{}", gnomon::measure::ao::ao_line(&kind.name(), &m));
         measured.push((kind.name(), m.metrics.mae, m.mean.0));
         // Here every technique beats doing nothing (MAE 0.123, the reference's mean AO) by
         // MAE too: SSAO by 1.27× (it misses the creases under the bodies), GTAO high by
@@ -662,8 +663,8 @@ fn ao_on_the_shared_models() {
     let sky = ao_reference(&scene, &camera, SIZE, ssdo.quantity(), 256).unwrap();
     let m = measure_ao(&gpu, &scene, &camera, SIZE, &ssdo, &sky).unwrap();
     let b = measure_ao(&gpu, &scene, &camera, SIZE, &baseline, &sky).unwrap();
-    eprintln!("{}", gnomon::ao::ao_line(&ssdo.name(), &m));
-    eprintln!("{}", gnomon::ao::ao_line(&baseline.name(), &b));
+    eprintln!("{}", gnomon::measure::ao::ao_line(&ssdo.name(), &m));
+    eprintln!("{}", gnomon::measure::ao::ao_line(&baseline.name(), &b));
     // Measured on both backends: SSDO 0.0224, SSAO-16 × sky 0.0564 (0.40×).
     assert!(
         m.metrics.mae < 0.6 * b.metrics.mae,

@@ -42,13 +42,15 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
     assert_eq!(gl.adapter_info().backend, wgpu::Backend::Gl);
     let sun = scene(MainLight::Sun);
     let camera = sun.views[0].camera;
-    let reference = gnomon::technique::hard_reference(&sun, &camera, SIZE).expect("reference");
+    let reference = gnomon::measure::hard::hard_reference(&sun, &camera, SIZE).expect("reference");
     let mut compared = 0;
     for (name, settings) in gnomon::report::default_rows(&vk, &sun, &camera) {
         let on = |gpu: &GpuContext| {
-            gnomon::technique::measure_shadow_map(gpu, &sun, &camera, SIZE, &settings, &reference)
-                .unwrap_or_else(|e| panic!("{name} on {}: {e}", gpu.describe()))
-                .metrics
+            gnomon::measure::hard::measure_shadow_map(
+                gpu, &sun, &camera, SIZE, &settings, &reference,
+            )
+            .unwrap_or_else(|e| panic!("{name} on {}: {e}", gpu.describe()))
+            .metrics
         };
         let (a, b) = (on(&vk), on(&gl));
         let slack = SLACK_PIXELS + a.mismatched / 1000;
@@ -66,10 +68,11 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
     for (name, light) in [("point", MainLight::Point), ("spot", MainLight::Spot)] {
         let lit = scene(light);
         let view = lit.view(Some("overview")).expect("overview").camera;
-        let reference = gnomon::technique::hard_reference(&lit, &view, SIZE).expect("reference");
+        let reference =
+            gnomon::measure::hard::hard_reference(&lit, &view, SIZE).expect("reference");
         let settings = gnomon_gpu::ShadowMapSettings::default();
         let [a, b] = [&vk, &gl].map(|g| {
-            gnomon::technique::measure_shadow_map(g, &lit, &view, SIZE, &settings, &reference)
+            gnomon::measure::hard::measure_shadow_map(g, &lit, &view, SIZE, &settings, &reference)
                 .unwrap_or_else(|e| panic!("{name} light: {e}"))
                 .metrics
         });
@@ -84,7 +87,7 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
         (
             "planar",
             [&vk, &gl].map(|g| {
-                gnomon::technique::measure_planar(g, &sun, &camera, SIZE, &reference)
+                gnomon::measure::hard::measure_planar(g, &sun, &camera, SIZE, &reference)
                     .expect("planar")
                     .plane_mismatched
             }),
@@ -92,7 +95,7 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
         (
             "projected texture",
             [&vk, &gl].map(|g| {
-                gnomon::technique::measure_projected(g, &sun, &camera, SIZE, &reference)
+                gnomon::measure::hard::measure_projected(g, &sun, &camera, SIZE, &reference)
                     .expect("projected")
                     .plane_mismatched
             }),
@@ -104,7 +107,7 @@ fn gl_and_vulkan_give_the_same_error_on_every_row() {
     }
     for (name, settings) in gnomon::report::volume_rows() {
         let [a, b] = [&vk, &gl].map(|g| {
-            gnomon::technique::measure_stencil(
+            gnomon::measure::hard::measure_stencil(
                 g,
                 &sun,
                 &camera,

@@ -32,7 +32,7 @@ fn the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths() {
 
         // As view depths, the range the ray tracer sees (its depth image is view depth
         // along the camera's forward direction), within 0.1% (measured: at most 0.031%).
-        let reference = gnomon::technique::hard_reference(&scene, &camera, SIZE).unwrap();
+        let reference = gnomon::measure::hard::hard_reference(&scene, &camera, SIZE).unwrap();
         let (near, far) = range.view_depths(&camera);
         let along: Vec<f32> = reference
             .depth
@@ -168,7 +168,7 @@ fn band(
     settings: &gnomon::gpu::ShadowMapSettings,
 ) -> (f64, Vec<Option<gnomon::shadowmath::FocusedMap>>) {
     let camera = band_camera(scene, view);
-    let reference = gnomon::technique::hard_reference(scene, &camera, BAND_SIZE).unwrap();
+    let reference = gnomon::measure::hard::hard_reference(scene, &camera, BAND_SIZE).unwrap();
     let image = render(gpu, scene, view, settings);
     let m = gnomon::geometry::compare::compare_hard(
         &reference.value,

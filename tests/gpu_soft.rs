@@ -11,8 +11,9 @@ use gnomon::builtin::MainLight;
 use gnomon::geometry::procedural;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Instance, Material, Scene, SceneLight, View};
+use gnomon::measure::soft::{measure_soft, soft_reference};
 use gnomon::shadowmath::{AreaLight, AreaShape, Camera, Projection};
-use gnomon::soft::{SoftKind, measure_soft, soft_reference, technique};
+use gnomon::soft::{SoftKind, technique};
 
 const SIZE: (u32, u32) = (128, 96);
 
@@ -414,7 +415,7 @@ fn variance_shadow_maps_bleed_light_where_occluders_overlap_and_the_reduction_cu
     let gpu = gpu!();
     let size = (160, 160);
     let (scene, camera) = overlapping_plates(size);
-    let reference = gnomon::technique::hard_reference(&scene, &camera, size).unwrap();
+    let reference = gnomon::measure::hard::hard_reference(&scene, &camera, size).unwrap();
     let inside = inside_shadow(&reference, size.0 as usize, 2);
     let bled = |kind: &SoftKind| {
         let (value, _) = render(&gpu, &scene, &camera, size, kind, &reference);

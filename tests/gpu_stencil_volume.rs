@@ -17,7 +17,7 @@ use gnomon_gpu::{
 const SIZE: (u32, u32) = (256, 192);
 
 fn hard_reference(s: &Scene, camera: &Camera) -> ReferenceImage {
-    gnomon::technique::hard_reference(s, camera, SIZE).unwrap()
+    gnomon::measure::hard::hard_reference(s, camera, SIZE).unwrap()
 }
 
 fn volumes(

@@ -150,7 +150,7 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
             assert!(line.contains(want.as_str()), "{want} in {line}");
         }
         // The page's article for the row, with every picture on disk.
-        let id = format!("row-{}", gnomon::technique::file_stem(name));
+        let id = format!("row-{}", gnomon::image_io::file_stem(name));
         let html = article(&page, &id);
         for want in [mismatch, away, &times] {
             assert!(html.contains(want.as_str()), "{name}: {want} on the page");

@@ -14,8 +14,92 @@ pub use shadow_map::ShadowMapArgs;
 pub use soft::{SampleArg, SoftArgs};
 pub use volumes::{ExtrusionArg, PolicyArg, SilhouettesArg, VolumeArgs, VolumeModeArg};
 
+use crate::ao::AoKind;
 use crate::builtin::MainLight;
+use crate::measure::Method;
+use crate::soft::SoftKind;
 use std::fmt;
+
+/// The technique and its options, as `gnomon render` takes them: the one map from the
+/// command's words to a [`Method`].
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct TechniqueArgs {
+    /// The technique. The shadow-map options apply to shadow-map, the volume options
+    /// to stencil-volume.
+    #[arg(long, value_enum, default_value = "shadow-map")]
+    pub technique: TechniqueName,
+    /// The shadow-map options.
+    #[command(flatten)]
+    pub shadow_map: ShadowMapArgs,
+    /// The stencil-volume options.
+    #[command(flatten)]
+    pub volumes: VolumeArgs,
+    /// The soft-shadow options (pcss, accumulation).
+    #[command(flatten)]
+    pub soft: SoftArgs,
+    /// The ambient-occlusion options (ssao, gtao, baked-ao).
+    #[command(flatten)]
+    pub ao: AoArgs,
+}
+
+impl TechniqueArgs {
+    /// The method the options ask for. The shadow-map and volume options are checked
+    /// whichever technique is named; the soft techniques build on the shadow-map options
+    /// (PCF's kernel is box=9 unless `--kernel` names one).
+    ///
+    /// # Errors
+    /// The option that does not make settings, and why.
+    pub fn method(&self) -> Result<Method, ArgError> {
+        let map = self.shadow_map.settings()?;
+        let volumes = self.volumes.settings()?;
+        let (soft, ao) = (&self.soft, &self.ao);
+        let on_map = |kind| Method::Soft {
+            kind,
+            map: map.clone(),
+        };
+        Ok(match self.technique {
+            TechniqueName::None => Method::None,
+            TechniqueName::Planar => Method::Planar,
+            TechniqueName::ProjectedTexture => Method::Projected,
+            TechniqueName::ShadowMap => Method::ShadowMap(map.clone()),
+            TechniqueName::StencilVolume => Method::Stencil(volumes),
+            TechniqueName::StencilTwoPass => Method::StencilTwoPass(volumes),
+            TechniqueName::Pcf => on_map(SoftKind::Pcf(match self.shadow_map.kernel {
+                None => gnomon_gpu::Filter::Box { size: 9 },
+                Some(_) => map.filter,
+            })),
+            TechniqueName::Pcss => on_map(SoftKind::Pcss(soft.light_size)),
+            TechniqueName::ContactHardening => on_map(SoftKind::ContactHardening(soft.light_size)),
+            TechniqueName::Vsm => on_map(SoftKind::Vsm {
+                blur: soft.vsm_blur,
+                bleed: soft.bleed,
+            }),
+            TechniqueName::Evsm => on_map(SoftKind::Evsm {
+                blur: soft.vsm_blur,
+                bleed: soft.bleed,
+            }),
+            TechniqueName::Backprojection => on_map(SoftKind::Backprojection { grid: soft.grid }),
+            TechniqueName::PenumbraWedges => on_map(SoftKind::PenumbraWedges(
+                gnomon_gpu::PenumbraWedgeSettings {
+                    volumes,
+                    ..gnomon_gpu::PenumbraWedgeSettings::default()
+                },
+            )),
+            TechniqueName::Smoothies => {
+                on_map(SoftKind::Smoothies(gnomon_gpu::SmoothieSettings::default()))
+            }
+            TechniqueName::Accumulation => on_map(SoftKind::Accumulation {
+                samples: soft.samples,
+                sample: soft.sample_technique,
+            }),
+            TechniqueName::Ssao => Method::Ao(AoKind::ssao(ao)),
+            TechniqueName::Gtao => Method::Ao(AoKind::gtao(ao)),
+            TechniqueName::BakedAo => Method::Ao(AoKind::baked(ao)),
+            TechniqueName::BakedTextureAo => Method::Ao(AoKind::baked_texture(ao)),
+            TechniqueName::Ssdo => Method::Ao(AoKind::ssdo(ao)),
+        })
+    }
+}
 
 /// Options that clap read but that do not make settings: which option, its value, and what
 /// is wrong (a number out of its range, options that do not go together).

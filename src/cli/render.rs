@@ -13,22 +13,9 @@ pub struct Args {
     /// The view.
     #[arg(long)]
     pub view: Option<String>,
-    /// The technique. The shadow-map options apply to shadow-map, the volume options
-    /// to stencil-volume.
-    #[arg(long, value_enum, default_value = "shadow-map")]
-    pub technique: gnomon::args::TechniqueName,
-    /// The shadow-map options.
+    /// The technique and its options.
     #[command(flatten)]
-    pub shadow_map: gnomon::args::ShadowMapArgs,
-    /// The stencil-volume options.
-    #[command(flatten)]
-    pub volumes: gnomon::args::VolumeArgs,
-    /// The soft-shadow options (pcss, accumulation).
-    #[command(flatten)]
-    pub soft: gnomon::args::SoftArgs,
-    /// The ambient-occlusion options (ssao, gtao, baked-ao).
-    #[command(flatten)]
-    pub ao: gnomon::args::AoArgs,
+    pub technique: gnomon::args::TechniqueArgs,
     /// Shade deferred: a G-buffer, then one full-screen lighting pass (any technique).
     #[arg(long)]
     pub deferred: bool,
@@ -57,10 +44,6 @@ pub fn run(args: Args) -> ExitCode {
         scene,
         view,
         technique,
-        shadow_map,
-        volumes,
-        soft,
-        ao,
         deferred,
         frames,
         light,
@@ -70,22 +53,18 @@ pub fn run(args: Args) -> ExitCode {
     } = args;
     // A G-buffer channel is a debug view of any technique's frame.
     use gnomon::args::values::DebugArg;
-    let gbuffer_channel = match shadow_map.debug {
+    let gbuffer_channel = match technique.shadow_map.debug {
         DebugArg::GbufferDepth => Some(gnomon::gpu::GBufferChannel::Depth),
         DebugArg::GbufferNormal => Some(gnomon::gpu::GBufferChannel::Normal),
         DebugArg::GbufferAlbedo => Some(gnomon::gpu::GBufferChannel::Albedo),
         _ => None,
     };
-    let overdraw = shadow_map.debug == DebugArg::Overdraw;
-    if overdraw && technique != gnomon::args::TechniqueName::StencilVolume {
+    let overdraw = technique.shadow_map.debug == DebugArg::Overdraw;
+    if overdraw && technique.technique != gnomon::args::TechniqueName::StencilVolume {
         return usage("--debug overdraw is a view of --technique stencil-volume");
     }
-    let settings = match shadow_map.settings() {
-        Ok(s) => s,
-        Err(e) => return usage(&e.to_string()),
-    };
-    let volume_settings = match volumes.settings() {
-        Ok(s) => s,
+    let method = match technique.method() {
+        Ok(m) => m,
         Err(e) => return usage(&e.to_string()),
     };
     let scene = match scene {
@@ -95,59 +74,17 @@ pub fn run(args: Args) -> ExitCode {
         },
         None => gnomon::builtin::scene(light.into()),
     };
-    let soft_kind = match technique {
-        gnomon::args::TechniqueName::Pcf => Some(gnomon::soft::SoftKind::Pcf(
-            if shadow_map.kernel.is_none() {
-                gnomon::gpu::Filter::Box { size: 9 }
-            } else {
-                settings.filter
-            },
-        )),
-        gnomon::args::TechniqueName::Pcss => Some(gnomon::soft::SoftKind::Pcss(soft.light_size)),
-        gnomon::args::TechniqueName::Vsm => Some(gnomon::soft::SoftKind::Vsm {
-            blur: soft.vsm_blur,
-            bleed: soft.bleed,
-        }),
-        gnomon::args::TechniqueName::ContactHardening => {
-            Some(gnomon::soft::SoftKind::ContactHardening(soft.light_size))
-        }
-        gnomon::args::TechniqueName::Backprojection => {
-            Some(gnomon::soft::SoftKind::Backprojection { grid: soft.grid })
-        }
-        gnomon::args::TechniqueName::Evsm => Some(gnomon::soft::SoftKind::Evsm {
-            blur: soft.vsm_blur,
-            bleed: soft.bleed,
-        }),
-        gnomon::args::TechniqueName::PenumbraWedges => Some(
-            gnomon::soft::SoftKind::PenumbraWedges(gnomon::gpu::PenumbraWedgeSettings {
-                volumes: volume_settings,
-                ..gnomon::gpu::PenumbraWedgeSettings::default()
-            }),
-        ),
-        gnomon::args::TechniqueName::Smoothies => Some(gnomon::soft::SoftKind::Smoothies(
-            gnomon::gpu::SmoothieSettings::default(),
-        )),
-        gnomon::args::TechniqueName::Accumulation => Some(gnomon::soft::SoftKind::Accumulation {
-            samples: soft.samples,
-            sample: soft.sample_technique,
-        }),
-        _ => None,
-    };
     if let Some(channel) = gbuffer_channel {
         return gbuffer_view(&scene, view.as_deref(), size, channel, &output);
     }
-    if overdraw {
-        return overdraw_view(&scene, view.as_deref(), size, &volume_settings, &output);
+    if let (true, gnomon::measure::Method::Stencil(settings)) = (overdraw, &method) {
+        return overdraw_view(&scene, view.as_deref(), size, settings, &output);
     }
     render_gpu(
         &scene,
         view.as_deref(),
         size,
-        technique,
-        &settings,
-        &volume_settings,
-        soft_kind.as_ref(),
-        &ao,
+        &method,
         (deferred, frames),
         &output,
         visibility.as_deref(),
@@ -222,7 +159,7 @@ fn overdraw_view(
         Ok(c) => c,
         Err(e) => return failure(&e),
     };
-    let picture = match gnomon::technique::overdraw(&gpu, scene, &camera, size, settings) {
+    let picture = match gnomon::debug_view::overdraw(&gpu, scene, &camera, size, settings) {
         Ok(p) => p,
         Err(e) => return failure(&e.to_string()),
     };
@@ -238,16 +175,116 @@ fn overdraw_view(
     ExitCode::SUCCESS
 }
 
-#[allow(clippy::too_many_arguments)]
+/// `gnomon render`'s line for `m`, and a note below it: the measure's words, with what the
+/// technique was measured against.
+fn line_and_note(
+    gpu: &gnomon::gpu::GpuContext,
+    scene: &gnomon_geometry::scene::Scene,
+    camera: &gnomon_shadowmath::Camera,
+    size: (u32, u32),
+    (method, technique): (&gnomon::measure::Method, &gnomon::gpu::Technique),
+    reference: &gnomon_geometry::reference::ReferenceImage,
+    m: &gnomon::measure::Measurement,
+) -> Result<(String, Option<String>), gnomon::measure::RowError> {
+    use gnomon::measure::{Against, Method, RowError};
+    Ok(match method {
+        Method::None => ("no shadows: everything is lit".into(), None),
+        Method::Planar => (m.line("planar"), None),
+        Method::Projected => (m.line("projected texture"), None),
+        Method::Stencil(_) | Method::StencilTwoPass(_) => (m.line("stencil volumes"), None),
+        Method::ShadowMap(_) | Method::Deferred(_) => {
+            let note = m.diagnostics.as_ref().and_then(|d| {
+                d.maps
+                    .iter()
+                    .flatten()
+                    .find_map(|m| m.diagnostics.degenerated)
+                    .map(str::to_string)
+            });
+            (m.line("shadow map"), note)
+        }
+        Method::Soft { .. } => {
+            let against = if Against::of(method, scene) == Against::Soft {
+                "against the 256-spp area-light reference"
+            } else {
+                "against the hard reference"
+            };
+            // Accumulation's hard samples are 0 or 1: the per-pixel standard error follows
+            // from the mean.
+            let error = match technique {
+                gnomon::gpu::Technique::Accumulation(a) => {
+                    let n = a.side() * a.side();
+                    let e: f32 = m
+                        .value
+                        .iter()
+                        .map(|&v| gnomon::gpu::binary_standard_error(v, n))
+                        .sum::<f32>()
+                        / m.value.len().max(1) as f32;
+                    format!("; {n} samples, mean standard error {e:.4}")
+                }
+                _ => String::new(),
+            };
+            (format!("{}{error} ({against})", m.line("soft")), None)
+        }
+        Method::Ao(kind) => {
+            let note = match kind {
+                // SSDO beside its baseline, SSAO with as many samples times the open sky,
+                // against the same reference (with or without the bounce).
+                gnomon::ao::AoKind::Ssdo(s) => {
+                    let baseline = gnomon::ao::AoKind::ssdo_baseline(s);
+                    let mut b = gnomon::measure::measure(
+                        gpu,
+                        scene,
+                        camera,
+                        size,
+                        &Method::Ao(baseline),
+                        reference,
+                    )?;
+                    b.quantity = Some(kind.quantity_name());
+                    Some(format!(
+                        "baseline {}",
+                        b.line(&baseline.name()).trim_start()
+                    ))
+                }
+                // "Slow precomputation, free rendering": the bake against a frame.
+                gnomon::ao::AoKind::Baked(settings) => {
+                    let started = std::time::Instant::now();
+                    gnomon::gpu::bake_scene_vertex_ao(scene, settings).map_err(RowError::from)?;
+                    Some(format!(
+                        "the bake took {:.3} s on the CPU",
+                        started.elapsed().as_secs_f64()
+                    ))
+                }
+                gnomon::ao::AoKind::BakedTexture(settings) => {
+                    let started = std::time::Instant::now();
+                    let (textured, _, _) = gnomon::gpu::bake_scene_texture_ao(scene, settings)
+                        .map_err(RowError::from)?;
+                    Some(format!(
+                        "the bake took {:.3} s on the CPU ({} instance(s) with a {}² texture, the others per vertex)",
+                        started.elapsed().as_secs_f64(),
+                        textured.len(),
+                        settings.resolution
+                    ))
+                }
+                _ => None,
+            };
+            (
+                format!(
+                    "{} (against the 256-spp ray-traced {} within {})",
+                    m.line(&kind.name()),
+                    kind.quantity_name(),
+                    kind.radius()
+                ),
+                note,
+            )
+        }
+    })
+}
+
 fn render_gpu(
     scene: &gnomon_geometry::scene::Scene,
     view: Option<&str>,
     size: (u32, u32),
-    technique: gnomon::args::TechniqueName,
-    settings: &gnomon::gpu::ShadowMapSettings,
-    volume_settings: &gnomon::gpu::StencilVolumeSettings,
-    soft: Option<&gnomon::soft::SoftKind>,
-    ao: &gnomon::args::AoArgs,
+    method: &gnomon::measure::Method,
     (deferred, frames): (bool, u32),
     output: &Path,
     visibility: Option<&Path>,
@@ -256,220 +293,31 @@ fn render_gpu(
         Ok(c) => c,
         Err(e) => return failure(&e),
     };
-    let ground = glam::Vec4::new(0.0, 1.0, 0.0, 0.0);
-    // The reference of these pixels, for every technique but none.
-    let reference = || {
-        gnomon::technique::hard_reference(scene, &camera, size)
-            .map_err(gnomon::technique::RowError::from)
+    let frame_technique = match method.technique(scene, &camera) {
+        Ok(t) => t,
+        Err(e) => return failure(&e),
     };
-    use gnomon::args::TechniqueName;
-    let (frame_technique, measured) = match technique {
-        TechniqueName::Pcf
-        | TechniqueName::Pcss
-        | TechniqueName::Accumulation
-        | TechniqueName::Vsm
-        | TechniqueName::Evsm
-        | TechniqueName::ContactHardening
-        | TechniqueName::Backprojection
-        | TechniqueName::PenumbraWedges
-        | TechniqueName::Smoothies => {
-            let Some(kind) = soft else {
-                return failure("no soft-shadow settings");
-            };
-            let t = match gnomon::soft::technique(kind, scene, &camera, settings) {
-                Ok(t) => t,
-                Err(e) => return failure(&e),
-            };
-            let area = matches!(
-                scene.lights.first(),
-                Some(gnomon_geometry::scene::SceneLight::Area(_))
-            );
-            let reference = if area {
-                gnomon::soft::soft_reference(scene, &camera, size, 256)
-            } else {
-                gnomon::technique::hard_reference(scene, &camera, size)
-            };
-            let measured = reference
-                .map_err(gnomon::technique::RowError::from)
-                .and_then(|r| gnomon::soft::measure_soft(&gpu, scene, &camera, size, &t, &r))
-                .map(|m| {
-                    let against = if area {
-                        "against the 256-spp area-light reference"
-                    } else {
-                        "against the hard reference"
-                    };
-                    // Accumulation's hard samples are 0 or 1: the per-pixel standard
-                    // error follows from the mean.
-                    let error = match t {
-                        gnomon::gpu::Technique::Accumulation(ref a) => {
-                            let n = a.side() * a.side();
-                            let e: f32 = m
-                                .value
-                                .iter()
-                                .map(|&v| gnomon::gpu::binary_standard_error(v, n))
-                                .sum::<f32>()
-                                / m.value.len().max(1) as f32;
-                            format!("; {n} samples, mean standard error {e:.4}")
-                        }
-                        _ => String::new(),
-                    };
-                    (
-                        format!("{}{error} ({against})", gnomon::soft::soft_line("soft", &m)),
-                        None,
-                    )
-                });
-            (t, Some(measured))
-        }
-        TechniqueName::Ssao
-        | TechniqueName::Gtao
-        | TechniqueName::BakedAo
-        | TechniqueName::BakedTextureAo
-        | TechniqueName::Ssdo => {
-            let kind = match technique {
-                TechniqueName::Ssao => gnomon::ao::AoKind::ssao(ao),
-                TechniqueName::Gtao => gnomon::ao::AoKind::gtao(ao),
-                TechniqueName::Ssdo => gnomon::ao::AoKind::ssdo(ao),
-                TechniqueName::BakedTextureAo => gnomon::ao::AoKind::baked_texture(ao),
-                _ => gnomon::ao::AoKind::baked(ao),
-            };
-            let t = kind.technique();
-            let measured = gnomon::ao::ao_reference(scene, &camera, size, kind.quantity(), 256)
-                .map_err(gnomon::technique::RowError::from)
-                .and_then(|r| {
-                    gnomon::ao::measure_ao(&gpu, scene, &camera, size, &kind, &r).map(|m| (m, r))
-                })
-                .and_then(|(m, r)| {
-                    let line = gnomon::ao::ao_line(&kind.name(), &m);
-                    let note = match kind {
-                        // SSDO beside its baseline, SSAO with as many samples times the
-                        // open sky, against the same reference.
-                        gnomon::ao::AoKind::Ssdo(s) => {
-                            let baseline = gnomon::ao::AoKind::ssdo_baseline(&s);
-                            let mut b =
-                                gnomon::ao::measure_ao(&gpu, scene, &camera, size, &baseline, &r)?;
-                            // Measured against SSDO's reference, with or without the bounce.
-                            b.quantity = kind.quantity_name();
-                            Some(format!(
-                                "baseline {}",
-                                gnomon::ao::ao_line(&baseline.name(), &b).trim_start()
-                            ))
-                        }
-                        // "Slow precomputation, free rendering": the bake against a frame.
-                        gnomon::ao::AoKind::Baked(settings) => {
-                            let started = std::time::Instant::now();
-                            gnomon::gpu::bake_scene_vertex_ao(scene, &settings)
-                                .map_err(gnomon::technique::RowError::from)?;
-                            Some(format!(
-                                "the bake took {:.3} s on the CPU",
-                                started.elapsed().as_secs_f64()
-                            ))
-                        }
-                        gnomon::ao::AoKind::BakedTexture(settings) => {
-                            let started = std::time::Instant::now();
-                            let (textured, _, _) =
-                                gnomon::gpu::bake_scene_texture_ao(scene, &settings)
-                                    .map_err(gnomon::technique::RowError::from)?;
-                            Some(format!(
-                                "the bake took {:.3} s on the CPU ({} instance(s) with a {}² texture, the others per vertex)",
-                                started.elapsed().as_secs_f64(),
-                                textured.len(),
-                                settings.resolution
-                            ))
-                        }
-                        _ => None,
-                    };
-                    Ok((
-                        format!(
-                            "{line} (against the 256-spp ray-traced {} within {})",
-                            kind.quantity_name(),
-                            kind.radius()
-                        ),
-                        note,
-                    ))
-                });
-            (t, Some(measured))
-        }
-        TechniqueName::None => (gnomon::gpu::Technique::None, None),
-        TechniqueName::Planar => (
-            gnomon::gpu::Technique::Planar {
-                receiver: 0,
-                plane: ground,
-            },
-            Some(
-                reference()
-                    .and_then(|r| gnomon::technique::measure_planar(&gpu, scene, &camera, size, &r))
-                    .map(|m| (gnomon::technique::planar_line("planar", &m), None)),
-            ),
-        ),
-        TechniqueName::ProjectedTexture => (
-            gnomon::gpu::Technique::ProjectedTexture {
-                receivers: vec![0],
-                resolution: 2048,
-            },
-            Some(
-                reference()
-                    .and_then(|r| {
-                        gnomon::technique::measure_projected(&gpu, scene, &camera, size, &r)
-                    })
-                    .map(|m| {
-                        (
-                            gnomon::technique::planar_line("projected texture", &m),
-                            None,
-                        )
-                    }),
-            ),
-        ),
-        TechniqueName::StencilVolume | TechniqueName::StencilTwoPass => (
-            if technique == TechniqueName::StencilTwoPass {
-                gnomon::gpu::Technique::StencilTwoPass(*volume_settings)
-            } else {
-                gnomon::gpu::Technique::StencilVolume(*volume_settings)
-            },
-            Some(
-                reference()
-                    .and_then(|r| {
-                        gnomon::technique::measure_stencil(
-                            &gpu,
-                            scene,
-                            &camera,
-                            size,
-                            (volume_settings, technique == TechniqueName::StencilTwoPass),
-                            &r,
-                        )
-                    })
-                    .map(|(m, stats)| {
-                        (
-                            gnomon::technique::volume_line("stencil volumes", &m, &stats),
-                            None,
-                        )
-                    }),
-            ),
-        ),
-        TechniqueName::ShadowMap => (
-            gnomon::gpu::Technique::ShadowMap(settings.clone()),
-            Some(
-                reference()
-                    .and_then(|r| {
-                        gnomon::technique::measure_shadow_map(
-                            &gpu, scene, &camera, size, settings, &r,
-                        )
-                    })
-                    .map(|m| {
-                        let note = m
-                            .image
-                            .diagnostics
-                            .maps
-                            .iter()
-                            .flatten()
-                            .find_map(|m| m.diagnostics.degenerated)
-                            .map(str::to_string);
-                        (gnomon::technique::report_line("shadow map", &m), note)
-                    }),
-            ),
-        ),
+    // Measured against the reference of these pixels, for every technique but none.
+    let measured = if matches!(method, gnomon::measure::Method::None) {
+        Ok(("no shadows: everything is lit".to_string(), None))
+    } else {
+        gnomon::measure::Against::of(method, scene)
+            .reference(scene, &camera, size, 256)
+            .and_then(|r| {
+                let m = gnomon::measure::measure(&gpu, scene, &camera, size, method, &r)?;
+                line_and_note(
+                    &gpu,
+                    scene,
+                    &camera,
+                    size,
+                    (method, &frame_technique),
+                    &r,
+                    &m,
+                )
+            })
     };
-    let (line, note) = match measured.transpose() {
-        Ok(m) => m.unwrap_or_else(|| ("no shadows: everything is lit".into(), None)),
+    let (line, note) = match measured {
+        Ok(m) => m,
         Err(e) => return failure(&e.to_string()),
     };
     let path = if deferred {
@@ -503,10 +351,9 @@ fn render_gpu(
     {
         return failure(&format!("{}: {e}", dir.display()));
     }
-    let debug_view = if technique == TechniqueName::ShadowMap {
-        settings.output
-    } else {
-        gnomon::gpu::VisibilityOutput::Visibility
+    let debug_view = match method {
+        gnomon::measure::Method::ShadowMap(settings) => settings.output,
+        _ => gnomon::gpu::VisibilityOutput::Visibility,
     };
     let written = if let Some(o) = &occlusion {
         // SSDO's value is light already.
@@ -527,7 +374,7 @@ fn render_gpu(
             .collect();
         gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
     } else {
-        let rgb = gnomon::technique::debug_colours(debug_view, &value);
+        let rgb = gnomon::debug_view::debug_colours(debug_view, &value);
         gnomon::image_io::write_png(output, size.0, size.1, 3, &rgb)
     };
     if let Err(e) = written {

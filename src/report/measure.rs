@@ -1,21 +1,20 @@
 //! Measuring the report: the CPU references, then every row (its visibility against the
 //! reference, its error heat map, its shaded frame and its frame time against `none`).
 
-use super::{Group, Method, RowSpec, rows};
+pub use super::model::{
+    Cost, Images, MeshLine, Metrics, Panel, PassCost, PlaneMetrics, ReferenceLine, Report, Row,
+    SoftNumbers, Status,
+};
+use super::{Group, RowSpec, rows};
 use crate::args::TechniqueName;
 use crate::builtin::MainLight;
-use crate::image_io::{grey, hard_error_map, heat_map, write_png};
-use crate::technique::{
-    RowError, hard_reference, measure_planar, measure_projected, measure_shadow_map,
-    measure_stencil,
-};
-use gnomon_geometry::compare::{HardMetrics, compare_hard};
-use gnomon_geometry::reference::{Quantity, ReferenceImage};
+use crate::image_io::{file_stem, grey, hard_error_map, heat_map, write_png};
+use crate::measure::{Against, Measurement, Method, RowError, sky_visibility};
+use gnomon_geometry::reference::ReferenceImage;
 use gnomon_geometry::scene::Scene;
 use gnomon_geometry::{MeshReport, ReportOptions};
 use gnomon_gpu::GpuContext;
 use gnomon_shadowmath::{Camera, Projection};
-use serde::Serialize;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -69,237 +68,6 @@ impl Options {
         self.spp = 16;
         self.soft_spp = 256;
         self
-    }
-}
-
-/// A mesh of the scene and its topology.
-#[derive(Debug, Clone, Serialize)]
-pub struct MeshLine {
-    /// Its name.
-    pub name: String,
-    /// Triangles.
-    pub triangles: usize,
-    /// Closed (every edge has two faces).
-    pub closed: bool,
-    /// Consistently oriented.
-    pub oriented: bool,
-    /// Genus, where defined.
-    pub genus: Option<u64>,
-}
-
-/// A CPU reference image.
-#[derive(Debug, Clone, Serialize)]
-pub struct ReferenceLine {
-    /// What it shows (`hard`, `soft`, `ao`, or `hard` of another light and view).
-    pub name: String,
-    /// Its picture, relative to the page.
-    pub image: String,
-    /// Samples per pixel.
-    pub spp: u32,
-    /// Wall time, seconds.
-    pub seconds: f64,
-    /// Mean standard error over receiver pixels.
-    pub mean_std_error: f32,
-}
-
-/// Hard-shadow metrics of a row against the reference, over the reference's receiver
-/// pixels (k = 2 for "away from edges").
-#[derive(Debug, Clone, Serialize)]
-pub struct Metrics {
-    /// Receiver pixels compared.
-    pub receiver_pixels: usize,
-    /// Mismatched lit/shadowed state, percent of the receiver pixels.
-    pub mismatch_percent: f64,
-    /// Mismatch within 2 pixels of a reference shadow edge, percent of those pixels.
-    pub band_percent: f64,
-    /// Mismatch further than 2 pixels from any reference edge, percent of those pixels.
-    pub away_percent: f64,
-    /// Away from edges: shadowed where the reference is lit (acne), pixels.
-    pub acne_px: usize,
-    /// Away from edges: lit where the reference is shadowed (leaks), pixels.
-    pub leaks_px: usize,
-    /// For flat and projected shadows: the same on the receiver plane alone.
-    pub plane: Option<PlaneMetrics>,
-}
-
-impl Metrics {
-    fn from_hard(h: &HardMetrics) -> Self {
-        Self {
-            receiver_pixels: h.pixels,
-            mismatch_percent: 100.0 * h.mismatch_fraction(),
-            band_percent: 100.0 * h.band_fraction(),
-            away_percent: 100.0 * h.away_fraction(),
-            acne_px: h.away_false_shadow,
-            leaks_px: h.away_false_lit,
-            plane: None,
-        }
-    }
-}
-
-/// Flat and projected shadows on their receiver plane.
-#[derive(Debug, Clone, Serialize)]
-pub struct PlaneMetrics {
-    /// Receiver-plane pixels compared.
-    pub pixels: usize,
-    /// Mismatched there, percent.
-    pub mismatch_percent: f64,
-    /// Reference shadow pixels on other light-facing surfaces that the technique cannot
-    /// show.
-    pub missing_elsewhere: usize,
-}
-
-/// Soft-shadow metrics of a row against the area light's reference, over its receiver
-/// pixels.
-#[derive(Debug, Clone, Serialize)]
-pub struct SoftNumbers {
-    /// Receiver pixels compared.
-    pub receiver_pixels: usize,
-    /// Mean absolute error of the visibility.
-    pub mae: f64,
-    /// Root mean square error.
-    pub rmse: f64,
-    /// 99th percentile of the absolute error.
-    pub p99: f64,
-    /// Pixels at least 0.1 lighter than the reference, percent.
-    pub false_lit_percent: f64,
-    /// The row's mean value over the same pixels: visibility for soft shadows, occlusion
-    /// (0 = open sky) or light for AO rows, as `mae` compares it.
-    pub mean: f64,
-    /// The reference's mean over the same pixels. With `mean`, it says what an output that
-    /// did nothing would score: a soft row of all ones has an MAE of `1 - reference_mean`,
-    /// an occlusion row of all zeros one of `reference_mean`.
-    pub reference_mean: f64,
-}
-
-/// One pass of a timed frame.
-#[derive(Debug, Clone, Serialize)]
-pub struct PassCost {
-    /// The pass.
-    pub name: String,
-    /// Median CPU wall-clock, milliseconds (submitted and waited for alone).
-    pub ms: f64,
-    /// Median time between GPU timestamps, milliseconds, where the adapter has them.
-    pub gpu_ms: Option<f64>,
-}
-
-/// A row's timed frame.
-#[derive(Debug, Clone, Serialize)]
-pub struct Cost {
-    /// The frame: the sum of its passes, milliseconds.
-    pub frame_ms: f64,
-    /// The frame over the `none` frame of the same run.
-    pub ratio_to_none: f64,
-    /// Its passes.
-    pub passes: Vec<PassCost>,
-}
-
-/// Whether a row has numbers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Status {
-    /// Measured.
-    Measured,
-    /// The adapter cannot run it, or the scene does not suit it: the reason says which.
-    Skipped,
-    /// It failed: the run exits non-zero.
-    Failed,
-}
-
-/// A row's pictures, relative to the page.
-#[derive(Debug, Clone, Serialize)]
-pub struct Images {
-    /// The shaded frame.
-    pub shaded: String,
-    /// The main light's visibility.
-    pub visibility: String,
-    /// The error heat map against the reference.
-    pub error: String,
-    /// The reference it is compared with.
-    pub reference: String,
-}
-
-/// A measured row.
-#[derive(Debug, Clone, Serialize)]
-pub struct Row {
-    /// Its group.
-    pub group: Group,
-    /// Its name.
-    pub name: String,
-    /// Its technique family (the `--technique` name).
-    pub technique: String,
-    /// The lecture's line about it.
-    pub caption: String,
-    /// The light (`sun`, `point` or `spot` of the built-in scene, `scene` for a file's).
-    pub light: String,
-    /// The view.
-    pub view: String,
-    /// Whether it has numbers.
-    pub status: Status,
-    /// Why not, for skipped and failed rows.
-    pub reason: Option<String>,
-    /// The hard-shadow metrics.
-    pub metrics: Option<Metrics>,
-    /// The soft-shadow metrics (soft rows).
-    pub soft: Option<SoftNumbers>,
-    /// The timed frame.
-    pub cost: Option<Cost>,
-    /// Technique-specific facts (for volumes: casters, culled, z-fail, edges, triangles).
-    pub notes: Option<String>,
-    /// The pictures.
-    pub images: Option<Images>,
-}
-
-/// An extra panel of a group: a table or a debug picture.
-#[derive(Debug, Clone, Serialize)]
-pub struct Panel {
-    /// Its group.
-    pub group: Group,
-    /// Its title.
-    pub title: String,
-    /// A Markdown table or text.
-    pub text: Option<String>,
-    /// A picture, relative to the page.
-    pub image: Option<String>,
-}
-
-/// The whole report.
-#[derive(Debug, Clone, Serialize)]
-pub struct Report {
-    /// `gnomon` and its version.
-    pub generator: String,
-    /// When it was made (UTC).
-    pub date: String,
-    /// The machine: CPU model and cores.
-    pub machine: String,
-    /// The adapter and backend, or why there is none.
-    pub adapter: String,
-    /// The adapter's capabilities, as `gnomon` prints them.
-    pub capabilities: Option<String>,
-    /// The scene: `built-in` or the file.
-    pub scene: String,
-    /// The measured pictures' size.
-    pub size: (u32, u32),
-    /// The timed frames' size.
-    pub timing_size: (u32, u32),
-    /// Timed frames per row.
-    pub frames: u32,
-    /// The scene's meshes (built-in scene only).
-    pub meshes: Vec<MeshLine>,
-    /// The CPU references.
-    pub references: Vec<ReferenceLine>,
-    /// The technique rows.
-    pub rows: Vec<Row>,
-    /// Extra panels (the aliasing table, the texel-density view).
-    pub panels: Vec<Panel>,
-    /// What the report left out, and why (beside the skipped rows).
-    pub notes: Vec<String>,
-}
-
-impl Report {
-    /// Whether no row failed and the GPU part ran.
-    #[must_use]
-    pub fn ok(&self) -> bool {
-        self.rows.iter().all(|r| r.status != Status::Failed)
     }
 }
 
@@ -407,188 +175,8 @@ fn write_grey(dir: &Path, file: &str, size: (u32, u32), value: &[f32]) -> Result
     write_png(&dir.join(file), size.0, size.1, 1, &grey(value, None))
 }
 
-/// Which reference a row is measured against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-enum Against {
-    Hard,
-    Soft,
-    Ao,
-    /// The default sky's light within the AO radius.
-    Sky,
-    /// The same with one bounce of the main light.
-    SkyBounce,
-}
-
-impl Against {
-    fn of(method: &Method) -> Self {
-        match method {
-            Method::Soft(_) => Self::Soft,
-            Method::Ao(kind) => match kind.quantity() {
-                Quantity::Sky { .. } => Self::Sky,
-                Quantity::SkyBounce { .. } => Self::SkyBounce,
-                _ => Self::Ao,
-            },
-            _ => Self::Hard,
-        }
-    }
-
-    /// The ray-traced quantity of an ambient reference.
-    fn ambient_quantity(self) -> Option<Quantity> {
-        let max_distance = super::AO_RADIUS;
-        let sky = gnomon_shadowmath::Sky::default();
-        match self {
-            Self::Ao => Some(Quantity::Ao { max_distance }),
-            Self::Sky => Some(Quantity::Sky { max_distance, sky }),
-            Self::SkyBounce => Some(Quantity::SkyBounce { max_distance, sky }),
-            Self::Hard | Self::Soft => None,
-        }
-    }
-}
-
-/// 1 - AO: the sky's visibility, which AO pictures show (white is open sky).
-fn sky_visibility(ao: &[f32]) -> Vec<f32> {
-    ao.iter().map(|a| 1.0 - a).collect()
-}
-
 /// Frames slower than this are timed once rather than `Options::frames` times.
 pub const SLOW_FRAME_SECONDS: f64 = 0.4;
-
-/// What measuring a row's visibility gave.
-struct Seen {
-    value: Vec<f32>,
-    metrics: Option<Metrics>,
-    soft: Option<SoftNumbers>,
-    notes: Option<String>,
-}
-
-fn measure_visibility(
-    gpu: &GpuContext,
-    scene: &Scene,
-    camera: &Camera,
-    size: (u32, u32),
-    method: &Method,
-    reference: &ReferenceImage,
-) -> Result<Seen, RowError> {
-    let hard = |value: &[f32]| {
-        compare_hard(
-            &reference.value,
-            value,
-            &reference.receiver,
-            size.0 as usize,
-            size.1 as usize,
-            2,
-        )
-    };
-    Ok(match method {
-        Method::Ao(kind) => {
-            let m = crate::ao::measure_ao(gpu, scene, camera, size, kind, reference)?;
-            // "Too light": at least 0.1 less occlusion (or more light) than the reference.
-            let too_light = if kind.is_light() {
-                crate::soft::false_lit_percent(&reference.value, &m.value, &reference.receiver)
-            } else {
-                crate::soft::false_lit_percent(
-                    &sky_visibility(&reference.value),
-                    &sky_visibility(&m.value),
-                    &reference.receiver,
-                )
-            };
-            Seen {
-                soft: Some(SoftNumbers {
-                    receiver_pixels: m.metrics.pixels,
-                    mae: m.metrics.mae,
-                    rmse: m.metrics.rmse,
-                    p99: m.metrics.p99,
-                    false_lit_percent: too_light,
-                    mean: m.mean.0,
-                    reference_mean: m.mean.1,
-                }),
-                metrics: None,
-                value: m.value,
-                notes: Some(format!(
-                    "mean {} {:.3} (reference {:.3})",
-                    m.quantity, m.mean.0, m.mean.1
-                )),
-            }
-        }
-        Method::Soft(_) => {
-            let technique = method.technique(scene, camera)?;
-            let m = crate::soft::measure_soft(gpu, scene, camera, size, &technique, reference)?;
-            Seen {
-                soft: Some(SoftNumbers {
-                    receiver_pixels: m.metrics.pixels,
-                    mae: m.metrics.mae,
-                    rmse: m.metrics.rmse,
-                    p99: m.metrics.p99,
-                    false_lit_percent: m.false_lit_percent,
-                    mean: crate::ao::masked_mean(&m.value, &reference.receiver),
-                    reference_mean: crate::ao::masked_mean(&reference.value, &reference.receiver),
-                }),
-                metrics: None,
-                value: m.value,
-                notes: None,
-            }
-        }
-        Method::None => {
-            let value = gnomon_gpu::render_visibility(
-                gpu,
-                scene,
-                camera,
-                size,
-                &method.technique(scene, camera)?,
-            )?
-            .value;
-            let metrics = Metrics::from_hard(&hard(&value));
-            Seen {
-                value,
-                metrics: Some(metrics),
-                soft: None,
-                notes: None,
-            }
-        }
-        Method::ShadowMap(settings) | Method::Deferred(settings) => {
-            let m = measure_shadow_map(gpu, scene, camera, size, settings, reference)?;
-            Seen {
-                metrics: Some(Metrics::from_hard(&m.metrics)),
-                soft: None,
-                value: m.image.value,
-                notes: None,
-            }
-        }
-        Method::Stencil(settings) | Method::StencilTwoPass(settings) => {
-            let two_pass = matches!(method, Method::StencilTwoPass(_));
-            let (m, s) =
-                measure_stencil(gpu, scene, camera, size, (settings, two_pass), reference)?;
-            Seen {
-                metrics: Some(Metrics::from_hard(&m.metrics)),
-                soft: None,
-                value: m.image.value,
-                notes: Some(format!(
-                    "{} casters ({} culled, {} z-fail), {} silhouette edges, {} volume triangles",
-                    s.casters, s.culled, s.z_fail, s.silhouette_edges, s.triangles
-                )),
-            }
-        }
-        Method::Planar | Method::Projected => {
-            let m = if matches!(method, Method::Planar) {
-                measure_planar(gpu, scene, camera, size, reference)?
-            } else {
-                measure_projected(gpu, scene, camera, size, reference)?
-            };
-            let mut metrics = Metrics::from_hard(&hard(&m.value));
-            metrics.plane = Some(PlaneMetrics {
-                pixels: m.plane_pixels,
-                mismatch_percent: 100.0 * m.plane_mismatched as f64 / m.plane_pixels.max(1) as f64,
-                missing_elsewhere: m.missing_elsewhere,
-            });
-            Seen {
-                value: m.value,
-                metrics: Some(metrics),
-                soft: None,
-                notes: None,
-            }
-        }
-    })
-}
 
 fn costs(frame: &gnomon_gpu::Frame, base: f64) -> Cost {
     let total = frame.total_seconds();
@@ -614,12 +202,12 @@ struct References<'a> {
     file_scene: Option<&'a Scene>,
     soft_spp: u32,
     ao_spp: u32,
-    cache: HashMap<(Against, &'static str, String), (ReferenceImage, String)>,
+    cache: HashMap<(&'static str, &'static str, String), (ReferenceImage, String)>,
     lines: Vec<ReferenceLine>,
 }
 
 impl References<'_> {
-    /// The hard reference of `scene` (or the soft one, with `soft`) through `camera`.
+    /// The reference `against` of `scene` through `camera`.
     fn get(
         &mut self,
         against: Against,
@@ -628,39 +216,21 @@ impl References<'_> {
         view: &str,
         camera: &Camera,
     ) -> Result<&(ReferenceImage, String), String> {
-        let key = (against, light, view.to_string());
+        let what = against.name();
+        let key = (what, light, view.to_string());
         if !self.cache.contains_key(&key) {
             let started = std::time::Instant::now();
-            let (image, spp, what) = match against {
-                Against::Soft => {
-                    let spp = self.soft_spp;
-                    (
-                        crate::soft::soft_reference(scene, camera, self.size, spp)?,
-                        spp,
-                        "soft",
-                    )
-                }
-                Against::Ao | Against::Sky | Against::SkyBounce => {
-                    let spp = self.ao_spp;
-                    let quantity = against.ambient_quantity().ok_or("an ambient reference")?;
-                    (
-                        crate::ao::ao_reference(scene, camera, self.size, quantity, spp)?,
-                        spp,
-                        match against {
-                            Against::Sky => "sky",
-                            Against::SkyBounce => "sky-bounce",
-                            _ => "ao",
-                        },
-                    )
-                }
-                Against::Hard => (hard_reference(scene, camera, self.size)?, 1, "hard"),
+            let spp = match against {
+                Against::Hard => 1,
+                Against::Soft => self.soft_spp,
+                Against::Ambient(_) => self.ao_spp,
             };
-            let file = format!(
-                "reference-{what}-{light}-{}.png",
-                crate::technique::file_stem(view)
-            );
+            let image = against
+                .reference(scene, camera, self.size, spp)
+                .map_err(|e| e.to_string())?;
+            let file = format!("reference-{what}-{light}-{}.png", file_stem(view));
             // AO is shown as the sky's visibility, 1 - AO, as the rows show it.
-            let shown: Vec<f32> = if against == Against::Ao {
+            let shown: Vec<f32> = if what == "ao" {
                 sky_visibility(&image.value)
             } else {
                 image.value.clone()
@@ -829,7 +399,7 @@ fn overdraw_panels(
             cc_culling,
             ..gnomon_gpu::StencilVolumeSettings::default()
         };
-        match crate::technique::overdraw(gpu, scene, camera, options.size, &settings) {
+        match crate::debug_view::overdraw(gpu, scene, camera, options.size, &settings) {
             Ok(picture) => {
                 write_png(
                     &options.out.join(file),
@@ -845,13 +415,13 @@ fn overdraw_panels(
                     image: Some(file.into()),
                 });
             }
-            Err(crate::technique::RowError::Unsupported(e)) => panels.push(Panel {
+            Err(RowError::Unsupported(e)) => panels.push(Panel {
                 group: Group::Volumes,
                 title: title.into(),
                 text: Some(format!("not rendered: {e}")),
                 image: None,
             }),
-            Err(crate::technique::RowError::Failed(e)) => return Err(e),
+            Err(RowError::Failed(e)) => return Err(e),
         }
     }
     Ok(panels)
@@ -903,7 +473,7 @@ fn panels(
             &gnomon_gpu::Technique::ShadowMap(settings.clone()),
         ) {
             Ok(image) => {
-                let rgb = crate::technique::debug_colours(settings.output, &image.value);
+                let rgb = crate::debug_view::debug_colours(settings.output, &image.value);
                 let file = format!("debug-{debug}.png");
                 write_png(
                     &options.out.join(&file),
@@ -980,7 +550,7 @@ fn measure_row(
     ) {
         Ok((seen, cost, images)) => {
             row.status = Status::Measured;
-            row.metrics = seen.metrics;
+            row.metrics = seen.hard;
             row.soft = seen.soft;
             row.notes = seen.notes;
             row.cost = Some(cost);
@@ -1006,14 +576,14 @@ fn measure_parts(
     view: &str,
     camera: &Camera,
     baseline: &mut Option<f64>,
-) -> Result<(Seen, Cost, Images), RowError> {
+) -> Result<(Measurement, Cost, Images), RowError> {
     let size = options.size;
     let soft = spec.method.is_soft() || spec.method.is_ao();
     let (reference, reference_file) =
-        references.get(Against::of(&spec.method), light, scene, view, camera)?;
+        references.get(Against::of(&spec.method, scene), light, scene, view, camera)?;
     let reference_file = reference_file.clone();
-    let seen = measure_visibility(gpu, scene, camera, size, &spec.method, reference)?;
-    let stem = crate::technique::file_stem(&spec.name);
+    let seen = crate::measure::measure(gpu, scene, camera, size, &spec.method, reference)?;
+    let stem = file_stem(&spec.name);
     let dir = options.out.as_path();
     let images = Images {
         shaded: format!("{stem}-shaded.png"),

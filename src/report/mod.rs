@@ -8,11 +8,13 @@
 //! measures every row the same way. A technique joins the report by adding its rows there.
 
 pub mod measure;
+pub mod model;
 pub mod page;
 pub mod rows;
 pub mod text;
 
-pub use rows::{AO_RADIUS, Method, RowSpec, ao_rows, default_rows, rows, soft_rows, volume_rows};
+pub use crate::measure::Method;
+pub use rows::{AO_RADIUS, RowSpec, ao_rows, default_rows, rows, soft_rows, volume_rows};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 

@@ -29,14 +29,14 @@ pub fn escape(text: &str) -> String {
 pub fn group_id(group: Group) -> String {
     format!(
         "group-{}",
-        crate::technique::file_stem(&format!("{group:?}"))
+        crate::image_io::file_stem(&format!("{group:?}"))
     )
 }
 
 /// The element id of a row.
 #[must_use]
 pub fn row_id(row: &Row) -> String {
-    format!("row-{}", crate::technique::file_stem(&row.name))
+    format!("row-{}", crate::image_io::file_stem(&row.name))
 }
 
 const STYLE: &str = r#"
