@@ -84,7 +84,7 @@ pub fn technique(
             ..base.clone()
         }),
         SoftKind::Pcss(size) | SoftKind::ContactHardening(size) => {
-            let proxy = area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
+            let proxy = area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
             let light_size = size.unwrap_or_else(|| proxy.area.size_world());
             if !(light_size.is_finite() && light_size > 0.0) {
                 return Err(format!("--light-size {light_size} must be positive"));
@@ -111,7 +111,7 @@ pub fn technique(
             })
         }
         SoftKind::Backprojection { grid } => {
-            let proxy = area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
+            let proxy = area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
             let area = proxy.area;
             // A disk (or a sphere, seen along the light's normal) as the square of its area.
             let half_extents = match area.shape {
@@ -145,7 +145,7 @@ pub fn technique(
             Technique::PenumbraWedges(*settings)
         }
         SoftKind::Smoothies(settings) => {
-            area_light_proxy(scene, camera).map_err(|e| e.to_string())?;
+            area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
             Technique::Smoothies(*settings)
         }
         SoftKind::Vsm { blur, bleed } | SoftKind::Evsm { blur, bleed } => {
@@ -189,4 +189,13 @@ pub fn technique(
             })
         }
     })
+}
+
+/// `scene`'s main light, its first.
+fn main_light(scene: &Scene) -> Result<gnomon_geometry::scene::SceneLight, String> {
+    scene
+        .lights
+        .first()
+        .copied()
+        .ok_or_else(|| "the scene has no light".to_string())
 }

@@ -317,7 +317,8 @@ pub fn render_frame_with(
     let deferred = settings.path == ShadingPath::Deferred;
     let caps = gpu.capabilities();
     caps.check_frame_size(size)?;
-    let light = shading_light(scene, camera)?;
+    let main = crate::techniques::main_scene_light(scene)?;
+    let light = shading_light(&main, scene, camera)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),
         eye: camera.eye,
@@ -357,11 +358,13 @@ pub fn render_frame_with(
                 device,
                 capabilities: caps,
                 scene,
+                light: main,
                 size,
                 deferred,
             };
             let inputs = FrameInputs {
                 scene,
+                light: main,
                 camera,
                 time: 0.0,
             };

@@ -119,7 +119,7 @@ pub use techniques::{
     FrameTargets, FrameTechnique, MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition,
     PassBody, PenumbraWedgeSettings, Prepare, Recorder, SampleTechnique, ShadowMapSettings,
     SilhouetteSource, StencilVolumeSettings, Technique, VolumeMode, VolumeStats, VsmSettings,
-    WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, prepare,
+    WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, main_scene_light, prepare,
     render_stencil_overdraw, render_visibility,
 };
 pub use techniques::{

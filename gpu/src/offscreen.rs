@@ -61,11 +61,13 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
     ) -> Result<Self, GpuError> {
         let caps = gpu.capabilities();
         caps.check_frame_size(size)?;
+        let light = crate::techniques::main_scene_light(scene)?;
         gpu.scoped(|device| -> Result<Self, GpuError> {
             let technique = make(&Prepare {
                 device,
                 capabilities: caps,
                 scene,
+                light,
                 size,
                 deferred: false,
             })?;

@@ -488,30 +488,14 @@ impl GpuScene {
     }
 }
 
-/// The scene's directional main light, after validating the scene.
-pub(crate) fn main_direction(scene: &Scene) -> Result<glam::Vec3, GpuError> {
-    scene
-        .validate()
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    match scene.lights.first().copied() {
-        Some(SceneLight::Hard(Light::Directional { direction })) => Ok(direction),
-        _ => Err(GpuError::InvalidArgument(
-            "this renderer needs a directional main light".into(),
-        )),
-    }
-}
-
-/// The scene's hard main light (directional, spot or point), after validating the scene.
-pub(crate) fn main_light(scene: &Scene) -> Result<Light, GpuError> {
-    scene
-        .validate()
-        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
-    match scene.lights.first().copied() {
-        Some(SceneLight::Hard(light)) => Ok(light),
-        _ => Err(GpuError::InvalidArgument(
-            "shadow maps need a hard main light (directional, spot or point), not an area light"
-                .into(),
-        )),
+/// The direction of travel of the directional light `light`, or an error naming `what`
+/// needs one.
+pub(crate) fn directional(light: &SceneLight, what: &str) -> Result<glam::Vec3, GpuError> {
+    match light {
+        SceneLight::Hard(Light::Directional { direction }) => Ok(*direction),
+        _ => Err(GpuError::InvalidArgument(format!(
+            "{what} need a directional main light"
+        ))),
     }
 }
 

@@ -59,11 +59,7 @@ fn drive(
     let mut pictures = Vec::new();
     let mut after_first = None;
     for (k, (s, c)) in frames.iter().enumerate() {
-        let inputs = FrameInputs {
-            scene: s,
-            camera: c,
-            time: k as f32 / 30.0,
-        };
+        let inputs = FrameInputs::new(s, c, k as f32 / 30.0).unwrap();
         pictures.push(
             moving
                 .render(gpu, &inputs)
@@ -85,11 +81,7 @@ fn drive(
     }
     drop(moving);
     for (k, ((s, c), moved)) in frames.iter().zip(&pictures).enumerate() {
-        let inputs = FrameInputs {
-            scene: s,
-            camera: c,
-            time: k as f32 / 30.0,
-        };
+        let inputs = FrameInputs::new(s, c, k as f32 / 30.0).unwrap();
         let fresh = VisibilityRenderer::new(gpu, s, SIZE, technique)
             .and_then(|mut r| r.render(gpu, &inputs))
             .unwrap_or_else(|e| panic!("{name}, fresh frame {k}: {e}"));
@@ -258,11 +250,7 @@ fn a_baked_technique_refuses_a_moved_instance() {
     let (first, camera) = frame(0, directional);
     let (moved, _) = frame(FRAMES - 1, directional);
     let mut r = VisibilityRenderer::new(&gpu, &first, SIZE, &baked).unwrap();
-    let inputs = |scene| FrameInputs {
-        scene,
-        camera: &camera,
-        time: 0.0,
-    };
+    let inputs = |scene| FrameInputs::new(scene, &camera, 0.0).unwrap();
     r.render(&gpu, &inputs(&first)).unwrap();
     let e = r.render(&gpu, &inputs(&moved)).unwrap_err().to_string();
     assert!(e.contains("instance 3 moved"), "{e}");
@@ -284,11 +272,7 @@ fn a_frame_laid_out_otherwise_is_refused() {
     let e = r
         .render(
             &gpu,
-            &FrameInputs {
-                scene: &fewer,
-                camera: &camera,
-                time: 0.0,
-            },
+            &FrameInputs::new(&fewer, &camera, 0.0).unwrap(),
         )
         .unwrap_err()
         .to_string();

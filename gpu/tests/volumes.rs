@@ -34,11 +34,7 @@ fn the_two_pass_count_is_the_two_sided_count() {
             .map(|t| VisibilityRenderer::new(&gpu, &first, common::SIZE, &t).unwrap());
             for k in 0..FRAMES {
                 let (scene, camera) = frame(k, light);
-                let inputs = FrameInputs {
-                    scene: &scene,
-                    camera: &camera,
-                    time: 0.0,
-                };
+                let inputs = FrameInputs::new(&scene, &camera, 0.0).unwrap();
                 let [one, two] = &mut renderers;
                 let (one, two) = (
                     one.render(&gpu, &inputs).unwrap(),

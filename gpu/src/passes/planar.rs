@@ -5,7 +5,8 @@
 
 use crate::error::GpuError;
 use crate::kit::uniform_entry;
-use crate::scene::{GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
+use crate::scene::{
+    directional,GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
 use gnomon_geometry::scene::{Scene, SceneLight};
@@ -39,7 +40,8 @@ pub struct PlanarPass {
 }
 
 impl PlanarPass {
-    /// Prepares flat shadows of the directional main light of scenes laid out as `scene`:
+    /// Prepares flat shadows of the directional main light `light` of scenes laid out as
+    /// `scene`:
     /// instance `receiver` is the receiver, lying on `plane` (`(n, d)` with `n·p + d = 0`,
     /// `n` toward the light); the projected shadows are drawn `lift` world units above it,
     /// against depth fighting, into a visibility target of `visibility_format` (see
@@ -52,6 +54,7 @@ impl PlanarPass {
         device: &wgpu::Device,
         visibility_format: wgpu::TextureFormat,
         scene: &Scene,
+        light: &SceneLight,
         receiver: usize,
         plane: Vec4,
         lift: f32,
@@ -65,7 +68,7 @@ impl PlanarPass {
         let n = plane.truncate().normalize_or_zero();
         let lifted = n.extend(plane.w / plane.truncate().length().max(f32::MIN_POSITIVE) - lift);
         // The light's kind is the layout's: checked now, so that bad settings fail here.
-        Self::plane_from_world(scene, lifted)?;
+        Self::plane_from_world(light, lifted)?;
         let shader = scene_shader(
             device,
             "gnomon planar.wgsl",
@@ -154,21 +157,23 @@ impl PlanarPass {
 
     /// The projection onto the lifted plane from `scene`'s directional main light, and the
     /// unit direction toward the light.
-    fn plane_from_world(scene: &Scene, lifted: Vec4) -> Result<(glam::Mat4, Vec3), GpuError> {
-        let Some(SceneLight::Hard(light @ Light::Directional { direction })) =
-            scene.lights.first().copied()
-        else {
-            return Err(GpuError::InvalidArgument(
-                "planar shadows here need a directional main light".into(),
-            ));
-        };
+    fn plane_from_world(
+        light: &SceneLight,
+        lifted: Vec4,
+    ) -> Result<(glam::Mat4, Vec3), GpuError> {
+        let direction = directional(light, "planar shadows here")?;
+        let light = Light::Directional { direction };
         let m = planar_shadow_matrix(lifted, light.homogeneous())
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
         Ok((m, -direction))
     }
 
-    fn uniform(scene: &Scene, camera: &Camera, lifted: Vec4) -> Result<PlanarUniform, GpuError> {
-        let (m, toward) = Self::plane_from_world(scene, lifted)?;
+    fn uniform(
+        light: &SceneLight,
+        camera: &Camera,
+        lifted: Vec4,
+    ) -> Result<PlanarUniform, GpuError> {
+        let (m, toward) = Self::plane_from_world(light, lifted)?;
         Ok(PlanarUniform {
             clip_from_world: camera.clip_from_world().to_cols_array_2d(),
             plane_from_world: m.to_cols_array_2d(),
@@ -177,8 +182,8 @@ impl PlanarPass {
         })
     }
 
-    /// Sets the frame's main light (from `scene`, laid out as the prepared one) and
-    /// camera, for the next [`record`](Self::record).
+    /// Sets the frame's main light (a directional light, as the prepared one) and camera,
+    /// for the next [`record`](Self::record).
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] when the main light is not directional, or lies in
@@ -186,10 +191,10 @@ impl PlanarPass {
     pub fn update(
         &self,
         queue: &wgpu::Queue,
-        scene: &Scene,
+        light: &SceneLight,
         camera: &Camera,
     ) -> Result<(), GpuError> {
-        let uniform = Self::uniform(scene, camera, self.plane)?;
+        let uniform = Self::uniform(light, camera, self.plane)?;
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
         Ok(())
     }

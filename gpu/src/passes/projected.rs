@@ -5,13 +5,13 @@
 
 use crate::error::{GpuError, SettingError};
 use crate::kit::{CAMERA_DEPTH_FORMAT, texture_entry, uniform_entry};
-use crate::scene::main_direction;
+use crate::scene::directional;
 use crate::scene::{
     GpuScene, clearing_pass, depth_state, one_group_layout, scene_pipeline, scene_shader,
 };
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
-use gnomon_geometry::scene::Scene;
+use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::Camera;
 
 /// The projected texture's format.
@@ -46,7 +46,7 @@ pub struct ProjectedTexturePass {
 }
 
 impl ProjectedTexturePass {
-    /// Prepares the technique for the directional main light of scenes laid out as
+    /// Prepares the technique for the directional main light `light` of scenes laid out as
     /// `scene`: instances `receivers` receive, every other caster occludes, into a
     /// `resolution`² texture, writing visibility of `visibility_format` (see
     /// [`crate::VISIBILITY_FORMATS`]). Each frame's light, camera and light matrix are
@@ -58,10 +58,14 @@ impl ProjectedTexturePass {
         device: &wgpu::Device,
         visibility_format: wgpu::TextureFormat,
         scene: &Scene,
+        light: &SceneLight,
         receivers: &[usize],
         resolution: u32,
     ) -> Result<Self, GpuError> {
-        main_direction(scene)?;
+        scene
+            .validate()
+            .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+        directional(light, "projected-texture shadows")?;
         if let Some(&r) = receivers.iter().find(|&&r| r >= scene.instances.len()) {
             return Err(GpuError::InvalidArgument(format!("no instance {r}")));
         }
@@ -197,8 +201,8 @@ impl ProjectedTexturePass {
         })
     }
 
-    /// Sets the frame's main light (from `scene`, laid out as the prepared one), camera
-    /// and the light's `light_clip_from_world`, for the next records.
+    /// Sets the frame's main light (a directional light, as the prepared one), camera and
+    /// the light's `light_clip_from_world`, for the next records.
     ///
     /// # Errors
     /// [`GpuError::InvalidArgument`] for a main light that is not directional, or a light
@@ -206,11 +210,11 @@ impl ProjectedTexturePass {
     pub fn update(
         &mut self,
         queue: &wgpu::Queue,
-        scene: &Scene,
+        light: &SceneLight,
         camera: &Camera,
         light_clip_from_world: Mat4,
     ) -> Result<(), GpuError> {
-        let direction = main_direction(scene)?;
+        let direction = directional(light, "projected-texture shadows")?;
         if !light_clip_from_world.is_finite() {
             return Err(GpuError::InvalidArgument(
                 "the light matrix is not finite".into(),

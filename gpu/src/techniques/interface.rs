@@ -11,7 +11,7 @@ use crate::error::GpuError;
 use crate::kit::render_target;
 use crate::passes::deferred::GBuffer;
 use crate::scene::GpuScene;
-use gnomon_geometry::scene::Scene;
+use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::Camera;
 
 /// What a technique is prepared for, once. The device and capabilities are the context's;
@@ -26,6 +26,12 @@ pub struct Prepare<'a> {
     pub capabilities: &'a Capabilities,
     /// The scene whose layout every frame keeps (validated by the technique).
     pub scene: &'a Scene,
+    /// The main light the technique draws the shadows of, resolved once by the caller
+    /// ([`main_scene_light`]): its kind is the layout's; each frame's stands in
+    /// [`FrameInputs::light`]. A technique never reads `scene.lights` for it, so that a
+    /// caller can stand another light in (accumulation's samples, penumbra wedges' centre)
+    /// without copying the scene.
+    pub light: SceneLight,
     /// The frame's size, pixels.
     pub size: (u32, u32),
     /// The frame is deferred: [`FrameTargets::gbuffer`] will hold its G-buffer, which a
@@ -57,10 +63,49 @@ pub struct FrameInputs<'a> {
     /// and instances, lights of the same kinds): its instance transforms and lights may
     /// move.
     pub scene: &'a Scene,
+    /// This frame's main light, of the prepared light's kind (the scene's first light, or
+    /// one a caller stands in for it).
+    pub light: SceneLight,
     /// The camera.
     pub camera: &'a Camera,
     /// Seconds since the first frame.
     pub time: f32,
+}
+
+impl<'a> FrameInputs<'a> {
+    /// The frame of `scene` (its first light as the main light) through `camera` at
+    /// `time`.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidArgument`] for a scene without a light.
+    pub fn new(scene: &'a Scene, camera: &'a Camera, time: f32) -> Result<Self, GpuError> {
+        Ok(Self {
+            scene,
+            light: first_light(scene)?,
+            camera,
+            time,
+        })
+    }
+}
+
+fn first_light(scene: &Scene) -> Result<SceneLight, GpuError> {
+    scene
+        .lights
+        .first()
+        .copied()
+        .ok_or_else(|| GpuError::InvalidArgument("the scene has no light".into()))
+}
+
+/// `scene`'s main light, its first, after validating the scene: what [`Prepare::light`]
+/// holds.
+///
+/// # Errors
+/// [`GpuError::InvalidArgument`] for an invalid scene or one without a light.
+pub fn main_scene_light(scene: &Scene) -> Result<SceneLight, GpuError> {
+    scene
+        .validate()
+        .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
+    first_light(scene)
 }
 
 /// What a technique records into, each frame: owned by the caller.

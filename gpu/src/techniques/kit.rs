@@ -5,7 +5,6 @@
 
 use crate::error::GpuError;
 use crate::lookup::FrameLight;
-use crate::scene::main_light;
 use glam::Vec3;
 use gnomon_geometry::scene::{Scene, SceneLight};
 use gnomon_shadowmath::{Aabb, AreaLight, Camera, Frustum, Light, Projection};
@@ -48,8 +47,6 @@ pub(crate) fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
 /// An area light seen as a spot light: see [`area_light_proxy`].
 #[derive(Debug, Clone)]
 pub struct AreaProxy {
-    /// The scene with the spot light as its main light.
-    pub scene: Scene,
     /// The area light it stands for.
     pub area: AreaLight,
     /// The spot light at the area light's centre.
@@ -59,17 +56,21 @@ pub struct AreaProxy {
     pub nearest_caster: f32,
 }
 
-/// The proxy of `scene`'s area main light for `camera`: a spot light at the light's centre,
-/// aimed at the centroid of the part of the scene's box the camera sees, its cone just wide
-/// enough for all of it (at most 80° half angle). One perspective map from it serves PCF
-/// and PCSS; its cone, the shading.
+/// The proxy of the area light `light` of `scene` for `camera`: a spot light at the light's
+/// centre, aimed at the centroid of the part of the scene's box the camera sees, its cone
+/// just wide enough for all of it (at most 80° half angle). One perspective map from it
+/// serves PCF and PCSS; its cone, the shading.
 ///
 /// # Errors
-/// [`GpuError::InvalidArgument`] when the main light is not an area light, or the scene is
+/// [`GpuError::InvalidArgument`] when the light is not an area light, or the scene is
 /// empty or lies behind the light.
-pub fn area_light_proxy(scene: &Scene, camera: &Camera) -> Result<AreaProxy, GpuError> {
+pub fn area_light_proxy(
+    light: &SceneLight,
+    scene: &Scene,
+    camera: &Camera,
+) -> Result<AreaProxy, GpuError> {
     let bad = |m: &str| GpuError::InvalidArgument(m.to_string());
-    let Some(SceneLight::Area(area)) = scene.lights.first().copied() else {
+    let SceneLight::Area(area) = *light else {
         return Err(bad("soft shadows need an area main light"));
     };
     let bounds = scene_bounds(scene).ok_or_else(|| bad("the scene has no vertices"))?;
@@ -93,8 +94,6 @@ pub fn area_light_proxy(scene: &Scene, camera: &Camera) -> Result<AreaProxy, Gpu
         .fold(0.0_f32, f32::max);
     let half = (widest + 1f32.to_radians()).clamp(1f32.to_radians(), 80f32.to_radians());
     let spot = Light::spot(area.centre, axis, half).map_err(|e| bad(&e.to_string()))?;
-    let mut proxy = scene.clone();
-    proxy.lights[0] = SceneLight::Hard(spot);
     let casters = Aabb::from_points(scene.instances.iter().filter(|i| i.caster).flat_map(|i| {
         scene.meshes[i.mesh]
             .positions()
@@ -104,24 +103,32 @@ pub fn area_light_proxy(scene: &Scene, camera: &Camera) -> Result<AreaProxy, Gpu
     .unwrap_or(bounds);
     let nearest = area.centre.clamp(casters.min, casters.max);
     Ok(AreaProxy {
-        scene: proxy,
         area,
         spot,
         nearest_caster: area.centre.distance(nearest).max(1e-3),
     })
 }
 
-/// The light a frame of `scene` shades with: the main light, or an area main light's proxy
-/// spot light (see [`area_light_proxy`]).
+/// The light a frame of `scene` shades with: its main light `light`, or an area light's
+/// proxy spot light (see [`area_light_proxy`]).
 pub(crate) fn shading_light(
+    light: &SceneLight,
     scene: &Scene,
     camera: &Camera,
-) -> Result<gnomon_shadowmath::Light, GpuError> {
-    match scene.lights.first() {
-        Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
-            Ok(area_light_proxy(scene, camera)?.spot)
-        }
-        _ => main_light(scene),
+) -> Result<Light, GpuError> {
+    match light {
+        SceneLight::Area(_) => Ok(area_light_proxy(light, scene, camera)?.spot),
+        SceneLight::Hard(l) => Ok(*l),
+    }
+}
+
+/// The hard light `light` is, or an error naming `what` needs one.
+pub(crate) fn hard_light(light: &SceneLight, what: &str) -> Result<Light, GpuError> {
+    match light {
+        SceneLight::Hard(l) => Ok(*l),
+        SceneLight::Area(_) => Err(GpuError::InvalidArgument(format!(
+            "{what} need a hard main light (directional, spot or point), not an area light"
+        ))),
     }
 }
 

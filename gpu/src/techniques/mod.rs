@@ -33,6 +33,7 @@ pub use baked_ao::{
 pub use diagnostics::{Diagnostics, SmoothieStats, VolumeStats, WedgeStats};
 pub use interface::{
     EncoderRecorder, FrameInputs, FrameTargets, FrameTechnique, PassBody, Prepare, Recorder,
+    main_scene_light,
 };
 pub use kit::{AreaProxy, area_light_proxy};
 pub use shadow_map_settings::{CascadeSettings, Partition, ShadowMapSettings};
@@ -223,10 +224,6 @@ pub fn render_visibility(
 ) -> Result<Visibility, GpuError> {
     VisibilityRenderer::new(gpu, scene, size, technique)?.render(
         gpu,
-        &FrameInputs {
-            scene,
-            camera,
-            time: 0.0,
-        },
+        &FrameInputs::new(scene, camera, 0.0)?,
     )
 }

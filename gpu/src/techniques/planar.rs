@@ -25,6 +25,7 @@ impl Planar {
             at.device,
             at.capabilities.visibility_format,
             at.scene,
+            &at.light,
             receiver,
             plane,
             PLANAR_LIFT,
@@ -41,7 +42,7 @@ impl FrameTechnique for Planar {
         queue: &wgpu::Queue,
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
-        self.pass.update(queue, frame.scene, frame.camera)
+        self.pass.update(queue, &frame.light, frame.camera)
     }
 
     fn record(

@@ -6,7 +6,8 @@ use super::shadow_map::{ShadowMapSettings, fit_for_camera};
 use crate::error::GpuError;
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::passes::projected::ProjectedTexturePass;
-use crate::scene::main_direction;
+use crate::scene::directional;
+use gnomon_geometry::scene::SceneLight;
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
@@ -27,6 +28,7 @@ impl Projected {
             at.device,
             at.capabilities.visibility_format,
             at.scene,
+            &at.light,
             receivers,
             resolution,
         )?;
@@ -46,8 +48,8 @@ impl FrameTechnique for Projected {
         queue: &wgpu::Queue,
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
-        let m = projected_light_matrix(frame.scene, frame.camera, self.resolution)?;
-        self.pass.update(queue, frame.scene, frame.camera, m)
+        let m = projected_light_matrix(frame.scene, &frame.light, frame.camera, self.resolution)?;
+        self.pass.update(queue, &frame.light, frame.camera, m)
     }
 
     fn record(
@@ -71,10 +73,11 @@ impl FrameTechnique for Projected {
 /// focused shadow map (tight, unwarped) of `resolution` texels.
 pub(crate) fn projected_light_matrix(
     scene: &Scene,
+    light: &SceneLight,
     camera: &Camera,
     resolution: u32,
 ) -> Result<Mat4, GpuError> {
-    let direction = main_direction(scene)?;
+    let direction = directional(light, "projected-texture shadows")?;
     let light = gnomon_shadowmath::Light::Directional { direction };
     let settings = ShadowMapSettings {
         focus: FocusOptions {

@@ -4,7 +4,7 @@
 
 use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
-use super::kit::{area_light_proxy, frame_light, scene_bounds, view_range};
+use super::kit::{frame_light, scene_bounds, shading_light, view_range};
 pub(crate) use super::shadow_map_settings::{Partition, ShadowMapSettings};
 use crate::capabilities::Capabilities;
 use crate::error::{GpuError, SettingError};
@@ -12,7 +12,7 @@ use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{LightKind, MAX_CASCADES, VisibilityFrame, VisibilityOutput};
 use crate::passes::shadow_depth::{ShadowDepthPass, ShadowMapArray};
 use crate::passes::visibility::VisibilityPass;
-use crate::scene::main_light;
+use gnomon_geometry::scene::SceneLight;
 use gnomon_geometry::scene::Scene;
 use gnomon_shadowmath::partition::fit_face_partition;
 use gnomon_shadowmath::{
@@ -165,9 +165,9 @@ impl ShadowMapTechnique {
         settings.filter.validate()?;
         // An area main light is seen through its proxy spot light (fitted each frame): one
         // perspective map from its centre, for PCF and PCSS.
-        let kind = match at.scene.lights.first() {
-            Some(gnomon_geometry::scene::SceneLight::Area(_)) => LightKind::Spot,
-            _ => main_light(at.scene)?.into(),
+        let kind = match at.light {
+            SceneLight::Area(_) => LightKind::Spot,
+            SceneLight::Hard(light) => light.into(),
         };
         if settings.filter.searches_blockers() && kind != LightKind::Spot {
             return Err(GpuError::InvalidArgument(
@@ -287,14 +287,8 @@ impl FrameTechnique for ShadowMapTechnique {
         _queue: &wgpu::Queue,
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
-        let proxy = match frame.scene.lights.first() {
-            Some(gnomon_geometry::scene::SceneLight::Area(_)) => {
-                Some(area_light_proxy(frame.scene, frame.camera)?)
-            }
-            _ => None,
-        };
-        let scene = proxy.as_ref().map_or(frame.scene, |p| &p.scene);
-        let light = main_light(scene)?;
+        let scene = frame.scene;
+        let light = shading_light(&frame.light, scene, frame.camera)?;
         let fitted = fit_for_camera(scene, frame.camera, &light, &self.settings)?;
         if fitted.maps.len() > self.layers as usize {
             return Err(GpuError::InvalidArgument(format!(

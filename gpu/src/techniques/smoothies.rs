@@ -100,7 +100,7 @@ impl Smoothies {
             )
             .into());
         }
-        let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
+        let SceneLight::Area(area) = at.light else {
             return Err(bad("smoothies need an area main light".into()));
         };
         let mut casters = Vec::new();
@@ -169,7 +169,7 @@ impl Smoothies {
     /// width, and the casters of instances that moved.
     fn take_frame(&mut self, frame: &FrameInputs<'_>) -> Result<(), GpuError> {
         let bad = |m: String| GpuError::InvalidArgument(m);
-        let proxy = area_light_proxy(frame.scene, frame.camera)?;
+        let proxy = area_light_proxy(&frame.light, frame.scene, frame.camera)?;
         let Light::Spot {
             half_angle_radians, ..
         } = proxy.spot

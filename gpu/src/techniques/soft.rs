@@ -104,15 +104,15 @@ pub(crate) struct Accumulation {
     sample_target: wgpu::Texture,
     /// The hard technique, updated to each sample's light in turn.
     hard: Box<dyn FrameTechnique>,
-    /// This frame's scene with the proxy's light in place of the area light, and the
-    /// camera: each sample replaces the light.
-    frame: Option<(Scene, AreaLight, Light, Camera)>,
-    /// The inputs the running sum is of: a progressive sum restarts when they change.
-    summed: Option<(
-        Camera,
-        Vec<SceneLight>,
-        Vec<gnomon_geometry::scene::Instance>,
-    )>,
+    /// The scene the samples are drawn of: the prepared layout, copied once, its
+    /// instances kept in step with the frame's (`record` has no scene of its own).
+    scene: Scene,
+    /// This frame's area light, its proxy spot light and the camera: each sample stands
+    /// its own light in for the area light.
+    frame: Option<(AreaLight, Light, Camera)>,
+    /// The camera and light the running sum is of (its instances are `scene`'s): a
+    /// progressive sum restarts when they change.
+    summed: Option<(Camera, SceneLight)>,
     /// Progressive mode's samples per frame.
     per_frame: Option<u32>,
     /// Whether the samples' passes go in debug groups ([`crate::Capabilities`]).
@@ -138,7 +138,7 @@ impl Accumulation {
             1,
             MAX_ACCUMULATION_SAMPLES,
         )?;
-        let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
+        let SceneLight::Area(area) = at.light else {
             return Err(bad("soft shadows need an area main light".into()));
         };
         if let Some(n) = settings.per_frame {
@@ -179,20 +179,16 @@ impl Accumulation {
         // a spot light (the area light through its proxy) or a point light.
         let hard: Box<dyn FrameTechnique> = match &settings.sample {
             SampleTechnique::ShadowMap(s) => Box::new(ShadowMapTechnique::prepare(at, s)?),
-            SampleTechnique::StencilVolume(s) => {
-                let mut layout = at.scene.clone();
-                layout.lights[0] = SceneLight::Hard(
-                    Light::point(area.centre)
-                        .map_err(|e| bad(format!("light sample {}: {e}", area.centre)))?,
-                );
-                Box::new(StencilVolumes::prepare(
-                    &Prepare {
-                        scene: &layout,
-                        ..*at
-                    },
-                    s,
-                )?)
-            }
+            SampleTechnique::StencilVolume(s) => Box::new(StencilVolumes::prepare(
+                &Prepare {
+                    light: SceneLight::Hard(
+                        Light::point(area.centre)
+                            .map_err(|e| bad(format!("light sample {}: {e}", area.centre)))?,
+                    ),
+                    ..*at
+                },
+                s,
+            )?),
         };
         Ok(Self {
             strata,
@@ -204,6 +200,7 @@ impl Accumulation {
             ],
             sample_target: target("gnomon accumulation sample"),
             hard,
+            scene: at.scene.clone(),
             frame: None,
             summed: None,
             per_frame: settings.per_frame,
@@ -254,21 +251,17 @@ impl FrameTechnique for Accumulation {
         _queue: &wgpu::Queue,
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
-        let proxy = area_light_proxy(frame.scene, frame.camera)?;
-        let same = self.summed.as_ref().is_some_and(|(c, lights, instances)| {
-            c == frame.camera
-                && *lights == frame.scene.lights
-                && *instances == frame.scene.instances
-        });
-        if !same {
-            self.done = 0;
-            self.summed = Some((
-                *frame.camera,
-                frame.scene.lights.clone(),
-                frame.scene.instances.clone(),
-            ));
+        let proxy = area_light_proxy(&frame.light, frame.scene, frame.camera)?;
+        let moved = self.scene.instances != frame.scene.instances;
+        if moved {
+            self.scene.instances.clone_from(&frame.scene.instances);
         }
-        self.frame = Some((proxy.scene, proxy.area, proxy.spot, *frame.camera));
+        let now = (*frame.camera, frame.light);
+        if moved || self.summed != Some(now) {
+            self.done = 0;
+            self.summed = Some(now);
+        }
+        self.frame = Some((proxy.area, proxy.spot, *frame.camera));
         Ok(())
     }
 
@@ -309,7 +302,7 @@ impl Accumulation {
         let sums = [view(&self.sums[0]), view(&self.sums[1])];
         let n = self.strata.len();
         let sample_view = view(&self.sample_target);
-        let Some((mut scene, area, spot, camera)) = self.frame.take() else {
+        let Some((area, spot, camera)) = self.frame.take() else {
             return Err(super::shadow_map::not_updated());
         };
         // Every sample each frame, or the next batch of a progressive sum.
@@ -321,7 +314,7 @@ impl Accumulation {
         // The running sum starts at 0: the first step adds the first sample to itself
         // weighted 0.
         for k in start..end {
-            scene.lights[0] = SceneLight::Hard(self.sample_light(&area, &spot, k)?);
+            let light = SceneLight::Hard(self.sample_light(&area, &spot, k)?);
             let mut sub = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("gnomon accumulation sample"),
             });
@@ -330,7 +323,8 @@ impl Accumulation {
                 ..*targets
             };
             let inputs = FrameInputs {
-                scene: &scene,
+                scene: &self.scene,
+                light,
                 camera: &camera,
                 time: 0.0,
             };
@@ -356,7 +350,7 @@ impl Accumulation {
                     .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
             }
         }
-        self.frame = Some((scene, area, spot, camera));
+        self.frame = Some((area, spot, camera));
         Ok(())
     }
 }

@@ -18,7 +18,7 @@ use crate::error::{GpuError, SettingError};
 use crate::lookup::FrameLight;
 use crate::passes::silhouette::GpuSilhouettePass;
 use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
-use crate::scene::main_light;
+use super::kit::hard_light;
 use crate::techniques::kit::{frame_light, scene_bounds, view_range};
 use glam::{Mat4, Vec4};
 use gnomon_geometry::Mesh;
@@ -179,7 +179,7 @@ impl StencilVolumes {
     ) -> Result<Self, GpuError> {
         let caps = at.capabilities;
         let scene = at.scene;
-        let light = main_light(scene)?;
+        let light = hard_light(&at.light, "stencil volumes")?;
         VolumeLight::from(light)
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
@@ -296,7 +296,7 @@ impl StencilVolumes {
     ) -> Result<(), GpuError> {
         let bad = |e: String| GpuError::InvalidArgument(e);
         let (scene, camera, settings) = (frame.scene, frame.camera, self.settings);
-        let light = main_light(scene)?;
+        let light = hard_light(&frame.light, "stencil volumes")?;
         let volume_light = VolumeLight::from(light)
             .validate()
             .map_err(|e| GpuError::InvalidArgument(e.to_string()))?;
@@ -743,19 +743,12 @@ pub fn render_stencil_overdraw(
             device,
             capabilities: caps,
             scene,
+            light: crate::techniques::main_scene_light(scene)?,
             size,
             deferred: false,
         };
         let mut volumes = StencilVolumes::prepare(&at, settings)?;
-        volumes.update(
-            device,
-            gpu.queue(),
-            &FrameInputs {
-                scene,
-                camera,
-                time: 0.0,
-            },
-        )?;
+        volumes.update(device, gpu.queue(), &FrameInputs::new(scene, camera, 0.0)?)?;
         volumes.build_volumes(gpu.device(), gpu.queue())?;
         volumes.pass.write_frame(
             gpu.queue(),

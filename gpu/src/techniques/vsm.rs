@@ -126,10 +126,7 @@ impl Vsm {
                         .into(),
             });
         };
-        if matches!(
-            at.scene.lights.first(),
-            Some(SceneLight::Hard(Light::Point { .. }))
-        ) {
+        if matches!(at.light, SceneLight::Hard(Light::Point { .. })) {
             return Err(point_light());
         }
         let map = ShadowMapTechnique::prepare(at, &settings.map)?;

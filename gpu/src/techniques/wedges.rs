@@ -36,7 +36,7 @@ use crate::passes::deferred::{GBuffer, GBufferPass};
 use crate::passes::wedges::{PenumbraWedgePass, WEDGE_TERMS_FORMAT, WedgeVertex, wedge_triangles};
 use crate::techniques::kit::scene_bounds;
 use glam::{Mat4, Vec3};
-use gnomon_geometry::scene::{Scene, SceneLight};
+use gnomon_geometry::scene::SceneLight;
 use gnomon_shadowmath::wedge::{DEFAULT_DISK_SIDES, WedgeLight};
 use gnomon_shadowmath::{Aabb, AreaLight, Light};
 
@@ -69,8 +69,6 @@ pub(crate) struct PenumbraWedges {
     disk_sides: u32,
     /// This frame's box of the scene, padded (`None` before the first update).
     bounds: Option<Aabb>,
-    /// The scene with a point light at the area light's centre, following the frame's.
-    proxy: Scene,
     clip_from_world: Mat4,
     /// A vertex buffer bound when a frame has no wedges.
     empty: wgpu::Buffer,
@@ -88,7 +86,7 @@ impl PenumbraWedges {
     ) -> Result<Self, GpuError> {
         let bad = |m: String| GpuError::InvalidArgument(m);
         at.scene.validate().map_err(|e| bad(e.to_string()))?;
-        let Some(SceneLight::Area(area)) = at.scene.lights.first().copied() else {
+        let SceneLight::Area(area) = at.light else {
             return Err(bad(
                 "penumbra wedges need an area main light (the hard shadow volume is cast \
                  from its centre)"
@@ -96,11 +94,9 @@ impl PenumbraWedges {
             ));
         };
         let light = WedgeLight::new(&area, settings.disk_sides).map_err(|e| bad(e.to_string()))?;
-        let mut proxy = at.scene.clone();
-        centre_proxy(&mut proxy, &area)?;
         let mut volumes = StencilVolumes::prepare(
             &Prepare {
-                scene: &proxy,
+                light: centre_light(&area)?,
                 deferred: true,
                 ..*at
             },
@@ -131,7 +127,6 @@ impl PenumbraWedges {
             light,
             disk_sides: settings.disk_sides,
             bounds: None,
-            proxy,
             volumes,
             gbuffer_pass,
             clip_from_world: Mat4::IDENTITY,
@@ -184,14 +179,11 @@ impl PenumbraWedges {
     }
 }
 
-/// `scene` with its area main light replaced by a point light at the area light's centre:
-/// the light of the hard volumes.
-fn centre_proxy(scene: &mut Scene, area: &AreaLight) -> Result<(), GpuError> {
-    scene.lights[0] = SceneLight::Hard(
-        Light::point(area.centre)
-            .map_err(|e| GpuError::InvalidArgument(format!("the light's centre: {e}")))?,
-    );
-    Ok(())
+/// A point light at the area light's centre: the light of the hard volumes.
+fn centre_light(area: &AreaLight) -> Result<SceneLight, GpuError> {
+    Light::point(area.centre)
+        .map(SceneLight::Hard)
+        .map_err(|e| GpuError::InvalidArgument(format!("the light's centre: {e}")))
 }
 
 impl FrameTechnique for PenumbraWedges {
@@ -211,7 +203,7 @@ impl FrameTechnique for PenumbraWedges {
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
         let bad = |m: String| GpuError::InvalidArgument(m);
-        let Some(SceneLight::Area(area)) = frame.scene.lights.first().copied() else {
+        let SceneLight::Area(area) = frame.light else {
             return Err(bad("penumbra wedges need an area main light".into()));
         };
         self.light = WedgeLight::new(&area, self.disk_sides).map_err(|e| bad(e.to_string()))?;
@@ -225,15 +217,12 @@ impl FrameTechnique for PenumbraWedges {
             min: bounds.min - Vec3::splat(pad),
             max: bounds.max + Vec3::splat(pad),
         });
-        self.proxy.instances.clone_from(&frame.scene.instances);
-        self.proxy.lights.clone_from(&frame.scene.lights);
-        centre_proxy(&mut self.proxy, &area)?;
         self.clip_from_world = frame.camera.clip_from_world();
         self.volumes.update(
             device,
             queue,
             &FrameInputs {
-                scene: &self.proxy,
+                light: centre_light(&area)?,
                 ..*frame
             },
         )
