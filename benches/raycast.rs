@@ -3,9 +3,9 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
-use gnomon::builtin::{MainLight, scene};
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::{ObjOptions, load_obj};
+use gnomon::scene::builtin::{MainLight, scene};
 use gnomon::shadowmath::rng::SplitMix64;
 use std::hint::black_box;
 use std::path::PathBuf;

@@ -34,8 +34,8 @@ fn run() -> Result<bool, String> {
     let (path, builtin) = match std::env::args_os().nth(1) {
         Some(p) => (PathBuf::from(p), false),
         None => {
-            let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-            let (text, skipped) = gnomon::gltf_scene::write_gltf(&scene);
+            let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
+            let (text, skipped) = gnomon::scene::gltf::write_gltf(&scene);
             for s in skipped {
                 println!("writing: {s}");
             }
@@ -46,7 +46,8 @@ fn run() -> Result<bool, String> {
             (path, true)
         }
     };
-    let (scene, warnings) = gnomon::scene_file::load_scene_with_warnings(&path)?;
+    let (scene, warnings) =
+        gnomon::scene::file::load_scene_with_warnings(&path).map_err(|e| e.to_string())?;
     for w in &warnings {
         println!("{}: warning: {w}", path.display());
     }

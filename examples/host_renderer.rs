@@ -303,7 +303,7 @@ fn host_texture(
 
 /// The built-in scene, its first view at [`SIZE`]'s aspect, and the sun's direction.
 fn builtin_view() -> Result<(Scene, Camera, Vec3), String> {
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let mut camera: Camera = scene.views[0].camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = SIZE.0 as f32 / SIZE.1 as f32;

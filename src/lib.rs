@@ -27,17 +27,15 @@ pub mod ao;
 pub mod args;
 pub mod bake;
 pub mod bench;
-pub mod builtin;
 pub mod check;
 pub mod debug_view;
-pub mod gltf_scene;
 pub mod image_io;
 pub mod measure;
 pub mod memory;
 pub mod reference;
 pub mod report;
 pub mod scale;
-pub mod scene_file;
+pub mod scene;
 pub mod soft;
 pub mod volume;
 

@@ -1,8 +1,8 @@
 //! `gnomon reference` and the default run's ground truth: render reference images of the
 //! built-in scene and write them as PNG and raw files.
 
-use crate::builtin::MainLight;
 use crate::image_io::{RawImage, grey, write_png, write_raw};
+use crate::scene::builtin::MainLight;
 use gnomon_geometry::bvh::SceneBvh;
 use gnomon_geometry::reference::{Quantity, ReferenceImage, ReferenceOptions, render};
 use std::path::Path;

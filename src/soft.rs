@@ -84,7 +84,8 @@ pub fn technique(
             ..base.clone()
         }),
         SoftKind::Pcss(size) | SoftKind::ContactHardening(size) => {
-            let proxy = area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
+            let proxy =
+                area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
             let light_size = size.unwrap_or_else(|| proxy.area.size_world());
             if !(light_size.is_finite() && light_size > 0.0) {
                 return Err(format!("--light-size {light_size} must be positive"));
@@ -111,7 +112,8 @@ pub fn technique(
             })
         }
         SoftKind::Backprojection { grid } => {
-            let proxy = area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
+            let proxy =
+                area_light_proxy(&main_light(scene)?, scene, camera).map_err(|e| e.to_string())?;
             let area = proxy.area;
             // A disk (or a sphere, seen along the light's normal) as the square of its area.
             let half_extents = match area.shape {

@@ -1,8 +1,8 @@
 //! The built-in scene is valid, and every view sees lit and shadowed ground.
 
-use gnomon::builtin::{MainLight, scene};
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
+use gnomon::scene::builtin::{MainLight, scene};
 
 #[test]
 fn every_view_sees_lit_and_shadowed_receivers() {

@@ -17,7 +17,7 @@ fn scene(file: &str) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/scenes/claims")
         .join(file);
-    gnomon::scene_file::load_scene(&path).unwrap()
+    gnomon::scene::file::load_scene(&path).unwrap()
 }
 
 fn camera(scene: &Scene, size: (u32, u32)) -> Camera {

@@ -3,8 +3,8 @@
 //! reference; bad files get named errors; unsupported parts are warnings.
 
 use base64::Engine;
-use gnomon::gltf_scene::{parse_gltf, write_gltf};
-use gnomon::scene_file::{load_scene, load_scene_with_warnings};
+use gnomon::scene::file::{load_scene, load_scene_with_warnings};
+use gnomon::scene::gltf::{parse_gltf, write_gltf};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
@@ -294,7 +294,7 @@ fn the_same_scene_as_toml_as_gltf_and_as_glb_renders_the_same_reference() {
 
 #[test]
 fn gnomons_writer_round_trips_the_builtin_scene() {
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let (text, warnings) = write_gltf(&scene);
     let back = parse_gltf(text.as_bytes(), None).unwrap();
     assert_eq!(back.scene.instances.len(), scene.instances.len());
@@ -319,7 +319,9 @@ fn gnomons_writer_round_trips_the_builtin_scene() {
 fn broken(edit: impl Fn(&mut Value, &mut Vec<u8>)) -> String {
     let (mut root, mut bin) = hand_written();
     edit(&mut root, &mut bin);
-    parse_gltf(&embedded(root, &bin), None).unwrap_err()
+    parse_gltf(&embedded(root, &bin), None)
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
@@ -368,7 +370,7 @@ fn bad_files_get_named_errors() {
     // without a check: a panic the fuzzer found, fuzz/corpus/gltf_scene/crash-45d1b4ad...).
     let mut short = glb(&hand_written().0, &hand_written().1);
     short[8..12].copy_from_slice(&0u32.to_le_bytes());
-    let e = parse_gltf(&short, None).unwrap_err();
+    let e = parse_gltf(&short, None).unwrap_err().to_string();
     assert!(e.contains("GLB") && e.contains("length 0"), "{e}");
     // A POSITION accessor index past the accessors (the gltf crate's validation indexed
     // it unchecked: the fuzzer's second panic, fuzz/corpus/gltf_scene/crash-8260fdad...).
@@ -389,7 +391,9 @@ fn bad_files_get_named_errors() {
     });
     assert!(e.contains("node 1") && e.contains("not affine"), "{e}");
     // Not glTF at all.
-    let e = parse_gltf(b"not a glTF file", None).unwrap_err();
+    let e = parse_gltf(b"not a glTF file", None)
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("glTF:"), "{e}");
     // A degenerate spot light.
     let e = broken(|root, _| {
@@ -400,7 +404,9 @@ fn bad_files_get_named_errors() {
     // An external buffer with nowhere to look.
     let (mut root, _) = hand_written();
     root["buffers"][0]["uri"] = json!("elsewhere.bin");
-    let e = parse_gltf(&serde_json::to_vec(&root).unwrap(), None).unwrap_err();
+    let e = parse_gltf(&serde_json::to_vec(&root).unwrap(), None)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("buffer 0") && e.contains("elsewhere.bin"), "{e}");
 }
 

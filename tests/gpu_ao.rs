@@ -7,17 +7,17 @@ mod support;
 
 use gnomon::ao::AoKind;
 use gnomon::args::{AoArgs, QualityArg};
-use gnomon::builtin::MainLight;
 use gnomon::geometry::reference::Quantity;
 use gnomon::geometry::scene::{Instance, Material, Scene};
 use gnomon::gpu::{FrameSettings, ShadingPath, Technique, render_frame_with};
 use gnomon::measure::ao::{ao_reference, measure_ao};
+use gnomon::scene::builtin::MainLight;
 use gnomon::shadowmath::{Camera, Projection};
 
 const SIZE: (u32, u32) = (160, 120);
 
 fn builtin(light: MainLight, size: (u32, u32)) -> (Scene, Camera) {
-    let scene = gnomon::builtin::scene(light);
+    let scene = gnomon::scene::builtin::scene(light);
     let mut camera = scene.views[0].camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = size.0 as f32 / size.1 as f32;
@@ -601,7 +601,7 @@ fn ao_on_the_shared_models() {
     }
     let gpu = gpu!();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/models-ao.toml");
-    let scene = gnomon::scene_file::load_scene(&path).unwrap();
+    let scene = gnomon::scene::file::load_scene(&path).unwrap();
     let mut camera = scene.views[0].camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = SIZE.0 as f32 / SIZE.1 as f32;

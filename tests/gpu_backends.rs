@@ -6,7 +6,7 @@
 
 mod support;
 
-use gnomon::builtin::{MainLight, scene};
+use gnomon::scene::builtin::{MainLight, scene};
 use gnomon_gpu::{GpuContext, wgpu};
 
 const SIZE: (u32, u32) = (256, 192);

@@ -154,7 +154,7 @@ fn what_the_adapter_cannot_do_is_a_named_error_not_a_validation_error() {
     let gpu = gpu!();
     let caps = gpu.capabilities().clone();
     // A shadow map larger than the adapter's textures.
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let camera = scene.views[0].camera;
     let mut settings = gnomon_gpu::ShadowMapSettings::default();
     settings.focus.resolution = caps.max_texture_side + 1;

@@ -4,7 +4,7 @@
 
 mod support;
 
-use gnomon::builtin::{MainLight, scene};
+use gnomon::scene::builtin::{MainLight, scene};
 use gnomon_gpu::{ShadowMapSettings, Technique, render_frame, wgpu};
 
 const SIZE: (u32, u32) = (256, 192);
@@ -100,7 +100,7 @@ fn shading_is_ambient_in_shadow_and_blinn_phong_when_lit() {
     // Blinn-Phong, specular included, evaluated on the CPU at every pixel whose centre ray
     // hits the scene, against the unshadowed frame.
     let bvh = gnomon::geometry::bvh::SceneBvh::new(&s).unwrap();
-    let l = -gnomon::builtin::sun_direction();
+    let l = -gnomon::scene::builtin::sun_direction();
     let (mut checked, mut off, mut worst) = (0usize, 0usize, 0i32);
     for y in 0..SIZE.1 {
         for x in 0..SIZE.0 {

@@ -64,7 +64,7 @@ fn a_wrong_vertex_layout_is_caught_by_the_measurement() {
 #[test]
 fn a_pass_refuses_casters_of_another_layout_and_bad_layouts() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let uploaded = GpuScene::upload(gpu.device(), gpu.capabilities(), &scene).unwrap();
     let pass = ShadowDepthPass::for_layout(
         gpu.device(),
@@ -154,7 +154,7 @@ fn stencil_volumes_over_a_host_depth_stencil_target_and_vertex_format_match_gnom
 #[test]
 fn the_host_pre_pass_refuses_what_it_was_not_made_for() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let uploaded = GpuScene::upload(gpu.device(), gpu.capabilities(), &scene).unwrap();
     let size = gnomon::gpu::wgpu::Extent3d {
         width: 32,

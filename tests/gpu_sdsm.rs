@@ -13,7 +13,7 @@ const SIZE: (u32, u32) = (160, 120);
 #[test]
 fn the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     for view in &scene.views {
         let mut camera = view.camera;
         if let Projection::Perspective { aspect, .. } = &mut camera.projection {
@@ -78,8 +78,8 @@ fn the_gpu_depth_range_is_the_cpu_min_and_max_of_the_same_depths() {
 #[test]
 fn the_gpu_cascade_boxes_are_the_cpu_boxes_of_the_same_pixels() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
-    let sun = gnomon::builtin::sun_direction();
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
+    let sun = gnomon::scene::builtin::sun_direction();
     for view in &scene.views {
         let mut camera = view.camera;
         if let Projection::Perspective { aspect, .. } = &mut camera.projection {
@@ -205,7 +205,7 @@ fn settings(partition: &str, warp: &str, cascades: usize) -> gnomon::gpu::Shadow
 #[test]
 fn sdsm_cascades_beat_fixed_splits_in_the_edge_band() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     for view in ["grazing", "overview", "light-facing"] {
         let (fixed, _) = band(&gpu, &scene, view, &settings("none", "none", 4));
         let (seen, maps) = band(&gpu, &scene, view, &settings("sdsm", "none", 4));
@@ -238,7 +238,7 @@ fn sdsm_cascades_beat_fixed_splits_in_the_edge_band() {
 #[test]
 fn the_edge_band_table_holds_its_figures() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     type Row = (&'static str, f64, f64, f64, f64, usize, f64, f64);
     #[rustfmt::skip]
     let table: [Row; 3] = [
@@ -313,7 +313,7 @@ fn the_edge_band_table_holds_its_figures() {
 #[test]
 fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
     let gpu = gpu!();
-    let mut scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let mut scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let (one, _) = band(&gpu, &scene, "light-facing", &settings("none", "lispsm", 1));
     let (parts, maps) = band(
         &gpu,
@@ -335,7 +335,7 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
     let apart = single.iter().zip(&faces).filter(|(a, b)| a != b).count();
     assert_eq!(apart, 0, "{apart} pixels differ from the single map");
 
-    let sun = gnomon::builtin::sun_direction();
+    let sun = gnomon::scene::builtin::sun_direction();
     let flat = glam::Vec3::new(sun.x, 0.0, sun.z).normalize();
     // 20° above the horizon, travelling the same way: toward the light-facing camera.
     let low =
@@ -385,7 +385,7 @@ fn face_partitions_beat_one_warp_when_the_light_faces_the_view() {
 #[test]
 fn sdsm_in_a_deferred_frame_reads_the_frames_g_buffer_and_matches_forward() {
     let gpu = gpu!();
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let mut camera = scene.view(Some("overview")).unwrap().camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = SIZE.0 as f32 / SIZE.1 as f32;

@@ -3,10 +3,10 @@
 
 mod support;
 
-use gnomon::builtin::{MainLight, scene};
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::compare::{HardMetrics, compare_hard};
 use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
+use gnomon::scene::builtin::{MainLight, scene};
 use gnomon::shadowmath::{Fit, FocusOptions, SplitScheme, Warp};
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DepthPassOptions, GpuContext, LookupBias, ShadowMapSettings,
@@ -248,7 +248,7 @@ fn ground_and_elsewhere(
         if n.y > 0.999 && p.y.abs() < 1e-3 {
             ground += 1;
             ground_bad += usize::from(lit_gpu != lit_ref);
-        } else if n.dot(-gnomon::builtin::sun_direction()) > 0.0 {
+        } else if n.dot(-gnomon::scene::builtin::sun_direction()) > 0.0 {
             others_shadowed_ref += usize::from(!lit_ref);
             others_shadowed_gpu += usize::from(!lit_gpu);
         }

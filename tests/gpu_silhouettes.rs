@@ -143,10 +143,10 @@ fn gpu_silhouettes_equal_the_cpu_on_the_shared_models() {
 /// ran.
 #[test]
 fn stencil_volumes_from_gpu_silhouettes_are_the_cpu_picture() {
-    use gnomon::builtin::{MainLight, scene};
     use gnomon::gpu::{
         SilhouetteSource, StencilVolumeSettings, Technique, VolumeMode, render_visibility,
     };
+    use gnomon::scene::builtin::{MainLight, scene};
     let gpu = gpu!();
     for light in [MainLight::Sun, MainLight::Point] {
         let s = scene(light);

@@ -7,18 +7,18 @@ mod support;
 
 use glam::{Affine3A, Vec3};
 use gnomon::args::SampleArg;
-use gnomon::builtin::MainLight;
 use gnomon::geometry::procedural;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon::measure::soft::{measure_soft, soft_reference};
+use gnomon::scene::builtin::MainLight;
 use gnomon::shadowmath::{AreaLight, AreaShape, Camera, Projection};
 use gnomon::soft::{SoftKind, technique};
 
 const SIZE: (u32, u32) = (128, 96);
 
 fn builtin_area(size: (u32, u32)) -> (Scene, Camera) {
-    let scene = gnomon::builtin::scene(MainLight::Area);
+    let scene = gnomon::scene::builtin::scene(MainLight::Area);
     let mut camera = scene.views[0].camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = size.0 as f32 / size.1 as f32;
@@ -236,7 +236,7 @@ fn pcf_penumbrae_ignore_the_blockers_distance_and_pcss_penumbrae_grow_with_it() 
 fn soft_techniques_refuse_what_they_cannot_do_by_name() {
     let gpu = gpu!();
     // PCSS and accumulation need an area main light.
-    let sun = gnomon::builtin::scene(MainLight::Sun);
+    let sun = gnomon::scene::builtin::scene(MainLight::Sun);
     let camera = sun.views[0].camera;
     for kind in [
         SoftKind::Pcss(None),
@@ -315,7 +315,7 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
     )
     .unwrap_err();
     assert!(e.contains("light-bleeding"), "{e}");
-    let point = gnomon::builtin::scene(MainLight::Point);
+    let point = gnomon::scene::builtin::scene(MainLight::Point);
     let t = technique(
         &SoftKind::Vsm {
             blur: 2,
@@ -511,7 +511,7 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
 fn a_world_sized_pcf_kernel_keeps_its_size_across_cascades_and_a_texel_sized_one_does_not() {
     let gpu = gpu!();
     let size = (512, 384);
-    let sun = gnomon::builtin::scene(MainLight::Sun);
+    let sun = gnomon::scene::builtin::scene(MainLight::Sun);
     let mut camera = sun.views[0].camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = size.0 as f32 / size.1 as f32;
@@ -809,7 +809,7 @@ fn penumbra_wedges_beat_pcss_match_the_hard_volume_for_a_point_sized_light_and_g
     }
     assert!(widths[1] > 2 * widths[0], "{widths:?}");
     // Bad input is refused by name: a hard main light, and a disk polygon of 2 sides.
-    let sun = gnomon::builtin::scene(MainLight::Sun);
+    let sun = gnomon::scene::builtin::scene(MainLight::Sun);
     let e = gnomon::gpu::render_visibility(
         &gpu,
         &sun,

@@ -4,10 +4,10 @@
 
 mod support;
 
-use gnomon::builtin::{MainLight, scene};
 use gnomon::geometry::compare::{HardMetrics, compare_hard};
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::Scene;
+use gnomon::scene::builtin::{MainLight, scene};
 use gnomon::shadowmath::{Camera, Projection};
 use gnomon_gpu::{
     ExtrusionMode, GpuContext, GpuError, StencilVolumeSettings, Technique, VolumeMode, VolumeStats,
@@ -168,7 +168,7 @@ fn z_pass_and_z_fail_agree_when_the_eye_is_outside_every_volume() {
 /// A camera inside the shadow volume of the slab 6 m up (instance 10), looking down at the
 /// ground: the lecture's "what if the eye is in shadow?".
 fn camera_in_shadow() -> Camera {
-    let sun = gnomon::builtin::sun_direction();
+    let sun = gnomon::scene::builtin::sun_direction();
     let slab_bottom_centre = glam::Vec3::new(0.5, 6.0, 4.0);
     let eye = slab_bottom_centre + sun * 2.0;
     Camera::look_at(
@@ -367,7 +367,7 @@ fn volumes_of_the_shared_models_match_the_reference() {
     }
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/volume-models.toml");
-    let s = gnomon::scene_file::load_scene(&path).unwrap();
+    let s = gnomon::scene::file::load_scene(&path).unwrap();
     let mut camera = s.view(None).unwrap().camera;
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = SIZE.0 as f32 / SIZE.1 as f32;

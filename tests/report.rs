@@ -97,7 +97,7 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
     }
 
     // The row table of the code, in order, is the report's.
-    let scene = gnomon::builtin::scene(gnomon::builtin::MainLight::Sun);
+    let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let mut camera = scene.views[0].camera;
     if let gnomon::shadowmath::Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = 256.0 / 192.0;

@@ -1,7 +1,7 @@
 //! Scene files: the README's example loads and renders; every malformed example names its
 //! problem.
 
-use gnomon::scene_file::{load_scene, parse_scene};
+use gnomon::scene::file::{load_scene, parse_scene};
 use std::path::{Path, PathBuf};
 
 fn readme_example() -> String {
@@ -42,7 +42,7 @@ fn malformed_scenes_name_their_problem() {
         ),
     ];
     for (file, needles) in cases {
-        let err = load_scene(&dir.join(file)).unwrap_err();
+        let err = load_scene(&dir.join(file)).unwrap_err().to_string();
         for n in needles {
             assert!(err.contains(n), "{file}: {err:?} lacks {n:?}");
         }

@@ -380,12 +380,12 @@ pub fn scene_toml(data: &[u8]) -> Stage {
         if text.contains("obj") || big_integer || text.len() > 8192 {
             return Stage::None;
         }
-        match gnomon::scene_file::parse_scene(text, std::path::Path::new(".")) {
+        match gnomon::scene::file::parse_scene(text, std::path::Path::new(".")) {
             Ok(scene) => {
                 scene.validate().expect("a parsed scene validates");
                 return Stage::SceneParsed;
             }
-            Err(e) => assert!(!e.is_empty(), "empty error message"),
+            Err(e) => assert!(!e.to_string().is_empty(), "empty error message"),
         }
     }
     Stage::None
@@ -397,14 +397,14 @@ pub fn gltf_scene(data: &[u8]) -> Stage {
     if data.len() > 1 << 16 {
         return Stage::None;
     }
-    match gnomon::gltf_scene::parse_gltf(data, None) {
+    match gnomon::scene::gltf::parse_gltf(data, None) {
         Ok(import) => {
             import.scene.validate().expect("a glTF scene validates");
             assert!(!import.scene.views.is_empty() && !import.scene.lights.is_empty());
             Stage::GltfParsed
         }
         Err(e) => {
-            assert!(!e.is_empty(), "empty error message");
+            assert!(!e.to_string().is_empty(), "empty error message");
             Stage::None
         }
     }

@@ -270,10 +270,7 @@ fn a_frame_laid_out_otherwise_is_refused() {
     )
     .unwrap();
     let e = r
-        .render(
-            &gpu,
-            &FrameInputs::new(&fewer, &camera, 0.0).unwrap(),
-        )
+        .render(&gpu, &FrameInputs::new(&fewer, &camera, 0.0).unwrap())
         .unwrap_err()
         .to_string();
     assert!(

@@ -15,8 +15,8 @@ pub use soft::{SampleArg, SoftArgs};
 pub use volumes::{ExtrusionArg, PolicyArg, SilhouettesArg, VolumeArgs, VolumeModeArg};
 
 use crate::ao::AoKind;
-use crate::builtin::MainLight;
 use crate::measure::Method;
+use crate::scene::builtin::MainLight;
 use crate::soft::SoftKind;
 use std::fmt;
 

@@ -55,13 +55,13 @@ pub fn failure(message: &str) -> ExitCode {
 
 /// The scene file at `path` (its warnings printed), or the exit of a failure.
 pub fn load_scene(path: &Path) -> Result<gnomon_geometry::scene::Scene, ExitCode> {
-    match gnomon::scene_file::load_scene_with_warnings(path) {
+    match gnomon::scene::file::load_scene_with_warnings(path) {
         Ok((s, warnings)) => {
             for w in warnings {
                 eprintln!("gnomon: {}: warning: {w}", path.display());
             }
             Ok(s)
         }
-        Err(e) => Err(failure(&e)),
+        Err(e) => Err(failure(&e.to_string())),
     }
 }

@@ -50,7 +50,7 @@ pub fn run(args: Args) -> ExitCode {
             Ok(s) => s,
             Err(exit) => return exit,
         },
-        None => gnomon::builtin::scene(light),
+        None => gnomon::scene::builtin::scene(light),
     };
     match gnomon::reference::run(
         name,

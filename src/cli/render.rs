@@ -72,7 +72,7 @@ pub fn run(args: Args) -> ExitCode {
             Ok(s) => s,
             Err(exit) => return exit,
         },
-        None => gnomon::builtin::scene(light.into()),
+        None => gnomon::scene::builtin::scene(light.into()),
     };
     if let Some(channel) = gbuffer_channel {
         return gbuffer_view(&scene, view.as_deref(), size, channel, &output);

@@ -58,7 +58,7 @@ pub fn showcase(options: &gnomon::report::measure::Options) -> ExitCode {
         Some(path) => println!("gnomon: scene {}", path.display()),
         None => {
             println!("gnomon: built-in scene");
-            for (name, mesh) in gnomon::builtin::meshes() {
+            for (name, mesh) in gnomon::scene::builtin::meshes() {
                 let r = MeshReport::new(&mesh, ReportOptions::default());
                 println!(
                     "{name:>12}: {:>7} triangles, closed {}, oriented {}, genus {}",

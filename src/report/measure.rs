@@ -7,9 +7,9 @@ pub use super::model::{
 };
 use super::{Group, RowSpec, rows};
 use crate::args::TechniqueName;
-use crate::builtin::MainLight;
 use crate::image_io::{file_stem, grey, hard_error_map, heat_map, write_png};
 use crate::measure::{Against, Measurement, Method, RowError, sky_visibility};
+use crate::scene::builtin::MainLight;
 use gnomon_geometry::reference::ReferenceImage;
 use gnomon_geometry::scene::Scene;
 use gnomon_geometry::{MeshReport, ReportOptions};
@@ -151,7 +151,7 @@ fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
 /// scene.
 fn row_scene(file: Option<&Scene>, light: MainLight) -> Result<(Scene, &'static str), String> {
     let Some(s) = file else {
-        return Ok((crate::builtin::scene(light), light_name(light)));
+        return Ok((crate::scene::builtin::scene(light), light_name(light)));
     };
     let area = matches!(
         s.lights.first(),
@@ -260,13 +260,14 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let (file_scene, warnings) = match &options.scene {
         Some(path) => {
-            let (scene, warnings) = crate::scene_file::load_scene_with_warnings(path)?;
+            let (scene, warnings) =
+                crate::scene::file::load_scene_with_warnings(path).map_err(|e| e.to_string())?;
             (Some(scene), warnings)
         }
         None => (None, Vec::new()),
     };
     let meshes = if file_scene.is_none() {
-        crate::builtin::meshes()
+        crate::scene::builtin::meshes()
             .into_iter()
             .map(|(name, mesh)| {
                 let r = MeshReport::new(&mesh, ReportOptions::default());
@@ -324,7 +325,7 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
     report.capabilities = Some(gpu.capabilities().to_string());
     let base_scene = file_scene
         .clone()
-        .unwrap_or_else(|| crate::builtin::scene(MainLight::Sun));
+        .unwrap_or_else(|| crate::scene::builtin::scene(MainLight::Sun));
     let Some(base_view) = base_scene.view(None) else {
         return Err("the scene has no view".into());
     };

@@ -5,8 +5,8 @@
 use super::Group;
 use crate::ao::AoKind;
 use crate::args::{AoArgs, QualityArg, SampleArg};
-use crate::builtin::MainLight;
 use crate::measure::Method;
+use crate::scene::builtin::MainLight;
 use crate::soft::SoftKind;
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{

@@ -6,7 +6,8 @@
 use crate::error::GpuError;
 use crate::kit::uniform_entry;
 use crate::scene::{
-    directional,GpuScene, depth_state, one_group_layout, scene_pipeline, scene_shader};
+    GpuScene, depth_state, directional, one_group_layout, scene_pipeline, scene_shader,
+};
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
 use gnomon_geometry::scene::{Scene, SceneLight};
@@ -157,10 +158,7 @@ impl PlanarPass {
 
     /// The projection onto the lifted plane from `scene`'s directional main light, and the
     /// unit direction toward the light.
-    fn plane_from_world(
-        light: &SceneLight,
-        lifted: Vec4,
-    ) -> Result<(glam::Mat4, Vec3), GpuError> {
+    fn plane_from_world(light: &SceneLight, lifted: Vec4) -> Result<(glam::Mat4, Vec3), GpuError> {
         let direction = directional(light, "planar shadows here")?;
         let light = Light::Directional { direction };
         let m = planar_shadow_matrix(lifted, light.homogeneous())

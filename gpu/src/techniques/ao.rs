@@ -315,7 +315,8 @@ impl FrameTechnique for ScreenAo {
     ) -> Result<(), GpuError> {
         let mut f = (self.spec)(*frame.camera);
         if let Some(ssdo) = &mut f.ssdo {
-            let light = crate::techniques::kit::shading_light(&frame.light, frame.scene, frame.camera)?;
+            let light =
+                crate::techniques::kit::shading_light(&frame.light, frame.scene, frame.camera)?;
             ssdo.light = crate::techniques::kit::frame_light(&light);
             ssdo.cone = match light {
                 Light::Spot {

@@ -222,8 +222,6 @@ pub fn render_visibility(
     size: (u32, u32),
     technique: &Technique,
 ) -> Result<Visibility, GpuError> {
-    VisibilityRenderer::new(gpu, scene, size, technique)?.render(
-        gpu,
-        &FrameInputs::new(scene, camera, 0.0)?,
-    )
+    VisibilityRenderer::new(gpu, scene, size, technique)?
+        .render(gpu, &FrameInputs::new(scene, camera, 0.0)?)
 }

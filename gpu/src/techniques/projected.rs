@@ -7,9 +7,9 @@ use crate::error::GpuError;
 use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::passes::projected::ProjectedTexturePass;
 use crate::scene::directional;
-use gnomon_geometry::scene::SceneLight;
 use glam::Mat4;
 use gnomon_geometry::scene::Scene;
+use gnomon_geometry::scene::SceneLight;
 use gnomon_shadowmath::{Camera, Fit, FocusOptions, Warp};
 
 pub(crate) struct Projected {

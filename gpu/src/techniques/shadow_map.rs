@@ -12,8 +12,8 @@ use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{LightKind, MAX_CASCADES, VisibilityFrame, VisibilityOutput};
 use crate::passes::shadow_depth::{ShadowDepthPass, ShadowMapArray};
 use crate::passes::visibility::VisibilityPass;
-use gnomon_geometry::scene::SceneLight;
 use gnomon_geometry::scene::Scene;
+use gnomon_geometry::scene::SceneLight;
 use gnomon_shadowmath::partition::fit_face_partition;
 use gnomon_shadowmath::{
     Aabb, Camera, FocusOptions, FocusedMap, Light, SplitScheme, cube_face_matrices, fit_cascades,

@@ -13,12 +13,12 @@
 
 use super::diagnostics::{Diagnostics, VolumeStats};
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
+use super::kit::hard_light;
 use crate::context::GpuContext;
 use crate::error::{GpuError, SettingError};
 use crate::lookup::FrameLight;
 use crate::passes::silhouette::GpuSilhouettePass;
 use crate::passes::stencil_volume::{StencilVolumePass, VolumeDraw};
-use super::kit::hard_light;
 use crate::techniques::kit::{frame_light, scene_bounds, view_range};
 use glam::{Mat4, Vec4};
 use gnomon_geometry::Mesh;

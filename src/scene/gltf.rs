@@ -22,6 +22,7 @@
 //! Accessor bytes are read here, after every range is checked, not through the `gltf`
 //! crate's reader (which asserts on the types and ranges it is given).
 
+use super::SceneError;
 use base64::Engine;
 use glam::{Affine3A, Mat4, Vec3};
 use gnomon_geometry::Mesh;
@@ -45,10 +46,12 @@ pub struct GltfImport {
 ///
 /// # Errors
 /// A message starting with the file's path, naming the item and the problem.
-pub fn load_gltf(path: &Path) -> Result<GltfImport, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    parse_gltf(&bytes, Some(path.parent().unwrap_or(Path::new("."))))
-        .map_err(|e| format!("{}: {e}", path.display()))
+pub fn load_gltf(path: &Path) -> Result<GltfImport, SceneError> {
+    let bytes = std::fs::read(path).map_err(|e| SceneError::Read {
+        path: path.to_path_buf(),
+        error: e.to_string(),
+    })?;
+    parse_gltf(&bytes, Some(path.parent().unwrap_or(Path::new(".")))).map_err(|e| e.in_file(path))
 }
 
 /// Reads glTF or GLB bytes; external buffers are files relative to `base` (refused when
@@ -56,7 +59,15 @@ pub fn load_gltf(path: &Path) -> Result<GltfImport, String> {
 ///
 /// # Errors
 /// As [`load_gltf`], without the file name.
-pub fn parse_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
+pub fn parse_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, SceneError> {
+    read_gltf(bytes, base).map_err(|message| SceneError::Format {
+        path: None,
+        message,
+    })
+}
+
+/// [`parse_gltf`], its messages naming the glTF item (`glTF: mesh 0 primitive 1: ...`).
+fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
     // The gltf crate subtracts the 12-byte header from the GLB's declared length without a
     // check (an overflow panic in debug builds, found by the gltf_scene fuzz target).
     if let Some(declared) = bytes

@@ -2,6 +2,7 @@
 //! (paths relative to the scene file) or from the procedural generators. See the README for
 //! a complete example.
 
+use super::SceneError;
 use glam::{Affine3A, EulerRot, Quat, Vec2, Vec3};
 use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon_geometry::{Mesh, ObjOptions, load_obj, procedural};
@@ -188,27 +189,30 @@ enum AreaShapeEntry {
     Sphere { radius: f32 },
 }
 
-/// Loads a scene file: TOML, or glTF 2.0 (`.gltf`, `.glb`: see [`crate::gltf_scene`]),
+/// Loads a scene file: TOML, or glTF 2.0 (`.gltf`, `.glb`: see [`crate::scene::gltf`]),
 /// with what of a glTF file was not used, one warning a line (the commands print them).
 ///
 /// # Errors
 /// A message that starts with the file's path and names the key or item and the problem:
 /// TOML syntax (with line and column), unknown or missing keys, a missing or broken OBJ, bad
 /// generator parameters, a non-finite transform, a degenerate light or camera; for glTF,
-/// as [`crate::gltf_scene::load_gltf`].
-pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), String> {
+/// as [`crate::scene::gltf::load_gltf`].
+pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let gltf = path
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
     if gltf {
-        let import = crate::gltf_scene::load_gltf(path)?;
+        let import = super::gltf::load_gltf(path)?;
         return Ok((import.scene, import.warnings));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
+        path: path.to_path_buf(),
+        error: e.to_string(),
+    })?;
     parse_scene(&text, path.parent().unwrap_or(Path::new(".")))
         .map(|s| (s, Vec::new()))
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|e| e.in_file(path))
 }
 
 /// [`load_scene_with_warnings`] for callers that have shown the warnings already or want
@@ -216,7 +220,7 @@ pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), Str
 ///
 /// # Errors
 /// As [`load_scene_with_warnings`].
-pub fn load_scene(path: &Path) -> Result<Scene, String> {
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with_warnings(path).map(|(s, _)| s)
 }
 
@@ -224,14 +228,17 @@ pub fn load_scene(path: &Path) -> Result<Scene, String> {
 ///
 /// # Errors
 /// As [`load_scene`], without the file name.
-pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, String> {
-    let file: File = toml::from_str(text).map_err(|e| e.to_string().trim_end().to_string())?;
+pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, SceneError> {
+    let file: File = toml::from_str(text).map_err(|e| SceneError::Format {
+        path: None,
+        message: e.to_string().trim_end().to_string(),
+    })?;
     let mut names: Vec<&str> = Vec::new();
     let mut meshes = Vec::new();
     for (i, m) in file.mesh.iter().enumerate() {
         let what = format!("mesh {i} ({:?})", m.name);
         if names.contains(&m.name.as_str()) {
-            return Err(format!("{what}: the name is used twice"));
+            return Err(SceneError::item(what, "the name is used twice"));
         }
         names.push(&m.name);
         let mesh = match (&m.obj, &m.procedural) {
@@ -244,13 +251,14 @@ pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, String> {
                     }
                 });
                 load_obj(base.join(obj), ObjOptions { weld })
-                    .map_err(|e| format!("{what}: obj {obj:?}: {e}"))?
+                    .map_err(|e| SceneError::item(&what, format!("obj {obj:?}: {e}")))?
                     .mesh
             }
-            (None, Some(p)) => procedural_mesh(p).map_err(|e| format!("{what}: {e}"))?,
+            (None, Some(p)) => procedural_mesh(p).map_err(|e| SceneError::item(&what, e))?,
             _ => {
-                return Err(format!(
-                    "{what}: give exactly one of `obj` and `procedural`"
+                return Err(SceneError::item(
+                    what,
+                    "give exactly one of `obj` and `procedural`",
                 ));
             }
         };
@@ -259,7 +267,10 @@ pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, String> {
     let mut instances = Vec::new();
     for (i, e) in file.instance.iter().enumerate() {
         let Some(mesh) = names.iter().position(|n| *n == e.mesh) else {
-            return Err(format!("instance {i}: no mesh named {:?}", e.mesh));
+            return Err(SceneError::item(
+                format!("instance {i}"),
+                format!("no mesh named {:?}", e.mesh),
+            ));
         };
         let scale = match e.scale {
             Scale::Uniform(s) => Vec3::splat(s),
@@ -298,7 +309,7 @@ pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, String> {
             Vec3::from(v.up),
             projection,
         )
-        .map_err(|e| format!("view {i} ({:?}): {e}", v.name))?;
+        .map_err(|e| SceneError::item(format!("view {i} ({:?})", v.name), e))?;
         views.push(View {
             name: v.name.clone(),
             camera,
@@ -345,7 +356,7 @@ pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, String> {
                 .map(SceneLight::Area)
             }
         };
-        lights.push(light.map_err(|e| format!("light {i}: {e}"))?);
+        lights.push(light.map_err(|e| SceneError::item(format!("light {i}"), e))?);
     }
     let scene = Scene {
         meshes,
@@ -354,7 +365,10 @@ pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, String> {
         lights,
         ambient: file.ambient,
     };
-    scene.validate().map_err(|e| e.to_string())?;
+    scene.validate().map_err(|e| SceneError::Invalid {
+        path: None,
+        problem: e.to_string(),
+    })?;
     Ok(scene)
 }
 
