@@ -4,7 +4,6 @@
 //! pixels); SSDO, measured against the ray-traced sky light with its bounce, beside its
 //! baseline, SSAO times the open sky's irradiance.
 
-use crate::args::AoArgs;
 use gnomon_geometry::reference::Quantity;
 use gnomon_gpu::{
     BakedAoSettings, BakedTextureAoSettings, GtaoSettings, SsaoSettings, SsdoSettings, Technique,
@@ -32,52 +31,6 @@ pub enum AoKind {
 }
 
 impl AoKind {
-    /// SSAO with `args`.
-    #[must_use]
-    pub fn ssao(args: &AoArgs) -> Self {
-        Self::Ssao(SsaoSettings {
-            samples: args.ao_samples.unwrap_or(16),
-            radius: args.radius,
-            bias: 0.02 * args.radius,
-            blur: args.ao_blur,
-            ..SsaoSettings::default()
-        })
-    }
-
-    /// Baked per-texel AO with `args` (`--ao-samples` rays per texel, 64 by default;
-    /// meshes without texture coordinates get 256 rays per vertex).
-    #[must_use]
-    pub fn baked_texture(args: &AoArgs) -> Self {
-        Self::BakedTexture(BakedTextureAoSettings {
-            resolution: args.ao_texture,
-            rays: args.ao_samples.unwrap_or(64),
-            vertex: BakedAoSettings {
-                radius: args.radius,
-                ..BakedAoSettings::default()
-            },
-        })
-    }
-
-    /// SSDO with `args` (see [`ssdo_settings`](Self::ssdo_settings)).
-    #[must_use]
-    pub fn ssdo(args: &AoArgs) -> Self {
-        Self::Ssdo(Self::ssdo_settings(args))
-    }
-
-    /// SSDO's settings from `args` (`--ao-samples` gives its directions, 16 by default).
-    #[must_use]
-    pub fn ssdo_settings(args: &AoArgs) -> SsdoSettings {
-        SsdoSettings {
-            directions: args.ao_samples.unwrap_or(16),
-            steps: args.ssdo_steps,
-            radius: args.radius,
-            bias: 0.02 * args.radius,
-            blur: args.ao_blur,
-            bounce: !args.no_bounce,
-            ..SsdoSettings::default()
-        }
-    }
-
     /// SSDO's baseline for `ssdo`: SSAO with as many samples as it has directions, the same
     /// radius, bias and blur, times the open sky.
     #[must_use]
@@ -88,28 +41,6 @@ impl AoKind {
             bias: ssdo.bias,
             blur: ssdo.blur,
             ..SsaoSettings::default()
-        })
-    }
-
-    /// GTAO with `args`.
-    #[must_use]
-    pub fn gtao(args: &AoArgs) -> Self {
-        Self::Gtao(GtaoSettings {
-            quality: args.quality.into(),
-            radius: args.radius,
-            blur: args.ao_blur,
-            bias: 0.02 * args.radius,
-            ..GtaoSettings::default()
-        })
-    }
-
-    /// Baked per-vertex AO with `args`.
-    #[must_use]
-    pub fn baked(args: &AoArgs) -> Self {
-        Self::Baked(BakedAoSettings {
-            rays: args.ao_samples.unwrap_or(256),
-            radius: args.radius,
-            ..BakedAoSettings::default()
         })
     }
 

@@ -2,13 +2,21 @@
 //! main light (PCF, PCSS, accumulation) built from the command's options, rendered, and
 //! measured against the ray-traced soft-visibility reference.
 
-use crate::args::SampleArg;
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
     AccumulationSettings, Filter, MomentWarp, SampleTechnique, ShadowMapSettings, Technique,
     VsmSettings, area_light_proxy,
 };
 use gnomon_shadowmath::Camera;
+
+/// How accumulation renders each sample's hard shadow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampler {
+    /// A 1024² spot-light shadow map per sample.
+    ShadowMap,
+    /// Stencil shadow volumes per sample (exact hard shadows).
+    StencilVolume,
+}
 
 /// Which soft technique.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,7 +57,7 @@ pub enum SoftKind {
         /// Samples (rounded up to a square).
         samples: u32,
         /// How each is rendered.
-        sample: SampleArg,
+        sample: Sampler,
     },
 }
 
@@ -178,8 +186,8 @@ pub fn technique(
             Technique::Accumulation(AccumulationSettings {
                 samples: *samples,
                 sample: match sample {
-                    SampleArg::ShadowMap => SampleTechnique::ShadowMap(map),
-                    SampleArg::StencilVolume => {
+                    Sampler::ShadowMap => SampleTechnique::ShadowMap(map),
+                    Sampler::StencilVolume => {
                         SampleTechnique::StencilVolume(gnomon_gpu::StencilVolumeSettings {
                             mode: gnomon_gpu::VolumeMode::ZFail,
                             ..gnomon_gpu::StencilVolumeSettings::default()

@@ -5,13 +5,12 @@
 mod support;
 
 use glam::Vec3;
-use gnomon::args::SampleArg;
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Scene, SceneLight};
 use gnomon::measure::soft::{measure_soft, soft_reference};
 use gnomon::shadowmath::{Camera, Projection};
-use gnomon::soft::{SoftKind, technique};
+use gnomon::soft::{Sampler, SoftKind, technique};
 
 fn scene(file: &str) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -89,7 +88,7 @@ fn accumulated_64(
 ) -> gnomon::measure::soft::SoftMeasured {
     let kind = SoftKind::Accumulation {
         samples: 64,
-        sample: SampleArg::StencilVolume,
+        sample: Sampler::StencilVolume,
     };
     soft(gpu, scene, camera, size, &kind, reference)
 }

@@ -40,13 +40,13 @@ fn kinds() -> Vec<AoKind> {
         ..args.clone()
     };
     vec![
-        AoKind::ssao(&samples(8)),
-        AoKind::ssao(&samples(16)),
-        AoKind::ssao(&samples(32)),
-        AoKind::gtao(&quality(QualityArg::Low)),
-        AoKind::gtao(&quality(QualityArg::High)),
-        AoKind::baked(&args),
-        AoKind::baked_texture(&args),
+        AoArgs::ssao(&samples(8)),
+        AoArgs::ssao(&samples(16)),
+        AoArgs::ssao(&samples(32)),
+        AoArgs::gtao(&quality(QualityArg::Low)),
+        AoArgs::gtao(&quality(QualityArg::High)),
+        AoArgs::baked(&args),
+        AoArgs::baked_texture(&args),
     ]
 }
 
@@ -176,8 +176,8 @@ fn ssao_and_gtao_are_deterministic() {
     let gpu = gpu!();
     let (scene, camera) = builtin(MainLight::Sun, SIZE);
     for kind in [
-        AoKind::ssao(&AoArgs::default()),
-        AoKind::gtao(&AoArgs::default()),
+        AoArgs::ssao(&AoArgs::default()),
+        AoArgs::gtao(&AoArgs::default()),
     ] {
         let t = kind.technique();
         let a = gnomon::gpu::render_visibility(&gpu, &scene, &camera, SIZE, &t)
@@ -245,7 +245,7 @@ fn forward_and_deferred_shading_agree_for_every_kind_of_technique() {
         (
             "shadow map + SSAO",
             Technique::ShadowMap(gnomon::gpu::ShadowMapSettings::default()),
-            Some(AoKind::ssao(&AoArgs::default()).technique()),
+            Some(AoArgs::ssao(&AoArgs::default()).technique()),
         ),
     ];
     for (name, shadows, occlusion) in cases {
@@ -362,7 +362,7 @@ fn occlusion_shades_the_ambient_term_only() {
     let gpu = gpu!();
     let (scene, camera) = builtin(MainLight::Sun, SIZE);
     let plain = FrameSettings::of(&Technique::None);
-    let with_ao = FrameSettings::of(&AoKind::gtao(&AoArgs::default()).technique());
+    let with_ao = FrameSettings::of(&AoArgs::gtao(&AoArgs::default()).technique());
     assert_eq!(with_ao.shadows, Technique::None);
     let a = render_frame_with(&gpu, &scene, &camera, SIZE, &plain, 1).unwrap();
     let b = render_frame_with(&gpu, &scene, &camera, SIZE, &with_ao, 1).unwrap();
@@ -391,7 +391,7 @@ fn occlusion_shades_the_ambient_term_only() {
 fn misplaced_and_bad_ao_settings_are_errors() {
     let gpu = gpu!();
     let (scene, camera) = builtin(MainLight::Sun, SIZE);
-    let ssao = AoKind::ssao(&AoArgs::default()).technique();
+    let ssao = AoArgs::ssao(&AoArgs::default()).technique();
     let wrong = FrameSettings {
         shadows: ssao.clone(),
         occlusion: None,
@@ -455,7 +455,7 @@ fn ssdo_on_an_open_plane_sees_the_whole_sky() {
         no_bounce: true,
         ..AoArgs::default()
     };
-    let kind = AoKind::ssdo(&args);
+    let kind = AoArgs::ssdo(&args);
     let reference = ao_reference(&scene, &camera, SIZE, kind.quantity(), 16).unwrap();
     let m = measure_ao(&gpu, &scene, &camera, SIZE, &kind, &reference).unwrap();
     eprintln!("{}", gnomon::measure::ao::ao_line(&kind.name(), &m));
@@ -486,7 +486,7 @@ fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = SIZE.0 as f32 / SIZE.1 as f32;
     }
-    let ssdo = AoKind::ssdo(&AoArgs::default());
+    let ssdo = AoArgs::ssdo(&AoArgs::default());
     let AoKind::Ssdo(settings) = ssdo else {
         panic!("AoKind::ssdo gives SSDO")
     };
@@ -518,7 +518,7 @@ fn ssdo_beats_ssao_times_the_sky_against_the_sky_light_with_its_bounce() {
     );
     assert!(m.metrics.mae < 0.01, "MAE {}", m.metrics.mae);
     // The bounce adds light where the sun's bounce reaches: without it SSDO is darker.
-    let dark = AoKind::ssdo(&AoArgs {
+    let dark = AoArgs::ssdo(&AoArgs {
         no_bounce: true,
         ..AoArgs::default()
     });
@@ -655,7 +655,7 @@ fn ao_on_the_shared_models() {
     ] {
         assert!(get(baked) < 0.5 * get("GTAO high"), "{mae:?}");
     }
-    let ssdo = AoKind::ssdo(&AoArgs::default());
+    let ssdo = AoArgs::ssdo(&AoArgs::default());
     let AoKind::Ssdo(settings) = ssdo else {
         panic!("AoKind::ssdo gives SSDO")
     };

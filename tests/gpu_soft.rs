@@ -6,14 +6,13 @@
 mod support;
 
 use glam::{Affine3A, Vec3};
-use gnomon::args::SampleArg;
 use gnomon::geometry::procedural;
 use gnomon::geometry::reference::ReferenceImage;
 use gnomon::geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon::measure::soft::{measure_soft, soft_reference};
 use gnomon::scene::builtin::MainLight;
 use gnomon::shadowmath::{AreaLight, AreaShape, Camera, Projection};
-use gnomon::soft::{SoftKind, technique};
+use gnomon::soft::{Sampler, SoftKind, technique};
 
 const SIZE: (u32, u32) = (128, 96);
 
@@ -64,7 +63,7 @@ fn accumulation_error_falls_with_the_samples_and_is_small_at_256() {
     for samples in [4, 16, 64, 256] {
         let kind = SoftKind::Accumulation {
             samples,
-            sample: SampleArg::ShadowMap,
+            sample: Sampler::ShadowMap,
         };
         let (_, mae) = render(&gpu, &scene, &camera, SIZE, &kind, &reference);
         eprintln!("accumulation {samples}: MAE {mae:.4}");
@@ -91,7 +90,7 @@ fn stencil_and_shadow_map_samples_give_the_same_image_within_the_maps_aliasing()
         &scene,
         &camera,
         SIZE,
-        &with(SampleArg::ShadowMap),
+        &with(Sampler::ShadowMap),
         &reference,
     );
     let (volumes, volume_mae) = render(
@@ -99,7 +98,7 @@ fn stencil_and_shadow_map_samples_give_the_same_image_within_the_maps_aliasing()
         &scene,
         &camera,
         SIZE,
-        &with(SampleArg::StencilVolume),
+        &with(Sampler::StencilVolume),
         &reference,
     );
     let between = gnomon::geometry::compare::compare_soft(&volumes, &maps, &reference.receiver).mae;
@@ -242,7 +241,7 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         SoftKind::Pcss(None),
         SoftKind::Accumulation {
             samples: 4,
-            sample: SampleArg::ShadowMap,
+            sample: Sampler::ShadowMap,
         },
     ] {
         let made = technique(&kind, &sun, &camera, &Default::default()).and_then(|t| {
@@ -337,7 +336,7 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         let t = technique(
             &SoftKind::Accumulation {
                 samples,
-                sample: SampleArg::ShadowMap,
+                sample: Sampler::ShadowMap,
             },
             &area,
             &camera,
@@ -451,7 +450,7 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
     let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
     let kind = SoftKind::Accumulation {
         samples: 16,
-        sample: SampleArg::ShadowMap,
+        sample: Sampler::ShadowMap,
     };
     let full = technique(&kind, &scene, &camera, &Default::default()).unwrap();
     let gnomon::gpu::Technique::Accumulation(settings) = &full else {

@@ -317,7 +317,7 @@ pub fn render_frame_with(
     let deferred = settings.path == ShadingPath::Deferred;
     let caps = gpu.capabilities();
     caps.check_frame_size(size)?;
-    let main = crate::techniques::main_scene_light(scene)?;
+    let main = crate::techniques::interface::main_scene_light(scene)?;
     let light = shading_light(&main, scene, camera)?;
     let shading_frame = ShadingFrame {
         clip_from_world: camera.clip_from_world(),

@@ -61,7 +61,7 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
     ) -> Result<Self, GpuError> {
         let caps = gpu.capabilities();
         caps.check_frame_size(size)?;
-        let light = crate::techniques::main_scene_light(scene)?;
+        let light = crate::techniques::interface::main_scene_light(scene)?;
         gpu.scoped(|device| -> Result<Self, GpuError> {
             let technique = make(&Prepare {
                 device,

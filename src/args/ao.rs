@@ -1,6 +1,9 @@
 //! The ambient-occlusion options of `gnomon render`.
 
-use gnomon_gpu::GtaoQuality;
+use crate::ao::AoKind;
+use gnomon_gpu::{
+    BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, SsaoSettings, SsdoSettings,
+};
 
 /// `--quality` of GTAO.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -64,5 +67,76 @@ impl Default for AoArgs {
             ssdo_steps: 4,
             no_bounce: false,
         }
+    }
+}
+
+/// The AO techniques these options make.
+impl AoArgs {
+    /// SSAO with these options.
+    #[must_use]
+    pub fn ssao(&self) -> AoKind {
+        AoKind::Ssao(SsaoSettings {
+            samples: self.ao_samples.unwrap_or(16),
+            radius: self.radius,
+            bias: 0.02 * self.radius,
+            blur: self.ao_blur,
+            ..SsaoSettings::default()
+        })
+    }
+
+    /// Baked per-texel AO with these options (`--ao-samples` rays per texel, 64 by default;
+    /// meshes without texture coordinates get 256 rays per vertex).
+    #[must_use]
+    pub fn baked_texture(&self) -> AoKind {
+        AoKind::BakedTexture(BakedTextureAoSettings {
+            resolution: self.ao_texture,
+            rays: self.ao_samples.unwrap_or(64),
+            vertex: BakedAoSettings {
+                radius: self.radius,
+                ..BakedAoSettings::default()
+            },
+        })
+    }
+
+    /// SSDO with these options (see [`ssdo_settings`](AoKind::ssdo_settings)).
+    #[must_use]
+    pub fn ssdo(&self) -> AoKind {
+        AoKind::Ssdo(self.ssdo_settings())
+    }
+
+    /// SSDO's settings from these options (`--ao-samples` gives its directions, 16 by default).
+    #[must_use]
+    pub fn ssdo_settings(&self) -> SsdoSettings {
+        SsdoSettings {
+            directions: self.ao_samples.unwrap_or(16),
+            steps: self.ssdo_steps,
+            radius: self.radius,
+            bias: 0.02 * self.radius,
+            blur: self.ao_blur,
+            bounce: !self.no_bounce,
+            ..SsdoSettings::default()
+        }
+    }
+
+    /// GTAO with these options.
+    #[must_use]
+    pub fn gtao(&self) -> AoKind {
+        AoKind::Gtao(GtaoSettings {
+            quality: self.quality.into(),
+            radius: self.radius,
+            blur: self.ao_blur,
+            bias: 0.02 * self.radius,
+            ..GtaoSettings::default()
+        })
+    }
+
+    /// Baked per-vertex AO with these options.
+    #[must_use]
+    pub fn baked(&self) -> AoKind {
+        AoKind::Baked(BakedAoSettings {
+            rays: self.ao_samples.unwrap_or(256),
+            radius: self.radius,
+            ..BakedAoSettings::default()
+        })
     }
 }

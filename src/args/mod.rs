@@ -90,13 +90,13 @@ impl TechniqueArgs {
             }
             TechniqueName::Accumulation => on_map(SoftKind::Accumulation {
                 samples: soft.samples,
-                sample: soft.sample_technique,
+                sample: soft.sample_technique.into(),
             }),
-            TechniqueName::Ssao => Method::Ao(AoKind::ssao(ao)),
-            TechniqueName::Gtao => Method::Ao(AoKind::gtao(ao)),
-            TechniqueName::BakedAo => Method::Ao(AoKind::baked(ao)),
-            TechniqueName::BakedTextureAo => Method::Ao(AoKind::baked_texture(ao)),
-            TechniqueName::Ssdo => Method::Ao(AoKind::ssdo(ao)),
+            TechniqueName::Ssao => Method::Ao(ao.ssao()),
+            TechniqueName::Gtao => Method::Ao(ao.gtao()),
+            TechniqueName::BakedAo => Method::Ao(ao.baked()),
+            TechniqueName::BakedTextureAo => Method::Ao(ao.baked_texture()),
+            TechniqueName::Ssdo => Method::Ao(ao.ssdo()),
         })
     }
 }
@@ -212,4 +212,61 @@ pub enum TechniqueName {
     /// (`--ao-samples` directions, `--ssdo-steps`, `--radius`, `--ao-blur`, `--no-bounce`),
     /// measured against the ray-traced sky light, beside SSAO times the sky.
     Ssdo,
+}
+
+impl TechniqueName {
+    /// The `--technique` name of `method`'s family, which `--techniques` filters by.
+    #[must_use]
+    pub fn family(method: &Method) -> Self {
+        match method {
+            Method::None => Self::None,
+            Method::Planar => Self::Planar,
+            Method::Projected => Self::ProjectedTexture,
+            Method::ShadowMap(_) => Self::ShadowMap,
+            Method::Stencil(_) => Self::StencilVolume,
+            Method::StencilTwoPass(_) => Self::StencilTwoPass,
+            Method::Soft {
+                kind: SoftKind::Pcf(_),
+                ..
+            } => Self::Pcf,
+            Method::Soft {
+                kind: SoftKind::Pcss(_),
+                ..
+            } => Self::Pcss,
+            Method::Soft {
+                kind: SoftKind::Accumulation { .. },
+                ..
+            } => Self::Accumulation,
+            Method::Soft {
+                kind: SoftKind::Vsm { .. },
+                ..
+            } => Self::Vsm,
+            Method::Soft {
+                kind: SoftKind::Evsm { .. },
+                ..
+            } => Self::Evsm,
+            Method::Soft {
+                kind: SoftKind::ContactHardening(_),
+                ..
+            } => Self::ContactHardening,
+            Method::Soft {
+                kind: SoftKind::Backprojection { .. },
+                ..
+            } => Self::Backprojection,
+            Method::Soft {
+                kind: SoftKind::PenumbraWedges(_),
+                ..
+            } => Self::PenumbraWedges,
+            Method::Soft {
+                kind: SoftKind::Smoothies(_),
+                ..
+            } => Self::Smoothies,
+            Method::Ao(AoKind::Ssao(_)) => Self::Ssao,
+            Method::Ao(AoKind::Gtao(_)) => Self::Gtao,
+            Method::Ao(AoKind::Baked(_)) => Self::BakedAo,
+            Method::Ao(AoKind::BakedTexture(_)) => Self::BakedTextureAo,
+            Method::Ao(AoKind::Ssdo(_) | AoKind::SsaoTimesSky(_)) => Self::Ssdo,
+            Method::Deferred(_) => Self::ShadowMap,
+        }
+    }
 }

@@ -44,3 +44,12 @@ impl Default for SoftArgs {
         }
     }
 }
+
+impl From<SampleArg> for crate::soft::Sampler {
+    fn from(s: SampleArg) -> Self {
+        match s {
+            SampleArg::ShadowMap => Self::ShadowMap,
+            SampleArg::StencilVolume => Self::StencilVolume,
+        }
+    }
+}

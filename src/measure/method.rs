@@ -2,7 +2,6 @@
 //! rows and `gnomon render` name it.
 
 use crate::ao::AoKind;
-use crate::args::TechniqueName;
 use crate::soft::SoftKind;
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{FrameSettings, ShadingPath, ShadowMapSettings, StencilVolumeSettings, Technique};
@@ -100,61 +99,6 @@ impl Method {
     #[must_use]
     pub fn is_soft(&self) -> bool {
         matches!(self, Self::Soft { .. })
-    }
-
-    /// The `--technique` name of its family, which `--techniques` filters by.
-    #[must_use]
-    pub fn family(&self) -> TechniqueName {
-        match self {
-            Self::None => TechniqueName::None,
-            Self::Planar => TechniqueName::Planar,
-            Self::Projected => TechniqueName::ProjectedTexture,
-            Self::ShadowMap(_) => TechniqueName::ShadowMap,
-            Self::Stencil(_) => TechniqueName::StencilVolume,
-            Self::StencilTwoPass(_) => TechniqueName::StencilTwoPass,
-            Self::Soft {
-                kind: SoftKind::Pcf(_),
-                ..
-            } => TechniqueName::Pcf,
-            Self::Soft {
-                kind: SoftKind::Pcss(_),
-                ..
-            } => TechniqueName::Pcss,
-            Self::Soft {
-                kind: SoftKind::Accumulation { .. },
-                ..
-            } => TechniqueName::Accumulation,
-            Self::Soft {
-                kind: SoftKind::Vsm { .. },
-                ..
-            } => TechniqueName::Vsm,
-            Self::Soft {
-                kind: SoftKind::Evsm { .. },
-                ..
-            } => TechniqueName::Evsm,
-            Self::Soft {
-                kind: SoftKind::ContactHardening(_),
-                ..
-            } => TechniqueName::ContactHardening,
-            Self::Soft {
-                kind: SoftKind::Backprojection { .. },
-                ..
-            } => TechniqueName::Backprojection,
-            Self::Soft {
-                kind: SoftKind::PenumbraWedges(_),
-                ..
-            } => TechniqueName::PenumbraWedges,
-            Self::Soft {
-                kind: SoftKind::Smoothies(_),
-                ..
-            } => TechniqueName::Smoothies,
-            Self::Ao(AoKind::Ssao(_)) => TechniqueName::Ssao,
-            Self::Ao(AoKind::Gtao(_)) => TechniqueName::Gtao,
-            Self::Ao(AoKind::Baked(_)) => TechniqueName::BakedAo,
-            Self::Ao(AoKind::BakedTexture(_)) => TechniqueName::BakedTextureAo,
-            Self::Ao(AoKind::Ssdo(_) | AoKind::SsaoTimesSky(_)) => TechniqueName::Ssdo,
-            Self::Deferred(_) => TechniqueName::ShadowMap,
-        }
     }
 
     /// Whether it needs the built-in scene (its ground plane as instance 0).

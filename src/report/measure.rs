@@ -338,7 +338,7 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         let wanted = options
             .techniques
             .as_ref()
-            .is_none_or(|t| t.contains(&spec.method.family()));
+            .is_none_or(|t| t.contains(&TechniqueName::family(&spec.method)));
         if wanted || matches!(spec.method, Method::None) {
             let row = measure_row(gpu, spec, options, &mut references, &mut baseline);
             if wanted {
@@ -511,7 +511,7 @@ fn measure_row(
     let mut row = Row {
         group: spec.group,
         name: spec.name.clone(),
-        technique: clap::ValueEnum::to_possible_value(&spec.method.family())
+        technique: clap::ValueEnum::to_possible_value(&TechniqueName::family(&spec.method))
             .map_or(String::new(), |v| v.get_name().to_string()),
         caption: spec.caption.to_string(),
         light: light_name(spec.light).to_string(),

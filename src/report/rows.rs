@@ -4,10 +4,10 @@
 
 use super::Group;
 use crate::ao::AoKind;
-use crate::args::{AoArgs, QualityArg, SampleArg};
+use crate::args::{AoArgs, QualityArg};
 use crate::measure::Method;
 use crate::scene::builtin::MainLight;
-use crate::soft::SoftKind;
+use crate::soft::{Sampler, SoftKind};
 use gnomon_geometry::scene::Scene;
 use gnomon_gpu::{
     CascadeSettings, DepthCull, DiskKernel, Filter, GpuContext, KernelRadius, LookupBias,
@@ -315,13 +315,13 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
         ..AoArgs::default()
     };
     let samples = |n| {
-        AoKind::ssao(&AoArgs {
+        AoArgs::ssao(&AoArgs {
             ao_samples: Some(n),
             ..args.clone()
         })
     };
     let quality = |quality| {
-        AoKind::gtao(&AoArgs {
+        AoArgs::gtao(&AoArgs {
             quality,
             ..args.clone()
         })
@@ -351,22 +351,22 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
         (
             "baked per-vertex AO",
             "Precomputed by ray casting (256 rays per vertex) and stored in the vertices: free to draw, slow to bake, static, and only as fine as the mesh (a ground of four vertices sees no contact shadow).",
-            AoKind::baked(&args),
+            AoArgs::baked(&args),
         ),
         (
             "baked per-texel AO",
             "The lecture's \"stored in a texture\": the ground's AO baked into a 512² texture (64 rays per texel, its central 20 m on 80% of the side), so contact shadows are as fine as the texels, not the vertices; the other meshes have no texture coordinates and keep their per-vertex bake.",
-            AoKind::baked_texture(&args),
+            AoArgs::baked_texture(&args),
         ),
         (
             "SSDO",
             "Screen-space directional occlusion (Ritschel et al. 2009): sixteen cosine-weighted directions, four steps each; the open ones bring the sky's light from their direction, the blocked ones the sun's light bounced off the blocker, read from the lit G-buffer. Measured against the ray-traced sky light with one bounce.",
-            AoKind::ssdo(&args),
+            AoArgs::ssdo(&args),
         ),
         (
             "SSDO 16×1",
             "The paper's own sampling: one point per direction, at a jittered distance within the radius.",
-            AoKind::ssdo(&AoArgs {
+            AoArgs::ssdo(&AoArgs {
                 ssdo_steps: 1,
                 ..args.clone()
             }),
@@ -374,7 +374,7 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
         (
             "SSAO 16 × sky",
             "The baseline SSDO must beat: SSAO-16's visibility times the open sky's irradiance for the normal, with no direction and no bounce. Against the same sky light with one bounce.",
-            AoKind::ssdo_baseline(&AoKind::ssdo_settings(&args)),
+            AoKind::ssdo_baseline(&AoArgs::ssdo_settings(&args)),
         ),
     ]
 }
@@ -389,22 +389,22 @@ pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
         (
             "accumulation 4",
             "The lecture's \"soft shadows through sampling\": the average of N hard shadows from points of the light. Four samples show four overlapping shadows.",
-            accumulate(4, SampleArg::ShadowMap),
+            accumulate(4, Sampler::ShadowMap),
         ),
         (
             "accumulation 16",
             "Sixteen 1024² shadow maps: the error falls as 1/√N, the cost grows as N.",
-            accumulate(16, SampleArg::ShadowMap),
+            accumulate(16, Sampler::ShadowMap),
         ),
         (
             "accumulation 64",
             "Sixty-four samples: close to the reference, at many times the cost of one map.",
-            accumulate(64, SampleArg::ShadowMap),
+            accumulate(64, Sampler::ShadowMap),
         ),
         (
             "accumulation 16, stencil volumes",
             "Sixteen samples with exact hard shadows (z-fail volumes): what is left is sampling error alone.",
-            accumulate(16, SampleArg::StencilVolume),
+            accumulate(16, Sampler::StencilVolume),
         ),
         (
             "PCF hardware 2×2",

@@ -398,7 +398,7 @@ impl SdsmBoundsPass {
     /// and waiting for the result. `None` for a cascade that holds no pixel.
     ///
     /// # Errors
-    /// [`GpuError::InvalidArgument`] for a bad split count; mapping errors; validation
+    /// [`GpuError::Setting`] for a bad split count; mapping errors; validation
     /// errors go to the caller's error scope.
     #[allow(clippy::too_many_arguments)]
     pub fn reduce_on(
@@ -413,13 +413,7 @@ impl SdsmBoundsPass {
     ) -> Result<Vec<Option<(glam::Vec3, glam::Vec3)>>, GpuError> {
         use wgpu::util::DeviceExt;
         let count = splits.len().saturating_sub(1);
-        if !(1..=crate::MAX_CASCADES).contains(&count) {
-            return Err(GpuError::InvalidArgument(format!(
-                "{} SDSM splits; 2 to {} are supported",
-                splits.len(),
-                crate::MAX_CASCADES + 1
-            )));
-        }
+        crate::error::SettingError::within("SDSM cascades", count, 1, crate::MAX_CASCADES)?;
         let forward = camera.forward.normalize();
         let mut split_array = [0.0f32; 8];
         split_array[..splits.len()].copy_from_slice(splits);

@@ -190,8 +190,9 @@ impl ShadowDepthPass {
     /// matrices are written to the pass's buffer at once, so record it once per submission.
     ///
     /// # Errors
-    /// [`GpuError::InvalidArgument`] for more than [`MAX_LAYERS`] layers, or casters whose
-    /// vertex layout is not the one the pass was made for.
+    /// [`GpuError::Setting`] for more than [`MAX_LAYERS`] layers;
+    /// [`GpuError::InvalidArgument`] for casters whose vertex layout is not the one the pass
+    /// was made for.
     pub fn record<C: ShadowCasters + ?Sized>(
         &self,
         queue: &wgpu::Queue,
@@ -207,12 +208,7 @@ impl ShadowDepthPass {
                 self.vertex_layout
             )));
         }
-        if layers.len() > MAX_LAYERS {
-            return Err(GpuError::InvalidArgument(format!(
-                "{} shadow-map layers; at most {MAX_LAYERS}",
-                layers.len()
-            )));
-        }
+        crate::error::SettingError::at_most("shadow-map layers", layers.len(), MAX_LAYERS)?;
         for (slot, (m, target)) in layers.iter().enumerate() {
             let offset = self.stride * slot as u64;
             queue.write_buffer(

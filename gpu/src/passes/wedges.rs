@@ -237,19 +237,18 @@ impl PenumbraWedgePass {
     /// Writes the frame's light and camera (`clip_from_world`: the G-buffer's camera).
     ///
     /// # Errors
-    /// [`GpuError::InvalidArgument`] for a light polygon of more than 32 corners.
+    /// [`GpuError::Setting`] for a light polygon of more than 32 corners.
     pub fn write_frame(
         &self,
         queue: &wgpu::Queue,
         light: &WedgeLight,
         clip_from_world: Mat4,
     ) -> Result<(), GpuError> {
-        if light.polygon.len() > MAX_CORNERS {
-            return Err(GpuError::InvalidArgument(format!(
-                "penumbra wedges: a light polygon of {} corners (at most {MAX_CORNERS})",
-                light.polygon.len()
-            )));
-        }
+        crate::error::SettingError::at_most(
+            "penumbra wedges' light polygon corners",
+            light.polygon.len(),
+            MAX_CORNERS,
+        )?;
         let mut corners = [[0.0; 4]; MAX_CORNERS / 2];
         for (i, c) in light.polygon.iter().enumerate() {
             corners[i / 2][2 * (i % 2)] = c.x;

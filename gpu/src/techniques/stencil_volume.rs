@@ -743,7 +743,7 @@ pub fn render_stencil_overdraw(
             device,
             capabilities: caps,
             scene,
-            light: crate::techniques::main_scene_light(scene)?,
+            light: super::interface::main_scene_light(scene)?,
             size,
             deferred: false,
         };
