@@ -41,6 +41,12 @@ enum Command {
     /// when lit) as a PNG, optionally the main light's raw visibility, and the visibility's
     /// error against the CPU reference of the same pixels.
     Render(cli::render::Args),
+    /// Play an animation (the built-in scene's, or a scene file's `[animation]`) with one
+    /// technique prepared once and updated each frame, and measure every frame against its
+    /// own CPU reference: the mean and worst frame's error, the flicker between frames
+    /// (state changes the reference does not have), and the CPU update and frame times.
+    /// Writes OUT/animation.json with every frame's figures.
+    Animate(cli::animate::Args),
     /// Bake per-vertex ambient occlusion of a mesh by ray casting, written as PLY (an `ao`
     /// property and grey colours) or as OBJ with vertex colours.
     BakeAo(cli::bake_ao::Args),
@@ -91,6 +97,7 @@ fn main() -> ExitCode {
         Some(Command::Aliasing(args)) => cli::aliasing::run(args),
         Some(Command::Reference(args)) => cli::reference::run(args),
         Some(Command::Render(args)) => cli::render::run(args),
+        Some(Command::Animate(args)) => cli::animate::run(args),
         Some(Command::BakeAo(args)) => cli::bake_ao::run(args),
         Some(Command::Compare(args)) => cli::compare::run(args),
         Some(Command::Volume(args)) => cli::volume::run(args),

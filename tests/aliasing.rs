@@ -28,7 +28,7 @@ fn near(what: &str, value: f32, expected: f32) {
 
 /// The claims of BENCHMARKS.md's aliasing section ("Shadow-map aliasing: focusing, warps,
 /// cascades"), as ratios of median aliasing factors. Measured here: behind the camera
-/// focused 0.998× uniform, stable 2.315× focused, PSM 2.32×, TSM 2.87×, LiSPSM 7.24×,
+/// focused 0.998× uniform, stable 2.57× focused (its sphere rounded up a quarter octave), PSM 2.32×, TSM 2.87×, LiSPSM 7.24×,
 /// 4 cascades 9.86×, cascades + LiSPSM 18.8× below focused; duelling frusta: PSM falls back
 /// (equal to focused, with the note), LiSPSM 5.37×, TSM 2.60×, cascades + LiSPSM 1.007×
 /// plain cascades.
@@ -51,7 +51,7 @@ fn warps_and_cascades_reduce_aliasing() {
     near(
         "stable over tight",
         p50(&r, "focused, stable") / focused,
-        2.3,
+        2.57,
     );
     near("PSM's cut", focused / p50(&r, "PSM"), 2.3);
     near("TSM's cut", focused / p50(&r, "TSM"), 2.9);

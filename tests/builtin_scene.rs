@@ -2,7 +2,9 @@
 
 use gnomon::geometry::bvh::SceneBvh;
 use gnomon::geometry::reference::{Quantity, ReferenceOptions, render};
+use gnomon::geometry::scene::SceneLight;
 use gnomon::scene::builtin::{MainLight, scene};
+use gnomon::shadowmath::Light;
 
 #[test]
 fn every_view_sees_lit_and_shadowed_receivers() {
@@ -59,4 +61,37 @@ fn every_view_sees_lit_and_shadowed_receivers() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("area"));
+}
+
+/// Issue 36's default animation: it validates for every main light, starts at the scene's
+/// own pose (the sun where it stands at rest), and every frame of it poses and has a camera.
+#[test]
+fn the_builtin_animation_plays_from_the_rest_pose() {
+    use gnomon::scene::builtin::animation;
+    for light in [
+        MainLight::Sun,
+        MainLight::Point,
+        MainLight::Spot,
+        MainLight::Area,
+    ] {
+        let rest = scene(light);
+        let a = animation(light);
+        a.validate(&rest).unwrap();
+        let mut posed = rest.clone();
+        a.pose(&rest, 0.0, &mut posed).unwrap();
+        for (p, r) in posed.lights.iter().zip(&rest.lights) {
+            match (p, r) {
+                (
+                    SceneLight::Hard(Light::Directional { direction: p }),
+                    SceneLight::Hard(Light::Directional { direction: r }),
+                ) => assert!(p.abs_diff_eq(*r, 1e-5), "{light:?}: {p} vs {r}"),
+                _ => assert_eq!(p, r, "{light:?}"),
+            }
+        }
+        for t in a.frame_times(30) {
+            a.pose(&rest, t, &mut posed).unwrap();
+            a.camera(&rest.views[0].camera, t).unwrap();
+            posed.validate().unwrap();
+        }
+    }
 }

@@ -587,3 +587,59 @@ fn a_bad_size_names_its_problem() {
         assert!(err.contains(says), "{size}: {err}");
     }
 }
+
+/// `gnomon animate` (issue 36): plays the built-in animation through one technique, prints
+/// its error, flicker and per-frame times in `render`'s words, and writes every frame's
+/// figures; bad counts and a scene without an animation are named.
+#[test]
+fn animate_plays_the_builtin_animation_and_writes_its_frames() {
+    let out = std::env::temp_dir().join(format!("gnomon-animate-{}", std::process::id()));
+    let (code, stdout, err) = gnomon(&[
+        "animate",
+        "--frames",
+        "4",
+        "--size",
+        "64x48",
+        "--resolution",
+        "512",
+        "--fit",
+        "stable",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("% mismatched on average") && stdout.contains("flicker"),
+        "{stdout}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("animation.json")).unwrap()).unwrap();
+    let frames = json["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 4);
+    assert!(frames[0]["flicker"].is_null() && frames[1]["flicker"].is_number());
+    assert!(
+        frames
+            .iter()
+            .all(|f| f["hard"]["mismatch_percent"].is_number())
+    );
+    assert_eq!(json["against"], "hard");
+    let (code, _, err) = gnomon(&["animate", "--frames", "1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--frames"), "{err}");
+    let still = temp_file(
+        "still.toml",
+        concat!(
+            "[[mesh]]\nname = \"ball\"\n",
+            "procedural = { kind = \"icosphere\", level = 1, radius = 1.0 }\n",
+            "[[instance]]\nmesh = \"ball\"\n",
+            "[[view]]\nname = \"v\"\neye = [0.0, 2.0, 6.0]\ntarget = [0.0, 0.0, 0.0]\n",
+            "[[light]]\ntype = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n",
+        )
+        .as_bytes(),
+    );
+    let (code, _, err) = gnomon(&["animate", "--scene", still.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("no [animation]"), "{err}");
+    let (code, _, err) = gnomon(&["animate", "--motion", "wind"]);
+    assert_eq!(code, 2, "{err}");
+}

@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 mod adjacency;
+pub mod animation;
 pub mod bvh;
 pub mod compare;
 mod dsu;

@@ -27,6 +27,9 @@ pub struct Visibility {
     pub value: Vec<f32>,
     /// What the technique reports of the frame (fitted maps, volume counts, ...).
     pub diagnostics: Diagnostics,
+    /// The CPU time of the frame's update, seconds: the instances' upload and the
+    /// technique's [`FrameTechnique::update`] (fitting, cascades, silhouettes, uploads).
+    pub update_seconds: f64,
 }
 
 /// A prepared technique with its scene upload and visibility target (see the module
@@ -99,10 +102,13 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
         gpu: &GpuContext,
         frame: &FrameInputs<'_>,
     ) -> Result<Visibility, GpuError> {
+        let mut update_seconds = 0.0;
         gpu.scoped(|device| -> Result<(), GpuError> {
             let queue = gpu.queue();
+            let started = std::time::Instant::now();
             self.scene.update_instances(queue, frame.scene)?;
             self.technique.update(device, queue, frame)?;
+            update_seconds = started.elapsed().as_secs_f64();
             let targets = FrameTargets {
                 device,
                 queue,
@@ -129,6 +135,7 @@ impl<T: FrameTechnique> VisibilityRenderer<T> {
             height: self.target.height(),
             value: gpu.read_f32_texture(&self.target)?,
             diagnostics: self.technique.diagnostics(),
+            update_seconds,
         })
     }
 }

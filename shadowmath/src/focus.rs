@@ -55,6 +55,24 @@ impl From<FrustumError> for FocusError {
     }
 }
 
+/// A stable fit's sphere radius rounded up to the next quarter octave (`2^(k/4)`), so that
+/// the texel size it gives is one of a few values while the view range drifts; at most 19%
+/// larger than `radius`.
+#[must_use]
+pub fn stable_radius(radius: f32) -> f32 {
+    if !(radius.is_finite() && radius > 0.0) {
+        return radius;
+    }
+    let k = (4.0 * radius.log2()).ceil();
+    let r = (k / 4.0).exp2();
+    // Rounding in log2 may land a hair below `radius`: never shrink the sphere.
+    if r < radius {
+        ((k + 1.0) / 4.0).exp2()
+    } else {
+        r
+    }
+}
+
 /// How to place the map.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fit {
@@ -63,9 +81,11 @@ pub enum Fit {
     /// Fit tightly to the visible body, with the map's y axis along the camera's view
     /// direction (Filament / OGRE style). Shimmers as the camera moves.
     Tight,
-    /// Fit the view slice's bounding sphere with a light orientation that ignores the camera,
-    /// and snap the origin to whole texels: camera motion never moves the texel grid by a
-    /// fraction of a texel (no shimmer), at the cost of resolution.
+    /// Fit the view slice's bounding sphere (its radius rounded up to a quarter octave,
+    /// [`stable_radius`]) with a light orientation that ignores the camera, and snap the
+    /// origin to whole texels: camera motion never moves the texel grid by a fraction of a
+    /// texel, and changes the texel size only where the view range crosses a step (no
+    /// shimmer), at the cost of resolution.
     Stable,
 }
 
@@ -239,6 +259,10 @@ fn fit_directional_unchecked(
 
     if options.fit == Fit::Stable {
         let (centre, radius) = frustum.bounding_sphere();
+        // The sphere's radius follows the view range, which moves with the camera (the
+        // range is clipped to the scene): rounded up to a quarter octave, the texel size
+        // changes only where the range crosses a step, not every frame.
+        let radius = stable_radius(radius);
         let up = perpendicular_up(dir, Vec3::Y);
         // A light view anchored at the world origin, so the grid depends on nothing that
         // moves with the camera.

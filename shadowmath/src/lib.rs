@@ -56,6 +56,7 @@ pub use cascade::{
 };
 pub use focus::{
     Fit, FocusDiagnostics, FocusError, FocusOptions, FocusedMap, Warp, fit_directional,
+    stable_radius,
 };
 pub use frustum::{Frustum, FrustumError};
 pub use light::{

@@ -98,7 +98,7 @@ impl AoArgs {
         })
     }
 
-    /// SSDO with these options (see [`ssdo_settings`](AoKind::ssdo_settings)).
+    /// SSDO with these options (see [`ssdo_settings`](Self::ssdo_settings)).
     #[must_use]
     pub fn ssdo(&self) -> AoKind {
         AoKind::Ssdo(self.ssdo_settings())

@@ -1,6 +1,7 @@
 //! The `gnomon` command's subcommands, one file each; `main.rs` dispatches to them.
 
 pub mod aliasing;
+pub mod animate;
 pub mod bake_ao;
 pub mod bench;
 pub mod check;

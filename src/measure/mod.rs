@@ -9,6 +9,7 @@
 pub mod ao;
 pub mod hard;
 pub mod method;
+pub mod motion;
 pub mod soft;
 
 pub use method::Method;

@@ -5,6 +5,9 @@
 //! ground and one far above it (penumbra width).
 
 use glam::{Affine3A, Quat, Vec3};
+use gnomon_geometry::animation::{
+    Animation, CameraPath, InstancePath, Interpolation, LightPath, Track,
+};
 use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon_geometry::{Mesh, procedural};
 use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
@@ -207,5 +210,78 @@ pub fn scene(light: MainLight) -> Scene {
         views,
         lights: vec![main],
         ambient: 0.15,
+    }
+}
+
+/// How long the built-in animation runs, seconds.
+pub const ANIMATION_SECONDS: f32 = 8.0;
+
+/// The built-in scene's default animation for `light`, 8 seconds: the camera orbits half
+/// way round the scene, 12 m out and 3 m above its middle; the sun sinks from its rest
+/// elevation (about 60°) to 40° while it turns 30° (a point, spot or area light moves 3 m
+/// along x instead); and the sphere on the ground (instance 2) rolls 4 m across it, under
+/// the knot's shadow.
+///
+/// # Panics
+/// Never: its fixed tracks are valid (a test plays it).
+#[must_use]
+pub fn animation(light: MainLight) -> Animation {
+    let linear = |name: &str, a: f32, b: f32| {
+        Track::new(
+            name,
+            vec![(0.0, a), (ANIMATION_SECONDS, b)],
+            Interpolation::Linear,
+        )
+        .expect("two sorted, finite keyframes")
+    };
+    let moved = |name: &str, a: Vec3, b: Vec3| {
+        Track::new(
+            name,
+            vec![(0.0, a), (ANIMATION_SECONDS, b)],
+            Interpolation::Linear,
+        )
+        .expect("two sorted, finite keyframes")
+    };
+    let sun = sun_direction();
+    let elevation = (-sun.y).asin().to_degrees();
+    let azimuth = (-sun.x).atan2(-sun.z).to_degrees();
+    let main = match light {
+        MainLight::Sun => LightPath::Sun {
+            elevation: linear("sun elevation", elevation, 40.0),
+            azimuth: linear("sun azimuth", azimuth, azimuth + 30.0),
+        },
+        MainLight::Point | MainLight::Spot | MainLight::Area => {
+            let at = match scene(light).lights[0] {
+                SceneLight::Hard(Light::Point { position } | Light::Spot { position, .. }) => {
+                    position
+                }
+                SceneLight::Area(a) => a.centre,
+                SceneLight::Hard(Light::Directional { .. }) => Vec3::ZERO,
+            };
+            LightPath::Position(moved("light position", at, at + Vec3::new(3.0, 0.0, 0.0)))
+        }
+    };
+    Animation {
+        duration: ANIMATION_SECONDS,
+        camera: Some(CameraPath::Orbit {
+            target: Vec3::new(0.0, 0.8, 0.0),
+            radius: 12.0,
+            height: 3.0,
+            start_degrees: 0.0,
+            degrees_per_second: 180.0 / ANIMATION_SECONDS,
+        }),
+        lights: vec![(0, main)],
+        instances: vec![(
+            2,
+            InstancePath::Keys {
+                translation: Some(moved(
+                    "sphere translation",
+                    Vec3::new(-3.0, 0.0, 1.0),
+                    Vec3::new(1.0, 0.0, 1.0),
+                )),
+                rotation: None,
+                scale: None,
+            },
+        )],
     }
 }

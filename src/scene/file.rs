@@ -4,6 +4,7 @@
 
 use super::SceneError;
 use glam::{Affine3A, EulerRot, Quat, Vec2, Vec3};
+use gnomon_geometry::animation::Animation;
 use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon_geometry::{Mesh, ObjOptions, load_obj, procedural};
 use gnomon_shadowmath::{AreaLight, AreaShape, Camera, Light, Projection};
@@ -23,6 +24,7 @@ struct File {
     view: Vec<ViewEntry>,
     #[serde(default)]
     light: Vec<LightEntry>,
+    animation: Option<super::animation::AnimationEntry>,
 }
 
 fn default_ambient() -> f32 {
@@ -198,20 +200,31 @@ enum AreaShapeEntry {
 /// generator parameters, a non-finite transform, a degenerate light or camera; for glTF,
 /// as [`crate::scene::gltf::load_gltf`].
 pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
+    load_animated_scene(path).map(|(scene, _, warnings)| (scene, warnings))
+}
+
+/// [`load_scene_with_warnings`], with the file's animation where it has one (a TOML
+/// file's `[animation]`; glTF animations are not played yet, and say so in a warning).
+///
+/// # Errors
+/// As [`load_scene_with_warnings`], and an animation that does not play on the scene.
+pub fn load_animated_scene(
+    path: &Path,
+) -> Result<(Scene, Option<Animation>, Vec<String>), SceneError> {
     let gltf = path
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
     if gltf {
         let import = super::gltf::load_gltf(path)?;
-        return Ok((import.scene, import.warnings));
+        return Ok((import.scene, None, import.warnings));
     }
     let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
         path: path.to_path_buf(),
         error: e.to_string(),
     })?;
-    parse_scene(&text, path.parent().unwrap_or(Path::new(".")))
-        .map(|s| (s, Vec::new()))
+    parse_animated_scene(&text, path.parent().unwrap_or(Path::new(".")))
+        .map(|(s, a)| (s, a, Vec::new()))
         .map_err(|e| e.in_file(path))
 }
 
@@ -229,6 +242,19 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 /// # Errors
 /// As [`load_scene`], without the file name.
 pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, SceneError> {
+    parse_animated_scene(text, base).map(|(scene, _)| scene)
+}
+
+/// [`parse_scene`], with the file's `[animation]` where it has one (see
+/// [`super::animation`]), checked against the scene.
+///
+/// # Errors
+/// As [`parse_scene`], and a bad or missing keyframe, a path of a light or instance the
+/// scene lacks, or a path that does not suit its light, naming the animation's item.
+pub fn parse_animated_scene(
+    text: &str,
+    base: &Path,
+) -> Result<(Scene, Option<Animation>), SceneError> {
     let file: File = toml::from_str(text).map_err(|e| SceneError::Format {
         path: None,
         message: e.to_string().trim_end().to_string(),
@@ -369,7 +395,12 @@ pub fn parse_scene(text: &str, base: &Path) -> Result<Scene, SceneError> {
         path: None,
         problem: e.to_string(),
     })?;
-    Ok(scene)
+    let animation = file
+        .animation
+        .as_ref()
+        .map(|a| a.read(&scene))
+        .transpose()?;
+    Ok((scene, animation))
 }
 
 fn procedural_mesh(p: &Procedural) -> Result<Mesh, procedural::ParameterError> {

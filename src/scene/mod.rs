@@ -3,11 +3,14 @@
 //! [`gnomon_geometry::scene::Scene`], or a [`SceneError`] that says which file, which item
 //! and what is wrong.
 
+pub mod animation;
 pub mod builtin;
 pub mod file;
 pub mod gltf;
 
-pub use file::{load_scene, load_scene_with_warnings, parse_scene};
+pub use file::{
+    load_animated_scene, load_scene, load_scene_with_warnings, parse_animated_scene, parse_scene,
+};
 
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -126,9 +126,12 @@ fn a_stable_window_is_one_texel_wider_than_the_slice_sphere() {
             },
         )
         .unwrap();
-        let (_, r) = Frustum::slice(&camera, 0.5, 30.0)
+        let (_, sphere) = Frustum::slice(&camera, 0.5, 30.0)
             .unwrap()
             .bounding_sphere();
+        // The sphere's radius as the fit rounds it (a quarter octave up).
+        let r = stable_radius(sphere);
+        assert!(r >= sphere && r < 1.19 * sphere);
         let m = map.light_clip_from_world;
         let half = 1.0 / m.row(0).truncate().length();
         let res = resolution as f32;
@@ -158,5 +161,21 @@ fn every_focus_error_says_what_is_wrong() {
     ] {
         let text = e.to_string();
         assert!(text.contains(says), "{e:?}: {text:?}");
+    }
+}
+
+proptest::proptest! {
+    /// The stable radius covers the sphere, by at most a quarter octave, and drifting radii
+    /// share it: one step holds every radius in (2^((k-1)/4), 2^(k/4)].
+    #[test]
+    fn stable_radii_cover_and_are_few(r in 1e-3f32..1e4, drift in 0.0f32..0.15) {
+        let s = stable_radius(r);
+        proptest::prop_assert!(s >= r && s <= r * 2f32.powf(0.25) * 1.0001, "{} for {}", s, r);
+        let k = (4.0 * s.log2()).round();
+        let step_low = ((k - 1.0) / 4.0).exp2();
+        let inner = step_low + (s - step_low) * (1.0 - drift);
+        if inner > step_low * 1.001 && inner < s * 0.999 {
+            proptest::prop_assert_eq!(stable_radius(inner), s);
+        }
     }
 }

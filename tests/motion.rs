@@ -1,0 +1,101 @@
+//! Shadows in motion (issue 36): the built-in scene's animation played through techniques
+//! prepared once, each frame measured against its own reference, and the flicker between
+//! frames.
+
+mod support;
+
+use gnomon::gpu::{
+    FrameInputs, ShadowMapSettings, StencilVolumeSettings, Technique, VisibilityRenderer,
+};
+use gnomon::measure::Method;
+use gnomon::measure::motion::measure_motion;
+use gnomon::scene::builtin::{MainLight, animation, scene};
+use gnomon::shadowmath::{Fit, Projection};
+
+/// The built-in orbit alone: the camera moves, the sun and the casters stand still.
+fn orbit() -> gnomon::geometry::animation::Animation {
+    let mut a = animation(MainLight::Sun);
+    a.lights.clear();
+    a.instances.clear();
+    a
+}
+
+/// The acceptance of issue 36: on the built-in orbit (30 frames, 256×192, 512² maps),
+/// stable focusing flickers less than tight focusing, at the price of its still-frame error.
+/// Measured (both backends alike): tight 0.847% mismatched, flicker 0.853%; stable 1.64%
+/// mismatched, flicker 0.44%.
+#[test]
+fn stable_focusing_flickers_less_than_tight_on_the_orbit() {
+    let gpu = gpu!();
+    let rest = scene(MainLight::Sun);
+    let orbit = orbit();
+    let run = |fit| {
+        let method = Method::ShadowMap(
+            ShadowMapSettings::default()
+                .with_resolution(512)
+                .with_fit(fit),
+        );
+        measure_motion(&gpu, &rest, &orbit, None, (256, 192), &method, 30, 1).unwrap()
+    };
+    let (tight, stable) = (run(Fit::Tight), run(Fit::Stable));
+    let (tight_flicker, stable_flicker) = (
+        tight.flicker_mean_and_worst().0,
+        stable.flicker_mean_and_worst().0,
+    );
+    assert!(
+        stable_flicker < 0.7 * tight_flicker,
+        "stable flicker {stable_flicker}% against tight {tight_flicker}%"
+    );
+    support::near_figure("tight flicker %", tight_flicker, 0.853);
+    support::near_figure("stable flicker %", stable_flicker, 0.44);
+    support::near_figure("tight mismatch %", tight.error_mean_and_worst().0, 0.847);
+    support::near_figure("stable mismatch %", stable.error_mean_and_worst().0, 1.64);
+    assert_eq!(tight.frames.len(), 30);
+    assert!(
+        tight.frames[0].flicker.is_none() && tight.frames[1..].iter().all(|f| f.flicker.is_some())
+    );
+}
+
+/// Each frame of the built-in animation (camera, sun and a moving caster) drawn by a
+/// technique prepared once equals the frame drawn by a technique prepared for it alone:
+/// cascaded stable maps and stencil volumes, 8 frames, 0 differing pixels.
+#[test]
+fn the_builtin_animation_renders_each_frame_as_a_fresh_technique() {
+    let gpu = gpu!();
+    let rest = scene(MainLight::Sun);
+    let a = animation(MainLight::Sun);
+    let size = (96, 72);
+    let aspect = |mut c: gnomon::shadowmath::Camera| {
+        if let Projection::Perspective { aspect, .. } = &mut c.projection {
+            *aspect = size.0 as f32 / size.1 as f32;
+        }
+        c
+    };
+    for technique in [
+        Technique::ShadowMap(
+            ShadowMapSettings::default()
+                .with_fit(Fit::Stable)
+                .with_cascades(gnomon::gpu::CascadeSettings::new(4)),
+        ),
+        Technique::StencilVolume(StencilVolumeSettings::default()),
+    ] {
+        let mut posed = rest.clone();
+        let mut moving = VisibilityRenderer::new(&gpu, &rest, size, &technique).unwrap();
+        for t in a.frame_times(8) {
+            a.pose(&rest, t, &mut posed).unwrap();
+            let camera = aspect(a.camera(&rest.views[0].camera, t).unwrap());
+            let inputs = FrameInputs::new(&posed, &camera, t).unwrap();
+            let moved = moving.render(&gpu, &inputs).unwrap();
+            let fresh = VisibilityRenderer::new(&gpu, &posed, size, &technique)
+                .and_then(|mut r| r.render(&gpu, &inputs))
+                .unwrap();
+            let differing = moved
+                .value
+                .iter()
+                .zip(&fresh.value)
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(differing, 0, "{technique:?} at {t} s");
+        }
+    }
+}
