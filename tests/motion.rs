@@ -99,3 +99,58 @@ fn the_builtin_animation_renders_each_frame_as_a_fresh_technique() {
         }
     }
 }
+
+/// The lecture's "baked AO suits static scenes only", shown: while the sphere rolls across
+/// the ground (the camera and the sun still), per-vertex baked AO keeps its rest bake, so
+/// its error grows frame by frame; SSAO's and GTAO's, recomputed each frame, do not.
+/// Measured (the overview, 160×120, 8 frames, 16 spp references): baked with 64 rays, MAE
+/// 0.0101 in the first frame rising every frame to 0.0121 in the last (1.20×); SSAO 0.0071
+/// to 0.0074 (1.04×); GTAO 0.0081 to 0.0081 (1.00×).
+#[test]
+fn baked_ao_goes_stale_under_a_moving_caster_and_screen_ao_does_not() {
+    use gnomon::args::AoArgs;
+    let gpu = gpu!();
+    let rest = scene(MainLight::Sun);
+    let mut rolling = animation(MainLight::Sun);
+    rolling.camera = None;
+    rolling.lights.clear();
+    let run = |kind| {
+        let m = measure_motion(
+            &gpu,
+            &rest,
+            &rolling,
+            Some("overview"),
+            (160, 120),
+            &Method::Ao(kind),
+            8,
+            16,
+        )
+        .unwrap();
+        let e = m.errors();
+        (e[0], e[e.len() - 1])
+    };
+    let args = AoArgs {
+        ao_samples: Some(64),
+        ..AoArgs::default()
+    };
+    let (baked_first, baked_last) = run(args.baked());
+    let (ssao_first, ssao_last) = run(AoArgs::default().ssao());
+    let (gtao_first, gtao_last) = run(AoArgs::default().gtao());
+    assert!(
+        baked_last > 1.15 * baked_first,
+        "baked AO: MAE {baked_first} in the first frame, {baked_last} in the last"
+    );
+    for (name, first, last) in [
+        ("SSAO", ssao_first, ssao_last),
+        ("GTAO", gtao_first, gtao_last),
+    ] {
+        assert!(
+            last < 1.1 * first,
+            "{name}: MAE {first} in the first frame, {last} in the last"
+        );
+    }
+    support::near_figure("baked AO, first frame", baked_first, 0.0101);
+    support::near_figure("baked AO, last frame", baked_last, 0.0121);
+    support::near_figure("SSAO, last frame", ssao_last, 0.0074);
+    support::near_figure("GTAO, last frame", gtao_last, 0.0081);
+}

@@ -230,8 +230,9 @@ fn every_technique_moves_without_being_prepared_again() {
     for (name, technique, light) in &hard {
         problems.extend(drive(&gpu, name, technique, *light, true));
     }
-    // A baked technique draws its own world-space copy of the scene: the camera and the
-    // light move, the instances stay (moving one is an error, held below).
+    // A baked technique keeps its bake, which a fresh technique would redo where an
+    // instance moved: the camera and the light move, the instances stay (a moved one is
+    // held below).
     let baked = Technique::BakedVertexAo(BakedAoSettings {
         rays: 16,
         ..BakedAoSettings::default()
@@ -240,8 +241,12 @@ fn every_technique_moves_without_being_prepared_again() {
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
+/// A baked technique keeps its bake when an instance moves: per vertex, the instance is
+/// drawn where it now stands with the occlusion baked at rest (so the frame differs from
+/// the rest frame and from a fresh bake of the moved scene), and moving it back gives the
+/// rest frame exactly; per texel, the frame is refused.
 #[test]
-fn a_baked_technique_refuses_a_moved_instance() {
+fn a_baked_technique_keeps_its_bake_when_an_instance_moves() {
     let gpu = GpuContext::new_headless().expect("a GPU adapter (see the README)");
     let baked = Technique::BakedVertexAo(BakedAoSettings {
         rays: 4,
@@ -251,6 +256,32 @@ fn a_baked_technique_refuses_a_moved_instance() {
     let (moved, _) = frame(FRAMES - 1, directional);
     let mut r = VisibilityRenderer::new(&gpu, &first, SIZE, &baked).unwrap();
     let inputs = |scene| FrameInputs::new(scene, &camera, 0.0).unwrap();
+    let rest = r.render(&gpu, &inputs(&first)).unwrap().value;
+    let stale = r.render(&gpu, &inputs(&moved)).unwrap().value;
+    let back = r.render(&gpu, &inputs(&first)).unwrap().value;
+    assert_eq!(
+        rest, back,
+        "moving the instance back restores the rest frame"
+    );
+    let differ = |a: &[f32], b: &[f32]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+    assert!(
+        differ(&rest, &stale) > 0,
+        "the moved instance is drawn where it stands"
+    );
+    let fresh = VisibilityRenderer::new(&gpu, &moved, SIZE, &baked)
+        .and_then(|mut f| f.render(&gpu, &inputs(&moved)))
+        .unwrap()
+        .value;
+    assert!(differ(&fresh, &stale) > 0, "the bake is kept, not redone");
+    let texel = Technique::BakedTextureAo(gnomon_gpu::BakedTextureAoSettings {
+        rays: 4,
+        resolution: 16,
+        vertex: BakedAoSettings {
+            rays: 4,
+            ..BakedAoSettings::default()
+        },
+    });
+    let mut r = VisibilityRenderer::new(&gpu, &first, SIZE, &texel).unwrap();
     r.render(&gpu, &inputs(&first)).unwrap();
     let e = r.render(&gpu, &inputs(&moved)).unwrap_err().to_string();
     assert!(e.contains("instance 3 moved"), "{e}");

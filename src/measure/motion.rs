@@ -260,17 +260,20 @@ pub fn measure_motion(
     let base = with_aspect(view.camera, size);
     let against = Against::of(method, rest);
     let spp = if against == Against::Hard { 1 } else { spp };
+    // Every frame is rendered first, and only then are the references ray traced: their
+    // thread pool and the software adapter's would share the cores, and the frame times
+    // would measure that.
+    let failed = |time: f32, e: gnomon_geometry::animation::AnimationError| {
+        RowError::Failed(format!("the animation at {time} s: {e}"))
+    };
     let mut scene = rest.clone();
     let mut renderer = None;
-    let mut out = Vec::with_capacity(frames);
-    let mut previous: Option<(ReferenceImage, Vec<f32>, Camera)> = None;
+    let mut rendered = Vec::with_capacity(frames);
     for time in animation.frame_times(frames) {
-        let failed = |e: gnomon_geometry::animation::AnimationError| {
-            RowError::Failed(format!("the animation at {time} s: {e}"))
-        };
-        animation.pose(rest, time, &mut scene).map_err(failed)?;
-        let camera = animation.camera(&base, time).map_err(failed)?;
-        let reference = against.reference(&scene, &camera, size, spp)?;
+        animation
+            .pose(rest, time, &mut scene)
+            .map_err(|e| failed(time, e))?;
+        let camera = animation.camera(&base, time).map_err(|e| failed(time, e))?;
         if renderer.is_none() {
             let technique = method.technique(&scene, &camera)?;
             renderer = Some(VisibilityRenderer::new(gpu, &scene, size, &technique)?);
@@ -279,7 +282,22 @@ pub fn measure_motion(
         let started = Instant::now();
         let image = r.render(gpu, &FrameInputs::new(&scene, &camera, time)?)?;
         let frame_ms = 1e3 * started.elapsed().as_secs_f64();
-        let value = image.value;
+        rendered.push((
+            time,
+            camera,
+            image.value,
+            1e3 * image.update_seconds,
+            frame_ms,
+        ));
+    }
+    drop(renderer);
+    let mut out = Vec::with_capacity(frames);
+    let mut previous: Option<(ReferenceImage, Vec<f32>, Camera)> = None;
+    for (time, camera, value, update_ms, frame_ms) in rendered {
+        animation
+            .pose(rest, time, &mut scene)
+            .map_err(|e| failed(time, e))?;
+        let reference = against.reference(&scene, &camera, size, spp)?;
         let (hard, soft) = if against == Against::Hard {
             let h = compare_hard(
                 &reference.value,
@@ -333,7 +351,7 @@ pub fn measure_motion(
             hard,
             soft,
             flicker,
-            update_ms: 1e3 * image.update_seconds,
+            update_ms,
             frame_ms,
         });
         previous = Some((reference, value, camera));

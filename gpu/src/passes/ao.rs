@@ -466,7 +466,7 @@ impl VertexAoPass {
             vertices: buffer(
                 "gnomon baked ao vertices",
                 bytemuck::cast_slice(vertices),
-                wgpu::BufferUsages::VERTEX,
+                wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             ),
             indices: buffer(
                 "gnomon baked ao indices",
@@ -475,6 +475,25 @@ impl VertexAoPass {
             ),
             index_count: indices.len() as u32,
         }
+    }
+
+    /// Replaces the vertices from `first` on with `vertices` (an instance that moved: its
+    /// baked occlusion at its new place), for the next records.
+    ///
+    /// # Panics
+    /// When they run past the vertices the pass was made with.
+    pub fn write_vertices(&self, queue: &wgpu::Queue, first: usize, vertices: &[BakedVertex]) {
+        let stride = std::mem::size_of::<BakedVertex>() as u64;
+        assert!(
+            (first + vertices.len()) as u64 * stride <= self.vertices.size(),
+            "baked AO vertices {first}..{} past the buffer",
+            first + vertices.len()
+        );
+        queue.write_buffer(
+            &self.vertices,
+            first as u64 * stride,
+            bytemuck::cast_slice(vertices),
+        );
     }
 
     /// Records the triangles through `clip_from_world` into `out` (cleared to 0) with

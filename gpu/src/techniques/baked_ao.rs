@@ -1,8 +1,10 @@
 //! Baked ambient occlusion: per-vertex ([`BakedAoSettings`]) or per-texel
 //! ([`BakedTextureAoSettings`]) occlusion precomputed by ray casting against the whole scene
 //! when the technique is prepared, then drawn "at no extra cost" each frame. The bake is of
-//! the prepared instance transforms: a frame whose instances moved is refused (prepare
-//! again to re-bake), never drawn where the instances were.
+//! the prepared instance transforms. Per vertex, a frame whose instances moved draws them
+//! where they now stand with the occlusion baked at rest (the bake is kept, not redone:
+//! what the lecture means by baked AO suiting static scenes only, which the motion
+//! measurements show); per texel, such a frame is refused (prepare again to re-bake).
 
 use super::ao::check_radius;
 use crate::error::{GpuError, SettingError};
@@ -67,6 +69,11 @@ pub(crate) struct BakedVertexAo {
     clip_from_world: Mat4,
     /// The instance transforms the bake is of.
     baked: Vec<glam::Affine3A>,
+    /// The transforms the pass's vertices stand at now.
+    drawn: Vec<glam::Affine3A>,
+    /// The baked vertices, at rest, and each instance's first vertex among them.
+    rest: Vec<BakedVertex>,
+    first_vertex: Vec<usize>,
 }
 
 /// Bakes per-vertex AO for every instance of `scene` in world space, against the whole
@@ -248,6 +255,16 @@ impl BakedVertexAo {
                 ),
             });
         }
+        // The bake appends each instance's vertices in scene order, one per mesh vertex.
+        let mut first_vertex = Vec::with_capacity(at.scene.instances.len() + 1);
+        let mut next = 0;
+        for inst in &at.scene.instances {
+            first_vertex.push(next);
+            next += at.scene.meshes[inst.mesh].positions().len();
+        }
+        first_vertex.push(next);
+        debug_assert_eq!(next, vertices.len());
+        let baked: Vec<glam::Affine3A> = at.scene.instances.iter().map(|i| i.transform).collect();
         Ok(Self {
             pass: VertexAoPass::new(
                 at.device,
@@ -257,7 +274,10 @@ impl BakedVertexAo {
             ),
             depth: at.attachment("gnomon baked ao depth", CAMERA_DEPTH_FORMAT),
             clip_from_world: Mat4::IDENTITY,
-            baked: at.scene.instances.iter().map(|i| i.transform).collect(),
+            drawn: baked.clone(),
+            baked,
+            rest: vertices,
+            first_vertex,
         })
     }
 }
@@ -278,13 +298,45 @@ fn check_baked(baked: &[glam::Affine3A], frame: &FrameInputs<'_>) -> Result<(), 
 }
 
 impl FrameTechnique for BakedVertexAo {
+    /// Moves the vertices of each instance whose transform changed since the last frame to
+    /// where it stands now, keeping their baked occlusion.
     fn update(
         &mut self,
         _device: &wgpu::Device,
-        _queue: &wgpu::Queue,
+        queue: &wgpu::Queue,
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
-        check_baked(&self.baked, frame)?;
+        let instances = &frame.scene.instances;
+        if instances.len() != self.baked.len() {
+            return Err(GpuError::InvalidArgument(format!(
+                "baked AO was baked for {} instances, and the frame has {}",
+                self.baked.len(),
+                instances.len()
+            )));
+        }
+        for (i, inst) in instances.iter().enumerate() {
+            if inst.transform == self.drawn[i] {
+                continue;
+            }
+            let from_rest = inst.transform * self.baked[i].inverse();
+            if !from_rest.is_finite() {
+                return Err(GpuError::InvalidArgument(format!(
+                    "instance {i}: its transform is not finite or not invertible"
+                )));
+            }
+            let range = self.first_vertex[i]..self.first_vertex[i + 1];
+            let moved: Vec<BakedVertex> = self.rest[range.clone()]
+                .iter()
+                .map(|v| BakedVertex {
+                    position: from_rest
+                        .transform_point3(glam::Vec3::from(v.position))
+                        .to_array(),
+                    occlusion: v.occlusion,
+                })
+                .collect();
+            self.pass.write_vertices(queue, range.start, &moved);
+            self.drawn[i] = inst.transform;
+        }
         self.clip_from_world = frame.camera.clip_from_world();
         Ok(())
     }
