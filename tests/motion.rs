@@ -154,3 +154,65 @@ fn baked_ao_goes_stale_under_a_moving_caster_and_screen_ao_does_not() {
     support::near_figure("SSAO, last frame", ssao_last, 0.0074);
     support::near_figure("GTAO, last frame", gtao_last, 0.0081);
 }
+
+/// Caching (issue 36, `ShadowMapSettings::cache_still_maps`): a spot or point light's map
+/// whose light and casters stand still is drawn once and reused while the camera orbits (7
+/// depth passes saved of 8), every frame equal to a freshly prepared technique's; a moving
+/// caster, or the sun's tight fit following the camera, draws it every frame; without the
+/// setting every frame draws it.
+#[test]
+fn a_still_light_and_still_casters_draw_their_map_once() {
+    let gpu = gpu!();
+    let size = (96, 72);
+    let aspect = |mut c: gnomon::shadowmath::Camera| {
+        if let Projection::Perspective { aspect, .. } = &mut c.projection {
+            *aspect = size.0 as f32 / size.1 as f32;
+        }
+        c
+    };
+    let reuses = |light: MainLight, still_casters: bool, check_fresh: bool, cache: bool| {
+        let technique = Technique::ShadowMap(
+            ShadowMapSettings::default()
+                .with_resolution(512)
+                .with_map_cache(cache),
+        );
+        let rest = scene(light);
+        let mut a = animation(light);
+        a.lights.clear();
+        if still_casters {
+            a.instances.clear();
+        }
+        let mut posed = rest.clone();
+        let mut r = VisibilityRenderer::new(&gpu, &rest, size, &technique).unwrap();
+        let mut reused = 0;
+        for t in a.frame_times(8) {
+            a.pose(&rest, t, &mut posed).unwrap();
+            let camera = aspect(a.camera(&rest.views[0].camera, t).unwrap());
+            let inputs = FrameInputs::new(&posed, &camera, t).unwrap();
+            let frame = r.render(&gpu, &inputs).unwrap();
+            if frame.diagnostics.map_reused == Some(true) {
+                reused += 1;
+            }
+            if check_fresh {
+                let fresh = VisibilityRenderer::new(&gpu, &posed, size, &technique)
+                    .and_then(|mut f| f.render(&gpu, &inputs))
+                    .unwrap();
+                assert_eq!(fresh.diagnostics.map_reused, Some(false));
+                let differing = frame
+                    .value
+                    .iter()
+                    .zip(&fresh.value)
+                    .filter(|(a, b)| a != b)
+                    .count();
+                assert_eq!(differing, 0, "{light:?} at {t} s");
+            }
+        }
+        reused
+    };
+    assert_eq!(reuses(MainLight::Spot, true, true, true), 7);
+    assert_eq!(reuses(MainLight::Point, true, false, true), 7);
+    assert_eq!(reuses(MainLight::Spot, false, false, true), 0);
+    assert_eq!(reuses(MainLight::Sun, true, false, true), 0);
+    // Off (the default): every frame draws its map.
+    assert_eq!(reuses(MainLight::Spot, true, false, false), 0);
+}

@@ -68,6 +68,11 @@ pub struct ShadowMapArgs {
     /// depth range the GPU reduces each frame, each fitted to its pixels' light-space box).
     #[arg(long, value_enum, default_value = "none")]
     pub partition: PartitionArg,
+    /// Reuse a shadow map whose light, fit and casters did not move since the last frame
+    /// (no depth pass; the same picture). Off by default, so that `--frames` times count
+    /// the depth pass.
+    #[arg(long)]
+    pub cache_maps: bool,
 }
 
 impl Default for ShadowMapArgs {
@@ -162,6 +167,7 @@ impl ShadowMapArgs {
             cascades,
             partition,
             output,
+            cache_still_maps: self.cache_maps,
         })
     }
 }

@@ -21,6 +21,9 @@ pub struct Diagnostics {
     pub smoothies: Option<SmoothieStats>,
     /// Accumulation: the light samples in the running sum.
     pub samples: Option<usize>,
+    /// Shadow maps: whether this frame reused the last frame's depth layers (the same
+    /// matrices, and casters that did not move), drawing no depth pass.
+    pub map_reused: Option<bool>,
 }
 
 /// What the last frame's volumes were.

@@ -35,6 +35,13 @@ pub(crate) struct ShadowMapTechnique {
     array: ShadowMapArray,
     camera_depth: wgpu::TextureView,
     sdsm: Option<SdsmStage>,
+    /// This frame's caster transforms, in scene order.
+    casters: Vec<glam::Affine3A>,
+    /// The cache of the depth layers: the matrices and caster transforms they were last
+    /// drawn with. A frame whose maps and casters are the same draws no depth pass.
+    drawn: std::cell::RefCell<Option<(Vec<glam::Mat4>, Vec<glam::Affine3A>)>>,
+    /// Whether this frame reused the layers.
+    reused: std::cell::Cell<bool>,
 }
 
 /// SDSM's per-frame fit: the camera's depth (the frame's G-buffer where it is deferred,
@@ -223,6 +230,9 @@ impl ShadowMapTechnique {
             splits: Vec::new(),
             frame: None,
             sdsm,
+            casters: Vec::new(),
+            drawn: std::cell::RefCell::new(None),
+            reused: std::cell::Cell::new(false),
         })
     }
 
@@ -277,6 +287,7 @@ impl FrameTechnique for ShadowMapTechnique {
         Diagnostics {
             maps: self.maps.clone(),
             splits: self.splits.clone(),
+            map_reused: Some(self.reused.get()),
             ..Diagnostics::default()
         }
     }
@@ -288,6 +299,14 @@ impl FrameTechnique for ShadowMapTechnique {
         frame: &FrameInputs<'_>,
     ) -> Result<(), GpuError> {
         let scene = frame.scene;
+        self.casters.clear();
+        self.casters.extend(
+            scene
+                .instances
+                .iter()
+                .filter(|i| i.caster)
+                .map(|i| i.transform),
+        );
         let light = shading_light(&frame.light, scene, frame.camera)?;
         let fitted = fit_for_camera(scene, frame.camera, &light, &self.settings)?;
         if fitted.maps.len() > self.layers as usize {
@@ -376,21 +395,36 @@ impl ShadowMapTechnique {
         Ok(())
     }
 
-    /// The depth pass into the maps fitted this frame.
+    /// The depth pass into the maps fitted this frame, unless the settings cache still maps
+    /// and the layers hold them already: the same matrices, drawn with the same caster
+    /// transforms (a spot or point light and casters that stood still, or a stable fit whose
+    /// snapped window did not move).
     pub(crate) fn record_depth(
         &self,
         targets: &FrameTargets<'_>,
         encoder: &mut wgpu::CommandEncoder,
     ) -> Result<(), GpuError> {
         let frame = self.frame.as_ref().ok_or_else(not_updated)?;
-        let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = frame.light_clip_from_world
-            [..self.maps.len()]
+        let matrices = &frame.light_clip_from_world[..self.maps.len()];
+        let same = self.settings.cache_still_maps
+            && self
+                .drawn
+                .borrow()
+                .as_ref()
+                .is_some_and(|(m, c)| m == matrices && *c == self.casters);
+        self.reused.set(same);
+        if same {
+            return Ok(());
+        }
+        let layers: Vec<(glam::Mat4, &wgpu::TextureView)> = matrices
             .iter()
             .copied()
             .zip(&self.array.layer_views)
             .collect();
         self.depth_pass
-            .record(targets.queue, encoder, targets.scene, &layers)
+            .record(targets.queue, encoder, targets.scene, &layers)?;
+        *self.drawn.borrow_mut() = Some((matrices.to_vec(), self.casters.clone()));
+        Ok(())
     }
 }
 

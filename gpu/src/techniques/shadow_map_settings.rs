@@ -68,6 +68,11 @@ pub struct ShadowMapSettings {
     /// Face partitioning or SDSM instead of one map or fixed cascades (directional lights;
     /// not combined with `cascades`).
     pub partition: Partition,
+    /// Reuse the depth layers of the last frame where this frame's map matrices and caster
+    /// transforms are the same (a spot or point light and casters that stood still, or a
+    /// still camera): no depth pass is drawn, and the picture is the same. Off by default,
+    /// so that a still frame's timing counts the depth pass it costs when things move.
+    pub cache_still_maps: bool,
 }
 
 impl Default for ShadowMapSettings {
@@ -81,6 +86,7 @@ impl Default for ShadowMapSettings {
             output: VisibilityOutput::Visibility,
             filter: Filter::Nearest,
             partition: Partition::None,
+            cache_still_maps: false,
         }
     }
 }
@@ -170,6 +176,13 @@ impl ShadowMapSettings {
     #[must_use]
     pub fn with_cascades(mut self, cascades: CascadeSettings) -> Self {
         self.cascades = Some(cascades);
+        self
+    }
+
+    /// Reusing still maps ([`cache_still_maps`](Self::cache_still_maps)) or not.
+    #[must_use]
+    pub fn with_map_cache(mut self, on: bool) -> Self {
+        self.cache_still_maps = on;
         self
     }
 
