@@ -76,7 +76,7 @@ fn scene_toml_corpus() {
         .iter()
         .map(|(_, bytes)| harness::scene_toml(bytes))
         .collect();
-    // 38 reach it (2026-12-21).
+    // 39 reach it (2026-12-22; one with an [animation], posed at five times).
     count("scene_toml", &reached, &[(harness::Stage::SceneParsed, 34)]);
 }
 

@@ -380,9 +380,22 @@ pub fn scene_toml(data: &[u8]) -> Stage {
         if text.contains("obj") || big_integer || text.len() > 8192 {
             return Stage::None;
         }
-        match gnomon::scene::file::parse_scene(text, std::path::Path::new(".")) {
-            Ok(scene) => {
+        match gnomon::scene::file::parse_animated_scene(text, std::path::Path::new(".")) {
+            Ok((scene, animation)) => {
                 scene.validate().expect("a parsed scene validates");
+                // An animation that parsed was checked against the scene: it poses it at
+                // any time into a scene that validates, or names why not, never panics.
+                if let Some(a) = animation {
+                    let mut posed = scene.clone();
+                    for t in [-1.0, 0.0, 0.5 * a.duration, a.duration, 1e6] {
+                        if a.pose(&scene, t, &mut posed).is_ok() {
+                            posed.validate().expect("a posed scene validates");
+                        }
+                        if let Some(v) = scene.views.first() {
+                            let _ = a.camera(&v.camera, t);
+                        }
+                    }
+                }
                 return Stage::SceneParsed;
             }
             Err(e) => assert!(!e.to_string().is_empty(), "empty error message"),
