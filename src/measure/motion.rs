@@ -217,8 +217,10 @@ pub fn soft_flicker(
     excess / pairs.len().max(1) as f64
 }
 
-/// `camera` with its perspective aspect set to `size`'s.
-fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
+/// `camera` with its perspective aspect set to `size`'s (the report's and the motion
+/// measurements' frames).
+#[must_use]
+pub fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
     if let Projection::Perspective { aspect, .. } = &mut camera.projection {
         *aspect = size.0 as f32 / size.1 as f32;
     }

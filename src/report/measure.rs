@@ -8,13 +8,14 @@ pub use super::model::{
 use super::{Group, RowSpec, rows};
 use crate::args::TechniqueName;
 use crate::image_io::{file_stem, grey, hard_error_map, heat_map, write_png};
+use crate::measure::motion::with_aspect;
 use crate::measure::{Against, Measurement, Method, RowError, sky_visibility};
 use crate::scene::builtin::MainLight;
 use gnomon_geometry::reference::ReferenceImage;
 use gnomon_geometry::scene::Scene;
 use gnomon_geometry::{MeshReport, ReportOptions};
 use gnomon_gpu::GpuContext;
-use gnomon_shadowmath::{Camera, Projection};
+use gnomon_shadowmath::Camera;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -136,13 +137,6 @@ fn light_name(light: MainLight) -> &'static str {
         MainLight::Spot => "spot",
         MainLight::Area => "area",
     }
-}
-
-fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
-    if let Projection::Perspective { aspect, .. } = &mut camera.projection {
-        *aspect = size.0 as f32 / size.1 as f32;
-    }
-    camera
 }
 
 /// The scene a row renders and the name of its light, or why the row cannot run: a scene

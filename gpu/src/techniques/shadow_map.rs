@@ -423,7 +423,19 @@ impl ShadowMapTechnique {
             .collect();
         self.depth_pass
             .record(targets.queue, encoder, targets.scene, &layers)?;
-        *self.drawn.borrow_mut() = Some((matrices.to_vec(), self.casters.clone()));
+        // What the layers now hold, kept only where a later frame may reuse them (no copies
+        // each frame with the cache off).
+        if self.settings.cache_still_maps {
+            let mut drawn = self.drawn.borrow_mut();
+            match drawn.as_mut() {
+                Some((m, c)) => {
+                    m.clear();
+                    m.extend_from_slice(matrices);
+                    c.clone_from(&self.casters);
+                }
+                None => *drawn = Some((matrices.to_vec(), self.casters.clone())),
+            }
+        }
         Ok(())
     }
 }
