@@ -66,8 +66,8 @@ fn gltf_scene_corpus() {
         .iter()
         .map(|(_, bytes)| harness::gltf_scene(bytes))
         .collect();
-    // 48 reach it (2026-12-21).
-    count("gltf_scene", &reached, &[(harness::Stage::GltfParsed, 43)]);
+    // 50 reach it (2026-12-22; two of them animated, whose poses the harness checks).
+    count("gltf_scene", &reached, &[(harness::Stage::GltfParsed, 48)]);
 }
 
 #[test]

@@ -464,3 +464,207 @@ fn the_reference_command_takes_a_gltf_scene_and_prints_its_warnings() {
     assert!(err.contains("warning: light colour, intensity"), "{err}");
     assert!(dir.join("ref/hard.png").is_file());
 }
+
+/// Appends `floats` to `bin` as a float accessor of `kind` and `count` elements (padded to
+/// 4 bytes); returns its accessor index.
+fn float_accessor(
+    root: &mut Value,
+    bin: &mut Vec<u8>,
+    floats: &[f32],
+    kind: &str,
+    count: usize,
+) -> usize {
+    let at = bin.len();
+    for f in floats {
+        bin.extend_from_slice(&f.to_le_bytes());
+    }
+    root["buffers"][0]["byteLength"] = json!(bin.len());
+    let views = root["bufferViews"].as_array_mut().unwrap();
+    views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": 4 * floats.len()}));
+    let view = views.len() - 1;
+    let accessors = root["accessors"].as_array_mut().unwrap();
+    let mut accessor =
+        json!({"bufferView": view, "componentType": 5126, "count": count, "type": kind});
+    if kind == "SCALAR" {
+        let last = floats[floats.len() - 1];
+        accessor["min"] = json!([floats[0]]);
+        accessor["max"] = json!([last]);
+    }
+    accessors.push(accessor);
+    accessors.len() - 1
+}
+
+#[test]
+fn a_gltf_node_animation_plays_the_same_frames_as_the_same_scene_in_toml() {
+    use gnomon::geometry::animation::Animation;
+    use gnomon::scene::file::load_animated_scene;
+    let dir = temp_dir("animated");
+    let toml_path = toml_twin(&dir);
+    // The cube slides 1.5 along +x and turns 60 degrees about +y over 2 s, linearly; the
+    // sun's node is not animated.
+    let [x, y, z] = CUBE_AT;
+    let animation = format!(
+        "\n[animation]\nduration = 2.0\n\n[[animation.instance]]\ninstance = 1\n\
+         translation = [[0, {x}, {y}, {z}], [2, {}, {y}, {z}]]\n\
+         rotate_degrees = [[0, 0, 0, 0], [2, 0, 60, 0]]\n",
+        x + 1.5
+    );
+    let text = std::fs::read_to_string(&toml_path).unwrap() + &animation;
+    std::fs::write(&toml_path, text).unwrap();
+
+    // The same in glTF, three ways: the cube's own channels, linear; the same with its
+    // translation as a cubic spline whose tangents are the slope (the same straight line);
+    // and the cube's translation moved onto a new parent node that carries it (the cube
+    // keeps its offset from the parent).
+    let (mut root, mut bin) = hand_written();
+    let times = float_accessor(&mut root, &mut bin, &[0.0, 2.0], "SCALAR", 2);
+    let moved = [x, y, z, x + 1.5, y, z];
+    let slide = float_accessor(&mut root, &mut bin, &moved, "VEC3", 2);
+    let half = 30f32.to_radians();
+    let turned = [0.0, 0.0, 0.0, 1.0, 0.0, half.sin(), 0.0, half.cos()];
+    let turn = float_accessor(&mut root, &mut bin, &turned, "VEC4", 2);
+    let slope = [0.75, 0.0, 0.0];
+    let spline: Vec<f32> = [slope, [x, y, z], slope, slope, [x + 1.5, y, z], slope]
+        .concat()
+        .to_vec();
+    let spline = float_accessor(&mut root, &mut bin, &spline, "VEC3", 6);
+    let carried = float_accessor(
+        &mut root,
+        &mut bin,
+        &[0.0, 0.0, 0.0, 1.5, 0.0, 0.0],
+        "VEC3",
+        2,
+    );
+    let channels = |translation_sampler: usize| {
+        json!([
+            {"sampler": translation_sampler, "target": {"node": 1, "path": "translation"}},
+            {"sampler": 1, "target": {"node": 1, "path": "rotation"}},
+        ])
+    };
+    let linear = |output: usize| json!({"input": times, "output": output});
+    let mut own = root.clone();
+    own["animations"] = json!([{"name": "slide", "samplers": [linear(slide), linear(turn)],
+        "channels": channels(0)}]);
+    let mut cubic = root.clone();
+    cubic["animations"] = json!([{"samplers": [
+        {"input": times, "output": spline, "interpolation": "CUBICSPLINE"}, linear(turn)],
+        "channels": channels(0)}]);
+    let mut parented = root.clone();
+    parented["nodes"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({"name": "carrier", "children": [1]}));
+    parented["scenes"][0]["nodes"] = json!([0, 4, 2, 3]);
+    parented["animations"] = json!([{"samplers": [linear(carried), linear(turn)], "channels": [
+        {"sampler": 0, "target": {"node": 4, "path": "translation"}},
+        {"sampler": 1, "target": {"node": 1, "path": "rotation"}},
+    ]}]);
+
+    let (rest, toml_animation, _) = load_animated_scene(&toml_path).unwrap();
+    let toml_animation = toml_animation.expect("the TOML file's animation");
+    let pose = |a: &Animation, rest: &gnomon::geometry::scene::Scene, t: f32| {
+        let mut s = rest.clone();
+        a.pose(rest, t, &mut s).unwrap();
+        s
+    };
+    for (name, file) in [("own", own), ("cubic", cubic), ("parented", parented)] {
+        let path = dir.join(format!("{name}.gltf"));
+        std::fs::write(&path, embedded(file, &bin)).unwrap();
+        let (scene, a, warnings) = load_animated_scene(&path).unwrap();
+        let a = a.unwrap_or_else(|| panic!("{name}: an animation ({warnings:?})"));
+        assert_eq!(a.duration, 2.0, "{name}");
+        assert_eq!(a.instances.len(), 1, "{name}: the cube alone moves");
+        assert!(a.lights.is_empty() && a.camera.is_none(), "{name}");
+        for t in toml_animation.frame_times(8) {
+            let want = pose(&toml_animation, &rest, t);
+            let got = pose(&a, &scene, t);
+            let (w, g) = (want.instances[1].transform, got.instances[1].transform);
+            let off = (glam::Mat4::from(w) - glam::Mat4::from(g))
+                .abs()
+                .to_cols_array();
+            let worst = off.iter().fold(0f32, |m, &v| m.max(v));
+            assert!(worst < 1e-5, "{name} at {t} s: {w:?} against {g:?}");
+        }
+        // And one frame's reference, mid-way: the same shadow (0 pixels measured; a few
+        // edge pixels allowed for the cameras' rounding, as for the still twins).
+        let d = differing(
+            &reference(&pose(&toml_animation, &rest, 1.0)),
+            &reference(&pose(&a, &scene, 1.0)),
+        );
+        assert!(d <= 3, "{name}: {d} pixels differ at 1 s");
+    }
+}
+
+#[test]
+fn bad_gltf_animations_get_named_errors_and_unplayed_parts_warnings() {
+    let (mut root, mut bin) = hand_written();
+    let times = float_accessor(&mut root, &mut bin, &[0.0, 1.0], "SCALAR", 2);
+    let nan = float_accessor(
+        &mut root,
+        &mut bin,
+        &[0.0, 0.0, 0.0, f32::NAN, 0.0, 0.0],
+        "VEC3",
+        2,
+    );
+    let good = float_accessor(
+        &mut root,
+        &mut bin,
+        &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        "VEC3",
+        2,
+    );
+    let unsorted = float_accessor(&mut root, &mut bin, &[1.0, 0.5], "SCALAR", 2);
+    let read = |animations: Value| {
+        let mut file = root.clone();
+        file["animations"] = animations;
+        parse_gltf(&embedded(file, &bin), None)
+    };
+    let sampler = |input: usize, output: usize| json!({"input": input, "output": output});
+    let channel =
+        |node: usize, path: &str| json!({"sampler": 0, "target": {"node": node, "path": path}});
+    let error = |animations: Value| read(animations).unwrap_err().to_string();
+    let e = error(
+        json!([{"samplers": [sampler(times, nan)], "channels": [channel(1, "translation")]}]),
+    );
+    assert!(
+        e.contains("channel 0") && e.contains("node 1") && e.contains("not finite"),
+        "{e}"
+    );
+    let e = error(
+        json!([{"samplers": [sampler(unsorted, good)], "channels": [channel(1, "translation")]}]),
+    );
+    assert!(e.contains("channel 0") && e.contains("keyframe 1"), "{e}");
+    // A node the file lacks: the glTF validation names it.
+    let e = error(
+        json!([{"samplers": [sampler(times, good)], "channels": [channel(9, "translation")]}]),
+    );
+    assert!(e.contains("node"), "{e}");
+    let e =
+        error(json!([{"samplers": [sampler(times, good)], "channels": [channel(1, "colour")]}]));
+    assert!(e.contains("channel 0") && e.contains("target path"), "{e}");
+    // Output of the wrong type for a rotation.
+    let e =
+        error(json!([{"samplers": [sampler(times, good)], "channels": [channel(1, "rotation")]}]));
+    assert!(e.contains("rotation") || e.contains("Rotation"), "{e}");
+    assert!(e.contains("Vec4"), "{e}");
+    // A spline with one value per keyframe.
+    let e = error(
+        json!([{"samplers": [{"input": times, "output": good, "interpolation": "CUBICSPLINE"}],
+        "channels": [channel(1, "translation")]}]),
+    );
+    assert!(e.contains("needs 6"), "{e}");
+    // A second animation, and a channel on the camera of a second view, are warnings.
+    let ok = read(json!([
+        {"samplers": [sampler(times, good)], "channels": [channel(1, "translation")]},
+        {"samplers": [sampler(times, good)], "channels": [channel(0, "translation")]},
+    ]))
+    .unwrap();
+    assert!(ok.animation.is_some());
+    assert!(
+        ok.warnings
+            .iter()
+            .any(|w| w.contains("1 animations after the first")),
+        "{:?}",
+        ok.warnings
+    );
+}

@@ -414,6 +414,17 @@ pub fn gltf_scene(data: &[u8]) -> Stage {
         Ok(import) => {
             import.scene.validate().expect("a glTF scene validates");
             assert!(!import.scene.views.is_empty() && !import.scene.lights.is_empty());
+            // Its animation poses the scene at any time into one that validates, or names
+            // why not.
+            if let Some(a) = &import.animation {
+                let mut posed = import.scene.clone();
+                for t in [-1.0, 0.0, 0.5 * a.duration, a.duration, 1e6] {
+                    if a.pose(&import.scene, t, &mut posed).is_ok() {
+                        posed.validate().expect("a posed scene validates");
+                    }
+                    let _ = a.camera(&import.scene.views[0].camera, t);
+                }
+            }
             Stage::GltfParsed
         }
         Err(e) => {

@@ -12,6 +12,9 @@ use glam::{Affine3A, Quat, Vec3};
 use gnomon_shadowmath::{Camera, Light};
 use std::fmt;
 
+mod nodes;
+pub use nodes::{NodeChain, NodeLink};
+
 /// Why an animation cannot be played.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AnimationError {
@@ -93,40 +96,78 @@ pub enum Interpolation {
     /// Linear (spherical for rotations).
     #[default]
     Linear,
+    /// A cubic Hermite spline through the keyframes with an in and an out tangent at each
+    /// (glTF's `CUBICSPLINE`; tangents are per second); rotations normalised after.
+    CubicSpline,
 }
 
 /// A value that a track interpolates.
 pub trait Keyframe: Copy {
     /// The value a fraction `s` in [0, 1] of the way from `self` to `other`.
     fn blend(self, other: Self, s: f32) -> Self;
-    /// Whether every component is finite.
+    /// Whether it is a valid keyframe value: every component finite (and a rotation
+    /// non-zero).
     fn finite(self) -> bool;
+    /// Whether every component is finite (a tangent's test).
+    fn components_finite(self) -> bool;
+    /// `self * a + other * b`, component by component (a spline's weighted sum).
+    fn weighted(self, a: f32, other: Self, b: f32) -> Self;
+    /// The value made valid after a spline's sum (a rotation normalised); itself otherwise.
+    fn tidy(self) -> Self {
+        self
+    }
 }
 
 impl Keyframe for f32 {
+    fn components_finite(self) -> bool {
+        self.is_finite()
+    }
     fn blend(self, other: Self, s: f32) -> Self {
         self + (other - self) * s
     }
     fn finite(self) -> bool {
         self.is_finite()
     }
+    fn weighted(self, a: f32, other: Self, b: f32) -> Self {
+        self * a + other * b
+    }
 }
 
 impl Keyframe for Vec3 {
+    fn components_finite(self) -> bool {
+        self.is_finite()
+    }
     fn blend(self, other: Self, s: f32) -> Self {
         self.lerp(other, s)
     }
     fn finite(self) -> bool {
         self.is_finite()
     }
+    fn weighted(self, a: f32, other: Self, b: f32) -> Self {
+        self * a + other * b
+    }
 }
 
 impl Keyframe for Quat {
+    fn components_finite(self) -> bool {
+        self.is_finite()
+    }
     fn blend(self, other: Self, s: f32) -> Self {
         self.slerp(other, s)
     }
     fn finite(self) -> bool {
         self.is_finite() && self.length_squared() > 0.0
+    }
+    fn weighted(self, a: f32, other: Self, b: f32) -> Self {
+        self * a + other * b
+    }
+    fn tidy(self) -> Self {
+        // A spline can pass through zero only for keys that cancel; keep the identity there.
+        if self.length_squared() > 1e-12 {
+            self.normalize()
+        } else {
+            Quat::IDENTITY
+        }
     }
 }
 
@@ -136,6 +177,9 @@ impl Keyframe for Quat {
 pub struct Track<T> {
     keys: Vec<(f32, T)>,
     interpolation: Interpolation,
+    /// Each keyframe's (in, out) tangent, per second: for [`Interpolation::CubicSpline`]
+    /// only, empty otherwise.
+    tangents: Vec<(T, T)>,
 }
 
 impl<T: Keyframe> Track<T> {
@@ -144,11 +188,61 @@ impl<T: Keyframe> Track<T> {
     ///
     /// # Errors
     /// No keyframe, times that are not finite and strictly increasing, or a value that is
-    /// not finite.
+    /// not finite; [`Interpolation::CubicSpline`], which needs tangents
+    /// ([`Track::cubic_spline`]).
     pub fn new(
         name: &str,
         keys: Vec<(f32, T)>,
         interpolation: Interpolation,
+    ) -> Result<Self, AnimationError> {
+        if interpolation == Interpolation::CubicSpline {
+            return Err(AnimationError::Parameter {
+                path: name.into(),
+                problem: "a cubic spline needs a tangent pair at each keyframe".into(),
+            });
+        }
+        Self::checked(name, keys, interpolation, Vec::new())
+    }
+
+    /// A cubic Hermite spline through `keys`, with each keyframe's (in, out) tangent in
+    /// `tangents` (units per second, as glTF's `CUBICSPLINE` stores them).
+    ///
+    /// # Errors
+    /// As [`Track::new`], a tangent count other than the keyframe count, or a tangent that
+    /// is not finite.
+    pub fn cubic_spline(
+        name: &str,
+        keys: Vec<(f32, T)>,
+        tangents: Vec<(T, T)>,
+    ) -> Result<Self, AnimationError> {
+        if tangents.len() != keys.len() {
+            return Err(AnimationError::Parameter {
+                path: name.into(),
+                problem: format!(
+                    "{} tangent pairs for {} keyframes",
+                    tangents.len(),
+                    keys.len()
+                ),
+            });
+        }
+        // A zero quaternion is a fine tangent: finiteness only.
+        if let Some(key) = tangents
+            .iter()
+            .position(|&(a, b)| !(a.components_finite() && b.components_finite()))
+        {
+            return Err(AnimationError::NonFinite {
+                track: format!("{name} tangent"),
+                key,
+            });
+        }
+        Self::checked(name, keys, Interpolation::CubicSpline, tangents)
+    }
+
+    fn checked(
+        name: &str,
+        keys: Vec<(f32, T)>,
+        interpolation: Interpolation,
+        tangents: Vec<(T, T)>,
     ) -> Result<Self, AnimationError> {
         if keys.is_empty() {
             return Err(AnimationError::NoKeys { track: name.into() });
@@ -173,6 +267,7 @@ impl<T: Keyframe> Track<T> {
         Ok(Self {
             keys,
             interpolation,
+            tangents,
         })
     }
 
@@ -203,9 +298,21 @@ impl<T: Keyframe> Track<T> {
         }
         let (t0, v0) = keys[after - 1];
         let (t1, v1) = keys[after];
+        let s = ((time - t0) / (t1 - t0)).clamp(0.0, 1.0);
         match self.interpolation {
             Interpolation::Step => v0,
-            Interpolation::Linear => v0.blend(v1, ((time - t0) / (t1 - t0)).clamp(0.0, 1.0)),
+            Interpolation::Linear => v0.blend(v1, s),
+            Interpolation::CubicSpline => {
+                // glTF's Hermite form: the out tangent of the key before, the in tangent of
+                // the key after, each scaled by the interval.
+                let dt = t1 - t0;
+                let (b0, a1) = (self.tangents[after - 1].1, self.tangents[after].0);
+                let (s2, s3) = (s * s, s * s * s);
+                v0.weighted(2.0 * s3 - 3.0 * s2 + 1.0, b0, (s3 - 2.0 * s2 + s) * dt)
+                    .weighted(1.0, v1, -2.0 * s3 + 3.0 * s2)
+                    .weighted(1.0, a1, (s3 - s2) * dt)
+                    .tidy()
+            }
         }
     }
 }
@@ -236,6 +343,9 @@ pub enum CameraPath {
         /// What it looks at.
         target: Track<Vec3>,
     },
+    /// A camera node's chain (glTF): the eye at the node's origin, looking down its -Z with
+    /// its +Y up.
+    Nodes(NodeChain),
 }
 
 impl CameraPath {
@@ -265,7 +375,14 @@ impl CameraPath {
     /// The eye and the target at `time`.
     #[must_use]
     pub fn eye_and_target(&self, time: f32) -> (Vec3, Vec3) {
-        match self {
+        let (eye, target, _) = self.eye_target_up(time);
+        (eye, target)
+    }
+
+    /// The eye, the target and the up direction at `time` (+y but for a node's camera).
+    #[must_use]
+    pub fn eye_target_up(&self, time: f32) -> (Vec3, Vec3, Vec3) {
+        let (eye, target) = match self {
             Self::Orbit {
                 target,
                 radius,
@@ -278,7 +395,14 @@ impl CameraPath {
                 (eye, *target)
             }
             Self::Keys { eye, target } => (eye.sample(time), target.sample(time)),
-        }
+            Self::Nodes(chain) => {
+                let world = chain.world(time);
+                let eye = world.transform_point3(Vec3::ZERO);
+                let forward = world.transform_vector3(Vec3::NEG_Z);
+                return (eye, eye + forward, world.transform_vector3(Vec3::Y));
+            }
+        };
+        (eye, target, Vec3::Y)
     }
 }
 
@@ -296,6 +420,10 @@ pub enum LightPath {
     /// A point or spot light's position, or an area light's centre, keyframed; a spot
     /// light keeps its direction and cone, an area light its orientation and shape.
     Position(Track<Vec3>),
+    /// A light node's chain (glTF): a directional light shines down the node's -Z, a point
+    /// light stands at its origin, a spot light both; an area light's centre follows the
+    /// origin, its orientation and shape kept.
+    Nodes(NodeChain),
 }
 
 /// How an instance moves, on top of its place in the scene.
@@ -319,6 +447,9 @@ pub enum InstancePath {
         /// How fast it turns.
         degrees_per_second: f32,
     },
+    /// A mesh node's chain (glTF): the instance's transform is the chain's world
+    /// transform, replacing its own.
+    Nodes(NodeChain),
 }
 
 impl InstancePath {
@@ -363,6 +494,7 @@ impl InstancePath {
                 );
                 rest * Affine3A::from_quat(turn)
             }
+            Self::Nodes(chain) => chain.world(time),
         }
     }
 }
@@ -459,7 +591,18 @@ impl Animation {
                     count: rest.instances.len().min(scene.instances.len()),
                 });
             };
-            now.transform = path.transform(at_rest.transform, time);
+            let transform = path.transform(at_rest.transform, time);
+            let m = glam::Mat4::from(transform);
+            // The scene's own test of a transform: finite and invertible.
+            if !m.is_finite() || m.determinant().abs() <= f32::MIN_POSITIVE {
+                return Err(AnimationError::Parameter {
+                    path: format!("instance {i}"),
+                    problem: format!(
+                        "at {time} s its transform is not finite or singular (a zero scale?)"
+                    ),
+                });
+            }
+            now.transform = transform;
         }
         for (l, path) in &self.lights {
             let (Some(at_rest), Some(now)) = (rest.lights.get(*l), scene.lights.get_mut(*l)) else {
@@ -504,6 +647,29 @@ impl Animation {
                     area.centre = track.sample(time);
                     SceneLight::Area(area)
                 }
+                (LightPath::Nodes(chain), light) => {
+                    let world = chain.world(time);
+                    let position = world.transform_point3(Vec3::ZERO);
+                    let direction = world.transform_vector3(Vec3::NEG_Z);
+                    match light {
+                        SceneLight::Hard(Light::Directional { .. }) => {
+                            SceneLight::Hard(Light::directional(direction).map_err(|e| bad(&e))?)
+                        }
+                        SceneLight::Hard(Light::Point { .. }) => {
+                            SceneLight::Hard(Light::point(position).map_err(|e| bad(&e))?)
+                        }
+                        SceneLight::Hard(Light::Spot {
+                            half_angle_radians, ..
+                        }) => SceneLight::Hard(
+                            Light::spot(position, direction, half_angle_radians)
+                                .map_err(|e| bad(&e))?,
+                        ),
+                        SceneLight::Area(mut area) => {
+                            area.centre = position;
+                            SceneLight::Area(area)
+                        }
+                    }
+                }
                 _ => {
                     return Err(AnimationError::WrongLight {
                         light: *l,
@@ -524,8 +690,8 @@ impl Animation {
         let Some(path) = &self.camera else {
             return Ok(*rest);
         };
-        let (eye, target) = path.eye_and_target(time);
-        let mut camera = Camera::look_at(eye, target, Vec3::Y, rest.projection).map_err(|e| {
+        let (eye, target, up) = path.eye_target_up(time);
+        let mut camera = Camera::look_at(eye, target, up, rest.projection).map_err(|e| {
             AnimationError::Parameter {
                 path: "camera".into(),
                 problem: format!("at {time} s: {e}"),

@@ -204,7 +204,7 @@ pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), Sce
 }
 
 /// [`load_scene_with_warnings`], with the file's animation where it has one (a TOML
-/// file's `[animation]`; glTF animations are not played yet, and say so in a warning).
+/// file's `[animation]`; a glTF file's first animation, as node chains).
 ///
 /// # Errors
 /// As [`load_scene_with_warnings`], and an animation that does not play on the scene.
@@ -217,7 +217,7 @@ pub fn load_animated_scene(
         .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
     if gltf {
         let import = super::gltf::load_gltf(path)?;
-        return Ok((import.scene, None, import.warnings));
+        return Ok((import.scene, import.animation, import.warnings));
     }
     let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
         path: path.to_path_buf(),

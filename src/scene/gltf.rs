@@ -9,7 +9,12 @@
 //! - `KHR_lights_punctual` lights: directional, point and spot (the outer cone angle);
 //! - perspective and orthographic cameras, as views named after the camera (or its node).
 //!
-//! What is not, listed as warnings, never silently: skins, morph targets, animations,
+//! - the first animation's node channels (translation, rotation and scale; step, linear
+//!   and cubic-spline), on the nodes above meshes, lights and the first camera, as an
+//!   [`Animation`] of node chains (a parent's motion carries its children).
+//!
+//! What is not, listed as warnings, never silently: skins, morph targets (and their weight
+//! channels), animations after the first, channels of nodes that hold nothing drawn,
 //! textures (the base-colour factor is used), non-triangle primitives, light colour,
 //! intensity and range (gnomon measures visibility), and extensions it does not know. A
 //! file with no camera gets a view framing the scene, and one with no light a sun from
@@ -26,6 +31,9 @@ use super::SceneError;
 use base64::Engine;
 use glam::{Affine3A, Mat4, Vec3};
 use gnomon_geometry::Mesh;
+use gnomon_geometry::animation::{
+    Animation, CameraPath, InstancePath, Interpolation, LightPath, NodeChain, NodeLink, Track,
+};
 use gnomon_geometry::scene::{Instance, Material, Scene, SceneLight, View};
 use gnomon_shadowmath::{Camera, Light, Projection};
 use std::path::Path;
@@ -38,6 +46,8 @@ pub const MAX_NODE_VISITS: usize = 100_000;
 pub struct GltfImport {
     /// The scene.
     pub scene: Scene,
+    /// The file's first animation, where it moves something the scene draws.
+    pub animation: Option<Animation>,
     /// The parts of the file that were not used, one line each.
     pub warnings: Vec<String>,
 }
@@ -100,6 +110,26 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
             }
         }
     }
+    // Its validation skips animation channels' targets, whose accessors then unwrap: check
+    // the node index and the property here.
+    for (a, animation) in json.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            let target = &channel.target;
+            if target.node.value() >= json.nodes.len() {
+                return Err(format!(
+                    "glTF: animation {a} channel {c} moves node {}, and the file has {} nodes",
+                    target.node.value(),
+                    json.nodes.len()
+                ));
+            }
+            if !matches!(target.path, gltf::json::validation::Checked::Valid(_)) {
+                return Err(format!(
+                    "glTF: animation {a} channel {c}: its target path is not translation, \
+                     rotation, scale or weights"
+                ));
+            }
+        }
+    }
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("glTF: {e}"))?;
     let document = &gltf.document;
     let mut warnings = Vec::new();
@@ -110,10 +140,10 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
             warnings.push(format!("extension {e} is not used"));
         }
     }
-    if document.animations().len() > 0 {
+    if document.animations().len() > 1 {
         warnings.push(format!(
-            "{} animations are not played (the scene is read at rest)",
-            document.animations().len()
+            "{} animations after the first are not played",
+            document.animations().len() - 1
         ));
     }
     if document.skins().len() > 0 {
@@ -146,11 +176,15 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
     let mut light_warned = false;
     // Depth first, in the file's order (so the first light is the main light, the first
     // camera the default view): a stack with the nodes pushed last-first.
-    let mut stack: Vec<(gltf::Node, Mat4, usize)> =
-        root.nodes().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    // Each node's path from its root (node indices), for the animation's chains.
+    let mut stack: Vec<(gltf::Node, Mat4, usize, Vec<usize>)> = root
+        .nodes()
+        .map(|n| (n, Mat4::IDENTITY, 0, Vec::new()))
+        .collect();
     stack.reverse();
     let mut visits = 0usize;
-    while let Some((node, parent, depth)) = stack.pop() {
+    let mut paths = Paths::default();
+    while let Some((node, parent, depth, mut path)) = stack.pop() {
         // A node may be the child of several (the spec forbids it; files do it): bound the
         // walk, which would otherwise grow as the product of the fan-outs.
         visits += 1;
@@ -178,9 +212,10 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
                 world.row(3)
             ));
         }
+        path.push(node.index());
         let children: Vec<_> = node.children().collect();
         for child in children.into_iter().rev() {
-            stack.push((child, world, depth + 1));
+            stack.push((child, world, depth + 1, path.clone()));
         }
         if node.skin().is_some() {
             warnings.push(format!("{what}: its skin is not applied"));
@@ -218,6 +253,7 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
                         mesh.index()
                     ));
                 }
+                paths.instances.push(path.clone());
                 scene.instances.push(Instance {
                     mesh: index,
                     transform,
@@ -241,6 +277,7 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
                 } => Light::spot(position, direction, outer_cone_angle),
             };
             let light_what = format!("{what}: light {}{}", light.index(), name(light.name()));
+            paths.lights.push(path.clone());
             scene.lights.push(SceneLight::Hard(
                 made.map_err(|e| format!("{light_what}: {e}"))?,
             ));
@@ -276,6 +313,9 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
             };
             let camera = Camera::look_at(eye, eye + forward, up, projection)
                 .map_err(|e| format!("{what}: camera {label:?}: {e}"))?;
+            if scene.views.is_empty() {
+                paths.camera = Some(path.clone());
+            }
             scene.views.push(View {
                 name: label,
                 camera,
@@ -296,7 +336,250 @@ fn read_gltf(bytes: &[u8], base: Option<&Path>) -> Result<GltfImport, String> {
         warnings.push("no camera: a view framing the scene, named \"default\"".into());
     }
     scene.validate().map_err(|e| e.to_string())?;
-    Ok(GltfImport { scene, warnings })
+    let animation = match document.animations().next() {
+        Some(a) => read_animation(document, &a, &buffers, &paths, &mut warnings)?,
+        None => None,
+    };
+    if let Some(a) = &animation {
+        a.validate(&scene)
+            .map_err(|e| format!("animation 0: {e}"))?;
+    }
+    Ok(GltfImport {
+        scene,
+        animation,
+        warnings,
+    })
+}
+
+/// The node paths (root first) of what the scene draws: each instance, each light, the
+/// default view's camera.
+#[derive(Default)]
+struct Paths {
+    instances: Vec<Vec<usize>>,
+    lights: Vec<Vec<usize>>,
+    camera: Option<Vec<usize>>,
+}
+
+/// One node's tracks from an animation's channels.
+#[derive(Default)]
+struct NodeTracks {
+    translation: Option<Track<glam::Vec3>>,
+    rotation: Option<Track<glam::Quat>>,
+    scale: Option<Track<glam::Vec3>>,
+}
+
+/// An animation's channels as node chains over the drawn nodes; `None` where it moves
+/// nothing the scene draws.
+fn read_animation(
+    document: &gltf::Document,
+    animation: &gltf::Animation,
+    buffers: &[Vec<u8>],
+    paths: &Paths,
+    warnings: &mut Vec<String>,
+) -> Result<Option<Animation>, String> {
+    let a = animation.index();
+    let mut tracks: std::collections::BTreeMap<usize, NodeTracks> = Default::default();
+    let mut duration = 0.0f32;
+    let drawn = |n: usize| {
+        paths
+            .instances
+            .iter()
+            .chain(&paths.lights)
+            .chain(&paths.camera)
+            .any(|p| p.contains(&n))
+    };
+    for channel in animation.channels() {
+        let node = channel.target().node();
+        let property = channel.target().property();
+        let what = format!(
+            "animation {a}{} channel {} (node {}{} {property:?})",
+            name(animation.name()),
+            channel.index(),
+            node.index(),
+            name(node.name())
+        );
+        if property == gltf::animation::Property::MorphTargetWeights {
+            warnings.push(format!("{what}: morph target weights are not played"));
+            continue;
+        }
+        if !drawn(node.index()) {
+            warnings.push(format!(
+                "{what}: the node holds nothing drawn (no mesh, light or first camera below it)"
+            ));
+            continue;
+        }
+        let sampler = channel.sampler();
+        let times = read_floats(&sampler.input(), buffers, &format!("{what} input"), 1)?;
+        let width = if property == gltf::animation::Property::Rotation {
+            4
+        } else {
+            3
+        };
+        let values = read_floats(&sampler.output(), buffers, &format!("{what} output"), width)?;
+        let cubic = sampler.interpolation() == gltf::animation::Interpolation::CubicSpline;
+        let per_key = if cubic { 3 } else { 1 };
+        if values.len() != times.len() * per_key * width {
+            return Err(format!(
+                "{what}: {} output values for {} keyframes (needs {})",
+                values.len() / width,
+                times.len(),
+                times.len() * per_key
+            ));
+        }
+        duration = duration.max(times[times.len() - 1]);
+        let interpolation = match sampler.interpolation() {
+            gltf::animation::Interpolation::Step => Interpolation::Step,
+            _ => Interpolation::Linear,
+        };
+        let entry = tracks.entry(node.index()).or_default();
+        // Values, or for a cubic spline (in tangent, value, out tangent) per keyframe.
+        let element = |k: usize| &values[k * width..(k + 1) * width];
+        match property {
+            gltf::animation::Property::Rotation => {
+                let q = |k: usize| {
+                    let v = element(k);
+                    glam::Quat::from_xyzw(v[0], v[1], v[2], v[3])
+                };
+                entry.rotation = Some(track(&what, &times, cubic, interpolation, q)?);
+            }
+            _ => {
+                let v = |k: usize| glam::Vec3::from_slice(element(k));
+                let t = Some(track(&what, &times, cubic, interpolation, v)?);
+                if property == gltf::animation::Property::Translation {
+                    entry.translation = t;
+                } else {
+                    entry.scale = t;
+                }
+            }
+        }
+    }
+    if tracks.is_empty() {
+        return Ok(None);
+    }
+    if duration <= 0.0 {
+        warnings.push(format!(
+            "animation {a}: its last keyframe is at {duration} s, so it is not played"
+        ));
+        return Ok(None);
+    }
+    let chain = |path: &[usize], what: &str| -> Result<Option<NodeChain>, String> {
+        if !path.iter().any(|n| tracks.contains_key(n)) {
+            return Ok(None);
+        }
+        let links = path
+            .iter()
+            .map(|&n| {
+                let node = document
+                    .nodes()
+                    .nth(n)
+                    .expect("a path's node is the file's");
+                match tracks.get(&n) {
+                    None => NodeLink::Fixed(Affine3A::from_mat4(Mat4::from_cols_array_2d(
+                        &node.transform().matrix(),
+                    ))),
+                    Some(t) => {
+                        let (translation, rotation, scale) = node.transform().decomposed();
+                        NodeLink::Moving {
+                            rest: (
+                                Vec3::from(translation),
+                                glam::Quat::from_array(rotation),
+                                Vec3::from(scale),
+                            ),
+                            translation: t.translation.clone(),
+                            rotation: t.rotation.clone(),
+                            scale: t.scale.clone(),
+                        }
+                    }
+                }
+            })
+            .collect();
+        NodeChain::new(what, links)
+            .map(Some)
+            .map_err(|e| format!("animation {a}: {e}"))
+    };
+    let mut out = Animation {
+        duration,
+        camera: None,
+        lights: Vec::new(),
+        instances: Vec::new(),
+    };
+    for (i, path) in paths.instances.iter().enumerate() {
+        if let Some(c) = chain(path, &format!("instance {i}"))? {
+            out.instances.push((i, InstancePath::Nodes(c)));
+        }
+    }
+    for (l, path) in paths.lights.iter().enumerate() {
+        if let Some(c) = chain(path, &format!("light {l}"))? {
+            out.lights.push((l, LightPath::Nodes(c)));
+        }
+    }
+    if let Some(path) = &paths.camera {
+        out.camera = chain(path, "camera")?.map(CameraPath::Nodes);
+    }
+    Ok(Some(out))
+}
+
+/// A track of `times`, its values (or spline triples) from `value(k)`, the k-th element of
+/// the sampler's output.
+fn track<T: gnomon_geometry::animation::Keyframe>(
+    what: &str,
+    times: &[f32],
+    cubic: bool,
+    interpolation: Interpolation,
+    value: impl Fn(usize) -> T,
+) -> Result<Track<T>, String> {
+    let made = if cubic {
+        let keys = (0..times.len())
+            .map(|k| (times[k], value(3 * k + 1)))
+            .collect();
+        let tangents = (0..times.len())
+            .map(|k| (value(3 * k), value(3 * k + 2)))
+            .collect();
+        Track::cubic_spline(what, keys, tangents)
+    } else {
+        let keys = (0..times.len()).map(|k| (times[k], value(k))).collect();
+        Track::new(what, keys, interpolation)
+    };
+    made.map_err(|e| e.to_string())
+}
+
+/// An accessor of float scalars (`width` 1) or vectors, read as one flat list.
+fn read_floats(
+    accessor: &gltf::Accessor,
+    buffers: &[Vec<u8>],
+    what: &str,
+    width: usize,
+) -> Result<Vec<f32>, String> {
+    use gltf::accessor::Dimensions;
+    let dimensions = match width {
+        1 => Dimensions::Scalar,
+        3 => Dimensions::Vec3,
+        _ => Dimensions::Vec4,
+    };
+    if accessor.data_type() != gltf::accessor::DataType::F32
+        || accessor.dimensions() != dimensions
+        || accessor.normalized()
+    {
+        return Err(format!(
+            "{what}: {:?} {:?}, not float {dimensions:?} (quantised animations are not read)",
+            accessor.data_type(),
+            accessor.dimensions()
+        ));
+    }
+    let (bytes, stride, count) = accessor_bytes(accessor, buffers, what)?;
+    let mut out = Vec::with_capacity(count * width);
+    for i in 0..count {
+        for c in 0..width {
+            let at = i * stride + 4 * c;
+            out.push(f32::from_le_bytes([
+                bytes[at],
+                bytes[at + 1],
+                bytes[at + 2],
+                bytes[at + 3],
+            ]));
+        }
+    }
+    Ok(out)
 }
 
 fn name(n: Option<&str>) -> String {

@@ -265,6 +265,112 @@ fn poses_move_instances_lights_and_the_camera() {
     assert_eq!(a.frame_times(4), vec![0.0, 1.0, 2.0, 3.0]);
 }
 
+#[test]
+fn cubic_splines_follow_the_hermite_form_and_check_their_tangents() {
+    // Zero tangents: the smoothstep from 0 to 2 over [1, 3]; at the middle, 1.
+    let flat = Track::cubic_spline(
+        "s",
+        vec![(1.0, 0.0f32), (3.0, 2.0)],
+        vec![(0.0, 0.0), (0.0, 0.0)],
+    )
+    .unwrap();
+    assert_eq!(flat.sample(2.0), 1.0);
+    assert!((flat.sample(1.5) - 2.0 * (3.0 * 0.0625 - 2.0 * 0.015625)).abs() < 1e-6);
+    // Tangents equal to the slope (1 per second): a straight line.
+    let line = Track::cubic_spline(
+        "s",
+        vec![(1.0, 0.0f32), (3.0, 2.0)],
+        vec![(1.0, 1.0), (1.0, 1.0)],
+    )
+    .unwrap();
+    for t in [1.0, 1.3, 2.0, 2.9, 3.0] {
+        assert!((line.sample(t) - (t - 1.0)).abs() < 1e-5, "{t}");
+    }
+    // Rotations come out unit length.
+    let turn = Track::cubic_spline(
+        "r",
+        vec![(0.0, Quat::IDENTITY), (1.0, Quat::from_rotation_y(1.0))],
+        vec![
+            (
+                Quat::from_xyzw(0.0, 0.0, 0.0, 0.0),
+                Quat::from_xyzw(0.0, 0.3, 0.0, 0.0)
+            );
+            2
+        ],
+    )
+    .unwrap();
+    assert!((turn.sample(0.4).length() - 1.0).abs() < 1e-5);
+    assert!(matches!(
+        Track::cubic_spline("s", vec![(0.0, 1.0f32)], vec![]),
+        Err(AnimationError::Parameter { .. })
+    ));
+    assert!(matches!(
+        Track::cubic_spline("s", vec![(0.0, 1.0f32)], vec![(f32::NAN, 0.0)]),
+        Err(AnimationError::NonFinite { key: 0, .. })
+    ));
+    assert!(Track::new("s", vec![(0.0, 1.0f32)], Interpolation::CubicSpline).is_err());
+}
+
+#[test]
+fn node_chains_compose_a_moving_parent_with_its_children() {
+    let spin = Track::new(
+        "parent rotation",
+        vec![
+            (0.0, Quat::IDENTITY),
+            (1.0, Quat::from_rotation_y(std::f32::consts::FRAC_PI_2)),
+        ],
+        Interpolation::Linear,
+    )
+    .unwrap();
+    let parent = NodeLink::Moving {
+        rest: (Vec3::new(0.0, 1.0, 0.0), Quat::IDENTITY, Vec3::ONE),
+        translation: None,
+        rotation: Some(spin),
+        scale: None,
+    };
+    let child = NodeLink::Fixed(Affine3A::from_translation(Vec3::new(2.0, 0.0, 0.0)));
+    let grandchild = NodeLink::Fixed(Affine3A::from_scale(Vec3::splat(0.5)));
+    let chain = NodeChain::new("instance 0", vec![parent, child, grandchild]).unwrap();
+    assert_eq!(chain.links().len(), 2, "the two fixed links are one");
+    let at = |t: f32| chain.world(t).transform_point3(Vec3::new(2.0, 0.0, 0.0));
+    // At rest the child stands 2 along +x from the parent, its point 1 further.
+    assert!((at(0.0) - Vec3::new(3.0, 1.0, 0.0)).length() < 1e-5);
+    // A quarter turn of the parent about +y carries it to -z.
+    assert!(
+        (at(1.0) - Vec3::new(0.0, 1.0, -3.0)).length() < 1e-5,
+        "{}",
+        at(1.0)
+    );
+    let still = NodeLink::Fixed(Affine3A::IDENTITY);
+    assert!(matches!(
+        NodeChain::new("light 0", vec![still]),
+        Err(AnimationError::Parameter { .. })
+    ));
+    let broken = NodeLink::Fixed(Affine3A::from_translation(Vec3::NAN));
+    assert!(NodeChain::new("light 0", vec![broken]).is_err());
+
+    // A camera node looks down its -Z, its +Y up; a directional light shines down -Z.
+    let mut scene = scene();
+    let rest = scene.clone();
+    let a = Animation {
+        duration: 1.0,
+        camera: Some(CameraPath::Nodes(chain.clone())),
+        lights: vec![(0, LightPath::Nodes(chain.clone()))],
+        instances: vec![(1, InstancePath::Nodes(chain.clone()))],
+    };
+    a.validate(&scene).unwrap();
+    a.pose(&rest, 1.0, &mut scene).unwrap();
+    let world = chain.world(1.0);
+    let SceneLight::Hard(Light::Directional { direction }) = scene.lights[0] else {
+        panic!("the sun stays a sun")
+    };
+    assert!((direction - world.transform_vector3(Vec3::NEG_Z).normalize()).length() < 1e-5);
+    assert_eq!(scene.instances[1].transform, world);
+    let camera = a.camera(&rest.views[0].camera, 1.0).unwrap();
+    assert!((camera.eye - world.transform_point3(Vec3::ZERO)).length() < 1e-5);
+    assert!((camera.forward - world.transform_vector3(Vec3::NEG_Z).normalize()).length() < 1e-5);
+}
+
 proptest! {
     /// A track passes through its keyframes, holds its ends, and a linear track of numbers
     /// stays between its neighbouring keyframes.
