@@ -110,6 +110,40 @@ pub fn write_png(
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Writes an animated PNG (APNG) of 8-bit RGB `frames`, each `width × height`, shown
+/// `delay_ms` milliseconds apiece and looping; viewers without APNG show the first frame.
+///
+/// # Errors
+/// No frames, a frame of the wrong length, I/O or encoder errors, with the path.
+pub fn write_apng(
+    path: &Path,
+    width: u32,
+    height: u32,
+    frames: &[Vec<u8>],
+    delay_ms: u16,
+) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let want = 3 * width as usize * height as usize;
+    if let Some(k) = frames.iter().position(|f| f.len() != want) {
+        return Err(fail(&format!(
+            "frame {k} has {} bytes, not {want} ({width}x{height} RGB)",
+            frames[k].len()
+        )));
+    }
+    let count = u32::try_from(frames.len()).map_err(|e| fail(&e))?;
+    let file = File::create(path).map_err(|e| fail(&e))?;
+    let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_animated(count, 0).map_err(|e| fail(&e))?;
+    enc.set_frame_delay(delay_ms, 1000).map_err(|e| fail(&e))?;
+    let mut w = enc.write_header().map_err(|e| fail(&e))?;
+    for frame in frames {
+        w.write_image_data(frame).map_err(|e| fail(&e))?;
+    }
+    w.finish().map_err(|e| fail(&e))
+}
+
 /// Values in [0, 1] as 8-bit grey; pixels outside the mask as black.
 #[must_use]
 pub fn grey(values: &[f32], mask: Option<&[bool]>) -> Vec<u8> {
@@ -207,5 +241,26 @@ mod tests {
             "lit agreement is lighter than shadowed agreement"
         );
         assert!(px[0][0] < 128, "agreement stays dim beside an error");
+    }
+
+    #[test]
+    fn an_apng_holds_every_frame_and_refuses_a_short_one() {
+        let dir = std::env::temp_dir().join(format!("gnomon-apng-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.png");
+        let frames: Vec<Vec<u8>> = (0..3u8).map(|k| vec![40 * k; 3 * 4 * 2]).collect();
+        write_apng(&path, 4, 2, &frames, 125).unwrap();
+        let decoder = png::Decoder::new(std::io::BufReader::new(File::open(&path).unwrap()));
+        let mut reader = decoder.read_info().unwrap();
+        let control = reader.info().animation_control.unwrap();
+        assert_eq!((control.num_frames, control.num_plays), (3, 0));
+        let mut buffer = vec![0; reader.output_buffer_size().unwrap()];
+        for k in 0..3u8 {
+            reader.next_frame(&mut buffer).unwrap();
+            assert_eq!(buffer[..24], vec![40 * k; 24][..], "frame {k}");
+        }
+        let e = write_apng(&path, 4, 2, &[vec![0; 5]], 125).unwrap_err();
+        assert!(e.contains("frame 0 has 5 bytes"), "{e}");
+        assert!(write_apng(&path, 4, 2, &[], 125).is_err());
     }
 }

@@ -47,6 +47,11 @@ enum Command {
     /// (state changes the reference does not have), and the CPU update and frame times.
     /// Writes OUT/animation.json with every frame's figures.
     Animate(cli::animate::Args),
+    /// Render thousands of frames of an animation through one technique prepared once,
+    /// sampling the process's memory and the device's GPU objects: fails where either grew
+    /// from frame --from to the end (memory by more than --tolerance), or any frame raised
+    /// a GPU error.
+    Soak(cli::soak::Args),
     /// Bake per-vertex ambient occlusion of a mesh by ray casting, written as PLY (an `ao`
     /// property and grey colours) or as OBJ with vertex colours.
     BakeAo(cli::bake_ao::Args),
@@ -65,7 +70,7 @@ enum Command {
     Scale(cli::scale::Args),
 }
 
-/// Counts heap bytes for `gnomon scale`; otherwise the system allocator.
+/// Counts heap bytes for `gnomon scale` and `gnomon soak`; otherwise the system allocator.
 #[global_allocator]
 static HEAP: gnomon::memory::CountingAllocator = gnomon::memory::CountingAllocator::new();
 
@@ -98,6 +103,7 @@ fn main() -> ExitCode {
         Some(Command::Reference(args)) => cli::reference::run(args),
         Some(Command::Render(args)) => cli::render::run(args),
         Some(Command::Animate(args)) => cli::animate::run(args),
+        Some(Command::Soak(args)) => cli::soak::run(args),
         Some(Command::BakeAo(args)) => cli::bake_ao::run(args),
         Some(Command::Compare(args)) => cli::compare::run(args),
         Some(Command::Volume(args)) => cli::volume::run(args),

@@ -110,12 +110,22 @@ unsafe impl GlobalAlloc for CountingAllocator {
     }
 }
 
+/// The process's resident set now in bytes (`VmRSS` of `/proc/self/status`), where the
+/// system reports it.
+#[must_use]
+pub fn resident_bytes() -> Option<u64> {
+    status_kib("VmRSS:").map(|k| k * 1024)
+}
+
+fn status_kib(key: &str) -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with(key))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
 /// The process's peak resident set in bytes (`VmHWM` of `/proc/self/status`), where the
 /// system reports it.
 #[must_use]
 pub fn peak_resident_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
+    status_kib("VmHWM:").map(|k| k * 1024)
 }

@@ -639,7 +639,50 @@ fn animate_plays_the_builtin_animation_and_writes_its_frames() {
     );
     let (code, _, err) = gnomon(&["animate", "--scene", still.to_str().unwrap()]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("no [animation]"), "{err}");
+    assert!(err.contains("no animation"), "{err}");
     let (code, _, err) = gnomon(&["animate", "--motion", "wind"]);
     assert_eq!(code, 2, "{err}");
+    // The animated picture: 4 frames of technique | reference | error; and the plot.
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(out.join("shadow-map.png")).unwrap(),
+    ));
+    let reader = decoder.read_info().unwrap();
+    assert_eq!(reader.info().animation_control.unwrap().num_frames, 4);
+    assert_eq!((reader.info().width, reader.info().height), (3 * 64, 48));
+    let svg = std::fs::read_to_string(out.join("shadow-map.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.matches("<polyline").count() == 2,
+        "{svg}"
+    );
+}
+
+/// `gnomon soak` (issue 36): a short soak passes, printing its samples and the growth from
+/// --from to the end; bad counts are usage errors.
+#[test]
+fn soak_runs_frames_and_reports_memory_and_gpu_objects() {
+    let (code, stdout, err) = gnomon(&[
+        "soak",
+        "--frames",
+        "120",
+        "--loop-frames",
+        "30",
+        "--every",
+        "40",
+        "--from",
+        "40",
+        "--size",
+        "48x36",
+        "--resolution",
+        "256",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("frame    120: resident"), "{stdout}");
+    assert!(
+        stdout.contains("from frame 40 to 120: resident memory") && stdout.contains("GPU objects"),
+        "{stdout}"
+    );
+    for bad in [["--frames", "0"], ["--tolerance", "-1"]] {
+        let (code, _, err) = gnomon(&["soak", bad[0], bad[1]]);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+    }
 }

@@ -96,6 +96,67 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
         );
     }
 
+    // The In motion group (quick: 12 frames at 128×96, the orbit sets at 30 frames a
+    // second): every motion row measured, its APNG beside the page and on it, each set's
+    // table and plot, the terminal's and the Markdown's lines.
+    let motion = report["motion"].as_array().expect("motion rows");
+    let motion_specs = gnomon::report::motion::motion_specs();
+    assert_eq!(motion.len(), motion_specs.len());
+    for (row, spec) in motion.iter().zip(&motion_specs) {
+        assert_eq!(row["name"], spec.name);
+        assert!(row["reason"].is_null() && row["failed"] == false, "{row}");
+        assert_eq!(
+            row["motion"]["frames"].as_array().unwrap().len(),
+            12,
+            "{row}"
+        );
+        let file = row["animation"].as_str().unwrap();
+        assert!(dir.join(file).is_file(), "{file}");
+        assert!(
+            page.contains(&format!("src=\"{file}\"")),
+            "{file} on the page"
+        );
+    }
+    for (title, short, ..) in gnomon::report::motion::SETS {
+        let panel = panels
+            .iter()
+            .find(|p| p["title"] == *title)
+            .unwrap_or_else(|| panic!("no panel {title}"));
+        assert_eq!(panel["group"], "in-motion");
+        let plot = panel["image"].as_str().unwrap();
+        assert!(
+            std::fs::read_to_string(dir.join(plot))
+                .unwrap()
+                .contains("<polyline")
+        );
+        assert!(
+            page.contains(&format!("src=\"{plot}\"")),
+            "{plot} on the page"
+        );
+        assert!(stdout.contains(&format!("{short}: ")), "{short}: {stdout}");
+    }
+    assert!(
+        stdout.contains("In motion (12 frames at 128x96"),
+        "{stdout}"
+    );
+    assert!(markdown.contains("## In motion") && page.contains("id=\"group-inmotion\""));
+    // Stable focusing flickers less than tight under the orbit, here too. Measured
+    // (lavapipe): tight 3.17%, stable 0.70%.
+    let flicker = |name: &str| {
+        let row = motion.iter().find(|r| r["name"] == name).unwrap();
+        let frames = row["motion"]["frames"].as_array().unwrap();
+        let f: Vec<f64> = frames
+            .iter()
+            .filter_map(|f| f["flicker"].as_f64())
+            .collect();
+        f.iter().sum::<f64>() / f.len() as f64
+    };
+    let (tight, stable) = (flicker("512², tight"), flicker("512², stable"));
+    assert!(
+        stable < 0.5 * tight,
+        "stable {stable}% against tight {tight}%"
+    );
+
     // The row table of the code, in order, is the report's.
     let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let mut camera = scene.views[0].camera;

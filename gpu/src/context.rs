@@ -172,6 +172,30 @@ impl GpuContext {
         self.adapter.get_info()
     }
 
+    /// The GPU objects the device holds now (after waiting for it to be idle, so that
+    /// objects dropped are counted as gone).
+    ///
+    /// # Errors
+    /// A device loss while waiting.
+    pub fn objects(&self) -> Result<GpuObjects, GpuError> {
+        self.wait_idle()?;
+        let c = self.device.get_internal_counters().hal;
+        Ok(GpuObjects {
+            buffers: c.buffers.read(),
+            textures: c.textures.read(),
+            texture_views: c.texture_views.read(),
+            bind_groups: c.bind_groups.read(),
+            bind_group_layouts: c.bind_group_layouts.read(),
+            render_pipelines: c.render_pipelines.read(),
+            compute_pipelines: c.compute_pipelines.read(),
+            samplers: c.samplers.read(),
+            shader_modules: c.shader_modules.read(),
+            query_sets: c.query_sets.read(),
+            pipeline_layouts: c.pipeline_layouts.read(),
+            memory_bytes: c.buffer_memory.read() + c.texture_memory.read(),
+        })
+    }
+
     /// The features the device was created with.
     #[must_use]
     pub fn features(&self) -> wgpu::Features {
@@ -384,5 +408,81 @@ pub(crate) fn wait_for_submissions(device: &wgpu::Device) -> Result<(), wgpu::Po
             Err(wgpu::PollError::Timeout) if started.elapsed() < MAX_GPU_WAIT => {}
             other => return other.map(|_| ()),
         }
+    }
+}
+
+/// The GPU objects a device holds, by kind (wgpu's `counters`): a technique that moves
+/// must hold as many after its hundredth frame as after its first.
+///
+/// What wgpu-hal 30 counts differs by backend: its Vulkan device counts a texture when it
+/// is destroyed but not when it is made (so the count only falls, and reads below 0 once
+/// a technique is dropped), and only Vulkan counts memory. The counts still change where an
+/// object is made or destroyed after the first frame, views with every texture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct GpuObjects {
+    /// Buffers.
+    pub buffers: isize,
+    /// Textures.
+    pub textures: isize,
+    /// Texture views.
+    pub texture_views: isize,
+    /// Bind groups.
+    pub bind_groups: isize,
+    /// Bind group layouts.
+    pub bind_group_layouts: isize,
+    /// Render pipelines.
+    pub render_pipelines: isize,
+    /// Compute pipelines.
+    pub compute_pipelines: isize,
+    /// Samplers.
+    pub samplers: isize,
+    /// Shader modules.
+    pub shader_modules: isize,
+    /// Query sets (GPU timers).
+    pub query_sets: isize,
+    /// Pipeline layouts.
+    pub pipeline_layouts: isize,
+    /// Bytes of buffer and texture memory (Vulkan; 0 on GL, which does not count them).
+    pub memory_bytes: isize,
+}
+
+impl GpuObjects {
+    /// Every object, of every kind (not the memory).
+    #[must_use]
+    pub fn total(&self) -> isize {
+        self.buffers
+            + self.textures
+            + self.texture_views
+            + self.bind_groups
+            + self.bind_group_layouts
+            + self.render_pipelines
+            + self.compute_pipelines
+            + self.samplers
+            + self.shader_modules
+            + self.query_sets
+            + self.pipeline_layouts
+    }
+}
+
+impl std::fmt::Display for GpuObjects {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} buffers, {} textures, {} views, {} bind groups, {} bind group and {} pipeline \
+             layouts, {} render and {} compute pipelines, {} samplers, {} shaders, {} query \
+             sets; {:.2} MiB of memory",
+            self.buffers,
+            self.textures,
+            self.texture_views,
+            self.bind_groups,
+            self.bind_group_layouts,
+            self.pipeline_layouts,
+            self.render_pipelines,
+            self.compute_pipelines,
+            self.samplers,
+            self.shader_modules,
+            self.query_sets,
+            self.memory_bytes as f64 / 1048576.0
+        )
     }
 }

@@ -72,7 +72,7 @@ pub mod techniques;
 pub mod wgsl;
 
 pub use capabilities::{Capabilities, VISIBILITY_FORMATS, debug_groups_work};
-pub use context::{GpuContext, OPTIONAL_FEATURES};
+pub use context::{GpuContext, GpuObjects, OPTIONAL_FEATURES};
 pub use error::{GpuError, INSTALL_HINT, SettingError};
 pub use frame::{
     Frame, FrameSettings, PassTime, ShadingPath, render_frame, render_frame_with,

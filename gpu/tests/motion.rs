@@ -19,20 +19,8 @@ use gnomon_gpu::{
 use gnomon_shadowmath::Camera;
 
 /// The GPU objects the device holds now.
-fn objects(gpu: &GpuContext) -> [isize; 9] {
-    gpu.wait_idle().unwrap();
-    let c = gpu.device().get_internal_counters().hal;
-    [
-        c.buffers.read(),
-        c.textures.read(),
-        c.texture_views.read(),
-        c.bind_groups.read(),
-        c.bind_group_layouts.read(),
-        c.render_pipelines.read(),
-        c.compute_pipelines.read(),
-        c.samplers.read(),
-        c.shader_modules.read(),
-    ]
+fn objects(gpu: &GpuContext) -> gnomon_gpu::GpuObjects {
+    gpu.objects().unwrap()
 }
 
 /// Drives `technique` over the frames; returns what differs from a fresh technique, per
@@ -71,12 +59,12 @@ fn drive(
     }
     let last = objects(gpu);
     assert!(
-        after_first.is_some_and(|o| o[0] > 0 && o[2] > 0),
+        after_first.is_some_and(|o| o.buffers > 0 && o.texture_views > 0),
         "the device counts no buffers or views: wgpu's `counters` feature is off"
     );
     if after_first != Some(last) {
         problems.push(format!(
-            "{name}: GPU objects after frame 1 {after_first:?}, after frame {FRAMES} {last:?}"
+            "{name}: GPU objects after frame 1 {after_first:?}, after frame {FRAMES} {last}"
         ));
     }
     drop(moving);

@@ -7,8 +7,8 @@ use std::process::ExitCode;
 /// The arguments of `gnomon animate`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A scene file (TOML) with an `[animation]`; the built-in scene and its animation
-    /// when absent.
+    /// A scene file with an animation (TOML with an `[animation]`, or glTF); the built-in
+    /// scene and its animation when absent.
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// The view whose camera starts the animation (the animation's camera path moves it).
@@ -26,7 +26,8 @@ pub struct Args {
     /// The built-in scene's main light. Ignored with --scene.
     #[arg(long, value_enum, default_value = "sun")]
     pub light: gnomon::args::LightArg,
-    /// Where animation.json goes.
+    /// Where animation.json, the animated picture (TECHNIQUE.png, an APNG) and the plot
+    /// (TECHNIQUE.svg) go.
     #[arg(short, long, default_value = "out/animate")]
     pub out: PathBuf,
     /// What of the animation moves: the camera, the lights, the instances (comma-separated;
@@ -71,6 +72,43 @@ struct Written<'a> {
     motion: &'a gnomon::measure::motion::Motion,
 }
 
+/// The scene file at `path` and its animation (its warnings printed), or the built-in
+/// scene lit by `light` and its default animation; with a name for the scene. A file with
+/// no animation is a failure.
+pub fn animated_scene(
+    path: Option<&std::path::Path>,
+    light: gnomon::args::LightArg,
+) -> Result<
+    (
+        gnomon_geometry::scene::Scene,
+        gnomon_geometry::animation::Animation,
+        String,
+    ),
+    ExitCode,
+> {
+    match path {
+        Some(path) => match gnomon::scene::load_animated_scene(path) {
+            Ok((scene, Some(animation), warnings)) => {
+                for w in warnings {
+                    eprintln!("gnomon: {}: warning: {w}", path.display());
+                }
+                Ok((scene, animation, path.display().to_string()))
+            }
+            Ok((_, None, _)) => Err(failure(&format!(
+                "{}: the scene has no animation to play (a TOML [animation], or a glTF \
+                 animation of what it draws)",
+                path.display()
+            ))),
+            Err(e) => Err(failure(&e.to_string())),
+        },
+        None => Ok((
+            gnomon::scene::builtin::scene(light.into()),
+            gnomon::scene::builtin::animation(light.into()),
+            "built-in".to_string(),
+        )),
+    }
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> ExitCode {
     if args.frames < 2 {
@@ -83,27 +121,9 @@ pub fn run(args: Args) -> ExitCode {
         Ok(m) => m,
         Err(e) => return usage(&e.to_string()),
     };
-    let (scene, animation, what) = match &args.scene {
-        Some(path) => match gnomon::scene::load_animated_scene(path) {
-            Ok((scene, Some(animation), warnings)) => {
-                for w in warnings {
-                    eprintln!("gnomon: {}: warning: {w}", path.display());
-                }
-                (scene, animation, path.display().to_string())
-            }
-            Ok((_, None, _)) => {
-                return failure(&format!(
-                    "{}: the scene has no [animation] to play",
-                    path.display()
-                ));
-            }
-            Err(e) => return failure(&e.to_string()),
-        },
-        None => (
-            gnomon::scene::builtin::scene(args.light.into()),
-            gnomon::scene::builtin::animation(args.light.into()),
-            "built-in".to_string(),
-        ),
+    let (scene, animation, what) = match animated_scene(args.scene.as_deref(), args.light) {
+        Ok(s) => s,
+        Err(code) => return code,
     };
     let mut animation = animation;
     if !args.motion.contains(&Part::Camera) {
@@ -119,7 +139,9 @@ pub fn run(args: Args) -> ExitCode {
         Ok(g) => g,
         Err(e) => return failure(&e.to_string()),
     };
-    let motion = match gnomon::measure::motion::measure_motion(
+    let against = gnomon::measure::Against::of(&method, &scene).name();
+    let mut strips = Vec::with_capacity(args.frames);
+    let motion = match gnomon::measure::motion::measure_motion_with(
         &gpu,
         &scene,
         &animation,
@@ -128,6 +150,8 @@ pub fn run(args: Args) -> ExitCode {
         &method,
         args.frames,
         args.spp,
+        &mut gnomon::measure::motion::SharedReferences::new(),
+        &mut |p| strips.push(gnomon::report::motion::strip(&p, against)),
     ) {
         Ok(m) => m,
         Err(e) => return failure(&e.to_string()),
@@ -149,7 +173,7 @@ pub fn run(args: Args) -> ExitCode {
     let (mean_flicker, worst_flicker) = motion.flicker_mean_and_worst();
     let (median_update_ms, median_frame_ms) = motion.median_times_ms();
     let written = Written {
-        technique: name,
+        technique: name.clone(),
         scene: what,
         size: args.size,
         duration: animation.duration,
@@ -170,5 +194,29 @@ pub fn run(args: Args) -> ExitCode {
         return failure(&format!("{}: {e}", path.display()));
     }
     println!("wrote {}", path.display());
+    // The animated picture (technique | reference | error) at the animation's pace, and
+    // the plot of error and flicker over time.
+    let stem = gnomon::image_io::file_stem(&name);
+    let picture = args.out.join(format!("{stem}.png"));
+    let delay = (1000.0 * animation.duration / args.frames as f32).clamp(20.0, 2000.0) as u16;
+    if let Err(e) =
+        gnomon::image_io::write_apng(&picture, 3 * args.size.0, args.size.1, &strips, delay)
+    {
+        return failure(&e);
+    }
+    println!(
+        "wrote {} (the technique, the reference, the error)",
+        picture.display()
+    );
+    let plot = args.out.join(format!("{stem}.svg"));
+    let svg = gnomon::report::motion::svg_plot(
+        &format!("{name} over the animation"),
+        &[(name.as_str(), &motion)],
+        animation.duration,
+    );
+    if let Err(e) = std::fs::write(&plot, svg) {
+        return failure(&format!("{}: {e}", plot.display()));
+    }
+    println!("wrote {} (error and flicker over time)", plot.display());
     ExitCode::SUCCESS
 }

@@ -10,6 +10,7 @@ pub mod reference;
 pub mod render;
 pub mod scale;
 pub mod showcase;
+pub mod soak;
 pub mod volume;
 
 use std::path::Path;

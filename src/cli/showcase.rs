@@ -22,9 +22,14 @@ pub struct Args {
     /// The output directory.
     #[arg(short, long, default_value = "out")]
     pub out: PathBuf,
-    /// One timed frame per row at 640x360 and 16 spp references: for a quick look.
+    /// One timed frame per row at 640x360 and 16 spp references, and 12 motion frames at
+    /// 128x96: for a quick look.
     #[arg(long)]
     pub quick: bool,
+    /// Leave out the "In motion" group (the built-in animation through a set of
+    /// techniques).
+    #[arg(long)]
+    pub no_motion: bool,
 }
 
 /// Runs the command.
@@ -35,6 +40,7 @@ pub fn run(args: Args) -> ExitCode {
         techniques,
         out,
         quick,
+        no_motion,
     } = args;
     let mut options = gnomon::report::measure::Options {
         size,
@@ -43,6 +49,9 @@ pub fn run(args: Args) -> ExitCode {
         out,
         ..gnomon::report::measure::Options::default()
     };
+    if no_motion {
+        options.motion = None;
+    }
     if quick {
         options = options.quick();
     }

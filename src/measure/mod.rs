@@ -10,6 +10,7 @@ pub mod ao;
 pub mod hard;
 pub mod method;
 pub mod motion;
+pub mod soak;
 pub mod soft;
 
 pub use method::Method;

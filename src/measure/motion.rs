@@ -227,6 +227,49 @@ pub fn with_aspect(mut camera: Camera, size: (u32, u32)) -> Camera {
     camera
 }
 
+/// One measured frame's pictures, as [`measure_motion_with`] hands them on.
+#[derive(Debug, Clone, Copy)]
+pub struct MotionPicture<'a> {
+    /// The frame's index.
+    pub index: usize,
+    /// The animation's time, seconds.
+    pub time: f32,
+    /// The frame's reference.
+    pub reference: &'a ReferenceImage,
+    /// The technique's value at each pixel.
+    pub value: &'a [f32],
+}
+
+/// The references of one animation's frames, kept for the next method measured over the
+/// same frames (the report's rows of one comparison share them): the caller keeps the
+/// scene, the animation, the view, the size and the frame count the same; a different
+/// quantity, sample count or frame count starts them afresh.
+#[derive(Debug, Clone, Default)]
+pub struct SharedReferences {
+    key: Option<(&'static str, u32, usize)>,
+    frames: Vec<ReferenceImage>,
+}
+
+impl SharedReferences {
+    /// None yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// How many frames' references it holds.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// Whether it holds none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.frames.is_empty()
+    }
+}
+
 /// Measures `method` over `frames` frames of `animation` played on `rest` through the
 /// view `view` (the animation's camera path where it has one): the technique is prepared
 /// once, for the first frame, and updated for each; each frame's visibility is measured
@@ -245,6 +288,39 @@ pub fn measure_motion(
     method: &Method,
     frames: usize,
     spp: u32,
+) -> Result<Motion, RowError> {
+    measure_motion_with(
+        gpu,
+        rest,
+        animation,
+        view,
+        size,
+        method,
+        frames,
+        spp,
+        &mut SharedReferences::new(),
+        &mut |_| {},
+    )
+}
+
+/// [`measure_motion`], taking the frames' references from `shared` where it holds them
+/// (and keeping those it makes there), and handing each frame's pictures to `on_frame` as
+/// it is measured (for an animated picture of the technique beside its reference).
+///
+/// # Errors
+/// As [`measure_motion`].
+#[allow(clippy::too_many_arguments)]
+pub fn measure_motion_with(
+    gpu: &GpuContext,
+    rest: &Scene,
+    animation: &Animation,
+    view: Option<&str>,
+    size: (u32, u32),
+    method: &Method,
+    frames: usize,
+    spp: u32,
+    shared: &mut SharedReferences,
+    on_frame: &mut dyn FnMut(MotionPicture<'_>),
 ) -> Result<Motion, RowError> {
     if let Method::Ao(kind) = method
         && kind.is_light()
@@ -293,13 +369,28 @@ pub fn measure_motion(
         ));
     }
     drop(renderer);
+    let key = Some((against.name(), spp, frames));
+    if shared.key != key {
+        *shared = SharedReferences {
+            key,
+            frames: Vec::new(),
+        };
+    }
     let mut out = Vec::with_capacity(frames);
     let mut previous: Option<(ReferenceImage, Vec<f32>, Camera)> = None;
     for (time, camera, value, update_ms, frame_ms) in rendered {
         animation
             .pose(rest, time, &mut scene)
             .map_err(|e| failed(time, e))?;
-        let reference = against.reference(&scene, &camera, size, spp)?;
+        let k = out.len();
+        let reference = match shared.frames.get(k) {
+            Some(r) => r.clone(),
+            None => {
+                let r = against.reference(&scene, &camera, size, spp)?;
+                shared.frames.push(r.clone());
+                r
+            }
+        };
         let (hard, soft) = if against == Against::Hard {
             let h = compare_hard(
                 &reference.value,
@@ -347,6 +438,12 @@ pub fn measure_motion(
             } else {
                 soft_flicker(&pairs, a, b)
             }
+        });
+        on_frame(MotionPicture {
+            index: k,
+            time,
+            reference: &reference,
+            value: &value,
         });
         out.push(MotionFrame {
             time,

@@ -41,6 +41,8 @@ pub struct Options {
     pub out: PathBuf,
     /// Show progress bars (on a terminal).
     pub progress: bool,
+    /// The "In motion" group's frames (built-in scene only); none when `None`.
+    pub motion: Option<super::motion::MotionOptions>,
 }
 
 impl Default for Options {
@@ -55,19 +57,31 @@ impl Default for Options {
             techniques: None,
             out: PathBuf::from("out"),
             progress: true,
+            motion: Some(super::motion::MotionOptions {
+                size: (160, 120),
+                frames: 24,
+                spp: 16,
+            }),
         }
     }
 }
 
 impl Options {
     /// `--quick`: one timed frame per row at 640×360, 16-spp AO and 256-spp soft
-    /// references.
+    /// references; 12 motion frames at 128×96 with 8-spp references.
     #[must_use]
     pub fn quick(mut self) -> Self {
         self.timing_size = (640, 360);
         self.frames = 1;
         self.spp = 16;
         self.soft_spp = 256;
+        if let Some(m) = &mut self.motion {
+            *m = super::motion::MotionOptions {
+                size: (128, 96),
+                frames: 12,
+                spp: 8,
+            };
+        }
         self
     }
 }
@@ -308,6 +322,8 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
         references: Vec::new(),
         rows: Vec::new(),
         panels: Vec::new(),
+        motion: Vec::new(),
+        motion_setting: None,
         notes,
     };
     let Some(gpu) = gpu else {
@@ -364,6 +380,35 @@ pub fn run(gpu: Option<&GpuContext>, options: &Options) -> Result<Report, String
             .panels
             .extend(overdraw_panels(gpu, &base_scene, &base_camera, options)?);
     }
+    if let Some(motion) = options.motion {
+        if file_scene.is_some() {
+            report.notes.push(
+                "the In motion group plays the built-in scene's animation, so a scene file's report has none"
+                    .into(),
+            );
+        } else {
+            let specs: Vec<_> = super::motion::motion_specs()
+                .into_iter()
+                .filter(|s| {
+                    options
+                        .techniques
+                        .as_ref()
+                        .is_none_or(|t| t.contains(&TechniqueName::family(&s.method)))
+                })
+                .collect();
+            let motion_bar = bar(options.progress, specs.len(), "in motion");
+            let (rows, panels) =
+                super::motion::measure_group(gpu, &specs, motion, out, &motion_bar);
+            motion_bar.finish_and_clear();
+            report.motion = rows;
+            report.panels.extend(panels);
+            report.motion_setting = Some(super::model::MotionSetting {
+                size: motion.size,
+                frames: motion.frames,
+                spp: motion.spp,
+            });
+        }
+    }
     report.references = references.lines;
     Ok(report)
 }
@@ -408,6 +453,7 @@ fn overdraw_panels(
                     title: title.into(),
                     text: Some(picture.summary()),
                     image: Some(file.into()),
+                    animations: Vec::new(),
                 });
             }
             Err(RowError::Unsupported(e)) => panels.push(Panel {
@@ -415,6 +461,7 @@ fn overdraw_panels(
                 title: title.into(),
                 text: Some(format!("not rendered: {e}")),
                 image: None,
+                animations: Vec::new(),
             }),
             Err(RowError::Failed(e)) => return Err(e),
         }
@@ -442,6 +489,7 @@ fn panels(
                 step: 4,
             })),
             image: None,
+            animations: Vec::new(),
         });
     }
     for (debug, output, title) in [
@@ -482,6 +530,7 @@ fn panels(
                     title: title.into(),
                     text: None,
                     image: Some(file),
+                    animations: Vec::new(),
                 });
             }
             Err(e) => panels.push(Panel {
@@ -489,6 +538,7 @@ fn panels(
                 title: title.into(),
                 text: Some(format!("not rendered: {e}")),
                 image: None,
+                animations: Vec::new(),
             }),
         }
     }

@@ -9,6 +9,7 @@
 
 pub mod measure;
 pub mod model;
+pub mod motion;
 pub mod page;
 pub mod rows;
 pub mod text;
@@ -36,11 +37,13 @@ pub enum Group {
     SoftShadows,
     /// Ambient occlusion and deferred shading.
     AmbientOcclusion,
+    /// Techniques prepared once and driven through the animation.
+    InMotion,
 }
 
 impl Group {
     /// Every group, in the page's order.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Baseline,
         Self::FlatAndProjected,
         Self::ShadowMaps,
@@ -48,6 +51,7 @@ impl Group {
         Self::Volumes,
         Self::SoftShadows,
         Self::AmbientOcclusion,
+        Self::InMotion,
     ];
 
     /// The heading.
@@ -61,6 +65,7 @@ impl Group {
             Self::Volumes => "Shadow volumes",
             Self::SoftShadows => "Soft shadows",
             Self::AmbientOcclusion => "Ambient occlusion and deferred shading",
+            Self::InMotion => "In motion",
         }
     }
 
@@ -85,6 +90,9 @@ impl Group {
             }
             Self::SoftShadows => {
                 "An area light gives penumbrae whose width grows with the distance from caster to receiver. Sampling the light is right and slow; filtering one map is fast and right only where its assumptions hold. Measured against the area light's ray-traced visibility: mean and 99th-percentile absolute error, and the share of pixels at least 0.1 too light."
+            }
+            Self::InMotion => {
+                "Real-time shadows are frames in sequence. Each technique is prepared once and updated every frame of the built-in animation (the camera orbits, the sun sinks and turns, a sphere rolls), and every frame is measured against its own ray-traced reference. Flicker is what a still frame cannot show: of the surface points two successive frames both see, the share whose lit or shadowed state changes while the reference's does not (for soft and AO values, the mean change beyond the reference's). Each animation shows the technique, the reference and the error side by side."
             }
             Self::AmbientOcclusion => {
                 "The fraction of the hemisphere a point sees unoccluded: the shadow of the sky. Pictures show the sky's visibility, 1 − AO, against the ray-traced AO within the same radius (1 m); SSDO's and its baseline's show the sky's light with the sun's bounce, against the ray-traced one; the frames are deferred, with a shadow map for the sun and the AO on the ambient term. Deferred shading writes a G-buffer once and shades each pixel once."
@@ -128,7 +136,7 @@ mod tests {
     #[test]
     fn groups_are_in_the_lecture_order_and_name_what_is_missing() {
         assert_eq!(Group::ALL[0], Group::Baseline);
-        assert_eq!(*Group::ALL.last().unwrap(), Group::AmbientOcclusion);
+        assert_eq!(*Group::ALL.last().unwrap(), Group::InMotion);
         assert!(Group::SoftShadows.not_yet().contains(&"moment shadow maps"));
         for built in ["PCSS", "penumbra wedges", "smoothies"] {
             assert!(

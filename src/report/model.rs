@@ -124,6 +124,8 @@ pub struct Panel {
     pub text: Option<String>,
     /// A picture, relative to the page.
     pub image: Option<String>,
+    /// Animated pictures (name, file relative to the page), shown side by side.
+    pub animations: Vec<(String, String)>,
 }
 
 /// The whole report.
@@ -153,10 +155,25 @@ pub struct Report {
     pub references: Vec<ReferenceLine>,
     /// The technique rows.
     pub rows: Vec<Row>,
-    /// Extra panels (the aliasing table, the texel-density view).
+    /// Extra panels (the aliasing table, the texel-density view, the motion sets).
     pub panels: Vec<Panel>,
+    /// The "In motion" group's rows: each technique over the animation's frames.
+    pub motion: Vec<super::motion::MotionRow>,
+    /// The motion frames' size and count, and their soft and AO references' samples.
+    pub motion_setting: Option<MotionSetting>,
     /// What the report left out, and why (beside the skipped rows).
     pub notes: Vec<String>,
+}
+
+/// How the "In motion" group was measured.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct MotionSetting {
+    /// The frames' size.
+    pub size: (u32, u32),
+    /// Frames over the animation.
+    pub frames: usize,
+    /// Samples per pixel of the soft and AO references of each frame.
+    pub spp: u32,
 }
 
 impl Report {
@@ -164,5 +181,6 @@ impl Report {
     #[must_use]
     pub fn ok(&self) -> bool {
         self.rows.iter().all(|r| r.status != Status::Failed)
+            && self.motion.iter().all(|r| !r.failed)
     }
 }

@@ -54,6 +54,7 @@ nav a { color: var(--accent); margin-right: 14px; text-decoration: none; }
 .row.skipped, .row.failed { opacity: 0.85; }
 .row.failed h3 { color: #ff6b6b; }
 .pictures { display: grid; grid-template-columns: repeat(auto-fill, minmax(230px, 1fr)); gap: 12px; margin: 10px 0; }
+.pictures.animations { grid-template-columns: repeat(auto-fill, minmax(480px, 1fr)); }
 figure { margin: 0; }
 figure img { width: 100%; image-rendering: pixelated; display: block; cursor: zoom-in; border-radius: 3px; }
 .compare .stack { position: relative; }
@@ -290,6 +291,19 @@ fn panel_html(out: &mut String, panel: &Panel) {
     }
     if let Some(t) = &panel.text {
         out.push_str(&markdown_html(t));
+    }
+    if !panel.animations.is_empty() {
+        out.push_str("<div class=\"pictures animations\">");
+        for (name, file) in &panel.animations {
+            let _ = write!(
+                out,
+                "<figure><img class=\"zoom\" src=\"{}\" alt=\"{} in motion\"><figcaption>{}: the technique, the reference, the error</figcaption></figure>",
+                escape(file),
+                escape(name),
+                escape(name)
+            );
+        }
+        out.push_str("</div>");
     }
     out.push_str("</div>");
 }

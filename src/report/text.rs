@@ -132,6 +132,30 @@ pub fn summary(report: &Report) -> String {
             );
         }
     }
+    if let Some(m) = &report.motion_setting {
+        let _ = writeln!(
+            s,
+            "  In motion ({} frames at {}x{}, soft and AO references at {} spp):",
+            m.frames, m.size.0, m.size.1, m.spp
+        );
+        for row in &report.motion {
+            let short = super::motion::set(&row.set).map_or(row.set.as_str(), |s| s.1);
+            let name = format!("{short}: {}", row.name);
+            match (&row.motion, &row.reason) {
+                (Some(m), None) => {
+                    let _ = writeln!(s, "  {}", m.line(&name));
+                }
+                (_, reason) => {
+                    let _ = writeln!(
+                        s,
+                        "  {name:>28}: {}, {}",
+                        if row.failed { "FAILED" } else { "skipped" },
+                        reason.as_deref().unwrap_or("no reason given")
+                    );
+                }
+            }
+        }
+    }
     s
 }
 
@@ -272,6 +296,21 @@ pub fn markdown(report: &Report) -> String {
             "| {} | {} | {:.2} | {:.4} |",
             r.name, r.spp, r.seconds, r.mean_std_error
         );
+    }
+    if let Some(m) = &report.motion_setting {
+        let _ = writeln!(
+            s,
+            "\n## In motion\n\n{} frames of the built-in animation at {}×{}, each against its own reference (soft and AO at {} spp).\n",
+            m.frames, m.size.0, m.size.1, m.spp
+        );
+        for panel in report.panels.iter().filter(|p| p.group == Group::InMotion) {
+            let _ = writeln!(
+                s,
+                "### {}\n\n{}\n",
+                panel.title,
+                panel.text.as_deref().unwrap_or("")
+            );
+        }
     }
     for note in &report.notes {
         let _ = writeln!(s, "\nNote: {note}");

@@ -19,6 +19,51 @@ pub(crate) fn scene_bounds(scene: &Scene) -> Option<Aabb> {
     }))
 }
 
+/// [`scene_bounds`] kept from frame to frame: each instance's world box is computed again
+/// only where its mesh or transform changed, so that a frame whose casters stand still
+/// transforms no vertex, and a frame with one moving instance transforms its vertices
+/// alone. The union is the same box, to the bit, as [`scene_bounds`] gives.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SceneBounds {
+    instances: Vec<(usize, glam::Affine3A, Option<Aabb>)>,
+}
+
+impl SceneBounds {
+    /// The box of every instance's vertices, or `None` where the scene has none or one is
+    /// not finite.
+    pub(crate) fn get(&mut self, scene: &Scene) -> Option<Aabb> {
+        self.instances.truncate(scene.instances.len());
+        let world = |i: &gnomon_geometry::scene::Instance| {
+            Aabb::from_points(
+                scene
+                    .meshes
+                    .get(i.mesh)?
+                    .positions()
+                    .iter()
+                    .map(|&p| i.transform.transform_point3(p)),
+            )
+        };
+        let mut total: Option<Aabb> = None;
+        for (k, instance) in scene.instances.iter().enumerate() {
+            let entry = match self.instances.get_mut(k) {
+                Some(e) if e.0 == instance.mesh && e.1 == instance.transform => e,
+                Some(e) => {
+                    *e = (instance.mesh, instance.transform, world(instance));
+                    e
+                }
+                None => {
+                    self.instances
+                        .push((instance.mesh, instance.transform, world(instance)));
+                    self.instances.last_mut().expect("pushed above")
+                }
+            };
+            let b = entry.2?;
+            total = Some(total.map_or(b, |t| t.union(&b)));
+        }
+        total
+    }
+}
+
 /// The visibility pass's view of a light.
 pub(crate) fn frame_light(light: &Light) -> FrameLight {
     match *light {
@@ -155,5 +200,59 @@ pub(crate) fn upload_vertices<T: bytemuck::Pod>(
     }
     if let Some(b) = slot {
         queue.write_buffer(b, 0, bytemuck::cast_slice(data));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Affine3A, Quat, Vec3};
+    use gnomon_geometry::procedural;
+    use gnomon_geometry::scene::{Instance, Material};
+
+    #[test]
+    fn kept_bounds_equal_fresh_bounds_to_the_bit_as_instances_move() {
+        let instance = |mesh, transform| Instance {
+            mesh,
+            transform,
+            material: Material::default(),
+            caster: true,
+            receiver: true,
+        };
+        let mut scene = Scene {
+            meshes: vec![
+                procedural::icosphere(2, 1.0).unwrap(),
+                procedural::torus_knot(2, 3, 1.0, 0.3, 64, 8).unwrap(),
+            ],
+            instances: vec![
+                instance(0, Affine3A::IDENTITY),
+                instance(1, Affine3A::from_translation(Vec3::new(3.0, 1.0, 0.0))),
+            ],
+            views: Vec::new(),
+            lights: Vec::new(),
+            ambient: 0.1,
+        };
+        let mut kept = SceneBounds::default();
+        for k in 0..20 {
+            let t = k as f32 * 0.37;
+            if let Some(moving) = scene.instances.get_mut(1) {
+                moving.transform = Affine3A::from_scale_rotation_translation(
+                    Vec3::splat(1.0 + 0.1 * t),
+                    Quat::from_rotation_y(t),
+                    Vec3::new(3.0 - t, 1.0, t),
+                );
+            }
+            if k == 10 {
+                scene.instances.pop();
+            }
+            if k == 15 {
+                scene
+                    .instances
+                    .push(instance(0, Affine3A::from_translation(Vec3::X)));
+            }
+            assert_eq!(kept.get(&scene), scene_bounds(&scene), "frame {k}");
+        }
+        scene.instances[0].transform = Affine3A::from_translation(Vec3::NAN);
+        assert_eq!(kept.get(&scene), None);
     }
 }

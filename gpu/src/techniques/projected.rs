@@ -87,7 +87,9 @@ pub(crate) fn projected_light_matrix(
         },
         ..ShadowMapSettings::default()
     };
-    let maps = fit_for_camera(scene, camera, &light, &settings)?.maps;
+    let bounds = super::kit::scene_bounds(scene)
+        .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+    let maps = fit_for_camera(&bounds, camera, &light, &settings)?.maps;
     maps.into_iter()
         .flatten()
         .next()

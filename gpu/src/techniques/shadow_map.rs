@@ -4,7 +4,7 @@
 
 use super::diagnostics::Diagnostics;
 use super::interface::{FrameInputs, FrameTargets, FrameTechnique, Prepare, Recorder};
-use super::kit::{frame_light, scene_bounds, shading_light, view_range};
+use super::kit::{SceneBounds, frame_light, shading_light, view_range};
 pub(crate) use super::shadow_map_settings::{Partition, ShadowMapSettings};
 use crate::capabilities::Capabilities;
 use crate::error::{GpuError, SettingError};
@@ -12,7 +12,6 @@ use crate::kit::CAMERA_DEPTH_FORMAT;
 use crate::lookup::{LightKind, MAX_CASCADES, VisibilityFrame, VisibilityOutput};
 use crate::passes::shadow_depth::{ShadowDepthPass, ShadowMapArray};
 use crate::passes::visibility::VisibilityPass;
-use gnomon_geometry::scene::Scene;
 use gnomon_geometry::scene::SceneLight;
 use gnomon_shadowmath::partition::fit_face_partition;
 use gnomon_shadowmath::{
@@ -42,6 +41,8 @@ pub(crate) struct ShadowMapTechnique {
     drawn: std::cell::RefCell<Option<(Vec<glam::Mat4>, Vec<glam::Affine3A>)>>,
     /// Whether this frame reused the layers.
     reused: std::cell::Cell<bool>,
+    /// The scene's box, kept per instance from frame to frame.
+    bounds: SceneBounds,
 }
 
 /// SDSM's per-frame fit: the camera's depth (the frame's G-buffer where it is deferred,
@@ -233,6 +234,7 @@ impl ShadowMapTechnique {
             casters: Vec::new(),
             drawn: std::cell::RefCell::new(None),
             reused: std::cell::Cell::new(false),
+            bounds: SceneBounds::default(),
         })
     }
 
@@ -308,7 +310,11 @@ impl FrameTechnique for ShadowMapTechnique {
                 .map(|i| i.transform),
         );
         let light = shading_light(&frame.light, scene, frame.camera)?;
-        let fitted = fit_for_camera(scene, frame.camera, &light, &self.settings)?;
+        let bounds = self
+            .bounds
+            .get(scene)
+            .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+        let fitted = fit_for_camera(&bounds, frame.camera, &light, &self.settings)?;
         if fitted.maps.len() > self.layers as usize {
             return Err(GpuError::InvalidArgument(format!(
                 "the frame's light needs {} maps; the technique was prepared for {}",
@@ -322,8 +328,6 @@ impl FrameTechnique for ShadowMapTechnique {
                     "SDSM was prepared for a directional main light".into(),
                 ));
             };
-            let bounds = scene_bounds(scene)
-                .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
             stage.view = Some(SdsmView {
                 camera: *frame.camera,
                 near: view_range(frame.camera, &bounds).0,
@@ -485,13 +489,12 @@ impl From<(Vec<Option<FocusedMap>>, Vec<f32>)> for Fitted {
 /// light) and the splits for `camera`. SDSM's maps are `None` until a frame's reduction
 /// fits them.
 pub(crate) fn fit_for_camera(
-    scene: &Scene,
+    bounds: &Aabb,
     camera: &Camera,
     light: &Light,
     settings: &ShadowMapSettings,
 ) -> Result<Fitted, GpuError> {
-    let bounds = scene_bounds(scene)
-        .ok_or_else(|| GpuError::InvalidArgument("the scene has no vertices".into()))?;
+    let bounds = *bounds;
     let (near, far) = view_range(camera, &bounds);
     let map = |m: glam::Mat4| FocusedMap {
         light_clip_from_world: m,
