@@ -58,6 +58,8 @@ pub enum SoftKind {
         samples: u32,
         /// How each is rendered.
         sample: Sampler,
+        /// The same points of the light each frame, or new ones.
+        pattern: gnomon_gpu::SamplePattern,
     },
 }
 
@@ -181,7 +183,11 @@ pub fn technique(
             settings.validate().map_err(|e| format!("vsm: {e}"))?;
             Technique::Vsm(settings)
         }
-        SoftKind::Accumulation { samples, sample } => {
+        SoftKind::Accumulation {
+            samples,
+            sample,
+            pattern,
+        } => {
             let map = ShadowMapSettings::default().with_resolution(1024);
             Technique::Accumulation(AccumulationSettings {
                 samples: *samples,
@@ -196,6 +202,7 @@ pub fn technique(
                 },
                 seed: 1,
                 per_frame: None,
+                pattern: *pattern,
             })
         }
     })

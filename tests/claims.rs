@@ -89,6 +89,7 @@ fn accumulated_64(
     let kind = SoftKind::Accumulation {
         samples: 64,
         sample: Sampler::StencilVolume,
+        pattern: gnomon::gpu::SamplePattern::Fixed,
     };
     soft(gpu, scene, camera, size, &kind, reference)
 }

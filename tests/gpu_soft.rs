@@ -64,6 +64,7 @@ fn accumulation_error_falls_with_the_samples_and_is_small_at_256() {
         let kind = SoftKind::Accumulation {
             samples,
             sample: Sampler::ShadowMap,
+            pattern: gnomon::gpu::SamplePattern::Fixed,
         };
         let (_, mae) = render(&gpu, &scene, &camera, SIZE, &kind, &reference);
         eprintln!("accumulation {samples}: MAE {mae:.4}");
@@ -83,6 +84,7 @@ fn stencil_and_shadow_map_samples_give_the_same_image_within_the_maps_aliasing()
     let reference = soft_reference(&scene, &camera, SIZE, 1024).unwrap();
     let with = |sample| SoftKind::Accumulation {
         samples: 16,
+        pattern: gnomon::gpu::SamplePattern::Fixed,
         sample,
     };
     let (maps, map_mae) = render(
@@ -242,6 +244,7 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
         SoftKind::Accumulation {
             samples: 4,
             sample: Sampler::ShadowMap,
+            pattern: gnomon::gpu::SamplePattern::Fixed,
         },
     ] {
         let made = technique(&kind, &sun, &camera, &Default::default()).and_then(|t| {
@@ -337,6 +340,7 @@ fn soft_techniques_refuse_what_they_cannot_do_by_name() {
             &SoftKind::Accumulation {
                 samples,
                 sample: Sampler::ShadowMap,
+                pattern: gnomon::gpu::SamplePattern::Fixed,
             },
             &area,
             &camera,
@@ -451,6 +455,7 @@ fn progressive_accumulation_refines_frame_by_frame_and_ends_at_the_full_sum() {
     let kind = SoftKind::Accumulation {
         samples: 16,
         sample: Sampler::ShadowMap,
+        pattern: gnomon::gpu::SamplePattern::Fixed,
     };
     let full = technique(&kind, &scene, &camera, &Default::default()).unwrap();
     let gnomon::gpu::Technique::Accumulation(settings) = &full else {

@@ -51,25 +51,23 @@ fn ratio(a: usize, b: usize) -> f64 {
     if b == 0 { 0.0 } else { a as f64 / b as f64 }
 }
 
-/// Compares hard visibility (a value `>= 0.5` is lit) of `test` against `reference` over
-/// the pixels where `mask` is set. A pixel is near a boundary when a pixel within `k`
-/// (Chebyshev distance) is a reference boundary pixel: a receiver whose 4-neighbour
-/// receiver has the other state.
+/// The pixels near a hard boundary of `reference` (a value `>= 0.5` is lit): within `k`
+/// (Chebyshev distance) of a receiver of `mask` whose 4-neighbour receiver has the other
+/// state; [`compare_hard`]'s edge band.
 ///
 /// # Panics
-/// When the slices are not all `width * height` long.
+/// When the slices are not `width * height` long.
 #[must_use]
-pub fn compare_hard(
+pub fn near_boundary(
     reference: &[f32],
-    test: &[f32],
     mask: &[bool],
     width: usize,
     height: usize,
     k: u32,
-) -> HardMetrics {
+) -> Vec<bool> {
     let n = width * height;
     assert!(
-        reference.len() == n && test.len() == n && mask.len() == n,
+        reference.len() == n && mask.len() == n,
         "images must all be {width}x{height}"
     );
     let lit = |v: f32| v >= 0.5;
@@ -120,9 +118,34 @@ pub fn compare_hard(
         }
         out
     };
-    let near = dilate(&dilate(&boundary, true), false);
+    dilate(&dilate(&boundary, true), false)
+}
+
+/// Compares hard visibility (a value `>= 0.5` is lit) of `test` against `reference` over
+/// the pixels where `mask` is set. A pixel is near a boundary when a pixel within `k`
+/// (Chebyshev distance) is a reference boundary pixel: a receiver whose 4-neighbour
+/// receiver has the other state.
+///
+/// # Panics
+/// When the slices are not all `width * height` long.
+#[must_use]
+pub fn compare_hard(
+    reference: &[f32],
+    test: &[f32],
+    mask: &[bool],
+    width: usize,
+    height: usize,
+    k: u32,
+) -> HardMetrics {
+    let n = width * height;
+    assert!(
+        reference.len() == n && test.len() == n && mask.len() == n,
+        "images must all be {width}x{height}"
+    );
+    let lit = |v: f32| v >= 0.5;
+    let near = near_boundary(reference, mask, width, height, k);
     let mut m = HardMetrics {
-        k: k as u32,
+        k,
         ..HardMetrics::default()
     };
     for i in 0..n {

@@ -117,10 +117,10 @@ pub use scene::{
 pub use techniques::{
     AccumulationSettings, AreaProxy, CascadeSettings, EncoderRecorder, ExtrusionMode, FrameInputs,
     FrameTargets, FrameTechnique, MAX_ACCUMULATION_SAMPLES, MAX_VSM_BLUR, MomentWarp, Partition,
-    PassBody, PenumbraWedgeSettings, Prepare, Recorder, SampleTechnique, ShadowMapSettings,
-    SilhouetteSource, StencilVolumeSettings, Technique, VolumeMode, VolumeStats, VsmSettings,
-    WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents, main_scene_light, prepare,
-    render_stencil_overdraw, render_visibility,
+    PassBody, PenumbraWedgeSettings, Prepare, Recorder, SamplePattern, SampleTechnique,
+    ShadowMapSettings, SilhouetteSource, StencilVolumeSettings, Technique, VolumeMode, VolumeStats,
+    VsmSettings, WedgeStats, area_light_proxy, binary_standard_error, evsm_exponents,
+    main_scene_light, prepare, render_stencil_overdraw, render_visibility,
 };
 pub use techniques::{
     BakedAoSettings, BakedTextureAoSettings, GtaoQuality, GtaoSettings, MAX_AO_TEXTURE,

@@ -62,9 +62,24 @@ fn drive(
         after_first.is_some_and(|o| o.buffers > 0 && o.texture_views > 0),
         "the device counts no buffers or views: wgpu's `counters` feature is off"
     );
-    if after_first != Some(last) {
+    // The counts exactly. The memory exactly too, but for the techniques whose vertex
+    // buffers grow with the silhouette (penumbra wedges' hulls and smoothies' quads, sized
+    // to the next power of two when a frame needs more, as a host's dynamic buffers are):
+    // theirs may grow, never past twice the first frame's.
+    let counts = |o: gnomon_gpu::GpuObjects| gnomon_gpu::GpuObjects {
+        memory_bytes: 0,
+        ..o
+    };
+    let first = after_first.expect("measured after frame 1");
+    let grows = matches!(name, "penumbra wedges" | "smoothies");
+    let memory_ok = if grows {
+        last.memory_bytes >= first.memory_bytes && last.memory_bytes <= 2 * first.memory_bytes
+    } else {
+        last.memory_bytes == first.memory_bytes
+    };
+    if counts(first) != counts(last) || !memory_ok {
         problems.push(format!(
-            "{name}: GPU objects after frame 1 {after_first:?}, after frame {FRAMES} {last}"
+            "{name}: GPU objects after frame 1 {first}, after frame {FRAMES} {last}"
         ));
     }
     drop(moving);
@@ -178,6 +193,15 @@ fn every_technique_moves_without_being_prepared_again() {
             "accumulation",
             Technique::Accumulation(AccumulationSettings {
                 samples: 4,
+                ..AccumulationSettings::default()
+            }),
+            area,
+        ),
+        (
+            "accumulation, a pattern per frame",
+            Technique::Accumulation(AccumulationSettings {
+                samples: 4,
+                pattern: gnomon_gpu::SamplePattern::PerFrame,
                 ..AccumulationSettings::default()
             }),
             area,

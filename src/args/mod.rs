@@ -91,6 +91,7 @@ impl TechniqueArgs {
             TechniqueName::Accumulation => on_map(SoftKind::Accumulation {
                 samples: soft.samples,
                 sample: soft.sample_technique.into(),
+                pattern: soft.sample_pattern.into(),
             }),
             TechniqueName::Ssao => Method::Ao(ao.ssao()),
             TechniqueName::Gtao => Method::Ao(ao.gtao()),

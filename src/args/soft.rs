@@ -9,6 +9,24 @@ pub enum SampleArg {
     StencilVolume,
 }
 
+/// `--sample-pattern`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PatternArg {
+    /// The same points of the light every frame.
+    Fixed,
+    /// New points each frame (the seed mixed with the frame's time).
+    PerFrame,
+}
+
+impl From<PatternArg> for gnomon_gpu::SamplePattern {
+    fn from(p: PatternArg) -> Self {
+        match p {
+            PatternArg::Fixed => Self::Fixed,
+            PatternArg::PerFrame => Self::PerFrame,
+        }
+    }
+}
+
 /// The soft-shadow options of `gnomon render`.
 #[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct SoftArgs {
@@ -24,6 +42,10 @@ pub struct SoftArgs {
     /// Accumulation: how each sample's hard shadow is rendered.
     #[arg(long, value_enum, default_value = "shadow-map")]
     pub sample_technique: SampleArg,
+    /// Accumulation: the same points of the light every frame, or new ones each frame
+    /// (`gnomon animate`).
+    #[arg(long, value_enum, default_value = "fixed")]
+    pub sample_pattern: PatternArg,
     /// VSM: the moments' box blur half width, texels (0 to 16).
     #[arg(long, default_value_t = 2)]
     pub vsm_blur: u32,
@@ -39,6 +61,7 @@ impl Default for SoftArgs {
             samples: 16,
             grid: 16,
             sample_technique: SampleArg::ShadowMap,
+            sample_pattern: PatternArg::Fixed,
             vsm_blur: 2,
             bleed: 0.2,
         }

@@ -30,6 +30,12 @@ pub struct MotionFrame {
     /// that are receivers in both frames, for hard methods; the mean excess change, for
     /// soft ones.
     pub flicker: Option<f64>,
+    /// Hard flicker split as the still-frame metrics are: the percent of the paired points
+    /// within 2 pixels of a shadow edge of this frame's reference that flicker, and of
+    /// those further away (hard methods, after the first frame).
+    pub flicker_band: Option<f64>,
+    /// The same, away from the edges.
+    pub flicker_away: Option<f64>,
     /// The CPU time of the frame's update (instances, fitting, silhouettes, uploads), ms.
     pub update_ms: f64,
     /// The frame's wall time: update, passes and the visibility's read-back, ms.
@@ -74,6 +80,17 @@ impl Motion {
         mean_and_max(&f)
     }
 
+    /// The mean hard flicker in the edge band and away from it, where measured.
+    #[must_use]
+    pub fn flicker_band_and_away(&self) -> Option<(f64, f64)> {
+        let band: Vec<f64> = self.frames.iter().filter_map(|f| f.flicker_band).collect();
+        let away: Vec<f64> = self.frames.iter().filter_map(|f| f.flicker_away).collect();
+        if band.is_empty() {
+            return None;
+        }
+        Some((mean_and_max(&band).0, mean_and_max(&away).0))
+    }
+
     /// The median update and frame times, ms, over the frames after the first (the first
     /// frame's update makes the technique's lazily sized buffers).
     #[must_use]
@@ -101,8 +118,9 @@ impl Motion {
         let (update, frame) = self.median_times_ms();
         let n = self.frames.len();
         if self.against == "hard" {
+            let (band, away) = self.flicker_band_and_away().unwrap_or((0.0, 0.0));
             format!(
-                "{name:>28}: {mean:>7.3}% mismatched on average, {worst:.3}% in the worst frame; flicker {flicker:.3}% (worst {flicker_worst:.3}%); {update:.3} ms CPU update, {frame:.1} ms a frame ({n} frames)"
+                "{name:>28}: {mean:>7.3}% mismatched on average, {worst:.3}% in the worst frame; flicker {flicker:.3}% (worst {flicker_worst:.3}%; {band:.3}% in the edge band, {away:.3}% away); {update:.3} ms CPU update, {frame:.1} ms a frame ({n} frames)"
             )
         } else {
             format!(
@@ -198,6 +216,21 @@ pub fn hard_flicker(
     100.0 * flicker as f64 / pairs.len().max(1) as f64
 }
 
+/// [`hard_flicker`] over the pairs whose point in frame `b` is in `near_b` (the edge band of
+/// `b`'s reference, [`gnomon_geometry::compare::near_boundary`]), and over the others:
+/// `(band, away)` percents of their own pairs.
+#[must_use]
+pub fn hard_flicker_split(
+    pairs: &[(usize, usize)],
+    a: (&ReferenceImage, &[f32]),
+    b: (&ReferenceImage, &[f32]),
+    near_b: &[bool],
+) -> (f64, f64) {
+    type Pairs = Vec<(usize, usize)>;
+    let (band, away): (Pairs, Pairs) = pairs.iter().partition(|&&(_, j)| near_b[j]);
+    (hard_flicker(&band, a, b), hard_flicker(&away, a, b))
+}
+
 /// Soft flicker between two frames: over the same surface points ([`same_points`]), the
 /// mean of `|Δtest| - |Δreference|` where positive (the change the reference does not
 /// have).
@@ -270,6 +303,97 @@ impl SharedReferences {
     }
 }
 
+/// An animation played through one method: the scene posed at each time, the camera moved,
+/// and the technique prepared at the first frame and updated at every later one. The
+/// motion measurements and the soak drive it.
+#[derive(Debug)]
+pub struct Player<'a> {
+    rest: &'a Scene,
+    animation: &'a Animation,
+    method: &'a Method,
+    size: (u32, u32),
+    base: Camera,
+    /// The pose of the last frame.
+    pub scene: Scene,
+    renderer: Option<VisibilityRenderer<Box<dyn gnomon_gpu::FrameTechnique>>>,
+}
+
+impl<'a> Player<'a> {
+    /// Checks `animation` against `rest` and finds the view (`None`: the scene's first).
+    ///
+    /// # Errors
+    /// An animation that does not play on the scene, or no such view.
+    pub fn new(
+        rest: &'a Scene,
+        animation: &'a Animation,
+        view: Option<&str>,
+        size: (u32, u32),
+        method: &'a Method,
+    ) -> Result<Self, RowError> {
+        animation
+            .validate(rest)
+            .map_err(|e| RowError::Failed(format!("the animation: {e}")))?;
+        let view = rest
+            .view(view)
+            .ok_or_else(|| RowError::Failed(format!("no view {:?}", view.unwrap_or(""))))?;
+        Ok(Self {
+            rest,
+            animation,
+            method,
+            size,
+            base: with_aspect(view.camera, size),
+            scene: rest.clone(),
+            renderer: None,
+        })
+    }
+
+    /// Poses [`Self::scene`] at `time` and returns the camera there.
+    ///
+    /// # Errors
+    /// A pose or camera the animation cannot make at that time.
+    pub fn pose(&mut self, time: f32) -> Result<Camera, RowError> {
+        let failed = |e: gnomon_geometry::animation::AnimationError| {
+            RowError::Failed(format!("the animation at {time} s: {e}"))
+        };
+        self.animation
+            .pose(self.rest, time, &mut self.scene)
+            .map_err(failed)?;
+        self.animation.camera(&self.base, time).map_err(failed)
+    }
+
+    /// Renders the frame of animation time `time`, telling the technique its clock is
+    /// `clock` (the same, but for a looping soak, whose clock keeps running): the camera
+    /// and the technique's visibility.
+    ///
+    /// # Errors
+    /// As [`Self::pose`], and the technique's preparation and GPU errors.
+    pub fn frame(
+        &mut self,
+        gpu: &GpuContext,
+        time: f32,
+        clock: f32,
+    ) -> Result<(Camera, gnomon_gpu::Visibility), RowError> {
+        let camera = self.pose(time)?;
+        if self.renderer.is_none() {
+            let technique = self.method.technique(&self.scene, &camera)?;
+            self.renderer = Some(VisibilityRenderer::new(
+                gpu,
+                &self.scene,
+                self.size,
+                &technique,
+            )?);
+        }
+        let r = self.renderer.as_mut().expect("prepared above");
+        let image = r.render(gpu, &FrameInputs::new(&self.scene, &camera, clock)?)?;
+        Ok((camera, image))
+    }
+
+    /// Drops the technique (its GPU objects), keeping the pose.
+    pub fn finish(&mut self) {
+        self.renderer = None;
+    }
+}
+
 /// Measures `method` over `frames` frames of `animation` played on `rest` through the
 /// view `view` (the animation's camera path where it has one): the technique is prepared
 /// once, for the first frame, and updated for each; each frame's visibility is measured
@@ -329,36 +453,16 @@ pub fn measure_motion_with(
             "SSDO is measured from a deferred frame, which does not move yet".into(),
         ));
     }
-    animation
-        .validate(rest)
-        .map_err(|e| RowError::Failed(format!("the animation: {e}")))?;
-    let view = rest
-        .view(view)
-        .ok_or_else(|| RowError::Failed(format!("no view {:?}", view.unwrap_or(""))))?;
-    let base = with_aspect(view.camera, size);
+    let mut player = Player::new(rest, animation, view, size, method)?;
     let against = Against::of(method, rest);
     let spp = if against == Against::Hard { 1 } else { spp };
     // Every frame is rendered first, and only then are the references ray traced: their
     // thread pool and the software adapter's would share the cores, and the frame times
     // would measure that.
-    let failed = |time: f32, e: gnomon_geometry::animation::AnimationError| {
-        RowError::Failed(format!("the animation at {time} s: {e}"))
-    };
-    let mut scene = rest.clone();
-    let mut renderer = None;
     let mut rendered = Vec::with_capacity(frames);
     for time in animation.frame_times(frames) {
-        animation
-            .pose(rest, time, &mut scene)
-            .map_err(|e| failed(time, e))?;
-        let camera = animation.camera(&base, time).map_err(|e| failed(time, e))?;
-        if renderer.is_none() {
-            let technique = method.technique(&scene, &camera)?;
-            renderer = Some(VisibilityRenderer::new(gpu, &scene, size, &technique)?);
-        }
-        let r = renderer.as_mut().expect("prepared above");
         let started = Instant::now();
-        let image = r.render(gpu, &FrameInputs::new(&scene, &camera, time)?)?;
+        let (camera, image) = player.frame(gpu, time, time)?;
         let frame_ms = 1e3 * started.elapsed().as_secs_f64();
         rendered.push((
             time,
@@ -368,7 +472,7 @@ pub fn measure_motion_with(
             frame_ms,
         ));
     }
-    drop(renderer);
+    player.finish();
     let key = Some((against.name(), spp, frames));
     if shared.key != key {
         *shared = SharedReferences {
@@ -379,14 +483,13 @@ pub fn measure_motion_with(
     let mut out = Vec::with_capacity(frames);
     let mut previous: Option<(ReferenceImage, Vec<f32>, Camera)> = None;
     for (time, camera, value, update_ms, frame_ms) in rendered {
-        animation
-            .pose(rest, time, &mut scene)
-            .map_err(|e| failed(time, e))?;
+        player.pose(time)?;
+        let scene = &player.scene;
         let k = out.len();
         let reference = match shared.frames.get(k) {
             Some(r) => r.clone(),
             None => {
-                let r = against.reference(&scene, &camera, size, spp)?;
+                let r = against.reference(scene, &camera, size, spp)?;
                 shared.frames.push(r.clone());
                 r
             }
@@ -434,11 +537,23 @@ pub fn measure_motion_with(
             );
             let (a, b) = ((r, v.as_slice()), (&reference, value.as_slice()));
             if against == Against::Hard {
-                hard_flicker(&pairs, a, b)
+                let near = gnomon_geometry::compare::near_boundary(
+                    &reference.value,
+                    &reference.receiver,
+                    size.0 as usize,
+                    size.1 as usize,
+                    2,
+                );
+                let (band, away) = hard_flicker_split(&pairs, a, b, &near);
+                (hard_flicker(&pairs, a, b), Some(band), Some(away))
             } else {
-                soft_flicker(&pairs, a, b)
+                (soft_flicker(&pairs, a, b), None, None)
             }
         });
+        let (flicker, flicker_band, flicker_away) = match flicker {
+            Some((f, band, away)) => (Some(f), band, away),
+            None => (None, None, None),
+        };
         on_frame(MotionPicture {
             index: k,
             time,
@@ -450,6 +565,8 @@ pub fn measure_motion_with(
             hard,
             soft,
             flicker,
+            flicker_band,
+            flicker_away,
             update_ms,
             frame_ms,
         });
@@ -492,6 +609,14 @@ mod tests {
             (&b, &[0.0, 0.0, 0.0, 0.0]),
         );
         assert!((f - 100.0 / 3.0).abs() < 1e-9, "{f}");
+        // Split: pixels 0 and 1 near an edge of b (0 flickers not, 1 does), pixel 2 away.
+        let (band, away) = hard_flicker_split(
+            &pairs,
+            (&a, &[1.0, 1.0, 0.0, 1.0]),
+            (&b, &[0.0, 0.0, 0.0, 0.0]),
+            &[true, true, false, false],
+        );
+        assert_eq!((band, away), (50.0, 0.0));
         // Soft: pixel 0 changes by 1 where the reference changes by 1 (no excess); pixel 1
         // by 0.3 where the reference stands still.
         let s = soft_flicker(

@@ -6,11 +6,12 @@
 //! first frames, its GPU objects stay the same count and the process's memory stays flat.
 //! [`Soak::check`] says so or names what grew.
 
-use super::{Method, RowError, motion::with_aspect};
+use super::motion::Player;
+use super::{Method, RowError};
 use crate::memory::resident_bytes;
 use gnomon_geometry::animation::Animation;
 use gnomon_geometry::scene::Scene;
-use gnomon_gpu::{FrameInputs, GpuContext, GpuObjects, VisibilityRenderer};
+use gnomon_gpu::{GpuContext, GpuObjects};
 use std::time::Instant;
 
 /// What the soak saw at one frame.
@@ -135,33 +136,15 @@ pub fn soak(
     every: usize,
     heap: Option<&dyn Fn() -> usize>,
 ) -> Result<Soak, RowError> {
-    animation
-        .validate(rest)
-        .map_err(|e| RowError::Failed(format!("the animation: {e}")))?;
-    let view = rest
-        .view(view)
-        .ok_or_else(|| RowError::Failed(format!("no view {:?}", view.unwrap_or(""))))?;
-    let base = with_aspect(view.camera, size);
+    let mut player = Player::new(rest, animation, view, size, method)?;
     let times = animation.frame_times(loop_frames.max(1));
-    let mut scene = rest.clone();
-    let mut renderer = None;
     let mut samples = Vec::new();
     let started = Instant::now();
     for k in 0..frames {
-        let time = times[k % times.len()];
-        let failed = |e: gnomon_geometry::animation::AnimationError| {
-            RowError::Failed(format!("the animation at {time} s: {e}"))
-        };
-        animation.pose(rest, time, &mut scene).map_err(failed)?;
-        let camera = animation.camera(&base, time).map_err(failed)?;
-        if renderer.is_none() {
-            let technique = method.technique(&scene, &camera)?;
-            renderer = Some(VisibilityRenderer::new(gpu, &scene, size, &technique)?);
-        }
-        let r = renderer.as_mut().expect("prepared above");
-        // The frame's time keeps growing across loops, as a host's clock does.
+        // The frame's clock keeps growing across loops, as a host's does.
         let clock = k as f32 * animation.duration / times.len() as f32;
-        r.render(gpu, &FrameInputs::new(&scene, &camera, clock)?)
+        player
+            .frame(gpu, times[k % times.len()], clock)
             .map_err(|e| RowError::Failed(format!("frame {k}: {e}")))?;
         let done = k + 1;
         if done == 1 || done.is_multiple_of(every.max(1)) || done == frames {

@@ -1,8 +1,8 @@
 //! The report's "In motion" group: techniques prepared once and driven through the
 //! built-in animation, each frame against its own reference, compared in sets (tight
 //! against stable focusing under the orbit, fixed cascade splits against SDSM, a fixed
-//! PCF box against a disk rotated per pixel, baked AO against SSAO and GTAO under a moving
-//! caster, a shadow map against stencil volumes under the whole animation). Each set is a
+//! PCF box against a disk rotated per pixel, accumulation with a fixed sample pattern
+//! against one per frame, baked AO against SSAO and GTAO under a moving caster, a shadow map against stencil volumes under the whole animation). Each set is a
 //! table, a plot of error and flicker over time (SVG), and per row an animated picture
 //! (APNG) of the technique beside the reference and the error.
 
@@ -13,11 +13,11 @@ use crate::image_io::{file_stem, grey, hard_error_map, heat_map, write_apng};
 use crate::measure::motion::{Motion, MotionPicture, SharedReferences, measure_motion_with};
 use crate::measure::{Method, RowError};
 use crate::scene::builtin::{MainLight, animation, scene};
-use crate::soft::SoftKind;
+use crate::soft::{Sampler, SoftKind};
 use gnomon_geometry::animation::Animation;
 use gnomon_gpu::{
-    CascadeSettings, DiskKernel, Filter, GpuContext, KernelRadius, Partition, ShadowMapSettings,
-    StencilVolumeSettings,
+    CascadeSettings, DiskKernel, Filter, GpuContext, KernelRadius, Partition, SamplePattern,
+    ShadowMapSettings, StencilVolumeSettings,
 };
 use gnomon_shadowmath::Fit;
 use serde::Serialize;
@@ -126,6 +126,12 @@ pub const SETS: &[(&str, &str, &str, Option<f32>)] = &[
         Some(30.0),
     ),
     (
+        "A fixed sample pattern against one per frame",
+        "accumulation",
+        "Sixteen shadow maps from points of the area light: with the same points every frame the sampling error stays on the surfaces (bands that move only with the light); with points jittered afresh each frame it becomes noise that changes every frame, which only a temporal filter would average out.",
+        Some(30.0),
+    ),
+    (
         "Ambient occlusion with a moving caster",
         "AO",
         "The lecture: baked AO suits static scenes only. The sphere rolls over the ground; the bake keeps the occlusion of where it stood, while SSAO and GTAO see each frame as it is.",
@@ -221,13 +227,35 @@ pub fn motion_specs() -> Vec<MotionSpec> {
         ),
         spec(
             SETS[3].0,
+            "accumulation 16, fixed",
+            MainLight::Area,
+            orbit,
+            soft(SoftKind::Accumulation {
+                samples: 16,
+                sample: Sampler::ShadowMap,
+                pattern: SamplePattern::Fixed,
+            }),
+        ),
+        spec(
+            SETS[3].0,
+            "accumulation 16, per frame",
+            MainLight::Area,
+            orbit,
+            soft(SoftKind::Accumulation {
+                samples: 16,
+                sample: Sampler::ShadowMap,
+                pattern: SamplePattern::PerFrame,
+            }),
+        ),
+        spec(
+            SETS[4].0,
             "baked per-vertex AO",
             sun,
             Moves::INSTANCES,
             Method::Ao(AoArgs::baked(&ao)),
         ),
         spec(
-            SETS[3].0,
+            SETS[4].0,
             "SSAO 16",
             sun,
             Moves::INSTANCES,
@@ -237,7 +265,7 @@ pub fn motion_specs() -> Vec<MotionSpec> {
             })),
         ),
         spec(
-            SETS[3].0,
+            SETS[4].0,
             "GTAO high",
             sun,
             Moves::INSTANCES,
@@ -247,14 +275,14 @@ pub fn motion_specs() -> Vec<MotionSpec> {
             })),
         ),
         spec(
-            SETS[4].0,
+            SETS[5].0,
             "shadow map 2048²",
             sun,
             Moves::ALL,
             Method::ShadowMap(ShadowMapSettings::default()),
         ),
         spec(
-            SETS[4].0,
+            SETS[5].0,
             "stencil volumes",
             sun,
             Moves::ALL,
@@ -450,8 +478,11 @@ pub fn measure_group(
     let mut panels = Vec::new();
     let mut shared = SharedReferences::new();
     let mut set_start = 0;
+    // Rows of one light, one motion and one pace see the same frames: they share the
+    // frames' references (the shared set starts afresh where the quantity changes too).
+    let frames_of = |spec: &MotionSpec| (spec.light, spec.moves, set(spec.set).and_then(|s| s.3));
     for (k, spec) in specs.iter().enumerate() {
-        if k > 0 && specs[k - 1].set != spec.set {
+        if k > 0 && frames_of(&specs[k - 1]) != frames_of(spec) {
             shared = SharedReferences::new();
         }
         progress.set_message(format!("{}: {}", spec.set, spec.name));
@@ -546,7 +577,7 @@ fn set_panel(title: &str, rows: &[MotionRow], out: &Path) -> Panel {
         None => String::new(),
     };
     let set = title;
-    text.push_str("| technique | moves | mean error | worst frame | flicker | worst flicker | CPU update | frame |\n|---|---|---|---|---|---|---|---|\n");
+    text.push_str("| technique | moves | mean error | worst frame | flicker | worst flicker | flicker, edge band / away | CPU update | frame |\n|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         match &r.motion {
             Some(m) => {
@@ -554,9 +585,12 @@ fn set_panel(title: &str, rows: &[MotionRow], out: &Path) -> Panel {
                 let (flicker, flicker_worst) = m.flicker_mean_and_worst();
                 let (update, frame) = m.median_times_ms();
                 let hard = m.against == "hard";
+                let split = m
+                    .flicker_band_and_away()
+                    .map_or("–".to_string(), |(b, a)| format!("{b:.3}% / {a:.3}%"));
                 let _ = writeln!(
                     text,
-                    "| {} | {} | {} | {} | {} | {} | {update:.3} ms | {frame:.1} ms |",
+                    "| {} | {} | {} | {} | {} | {} | {split} | {update:.3} ms | {frame:.1} ms |",
                     r.name,
                     r.moves,
                     format_value(mean, hard),
@@ -568,7 +602,7 @@ fn set_panel(title: &str, rows: &[MotionRow], out: &Path) -> Panel {
             None => {
                 let _ = writeln!(
                     text,
-                    "| {} | {} | {} | | | | | |",
+                    "| {} | {} | {} | | | | | | |",
                     r.name,
                     r.moves,
                     r.reason.as_deref().unwrap_or("not measured")

@@ -384,7 +384,11 @@ pub fn ao_rows() -> Vec<(&'static str, &'static str, AoKind)> {
 /// PCSS, contact hardening, backprojection, penumbra wedges and smoothies.
 #[must_use]
 pub fn soft_rows() -> Vec<(&'static str, &'static str, SoftKind)> {
-    let accumulate = |samples, sample| SoftKind::Accumulation { samples, sample };
+    let accumulate = |samples, sample| SoftKind::Accumulation {
+        samples,
+        sample,
+        pattern: gnomon_gpu::SamplePattern::Fixed,
+    };
     vec![
         (
             "accumulation 4",

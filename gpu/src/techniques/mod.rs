@@ -39,7 +39,8 @@ pub use kit::{AreaProxy, area_light_proxy};
 pub use shadow_map_settings::{CascadeSettings, Partition, ShadowMapSettings};
 pub use smoothies::{MAX_SMOOTHIE_WIDTH, SmoothieSettings};
 pub use soft::{
-    AccumulationSettings, MAX_ACCUMULATION_SAMPLES, SampleTechnique, binary_standard_error,
+    AccumulationSettings, MAX_ACCUMULATION_SAMPLES, SamplePattern, SampleTechnique,
+    binary_standard_error,
 };
 pub use stencil_volume::{
     ExtrusionMode, SilhouetteSource, StencilVolumeSettings, VolumeMode, render_stencil_overdraw,

@@ -49,6 +49,20 @@ pub struct AccumulationSettings {
     /// frames, and show the mean so far, until all `samples` are in (then the picture
     /// stays). `None` renders every sample each frame.
     pub per_frame: Option<u32>,
+    /// The same points of the light every frame, or new ones each frame.
+    pub pattern: SamplePattern,
+}
+
+/// Where accumulation's samples fall on the light from frame to frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SamplePattern {
+    /// The same jittered strata every frame: a few samples' banding stays where it is.
+    #[default]
+    Fixed,
+    /// Strata jittered afresh for each frame's time (the seed mixed with it): the banding
+    /// becomes noise that changes every frame, as a temporal filter would want. A frame of
+    /// a given time is the same however it is reached.
+    PerFrame,
 }
 
 impl Default for AccumulationSettings {
@@ -64,6 +78,7 @@ impl Default for AccumulationSettings {
             }),
             seed: 1,
             per_frame: None,
+            pattern: SamplePattern::Fixed,
         }
     }
 }
@@ -98,6 +113,10 @@ impl AccumulationSettings {
 pub(crate) struct Accumulation {
     /// The strata of the unit square, in the order they are summed.
     strata: Vec<glam::Vec2>,
+    /// The strata's side and seed, and whether they are drawn again each frame.
+    side: u32,
+    seed: u64,
+    pattern: SamplePattern,
     sample: SampleTechnique,
     pass: AccumulatePass,
     sums: [wgpu::Texture; 2],
@@ -141,6 +160,13 @@ impl Accumulation {
         let SceneLight::Area(area) = at.light else {
             return Err(bad("soft shadows need an area main light".into()));
         };
+        if settings.per_frame.is_some() && settings.pattern == SamplePattern::PerFrame {
+            return Err(bad(
+                "a progressive sum keeps its samples from frame to frame: it takes the fixed \
+                 pattern, not a per-frame one"
+                    .into(),
+            ));
+        }
         if let Some(n) = settings.per_frame {
             SettingError::within(
                 "progressive samples a frame",
@@ -151,12 +177,7 @@ impl Accumulation {
         }
         // The strata in a shuffled order, so that every prefix (a progressive frame) is
         // spread over the whole light; the full sum does not depend on the order.
-        let mut strata = gnomon_shadowmath::kernels::stratified_square(side, settings.seed);
-        let mut rng = gnomon_shadowmath::rng::SplitMix64::new(settings.seed ^ 0x5EED);
-        for i in (1..strata.len()).rev() {
-            let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-            strata.swap(i, j);
-        }
+        let strata = shuffled_strata(side, settings.seed);
         if let SampleTechnique::ShadowMap(s) = &settings.sample
             && (s.cascades.is_some() || s.focus.warp != gnomon_shadowmath::Warp::None)
         {
@@ -192,6 +213,9 @@ impl Accumulation {
         };
         Ok(Self {
             strata,
+            side,
+            seed: settings.seed,
+            pattern: settings.pattern,
             sample: settings.sample.clone(),
             pass: AccumulatePass::new(device, format),
             sums: [
@@ -231,6 +255,24 @@ impl Accumulation {
     }
 }
 
+/// The `side × side` jittered strata of `seed`, in a shuffled order (so that every prefix,
+/// a progressive frame, is spread over the whole light; the full sum does not depend on the
+/// order).
+fn shuffled_strata(side: u32, seed: u64) -> Vec<glam::Vec2> {
+    let mut strata = gnomon_shadowmath::kernels::stratified_square(side, seed);
+    let mut rng = gnomon_shadowmath::rng::SplitMix64::new(seed ^ 0x5EED);
+    for i in (1..strata.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        strata.swap(i, j);
+    }
+    strata
+}
+
+/// The seed of a per-frame pattern at `time`: the settings' seed mixed with the time's bits.
+fn frame_seed(seed: u64, time: f32) -> u64 {
+    seed ^ u64::from(time.to_bits()).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
 fn view(t: &wgpu::Texture) -> wgpu::TextureView {
     t.create_view(&wgpu::TextureViewDescriptor::default())
 }
@@ -260,6 +302,9 @@ impl FrameTechnique for Accumulation {
         if moved || self.summed != Some(now) {
             self.done = 0;
             self.summed = Some(now);
+        }
+        if self.pattern == SamplePattern::PerFrame {
+            self.strata = shuffled_strata(self.side, frame_seed(self.seed, frame.time));
         }
         self.frame = Some((proxy.area, proxy.spot, *frame.camera));
         Ok(())
