@@ -157,6 +157,61 @@ fn every_technique_row_is_on_the_page_in_the_json_and_the_markdown_with_the_summ
         "stable {stable}% against tight {tight}%"
     );
 
+    // At a glance: every measured row is a marker of each chart of its quantity, linked to
+    // its row, at report.json's cost and error, and a row of the summary table.
+    let glance = article(&page, "at-a-glance");
+    for row in rows.iter().filter(|r| r["status"] == "measured") {
+        let name = row["name"].as_str().unwrap();
+        let cost = row["cost"]["ratio_to_none"].as_f64().unwrap();
+        let figures: Vec<f64> = if row["metrics"].is_object() {
+            vec![
+                row["metrics"]["away_percent"].as_f64().unwrap(),
+                row["metrics"]["band_percent"].as_f64().unwrap(),
+            ]
+        } else if row["group"] == "soft-shadows" {
+            vec![
+                row["soft"]["mae"].as_f64().unwrap(),
+                row["soft"]["p99"].as_f64().unwrap(),
+            ]
+        } else {
+            vec![row["soft"]["mae"].as_f64().unwrap()]
+        };
+        // The markers of this row: (cost, error) as the page writes them (serde_json reads
+        // floats back to within an ulp or so, hence the tolerance).
+        let key = format!(
+            "data-row=\"{}\" data-cost=\"",
+            gnomon::report::page::escape(name)
+        );
+        let markers: Vec<(f64, f64)> = glance
+            .match_indices(&key)
+            .map(|(at, _)| {
+                let rest = &glance[at + key.len()..];
+                let cost: f64 = rest[..rest.find('"').unwrap()].parse().unwrap();
+                let e = &rest[rest.find("data-error=\"").unwrap() + "data-error=\"".len()..];
+                (cost, e[..e.find('"').unwrap()].parse().unwrap())
+            })
+            .collect();
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
+        for error in figures {
+            assert!(
+                markers
+                    .iter()
+                    .any(|&(c, e)| near(c, cost) && near(e, error)),
+                "{name}: no marker at cost {cost}, error {error}: {markers:?}"
+            );
+        }
+        assert!(
+            glance.contains(&format!(
+                "<tr data-row=\"{}\">",
+                gnomon::report::page::escape(name)
+            )),
+            "{name} is not in the summary table"
+        );
+    }
+    for q in gnomon::report::charts::Quantity::ALL {
+        assert!(dir.join(q.file()).is_file(), "{}", q.file());
+    }
+
     // The row table of the code, in order, is the report's.
     let scene = gnomon::scene::builtin::scene(gnomon::scene::builtin::MainLight::Sun);
     let mut camera = scene.views[0].camera;
@@ -631,5 +686,43 @@ fn the_page_opens_in_headless_chromium_without_a_console_error() {
     assert!(
         most < total * 9 / 10,
         "one colour covers {most} of {total} pixels"
+    );
+
+    // The summary table sorts: opened at `#sort=cost`, the page's script orders its rows
+    // by cost (the DOM after the script ran, as Chromium dumps it).
+    let out = Command::new(&browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+        ])
+        .arg(format!(
+            "file://{}#sort=cost",
+            dir.join("index.html").display()
+        ))
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        dom.contains("data-sorted=\"cost up\""),
+        "the table was not sorted"
+    );
+    let table = &dom[dom.find("id=\"summary\"").expect("the summary table")..];
+    let costs: Vec<f64> = table[..table.find("</table>").unwrap()]
+        .split("<tr data-row=")
+        .skip(1)
+        .map(|row| {
+            let last = row.rfind("data-value=\"").unwrap() + "data-value=\"".len();
+            row[last..row[last..].find('"').unwrap() + last]
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    assert!(costs.len() > 20, "{} rows in the table", costs.len());
+    assert!(
+        costs.windows(2).all(|w| w[0] <= w[1]),
+        "not sorted by cost: {costs:?}"
     );
 }

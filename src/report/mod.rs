@@ -7,6 +7,7 @@
 //! group, its lecture caption, its light and view, and a [`Method`]; [`measure::run`]
 //! measures every row the same way. A technique joins the report by adding its rows there.
 
+pub mod charts;
 pub mod measure;
 pub mod model;
 pub mod motion;
@@ -113,8 +114,8 @@ impl Group {
     }
 }
 
-/// Writes `index.html`, `report.json` and `report.md` into `out`, and returns the page's
-/// path.
+/// Writes `index.html`, `report.json`, `report.md` and the error-against-cost charts
+/// (`chart-*.svg`) into `out`, and returns the page's path.
 ///
 /// # Errors
 /// I/O errors, naming the file.
@@ -124,6 +125,12 @@ pub fn write(report: &measure::Report, out: &Path) -> Result<PathBuf, String> {
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
         Ok::<PathBuf, String>(path)
     };
+    for q in charts::Quantity::ALL {
+        let points = charts::points(report, q);
+        if !points.is_empty() {
+            put(q.file(), &charts::svg(q, &points))?;
+        }
+    }
     put("report.json", &text::json(report)?)?;
     put("report.md", &text::markdown(report))?;
     put("index.html", &page::html(report))

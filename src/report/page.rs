@@ -54,6 +54,10 @@ nav a { color: var(--accent); margin-right: 14px; text-decoration: none; }
 .row.skipped, .row.failed { opacity: 0.85; }
 .row.failed h3 { color: #ff6b6b; }
 .pictures { display: grid; grid-template-columns: repeat(auto-fill, minmax(230px, 1fr)); gap: 12px; margin: 10px 0; }
+.charts { display: grid; grid-template-columns: repeat(auto-fill, minmax(560px, 1fr)); gap: 12px; margin: 10px 0; }
+figure.chart svg { width: 100%; height: auto; border-radius: 4px; }
+#summary th { cursor: pointer; }
+#summary td { padding-right: 16px; }
 .pictures.animations { grid-template-columns: repeat(auto-fill, minmax(480px, 1fr)); }
 figure { margin: 0; }
 figure img { width: 100%; image-rendering: pixelated; display: block; cursor: zoom-in; border-radius: 3px; }
@@ -308,6 +312,27 @@ fn panel_html(out: &mut String, panel: &Panel) {
     out.push_str("</div>");
 }
 
+/// The page's first section: error against cost for every measured row, one chart per
+/// quantity (the SVG inline, and as files beside the page), and the sortable summary.
+fn glance_html(out: &mut String, report: &Report) {
+    use super::charts::{Quantity, points, summary_table, svg};
+    out.push_str("<section id=\"at-a-glance\"><h2>At a glance: error against cost</h2><p class=\"summary\">Every measured row as a marker: its error against the reference (up) and its shaded frame's time as a multiple of the frame without shadows (right), both on log scales; the dashed line joins the rows no other row beats on both. Click a marker to go to its row, a column of the table to sort by it.</p><div class=\"charts\">");
+    for q in Quantity::ALL {
+        let p = points(report, q);
+        if !p.is_empty() {
+            let _ = write!(
+                out,
+                "<figure class=\"chart\" id=\"{}\">{}</figure>",
+                q.file().trim_end_matches(".svg"),
+                svg(q, &p)
+            );
+        }
+    }
+    out.push_str("</div>");
+    out.push_str(&summary_table(report));
+    out.push_str("</section>\n");
+}
+
 /// The page.
 #[must_use]
 pub fn html(report: &Report) -> String {
@@ -333,7 +358,7 @@ pub fn html(report: &Report) -> String {
     if let Some(c) = &report.capabilities {
         let _ = write!(out, "<p class=\"meta\">capabilities: {}</p>", escape(c));
     }
-    out.push_str("<p>Each row is one technique of the lecture, rendered on the GPU and compared pixel by pixel with a CPU ray-traced reference of the same view: the share of receiver pixels whose lit or shadowed state differs, the same within 2 pixels of a true shadow edge and further away, the acne and leak pixels away from edges, and the shaded frame's time as a multiple of the frame without shadows. Click a picture to enlarge it; drag a slider to compare a technique with the reference.</p><nav>");
+    out.push_str("<p>Each row is one technique of the lecture, rendered on the GPU and compared pixel by pixel with a CPU ray-traced reference of the same view: the share of receiver pixels whose lit or shadowed state differs, the same within 2 pixels of a true shadow edge and further away, the acne and leak pixels away from edges, and the shaded frame's time as a multiple of the frame without shadows. Click a picture to enlarge it; drag a slider to compare a technique with the reference.</p><nav><a href=\"#at-a-glance\">At a glance</a>");
     for group in Group::ALL {
         let _ = write!(
             out,
@@ -365,6 +390,7 @@ pub fn html(report: &Report) -> String {
         let _ = write!(out, "<p class=\"dim note\">{}</p>", escape(note));
     }
     out.push_str("</header>\n");
+    glance_html(&mut out, report);
     for group in Group::ALL {
         let _ = write!(
             out,
@@ -435,7 +461,8 @@ pub fn html(report: &Report) -> String {
     out.push_str("</table></section>");
     let _ = writeln!(
         out,
-        "<footer>The same numbers are in report.json and report.md beside this page.</footer><div id=\"lightbox\" hidden><img alt=\"\"><p></p></div><script>{SCRIPT}</script></body></html>"
+        "<footer>The same numbers are in report.json and report.md beside this page.</footer><div id=\"lightbox\" hidden><img alt=\"\"><p></p></div><script>{SCRIPT}{}</script></body></html>",
+        super::charts::SORT_SCRIPT
     );
     out
 }
