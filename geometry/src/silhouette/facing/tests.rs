@@ -539,3 +539,24 @@ fn filter_survives_extreme_coordinates() {
         },
     );
 }
+
+/// The face whose coordinates differ in magnitude by 2^60 (`light.rs`'s exactness test):
+/// the filter leaves it to the exact predicate, which now finds it light-facing.
+#[test]
+fn a_face_with_coordinates_far_apart_is_classified_exactly() {
+    let (big, tiny) = (2f32.powi(30), 2f32.powi(-30));
+    let positions = [
+        Vec3::new(big, 0.0, 0.0),
+        Vec3::new(tiny, 1.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+    ];
+    let tris = [[0u32, 1, 2]];
+    for toward_light in [Vec3::Z, Vec3::NEG_Z] {
+        let light = VolumeLight::Directional { toward_light };
+        check_against_exact(&positions, &tris, light);
+        let planes = FacePlanes::new(&positions, &tris);
+        let mut words = [0u64];
+        let _ = planes.classify_words(0, &mut words, light, &positions, &tris);
+        assert_eq!(bit(&words, 0), toward_light == Vec3::Z);
+    }
+}
