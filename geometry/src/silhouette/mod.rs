@@ -54,6 +54,6 @@ pub use extract::{DirectedEdge, NaiveSilhouette, Silhouette, VolumeError};
 pub use facing::Facing;
 pub use hierarchy::{HierarchicalSilhouette, SilhouetteHierarchy};
 pub use incremental::IncrementalSilhouette;
-pub use light::{VolumeLight, VolumeLightError, faces_light, plane_side};
+pub use light::{VolumeLight, VolumeLightError, directional_side_exact, faces_light, plane_side};
 pub use volume::{Extrusion, ShadowVolume};
 pub use winding::{mesh_winding_number, volume_winding_number};
