@@ -8,8 +8,8 @@
 //! of script, on a click or from the page's address (`#sort=cost`).
 
 use super::Group;
+use super::markup::{escape, row_id};
 use super::model::{Report, Row, Status};
-use super::page::{escape, row_id};
 use std::fmt::Write as _;
 
 /// What a chart plots of a row.

@@ -8,6 +8,7 @@
 //! measures every row the same way. A technique joins the report by adding its rows there.
 
 pub mod charts;
+pub mod markup;
 pub mod measure;
 pub mod model;
 pub mod motion;

@@ -158,11 +158,32 @@ pub struct Report {
     /// Extra panels (the aliasing table, the texel-density view, the motion sets).
     pub panels: Vec<Panel>,
     /// The "In motion" group's rows: each technique over the animation's frames.
-    pub motion: Vec<super::motion::MotionRow>,
+    pub motion: Vec<MotionRow>,
     /// The motion frames' size and count, and their soft and AO references' samples.
     pub motion_setting: Option<MotionSetting>,
     /// What the report left out, and why (beside the skipped rows).
     pub notes: Vec<String>,
+}
+
+/// A measured row of the group.
+#[derive(Debug, Clone, Serialize)]
+pub struct MotionRow {
+    /// Its set.
+    pub set: String,
+    /// Its name.
+    pub name: String,
+    /// The light.
+    pub light: String,
+    /// What moves.
+    pub moves: String,
+    /// Why it has no figures (skipped or failed), where it has none.
+    pub reason: Option<String>,
+    /// Whether it failed (the run then exits non-zero).
+    pub failed: bool,
+    /// The frames' figures.
+    pub motion: Option<crate::measure::motion::Motion>,
+    /// Its animated picture (technique | reference | error), relative to the page.
+    pub animation: Option<String>,
 }
 
 /// How the "In motion" group was measured.

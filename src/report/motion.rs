@@ -7,6 +7,7 @@
 //! (APNG) of the technique beside the reference and the error.
 
 use super::Group;
+pub use super::model::MotionRow;
 use super::model::Panel;
 use crate::args::{AoArgs, QualityArg};
 use crate::image_io::{file_stem, grey, hard_error_map, heat_map, write_apng};
@@ -291,27 +292,6 @@ pub fn motion_specs() -> Vec<MotionSpec> {
     ]
 }
 
-/// A measured row of the group.
-#[derive(Debug, Clone, Serialize)]
-pub struct MotionRow {
-    /// Its set.
-    pub set: String,
-    /// Its name.
-    pub name: String,
-    /// The light.
-    pub light: String,
-    /// What moves.
-    pub moves: String,
-    /// Why it has no figures (skipped or failed), where it has none.
-    pub reason: Option<String>,
-    /// Whether it failed (the run then exits non-zero).
-    pub failed: bool,
-    /// The frames' figures.
-    pub motion: Option<Motion>,
-    /// Its animated picture (technique | reference | error), relative to the page.
-    pub animation: Option<String>,
-}
-
 /// The middle third of a strip: the frame's picture beside its reference and the error, as
 /// one RGB image three frames wide. AO is shown as the sky's visibility, 1 − AO.
 #[must_use]
@@ -363,7 +343,7 @@ pub fn svg_plot(title: &str, series: &[(&str, &Motion)], duration: f32) -> Strin
         out,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\"><rect width=\"{w}\" height=\"{h}\" fill=\"white\"/><text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>",
         (left + w - right) / 2.0,
-        super::page::escape(title)
+        super::markup::escape(title)
     );
     let x = |t: f32| left + f64::from(t / duration.max(1e-6)) * (w - left - right);
     let panels: [(&str, Points); 2] = [(error_unit, error_points), (flicker_unit, flicker_points)];
@@ -421,7 +401,7 @@ pub fn svg_plot(title: &str, series: &[(&str, &Motion)], duration: f32) -> Strin
             COLOURS[k % COLOURS.len()],
             w - right + 32.0,
             ly,
-            super::page::escape(name)
+            super::markup::escape(name)
         );
     }
     out.push_str("</svg>\n");

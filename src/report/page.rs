@@ -7,37 +7,7 @@ use super::measure::{Panel, Report, Row, Status};
 use super::text::{band, ms, percent, ratio, soft};
 use std::fmt::Write as _;
 
-/// Escapes text for HTML content and attribute values.
-#[must_use]
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// The element id of a group's section.
-#[must_use]
-pub fn group_id(group: Group) -> String {
-    format!(
-        "group-{}",
-        crate::image_io::file_stem(&format!("{group:?}"))
-    )
-}
-
-/// The element id of a row.
-#[must_use]
-pub fn row_id(row: &Row) -> String {
-    format!("row-{}", crate::image_io::file_stem(&row.name))
-}
+pub use super::markup::{escape, group_id, row_id};
 
 const STYLE: &str = r#"
 :root { color-scheme: dark; --bg: #15171c; --card: #1e2128; --fg: #e6e6e6; --dim: #9aa0aa; --accent: #f0b429; }
